@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The whole test suite: formatting, lints, docs, unit tests, and the GPU tests on the Vulkan
+# device (lavapipe when there is no GPU) with validation and synchronization validation on.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/install-deps.sh
+components=$(rustup component list --installed 2>/dev/null || true)
+if command -v rustup >/dev/null 2>&1; then
+  for c in rustfmt clippy; do
+    grep -q "^$c" <<<"$components" || rustup component add "$c"
+  done
+fi
+set -x
+cargo fmt --all --check
+cargo clippy --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
+cargo test --all-targets
+cargo test --doc

@@ -1,0 +1,230 @@
+//! The `lightshow` command-line tool.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
+use lightshow::output::write_png_atomic;
+use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::scene::default_scene;
+
+#[derive(Parser)]
+#[command(
+    name = "lightshow",
+    version,
+    about = "An explicit-Vulkan renderer of classic lighting and texturing techniques"
+)]
+struct Cli {
+    /// Vulkan device: an index from `lightshow info` or part of its name (overrides
+    /// LIGHTSHOW_DEVICE).
+    #[arg(long, global = true)]
+    device: Option<String>,
+    /// Load the Khronos validation layer with synchronization validation (default in debug
+    /// builds when installed).
+    #[arg(long, global = true, conflicts_with = "no_validate")]
+    validate: bool,
+    /// Never load the validation layer.
+    #[arg(long, global = true)]
+    no_validate: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render the built-in scene to a PNG, offscreen.
+    Render {
+        /// Output PNG path (written atomically).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Width in pixels.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Height in pixels.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Print where the time went (device creation, upload, draws, readback, encode).
+        #[arg(long)]
+        timings: bool,
+    },
+    /// List the Vulkan devices with their drivers, API versions, and the optional features
+    /// and limits lightshow uses.
+    Info,
+}
+
+fn main() {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    if let Err(error) = run(Cli::parse()) {
+        eprintln!("error: {error:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let mut options = ContextOptions::default();
+    if cli.device.is_some() {
+        options.device = cli.device.clone();
+    }
+    if cli.validate {
+        options.validation = Validation::Required;
+    } else if cli.no_validate {
+        options.validation = Validation::Off;
+    }
+    match cli.command {
+        Command::Render {
+            output,
+            width,
+            height,
+            timings,
+        } => render(&options, &output, width, height, timings),
+        Command::Info => info(),
+    }
+}
+
+fn render(options: &ContextOptions, output: &Path, width: u32, height: u32, timings: bool) -> Result<()> {
+    if width == 0 || height == 0 {
+        bail!("invalid size {width}x{height}: width and height must be at least 1");
+    }
+    check_output_dir(output)?;
+    let process_start = Instant::now();
+    let mut phases: Vec<(&str, Duration)> = Vec::new();
+    let mut phase = |name, started: Instant| phases.push((name, started.elapsed()));
+
+    let started = Instant::now();
+    let ctx = GpuContext::new(options)?;
+    phase("device creation", started);
+    ctx.check_image_size(width, height)?;
+
+    let scene = default_scene();
+    let started = Instant::now();
+    let target = OffscreenTarget::new(&ctx, width, height)?;
+    let mut renderer = SceneRenderer::new(&ctx, &scene)?;
+    phase("upload + pipelines", started);
+
+    let (image, first) = renderer.render(&ctx, &scene, &target)?;
+    phases.push(("first frame: draw", first.draw));
+    phases.push(("first frame: readback", first.readback));
+    if timings {
+        let (_, steady) = renderer.render(&ctx, &scene, &target)?;
+        phases.push(("steady frame: draw", steady.draw));
+        phases.push(("steady frame: readback", steady.readback));
+    }
+
+    let started = Instant::now();
+    write_png_atomic(output, &image)?;
+    phases.push(("PNG encode + write", started.elapsed()));
+    let canary = ctx.canary();
+    let validated = ctx.validation_enabled();
+    let device = ctx.device_info().name.clone();
+    drop(renderer);
+    drop(target);
+    drop(ctx);
+    if canary.count() > 0 {
+        bail!(
+            "rendered {}, but validation reported {} message(s)",
+            output.display(),
+            canary.count()
+        );
+    }
+    if timings {
+        eprintln!(
+            "{width}x{height} on {device} (validation {}):",
+            if validated { "on" } else { "off" }
+        );
+        for (name, duration) in &phases {
+            eprintln!("  {name:<24} {:>9.1} ms", duration.as_secs_f64() * 1e3);
+        }
+        eprintln!(
+            "  {:<24} {:>9.1} ms (in main; process start not included)",
+            "total",
+            process_start.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    println!("wrote {}", output.display());
+    Ok(())
+}
+
+/// Fails before any GPU work when the output cannot possibly be written.
+fn check_output_dir(output: &Path) -> Result<()> {
+    let dir = match output.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let meta = std::fs::metadata(dir).with_context(|| {
+        format!(
+            "cannot write {}: no directory {}",
+            output.display(),
+            dir.display()
+        )
+    })?;
+    if !meta.is_dir() {
+        bail!(
+            "cannot write {}: {} is not a directory",
+            output.display(),
+            dir.display()
+        );
+    }
+    if meta.permissions().readonly() {
+        bail!(
+            "cannot write {}: directory {} is read-only",
+            output.display(),
+            dir.display()
+        );
+    }
+    if output.is_dir() {
+        bail!("cannot write {}: it is a directory", output.display());
+    }
+    Ok(())
+}
+
+fn info() -> Result<()> {
+    let devices = list_devices()?;
+    if devices.is_empty() {
+        bail!("{}", lightshow::Error::NoDevice);
+    }
+    for d in devices {
+        let c = &d.capabilities;
+        println!("device {}: {} ({})", d.index, d.name, d.device_type_name());
+        println!("  driver:                 {}", d.driver);
+        println!("  Vulkan:                 {}", d.api_version_string());
+        let yes_no = |b: bool| if b { "yes" } else { "no" };
+        println!("  dynamicRendering:       {}", yes_no(c.dynamic_rendering));
+        println!("  synchronization2:       {}", yes_no(c.synchronization2));
+        println!(
+            "  samplerAnisotropy:      {} (max {})",
+            yes_no(c.sampler_anisotropy),
+            c.max_sampler_anisotropy
+        );
+        println!(
+            "  shaderClipDistance:     {} (max {})",
+            yes_no(c.shader_clip_distance),
+            c.max_clip_distances
+        );
+        println!("  fillModeNonSolid:       {}", yes_no(c.fill_mode_non_solid));
+        println!(
+            "  depth-stencil format:   {}",
+            c.depth_stencil_format
+                .map_or("none".to_string(), |f| format!("{f:?}"))
+        );
+        println!("  RGBA8 linear blit:      {}", yes_no(c.rgba8_linear_blit));
+        println!("  maxImageDimension2D:    {}", c.max_image_dimension_2d);
+        println!("  maxPushConstantsSize:   {}", c.max_push_constants_size);
+        println!("  subPixelPrecisionBits:  {}", c.sub_pixel_precision_bits);
+        println!("  subTexelPrecisionBits:  {}", c.sub_texel_precision_bits);
+        println!("  mipmapPrecisionBits:    {}", c.mipmap_precision_bits);
+        println!(
+            "  timestamps:             {}",
+            if c.timestamp_valid_bits > 0 {
+                format!("{} bits, {} ns/tick", c.timestamp_valid_bits, c.timestamp_period)
+            } else {
+                "no".into()
+            }
+        );
+        if let Some(why) = d.unusable_reason() {
+            println!("  usable by lightshow:    no ({why})");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,201 @@
+//! The registered cases.
+
+use glam::Vec3;
+
+use super::compare::Tolerance;
+use super::{Case, CaseOutput};
+use crate::error::Result;
+use crate::gpu::{ColourLoad, GpuContext, ImageState};
+use crate::reference::colour::rgba8;
+use crate::reference::raster::{FlatTriangle, rasterize};
+use crate::render::{FlatRenderer, OffscreenTarget, SceneRenderer};
+use crate::scene::default_scene;
+
+static CASES: &[Case] = &[
+    Case {
+        name: "clear_colour",
+        summary: "a cleared RGBA8 target reads back as the clear colour, converted to UNORM",
+        tolerance_reason: "exact: clear values k/255 convert to code k on any conforming device",
+        run: clear_colour,
+    },
+    Case {
+        name: "flat_triangles",
+        summary: "flat triangles (large, thin, off-screen-crossing, sharing an edge) against the reference rasterizer",
+        tolerance_reason: "exact on pixels whose centre is over one sub-pixel step from every edge; \
+                           those within a step may go either way with vertex snapping and are skipped",
+        run: flat_triangles,
+    },
+    Case {
+        name: "depth_test",
+        summary: "overlapping and interpenetrating triangles drawn in mixed order keep the nearest fragment (LESS)",
+        tolerance_reason: "exact on certain pixels; pixels near edges or where depths tie within 1e-4 are skipped",
+        run: depth_test,
+    },
+    Case {
+        name: "default_scene",
+        summary: "the built-in scene (textured, mipmapped, lit, depth-tested) matches its stored golden",
+        tolerance_reason: "up to 16 codes on up to 1% of pixels: the golden was made on lavapipe; other drivers \
+                           may differ in LOD selection (mipmapPrecisionBits is only 4), in anisotropic \
+                           footprints and by a pixel at silhouettes",
+        run: default_scene_golden,
+    },
+];
+
+/// Every case, in a stable order.
+pub fn registry() -> &'static [Case] {
+    CASES
+}
+
+const WIDTH: u32 = 64;
+const HEIGHT: u32 = 48;
+
+fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
+    let target = OffscreenTarget::new(ctx, WIDTH, HEIGHT)?;
+    let colour = [51.0 / 255.0, 102.0 / 255.0, 204.0 / 255.0, 1.0];
+    ctx.submit_and_wait("clear", |rec| {
+        rec.transition(
+            &target.colour,
+            ImageState::Undefined,
+            ImageState::ColourAttachment,
+        );
+        rec.begin_rendering(&target.colour, ColourLoad::Clear(colour), None);
+        rec.end_rendering();
+        rec.transition(
+            &target.colour,
+            ImageState::ColourAttachment,
+            ImageState::TransferSrc,
+        );
+        target.readback.record(rec, &target.colour);
+        Ok(())
+    })?;
+    Ok(CaseOutput {
+        expected: image::RgbaImage::from_pixel(WIDTH, HEIGHT, image::Rgba(rgba8(colour))),
+        actual: target.readback.rgba8(),
+        certain: None,
+        tolerance: Tolerance::EXACT,
+    })
+}
+
+fn tri(a: [f32; 3], b: [f32; 3], c: [f32; 3], colour: [u8; 4]) -> FlatTriangle {
+    FlatTriangle {
+        positions: [a, b, c].map(Vec3::from),
+        colour,
+    }
+}
+
+fn compare_flat(ctx: &GpuContext, triangles: &[FlatTriangle], depth_test: bool) -> Result<CaseOutput> {
+    let clear = [16, 16, 32, 255];
+    let target = OffscreenTarget::new(ctx, WIDTH, HEIGHT)?;
+    let actual = FlatRenderer::new(ctx)?.render(ctx, &target, clear, triangles, depth_test)?;
+    let bits = ctx.capabilities().sub_pixel_precision_bits;
+    let reference = rasterize(WIDTH, HEIGHT, clear, triangles, depth_test, bits);
+    Ok(CaseOutput {
+        expected: reference.image,
+        actual,
+        certain: Some(reference.certain),
+        tolerance: Tolerance::EXACT,
+    })
+}
+
+fn flat_triangles(ctx: &GpuContext) -> Result<CaseOutput> {
+    let triangles = [
+        // Large, clockwise on screen.
+        tri(
+            [-0.9, -0.8, 0.5],
+            [0.7, -0.3, 0.5],
+            [-0.2, 0.9, 0.5],
+            [230, 60, 40, 255],
+        ),
+        // Counter-clockwise (no culling), crossing the right and bottom edges.
+        tri(
+            [0.5, 0.2, 0.5],
+            [1.4, 1.3, 0.5],
+            [1.3, 0.1, 0.5],
+            [40, 200, 90, 255],
+        ),
+        // A sliver.
+        tri(
+            [-1.0, 0.95, 0.5],
+            [1.0, 0.9, 0.5],
+            [1.0, 0.93, 0.5],
+            [250, 250, 60, 255],
+        ),
+        // Two triangles sharing an edge: a quad, each pixel covered once.
+        tri(
+            [0.1, -0.95, 0.5],
+            [0.9, -0.95, 0.5],
+            [0.9, -0.45, 0.5],
+            [90, 120, 250, 255],
+        ),
+        tri(
+            [0.1, -0.95, 0.5],
+            [0.9, -0.45, 0.5],
+            [0.1, -0.45, 0.5],
+            [200, 90, 220, 255],
+        ),
+    ];
+    compare_flat(ctx, &triangles, false)
+}
+
+fn depth_test(ctx: &GpuContext) -> Result<CaseOutput> {
+    let triangles = [
+        // Near, drawn first: later, farther triangles must not overwrite it.
+        tri(
+            [-0.8, -0.8, 0.2],
+            [0.4, -0.6, 0.2],
+            [-0.5, 0.6, 0.2],
+            [220, 50, 50, 255],
+        ),
+        tri(
+            [-0.6, -0.9, 0.6],
+            [0.9, -0.2, 0.6],
+            [0.1, 0.9, 0.6],
+            [50, 200, 60, 255],
+        ),
+        // Nearest of all, drawn last.
+        tri(
+            [-0.2, -0.3, 0.1],
+            [0.6, 0.1, 0.1],
+            [0.0, 0.7, 0.1],
+            [60, 80, 230, 255],
+        ),
+        // Interpenetrating pair: depth varies across each, so they cross along a line.
+        tri(
+            [-1.0, 0.5, 0.05],
+            [1.0, 0.5, 0.9],
+            [0.0, 1.0, 0.05],
+            [240, 200, 60, 255],
+        ),
+        tri(
+            [-1.0, 0.6, 0.9],
+            [1.0, 0.6, 0.05],
+            [0.0, 0.95, 0.9],
+            [60, 220, 220, 255],
+        ),
+    ];
+    compare_flat(ctx, &triangles, true)
+}
+
+/// Size the golden was rendered at.
+const GOLDEN_SIZE: (u32, u32) = (320, 240);
+const GOLDEN_PNG: &[u8] = include_bytes!("../../tests/golden/default_scene.png");
+
+fn default_scene_golden(ctx: &GpuContext) -> Result<CaseOutput> {
+    let scene = default_scene();
+    let target = OffscreenTarget::new(ctx, GOLDEN_SIZE.0, GOLDEN_SIZE.1)?;
+    let mut renderer = SceneRenderer::new(ctx, &scene)?;
+    let (actual, _) = renderer.render(ctx, &scene, &target)?;
+    let expected = image::load_from_memory(GOLDEN_PNG)
+        .expect("the embedded golden is a valid PNG")
+        .to_rgba8();
+    let outliers = (GOLDEN_SIZE.0 * GOLDEN_SIZE.1 / 100) as usize;
+    Ok(CaseOutput {
+        expected,
+        actual,
+        certain: None,
+        tolerance: Tolerance {
+            max_channel_error: 16,
+            max_outliers: outliers,
+        },
+    })
+}

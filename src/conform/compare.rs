@@ -1,0 +1,221 @@
+//! Image comparison with explicit tolerances, and the expected/actual/difference PNGs
+//! written when a comparison fails.
+
+use std::path::{Path, PathBuf};
+
+use image::RgbaImage;
+
+use crate::error::Result;
+use crate::output::write_png_atomic;
+
+/// How far an actual image may stray from the expected one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Tolerance {
+    /// Largest per-channel difference (in 8-bit codes) a pixel may have and still match.
+    pub max_channel_error: u8,
+    /// How many compared pixels may exceed `max_channel_error`.
+    pub max_outliers: usize,
+}
+
+impl Tolerance {
+    /// Every compared pixel must be identical.
+    pub const EXACT: Self = Self {
+        max_channel_error: 0,
+        max_outliers: 0,
+    };
+}
+
+/// The result of comparing two images.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Comparison {
+    /// Pixels compared (those the mask marks certain).
+    pub compared: usize,
+    /// Pixels left out because a conforming implementation may produce either value.
+    pub uncertain: usize,
+    /// Compared pixels with some channel over the tolerance.
+    pub outliers: usize,
+    /// Largest per-channel difference among compared pixels.
+    pub max_channel_error: u8,
+    /// The tolerance applied.
+    pub tolerance: Tolerance,
+}
+
+impl Comparison {
+    /// Whether the actual image is within tolerance.
+    pub fn passed(&self) -> bool {
+        self.outliers <= self.tolerance.max_outliers
+    }
+}
+
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} of {} compared pixels over {} codes (allowed {}), max channel error {}, {} uncertain pixels skipped",
+            self.outliers,
+            self.compared,
+            self.tolerance.max_channel_error,
+            self.tolerance.max_outliers,
+            self.max_channel_error,
+            self.uncertain
+        )
+    }
+}
+
+/// Compares `actual` with `expected` where `certain` (if given) is true.
+///
+/// # Panics
+/// If the sizes differ: that is a bug in the caller, not a driver result.
+pub fn compare(
+    expected: &RgbaImage,
+    actual: &RgbaImage,
+    certain: Option<&[bool]>,
+    tolerance: Tolerance,
+) -> Comparison {
+    assert_eq!(
+        expected.dimensions(),
+        actual.dimensions(),
+        "compared images differ in size"
+    );
+    let mut result = Comparison {
+        compared: 0,
+        uncertain: 0,
+        outliers: 0,
+        max_channel_error: 0,
+        tolerance,
+    };
+    for (i, (e, a)) in expected.pixels().zip(actual.pixels()).enumerate() {
+        if certain.is_some_and(|c| !c[i]) {
+            result.uncertain += 1;
+            continue;
+        }
+        result.compared += 1;
+        let error =
+            e.0.iter()
+                .zip(a.0)
+                .map(|(&e, a)| e.abs_diff(a))
+                .max()
+                .unwrap_or(0);
+        result.max_channel_error = result.max_channel_error.max(error);
+        if error > tolerance.max_channel_error {
+            result.outliers += 1;
+        }
+    }
+    result
+}
+
+/// A difference image: black where equal, the absolute difference scaled ×4 elsewhere,
+/// pure red where a pixel is over tolerance, dark blue where the pixel was not compared.
+pub fn difference_image(
+    expected: &RgbaImage,
+    actual: &RgbaImage,
+    certain: Option<&[bool]>,
+    tolerance: Tolerance,
+) -> RgbaImage {
+    let width = expected.width();
+    RgbaImage::from_fn(width, expected.height(), |x, y| {
+        let i = (y * width + x) as usize;
+        let (e, a) = (expected.get_pixel(x, y).0, actual.get_pixel(x, y).0);
+        if certain.is_some_and(|c| !c[i]) {
+            return image::Rgba([0, 0, 96, 255]);
+        }
+        let d = [0, 1, 2, 3].map(|c| e[c].abs_diff(a[c]));
+        if d.iter().any(|&d| d > tolerance.max_channel_error) {
+            image::Rgba([255, 0, 0, 255])
+        } else {
+            image::Rgba([
+                d[0].saturating_mul(4),
+                d[1].saturating_mul(4),
+                d[2].saturating_mul(4),
+                255,
+            ])
+        }
+    })
+}
+
+/// Paths of the images written for a failed comparison.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Artifacts {
+    /// What the reference expected.
+    pub expected: PathBuf,
+    /// What the device produced.
+    pub actual: PathBuf,
+    /// [`difference_image`] of the two.
+    pub difference: PathBuf,
+}
+
+impl std::fmt::Display for Artifacts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "expected {}, actual {}, difference {}",
+            self.expected.display(),
+            self.actual.display(),
+            self.difference.display()
+        )
+    }
+}
+
+/// Writes `expected.png`, `actual.png` and `difference.png` into `dir` (created if needed).
+pub fn write_artifacts(
+    dir: &Path,
+    expected: &RgbaImage,
+    actual: &RgbaImage,
+    certain: Option<&[bool]>,
+    tolerance: Tolerance,
+) -> Result<Artifacts> {
+    std::fs::create_dir_all(dir).map_err(|source| crate::Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let artifacts = Artifacts {
+        expected: dir.join("expected.png"),
+        actual: dir.join("actual.png"),
+        difference: dir.join("difference.png"),
+    };
+    write_png_atomic(&artifacts.expected, expected)?;
+    write_png_atomic(&artifacts.actual, actual)?;
+    write_png_atomic(
+        &artifacts.difference,
+        &difference_image(expected, actual, certain, tolerance),
+    )?;
+    Ok(artifacts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solid(v: u8) -> RgbaImage {
+        RgbaImage::from_pixel(4, 4, image::Rgba([v, v, v, 255]))
+    }
+
+    #[test]
+    fn tolerance_and_outliers() {
+        let mut actual = solid(100);
+        actual.put_pixel(0, 0, image::Rgba([103, 100, 100, 255]));
+        actual.put_pixel(1, 0, image::Rgba([110, 100, 100, 255]));
+        let tol = Tolerance {
+            max_channel_error: 3,
+            max_outliers: 1,
+        };
+        let c = compare(&solid(100), &actual, None, tol);
+        assert_eq!((c.compared, c.outliers, c.max_channel_error), (16, 1, 10));
+        assert!(c.passed());
+        let c = compare(&solid(100), &actual, None, Tolerance::EXACT);
+        assert_eq!(c.outliers, 2);
+        assert!(!c.passed());
+    }
+
+    #[test]
+    fn mask_skips_uncertain_pixels() {
+        let mut actual = solid(0);
+        actual.put_pixel(3, 3, image::Rgba([255, 255, 255, 255]));
+        let mut certain = vec![true; 16];
+        certain[15] = false;
+        let c = compare(&solid(0), &actual, Some(&certain), Tolerance::EXACT);
+        assert_eq!((c.compared, c.uncertain, c.outliers), (15, 1, 0));
+        let diff = difference_image(&solid(0), &actual, Some(&certain), Tolerance::EXACT);
+        assert_eq!(diff.get_pixel(3, 3).0, [0, 0, 96, 255]);
+    }
+}

@@ -1,0 +1,105 @@
+//! The library's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in lightshow, each with a message a user can act on.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The Vulkan loader library could not be loaded.
+    #[error(
+        "cannot load the Vulkan loader (libvulkan.so.1): {0}\n\
+         install a loader and a driver, e.g.: sudo apt-get install libvulkan1 mesa-vulkan-drivers"
+    )]
+    LoaderMissing(String),
+
+    /// The loader found no Vulkan device at all.
+    #[error(
+        "no Vulkan device found: the loader has no driver; install one, e.g. Mesa's CPU driver \
+         lavapipe: sudo apt-get install mesa-vulkan-drivers"
+    )]
+    NoDevice,
+
+    /// No device fits the user's selector, or none meets lightshow's requirements.
+    #[error("no usable Vulkan device matches `{selector}`; devices: {available}")]
+    DeviceNotFound {
+        /// The selector (index or name substring) that matched nothing.
+        selector: String,
+        /// Every device seen, with why it was not usable where that applies.
+        available: String,
+    },
+
+    /// Validation was requested but the Khronos layer is not installed.
+    #[error(
+        "validation was requested but VK_LAYER_KHRONOS_validation is not installed; \
+         install it with: sudo apt-get install vulkan-validationlayers"
+    )]
+    ValidationLayerMissing,
+
+    /// A Vulkan call returned an error code.
+    #[error("{call} failed: {result}")]
+    Vulkan {
+        /// The Vulkan entry point.
+        call: &'static str,
+        /// What it returned.
+        result: ash::vk::Result,
+    },
+
+    /// The GPU memory allocator could not serve a request.
+    #[error("GPU memory allocation for `{what}` failed: {source}")]
+    Allocation {
+        /// The resource being allocated.
+        what: String,
+        /// The allocator's reason.
+        source: gpu_allocator::AllocationError,
+    },
+
+    /// An image size is zero or over the device's limit.
+    #[error("invalid image size {width}x{height}: {reason}")]
+    InvalidSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// Why it is not allowed.
+        reason: String,
+    },
+
+    /// The device lacks something a caller asked for explicitly.
+    #[error("device `{device}` does not support {what}")]
+    Unsupported {
+        /// Device name.
+        device: String,
+        /// The missing feature, format or limit.
+        what: String,
+    },
+
+    /// A scene refers to something it does not contain, or holds unusable data.
+    #[error("invalid scene: {0}")]
+    InvalidScene(String),
+
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+
+    /// An image could not be encoded or decoded.
+    #[error("{path}: {source}")]
+    Image {
+        /// The file.
+        path: PathBuf,
+        /// The codec's reason.
+        source: image::ImageError,
+    },
+}
+
+/// `Result` with lightshow's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Maps a failed Vulkan call to [`Error::Vulkan`], naming the entry point.
+pub(crate) fn vk_error(call: &'static str) -> impl Fn(ash::vk::Result) -> Error {
+    move |result| Error::Vulkan { call, result }
+}

@@ -1,0 +1,193 @@
+//! What a device can do, queried once: optional features are enabled only where present.
+
+use ash::vk;
+
+/// Optional features, formats and limits lightshow uses, as reported by one device.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Capabilities {
+    /// `dynamicRendering` (required).
+    pub dynamic_rendering: bool,
+    /// `synchronization2` (required).
+    pub synchronization2: bool,
+    /// `maintenance4` (mandatory in 1.3; relaxes vertex-output/fragment-input matching, so
+    /// shader variants may leave an interpolant unread).
+    pub maintenance4: bool,
+    /// `samplerAnisotropy` (optional: samplers fall back to isotropic filtering).
+    pub sampler_anisotropy: bool,
+    /// `maxSamplerAnisotropy`.
+    pub max_sampler_anisotropy: f32,
+    /// `shaderClipDistance` (optional: needed for mirror clip planes).
+    pub shader_clip_distance: bool,
+    /// `maxClipDistances`.
+    pub max_clip_distances: u32,
+    /// `fillModeNonSolid` (optional: wireframe debugging).
+    pub fill_mode_non_solid: bool,
+    /// `maxImageDimension2D`: the largest render target side.
+    pub max_image_dimension_2d: u32,
+    /// `maxPushConstantsSize` in bytes.
+    pub max_push_constants_size: u32,
+    /// `subTexelPrecisionBits`.
+    pub sub_texel_precision_bits: u32,
+    /// `mipmapPrecisionBits`.
+    pub mipmap_precision_bits: u32,
+    /// `subPixelPrecisionBits` (rasterizer vertex snapping).
+    pub sub_pixel_precision_bits: u32,
+    /// Depth-stencil attachment format, if any with stencil (D24S8 preferred, then D32S8).
+    pub depth_stencil_format: Option<vk::Format>,
+    /// Whether R8G8B8A8_UNORM supports linear-filtered blits (mip generation by blit).
+    pub rgba8_linear_blit: bool,
+    /// Queue family with graphics (and so transfer) support.
+    pub graphics_queue_family: Option<u32>,
+    /// `timestampValidBits` of that family (0: no timestamps).
+    pub timestamp_valid_bits: u32,
+    /// `timestampPeriod` in nanoseconds per tick.
+    pub timestamp_period: f32,
+}
+
+/// A device as the loader reports it.
+#[derive(Debug, Clone)]
+pub struct DeviceInfo {
+    /// Position in the loader's enumeration (what `LIGHTSHOW_DEVICE=<index>` selects).
+    pub index: usize,
+    /// `deviceName`.
+    pub name: String,
+    /// Discrete, integrated, virtual, CPU or other.
+    pub device_type: vk::PhysicalDeviceType,
+    /// `apiVersion`.
+    pub api_version: u32,
+    /// Driver name and info, e.g. `llvmpipe` / `Mesa 22.3.6 (LLVM 15.0.6)`.
+    pub driver: String,
+    /// What lightshow would enable and use.
+    pub capabilities: Capabilities,
+}
+
+impl DeviceInfo {
+    pub(crate) fn query(instance: &ash::Instance, pd: vk::PhysicalDevice, index: usize) -> Self {
+        let mut v12 = vk::PhysicalDeviceVulkan12Properties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut v12);
+        let mut v13_features = vk::PhysicalDeviceVulkan13Features::default();
+        let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13_features);
+        // SAFETY: `pd` came from this instance; the out-structs are valid chains.
+        let families = unsafe {
+            instance.get_physical_device_properties2(pd, &mut props2);
+            instance.get_physical_device_features2(pd, &mut features2);
+            instance.get_physical_device_queue_family_properties(pd)
+        };
+        let props = props2.properties;
+        let features = features2.features;
+        let limits = props.limits;
+        let graphics = families
+            .iter()
+            .position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS))
+            .map(|i| i as u32);
+        let format_features = |format| {
+            // SAFETY: plain query on a valid physical device.
+            unsafe { instance.get_physical_device_format_properties(pd, format) }.optimal_tiling_features
+        };
+        let depth_stencil_format = [vk::Format::D24_UNORM_S8_UINT, vk::Format::D32_SFLOAT_S8_UINT]
+            .into_iter()
+            .find(|&f| format_features(f).contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT));
+        let rgba8 = format_features(vk::Format::R8G8B8A8_UNORM);
+        let driver = format!(
+            "{} / {}",
+            v12.driver_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            v12.driver_info_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        );
+        let capabilities = Capabilities {
+            dynamic_rendering: v13_features.dynamic_rendering == vk::TRUE,
+            synchronization2: v13_features.synchronization2 == vk::TRUE,
+            maintenance4: v13_features.maintenance4 == vk::TRUE,
+            sampler_anisotropy: features.sampler_anisotropy == vk::TRUE,
+            max_sampler_anisotropy: limits.max_sampler_anisotropy,
+            shader_clip_distance: features.shader_clip_distance == vk::TRUE,
+            max_clip_distances: limits.max_clip_distances,
+            fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,
+            max_image_dimension_2d: limits.max_image_dimension2_d,
+            max_push_constants_size: limits.max_push_constants_size,
+            sub_texel_precision_bits: limits.sub_texel_precision_bits,
+            mipmap_precision_bits: limits.mipmap_precision_bits,
+            sub_pixel_precision_bits: limits.sub_pixel_precision_bits,
+            depth_stencil_format,
+            rgba8_linear_blit: rgba8.contains(
+                vk::FormatFeatureFlags::BLIT_SRC
+                    | vk::FormatFeatureFlags::BLIT_DST
+                    | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR,
+            ),
+            graphics_queue_family: graphics,
+            timestamp_valid_bits: graphics.map_or(0, |g| families[g as usize].timestamp_valid_bits),
+            timestamp_period: limits.timestamp_period,
+        };
+        Self {
+            index,
+            name: props
+                .device_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            device_type: props.device_type,
+            api_version: props.api_version,
+            driver,
+            capabilities,
+        }
+    }
+
+    /// `apiVersion` as `major.minor.patch`.
+    pub fn api_version_string(&self) -> String {
+        let v = self.api_version;
+        format!(
+            "{}.{}.{}",
+            vk::api_version_major(v),
+            vk::api_version_minor(v),
+            vk::api_version_patch(v)
+        )
+    }
+
+    /// Human-readable device type.
+    pub fn device_type_name(&self) -> &'static str {
+        match self.device_type {
+            vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+            vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+            vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+            vk::PhysicalDeviceType::CPU => "CPU",
+            _ => "other",
+        }
+    }
+
+    /// What this device lacks for lightshow (Vulkan 1.3, dynamic rendering,
+    /// synchronization2, a graphics queue), or `None` when it is usable.
+    pub fn unusable_reason(&self) -> Option<String> {
+        let caps = &self.capabilities;
+        if self.api_version < vk::API_VERSION_1_3 {
+            Some(format!("Vulkan {} < 1.3", self.api_version_string()))
+        } else if !caps.dynamic_rendering || !caps.synchronization2 {
+            Some("no dynamicRendering/synchronization2".into())
+        } else if caps.graphics_queue_family.is_none() {
+            Some("no graphics queue".into())
+        } else {
+            None
+        }
+    }
+
+    /// Preference when no selector is given: lower is better.
+    pub(crate) fn preference(&self) -> u32 {
+        match self.device_type {
+            vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+            vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+            vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+            vk::PhysicalDeviceType::CPU => 3,
+            _ => 4,
+        }
+    }
+
+    /// Whether `selector` (an enumeration index, or a case-insensitive name substring) names
+    /// this device.
+    pub fn matches(&self, selector: &str) -> bool {
+        match selector.trim().parse::<usize>() {
+            Ok(index) => index == self.index,
+            Err(_) => self.name.to_lowercase().contains(&selector.trim().to_lowercase()),
+        }
+    }
+}

@@ -1,0 +1,384 @@
+//! The GPU context: device choice, logical device, queue, allocator and command submission.
+
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use super::capabilities::{Capabilities, DeviceInfo};
+use super::commands::Recorder;
+use super::instance::InstanceShared;
+use super::validation::ValidationCanary;
+use crate::error::{Error, Result, vk_error};
+
+/// Whether to load the Khronos validation layer (with synchronization validation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Validation {
+    /// No validation layer.
+    Off,
+    /// Validation on; an error when the layer is not installed.
+    Required,
+    /// Validation on when the layer is installed, with a warning otherwise.
+    IfAvailable,
+}
+
+/// How to create a [`GpuContext`].
+#[derive(Debug, Clone)]
+pub struct ContextOptions {
+    /// Validation mode. Default: `IfAvailable` in debug builds, `Off` in release builds.
+    pub validation: Validation,
+    /// Device selector: an enumeration index or a case-insensitive name substring. Default:
+    /// the `LIGHTSHOW_DEVICE` environment variable, else the best device (discrete GPU, then
+    /// integrated, then virtual, then CPU).
+    pub device: Option<String>,
+}
+
+impl Default for ContextOptions {
+    fn default() -> Self {
+        Self {
+            validation: if cfg!(debug_assertions) {
+                Validation::IfAvailable
+            } else {
+                Validation::Off
+            },
+            device: std::env::var("LIGHTSHOW_DEVICE")
+                .ok()
+                .filter(|s| !s.trim().is_empty()),
+        }
+    }
+}
+
+impl ContextOptions {
+    /// Options for tests and conformance runs: validation required, device from the
+    /// environment.
+    pub fn validated() -> Self {
+        Self {
+            validation: Validation::Required,
+            ..Self::default()
+        }
+    }
+}
+
+/// The logical device and what hangs off it. Every GPU resource holds an `Arc` to it, so the
+/// device is destroyed only after the last resource, and the instance after the device.
+pub(crate) struct DeviceShared {
+    pub(crate) instance: Arc<InstanceShared>,
+    pub(crate) device: ash::Device,
+    pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
+    pub(crate) queue: Mutex<vk::Queue>,
+    pub(crate) queue_family: u32,
+    pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
+    pub(crate) info: DeviceInfo,
+}
+
+impl DeviceShared {
+    /// Gives a Vulkan object a debug name that validation messages and tools show.
+    pub(crate) fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(debug_utils) = &self.debug_utils else {
+            return;
+        };
+        let Ok(name) = std::ffi::CString::new(name) else {
+            return;
+        };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default()
+            .object_handle(handle)
+            .object_name(&name);
+        // SAFETY: the handle belongs to this device; naming is advisory.
+        if let Err(e) = unsafe { debug_utils.set_debug_utils_object_name(&info) } {
+            log::debug!("vkSetDebugUtilsObjectNameEXT failed: {e}");
+        }
+    }
+}
+
+impl Drop for DeviceShared {
+    fn drop(&mut self) {
+        // SAFETY: this is the last reference; every resource created from the device is gone.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+        }
+    }
+}
+
+/// A Vulkan 1.3 device with dynamic rendering and synchronization2, its graphics queue, a
+/// memory allocator and a command pool. Create one with [`GpuContext::new`].
+pub struct GpuContext {
+    pub(crate) shared: Arc<DeviceShared>,
+    command_pool: Mutex<vk::CommandPool>,
+}
+
+impl GpuContext {
+    /// Loads Vulkan, chooses a device and creates the logical device.
+    pub fn new(options: &ContextOptions) -> Result<Self> {
+        let validation = match options.validation {
+            Validation::Off => false,
+            Validation::Required => true,
+            Validation::IfAvailable => true,
+        };
+        let instance = match InstanceShared::new(validation) {
+            Err(Error::ValidationLayerMissing) if options.validation == Validation::IfAvailable => {
+                log::warn!(
+                    "validation layer not installed (sudo apt-get install vulkan-validationlayers); running without it"
+                );
+                InstanceShared::new(false)?
+            }
+            other => other?,
+        };
+        let devices = instance.devices()?;
+        if devices.is_empty() {
+            return Err(Error::NoDevice);
+        }
+        let (physical, info) = choose_device(devices, options.device.as_deref())?;
+        log::info!(
+            "using Vulkan device {} `{}` ({})",
+            info.index,
+            info.name,
+            info.driver
+        );
+        let shared = create_device(instance, physical, info)?;
+
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(shared.queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        // SAFETY: valid device and family index.
+        let command_pool = unsafe { shared.device.create_command_pool(&pool_info, None) }
+            .map_err(vk_error("vkCreateCommandPool"))?;
+        Ok(Self {
+            shared,
+            command_pool: Mutex::new(command_pool),
+        })
+    }
+
+    /// The device in use.
+    pub fn device_info(&self) -> &DeviceInfo {
+        &self.shared.info
+    }
+
+    /// The device's optional features and limits as lightshow sees them.
+    pub fn capabilities(&self) -> &Capabilities {
+        &self.shared.info.capabilities
+    }
+
+    /// Whether the validation layer is loaded.
+    pub fn validation_enabled(&self) -> bool {
+        self.shared.instance.validation
+    }
+
+    /// Counts validation warnings and errors. Clone it to read teardown messages after the
+    /// context (and every resource) is dropped.
+    pub fn canary(&self) -> ValidationCanary {
+        self.shared.instance.canary.clone()
+    }
+
+    /// Checks a render-target size against zero and `maxImageDimension2D`.
+    pub fn check_image_size(&self, width: u32, height: u32) -> Result<()> {
+        let limit = self.capabilities().max_image_dimension_2d;
+        let reason = if width == 0 || height == 0 {
+            Some("width and height must be at least 1".to_string())
+        } else if width > limit || height > limit {
+            Some(format!(
+                "over the device limit maxImageDimension2D = {limit} of `{}`",
+                self.shared.info.name
+            ))
+        } else {
+            None
+        };
+        match reason {
+            Some(reason) => Err(Error::InvalidSize {
+                width,
+                height,
+                reason,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Records commands with `record`, submits them to the graphics queue and waits for them
+    /// to finish.
+    pub fn submit_and_wait<R>(
+        &self,
+        label: &str,
+        record: impl FnOnce(&mut Recorder<'_>) -> Result<R>,
+    ) -> Result<R> {
+        let device = &self.shared.device;
+        let pool = self.command_pool.lock().expect("command pool lock poisoned");
+        let alloc_info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(*pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool is externally synchronised by the mutex held for this whole call.
+        let cmd = unsafe { device.allocate_command_buffers(&alloc_info) }
+            .map_err(vk_error("vkAllocateCommandBuffers"))?[0];
+        let free = |cmd| {
+            // SAFETY: the buffer is not pending (never submitted, or waited on).
+            unsafe { device.free_command_buffers(*pool, &[cmd]) }
+        };
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: freshly allocated buffer in the initial state.
+        if let Err(e) = unsafe { device.begin_command_buffer(cmd, &begin) } {
+            free(cmd);
+            return Err(vk_error("vkBeginCommandBuffer")(e));
+        }
+        let mut recorder = Recorder::new(&self.shared, cmd);
+        recorder.begin_label(label);
+        let recorded = record(&mut recorder);
+        recorder.end_label();
+        let output = match recorded {
+            Ok(output) => output,
+            Err(e) => {
+                // SAFETY: ending a recording buffer; its result no longer matters.
+                let _ = unsafe { device.end_command_buffer(cmd) };
+                free(cmd);
+                return Err(e);
+            }
+        };
+        let result = self.finish_and_wait(cmd);
+        free(cmd);
+        result.map(|()| output)
+    }
+
+    fn finish_and_wait(&self, cmd: vk::CommandBuffer) -> Result<()> {
+        let device = &self.shared.device;
+        // SAFETY: `cmd` is recording; the fence is created, waited on and destroyed here.
+        unsafe {
+            device
+                .end_command_buffer(cmd)
+                .map_err(vk_error("vkEndCommandBuffer"))?;
+            let fence = device
+                .create_fence(&vk::FenceCreateInfo::default(), None)
+                .map_err(vk_error("vkCreateFence"))?;
+            let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
+            let submitted = {
+                let queue = self.shared.queue.lock().expect("queue lock poisoned");
+                device.queue_submit2(*queue, &[submit], fence)
+            };
+            let waited = submitted.map_err(vk_error("vkQueueSubmit2")).and_then(|()| {
+                device
+                    .wait_for_fences(&[fence], true, u64::MAX)
+                    .map_err(vk_error("vkWaitForFences"))
+            });
+            device.destroy_fence(fence, None);
+            waited
+        }
+    }
+}
+
+impl Drop for GpuContext {
+    fn drop(&mut self) {
+        let pool = *self.command_pool.get_mut().unwrap_or_else(|e| e.into_inner());
+        // SAFETY: every submission was waited on, so no buffer from the pool is pending.
+        unsafe {
+            let _ = self.shared.device.device_wait_idle();
+            self.shared.device.destroy_command_pool(pool, None);
+        }
+    }
+}
+
+impl std::fmt::Debug for GpuContext {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GpuContext")
+            .field("device", &self.shared.info.name)
+            .field("validation", &self.validation_enabled())
+            .finish()
+    }
+}
+
+fn choose_device(
+    devices: Vec<(vk::PhysicalDevice, DeviceInfo)>,
+    selector: Option<&str>,
+) -> Result<(vk::PhysicalDevice, DeviceInfo)> {
+    let describe = |devices: &[(vk::PhysicalDevice, DeviceInfo)]| {
+        devices
+            .iter()
+            .map(|(_, d)| match d.unusable_reason() {
+                Some(why) => format!("{}: {} (unusable: {why})", d.index, d.name),
+                None => format!("{}: {}", d.index, d.name),
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let available = describe(&devices);
+    let mut candidates: Vec<_> = devices
+        .into_iter()
+        .filter(|(_, d)| selector.is_none_or(|s| d.matches(s)) && d.unusable_reason().is_none())
+        .collect();
+    candidates.sort_by_key(|(_, d)| (d.preference(), d.index));
+    candidates
+        .into_iter()
+        .next()
+        .ok_or_else(|| Error::DeviceNotFound {
+            selector: selector.unwrap_or("(any)").to_string(),
+            available,
+        })
+}
+
+fn create_device(
+    instance: Arc<InstanceShared>,
+    physical: vk::PhysicalDevice,
+    info: DeviceInfo,
+) -> Result<Arc<DeviceShared>> {
+    let caps = &info.capabilities;
+    let queue_family = caps
+        .graphics_queue_family
+        .expect("checked by DeviceInfo::unusable_reason");
+    let priorities = [1.0];
+    let queues = [vk::DeviceQueueCreateInfo::default()
+        .queue_family_index(queue_family)
+        .queue_priorities(&priorities)];
+    // Optional features are enabled only where the device reports them.
+    let core = vk::PhysicalDeviceFeatures::default()
+        .sampler_anisotropy(caps.sampler_anisotropy)
+        .shader_clip_distance(caps.shader_clip_distance)
+        .fill_mode_non_solid(caps.fill_mode_non_solid);
+    let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
+        .dynamic_rendering(true)
+        .synchronization2(true)
+        .maintenance4(caps.maintenance4);
+    let mut features = vk::PhysicalDeviceFeatures2::default()
+        .features(core)
+        .push_next(&mut v13);
+    let device_info = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queues)
+        .push_next(&mut features);
+    let vk_instance = &instance.instance;
+    // SAFETY: `physical` belongs to the instance; the create info points at live locals.
+    let device = unsafe { vk_instance.create_device(physical, &device_info, None) }
+        .map_err(vk_error("vkCreateDevice"))?;
+    // SAFETY: family and index were requested at device creation.
+    let queue = unsafe { device.get_device_queue(queue_family, 0) };
+    let allocator = Allocator::new(&AllocatorCreateDesc {
+        instance: vk_instance.clone(),
+        device: device.clone(),
+        physical_device: physical,
+        debug_settings: Default::default(),
+        buffer_device_address: false,
+        allocation_sizes: Default::default(),
+    });
+    let allocator = match allocator {
+        Ok(allocator) => allocator,
+        Err(source) => {
+            // SAFETY: nothing was created from the device yet.
+            unsafe { device.destroy_device(None) };
+            return Err(Error::Allocation {
+                what: "allocator".into(),
+                source,
+            });
+        }
+    };
+    let debug_utils = instance
+        .debug_utils
+        .as_ref()
+        .map(|_| ash::ext::debug_utils::Device::new(vk_instance, &device));
+    Ok(Arc::new(DeviceShared {
+        instance,
+        device,
+        allocator: ManuallyDrop::new(Mutex::new(allocator)),
+        queue: Mutex::new(queue),
+        queue_family,
+        debug_utils,
+        info,
+    }))
+}

@@ -1,0 +1,52 @@
+//! # lightshow
+//!
+//! An explicit-Vulkan renderer (on [ash](https://docs.rs/ash)) of the classic real-time
+//! texturing and lighting techniques, where every shading formula has a pure-Rust twin in
+//! [`reference`](mod@reference) and the GPU's pixels are checked against it, on lavapipe (Mesa's CPU Vulkan
+//! driver) or any other Vulkan 1.3 device.
+//!
+//! ## Layout
+//!
+//! - [`gpu`]: the only module that calls Vulkan: device choice, validation canary, memory,
+//!   pipelines, command recording, uploads and readback.
+//! - [`scene`]: the CPU-side scene model (meshes, materials, textures, camera, lights). No
+//!   Vulkan in it.
+//! - [`render`]: turns a scene into GPU work and reads the image back.
+//! - [`reference`](mod@reference): CPU twins of the GPU formulas (rasterizer, colour conversion, lighting,
+//!   mip reduction), used by tests and by the library's own CPU paths.
+//! - [`conform`]: conformance cases and image comparison with explicit tolerances.
+//! - [`output`]: atomic PNG writes.
+//!
+//! ## Rendering offscreen
+//!
+//! ```
+//! use lightshow::gpu::{ContextOptions, GpuContext};
+//! use lightshow::render::{OffscreenTarget, SceneRenderer};
+//!
+//! # fn main() -> lightshow::Result<()> {
+//! let ctx = GpuContext::new(&ContextOptions::default())?;
+//! let scene = lightshow::scene::default_scene();
+//! let target = OffscreenTarget::new(&ctx, 160, 120)?;
+//! let mut renderer = SceneRenderer::new(&ctx, &scene)?;
+//! let (image, timings) = renderer.render(&ctx, &scene, &target)?;
+//! assert_eq!(image.dimensions(), (160, 120));
+//! println!("drawn in {:?}", timings.draw);
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! Errors are typed ([`Error`]) and say what to do: a missing driver names the Debian
+//! packages to install, an unknown device lists the devices there are, a size over the
+//! device limit names the limit.
+
+#![warn(missing_docs)]
+
+pub mod conform;
+pub mod error;
+pub mod gpu;
+pub mod output;
+pub mod reference;
+pub mod render;
+pub mod scene;
+
+pub use error::{Error, Result};

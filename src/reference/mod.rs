@@ -1,0 +1,8 @@
+//! Pure-Rust twins of the GPU's formulas: colour conversion, lighting, mip reduction and a
+//! small rasterizer. Tests compare lavapipe's pixels against these; the library's own CPU
+//! paths (mip chains for uploads) use them too, so there is one definition of each.
+
+pub mod colour;
+pub mod lighting;
+pub mod mip;
+pub mod raster;

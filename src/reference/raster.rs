@@ -1,0 +1,198 @@
+//! A small reference rasterizer with Vulkan's rules: viewport transform, vertex snapping to
+//! the sub-pixel grid, pixel-centre sampling with the top-left tie-break, depth interpolated
+//! linearly in screen space and tested with LESS.
+//!
+//! Each pixel also gets a certainty flag. Implementations may snap differently by one
+//! sub-pixel step, so a pixel whose centre lies within one step of an edge may go either way;
+//! comparisons skip such pixels. Depth ties within `DEPTH_TIE` are treated the same way.
+
+use glam::Vec3;
+use image::RgbaImage;
+
+/// Depths closer than this may be ordered either way (well above f32 interpolation error).
+const DEPTH_TIE: f32 = 1e-4;
+
+/// A triangle in normalised device coordinates (x, y in −1..1 with y down, z depth in 0..1)
+/// with one colour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlatTriangle {
+    /// Vertices in NDC.
+    pub positions: [Vec3; 3],
+    /// RGBA8 colour.
+    pub colour: [u8; 4],
+}
+
+/// A rendered reference image with a per-pixel certainty mask.
+#[derive(Debug, Clone)]
+pub struct Raster {
+    /// The expected image.
+    pub image: RgbaImage,
+    /// `false` where a conforming implementation may produce either value.
+    pub certain: Vec<bool>,
+}
+
+/// Rasterizes `triangles` in order over a `clear`-coloured target, with or without a depth
+/// test (LESS, cleared to 1.0). `subpixel_bits` is the device's `subPixelPrecisionBits`.
+pub fn rasterize(
+    width: u32,
+    height: u32,
+    clear: [u8; 4],
+    triangles: &[FlatTriangle],
+    depth_test: bool,
+    subpixel_bits: u32,
+) -> Raster {
+    let mut image = RgbaImage::from_pixel(width, height, image::Rgba(clear));
+    let mut certain = vec![true; (width * height) as usize];
+    let mut depth = vec![1.0f32; (width * height) as usize];
+    let scale = (1i64 << subpixel_bits) as f64;
+    let snap = |p: Vec3| {
+        let x = (f64::from(p.x) + 1.0) * f64::from(width) / 2.0;
+        let y = (f64::from(p.y) + 1.0) * f64::from(height) / 2.0;
+        ((x * scale).round() as i64, (y * scale).round() as i64)
+    };
+    let one = 1i64 << subpixel_bits;
+
+    for tri in triangles {
+        let mut v = tri.positions.map(snap);
+        let mut z = tri.positions.map(|p| p.z);
+        let mut area = edge(v[0], v[1], v[2]);
+        if area == 0 {
+            continue;
+        }
+        if area < 0 {
+            v.swap(1, 2);
+            z.swap(1, 2);
+            area = -area;
+        }
+        let edges = [(v[1], v[2]), (v[2], v[0]), (v[0], v[1])];
+        let lengths = edges.map(|(a, b)| ((b.0 - a.0) as f64).hypot((b.1 - a.1) as f64));
+        let min_x = (v.iter().map(|p| p.0).min().unwrap() / one - 1).max(0);
+        let max_x = (v.iter().map(|p| p.0).max().unwrap() / one + 1).min(i64::from(width) - 1);
+        let min_y = (v.iter().map(|p| p.1).min().unwrap() / one - 1).max(0);
+        let max_y = (v.iter().map(|p| p.1).max().unwrap() / one + 1).min(i64::from(height) - 1);
+        for py in min_y..=max_y {
+            for px in min_x..=max_x {
+                let centre = (px * one + one / 2, py * one + one / 2);
+                let e = edges.map(|(a, b)| edge(a, b, centre));
+                let inside = (0..3).all(|i| e[i] > 0 || (e[i] == 0 && is_top_left(edges[i].0, edges[i].1)));
+                // Distance to each edge in sub-pixel steps decides certainty.
+                let margin = |i: usize| e[i] as f64 / lengths[i];
+                let surely_out = (0..3).any(|i| margin(i) < -1.0);
+                let surely_in = (0..3).all(|i| margin(i) > 1.0);
+                let index = (py as u32 * width + px as u32) as usize;
+                if !surely_in && !surely_out {
+                    certain[index] = false;
+                }
+                if !inside {
+                    continue;
+                }
+                let weights = e.map(|w| w as f64 / area as f64);
+                let fragment_depth = (weights[0] * f64::from(z[0])
+                    + weights[1] * f64::from(z[1])
+                    + weights[2] * f64::from(z[2])) as f32;
+                if depth_test {
+                    if (fragment_depth - depth[index]).abs() < DEPTH_TIE {
+                        certain[index] = false;
+                    }
+                    if fragment_depth >= depth[index] {
+                        continue;
+                    }
+                    depth[index] = fragment_depth;
+                }
+                image.put_pixel(px as u32, py as u32, image::Rgba(tri.colour));
+            }
+        }
+    }
+    Raster { image, certain }
+}
+
+/// Twice the signed area of (a, b, p); positive when p is on the interior side of a→b for
+/// a triangle that is clockwise on screen (y down).
+fn edge(a: (i64, i64), b: (i64, i64), p: (i64, i64)) -> i64 {
+    (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
+}
+
+/// Top edge (horizontal, interior below) or left edge (going up, for clockwise winding).
+fn is_top_left(a: (i64, i64), b: (i64, i64)) -> bool {
+    (a.1 == b.1 && b.0 > a.0) || b.1 < a.1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RED: [u8; 4] = [255, 0, 0, 255];
+    const BLACK: [u8; 4] = [0, 0, 0, 255];
+
+    fn count(raster: &Raster, colour: [u8; 4]) -> usize {
+        raster.image.pixels().filter(|p| p.0 == colour).count()
+    }
+
+    #[test]
+    fn two_triangles_sharing_an_edge_cover_each_pixel_once() {
+        // A full-screen quad split on its diagonal: every pixel exactly once, none twice
+        // (checked by drawing with colours that would reveal a gap).
+        let quad = |colour| {
+            [
+                FlatTriangle {
+                    positions: [
+                        Vec3::new(-1.0, -1.0, 0.5),
+                        Vec3::new(1.0, -1.0, 0.5),
+                        Vec3::new(1.0, 1.0, 0.5),
+                    ],
+                    colour,
+                },
+                FlatTriangle {
+                    positions: [
+                        Vec3::new(-1.0, -1.0, 0.5),
+                        Vec3::new(1.0, 1.0, 0.5),
+                        Vec3::new(-1.0, 1.0, 0.5),
+                    ],
+                    colour,
+                },
+            ]
+        };
+        let raster = rasterize(16, 16, BLACK, &quad(RED), false, 8);
+        assert_eq!(count(&raster, RED), 256);
+    }
+
+    #[test]
+    fn half_screen_triangle_area_matches() {
+        // Right triangle covering the lower-left half of an 8x8 target: 28 pixel centres lie
+        // strictly inside; the 8 on the diagonal lie on an edge that goes down-right, which
+        // is neither top nor left, so the tie-break leaves them out.
+        let tri = FlatTriangle {
+            positions: [
+                Vec3::new(-1.0, -1.0, 0.5),
+                Vec3::new(1.0, 1.0, 0.5),
+                Vec3::new(-1.0, 1.0, 0.5),
+            ],
+            colour: RED,
+        };
+        let raster = rasterize(8, 8, BLACK, &[tri], false, 8);
+        let covered = count(&raster, RED);
+        assert_eq!(covered, 28);
+        assert_eq!(
+            raster.certain.iter().filter(|c| !**c).count(),
+            8,
+            "diagonal pixels are uncertain"
+        );
+    }
+
+    #[test]
+    fn depth_test_keeps_the_nearer_triangle() {
+        let full = |z, colour| FlatTriangle {
+            positions: [
+                Vec3::new(-1.0, -1.0, z),
+                Vec3::new(3.0, -1.0, z),
+                Vec3::new(-1.0, 3.0, z),
+            ],
+            colour,
+        };
+        let green = [0, 255, 0, 255];
+        let raster = rasterize(4, 4, BLACK, &[full(0.3, RED), full(0.7, green)], true, 8);
+        assert_eq!(count(&raster, RED), 16);
+        let raster = rasterize(4, 4, BLACK, &[full(0.3, RED), full(0.7, green)], false, 8);
+        assert_eq!(count(&raster, green), 16);
+    }
+}

@@ -1,0 +1,66 @@
+use glam::{Mat4, Quat, Vec3, Vec4};
+
+use super::{Camera, DirectionalLight, Material, Mesh, Object, Scene, checker_texture};
+
+/// The built-in scene: a checker-textured floor under a lit, textured cube and a plain
+/// coloured one, seen in perspective from above and to the side.
+pub fn default_scene() -> Scene {
+    let floor_texture = checker_texture("floor checker", 256, 8, [235, 235, 225, 255], [60, 70, 90, 255]);
+    let cube_texture = checker_texture("cube checker", 64, 4, [255, 210, 120, 255], [200, 70, 40, 255]);
+    Scene {
+        meshes: vec![Mesh::plane(24.0, 12.0), Mesh::cube(1.6)],
+        textures: vec![floor_texture, cube_texture],
+        materials: vec![
+            Material {
+                base_colour: Vec4::ONE,
+                base_texture: Some(0),
+            },
+            Material {
+                base_colour: Vec4::ONE,
+                base_texture: Some(1),
+            },
+            Material {
+                base_colour: Vec4::new(0.25, 0.55, 0.9, 1.0),
+                base_texture: None,
+            },
+        ],
+        objects: vec![
+            Object {
+                mesh: 0,
+                material: 0,
+                transform: Mat4::IDENTITY,
+            },
+            Object {
+                mesh: 1,
+                material: 1,
+                transform: Mat4::from_rotation_translation(
+                    Quat::from_rotation_y(0.6),
+                    Vec3::new(-0.9, 0.8, 0.0),
+                ),
+            },
+            Object {
+                mesh: 1,
+                material: 2,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::splat(0.6),
+                    Quat::from_rotation_y(-0.4),
+                    Vec3::new(1.5, 0.48, 1.2),
+                ),
+            },
+        ],
+        camera: Camera {
+            eye: Vec3::new(4.5, 3.5, 6.0),
+            target: Vec3::new(0.0, 0.4, 0.0),
+            up: Vec3::Y,
+            fov_y: 45f32.to_radians(),
+            near: 0.1,
+            far: 100.0,
+        },
+        light: DirectionalLight {
+            direction: Vec3::new(0.35, 1.0, 0.55).normalize(),
+            colour: Vec3::splat(0.8),
+        },
+        ambient: Vec3::splat(0.2),
+        background: [0.1, 0.12, 0.16, 1.0],
+    }
+}

@@ -1,0 +1,109 @@
+use glam::{Vec2, Vec3};
+
+/// A vertex: position, normal and texture coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vertex {
+    /// Object-space position.
+    pub position: Vec3,
+    /// Object-space unit normal.
+    pub normal: Vec3,
+    /// Texture coordinate.
+    pub uv: Vec2,
+}
+
+/// An indexed triangle list with counter-clockwise front faces.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    /// Vertices.
+    pub vertices: Vec<Vertex>,
+    /// Three indices per triangle.
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    /// A square in the XZ plane centred on the origin, facing +Y, with texture coordinates
+    /// running 0..`uv_repeat` across it.
+    pub fn plane(size: f32, uv_repeat: f32) -> Self {
+        let h = size / 2.0;
+        let corners = [
+            (-h, h, 0.0, 0.0),
+            (h, h, 1.0, 0.0),
+            (h, -h, 1.0, 1.0),
+            (-h, -h, 0.0, 1.0),
+        ];
+        let vertices = corners
+            .iter()
+            .map(|&(x, z, u, v)| Vertex {
+                position: Vec3::new(x, 0.0, z),
+                normal: Vec3::Y,
+                uv: Vec2::new(u, v) * uv_repeat,
+            })
+            .collect();
+        Self {
+            vertices,
+            indices: vec![0, 1, 2, 0, 2, 3],
+        }
+    }
+
+    /// An axis-aligned cube of side `size` centred on the origin: 24 vertices so each face
+    /// has its own normal and a full 0..1 texture square.
+    pub fn cube(size: f32) -> Self {
+        let h = size / 2.0;
+        let mut mesh = Self::default();
+        for normal in [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z] {
+            // Two tangents spanning the face with `u × v = normal` (counter-clockwise).
+            let u = if normal.y.abs() > 0.5 {
+                Vec3::X
+            } else {
+                normal.cross(Vec3::Y)
+            };
+            let v = normal.cross(u);
+            let base = mesh.vertices.len() as u32;
+            for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                mesh.vertices.push(Vertex {
+                    position: (normal + u * su + v * sv) * h,
+                    normal,
+                    uv: Vec2::new((su + 1.0) / 2.0, (1.0 - sv) / 2.0),
+                });
+            }
+            mesh.indices
+                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+        mesh
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle winds counter-clockwise about its vertices' normal.
+    fn assert_outward(mesh: &Mesh) {
+        for tri in mesh.indices.chunks(3) {
+            let [a, b, c] = [0, 1, 2].map(|i| mesh.vertices[tri[i] as usize]);
+            let face = (b.position - a.position).cross(c.position - a.position);
+            assert!(
+                face.dot(a.normal) > 0.0,
+                "triangle {tri:?} winds against its normal"
+            );
+        }
+    }
+
+    #[test]
+    fn cube_faces_wind_outward() {
+        let cube = Mesh::cube(2.0);
+        assert_eq!((cube.vertices.len(), cube.indices.len()), (24, 36));
+        assert_outward(&cube);
+        for v in &cube.vertices {
+            assert!(
+                (v.position.dot(v.normal) - 1.0).abs() < 1e-6,
+                "vertex not on its face plane"
+            );
+        }
+    }
+
+    #[test]
+    fn plane_faces_up() {
+        assert_outward(&Mesh::plane(4.0, 2.0));
+    }
+}
