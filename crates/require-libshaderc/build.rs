@@ -22,9 +22,13 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     let arch = std::env::var("CARGO_CFG_TARGET_ARCH").unwrap_or_default();
     let dir = format!("/usr/lib/{arch}-linux-gnu");
-    let missing: Vec<String> = LIBS
-        .iter()
-        .map(|lib| format!("{dir}/lib{lib}.a"))
+    let paths: Vec<String> = LIBS.iter().map(|lib| format!("{dir}/lib{lib}.a")).collect();
+    // Re-check when a library appears, changes or goes away (a missing path always re-runs).
+    for path in &paths {
+        println!("cargo:rerun-if-changed={path}");
+    }
+    let missing: Vec<String> = paths
+        .into_iter()
         .filter(|path| !Path::new(path).exists())
         .collect();
     if !missing.is_empty() {
