@@ -60,8 +60,7 @@ fn main() {
 fn canary_fires() -> Result<(), Failed> {
     let ctx = GpuContext::new(&ContextOptions::validated())?;
     let canary = ctx.canary();
-    let target = OffscreenTarget::new(&ctx, 16, 16)?;
-    ctx.submit_and_wait("missing transition", |rec| {
+XX, |rec| {
         rec.transition(
             &target.colour,
             ImageState::Undefined,
