@@ -77,6 +77,10 @@ pub enum Error {
     #[error("invalid scene: {0}")]
     InvalidScene(String),
 
+    /// A frame graph does not compile.
+    #[error("frame graph: {0}")]
+    Graph(#[from] crate::graph::GraphError),
+
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {

@@ -11,7 +11,9 @@
 //!   pipelines, command recording, uploads and readback.
 //! - [`scene`]: the CPU-side scene model (meshes, materials, textures, camera, lights). No
 //!   Vulkan in it.
-//! - [`render`]: turns a scene into GPU work and reads the image back.
+//! - [`graph`]: the frame graph all rendering goes through: passes declare accesses; the
+//!   graph culls, orders, synchronises and allocates.
+//! - [`render`]: turns a scene into frame-graph passes and reads the image back.
 //! - [`reference`](mod@reference): CPU twins of the GPU formulas (rasterizer, colour conversion, lighting,
 //!   mip reduction), used by tests and by the library's own CPU paths.
 //! - [`conform`]: conformance cases and image comparison with explicit tolerances.
@@ -44,6 +46,7 @@
 pub mod conform;
 pub mod error;
 pub mod gpu;
+pub mod graph;
 pub mod output;
 pub mod reference;
 pub mod render;

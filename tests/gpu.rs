@@ -60,7 +60,9 @@ fn main() {
 fn canary_fires() -> Result<(), Failed> {
     let ctx = GpuContext::new(&ContextOptions::validated())?;
     let canary = ctx.canary();
-XX, |rec| {
+    eprintln!("validation_canary_fires: the validation errors logged next are provoked on purpose");
+    let target = OffscreenTarget::new(&ctx, 16, 16)?;
+    ctx.submit_and_wait("missing transition", |rec| {
         rec.transition(
             &target.colour,
             ImageState::Undefined,

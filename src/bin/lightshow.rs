@@ -7,7 +7,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
 use lightshow::output::write_png_atomic;
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::graph::DeviceFormats;
+use lightshow::render::{OffscreenTarget, PostEffect, SceneRenderer};
 use lightshow::scene::default_scene;
 
 #[derive(Parser)]
@@ -49,6 +50,16 @@ enum Command {
         #[arg(long)]
         timings: bool,
     },
+    /// Print the built-in scene's frame graph (passes, resource versions, barriers, culled
+    /// passes) as Graphviz dot: `lightshow graph --dot | dot -Tpng -o graph.png`.
+    Graph {
+        /// Graphviz dot output (the only format so far).
+        #[arg(long)]
+        dot: bool,
+        /// Add post effects after the forward pass (grayscale, invert), to see transients.
+        #[arg(long, value_delimiter = ',')]
+        post: Vec<PostArg>,
+    },
     /// List the Vulkan devices with their drivers, API versions, and the optional features
     /// and limits lightshow uses.
     Info,
@@ -80,6 +91,7 @@ fn run(cli: Cli) -> Result<()> {
             timings,
         } => render(&options, &output, width, height, timings),
         Command::Info => info(),
+        Command::Graph { dot, post } => graph(&options, dot, &post),
     }
 }
 
@@ -104,12 +116,18 @@ fn render(options: &ContextOptions, output: &Path, width: u32, height: u32, timi
     phase("upload + pipelines", started);
 
     let (image, first) = renderer.render(&ctx, &scene, &target)?;
-    phases.push(("first frame: draw", first.draw));
-    phases.push(("first frame: readback", first.readback));
+    phases.push(("first frame (CPU wall)", first.cpu));
+    let mut gpu_lines = Vec::new();
     if timings {
         let (_, steady) = renderer.render(&ctx, &scene, &target)?;
-        phases.push(("steady frame: draw", steady.draw));
-        phases.push(("steady frame: readback", steady.readback));
+        phases.push(("steady frame (CPU wall)", steady.cpu));
+        for (label, report) in [("first", &first), ("steady", &steady)] {
+            for pass in &report.passes {
+                if let Some(gpu) = pass.gpu {
+                    gpu_lines.push(format!("{label} frame, pass {:<14} {:>9.1} ms", pass.name, gpu.as_secs_f64() * 1e3));
+                }
+            }
+        }
     }
 
     let started = Instant::now();
@@ -141,6 +159,9 @@ fn render(options: &ContextOptions, output: &Path, width: u32, height: u32, timi
             "total",
             process_start.elapsed().as_secs_f64() * 1e3
         );
+        for line in gpu_lines {
+            eprintln!("  GPU: {line}");
+        }
     }
     println!("wrote {}", output.display());
     Ok(())
@@ -176,6 +197,34 @@ fn check_output_dir(output: &Path) -> Result<()> {
     if output.is_dir() {
         bail!("cannot write {}: it is a directory", output.display());
     }
+    Ok(())
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum PostArg {
+    Grayscale,
+    Invert,
+}
+
+fn graph(options: &ContextOptions, dot: bool, post: &[PostArg]) -> Result<()> {
+    if !dot {
+        bail!("say which format: --dot");
+    }
+    let ctx = GpuContext::new(options)?;
+    let scene = default_scene();
+    let target = OffscreenTarget::new(&ctx, 1280, 720)?;
+    let renderer = SceneRenderer::new(&ctx, &scene)?;
+    let effects: Vec<PostEffect> = post
+        .iter()
+        .map(|p| match p {
+            PostArg::Grayscale => PostEffect::Grayscale,
+            PostArg::Invert => PostEffect::Invert,
+        })
+        .collect();
+    let keep = std::cell::RefCell::new(Vec::new());
+    let frame = renderer.build_frame(&ctx, &scene, &target, &effects, &keep);
+    let compiled = frame.compile(&DeviceFormats::query(&ctx))?;
+    print!("{}", frame.to_dot(&compiled));
     Ok(())
 }
 

@@ -5,7 +5,8 @@ use glam::Vec3;
 use super::compare::Tolerance;
 use super::{Case, CaseOutput};
 use crate::error::Result;
-use crate::gpu::{ColourLoad, GpuContext, ImageState};
+use crate::gpu::{Access, ClearValue, GpuContext};
+use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::colour::rgba8;
 use crate::reference::raster::{FlatTriangle, rasterize};
 use crate::render::{FlatRenderer, OffscreenTarget, SceneRenderer};
@@ -52,22 +53,12 @@ const HEIGHT: u32 = 48;
 fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
     let target = OffscreenTarget::new(ctx, WIDTH, HEIGHT)?;
     let colour = [51.0 / 255.0, 102.0 / 255.0, 204.0 / 255.0, 1.0];
-    ctx.submit_and_wait("clear", |rec| {
-        rec.transition(
-            &target.colour,
-            ImageState::Undefined,
-            ImageState::ColourAttachment,
-        );
-        rec.begin_rendering(&target.colour, ColourLoad::Clear(colour), None);
-        rec.end_rendering();
-        rec.transition(
-            &target.colour,
-            ImageState::ColourAttachment,
-            ImageState::TransferSrc,
-        );
-        target.readback.record(rec, &target.colour);
-        Ok(())
-    })?;
+    let mut graph = FrameGraph::new(WIDTH, HEIGHT);
+    let output = target.import_colour(&mut graph);
+    let pass = graph.add_pass("clear", QueueType::Graphics);
+    let cleared = graph.clear(pass, output, Access::ColourAttachment, ClearValue::Colour(colour));
+    target.add_readback_pass(&mut graph, cleared);
+    graph.execute(ctx, &mut GraphCache::default())?;
     Ok(CaseOutput {
         expected: image::RgbaImage::from_pixel(WIDTH, HEIGHT, image::Rgba(rgba8(colour))),
         actual: target.readback.rgba8(),

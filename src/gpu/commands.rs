@@ -4,10 +4,13 @@ use ash::vk;
 
 use super::context::DeviceShared;
 use super::memory::{Buffer, Image};
+use super::shaders::ShaderStage;
+use super::sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
+use super::query::TimestampQueries;
 use super::pipeline::{DescriptorSet, GraphicsPipeline};
 
-/// A state an image is in between commands: its layout and the stages and accesses that use
-/// it there. Transitions between states derive the narrowest correct barrier.
+/// A state an image is in between commands, for recording outside the frame graph. Each is
+/// an [`Access`]'s state (or nothing yet); transitions derive the barrier from the two.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ImageState {
     /// Contents undefined (freshly created, or about to be overwritten whole).
@@ -25,37 +28,64 @@ pub enum ImageState {
 }
 
 impl ImageState {
-    fn sync(self) -> (vk::ImageLayout, vk::PipelineStageFlags2, vk::AccessFlags2) {
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as S};
+    /// The synchronization state.
+    pub fn sync(self) -> SyncState {
         match self {
-            Self::Undefined => (L::UNDEFINED, S::NONE, A::NONE),
-            Self::TransferDst => (L::TRANSFER_DST_OPTIMAL, S::COPY, A::TRANSFER_WRITE),
-            Self::TransferSrc => (L::TRANSFER_SRC_OPTIMAL, S::COPY, A::TRANSFER_READ),
-            Self::ColourAttachment => (
-                L::COLOR_ATTACHMENT_OPTIMAL,
-                S::COLOR_ATTACHMENT_OUTPUT,
-                A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
-            ),
-            Self::DepthStencilAttachment => (
-                L::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
-                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            ),
-            Self::FragmentSampled => (
-                L::SHADER_READ_ONLY_OPTIMAL,
-                S::FRAGMENT_SHADER,
-                A::SHADER_SAMPLED_READ,
-            ),
+            Self::Undefined => SyncState::UNDEFINED,
+            Self::TransferDst => Access::TransferDst.state(),
+            Self::TransferSrc => Access::TransferSrc.state(),
+            Self::ColourAttachment => Access::ColourAttachment.state(),
+            Self::DepthStencilAttachment => Access::DepthStencilWrite.state(),
+            Self::FragmentSampled => Access::SampledRead(ShaderStage::Fragment).state(),
         }
-    }
-
-    /// The image layout of this state.
-    pub(crate) fn layout(self) -> vk::ImageLayout {
-        self.sync().0
     }
 }
 
 /// What a render pass does with an attachment's earlier contents.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LoadOp {
+    /// Clear to a value.
+    Clear(ClearValue),
+    /// Keep the contents.
+    Load,
+    /// Earlier contents are never needed.
+    DontCare,
+}
+
+/// What a render pass does with what it wrote.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StoreOp {
+    /// Keep it for later readers.
+    Store,
+    /// Nobody reads it.
+    DontCare,
+}
+
+/// A clear value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ClearValue {
+    /// RGBA colour.
+    Colour([f32; 4]),
+    /// Depth and stencil.
+    DepthStencil(f32, u32),
+}
+
+/// One attachment of a dynamic-rendering pass (at one mip level).
+#[derive(Clone, Copy)]
+pub struct Attachment<'a> {
+    /// The image, already in the attachment layout.
+    pub image: &'a Image,
+    /// Mip level rendered to.
+    pub level: u32,
+    /// Load op.
+    pub load: LoadOp,
+    /// Store op.
+    pub store: StoreOp,
+    /// Whether the pass only tests depth (read-only depth-stencil layout).
+    pub read_only: bool,
+}
+
+/// What [`Recorder::begin_rendering`] does with the colour target's earlier contents.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ColourLoad {
     /// Clear to this RGBA value.
@@ -101,39 +131,109 @@ impl<'a> Recorder<'a> {
     /// Moves every subresource of `image` from one state to another, with one
     /// synchronization2 barrier whose masks are exactly those of the two states.
     pub fn transition(&mut self, image: &Image, from: ImageState, to: ImageState) {
-        let (old_layout, src_stage, src_access) = from.sync();
-        let (new_layout, dst_stage, dst_access) = to.sync();
-        let barrier = [vk::ImageMemoryBarrier2::default()
-            .src_stage_mask(src_stage)
-            .src_access_mask(src_access)
-            .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(old_layout)
-            .new_layout(new_layout)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(image.raw)
-            .subresource_range(image.full_range())];
-        let dependency = vk::DependencyInfo::default().image_memory_barriers(&barrier);
-        // SAFETY: recording command buffer; the image belongs to this device.
+        let range = Subresources::all(image.mip_levels(), image.layers());
+        self.barriers(&[(image, ImageBarrier { src: from.sync(), dst: to.sync(), range })], &[]);
+    }
+
+    /// Records one `vkCmdPipelineBarrier2` holding every given barrier.
+    pub fn barriers(&mut self, images: &[(&Image, ImageBarrier)], buffers: &[(&Buffer, BufferBarrier)]) {
+        if images.is_empty() && buffers.is_empty() {
+            return;
+        }
+        let image_barriers: Vec<_> = images
+            .iter()
+            .map(|(image, b)| {
+                vk::ImageMemoryBarrier2::default()
+                    .src_stage_mask(b.src.stage)
+                    .src_access_mask(b.src.access)
+                    .dst_stage_mask(b.dst.stage)
+                    .dst_access_mask(b.dst.access)
+                    .old_layout(b.src.layout)
+                    .new_layout(b.dst.layout)
+                    .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .image(image.raw)
+                    .subresource_range(vk::ImageSubresourceRange {
+                        aspect_mask: image.aspect,
+                        base_mip_level: b.range.base_level,
+                        level_count: b.range.level_count,
+                        base_array_layer: b.range.base_layer,
+                        layer_count: b.range.layer_count,
+                    })
+            })
+            .collect();
+        let buffer_barriers: Vec<_> = buffers
+            .iter()
+            .map(|(buffer, b)| {
+                vk::BufferMemoryBarrier2::default()
+                    .src_stage_mask(b.src.stage)
+                    .src_access_mask(b.src.access)
+                    .dst_stage_mask(b.dst.stage)
+                    .dst_access_mask(b.dst.access)
+                    .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .buffer(buffer.raw)
+                    .offset(0)
+                    .size(vk::WHOLE_SIZE)
+            })
+            .collect();
+        let dependency = vk::DependencyInfo::default()
+            .image_memory_barriers(&image_barriers)
+            .buffer_memory_barriers(&buffer_barriers);
+        // SAFETY: recording command buffer; every resource belongs to this device.
         unsafe { self.device().cmd_pipeline_barrier2(self.cmd, &dependency) };
     }
 
     /// Makes copy writes to `buffer` visible to the host (before a CPU read after the fence).
     pub fn buffer_to_host(&mut self, buffer: &Buffer) {
-        let barrier = [vk::BufferMemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COPY)
-            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .buffer(buffer.raw)
-            .offset(0)
-            .size(vk::WHOLE_SIZE)];
-        let dependency = vk::DependencyInfo::default().buffer_memory_barriers(&barrier);
-        // SAFETY: recording command buffer; the buffer belongs to this device.
-        unsafe { self.device().cmd_pipeline_barrier2(self.cmd, &dependency) };
+        let barrier = BufferBarrier { src: Access::TransferDst.state().write_part(), dst: Access::HostRead.state() };
+        self.barriers(&[], &[(buffer, barrier)]);
+    }
+
+    /// Blits mip `level - 1` (in TRANSFER_SRC_OPTIMAL) to `level` (in TRANSFER_DST_OPTIMAL)
+    /// of a colour image, halving it with linear filtering.
+    pub fn blit_mip(&mut self, image: &Image, level: u32) {
+        let size = |l: u32| vk::Offset3D {
+            x: (image.width() >> l).max(1) as i32,
+            y: (image.height() >> l).max(1) as i32,
+            z: 1,
+        };
+        let layers = |mip_level| vk::ImageSubresourceLayers {
+            aspect_mask: image.aspect,
+            mip_level,
+            base_array_layer: 0,
+            layer_count: image.layers(),
+        };
+        let region = [vk::ImageBlit2::default()
+            .src_subresource(layers(level - 1))
+            .src_offsets([vk::Offset3D::default(), size(level - 1)])
+            .dst_subresource(layers(level))
+            .dst_offsets([vk::Offset3D::default(), size(level)])];
+        let info = vk::BlitImageInfo2::default()
+            .src_image(image.raw)
+            .src_image_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+            .dst_image(image.raw)
+            .dst_image_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)
+            .regions(&region)
+            .filter(vk::Filter::LINEAR);
+        // SAFETY: recording command buffer; the caller put the levels in the named layouts
+        // and checked the format's linear-blit support.
+        unsafe { self.device().cmd_blit_image2(self.cmd, &info) };
+    }
+
+    /// Resets `count` timestamp queries from `first`.
+    pub fn reset_timestamps(&mut self, pool: &TimestampQueries, first: u32, count: u32) {
+        // SAFETY: recording command buffer; the range lies in the pool.
+        unsafe { self.device().cmd_reset_query_pool(self.cmd, pool.raw, first, count) };
+    }
+
+    /// Writes a timestamp once all earlier commands have finished (`end` true) or as the
+    /// next commands begin (`end` false).
+    pub fn write_timestamp(&mut self, pool: &TimestampQueries, index: u32, end: bool) {
+        let stage =
+            if end { vk::PipelineStageFlags2::ALL_COMMANDS } else { vk::PipelineStageFlags2::TOP_OF_PIPE };
+        // SAFETY: recording command buffer; the query was reset earlier in this buffer.
+        unsafe { self.device().cmd_write_timestamp2(self.cmd, stage, pool.raw, index) };
     }
 
     /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`,
@@ -158,7 +258,7 @@ impl<'a> Recorder<'a> {
                 self.cmd,
                 buffer.raw,
                 image.raw,
-                ImageState::TransferDst.layout(),
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                 &region,
             )
         };
@@ -184,7 +284,7 @@ impl<'a> Recorder<'a> {
             self.device().cmd_copy_image_to_buffer(
                 self.cmd,
                 image.raw,
-                ImageState::TransferSrc.layout(),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 buffer.raw,
                 &region,
             )
@@ -193,61 +293,76 @@ impl<'a> Recorder<'a> {
 
     /// Begins dynamic rendering into `colour` (in [`ImageState::ColourAttachment`]) and
     /// optionally `depth` (in [`ImageState::DepthStencilAttachment`], cleared to the given
-    /// depth and stencil 0), and sets a full-target viewport and scissor.
+    /// depth and stencil 0, not stored), and sets a full-target viewport and scissor.
     pub fn begin_rendering(&mut self, colour: &Image, load: ColourLoad, depth: Option<(&Image, f32)>) {
-        let (load_op, clear) = match load {
-            ColourLoad::Clear(rgba) => (vk::AttachmentLoadOp::CLEAR, rgba),
-            ColourLoad::Load => (vk::AttachmentLoadOp::LOAD, [0.0; 4]),
-        };
-        let colour_attachment = [vk::RenderingAttachmentInfo::default()
-            .image_view(colour.view)
-            .image_layout(ImageState::ColourAttachment.layout())
-            .load_op(load_op)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue {
-                color: vk::ClearColorValue { float32: clear },
-            })];
-        let depth_attachment = depth.map(|(image, value)| {
-            vk::RenderingAttachmentInfo::default()
-                .image_view(image.view)
-                .image_layout(ImageState::DepthStencilAttachment.layout())
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                .clear_value(vk::ClearValue {
-                    depth_stencil: vk::ClearDepthStencilValue {
-                        depth: value,
-                        stencil: 0,
-                    },
-                })
-        });
-        let area = vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent: vk::Extent2D {
-                width: colour.width(),
-                height: colour.height(),
+        let colour = Attachment {
+            image: colour,
+            level: 0,
+            load: match load {
+                ColourLoad::Clear(rgba) => LoadOp::Clear(ClearValue::Colour(rgba)),
+                ColourLoad::Load => LoadOp::Load,
             },
+            store: StoreOp::Store,
+            read_only: false,
         };
-        let mut info = vk::RenderingInfo::default()
-            .render_area(area)
-            .layer_count(1)
-            .color_attachments(&colour_attachment);
-        if let Some(depth_attachment) = depth_attachment.as_ref() {
-            info = info.depth_attachment(depth_attachment);
-            if depth.is_some_and(|(image, _)| image.aspect.contains(vk::ImageAspectFlags::STENCIL)) {
-                info = info.stencil_attachment(depth_attachment);
+        let depth = depth.map(|(image, value)| Attachment {
+            image,
+            level: 0,
+            load: LoadOp::Clear(ClearValue::DepthStencil(value, 0)),
+            store: StoreOp::DontCare,
+            read_only: false,
+        });
+        self.begin_rendering_with(&[colour], depth);
+    }
+
+    /// Begins dynamic rendering with the given attachments (all the same size, each already
+    /// in its attachment layout), and sets a viewport and scissor covering them.
+    ///
+    /// # Panics
+    /// With no attachment at all.
+    pub fn begin_rendering_with(&mut self, colour: &[Attachment<'_>], depth: Option<Attachment<'_>>) {
+        let info = |a: &Attachment<'_>, layout| {
+            let (load_op, clear) = match a.load {
+                LoadOp::Clear(value) => (vk::AttachmentLoadOp::CLEAR, value),
+                LoadOp::Load => (vk::AttachmentLoadOp::LOAD, ClearValue::Colour([0.0; 4])),
+                LoadOp::DontCare => (vk::AttachmentLoadOp::DONT_CARE, ClearValue::Colour([0.0; 4])),
+            };
+            let clear_value = match clear {
+                ClearValue::Colour(rgba) => vk::ClearValue { color: vk::ClearColorValue { float32: rgba } },
+                ClearValue::DepthStencil(depth, stencil) => {
+                    vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth, stencil } }
+                }
+            };
+            vk::RenderingAttachmentInfo::default()
+                .image_view(a.image.level_view(a.level))
+                .image_layout(layout)
+                .load_op(load_op)
+                .store_op(match a.store {
+                    StoreOp::Store => vk::AttachmentStoreOp::STORE,
+                    StoreOp::DontCare => vk::AttachmentStoreOp::DONT_CARE,
+                })
+                .clear_value(clear_value)
+        };
+        let colour_infos: Vec<_> = colour.iter().map(|a| info(a, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)).collect();
+        let depth_info = depth.as_ref().map(|a| {
+            let access = if a.read_only { Access::DepthStencilRead } else { Access::DepthStencilWrite };
+            info(a, access.state().layout)
+        });
+        let first = colour.first().or(depth.as_ref()).expect("rendering needs an attachment");
+        let (width, height) = ((first.image.width() >> first.level).max(1), (first.image.height() >> first.level).max(1));
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width, height } };
+        let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colour_infos);
+        if let (Some(depth_info), Some(depth)) = (depth_info.as_ref(), depth.as_ref()) {
+            rendering = rendering.depth_attachment(depth_info);
+            if depth.image.aspect.contains(vk::ImageAspectFlags::STENCIL) {
+                rendering = rendering.stencil_attachment(depth_info);
             }
         }
-        let viewport = [vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: colour.width() as f32,
-            height: colour.height() as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        }];
+        let viewport =
+            [vk::Viewport { x: 0.0, y: 0.0, width: width as f32, height: height as f32, min_depth: 0.0, max_depth: 1.0 }];
         // SAFETY: recording command buffer; attachments are in the layouts named above.
         unsafe {
-            self.device().cmd_begin_rendering(self.cmd, &info);
+            self.device().cmd_begin_rendering(self.cmd, &rendering);
             self.device().cmd_set_viewport(self.cmd, 0, &viewport);
             self.device().cmd_set_scissor(self.cmd, 0, &[area]);
         }

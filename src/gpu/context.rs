@@ -64,6 +64,7 @@ impl ContextOptions {
 /// device is destroyed only after the last resource, and the instance after the device.
 pub(crate) struct DeviceShared {
     pub(crate) instance: Arc<InstanceShared>,
+    pub(crate) physical: vk::PhysicalDevice,
     pub(crate) device: ash::Device,
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) queue: Mutex<vk::Queue>,
@@ -374,6 +375,7 @@ fn create_device(
         .map(|_| ash::ext::debug_utils::Device::new(vk_instance, &device));
     Ok(Arc::new(DeviceShared {
         instance,
+        physical,
         device,
         allocator: ManuallyDrop::new(Mutex::new(allocator)),
         queue: Mutex::new(queue),

@@ -22,7 +22,7 @@ pub enum BufferMemory {
 }
 
 /// What a buffer is used for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct BufferUsage(pub(crate) vk::BufferUsageFlags);
 
 impl BufferUsage {
@@ -36,6 +36,21 @@ impl BufferUsage {
     pub const TRANSFER_SRC: Self = Self(vk::BufferUsageFlags::TRANSFER_SRC);
     /// Copy destination.
     pub const TRANSFER_DST: Self = Self(vk::BufferUsageFlags::TRANSFER_DST);
+    /// Storage buffer.
+    pub const STORAGE: Self = Self(vk::BufferUsageFlags::STORAGE_BUFFER);
+    /// Indirect arguments.
+    pub const INDIRECT: Self = Self(vk::BufferUsageFlags::INDIRECT_BUFFER);
+
+    /// No usage.
+    pub const fn empty() -> Self {
+        Self(vk::BufferUsageFlags::empty())
+    }
+}
+
+impl std::ops::BitOrAssign for BufferUsage {
+    fn bitor_assign(&mut self, rhs: Self) {
+        self.0 |= rhs.0;
+    }
 }
 
 impl BitOr for BufferUsage {
@@ -175,21 +190,103 @@ impl Drop for Buffer {
 }
 
 /// Image formats lightshow renders to and samples from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Format {
     /// 8-bit RGBA, stored values used as-is (no sRGB decode).
     Rgba8Unorm,
+    /// 8-bit RGBA with sRGB encoding (decoded to linear when sampled).
+    Rgba8Srgb,
+    /// 16-bit float RGBA.
+    Rgba16Float,
     /// The device's depth-stencil format (D24S8 or D32S8; see `Capabilities`).
     DepthStencil,
 }
 
+impl Format {
+    /// Whether this is the depth-stencil format.
+    pub fn is_depth_stencil(self) -> bool {
+        self == Self::DepthStencil
+    }
+
+    /// The Vulkan format on `ctx`'s device.
+    pub(crate) fn vk(self, ctx: &GpuContext) -> Result<vk::Format> {
+        Ok(match self {
+            Self::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
+            Self::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
+            Self::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
+            Self::DepthStencil => ctx.capabilities().depth_stencil_format.ok_or_else(|| Error::Unsupported {
+                device: ctx.device_info().name.clone(),
+                what: "a depth-stencil attachment format (D24_UNORM_S8_UINT or D32_SFLOAT_S8_UINT)".into(),
+            })?,
+        })
+    }
+
+    fn aspect(self) -> vk::ImageAspectFlags {
+        if self.is_depth_stencil() {
+            vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+        } else {
+            vk::ImageAspectFlags::COLOR
+        }
+    }
+
+    /// Bytes per texel (for size estimates; the depth-stencil format counts as 4).
+    pub fn texel_bytes(self) -> u64 {
+        match self {
+            Self::Rgba8Unorm | Self::Rgba8Srgb | Self::DepthStencil => 4,
+            Self::Rgba16Float => 8,
+        }
+    }
+}
+
+/// What a device can do with a format in optimal tiling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FormatFeatures {
+    /// Sampled in shaders.
+    pub sampled: bool,
+    /// Sampled with linear filtering.
+    pub linear_filter: bool,
+    /// Storage image.
+    pub storage: bool,
+    /// Colour attachment.
+    pub colour_attachment: bool,
+    /// Depth-stencil attachment.
+    pub depth_stencil_attachment: bool,
+    /// Blit source and destination (with linear filtering when `linear_filter`).
+    pub blit: bool,
+    /// Copy source and destination.
+    pub transfer: bool,
+}
+
+impl GpuContext {
+    /// What the device supports for `format` (all false when the format is unavailable).
+    pub fn format_features(&self, format: Format) -> FormatFeatures {
+        let Ok(vk_format) = format.vk(self) else { return FormatFeatures::default() };
+        let instance = &self.shared.instance.instance;
+        // SAFETY: plain query on the device's physical device.
+        let f = unsafe { instance.get_physical_device_format_properties(self.shared.physical, vk_format) }
+            .optimal_tiling_features;
+        use vk::FormatFeatureFlags as F;
+        FormatFeatures {
+            sampled: f.contains(F::SAMPLED_IMAGE),
+            linear_filter: f.contains(F::SAMPLED_IMAGE_FILTER_LINEAR),
+            storage: f.contains(F::STORAGE_IMAGE),
+            colour_attachment: f.contains(F::COLOR_ATTACHMENT),
+            depth_stencil_attachment: f.contains(F::DEPTH_STENCIL_ATTACHMENT),
+            blit: f.contains(F::BLIT_SRC | F::BLIT_DST),
+            transfer: f.contains(F::TRANSFER_SRC | F::TRANSFER_DST),
+        }
+    }
+}
+
 /// What an image is used for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct ImageUsage(pub(crate) vk::ImageUsageFlags);
 
 impl ImageUsage {
     /// Sampled in shaders.
     pub const SAMPLED: Self = Self(vk::ImageUsageFlags::SAMPLED);
+    /// Storage image.
+    pub const STORAGE: Self = Self(vk::ImageUsageFlags::STORAGE);
     /// Colour attachment.
     pub const COLOUR_ATTACHMENT: Self = Self(vk::ImageUsageFlags::COLOR_ATTACHMENT);
     /// Depth-stencil attachment.
@@ -198,6 +295,16 @@ impl ImageUsage {
     pub const TRANSFER_SRC: Self = Self(vk::ImageUsageFlags::TRANSFER_SRC);
     /// Copy or blit destination.
     pub const TRANSFER_DST: Self = Self(vk::ImageUsageFlags::TRANSFER_DST);
+
+    /// No usage.
+    pub const fn empty() -> Self {
+        Self(vk::ImageUsageFlags::empty())
+    }
+
+    /// Whether every usage in `other` is in `self`.
+    pub fn contains(self, other: Self) -> bool {
+        self.0.contains(other.0)
+    }
 }
 
 impl BitOr for ImageUsage {
@@ -207,7 +314,13 @@ impl BitOr for ImageUsage {
     }
 }
 
-/// Describes a 2D image.
+impl std::ops::BitOrAssign for ImageUsage {
+    fn bitor_assign(&mut self, rhs: Self) {
+        self.0 |= rhs.0;
+    }
+}
+
+/// Describes a 2D image (or 2D array).
 #[derive(Debug, Clone, Copy)]
 pub struct ImageDesc<'a> {
     /// Debug name.
@@ -222,105 +335,208 @@ pub struct ImageDesc<'a> {
     pub usage: ImageUsage,
     /// Mip levels (1 for none).
     pub mip_levels: u32,
+    /// Array layers (1 for a plain 2D image).
+    pub layers: u32,
 }
 
-/// A 2D `VkImage` with its memory and a view of all its levels.
+/// Memory requirements of an image not yet bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MemoryRequirements {
+    /// Bytes.
+    pub size: u64,
+    /// Required offset alignment.
+    pub alignment: u64,
+    /// Memory types that can hold it.
+    pub memory_type_bits: u32,
+}
+
+/// A block of device-local memory several images are bound into (aliasing).
+pub struct MemoryBlock {
+    shared: Arc<DeviceShared>,
+    allocation: Option<Allocation>,
+    size: u64,
+}
+
+impl MemoryBlock {
+    /// Allocates `size` bytes that satisfy every requirement in `fits`.
+    pub fn new(ctx: &GpuContext, name: &str, size: u64, fits: &[MemoryRequirements]) -> Result<Arc<Self>> {
+        let requirements = vk::MemoryRequirements {
+            size,
+            alignment: fits.iter().map(|r| r.alignment).max().unwrap_or(1),
+            memory_type_bits: fits.iter().fold(u32::MAX, |bits, r| bits & r.memory_type_bits),
+        };
+        if requirements.memory_type_bits == 0 {
+            return Err(Error::Unsupported {
+                device: ctx.device_info().name.clone(),
+                what: format!("one memory type for all images aliased in `{name}`"),
+            });
+        }
+        let allocation = allocate(&ctx.shared, name, requirements, MemoryLocation::GpuOnly, false)?;
+        Ok(Arc::new(Self { shared: ctx.shared.clone(), allocation: Some(allocation), size }))
+    }
+
+    /// Size in bytes.
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+}
+
+impl Drop for MemoryBlock {
+    fn drop(&mut self) {
+        free(&self.shared, self.allocation.take());
+    }
+}
+
+enum ImageMemory {
+    None,
+    Own(Allocation),
+    /// Bound into a shared block, kept alive while the image is.
+    Shared { _block: Arc<MemoryBlock> },
+}
+
+/// A 2D `VkImage` with its memory, a view of all its levels and a view per level.
 pub struct Image {
     shared: Arc<DeviceShared>,
     pub(crate) raw: vk::Image,
     pub(crate) view: vk::ImageView,
-    allocation: Option<Allocation>,
+    level_views: Vec<vk::ImageView>,
+    memory: ImageMemory,
     pub(crate) aspect: vk::ImageAspectFlags,
+    format: Format,
     width: u32,
     height: u32,
     mip_levels: u32,
+    layers: u32,
 }
 
 impl Image {
-    /// Creates an image. Sizes are checked against the device limit.
+    /// Creates an image with memory of its own. Sizes are checked against the device limit.
     pub fn new(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<Self> {
+        let mut image = Self::new_unbound(ctx, desc)?;
+        let allocation = allocate(&image.shared, desc.name, image.vk_requirements(), MemoryLocation::GpuOnly, false)?;
+        // SAFETY: fresh, suitably sized memory from this device.
+        unsafe { image.shared.device.bind_image_memory(image.raw, allocation.memory(), allocation.offset()) }
+            .map_err(vk_error("vkBindImageMemory"))?;
+        image.memory = ImageMemory::Own(allocation);
+        image.create_views()?;
+        Ok(image)
+    }
+
+    /// Creates an image bound at `offset` into `block`, which other images may share at
+    /// overlapping offsets (their contents are then undefined after each other's use).
+    pub fn new_in_block(ctx: &GpuContext, desc: &ImageDesc<'_>, block: &Arc<MemoryBlock>, offset: u64) -> Result<Self> {
+        let mut image = Self::new_unbound(ctx, desc)?;
+        let requirements = image.requirements();
+        assert!(
+            offset % requirements.alignment == 0 && offset + requirements.size <= block.size,
+            "image `{}` does not fit its memory block at offset {offset}",
+            desc.name
+        );
+        let allocation = block.allocation.as_ref().expect("a live block has its allocation");
+        // SAFETY: the range lies inside the block and meets the image's alignment.
+        unsafe { image.shared.device.bind_image_memory(image.raw, allocation.memory(), allocation.offset() + offset) }
+            .map_err(vk_error("vkBindImageMemory"))?;
+        image.memory = ImageMemory::Shared { _block: block.clone() };
+        image.create_views()?;
+        Ok(image)
+    }
+
+    /// The memory an image of `desc` needs, without keeping it (for planning aliasing).
+    pub fn requirements_for(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<MemoryRequirements> {
+        Ok(Self::new_unbound(ctx, desc)?.requirements())
+    }
+
+    fn new_unbound(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<Self> {
         ctx.check_image_size(desc.width, desc.height)?;
-        let shared = ctx.shared.clone();
-        let (format, aspect) = match desc.format {
-            Format::Rgba8Unorm => (vk::Format::R8G8B8A8_UNORM, vk::ImageAspectFlags::COLOR),
-            Format::DepthStencil => {
-                let format = ctx
-                    .capabilities()
-                    .depth_stencil_format
-                    .ok_or_else(|| Error::Unsupported {
-                        device: ctx.device_info().name.clone(),
-                        what: "a depth-stencil attachment format (D24_UNORM_S8_UINT or D32_SFLOAT_S8_UINT)"
-                            .into(),
-                    })?;
-                (
-                    format,
-                    vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL,
-                )
-            }
-        };
+        let format = desc.format.vk(ctx)?;
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
-            .extent(vk::Extent3D {
-                width: desc.width,
-                height: desc.height,
-                depth: 1,
-            })
+            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
             .mip_levels(desc.mip_levels.max(1))
-            .array_layers(1)
+            .array_layers(desc.layers.max(1))
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage.0)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: valid device and create info.
-        let raw = unsafe { shared.device.create_image(&info, None) }.map_err(vk_error("vkCreateImage"))?;
-        let mut image = Self {
-            shared,
+        let raw = unsafe { ctx.shared.device.create_image(&info, None) }.map_err(vk_error("vkCreateImage"))?;
+        ctx.shared.set_name(raw, desc.name);
+        Ok(Self {
+            shared: ctx.shared.clone(),
             raw,
             view: vk::ImageView::null(),
-            allocation: None,
-            aspect,
+            level_views: Vec::new(),
+            memory: ImageMemory::None,
+            aspect: desc.format.aspect(),
+            format: desc.format,
             width: desc.width,
             height: desc.height,
             mip_levels: desc.mip_levels.max(1),
+            layers: desc.layers.max(1),
+        })
+    }
+
+    fn vk_requirements(&self) -> vk::MemoryRequirements {
+        // SAFETY: `raw` is a live image of this device.
+        unsafe { self.shared.device.get_image_memory_requirements(self.raw) }
+    }
+
+    /// The image's memory requirements.
+    pub fn requirements(&self) -> MemoryRequirements {
+        let r = self.vk_requirements();
+        MemoryRequirements { size: r.size, alignment: r.alignment, memory_type_bits: r.memory_type_bits }
+    }
+
+    fn create_views(&mut self) -> Result<()> {
+        let view_type = if self.layers > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
+        let make = |base_mip_level, level_count| {
+            let info = vk::ImageViewCreateInfo::default()
+                .image(self.raw)
+                .view_type(view_type)
+                .format(self.format_vk())
+                .subresource_range(vk::ImageSubresourceRange {
+                    aspect_mask: self.aspect,
+                    base_mip_level,
+                    level_count,
+                    base_array_layer: 0,
+                    layer_count: self.layers,
+                });
+            // SAFETY: the image is bound to memory; the range is inside it.
+            unsafe { self.shared.device.create_image_view(&info, None) }.map_err(vk_error("vkCreateImageView"))
         };
-        // SAFETY: `raw` was just created on this device.
-        let requirements = unsafe { image.shared.device.get_image_memory_requirements(raw) };
-        let allocation = allocate(
-            &image.shared,
-            desc.name,
-            requirements,
-            MemoryLocation::GpuOnly,
-            false,
-        )?;
-        // SAFETY: fresh, suitably sized memory from this device.
-        unsafe {
-            image
-                .shared
-                .device
-                .bind_image_memory(raw, allocation.memory(), allocation.offset())
+        let view = make(0, self.mip_levels)?;
+        let mut level_views = Vec::new();
+        if self.mip_levels > 1 {
+            for level in 0..self.mip_levels {
+                match make(level, 1) {
+                    Ok(v) => level_views.push(v),
+                    Err(e) => {
+                        self.level_views = level_views;
+                        self.view = view;
+                        return Err(e);
+                    }
+                }
+            }
         }
-        .map_err(vk_error("vkBindImageMemory"))?;
-        image.allocation = Some(allocation);
-        // Attachment views cover every aspect (depth and stencil together).
-        let view_aspect = aspect;
-        let view_info = vk::ImageViewCreateInfo::default()
-            .image(raw)
-            .view_type(vk::ImageViewType::TYPE_2D)
-            .format(format)
-            .subresource_range(vk::ImageSubresourceRange {
-                aspect_mask: view_aspect,
-                base_mip_level: 0,
-                level_count: image.mip_levels,
-                base_array_layer: 0,
-                layer_count: 1,
-            });
-        // SAFETY: the image is bound to memory; the range is inside it.
-        image.view = unsafe { image.shared.device.create_image_view(&view_info, None) }
-            .map_err(vk_error("vkCreateImageView"))?;
-        image.shared.set_name(raw, desc.name);
-        Ok(image)
+        self.view = view;
+        self.level_views = level_views;
+        Ok(())
+    }
+
+    fn format_vk(&self) -> vk::Format {
+        match self.format {
+            Format::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
+            Format::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
+            Format::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
+            Format::DepthStencil => self.shared.info.capabilities.depth_stencil_format.expect("checked at creation"),
+        }
+    }
+
+    /// The view of one mip level (for attachments).
+    pub(crate) fn level_view(&self, level: u32) -> vk::ImageView {
+        if self.mip_levels == 1 { self.view } else { self.level_views[level as usize] }
     }
 
     /// Width in texels.
@@ -338,14 +554,14 @@ impl Image {
         self.mip_levels
     }
 
-    pub(crate) fn full_range(&self) -> vk::ImageSubresourceRange {
-        vk::ImageSubresourceRange {
-            aspect_mask: self.aspect,
-            base_mip_level: 0,
-            level_count: self.mip_levels,
-            base_array_layer: 0,
-            layer_count: 1,
-        }
+    /// Number of array layers.
+    pub fn layers(&self) -> u32 {
+        self.layers
+    }
+
+    /// Format.
+    pub fn format(&self) -> Format {
+        self.format
     }
 }
 
@@ -353,11 +569,15 @@ impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: submissions are waited on before their resources can be dropped.
         unsafe {
-            if self.view != vk::ImageView::null() {
-                self.shared.device.destroy_image_view(self.view, None);
+            for &view in self.level_views.iter().chain([&self.view]) {
+                if view != vk::ImageView::null() {
+                    self.shared.device.destroy_image_view(view, None);
+                }
             }
             self.shared.device.destroy_image(self.raw, None);
         }
-        free(&self.shared, self.allocation.take());
+        if let ImageMemory::Own(allocation) = std::mem::replace(&mut self.memory, ImageMemory::None) {
+            free(&self.shared, Some(allocation));
+        }
     }
 }

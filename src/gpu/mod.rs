@@ -8,18 +8,25 @@ mod context;
 mod instance;
 mod memory;
 mod pipeline;
+mod query;
 pub mod shaders;
+mod sync;
 mod transfer;
 mod validation;
 
 pub use capabilities::{Capabilities, DeviceInfo};
-pub use commands::{ColourLoad, ImageState, Recorder};
+pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, LoadOp, Recorder, StoreOp};
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use instance::list_devices;
-pub use memory::{Buffer, BufferMemory, BufferUsage, Format, Image, ImageDesc, ImageUsage};
+pub use memory::{
+    Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageUsage, MemoryBlock, MemoryRequirements,
+};
+pub use query::TimestampQueries;
+pub use sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 pub use pipeline::{
     BindingKind, DepthTest, Descriptor, DescriptorSet, GraphicsPipeline, GraphicsPipelineDesc, Sampler,
     SamplerDesc, VertexAttribute, VertexFormat,
 };
-pub use transfer::{Readback, upload_texture_rgba8};
+pub use shaders::ShaderStage;
+pub use transfer::Readback;
 pub use validation::ValidationCanary;

@@ -220,8 +220,10 @@ fn build_pipeline(
             offset: a.offset,
         })
         .collect();
+    // A shader that makes its own vertices (full-screen passes) takes no vertex input.
+    let used_bindings = if attributes.is_empty() { &vertex_bindings[..0] } else { &vertex_bindings[..] };
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-        .vertex_binding_descriptions(&vertex_bindings)
+        .vertex_binding_descriptions(used_bindings)
         .vertex_attribute_descriptions(&attributes);
     let input_assembly =
         vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
@@ -248,18 +250,10 @@ fn build_pipeline(
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    let colour_formats = [match desc.colour_format {
-        Format::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
-        Format::DepthStencil => panic!("a depth format is not a colour attachment format"),
-    }];
+    assert!(!desc.colour_format.is_depth_stencil(), "a depth format is not a colour attachment format");
+    let colour_formats = [desc.colour_format.vk(ctx)?];
     let depth_format = match desc.depth {
-        Some(_) => ctx
-            .capabilities()
-            .depth_stencil_format
-            .ok_or_else(|| Error::Unsupported {
-                device: ctx.device_info().name.clone(),
-                what: "a depth-stencil attachment format".into(),
-            })?,
+        Some(_) => Format::DepthStencil.vk(ctx)?,
         None => vk::Format::UNDEFINED,
     };
     let mut rendering = vk::PipelineRenderingCreateInfo::default()

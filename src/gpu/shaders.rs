@@ -1,7 +1,7 @@
 //! SPIR-V compiled from `glsl/` at build time.
 
 /// Pipeline stage a shader runs in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ShaderStage {
     /// Vertex shader.
     Vertex,

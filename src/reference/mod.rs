@@ -5,4 +5,5 @@
 pub mod colour;
 pub mod lighting;
 pub mod mip;
+pub mod post;
 pub mod raster;

@@ -1,20 +1,23 @@
-//! Forward shading of a [`Scene`]: one pass, depth-tested, Lambert-lit, optionally textured.
+//! Forward shading of a [`Scene`] as a frame graph: one depth-tested, Lambert-lit,
+//! optionally textured pass, optional post passes, and the readback copy.
 
+use std::cell::RefCell;
 use std::collections::HashMap;
-use std::time::{Duration, Instant};
 
 use glam::Vec4;
 
+use super::post::{PostEffect, PostPipelines};
 use super::target::OffscreenTarget;
+use super::textures::{MipSource, upload_texture};
 use super::uniforms::{DrawPushConstants, FrameUniforms, f32_bytes, u32_bytes};
 use crate::error::{Error, Result};
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
-    BindingKind, Buffer, BufferMemory, BufferUsage, ColourLoad, DepthTest, Descriptor, DescriptorSet, Format,
-    GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageState, Sampler, SamplerDesc,
-    VertexAttribute, VertexFormat, upload_texture_rgba8,
+    Access, BindingKind, Buffer, BufferMemory, BufferUsage, ClearValue, DepthTest, Descriptor, DescriptorSet, Format,
+    GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, SamplerDesc, ShaderStage, SyncState,
+    VertexAttribute, VertexFormat,
 };
-use crate::reference::mip::mip_chain;
+use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::scene::{Material, Scene};
 
 /// Bytes per vertex: position (vec3), normal (vec3), uv (vec2).
@@ -74,29 +77,25 @@ struct GpuMesh {
     index_count: u32,
 }
 
-/// Where the time of one frame went.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct FrameTimings {
-    /// Recording, submitting and waiting for the draw submission.
-    pub draw: Duration,
-    /// Copying the colour target to host memory and waiting for it.
-    pub readback: Duration,
-}
-
-/// GPU copies of a scene's meshes and textures, and the pipelines its materials need.
+/// GPU copies of a scene's meshes and textures, the pipelines its materials need, and the
+/// frame graph cache its frames run through.
 pub struct SceneRenderer {
     meshes: Vec<GpuMesh>,
     pipelines: HashMap<MaterialVariant, GraphicsPipeline>,
     material_sets: Vec<DescriptorSet>,
     frame_uniforms: Buffer,
-    // Kept alive for the descriptor sets that refer to them.
-    _textures: Vec<Image>,
+    textures: Vec<Image>,
+    post: PostPipelines,
+    cache: GraphCache,
+    mip_sources: Vec<MipSource>,
+    // Kept alive for the descriptor sets that refer to it.
     _sampler: Sampler,
 }
 
 impl SceneRenderer {
-    /// Uploads `scene`'s meshes and textures (with CPU-built mip chains) and creates the
-    /// pipelines its materials need. Fails with [`Error::InvalidScene`] on dangling indices.
+    /// Uploads `scene`'s meshes and textures (mip chains built by graph blit passes where the
+    /// format allows) and creates the pipelines its materials need. Fails with
+    /// [`Error::InvalidScene`] on dangling indices.
     pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self> {
         validate(scene)?;
         let meshes = scene
@@ -105,19 +104,10 @@ impl SceneRenderer {
             .enumerate()
             .map(|(i, mesh)| {
                 let vertex_bytes = f32_bytes(mesh.vertices.iter().flat_map(|v| {
-                    v.position
-                        .to_array()
-                        .into_iter()
-                        .chain(v.normal.to_array())
-                        .chain(v.uv.to_array())
+                    v.position.to_array().into_iter().chain(v.normal.to_array()).chain(v.uv.to_array())
                 }));
                 Ok(GpuMesh {
-                    vertices: Buffer::with_data(
-                        ctx,
-                        &format!("mesh {i} vertices"),
-                        &vertex_bytes,
-                        BufferUsage::VERTEX,
-                    )?,
+                    vertices: Buffer::with_data(ctx, &format!("mesh {i} vertices"), &vertex_bytes, BufferUsage::VERTEX)?,
                     indices: Buffer::with_data(
                         ctx,
                         &format!("mesh {i} indices"),
@@ -128,37 +118,21 @@ impl SceneRenderer {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let textures = scene
-            .textures
-            .iter()
-            .map(|t| {
-                let levels: Vec<Vec<u8>> = mip_chain(&t.image).into_iter().map(|l| l.into_raw()).collect();
-                upload_texture_rgba8(ctx, &t.name, t.image.width(), t.image.height(), &levels)
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let (textures, mip_sources): (Vec<Image>, Vec<MipSource>) =
+            scene.textures.iter().map(|t| upload_texture(ctx, t)).collect::<Result<Vec<_>>>()?.into_iter().unzip();
         // Trilinear, anisotropic where the device supports it (gated inside `Sampler::new`).
         let sampler = Sampler::new(
             ctx,
-            &SamplerDesc {
-                linear: true,
-                linear_mips: true,
-                repeat: true,
-                max_anisotropy: Some(16.0),
-            },
+            &SamplerDesc { linear: true, linear_mips: true, repeat: true, max_anisotropy: Some(16.0) },
         )?;
-        let frame_uniforms = Buffer::new(
-            ctx,
-            "frame uniforms",
-            FrameUniforms::SIZE,
-            BufferUsage::UNIFORM,
-            BufferMemory::Upload,
-        )?;
+        let frame_uniforms =
+            Buffer::new(ctx, "frame uniforms", FrameUniforms::SIZE, BufferUsage::UNIFORM, BufferMemory::Upload)?;
 
         let mut pipelines = HashMap::new();
         for material in &scene.materials {
             let variant = MaterialVariant::of(material);
             if let std::collections::hash_map::Entry::Vacant(slot) = pipelines.entry(variant) {
-                let pipeline = GraphicsPipeline::new(
+                slot.insert(GraphicsPipeline::new(
                     ctx,
                     &GraphicsPipelineDesc {
                         name: &format!("mesh {variant:?}"),
@@ -172,8 +146,7 @@ impl SceneRenderer {
                         depth: Some(DepthTest { write: true }),
                         cull_back_faces: true,
                     },
-                )?;
-                slot.insert(pipeline);
+                )?);
             }
         }
         let material_sets = scene
@@ -193,9 +166,17 @@ impl SceneRenderer {
             pipelines,
             material_sets,
             frame_uniforms,
-            _textures: textures,
+            textures,
+            post: PostPipelines::new(ctx)?,
+            cache: GraphCache::default(),
+            mip_sources,
             _sampler: sampler,
         })
+    }
+
+    /// How each texture's mip chain was made (GPU blits, or the CPU fallback).
+    pub fn mip_sources(&self) -> &[MipSource] {
+        &self.mip_sources
     }
 
     /// Draws `scene` (the one this renderer was built from, possibly with a moved camera,
@@ -205,13 +186,41 @@ impl SceneRenderer {
         ctx: &GpuContext,
         scene: &Scene,
         target: &OffscreenTarget,
-    ) -> Result<(image::RgbaImage, FrameTimings)> {
+    ) -> Result<(image::RgbaImage, FrameReport)> {
+        let mut cache = std::mem::take(&mut self.cache);
+        let result = self.render_with(ctx, scene, target, &[], &mut cache);
+        self.cache = cache;
+        result
+    }
+
+    /// Like [`render`](Self::render), then applies `post` effects in order, each a pass
+    /// sampling the previous one's output, through `cache`.
+    pub fn render_with(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        post: &[PostEffect],
+        cache: &mut GraphCache,
+    ) -> Result<(image::RgbaImage, FrameReport)> {
+        self.check_scene(scene)?;
+        self.write_uniforms(scene, target);
+        let keep = RefCell::new(Vec::new());
+        let graph = self.build_frame(ctx, scene, target, post, &keep);
+        let report = graph.execute(ctx, cache)?;
+        drop(keep);
+        Ok((target.readback.rgba8(), report))
+    }
+
+    fn check_scene(&self, scene: &Scene) -> Result<()> {
         validate(scene)?;
         if scene.meshes.len() != self.meshes.len() || scene.materials.len() != self.material_sets.len() {
-            return Err(Error::InvalidScene(
-                "the scene's meshes or materials changed since upload".into(),
-            ));
+            return Err(Error::InvalidScene("the scene's meshes or materials changed since upload".into()));
         }
+        Ok(())
+    }
+
+    fn write_uniforms(&mut self, scene: &Scene, target: &OffscreenTarget) {
         let aspect = target.width() as f32 / target.height() as f32;
         let uniforms = FrameUniforms {
             view_proj: scene.camera.view_projection(aspect),
@@ -220,64 +229,89 @@ impl SceneRenderer {
             ambient: scene.ambient.extend(0.0),
         };
         self.frame_uniforms.write(0, &uniforms.to_bytes());
+    }
 
-        let started = Instant::now();
-        ctx.submit_and_wait("forward frame", |rec| {
-            rec.transition(
-                &target.colour,
-                ImageState::Undefined,
-                ImageState::ColourAttachment,
-            );
-            rec.transition(
-                &target.depth,
-                ImageState::Undefined,
-                ImageState::DepthStencilAttachment,
-            );
-            rec.begin_label("forward pass");
-            rec.begin_rendering(
-                &target.colour,
-                ColourLoad::Clear(scene.background),
-                Some((&target.depth, 1.0)),
-            );
+    /// The frame graph of one frame: the forward pass (into `target`, or into a transient when
+    /// post effects follow), the post passes, and the readback copy. Descriptor sets the post
+    /// passes create go into `keep`.
+    pub fn build_frame<'a>(
+        &'a self,
+        ctx: &'a GpuContext,
+        scene: &'a Scene,
+        target: &'a OffscreenTarget,
+        post: &[PostEffect],
+        keep: &'a RefCell<Vec<DescriptorSet>>,
+    ) -> FrameGraph<'a> {
+        let mut graph = FrameGraph::new(target.width(), target.height());
+        let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+        let output = target.import_colour(&mut graph);
+        let depth = graph.create_image("depth", TransientImageDesc::new(ImageSize::Output, Format::DepthStencil));
+        let uniforms = graph.import_buffer("frame uniforms", &self.frame_uniforms, SyncState::UNDEFINED, None);
+        let textures: Vec<Handle> = self
+            .textures
+            .iter()
+            .zip(&scene.textures)
+            .map(|(image, t)| graph.import_image(&t.name, image, sampled, Some(sampled)))
+            .collect();
+        let meshes: Vec<(Handle, Handle)> = self
+            .meshes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let v = graph.import_buffer(&format!("mesh {i} vertices"), &m.vertices, SyncState::UNDEFINED, None);
+                let ix = graph.import_buffer(&format!("mesh {i} indices"), &m.indices, SyncState::UNDEFINED, None);
+                (v, ix)
+            })
+            .collect();
+
+        let scene_colour = if post.is_empty() {
+            output
+        } else {
+            graph.create_image("scene colour", TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm))
+        };
+        let forward = graph.add_pass("forward", QueueType::Graphics);
+        let mut colour =
+            graph.clear(forward, scene_colour, Access::ColourAttachment, ClearValue::Colour(scene.background));
+        graph.clear(forward, depth, Access::DepthStencilWrite, ClearValue::DepthStencil(1.0, 0));
+        graph.read(forward, uniforms, Access::UniformBuffer(ShaderStage::Vertex));
+        for &texture in &textures {
+            graph.read(forward, texture, Access::SampledRead(ShaderStage::Fragment));
+        }
+        for &(v, ix) in &meshes {
+            graph.read(forward, v, Access::VertexBuffer);
+            graph.read(forward, ix, Access::IndexBuffer);
+        }
+        graph.set_record(forward, move |pass| {
+            let rec = pass.recorder();
             for object in &scene.objects {
                 let material = &scene.materials[object.material];
                 let pipeline = &self.pipelines[&MaterialVariant::of(material)];
                 let mesh = &self.meshes[object.mesh];
                 rec.bind_pipeline(pipeline);
                 rec.bind_descriptor_set(pipeline, &self.material_sets[object.material]);
-                let draw = DrawPushConstants {
-                    model: object.transform,
-                    base_colour: material.base_colour,
-                };
+                let draw = DrawPushConstants { model: object.transform, base_colour: material.base_colour };
                 rec.push_constants(pipeline, &draw.to_bytes());
                 rec.bind_vertex_buffer(&mesh.vertices);
                 rec.bind_index_buffer(&mesh.indices);
                 rec.draw_indexed(mesh.index_count, 0);
             }
-            rec.end_rendering();
-            rec.end_label();
-            rec.transition(
-                &target.colour,
-                ImageState::ColourAttachment,
-                ImageState::TransferSrc,
-            );
             Ok(())
-        })?;
-        let draw = started.elapsed();
+        });
 
-        let started = Instant::now();
-        ctx.submit_and_wait("readback", |rec| {
-            target.readback.record(rec, &target.colour);
-            Ok(())
-        })?;
-        let image = target.readback.rgba8();
-        Ok((
-            image,
-            FrameTimings {
-                draw,
-                readback: started.elapsed(),
-            },
-        ))
+        for (i, &effect) in post.iter().enumerate() {
+            let destination = if i + 1 == post.len() {
+                output
+            } else {
+                graph.create_image(
+                    &format!("post {i} colour"),
+                    TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm),
+                )
+            };
+            colour = self.post.add_pass(ctx, &mut graph, effect, colour, destination, keep);
+        }
+
+        target.add_readback_pass(&mut graph, colour);
+        graph
     }
 }
 

@@ -1,12 +1,17 @@
-//! Turns scenes (and analytic test geometry) into GPU work: an offscreen target, the forward
-//! shading pass, and a flat-colour pass for raster tests.
+//! Turns scenes (and analytic test geometry) into frame-graph passes: the forward shading
+//! pass, post effects, texture uploads with mip chains, and a flat-colour pass for raster
+//! tests, drawn into an offscreen target and read back.
 
 mod flat;
 mod forward;
+mod post;
 mod target;
+mod textures;
 mod uniforms;
 
 pub use flat::FlatRenderer;
-pub use forward::{FrameTimings, SceneRenderer};
+pub use forward::SceneRenderer;
+pub use post::{PostEffect, PostPipelines};
 pub use target::OffscreenTarget;
+pub use textures::{MipSource, add_mip_chain_passes, full_mip_levels, upload_texture};
 pub use uniforms::{DrawPushConstants, FrameUniforms};

@@ -1,12 +1,12 @@
 use crate::error::Result;
-use crate::gpu::{Format, GpuContext, Image, ImageDesc, ImageUsage, Readback};
+use crate::gpu::{Access, Format, GpuContext, Image, ImageDesc, ImageUsage, Readback, SyncState};
+use crate::graph::{FrameGraph, Handle, QueueType};
 
-/// An offscreen colour + depth-stencil target and the buffer it is read back through.
+/// An offscreen RGBA8 colour target and the buffer it is read back through. Depth and any
+/// intermediate images are frame-graph transients.
 pub struct OffscreenTarget {
     /// RGBA8 colour attachment, also a copy source for readback.
     pub colour: Image,
-    /// Depth-stencil attachment.
-    pub depth: Image,
     /// Host-visible copy of `colour` after a frame.
     pub readback: Readback,
 }
@@ -23,27 +23,13 @@ impl OffscreenTarget {
                 width,
                 height,
                 format: Format::Rgba8Unorm,
-                usage: ImageUsage::COLOUR_ATTACHMENT | ImageUsage::TRANSFER_SRC,
+                usage: ImageUsage::COLOUR_ATTACHMENT | ImageUsage::TRANSFER_SRC | ImageUsage::SAMPLED,
                 mip_levels: 1,
-            },
-        )?;
-        let depth = Image::new(
-            ctx,
-            &ImageDesc {
-                name: "target depth",
-                width,
-                height,
-                format: Format::DepthStencil,
-                usage: ImageUsage::DEPTH_STENCIL_ATTACHMENT,
-                mip_levels: 1,
+                layers: 1,
             },
         )?;
         let readback = Readback::new(ctx, width, height)?;
-        Ok(Self {
-            colour,
-            depth,
-            readback,
-        })
+        Ok(Self { colour, readback })
     }
 
     /// Width in pixels.
@@ -54,5 +40,25 @@ impl OffscreenTarget {
     /// Height in pixels.
     pub fn height(&self) -> u32 {
         self.colour.height()
+    }
+
+    /// Imports the colour image into `graph` (contents undefined at the start of the frame).
+    pub fn import_colour<'a>(&'a self, graph: &mut FrameGraph<'a>) -> Handle {
+        graph.import_image("target colour", &self.colour, SyncState::UNDEFINED, None)
+    }
+
+    /// Adds the pass that copies `colour` (a version of this target's colour image) into the
+    /// readback buffer, which ends the frame ready for the host to read.
+    pub fn add_readback_pass<'a>(&'a self, graph: &mut FrameGraph<'a>, colour: Handle) {
+        let buffer = self.readback.buffer();
+        let readback = graph.import_buffer("readback", buffer, SyncState::UNDEFINED, Some(Access::HostRead.state()));
+        let copy = graph.add_pass("readback", QueueType::Transfer);
+        graph.read(copy, colour, Access::TransferSrc);
+        graph.write(copy, readback, Access::TransferDst);
+        graph.set_record(copy, move |pass| {
+            let image = pass.image(colour);
+            pass.recorder().copy_image_to_buffer(image, buffer);
+            Ok(())
+        });
     }
 }

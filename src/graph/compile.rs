@@ -1,0 +1,555 @@
+//! Compiling a graph: validate, cull, order, then derive barriers, load/store ops, lifetimes
+//! and usage. Pure CPU work: no device calls, so it is unit-tested without a GPU.
+
+use std::collections::{BTreeSet, HashMap};
+
+use super::barriers::SubresourceTracker;
+use super::error::GraphError;
+use super::{AccessDecl, FrameGraph, Handle, ImageSize, QueueType, ResourceKind};
+use crate::gpu::{
+    Access, BufferUsage, ClearValue, Format, FormatFeatures, GpuContext, ImageUsage, LoadOp, ShaderStage, StoreOp,
+    Subresources, SyncState,
+};
+
+/// The format support compile checks accesses against.
+#[derive(Debug, Clone, Default)]
+pub struct DeviceFormats {
+    features: HashMap<Format, FormatFeatures>,
+}
+
+impl DeviceFormats {
+    /// What `ctx`'s device supports, for every [`Format`].
+    pub fn query(ctx: &GpuContext) -> Self {
+        let all = [Format::Rgba8Unorm, Format::Rgba8Srgb, Format::Rgba16Float, Format::DepthStencil];
+        Self::from_table(all.into_iter().map(|f| (f, ctx.format_features(f))))
+    }
+
+    /// A given table (formats not listed support nothing).
+    pub fn from_table(table: impl IntoIterator<Item = (Format, FormatFeatures)>) -> Self {
+        Self { features: table.into_iter().collect() }
+    }
+
+    fn get(&self, format: Format) -> FormatFeatures {
+        self.features.get(&format).copied().unwrap_or_default()
+    }
+}
+
+/// A barrier the graph records, on one resource.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlannedBarrier {
+    /// Index of the resource.
+    pub resource: usize,
+    /// State before.
+    pub src: SyncState,
+    /// State after.
+    pub dst: SyncState,
+    /// Subresources for images; `None` for buffers.
+    pub range: Option<Subresources>,
+}
+
+/// One attachment of a rendering pass, with the ops the graph inferred.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttachmentPlan {
+    /// Index of the resource.
+    pub resource: usize,
+    /// Mip level rendered to.
+    pub level: u32,
+    /// Load op.
+    pub load: LoadOp,
+    /// Store op.
+    pub store: StoreOp,
+    /// Depth-stencil (true) or colour.
+    pub depth: bool,
+    /// Depth-stencil tested but not written.
+    pub read_only: bool,
+}
+
+/// A pass that survived culling, in execution order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassPlan {
+    /// Index of the pass in declaration order.
+    pub pass: usize,
+    /// Barriers recorded before it (one `vkCmdPipelineBarrier2`).
+    pub barriers: Vec<PlannedBarrier>,
+    /// Its attachments (colour first, then depth); empty for passes that do not render.
+    pub attachments: Vec<AttachmentPlan>,
+}
+
+/// A graph's compiled form. It refers to passes and resources by index, so it can be cached
+/// and reused by any graph of the same shape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompiledGraph {
+    /// The passes to run, in order.
+    pub passes: Vec<PassPlan>,
+    /// Passes culled because nothing used what they produce (declaration indices).
+    pub culled: Vec<usize>,
+    /// Barriers after the last pass, moving imported resources to their final states.
+    pub final_barriers: Vec<PlannedBarrier>,
+    /// For each resource, the first and last position in `passes` that uses it.
+    pub lifetimes: Vec<Option<(usize, usize)>>,
+    /// Image usage inferred from the accesses, per resource.
+    pub image_usage: Vec<ImageUsage>,
+    /// Buffer usage inferred from the accesses, per resource.
+    pub buffer_usage: Vec<BufferUsage>,
+    /// Size of each transient image, resolved against the output size.
+    pub extents: Vec<Option<(u32, u32)>>,
+    /// For each resource, the stages and writes of its last uses in the frame (what a later
+    /// occupant of its memory must wait for).
+    pub last_use: Vec<SyncState>,
+}
+
+impl CompiledGraph {
+    /// Number of barriers in the whole frame.
+    pub fn barrier_count(&self) -> usize {
+        self.passes.iter().map(|p| p.barriers.len()).sum::<usize>() + self.final_barriers.len()
+    }
+}
+
+fn access_name(access: Access) -> String {
+    format!("{access:?}")
+}
+
+/// The levels and layers of an image resource (1 and 1 for buffers).
+fn shape(kind: &ResourceKind<'_>) -> (u32, u32) {
+    match kind {
+        ResourceKind::TransientImage(d) => (d.mip_levels.max(1), d.layers.max(1)),
+        ResourceKind::ImportedImage { image, .. } => (image.mip_levels(), image.layers()),
+        _ => (1, 1),
+    }
+}
+
+fn format_of(kind: &ResourceKind<'_>) -> Option<Format> {
+    match kind {
+        ResourceKind::TransientImage(d) => Some(d.format),
+        ResourceKind::ImportedImage { image, .. } => Some(image.format()),
+        _ => None,
+    }
+}
+
+impl FrameGraph<'_> {
+    pub(crate) fn range_of(&self, decl: &AccessDecl) -> Subresources {
+        decl.range.unwrap_or_else(|| {
+            let (levels, layers) = shape(&self.resources[decl.handle.resource].kind);
+            Subresources::all(levels, layers)
+        })
+    }
+
+    /// Validates, culls, orders and plans the graph against `formats`.
+    pub fn compile(&self, formats: &DeviceFormats) -> Result<CompiledGraph, GraphError> {
+        let writers = self.validate(formats)?;
+        let mut readers: HashMap<Handle, Vec<usize>> = HashMap::new();
+        for (p, pass) in self.passes.iter().enumerate() {
+            for decl in pass.accesses.iter().filter(|d| d.writes.is_none()) {
+                readers.entry(decl.handle).or_default().push(p);
+            }
+        }
+
+        // Data edges (the consumer needs the producer's output) decide culling; ordering
+        // edges (write-after-write, write-after-read) only constrain the order.
+        let mut data_edges: BTreeSet<(usize, usize)> = BTreeSet::new();
+        let mut order_edges: BTreeSet<(usize, usize)> = BTreeSet::new();
+        for (p, pass) in self.passes.iter().enumerate() {
+            for decl in &pass.accesses {
+                let producer = writers.get(&decl.handle).map(|&(w, _)| w);
+                match decl.writes {
+                    None => {
+                        if let Some(w) = producer {
+                            data_edges.insert((w, p));
+                        }
+                    }
+                    Some(_) => {
+                        if let Some(w) = producer {
+                            if decl.clear.is_none() {
+                                data_edges.insert((w, p));
+                            }
+                            order_edges.insert((w, p));
+                        }
+                        for &r in readers.get(&decl.handle).into_iter().flatten() {
+                            order_edges.insert((r, p));
+                        }
+                    }
+                }
+            }
+        }
+        data_edges.retain(|&(a, b)| a != b);
+        order_edges.retain(|&(a, b)| a != b);
+
+        let live = self.live_passes(&data_edges);
+        let order = self.order(&live, data_edges.iter().chain(&order_edges).copied().collect())?;
+        let culled = (0..self.passes.len()).filter(|p| !live[*p]).collect();
+
+        let lifetimes = self.lifetimes(&order);
+        let (image_usage, buffer_usage) = self.usage(&live);
+        let extents = self.extents();
+        let (passes, final_barriers, last_use) = self.plan_passes(&order, &live, &writers, &readers);
+        Ok(CompiledGraph { passes, culled, final_barriers, lifetimes, image_usage, buffer_usage, extents, last_use })
+    }
+
+    /// Checks every access; returns the writer of each version.
+    fn validate(&self, formats: &DeviceFormats) -> Result<HashMap<Handle, (usize, usize)>, GraphError> {
+        let mut writers: HashMap<Handle, (usize, usize)> = HashMap::new();
+        for (p, pass) in self.passes.iter().enumerate() {
+            for (i, decl) in pass.accesses.iter().enumerate() {
+                self.check_access(p, decl, formats)?;
+                if let Some(produced) = decl.writes {
+                    let resource = &self.resources[decl.handle.resource];
+                    let expected = Handle { resource: decl.handle.resource, version: decl.handle.version + 1 };
+                    if produced != expected.version {
+                        let other = writers.get(&expected).map(|&(w, _)| self.passes[w].name.clone()).unwrap_or_default();
+                        return Err(GraphError::StaleWrite {
+                            pass: pass.name.clone(),
+                            other,
+                            resource: resource.name.clone(),
+                            from: decl.handle.version,
+                        });
+                    }
+                    writers.insert(Handle { resource: decl.handle.resource, version: produced }, (p, i));
+                }
+            }
+            self.check_conflicts(p)?;
+        }
+        // Reads of a version nobody wrote: version 0 of a transient (imports start defined).
+        for pass in &self.passes {
+            for decl in pass.accesses.iter().filter(|d| d.writes.is_none()) {
+                let resource = &self.resources[decl.handle.resource];
+                let written = decl.handle.version == 0 && resource.kind.is_imported()
+                    || writers.contains_key(&decl.handle);
+                if !written {
+                    return Err(GraphError::ReadBeforeWrite {
+                        pass: pass.name.clone(),
+                        resource: resource.name.clone(),
+                        version: decl.handle.version,
+                    });
+                }
+            }
+        }
+        Ok(writers)
+    }
+
+    fn check_access(&self, p: usize, decl: &AccessDecl, formats: &DeviceFormats) -> Result<(), GraphError> {
+        let pass = &self.passes[p];
+        let resource = &self.resources[decl.handle.resource];
+        let fail = |reason: String| GraphError::UnsupportedAccess {
+            pass: pass.name.clone(),
+            resource: resource.name.clone(),
+            access: access_name(decl.access),
+            reason,
+        };
+        let access = decl.access;
+        let is_image = resource.kind.is_image();
+        if is_image && !access.applies_to_images() {
+            return Err(fail("it is an image, and this access is for buffers".into()));
+        }
+        if !is_image && !access.applies_to_buffers() {
+            return Err(fail("it is a buffer, and this access is for images".into()));
+        }
+        if !is_image && decl.range.is_some() {
+            return Err(fail("a buffer has no mip levels or layers".into()));
+        }
+        if access.is_write() && decl.writes.is_none() {
+            return Err(fail("a writing access must be declared with write, write_range or clear".into()));
+        }
+        if !access.is_write() && decl.writes.is_some() {
+            return Err(fail("a read-only access cannot produce a new version".into()));
+        }
+        let stage_ok = match (pass.queue, access) {
+            (QueueType::Graphics, _) => true,
+            (QueueType::Compute, Access::ColourAttachment | Access::DepthStencilRead | Access::DepthStencilWrite) => false,
+            (QueueType::Compute, Access::VertexBuffer | Access::IndexBuffer) => false,
+            (
+                QueueType::Compute,
+                Access::SampledRead(s) | Access::StorageRead(s) | Access::StorageWrite(s) | Access::UniformBuffer(s),
+            ) => s == ShaderStage::Compute,
+            (QueueType::Compute, _) => true,
+            (QueueType::Transfer, a) => matches!(a, Access::TransferSrc | Access::TransferDst | Access::HostRead),
+        };
+        if !stage_ok {
+            return Err(fail(format!("a {:?} pass cannot do that", pass.queue)));
+        }
+        let Some(format) = format_of(&resource.kind) else { return Ok(()) };
+        if let ResourceKind::TransientImage(desc) = &resource.kind {
+            if desc.samples != 1 {
+                return Err(fail(format!("{} samples requested; multisampled transients are not supported", desc.samples)));
+            }
+        }
+        let (levels, layers) = shape(&resource.kind);
+        let range = self.range_of(decl);
+        if range.level_count == 0
+            || range.layer_count == 0
+            || range.base_level + range.level_count > levels
+            || range.base_layer + range.layer_count > layers
+        {
+            return Err(fail(format!("range {range:?} is outside its {levels} level(s) and {layers} layer(s)")));
+        }
+        let features = formats.get(format);
+        let (supported, what) = match access {
+            Access::ColourAttachment => (!format.is_depth_stencil() && features.colour_attachment, "colour attachment"),
+            Access::DepthStencilRead | Access::DepthStencilWrite => {
+                (format.is_depth_stencil() && features.depth_stencil_attachment, "depth-stencil attachment")
+            }
+            Access::SampledRead(_) => (features.sampled, "sampling"),
+            Access::StorageRead(_) | Access::StorageWrite(_) => (features.storage, "storage"),
+            Access::TransferSrc | Access::TransferDst => (features.transfer, "transfer"),
+            _ => (true, ""),
+        };
+        if !supported {
+            return Err(fail(format!("format {format:?} does not support {what} on this device")));
+        }
+        if access.is_attachment() && (range.level_count != 1 || range.layer_count != 1) {
+            return Err(fail("an attachment is one mip level of one layer; name it with a range".into()));
+        }
+        Ok(())
+    }
+
+    fn check_conflicts(&self, p: usize) -> Result<(), GraphError> {
+        let pass = &self.passes[p];
+        for (i, a) in pass.accesses.iter().enumerate() {
+            for b in &pass.accesses[i + 1..] {
+                if a.handle.resource != b.handle.resource {
+                    continue;
+                }
+                let resource = &self.resources[a.handle.resource];
+                let overlap = !resource.kind.is_image() || self.range_of(a).overlaps(&self.range_of(b));
+                if !overlap {
+                    continue;
+                }
+                let (sa, sb) = (a.access.state(), b.access.state());
+                let both_read = a.writes.is_none() && b.writes.is_none();
+                let storage_rw = matches!(
+                    (a.access, b.access),
+                    (Access::StorageRead(_) | Access::StorageWrite(_), Access::StorageRead(_) | Access::StorageWrite(_))
+                ) && (a.writes.is_none() || b.writes.is_none());
+                let compatible = (both_read && (!resource.kind.is_image() || sa.same_layout(sb))) || storage_rw;
+                if !compatible {
+                    return Err(GraphError::ConflictingAccess {
+                        pass: pass.name.clone(),
+                        resource: resource.name.clone(),
+                        first: access_name(a.access),
+                        second: access_name(b.access),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Passes reachable backwards over data edges from the roots: side-effect passes and
+    /// passes that write imported resources.
+    fn live_passes(&self, data_edges: &BTreeSet<(usize, usize)>) -> Vec<bool> {
+        let mut live = vec![false; self.passes.len()];
+        let mut stack: Vec<usize> = (0..self.passes.len())
+            .filter(|&p| {
+                let pass = &self.passes[p];
+                pass.side_effect
+                    || pass
+                        .accesses
+                        .iter()
+                        .any(|d| d.writes.is_some() && self.resources[d.handle.resource].kind.is_imported())
+            })
+            .collect();
+        while let Some(p) = stack.pop() {
+            if std::mem::replace(&mut live[p], true) {
+                continue;
+            }
+            stack.extend(data_edges.iter().filter(|&&(_, to)| to == p).map(|&(from, _)| from).filter(|&f| !live[f]));
+        }
+        live
+    }
+
+    /// A topological order of the live passes; ties go to declaration order.
+    fn order(&self, live: &[bool], edges: BTreeSet<(usize, usize)>) -> Result<Vec<usize>, GraphError> {
+        let edges: Vec<(usize, usize)> = edges.into_iter().filter(|&(a, b)| live[a] && live[b]).collect();
+        let mut indegree = vec![0usize; self.passes.len()];
+        for &(_, b) in &edges {
+            indegree[b] += 1;
+        }
+        let mut ready: BTreeSet<usize> = (0..self.passes.len()).filter(|&p| live[p] && indegree[p] == 0).collect();
+        let mut order = Vec::new();
+        while let Some(p) = ready.pop_first() {
+            order.push(p);
+            for &(_, b) in edges.iter().filter(|&&(a, _)| a == p) {
+                indegree[b] -= 1;
+                if indegree[b] == 0 {
+                    ready.insert(b);
+                }
+            }
+        }
+        let live_count = live.iter().filter(|&&l| l).count();
+        if order.len() == live_count {
+            return Ok(order);
+        }
+        // Walk predecessors among the unplaced passes until one repeats: that is a cycle.
+        let stuck: Vec<usize> = (0..self.passes.len()).filter(|&p| live[p] && indegree[p] > 0).collect();
+        let mut path = vec![stuck[0]];
+        loop {
+            let current = *path.last().unwrap();
+            let previous = edges
+                .iter()
+                .find(|&&(a, b)| b == current && indegree[a] > 0)
+                .map(|&(a, _)| a)
+                .expect("an unplaced pass has an unplaced predecessor");
+            if let Some(start) = path.iter().position(|&p| p == previous) {
+                let mut cycle: Vec<String> = path[start..].iter().rev().map(|&p| self.passes[p].name.clone()).collect();
+                cycle.push(cycle[0].clone());
+                return Err(GraphError::Cycle { passes: cycle });
+            }
+            path.push(previous);
+        }
+    }
+
+    fn lifetimes(&self, order: &[usize]) -> Vec<Option<(usize, usize)>> {
+        let mut lifetimes = vec![None; self.resources.len()];
+        for (position, &p) in order.iter().enumerate() {
+            for decl in &self.passes[p].accesses {
+                let span: &mut Option<(usize, usize)> = &mut lifetimes[decl.handle.resource];
+                *span = Some(span.map_or((position, position), |(first, _)| (first, position)));
+            }
+        }
+        lifetimes
+    }
+
+    fn usage(&self, live: &[bool]) -> (Vec<ImageUsage>, Vec<BufferUsage>) {
+        let mut images = vec![ImageUsage::empty(); self.resources.len()];
+        let mut buffers = vec![BufferUsage::empty(); self.resources.len()];
+        for pass in self.passes.iter().enumerate().filter(|(p, _)| live[*p]).map(|(_, pass)| pass) {
+            for decl in &pass.accesses {
+                let r = decl.handle.resource;
+                images[r] |= match decl.access {
+                    Access::SampledRead(_) => ImageUsage::SAMPLED,
+                    Access::StorageRead(_) | Access::StorageWrite(_) => ImageUsage::STORAGE,
+                    Access::ColourAttachment => ImageUsage::COLOUR_ATTACHMENT,
+                    Access::DepthStencilRead | Access::DepthStencilWrite => ImageUsage::DEPTH_STENCIL_ATTACHMENT,
+                    Access::TransferSrc => ImageUsage::TRANSFER_SRC,
+                    Access::TransferDst => ImageUsage::TRANSFER_DST,
+                    _ => ImageUsage::empty(),
+                };
+                buffers[r] |= match decl.access {
+                    Access::StorageRead(_) | Access::StorageWrite(_) => BufferUsage::STORAGE,
+                    Access::TransferSrc => BufferUsage::TRANSFER_SRC,
+                    Access::TransferDst => BufferUsage::TRANSFER_DST,
+                    Access::VertexBuffer => BufferUsage::VERTEX,
+                    Access::IndexBuffer => BufferUsage::INDEX,
+                    Access::UniformBuffer(_) => BufferUsage::UNIFORM,
+                    Access::IndirectBuffer => BufferUsage::INDIRECT,
+                    _ => BufferUsage::empty(),
+                };
+            }
+        }
+        (images, buffers)
+    }
+
+    fn extents(&self) -> Vec<Option<(u32, u32)>> {
+        let (w, h) = self.output;
+        self.resources
+            .iter()
+            .map(|r| match &r.kind {
+                ResourceKind::TransientImage(desc) => Some(match desc.size {
+                    ImageSize::Absolute(w, h) => (w, h),
+                    ImageSize::Output => (w, h),
+                    ImageSize::Relative(scale) => {
+                        (((w as f32 * scale) as u32).max(1), ((h as f32 * scale) as u32).max(1))
+                    }
+                }),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn initial_state(&self, resource: usize) -> SyncState {
+        match &self.resources[resource].kind {
+            ResourceKind::ImportedImage { initial, .. } | ResourceKind::ImportedBuffer { initial, .. } => *initial,
+            _ => SyncState::UNDEFINED,
+        }
+    }
+
+    fn plan_passes(
+        &self,
+        order: &[usize],
+        live: &[bool],
+        writers: &HashMap<Handle, (usize, usize)>,
+        readers: &HashMap<Handle, Vec<usize>>,
+    ) -> (Vec<PassPlan>, Vec<PlannedBarrier>, Vec<SyncState>) {
+        let mut trackers: Vec<SubresourceTracker> = self
+            .resources
+            .iter()
+            .enumerate()
+            .map(|(r, resource)| {
+                let (levels, layers) = shape(&resource.kind);
+                let initial = self.initial_state(r);
+                let initial = if resource.kind.is_image() { initial } else { initial.without_layout() };
+                SubresourceTracker::new(levels, layers, initial)
+            })
+            .collect();
+        let needed_later = |version: Handle| {
+            self.resources[version.resource].kind.is_imported()
+                || readers.get(&version).is_some_and(|rs| rs.iter().any(|&r| live[r]))
+                || self.passes.iter().enumerate().any(|(p, pass)| {
+                    live[p] && pass.accesses.iter().any(|d| d.handle == version && d.writes.is_some() && d.clear.is_none())
+                })
+        };
+        let mut plans = Vec::with_capacity(order.len());
+        for &p in order {
+            let pass = &self.passes[p];
+            let mut barriers = Vec::new();
+            let mut attachments = Vec::new();
+            for decl in &pass.accesses {
+                let r = decl.handle.resource;
+                let is_image = self.resources[r].kind.is_image();
+                let range = self.range_of(decl);
+                let state = if is_image { decl.access.state() } else { decl.access.state().without_layout() };
+                for (sub, src, dst) in trackers[r].access(range, state, decl.writes.is_some()) {
+                    barriers.push(PlannedBarrier { resource: r, src, dst, range: is_image.then_some(sub) });
+                }
+                if decl.access.is_attachment() {
+                    let previous_defined = writers.get(&decl.handle).is_some_and(|&(w, _)| live[w])
+                        || (decl.handle.version == 0
+                            && self.resources[r].kind.is_imported()
+                            && !self.initial_state(r).is_undefined());
+                    let load = match decl.clear {
+                        Some(value) => LoadOp::Clear(value),
+                        None if previous_defined => LoadOp::Load,
+                        None => LoadOp::DontCare,
+                    };
+                    let result = Handle { resource: r, version: decl.writes.unwrap_or(decl.handle.version) };
+                    let store = if needed_later(result) { StoreOp::Store } else { StoreOp::DontCare };
+                    attachments.push(AttachmentPlan {
+                        resource: r,
+                        level: range.base_level,
+                        load,
+                        store,
+                        depth: decl.access != Access::ColourAttachment,
+                        read_only: decl.access == Access::DepthStencilRead,
+                    });
+                }
+            }
+            attachments.sort_by_key(|a| a.depth);
+            plans.push(PassPlan { pass: p, barriers, attachments });
+        }
+        let last_use = trackers.iter().map(SubresourceTracker::pending).collect();
+        let mut final_barriers = Vec::new();
+        for (r, resource) in self.resources.iter().enumerate() {
+            let final_state = match &resource.kind {
+                ResourceKind::ImportedImage { final_state: Some(s), .. }
+                | ResourceKind::ImportedBuffer { final_state: Some(s), .. } => *s,
+                _ => continue,
+            };
+            let (levels, layers) = shape(&resource.kind);
+            let is_image = resource.kind.is_image();
+            let final_state = if is_image { final_state } else { final_state.without_layout() };
+            for (sub, src, dst) in
+                trackers[r].access(Subresources::all(levels, layers), final_state, final_state.writes())
+            {
+                final_barriers.push(PlannedBarrier { resource: r, src, dst, range: is_image.then_some(sub) });
+            }
+        }
+        (plans, final_barriers, last_use)
+    }
+}
+
+/// Clear values are compared by bits so a graph's shape can be hashed.
+pub(crate) fn clear_bits(value: &ClearValue) -> [u32; 5] {
+    match value {
+        ClearValue::Colour(c) => [0, c[0].to_bits(), c[1].to_bits(), c[2].to_bits(), c[3].to_bits()],
+        ClearValue::DepthStencil(d, s) => [1, d.to_bits(), *s, 0, 0],
+    }
+}

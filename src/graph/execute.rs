@@ -1,0 +1,358 @@
+//! Executing a compiled graph: physical transients (aliased), one command buffer with the
+//! planned barriers, dynamic rendering around attachment passes, debug labels and timestamps.
+
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use super::alias::{self, AliasPlan, AliasRequest, plan_aliasing};
+use super::compile::{CompiledGraph, DeviceFormats, PlannedBarrier, clear_bits};
+use super::{FrameGraph, Handle, ImageSize, RecordFn, ResourceKind};
+use crate::error::Result;
+use crate::gpu::{
+    Attachment, Buffer, BufferBarrier, BufferMemory, GpuContext, Image, ImageBarrier, ImageDesc, MemoryBlock,
+    Recorder, TimestampQueries,
+};
+
+/// What a pass's record closure works with.
+pub struct PassContext<'a, 'r> {
+    rec: &'a mut Recorder<'r>,
+    images: &'a [Option<&'a Image>],
+    buffers: &'a [Option<&'a Buffer>],
+}
+
+impl<'a, 'r> PassContext<'a, 'r> {
+    /// The command recorder (rendering has begun when the pass has attachments).
+    pub fn recorder(&mut self) -> &mut Recorder<'r> {
+        self.rec
+    }
+
+    /// The physical image behind `handle` (any version).
+    ///
+    /// # Panics
+    /// If `handle` is a buffer.
+    pub fn image(&self, handle: Handle) -> &'a Image {
+        self.images[handle.resource].expect("the handle names an image")
+    }
+
+    /// The physical buffer behind `handle`.
+    ///
+    /// # Panics
+    /// If `handle` is an image.
+    pub fn buffer(&self, handle: Handle) -> &'a Buffer {
+        self.buffers[handle.resource].expect("the handle names a buffer")
+    }
+}
+
+/// GPU time of one pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassTiming {
+    /// The pass's name.
+    pub name: String,
+    /// From the timestamp before its barriers to the one after its commands; `None` where
+    /// the queue has no timestamps.
+    pub gpu: Option<Duration>,
+}
+
+/// What one execution did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameReport {
+    /// The passes that ran, in order, with their GPU times.
+    pub passes: Vec<PassTiming>,
+    /// The passes culled.
+    pub culled: Vec<String>,
+    /// Whether the graph was compiled (and transients created) for this execution, rather
+    /// than taken from the cache.
+    pub recompiled: bool,
+    /// Barriers recorded.
+    pub barriers: usize,
+    /// Transient image memory without aliasing, in bytes.
+    pub transient_bytes_requested: u64,
+    /// Transient image memory allocated, in bytes.
+    pub transient_bytes_allocated: u64,
+    /// CPU time to compile (when recompiled), record, submit and wait.
+    pub cpu: Duration,
+}
+
+/// Keeps a compiled graph and its physical transient resources from one frame to the next,
+/// for as long as the graph's shape (passes, accesses, resource descs, output size) is the
+/// same.
+pub struct GraphCache {
+    aliasing: bool,
+    key: Option<u64>,
+    compiled: Option<CompiledGraph>,
+    alias_plan: AliasPlan,
+    transient_images: Vec<Option<Image>>,
+    transient_buffers: Vec<Option<Buffer>>,
+    blocks: Vec<Arc<MemoryBlock>>,
+    timestamps: Option<TimestampQueries>,
+    compiles: usize,
+}
+
+impl Default for GraphCache {
+    fn default() -> Self {
+        Self::new(true)
+    }
+}
+
+impl GraphCache {
+    /// A cache; `aliasing` lets transients with disjoint lifetimes share memory.
+    pub fn new(aliasing: bool) -> Self {
+        Self {
+            aliasing,
+            key: None,
+            compiled: None,
+            alias_plan: AliasPlan::default(),
+            transient_images: Vec::new(),
+            transient_buffers: Vec::new(),
+            blocks: Vec::new(),
+            timestamps: None,
+            compiles: 0,
+        }
+    }
+
+    /// How many times a graph was compiled through this cache.
+    pub fn compiles(&self) -> usize {
+        self.compiles
+    }
+
+    /// The compiled form of the last graph executed.
+    pub fn compiled(&self) -> Option<&CompiledGraph> {
+        self.compiled.as_ref()
+    }
+
+    /// The aliasing plan of the last compile.
+    pub fn alias_plan(&self) -> &AliasPlan {
+        &self.alias_plan
+    }
+
+    fn realize(&mut self, ctx: &GpuContext, graph: &FrameGraph<'_>, compiled: &mut CompiledGraph) -> Result<()> {
+        self.transient_images.clear();
+        self.transient_buffers.clear();
+        self.blocks.clear();
+        let count = graph.resources.len();
+        self.transient_images.resize_with(count, || None);
+        self.transient_buffers.resize_with(count, || None);
+
+        let mut descs = Vec::new();
+        for (r, resource) in graph.resources.iter().enumerate() {
+            if compiled.lifetimes[r].is_none() {
+                continue;
+            }
+            match &resource.kind {
+                ResourceKind::TransientImage(d) => {
+                    let (width, height) = compiled.extents[r].expect("transient images have extents");
+                    descs.push((r, d.format, width, height, d.mip_levels, d.layers));
+                }
+                ResourceKind::TransientBuffer(d) => {
+                    let usage = compiled.buffer_usage[r];
+                    self.transient_buffers[r] =
+                        Some(Buffer::new(ctx, &resource.name, d.size, usage, BufferMemory::Device)?);
+                }
+                _ => {}
+            }
+        }
+        let image_desc = |&(r, format, width, height, mip_levels, layers): &(usize, _, u32, u32, u32, u32)| ImageDesc {
+            name: &graph.resources[r].name,
+            width,
+            height,
+            format,
+            usage: compiled.image_usage[r],
+            mip_levels,
+            layers,
+        };
+        let mut requests = Vec::new();
+        let mut type_bits = u32::MAX;
+        for d in &descs {
+            let requirements = Image::requirements_for(ctx, &image_desc(d))?;
+            type_bits &= requirements.memory_type_bits;
+            requests.push((
+                AliasRequest {
+                    resource: d.0,
+                    lifetime: compiled.lifetimes[d.0].expect("only live transients get memory"),
+                    size: requirements.size,
+                    alignment: requirements.alignment,
+                },
+                requirements,
+            ));
+        }
+        // Aliasing needs one memory type that suits every image; otherwise each gets its own.
+        let aliasing = self.aliasing && type_bits != 0;
+        let plain: Vec<AliasRequest> = requests.iter().map(|(r, _)| *r).collect();
+        let plan = plan_aliasing(&plain, aliasing);
+        for (block, &size) in plan.block_sizes.iter().enumerate() {
+            let fits: Vec<_> = plan
+                .placements
+                .iter()
+                .filter(|p| p.1 == block)
+                .map(|p| requests.iter().find(|(r, _)| r.resource == p.0).expect("planned from requests").1)
+                .collect();
+            self.blocks.push(MemoryBlock::new(ctx, &format!("graph transients {block}"), size, &fits)?);
+        }
+        for d in &descs {
+            let &(_, block, offset) = plan.placements.iter().find(|p| p.0 == d.0).expect("every request is placed");
+            self.transient_images[d.0] = Some(Image::new_in_block(ctx, &image_desc(d), &self.blocks[block], offset)?);
+        }
+        let last_use = compiled.last_use.clone();
+        alias::apply(compiled, &plan, &last_use);
+        self.alias_plan = plan;
+        self.timestamps = TimestampQueries::new(ctx, 2 * compiled.passes.len() as u32)?;
+        Ok(())
+    }
+}
+
+impl FrameGraph<'_> {
+    /// A hash of everything the compiled form depends on.
+    fn shape_key(&self) -> u64 {
+        let mut h = DefaultHasher::new();
+        self.output.hash(&mut h);
+        for r in &self.resources {
+            r.name.hash(&mut h);
+            match &r.kind {
+                ResourceKind::TransientImage(d) => {
+                    0u8.hash(&mut h);
+                    match d.size {
+                        ImageSize::Absolute(w, hh) => (0u8, w, hh).hash(&mut h),
+                        ImageSize::Output => 1u8.hash(&mut h),
+                        ImageSize::Relative(s) => (2u8, s.to_bits()).hash(&mut h),
+                    }
+                    (d.format, d.mip_levels, d.layers, d.samples).hash(&mut h);
+                }
+                ResourceKind::TransientBuffer(d) => (1u8, d.size).hash(&mut h),
+                ResourceKind::ImportedImage { image, initial, final_state } => {
+                    (2u8, image.format(), image.mip_levels(), image.layers(), initial, final_state).hash(&mut h)
+                }
+                ResourceKind::ImportedBuffer { initial, final_state, .. } => (3u8, initial, final_state).hash(&mut h),
+            }
+        }
+        for p in &self.passes {
+            (&p.name, p.queue, p.side_effect).hash(&mut h);
+            for a in &p.accesses {
+                (a.handle, a.access, a.range, a.writes, a.clear.as_ref().map(clear_bits)).hash(&mut h);
+            }
+        }
+        h.finish()
+    }
+
+    /// Compiles the graph (or takes the compiled form from `cache` when the shape is
+    /// unchanged), records every pass into one command buffer, submits it and waits.
+    pub fn execute(self, ctx: &GpuContext, cache: &mut GraphCache) -> Result<FrameReport> {
+        let started = Instant::now();
+        let key = self.shape_key();
+        let recompiled = cache.key != Some(key) || cache.compiled.is_none();
+        if recompiled {
+            cache.key = None;
+            let mut compiled = self.compile(&DeviceFormats::query(ctx))?;
+            cache.realize(ctx, &self, &mut compiled)?;
+            cache.compiled = Some(compiled);
+            cache.key = Some(key);
+            cache.compiles += 1;
+        }
+        let FrameGraph { resources, passes, .. } = self;
+        let compiled = cache.compiled.as_ref().expect("compiled above");
+        let images: Vec<Option<&Image>> = resources
+            .iter()
+            .enumerate()
+            .map(|(r, res)| match &res.kind {
+                ResourceKind::ImportedImage { image, .. } => Some(*image),
+                ResourceKind::TransientImage(_) => cache.transient_images[r].as_ref(),
+                _ => None,
+            })
+            .collect();
+        let buffers: Vec<Option<&Buffer>> = resources
+            .iter()
+            .enumerate()
+            .map(|(r, res)| match &res.kind {
+                ResourceKind::ImportedBuffer { buffer, .. } => Some(*buffer),
+                ResourceKind::TransientBuffer(_) => cache.transient_buffers[r].as_ref(),
+                _ => None,
+            })
+            .collect();
+        let names: Vec<String> = passes.iter().map(|p| p.name.clone()).collect();
+        let mut records: Vec<Option<RecordFn<'_>>> = passes.into_iter().map(|p| p.record).collect();
+        let timestamps = cache.timestamps.as_ref();
+
+        ctx.submit_and_wait("frame graph", |rec| {
+            if let Some(pool) = timestamps {
+                rec.reset_timestamps(pool, 0, pool.count());
+            }
+            for (position, plan) in compiled.passes.iter().enumerate() {
+                rec.begin_label(&names[plan.pass]);
+                if let Some(pool) = timestamps {
+                    rec.write_timestamp(pool, 2 * position as u32, false);
+                }
+                record_barriers(rec, &plan.barriers, &images, &buffers);
+                let rendering = !plan.attachments.is_empty();
+                if rendering {
+                    let attachment = |a: &super::compile::AttachmentPlan| Attachment {
+                        image: images[a.resource].expect("attachments are images"),
+                        level: a.level,
+                        load: a.load,
+                        store: a.store,
+                        read_only: a.read_only,
+                    };
+                    let colour: Vec<_> = plan.attachments.iter().filter(|a| !a.depth).map(attachment).collect();
+                    let depth = plan.attachments.iter().find(|a| a.depth).map(attachment);
+                    rec.begin_rendering_with(&colour, depth);
+                }
+                if let Some(record) = records[plan.pass].take() {
+                    let mut pass = PassContext { rec: &mut *rec, images: &images, buffers: &buffers };
+                    record(&mut pass)?;
+                }
+                if rendering {
+                    rec.end_rendering();
+                }
+                if let Some(pool) = timestamps {
+                    rec.write_timestamp(pool, 2 * position as u32 + 1, true);
+                }
+                rec.end_label();
+            }
+            record_barriers(rec, &compiled.final_barriers, &images, &buffers);
+            Ok(())
+        })?;
+
+        let gpu_times = match timestamps {
+            Some(pool) => {
+                let ns = pool.read_ns(2 * compiled.passes.len() as u32)?;
+                ns.chunks(2).map(|t| Some(Duration::from_nanos((t[1] - t[0]).max(0.0) as u64))).collect()
+            }
+            None => vec![None; compiled.passes.len()],
+        };
+        Ok(FrameReport {
+            passes: compiled
+                .passes
+                .iter()
+                .zip(gpu_times)
+                .map(|(plan, gpu)| PassTiming { name: names[plan.pass].clone(), gpu })
+                .collect(),
+            culled: compiled.culled.iter().map(|&p| names[p].clone()).collect(),
+            recompiled,
+            barriers: compiled.barrier_count(),
+            transient_bytes_requested: cache.alias_plan.requested,
+            transient_bytes_allocated: cache.alias_plan.allocated(),
+            cpu: started.elapsed(),
+        })
+    }
+}
+
+fn record_barriers(
+    rec: &mut Recorder<'_>,
+    barriers: &[PlannedBarrier],
+    images: &[Option<&Image>],
+    buffers: &[Option<&Buffer>],
+) {
+    let image_barriers: Vec<(&Image, ImageBarrier)> = barriers
+        .iter()
+        .filter_map(|b| {
+            let range = b.range?;
+            Some((images[b.resource]?, ImageBarrier { src: b.src, dst: b.dst, range }))
+        })
+        .collect();
+    let buffer_barriers: Vec<(&Buffer, BufferBarrier)> = barriers
+        .iter()
+        .filter(|b| b.range.is_none())
+        .filter_map(|b| Some((buffers[b.resource]?, BufferBarrier { src: b.src, dst: b.dst })))
+        .collect();
+    rec.barriers(&image_barriers, &buffer_barriers);
+}

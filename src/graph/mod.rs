@@ -1,0 +1,355 @@
+//! The frame graph: passes declare what they read and write, and the graph decides the rest:
+//! which passes run (culling), in what order, the barriers and image layouts between them,
+//! attachment load and store ops, and the memory of transient resources (aliased where their
+//! lifetimes don't overlap). It knows resources and passes, not scenes.
+//!
+//! Handles are versioned, as in the Frostbite FrameGraph: [`FrameGraph::write`] returns a new
+//! version of the resource, and later readers name that version, which is how the graph
+//! learns the data flow. Accesses may name a [`Subresources`] range, so a mip-chain pass can
+//! read level i−1 and write level i of one image.
+//!
+//! # Adding a pass to a frame
+//!
+//! ```
+//! use lightshow::gpu::{Access, ClearValue, ContextOptions, Format, GpuContext, Readback, ShaderStage, SyncState};
+//! use lightshow::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
+//!
+//! # fn main() -> lightshow::Result<()> {
+//! let ctx = GpuContext::new(&ContextOptions::default())?;
+//! let readback = Readback::new(&ctx, 64, 64)?;
+//! let mut cache = GraphCache::default();
+//!
+//! let mut graph = FrameGraph::new(64, 64);
+//! let colour = graph.create_image("colour", TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm));
+//! let target = graph.import_buffer("readback", readback.buffer(), SyncState::UNDEFINED, Some(Access::HostRead.state()));
+//!
+//! // A pass that clears `colour`: the graph begins rendering with a CLEAR load op.
+//! let clear = graph.add_pass("clear", QueueType::Graphics);
+//! let colour = graph.clear(clear, colour, Access::ColourAttachment, ClearValue::Colour([0.2, 0.4, 0.6, 1.0]));
+//!
+//! // A pass that copies it into the readback buffer: the graph puts the layout transition
+//! // and the barrier to the host in between.
+//! let copy = graph.add_pass("copy out", QueueType::Transfer);
+//! graph.read(copy, colour, Access::TransferSrc);
+//! graph.write(copy, target, Access::TransferDst);
+//! graph.set_record(copy, move |pass| {
+//!     let (image, buffer) = (pass.image(colour), pass.buffer(target));
+//!     pass.recorder().copy_image_to_buffer(image, buffer);
+//!     Ok(())
+//! });
+//!
+//! let report = graph.execute(&ctx, &mut cache)?;
+//! assert_eq!(readback.rgba8().get_pixel(0, 0).0, [51, 102, 153, 255]);
+//! assert_eq!(report.passes.len(), 2);
+//! # Ok(())
+//! # }
+//! ```
+
+mod alias;
+mod barriers;
+mod compile;
+mod dot;
+mod error;
+mod execute;
+
+use std::fmt;
+
+pub use alias::{AliasPlan, plan_aliasing};
+pub use compile::{CompiledGraph, DeviceFormats, PassPlan, PlannedBarrier};
+pub use error::GraphError;
+pub use execute::{FrameReport, GraphCache, PassContext, PassTiming};
+
+use crate::error::Result;
+use crate::gpu::{Access, Buffer, ClearValue, Format, Image, Subresources, SyncState};
+
+/// A version of a resource: what a pass reads, or what a write produced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Handle {
+    pub(crate) resource: usize,
+    pub(crate) version: u32,
+}
+
+impl Handle {
+    /// Index of the resource in the graph.
+    pub fn resource(self) -> usize {
+        self.resource
+    }
+
+    /// Version (0: the contents before any pass; each write adds one).
+    pub fn version(self) -> u32 {
+        self.version
+    }
+}
+
+/// A pass in the graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PassId(pub(crate) usize);
+
+impl PassId {
+    /// Index of the pass in declaration order.
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
+
+/// Which kind of queue a pass needs. lightshow submits everything to the graphics queue
+/// (which also does compute and transfer); the type constrains which accesses a pass may
+/// declare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum QueueType {
+    /// Draws (attachments allowed), plus anything compute and transfer may do.
+    Graphics,
+    /// Dispatches and transfers; no attachments, vertex or index input.
+    Compute,
+    /// Copies and blits only.
+    Transfer,
+}
+
+/// The size of a transient image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ImageSize {
+    /// Exactly this many texels.
+    Absolute(u32, u32),
+    /// The graph's output size.
+    Output,
+    /// The output size scaled (e.g. 0.5 for half resolution), rounded down, at least 1.
+    Relative(f32),
+}
+
+/// Describes a transient image. Usage flags are inferred from the declared accesses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransientImageDesc {
+    /// Size.
+    pub size: ImageSize,
+    /// Format.
+    pub format: Format,
+    /// Mip levels.
+    pub mip_levels: u32,
+    /// Array layers.
+    pub layers: u32,
+    /// Samples per texel (only 1 is supported so far).
+    pub samples: u32,
+}
+
+impl TransientImageDesc {
+    /// One level, one layer, one sample.
+    pub fn new(size: ImageSize, format: Format) -> Self {
+        Self { size, format, mip_levels: 1, layers: 1, samples: 1 }
+    }
+
+    /// The same with `levels` mip levels.
+    pub fn with_mips(self, levels: u32) -> Self {
+        Self { mip_levels: levels, ..self }
+    }
+}
+
+/// Describes a transient buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct TransientBufferDesc {
+    /// Bytes.
+    pub size: u64,
+}
+
+pub(crate) enum ResourceKind<'a> {
+    TransientImage(TransientImageDesc),
+    TransientBuffer(TransientBufferDesc),
+    ImportedImage { image: &'a Image, initial: SyncState, final_state: Option<SyncState> },
+    ImportedBuffer { buffer: &'a Buffer, initial: SyncState, final_state: Option<SyncState> },
+}
+
+impl ResourceKind<'_> {
+    pub(crate) fn is_image(&self) -> bool {
+        matches!(self, Self::TransientImage(_) | Self::ImportedImage { .. })
+    }
+
+    pub(crate) fn is_imported(&self) -> bool {
+        matches!(self, Self::ImportedImage { .. } | Self::ImportedBuffer { .. })
+    }
+}
+
+pub(crate) struct ResourceNode<'a> {
+    pub(crate) name: String,
+    pub(crate) kind: ResourceKind<'a>,
+    /// The newest version (number of writes declared so far).
+    pub(crate) latest: u32,
+}
+
+/// One declared access.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AccessDecl {
+    /// The version read, or the version a write starts from.
+    pub(crate) handle: Handle,
+    pub(crate) access: Access,
+    /// `None`: every subresource.
+    pub(crate) range: Option<Subresources>,
+    /// For writes: the version produced.
+    pub(crate) writes: Option<u32>,
+    /// For writes: earlier contents are discarded and cleared to this.
+    pub(crate) clear: Option<ClearValue>,
+}
+
+/// What a pass's record closure gets: the recorder and the physical resources.
+pub type RecordFn<'a> = Box<dyn FnOnce(&mut PassContext<'_, '_>) -> Result<()> + 'a>;
+
+pub(crate) struct PassNode<'a> {
+    pub(crate) name: String,
+    pub(crate) queue: QueueType,
+    pub(crate) accesses: Vec<AccessDecl>,
+    pub(crate) side_effect: bool,
+    pub(crate) record: Option<RecordFn<'a>>,
+}
+
+/// A frame's passes and resources, declared for one execution. Build it, then
+/// [`execute`](Self::execute) it with a [`GraphCache`] that keeps the compiled result and the
+/// transient resources from frame to frame while the graph's shape stays the same.
+pub struct FrameGraph<'a> {
+    pub(crate) output: (u32, u32),
+    pub(crate) resources: Vec<ResourceNode<'a>>,
+    pub(crate) passes: Vec<PassNode<'a>>,
+}
+
+impl fmt::Debug for FrameGraph<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("FrameGraph")
+            .field("output", &self.output)
+            .field("resources", &self.resources.iter().map(|r| &r.name).collect::<Vec<_>>())
+            .field("passes", &self.passes.iter().map(|p| &p.name).collect::<Vec<_>>())
+            .finish()
+    }
+}
+
+impl<'a> FrameGraph<'a> {
+    /// An empty graph whose output (for [`ImageSize::Output`] and `Relative`) is
+    /// `width`×`height`.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self { output: (width, height), resources: Vec::new(), passes: Vec::new() }
+    }
+
+    fn add_resource(&mut self, name: &str, kind: ResourceKind<'a>) -> Handle {
+        self.resources.push(ResourceNode { name: name.to_string(), kind, latest: 0 });
+        Handle { resource: self.resources.len() - 1, version: 0 }
+    }
+
+    /// Declares a transient image: it exists from its first to its last use in this frame.
+    pub fn create_image(&mut self, name: &str, desc: TransientImageDesc) -> Handle {
+        self.add_resource(name, ResourceKind::TransientImage(desc))
+    }
+
+    /// Declares a transient buffer.
+    pub fn create_buffer(&mut self, name: &str, desc: TransientBufferDesc) -> Handle {
+        self.add_resource(name, ResourceKind::TransientBuffer(desc))
+    }
+
+    /// Brings in an image that lives outside the graph, in state `initial`; after the frame
+    /// it is left in `final_state` (or in its last use's state when `None`). Writing it makes
+    /// the writing passes outputs of the frame.
+    pub fn import_image(
+        &mut self,
+        name: &str,
+        image: &'a Image,
+        initial: SyncState,
+        final_state: Option<SyncState>,
+    ) -> Handle {
+        self.add_resource(name, ResourceKind::ImportedImage { image, initial, final_state })
+    }
+
+    /// Brings in a buffer that lives outside the graph (see [`import_image`](Self::import_image)).
+    pub fn import_buffer(
+        &mut self,
+        name: &str,
+        buffer: &'a Buffer,
+        initial: SyncState,
+        final_state: Option<SyncState>,
+    ) -> Handle {
+        self.add_resource(name, ResourceKind::ImportedBuffer { buffer, initial, final_state })
+    }
+
+    /// Declares a pass. Passes run in an order the graph derives from their accesses; among
+    /// independent passes, declaration order.
+    pub fn add_pass(&mut self, name: &str, queue: QueueType) -> PassId {
+        self.passes.push(PassNode {
+            name: name.to_string(),
+            queue,
+            accesses: Vec::new(),
+            side_effect: false,
+            record: None,
+        });
+        PassId(self.passes.len() - 1)
+    }
+
+    /// Marks a pass as having effects outside the graph, so it is never culled.
+    pub fn set_side_effect(&mut self, pass: PassId) {
+        self.passes[pass.0].side_effect = true;
+    }
+
+    /// Sets the closure that records the pass's commands. Attachments are already bound
+    /// (rendering has begun) and barriers recorded when it runs.
+    pub fn set_record(&mut self, pass: PassId, record: impl FnOnce(&mut PassContext<'_, '_>) -> Result<()> + 'a) {
+        self.passes[pass.0].record = Some(Box::new(record));
+    }
+
+    /// Declares that `pass` reads every subresource of `handle`.
+    pub fn read(&mut self, pass: PassId, handle: Handle, access: Access) {
+        self.declare(pass, handle, access, None, None, None);
+    }
+
+    /// Declares that `pass` reads `range` of `handle`.
+    pub fn read_range(&mut self, pass: PassId, handle: Handle, access: Access, range: Subresources) {
+        self.declare(pass, handle, access, Some(range), None, None);
+    }
+
+    /// Declares that `pass` writes `handle` (keeping what it does not overwrite), and returns
+    /// the version it produces.
+    pub fn write(&mut self, pass: PassId, handle: Handle, access: Access) -> Handle {
+        self.declare_write(pass, handle, access, None, None)
+    }
+
+    /// Declares that `pass` writes `range` of `handle`; the other subresources keep their
+    /// contents.
+    pub fn write_range(&mut self, pass: PassId, handle: Handle, access: Access, range: Subresources) -> Handle {
+        self.declare_write(pass, handle, access, Some(range), None)
+    }
+
+    /// Declares that `pass` discards `handle`'s contents, clears it to `value` and writes it
+    /// (for attachments: a CLEAR load op).
+    pub fn clear(&mut self, pass: PassId, handle: Handle, access: Access, value: ClearValue) -> Handle {
+        self.declare_write(pass, handle, access, None, Some(value))
+    }
+
+    fn declare_write(
+        &mut self,
+        pass: PassId,
+        handle: Handle,
+        access: Access,
+        range: Option<Subresources>,
+        clear: Option<ClearValue>,
+    ) -> Handle {
+        let resource = &mut self.resources[handle.resource];
+        resource.latest += 1;
+        let produced = resource.latest;
+        self.declare(pass, handle, access, range, Some(produced), clear);
+        Handle { resource: handle.resource, version: produced }
+    }
+
+    fn declare(
+        &mut self,
+        pass: PassId,
+        handle: Handle,
+        access: Access,
+        range: Option<Subresources>,
+        writes: Option<u32>,
+        clear: Option<ClearValue>,
+    ) {
+        self.passes[pass.0].accesses.push(AccessDecl { handle, access, range, writes, clear });
+    }
+
+    /// Name of a resource.
+    pub fn resource_name(&self, handle: Handle) -> &str {
+        &self.resources[handle.resource].name
+    }
+
+    /// Name of a pass.
+    pub fn pass_name(&self, pass: PassId) -> &str {
+        &self.passes[pass.0].name
+    }
+}
