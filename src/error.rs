@@ -81,6 +81,10 @@ pub enum Error {
     #[error("frame graph: {0}")]
     Graph(#[from] crate::graph::GraphError),
 
+    /// A conformance check beyond image comparison failed.
+    #[error("check failed: {0}")]
+    CheckFailed(String),
+
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {

@@ -37,6 +37,9 @@ fn main() {
                         if let Some(c) = report.comparison {
                             log::info!("{}: {c}", case.name);
                         }
+                        for note in &report.notes {
+                            log::info!("{}: {note}", case.name);
+                        }
                         Ok(())
                     }
                     Some(failure) => Err(Failed::from(format!(

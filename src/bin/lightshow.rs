@@ -6,8 +6,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
-use lightshow::output::write_png_atomic;
 use lightshow::graph::DeviceFormats;
+use lightshow::output::write_png_atomic;
 use lightshow::render::{OffscreenTarget, PostEffect, SceneRenderer};
 use lightshow::scene::default_scene;
 
@@ -124,7 +124,11 @@ fn render(options: &ContextOptions, output: &Path, width: u32, height: u32, timi
         for (label, report) in [("first", &first), ("steady", &steady)] {
             for pass in &report.passes {
                 if let Some(gpu) = pass.gpu {
-                    gpu_lines.push(format!("{label} frame, pass {:<14} {:>9.1} ms", pass.name, gpu.as_secs_f64() * 1e3));
+                    gpu_lines.push(format!(
+                        "{label} frame, pass {:<14} {:>9.1} ms",
+                        pass.name,
+                        gpu.as_secs_f64() * 1e3
+                    ));
                 }
             }
         }

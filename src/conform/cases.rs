@@ -40,6 +40,29 @@ static CASES: &[Case] = &[
                            footprints and by a pixel at silhouettes",
         run: default_scene_golden,
     },
+    Case {
+        name: "post_grayscale",
+        summary: "a multi-pass frame graph (scene -> grayscale post pass sampling it -> readback) matches the CPU \
+                  grayscale of the scene rendered alone",
+        tolerance_reason: "1 code: the GPU evaluates the luma dot product in float with its own rounding order",
+        run: super::graph_cases::post_grayscale,
+    },
+    Case {
+        name: "mip_chain_blit",
+        summary: "a mip chain built by per-level frame-graph blit passes: each level is the 2x2 box filter of the \
+                  level above it",
+        tolerance_reason: "1 code per level: a linear 2:1 blit averages the same 4 texels, and Vulkan does not fix \
+                           the rounding (lavapipe rounds up where the box filter rounds half up); each level is \
+                           checked against the box filter of the device's previous level, so errors cannot \
+                           accumulate down the chain",
+        run: super::graph_cases::mip_chain_blit,
+    },
+    Case {
+        name: "aliased_transients",
+        summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
+        tolerance_reason: "exact: the same commands on the same device; only memory placement differs",
+        run: super::graph_cases::aliased_transients,
+    },
 ];
 
 /// Every case, in a stable order.
@@ -64,6 +87,7 @@ fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
         actual: target.readback.rgba8(),
         certain: None,
         tolerance: Tolerance::EXACT,
+        notes: Vec::new(),
     })
 }
 
@@ -85,6 +109,7 @@ fn compare_flat(ctx: &GpuContext, triangles: &[FlatTriangle], depth_test: bool) 
         actual,
         certain: Some(reference.certain),
         tolerance: Tolerance::EXACT,
+        notes: Vec::new(),
     })
 }
 
@@ -188,5 +213,6 @@ fn default_scene_golden(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 16,
             max_outliers: outliers,
         },
+        notes: Vec::new(),
     })
 }

@@ -5,6 +5,7 @@
 
 mod cases;
 pub mod compare;
+mod graph_cases;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -25,8 +26,10 @@ pub struct CaseOutput {
     pub actual: RgbaImage,
     /// Pixels a conforming device may render either way are `false`.
     pub certain: Option<Vec<bool>>,
-    /// The tolerance, justified by `tolerance_reason`.
+    /// The tolerance, justified by [`Case::tolerance_reason`].
     pub tolerance: Tolerance,
+    /// Measurements worth reporting (e.g. memory saved), shown with the verdict.
+    pub notes: Vec<String>,
 }
 
 /// One conformance case.
@@ -67,6 +70,8 @@ pub struct CaseReport {
     pub artifacts: Option<Artifacts>,
     /// Validation warnings and errors, including those at teardown.
     pub validation_messages: Vec<String>,
+    /// The case's own measurements.
+    pub notes: Vec<String>,
     /// Wall time, context creation and teardown included.
     pub duration: Duration,
 }
@@ -89,6 +94,7 @@ pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
         comparison: None,
         artifacts: None,
         validation_messages: Vec::new(),
+        notes: Vec::new(),
         duration: Duration::ZERO,
     };
     let mut failures = Vec::new();
@@ -113,6 +119,7 @@ pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
             match output {
                 Err(e) => failures.push(format!("case error: {e}")),
                 Ok(out) => {
+                    report.notes = out.notes.clone();
                     let comparison =
                         compare(&out.expected, &out.actual, out.certain.as_deref(), out.tolerance);
                     if !comparison.passed() || options.always_write_artifacts {

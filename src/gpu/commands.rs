@@ -4,10 +4,10 @@ use ash::vk;
 
 use super::context::DeviceShared;
 use super::memory::{Buffer, Image};
+use super::pipeline::{DescriptorSet, GraphicsPipeline};
+use super::query::TimestampQueries;
 use super::shaders::ShaderStage;
 use super::sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
-use super::query::TimestampQueries;
-use super::pipeline::{DescriptorSet, GraphicsPipeline};
 
 /// A state an image is in between commands, for recording outside the frame graph. Each is
 /// an [`Access`]'s state (or nothing yet); transitions derive the barrier from the two.
@@ -132,7 +132,17 @@ impl<'a> Recorder<'a> {
     /// synchronization2 barrier whose masks are exactly those of the two states.
     pub fn transition(&mut self, image: &Image, from: ImageState, to: ImageState) {
         let range = Subresources::all(image.mip_levels(), image.layers());
-        self.barriers(&[(image, ImageBarrier { src: from.sync(), dst: to.sync(), range })], &[]);
+        self.barriers(
+            &[(
+                image,
+                ImageBarrier {
+                    src: from.sync(),
+                    dst: to.sync(),
+                    range,
+                },
+            )],
+            &[],
+        );
     }
 
     /// Records one `vkCmdPipelineBarrier2` holding every given barrier.
@@ -186,7 +196,10 @@ impl<'a> Recorder<'a> {
 
     /// Makes copy writes to `buffer` visible to the host (before a CPU read after the fence).
     pub fn buffer_to_host(&mut self, buffer: &Buffer) {
-        let barrier = BufferBarrier { src: Access::TransferDst.state().write_part(), dst: Access::HostRead.state() };
+        let barrier = BufferBarrier {
+            src: Access::TransferDst.state().write_part(),
+            dst: Access::HostRead.state(),
+        };
         self.barriers(&[], &[(buffer, barrier)]);
     }
 
@@ -224,16 +237,25 @@ impl<'a> Recorder<'a> {
     /// Resets `count` timestamp queries from `first`.
     pub fn reset_timestamps(&mut self, pool: &TimestampQueries, first: u32, count: u32) {
         // SAFETY: recording command buffer; the range lies in the pool.
-        unsafe { self.device().cmd_reset_query_pool(self.cmd, pool.raw, first, count) };
+        unsafe {
+            self.device()
+                .cmd_reset_query_pool(self.cmd, pool.raw, first, count)
+        };
     }
 
     /// Writes a timestamp once all earlier commands have finished (`end` true) or as the
     /// next commands begin (`end` false).
     pub fn write_timestamp(&mut self, pool: &TimestampQueries, index: u32, end: bool) {
-        let stage =
-            if end { vk::PipelineStageFlags2::ALL_COMMANDS } else { vk::PipelineStageFlags2::TOP_OF_PIPE };
+        let stage = if end {
+            vk::PipelineStageFlags2::ALL_COMMANDS
+        } else {
+            vk::PipelineStageFlags2::TOP_OF_PIPE
+        };
         // SAFETY: recording command buffer; the query was reset earlier in this buffer.
-        unsafe { self.device().cmd_write_timestamp2(self.cmd, stage, pool.raw, index) };
+        unsafe {
+            self.device()
+                .cmd_write_timestamp2(self.cmd, stage, pool.raw, index)
+        };
     }
 
     /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`,
@@ -264,22 +286,28 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Copies mip 0 of a colour `image` (in [`ImageState::TransferSrc`]) into `buffer`,
-    /// tightly packed.
+    /// Copies mip 0 of a colour `image` (in TRANSFER_SRC_OPTIMAL) into `buffer`, tightly
+    /// packed.
     pub fn copy_image_to_buffer(&mut self, image: &Image, buffer: &Buffer) {
+        self.copy_level_to_buffer(image, 0, buffer);
+    }
+
+    /// Copies mip `level` of layer 0 of a colour `image` (in TRANSFER_SRC_OPTIMAL) into
+    /// `buffer`, tightly packed.
+    pub fn copy_level_to_buffer(&mut self, image: &Image, level: u32, buffer: &Buffer) {
         let region = [vk::BufferImageCopy::default()
             .image_subresource(vk::ImageSubresourceLayers {
                 aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
+                mip_level: level,
                 base_array_layer: 0,
                 layer_count: 1,
             })
             .image_extent(vk::Extent3D {
-                width: image.width(),
-                height: image.height(),
+                width: (image.width() >> level).max(1),
+                height: (image.height() >> level).max(1),
                 depth: 1,
             })];
-        // SAFETY: recording command buffer; the caller put the image in TRANSFER_SRC_OPTIMAL.
+        // SAFETY: recording command buffer; the caller put the level in TRANSFER_SRC_OPTIMAL.
         unsafe {
             self.device().cmd_copy_image_to_buffer(
                 self.cmd,
@@ -328,10 +356,12 @@ impl<'a> Recorder<'a> {
                 LoadOp::DontCare => (vk::AttachmentLoadOp::DONT_CARE, ClearValue::Colour([0.0; 4])),
             };
             let clear_value = match clear {
-                ClearValue::Colour(rgba) => vk::ClearValue { color: vk::ClearColorValue { float32: rgba } },
-                ClearValue::DepthStencil(depth, stencil) => {
-                    vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth, stencil } }
-                }
+                ClearValue::Colour(rgba) => vk::ClearValue {
+                    color: vk::ClearColorValue { float32: rgba },
+                },
+                ClearValue::DepthStencil(depth, stencil) => vk::ClearValue {
+                    depth_stencil: vk::ClearDepthStencilValue { depth, stencil },
+                },
             };
             vk::RenderingAttachmentInfo::default()
                 .image_view(a.image.level_view(a.level))
@@ -343,23 +373,48 @@ impl<'a> Recorder<'a> {
                 })
                 .clear_value(clear_value)
         };
-        let colour_infos: Vec<_> = colour.iter().map(|a| info(a, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)).collect();
+        let colour_infos: Vec<_> = colour
+            .iter()
+            .map(|a| info(a, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL))
+            .collect();
         let depth_info = depth.as_ref().map(|a| {
-            let access = if a.read_only { Access::DepthStencilRead } else { Access::DepthStencilWrite };
+            let access = if a.read_only {
+                Access::DepthStencilRead
+            } else {
+                Access::DepthStencilWrite
+            };
             info(a, access.state().layout)
         });
-        let first = colour.first().or(depth.as_ref()).expect("rendering needs an attachment");
-        let (width, height) = ((first.image.width() >> first.level).max(1), (first.image.height() >> first.level).max(1));
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width, height } };
-        let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colour_infos);
+        let first = colour
+            .first()
+            .or(depth.as_ref())
+            .expect("rendering needs an attachment");
+        let (width, height) = (
+            (first.image.width() >> first.level).max(1),
+            (first.image.height() >> first.level).max(1),
+        );
+        let area = vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: vk::Extent2D { width, height },
+        };
+        let mut rendering = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&colour_infos);
         if let (Some(depth_info), Some(depth)) = (depth_info.as_ref(), depth.as_ref()) {
             rendering = rendering.depth_attachment(depth_info);
             if depth.image.aspect.contains(vk::ImageAspectFlags::STENCIL) {
                 rendering = rendering.stencil_attachment(depth_info);
             }
         }
-        let viewport =
-            [vk::Viewport { x: 0.0, y: 0.0, width: width as f32, height: height as f32, min_depth: 0.0, max_depth: 1.0 }];
+        let viewport = [vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: width as f32,
+            height: height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        }];
         // SAFETY: recording command buffer; attachments are in the layouts named above.
         unsafe {
             self.device().cmd_begin_rendering(self.cmd, &rendering);

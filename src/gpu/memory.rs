@@ -214,10 +214,15 @@ impl Format {
             Self::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
             Self::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
             Self::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
-            Self::DepthStencil => ctx.capabilities().depth_stencil_format.ok_or_else(|| Error::Unsupported {
-                device: ctx.device_info().name.clone(),
-                what: "a depth-stencil attachment format (D24_UNORM_S8_UINT or D32_SFLOAT_S8_UINT)".into(),
-            })?,
+            Self::DepthStencil => {
+                ctx.capabilities()
+                    .depth_stencil_format
+                    .ok_or_else(|| Error::Unsupported {
+                        device: ctx.device_info().name.clone(),
+                        what: "a depth-stencil attachment format (D24_UNORM_S8_UINT or D32_SFLOAT_S8_UINT)"
+                            .into(),
+                    })?
+            }
         })
     }
 
@@ -260,7 +265,9 @@ pub struct FormatFeatures {
 impl GpuContext {
     /// What the device supports for `format` (all false when the format is unavailable).
     pub fn format_features(&self, format: Format) -> FormatFeatures {
-        let Ok(vk_format) = format.vk(self) else { return FormatFeatures::default() };
+        let Ok(vk_format) = format.vk(self) else {
+            return FormatFeatures::default();
+        };
         let instance = &self.shared.instance.instance;
         // SAFETY: plain query on the device's physical device.
         let f = unsafe { instance.get_physical_device_format_properties(self.shared.physical, vk_format) }
@@ -372,7 +379,11 @@ impl MemoryBlock {
             });
         }
         let allocation = allocate(&ctx.shared, name, requirements, MemoryLocation::GpuOnly, false)?;
-        Ok(Arc::new(Self { shared: ctx.shared.clone(), allocation: Some(allocation), size }))
+        Ok(Arc::new(Self {
+            shared: ctx.shared.clone(),
+            allocation: Some(allocation),
+            size,
+        }))
     }
 
     /// Size in bytes.
@@ -391,7 +402,9 @@ enum ImageMemory {
     None,
     Own(Allocation),
     /// Bound into a shared block, kept alive while the image is.
-    Shared { _block: Arc<MemoryBlock> },
+    Shared {
+        _block: Arc<MemoryBlock>,
+    },
 }
 
 /// A 2D `VkImage` with its memory, a view of all its levels and a view per level.
@@ -413,10 +426,21 @@ impl Image {
     /// Creates an image with memory of its own. Sizes are checked against the device limit.
     pub fn new(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<Self> {
         let mut image = Self::new_unbound(ctx, desc)?;
-        let allocation = allocate(&image.shared, desc.name, image.vk_requirements(), MemoryLocation::GpuOnly, false)?;
+        let allocation = allocate(
+            &image.shared,
+            desc.name,
+            image.vk_requirements(),
+            MemoryLocation::GpuOnly,
+            false,
+        )?;
         // SAFETY: fresh, suitably sized memory from this device.
-        unsafe { image.shared.device.bind_image_memory(image.raw, allocation.memory(), allocation.offset()) }
-            .map_err(vk_error("vkBindImageMemory"))?;
+        unsafe {
+            image
+                .shared
+                .device
+                .bind_image_memory(image.raw, allocation.memory(), allocation.offset())
+        }
+        .map_err(vk_error("vkBindImageMemory"))?;
         image.memory = ImageMemory::Own(allocation);
         image.create_views()?;
         Ok(image)
@@ -424,7 +448,12 @@ impl Image {
 
     /// Creates an image bound at `offset` into `block`, which other images may share at
     /// overlapping offsets (their contents are then undefined after each other's use).
-    pub fn new_in_block(ctx: &GpuContext, desc: &ImageDesc<'_>, block: &Arc<MemoryBlock>, offset: u64) -> Result<Self> {
+    pub fn new_in_block(
+        ctx: &GpuContext,
+        desc: &ImageDesc<'_>,
+        block: &Arc<MemoryBlock>,
+        offset: u64,
+    ) -> Result<Self> {
         let mut image = Self::new_unbound(ctx, desc)?;
         let requirements = image.requirements();
         assert!(
@@ -432,11 +461,22 @@ impl Image {
             "image `{}` does not fit its memory block at offset {offset}",
             desc.name
         );
-        let allocation = block.allocation.as_ref().expect("a live block has its allocation");
+        let allocation = block
+            .allocation
+            .as_ref()
+            .expect("a live block has its allocation");
         // SAFETY: the range lies inside the block and meets the image's alignment.
-        unsafe { image.shared.device.bind_image_memory(image.raw, allocation.memory(), allocation.offset() + offset) }
-            .map_err(vk_error("vkBindImageMemory"))?;
-        image.memory = ImageMemory::Shared { _block: block.clone() };
+        unsafe {
+            image.shared.device.bind_image_memory(
+                image.raw,
+                allocation.memory(),
+                allocation.offset() + offset,
+            )
+        }
+        .map_err(vk_error("vkBindImageMemory"))?;
+        image.memory = ImageMemory::Shared {
+            _block: block.clone(),
+        };
         image.create_views()?;
         Ok(image)
     }
@@ -452,7 +492,11 @@ impl Image {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
-            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
+            .extent(vk::Extent3D {
+                width: desc.width,
+                height: desc.height,
+                depth: 1,
+            })
             .mip_levels(desc.mip_levels.max(1))
             .array_layers(desc.layers.max(1))
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -461,7 +505,8 @@ impl Image {
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: valid device and create info.
-        let raw = unsafe { ctx.shared.device.create_image(&info, None) }.map_err(vk_error("vkCreateImage"))?;
+        let raw =
+            unsafe { ctx.shared.device.create_image(&info, None) }.map_err(vk_error("vkCreateImage"))?;
         ctx.shared.set_name(raw, desc.name);
         Ok(Self {
             shared: ctx.shared.clone(),
@@ -486,11 +531,19 @@ impl Image {
     /// The image's memory requirements.
     pub fn requirements(&self) -> MemoryRequirements {
         let r = self.vk_requirements();
-        MemoryRequirements { size: r.size, alignment: r.alignment, memory_type_bits: r.memory_type_bits }
+        MemoryRequirements {
+            size: r.size,
+            alignment: r.alignment,
+            memory_type_bits: r.memory_type_bits,
+        }
     }
 
     fn create_views(&mut self) -> Result<()> {
-        let view_type = if self.layers > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
+        let view_type = if self.layers > 1 {
+            vk::ImageViewType::TYPE_2D_ARRAY
+        } else {
+            vk::ImageViewType::TYPE_2D
+        };
         let make = |base_mip_level, level_count| {
             let info = vk::ImageViewCreateInfo::default()
                 .image(self.raw)
@@ -504,7 +557,8 @@ impl Image {
                     layer_count: self.layers,
                 });
             // SAFETY: the image is bound to memory; the range is inside it.
-            unsafe { self.shared.device.create_image_view(&info, None) }.map_err(vk_error("vkCreateImageView"))
+            unsafe { self.shared.device.create_image_view(&info, None) }
+                .map_err(vk_error("vkCreateImageView"))
         };
         let view = make(0, self.mip_levels)?;
         let mut level_views = Vec::new();
@@ -530,13 +584,22 @@ impl Image {
             Format::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
             Format::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
             Format::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
-            Format::DepthStencil => self.shared.info.capabilities.depth_stencil_format.expect("checked at creation"),
+            Format::DepthStencil => self
+                .shared
+                .info
+                .capabilities
+                .depth_stencil_format
+                .expect("checked at creation"),
         }
     }
 
     /// The view of one mip level (for attachments).
     pub(crate) fn level_view(&self, level: u32) -> vk::ImageView {
-        if self.mip_levels == 1 { self.view } else { self.level_views[level as usize] }
+        if self.mip_levels == 1 {
+            self.view
+        } else {
+            self.level_views[level as usize]
+        }
     }
 
     /// Width in texels.

@@ -19,14 +19,15 @@ pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, LoadOp, Recor
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use instance::list_devices;
 pub use memory::{
-    Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageUsage, MemoryBlock, MemoryRequirements,
+    Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageUsage, MemoryBlock,
+    MemoryRequirements,
 };
-pub use query::TimestampQueries;
-pub use sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 pub use pipeline::{
     BindingKind, DepthTest, Descriptor, DescriptorSet, GraphicsPipeline, GraphicsPipelineDesc, Sampler,
     SamplerDesc, VertexAttribute, VertexFormat,
 };
+pub use query::TimestampQueries;
 pub use shaders::ShaderStage;
+pub use sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 pub use transfer::Readback;
 pub use validation::ValidationCanary;

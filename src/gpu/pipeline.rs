@@ -221,7 +221,11 @@ fn build_pipeline(
         })
         .collect();
     // A shader that makes its own vertices (full-screen passes) takes no vertex input.
-    let used_bindings = if attributes.is_empty() { &vertex_bindings[..0] } else { &vertex_bindings[..] };
+    let used_bindings = if attributes.is_empty() {
+        &vertex_bindings[..0]
+    } else {
+        &vertex_bindings[..]
+    };
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(used_bindings)
         .vertex_attribute_descriptions(&attributes);
@@ -250,7 +254,10 @@ fn build_pipeline(
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    assert!(!desc.colour_format.is_depth_stencil(), "a depth format is not a colour attachment format");
+    assert!(
+        !desc.colour_format.is_depth_stencil(),
+        "a depth format is not a colour attachment format"
+    );
     let colour_formats = [desc.colour_format.vk(ctx)?];
     let depth_format = match desc.depth {
         Some(_) => Format::DepthStencil.vk(ctx)?,

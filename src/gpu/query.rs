@@ -20,10 +20,17 @@ impl TimestampQueries {
         if ctx.capabilities().timestamp_valid_bits == 0 || count == 0 {
             return Ok(None);
         }
-        let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(count);
+        let info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::TIMESTAMP)
+            .query_count(count);
         // SAFETY: valid device and create info.
-        let raw = unsafe { ctx.shared.device.create_query_pool(&info, None) }.map_err(vk_error("vkCreateQueryPool"))?;
-        Ok(Some(Self { shared: ctx.shared.clone(), raw, count }))
+        let raw = unsafe { ctx.shared.device.create_query_pool(&info, None) }
+            .map_err(vk_error("vkCreateQueryPool"))?;
+        Ok(Some(Self {
+            shared: ctx.shared.clone(),
+            raw,
+            count,
+        }))
     }
 
     /// Number of queries.
@@ -46,8 +53,15 @@ impl TimestampQueries {
         }
         .map_err(vk_error("vkGetQueryPoolResults"))?;
         let caps = &self.shared.info.capabilities;
-        let mask = if caps.timestamp_valid_bits >= 64 { u64::MAX } else { (1u64 << caps.timestamp_valid_bits) - 1 };
-        Ok(ticks.into_iter().map(|t| (t & mask) as f64 * f64::from(caps.timestamp_period)).collect())
+        let mask = if caps.timestamp_valid_bits >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << caps.timestamp_valid_bits) - 1
+        };
+        Ok(ticks
+            .into_iter()
+            .map(|t| (t & mask) as f64 * f64::from(caps.timestamp_period))
+            .collect())
     }
 }
 

@@ -40,14 +40,21 @@ pub enum Access {
 impl Access {
     /// Whether the access writes.
     pub fn is_write(self) -> bool {
-        matches!(self, Self::StorageWrite(_) | Self::ColourAttachment | Self::DepthStencilWrite | Self::TransferDst)
+        matches!(
+            self,
+            Self::StorageWrite(_) | Self::ColourAttachment | Self::DepthStencilWrite | Self::TransferDst
+        )
     }
 
     /// Whether the access applies to images (some apply to both images and buffers).
     pub fn applies_to_images(self) -> bool {
         !matches!(
             self,
-            Self::VertexBuffer | Self::IndexBuffer | Self::UniformBuffer(_) | Self::IndirectBuffer | Self::HostRead
+            Self::VertexBuffer
+                | Self::IndexBuffer
+                | Self::UniformBuffer(_)
+                | Self::IndirectBuffer
+                | Self::HostRead
         )
     }
 
@@ -61,7 +68,10 @@ impl Access {
 
     /// Whether the access is a render-pass attachment.
     pub fn is_attachment(self) -> bool {
-        matches!(self, Self::ColourAttachment | Self::DepthStencilRead | Self::DepthStencilWrite)
+        matches!(
+            self,
+            Self::ColourAttachment | Self::DepthStencilRead | Self::DepthStencilWrite
+        )
     }
 
     /// The stages, accesses and layout this access implies.
@@ -75,7 +85,11 @@ impl Access {
         let (stage, access, layout) = match self {
             Self::SampledRead(s) => (shader(s), A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
             Self::StorageRead(s) => (shader(s), A::SHADER_STORAGE_READ, L::GENERAL),
-            Self::StorageWrite(s) => (shader(s), A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE, L::GENERAL),
+            Self::StorageWrite(s) => (
+                shader(s),
+                A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
+                L::GENERAL,
+            ),
             Self::ColourAttachment => (
                 S::COLOR_ATTACHMENT_OUTPUT,
                 A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
@@ -100,7 +114,11 @@ impl Access {
             Self::IndirectBuffer => (S::DRAW_INDIRECT, A::INDIRECT_COMMAND_READ, L::UNDEFINED),
             Self::HostRead => (S::HOST, A::HOST_READ, L::UNDEFINED),
         };
-        SyncState { stage, access, layout }
+        SyncState {
+            stage,
+            access,
+            layout,
+        }
     }
 }
 
@@ -124,12 +142,19 @@ const WRITE_ACCESSES: vk::AccessFlags2 = vk::AccessFlags2::from_raw(
 
 impl SyncState {
     /// Nothing yet: no stage, no access, undefined contents.
-    pub const UNDEFINED: Self =
-        Self { stage: vk::PipelineStageFlags2::NONE, access: vk::AccessFlags2::NONE, layout: vk::ImageLayout::UNDEFINED };
+    pub const UNDEFINED: Self = Self {
+        stage: vk::PipelineStageFlags2::NONE,
+        access: vk::AccessFlags2::NONE,
+        layout: vk::ImageLayout::UNDEFINED,
+    };
 
     /// Stages of both.
     pub fn union(self, other: Self) -> Self {
-        Self { stage: self.stage | other.stage, access: self.access | other.access, layout: self.layout }
+        Self {
+            stage: self.stage | other.stage,
+            access: self.access | other.access,
+            layout: self.layout,
+        }
     }
 
     /// Whether it includes a memory write.
@@ -139,22 +164,34 @@ impl SyncState {
 
     /// The write accesses only (what a barrier must make available).
     pub fn write_part(self) -> Self {
-        Self { access: self.access & WRITE_ACCESSES, ..self }
+        Self {
+            access: self.access & WRITE_ACCESSES,
+            ..self
+        }
     }
 
     /// The same stages with no memory access (an execution dependency only).
     pub fn execution_only(self) -> Self {
-        Self { access: vk::AccessFlags2::NONE, ..self }
+        Self {
+            access: vk::AccessFlags2::NONE,
+            ..self
+        }
     }
 
     /// The same stages and accesses, in `other`'s layout.
     pub(crate) fn with_layout_of(self, other: Self) -> Self {
-        Self { layout: other.layout, ..self }
+        Self {
+            layout: other.layout,
+            ..self
+        }
     }
 
     /// The same stages and accesses with no layout (for buffers).
     pub fn without_layout(self) -> Self {
-        Self { layout: vk::ImageLayout::UNDEFINED, ..self }
+        Self {
+            layout: vk::ImageLayout::UNDEFINED,
+            ..self
+        }
     }
 
     /// Whether no stage is involved.
@@ -194,12 +231,22 @@ impl SyncState {
 }
 
 fn flag_names(debug: String) -> String {
-    if debug.is_empty() || debug == "0" { "NONE".to_string() } else { debug }
+    if debug.is_empty() || debug == "0" {
+        "NONE".to_string()
+    } else {
+        debug
+    }
 }
 
 impl std::fmt::Debug for SyncState {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} / {} / {}", self.stage_names(), self.access_names(), self.layout_name())
+        write!(
+            f,
+            "{} / {} / {}",
+            self.stage_names(),
+            self.access_names(),
+            self.layout_name()
+        )
     }
 }
 
@@ -219,12 +266,22 @@ pub struct Subresources {
 impl Subresources {
     /// One mip level of layer 0.
     pub fn level(level: u32) -> Self {
-        Self { base_level: level, level_count: 1, base_layer: 0, layer_count: 1 }
+        Self {
+            base_level: level,
+            level_count: 1,
+            base_layer: 0,
+            layer_count: 1,
+        }
     }
 
     /// Every level and layer of an image with the given counts.
     pub fn all(levels: u32, layers: u32) -> Self {
-        Self { base_level: 0, level_count: levels, base_layer: 0, layer_count: layers }
+        Self {
+            base_level: 0,
+            level_count: levels,
+            base_layer: 0,
+            layer_count: layers,
+        }
     }
 
     /// Whether the two ranges share a subresource.

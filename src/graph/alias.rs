@@ -43,12 +43,22 @@ impl AliasPlan {
     /// Resources placed earlier in overlapping memory of the same block (and so finished
     /// before `resource` starts).
     pub fn predecessors(&self, resource: usize) -> Vec<usize> {
-        let Some(&(_, block, offset)) = self.placements.iter().find(|p| p.0 == resource) else { return Vec::new() };
-        let me = self.requests.iter().find(|r| r.resource == resource).expect("placed requests are kept");
+        let Some(&(_, block, offset)) = self.placements.iter().find(|p| p.0 == resource) else {
+            return Vec::new();
+        };
+        let me = self
+            .requests
+            .iter()
+            .find(|r| r.resource == resource)
+            .expect("placed requests are kept");
         self.placements
             .iter()
             .filter(|&&(other, b, o)| {
-                let them = self.requests.iter().find(|r| r.resource == other).expect("placed requests are kept");
+                let them = self
+                    .requests
+                    .iter()
+                    .find(|r| r.resource == other)
+                    .expect("placed requests are kept");
                 other != resource
                     && b == block
                     && o < offset + me.size
@@ -73,7 +83,11 @@ fn align_up(value: u64, alignment: u64) -> u64 {
 /// gets a block of its own.
 pub fn plan_aliasing(requests: &[AliasRequest], enabled: bool) -> AliasPlan {
     let requested = requests.iter().map(|r| r.size).sum();
-    let mut plan = AliasPlan { requested, requests: requests.to_vec(), ..AliasPlan::default() };
+    let mut plan = AliasPlan {
+        requested,
+        requests: requests.to_vec(),
+        ..AliasPlan::default()
+    };
     if !enabled {
         for (block, r) in requests.iter().enumerate() {
             plan.placements.push((r.resource, block, 0));
@@ -117,9 +131,17 @@ pub(crate) fn apply(compiled: &mut CompiledGraph, plan: &AliasPlan, last_use: &[
         if predecessors.is_empty() {
             continue;
         }
-        let Some((first, _)) = compiled.lifetimes[resource] else { continue };
-        let before = predecessors.iter().fold(SyncState::UNDEFINED, |acc, &p| acc.union(last_use[p].write_part()));
-        for barrier in compiled.passes[first].barriers.iter_mut().filter(|b| b.resource == resource) {
+        let Some((first, _)) = compiled.lifetimes[resource] else {
+            continue;
+        };
+        let before = predecessors.iter().fold(SyncState::UNDEFINED, |acc, &p| {
+            acc.union(last_use[p].write_part())
+        });
+        for barrier in compiled.passes[first]
+            .barriers
+            .iter_mut()
+            .filter(|b| b.resource == resource)
+        {
             barrier.src = barrier.src.union(before);
         }
     }
@@ -130,7 +152,12 @@ mod tests {
     use super::*;
 
     fn req(resource: usize, lifetime: (usize, usize), size: u64) -> AliasRequest {
-        AliasRequest { resource, lifetime, size, alignment: 256 }
+        AliasRequest {
+            resource,
+            lifetime,
+            size,
+            alignment: 256,
+        }
     }
 
     #[test]
@@ -157,16 +184,31 @@ mod tests {
         };
         for (a, b) in [(0, 1), (0, 2)] {
             let (sa, sb) = (span(a), span(b));
-            assert!(sa.1 <= sb.0 || sb.1 <= sa.0, "{a} and {b} overlap in memory and in time");
+            assert!(
+                sa.1 <= sb.0 || sb.1 <= sa.0,
+                "{a} and {b} overlap in memory and in time"
+            );
         }
         assert_eq!(span(1), span(2), "1 ends before 2 starts, so they share");
     }
 
     #[test]
     fn alignment_is_respected() {
-        let requests = [req(0, (0, 0), 100), AliasRequest { resource: 1, lifetime: (0, 0), size: 10, alignment: 4096 }];
+        let requests = [
+            req(0, (0, 0), 100),
+            AliasRequest {
+                resource: 1,
+                lifetime: (0, 0),
+                size: 10,
+                alignment: 4096,
+            },
+        ];
         let plan = plan_aliasing(&requests, true);
-        assert!(plan.placements.iter().all(|&(r, _, o)| o % requests[r].alignment == 0));
+        assert!(
+            plan.placements
+                .iter()
+                .all(|&(r, _, o)| o % requests[r].alignment == 0)
+        );
     }
 
     #[test]

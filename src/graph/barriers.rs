@@ -31,34 +31,63 @@ pub(crate) struct SubresourceTracker {
 impl SubresourceTracker {
     pub(crate) fn new(levels: u32, layers: u32, initial: SyncState) -> Self {
         let state = if initial.writes() {
-            SubState { layout: initial, write: initial.write_part(), reads: SyncState::UNDEFINED, visible: SyncState::UNDEFINED }
+            SubState {
+                layout: initial,
+                write: initial.write_part(),
+                reads: SyncState::UNDEFINED,
+                visible: SyncState::UNDEFINED,
+            }
         } else {
-            SubState { layout: initial, write: SyncState::UNDEFINED, reads: initial.execution_only(), visible: SyncState::UNDEFINED }
+            SubState {
+                layout: initial,
+                write: SyncState::UNDEFINED,
+                reads: initial.execution_only(),
+                visible: SyncState::UNDEFINED,
+            }
         };
-        Self { levels, states: vec![state; (levels * layers) as usize] }
+        Self {
+            levels,
+            states: vec![state; (levels * layers) as usize],
+        }
     }
 
     /// The stages (and pending writes) of everything since the last barrier-relevant write,
     /// over all subresources: what must finish before the memory can be reused.
     pub(crate) fn pending(&self) -> SyncState {
-        self.states.iter().fold(SyncState::UNDEFINED, |acc, s| acc.union(s.write).union(s.reads))
+        self.states
+            .iter()
+            .fold(SyncState::UNDEFINED, |acc, s| acc.union(s.write).union(s.reads))
     }
 
     /// Applies an access to `range`; returns the barriers it needs, merged over runs of
     /// levels (then layers) that need the same one.
-    pub(crate) fn access(&mut self, range: Subresources, next: SyncState, writes: bool) -> Vec<(Subresources, SyncState, SyncState)> {
+    pub(crate) fn access(
+        &mut self,
+        range: Subresources,
+        next: SyncState,
+        writes: bool,
+    ) -> Vec<(Subresources, SyncState, SyncState)> {
         let mut per_layer: Vec<Vec<(Subresources, SyncState, SyncState)>> = Vec::new();
         for layer in range.base_layer..range.base_layer + range.layer_count {
             let mut runs: Vec<(Subresources, SyncState, SyncState)> = Vec::new();
             for level in range.base_level..range.base_level + range.level_count {
                 let index = (layer * self.levels + level) as usize;
-                let Some((src, dst)) = step(&mut self.states[index], next, writes) else { continue };
+                let Some((src, dst)) = step(&mut self.states[index], next, writes) else {
+                    continue;
+                };
                 match runs.last_mut() {
-                    Some((sub, s, d)) if *s == src && *d == dst && sub.base_level + sub.level_count == level => {
+                    Some((sub, s, d))
+                        if *s == src && *d == dst && sub.base_level + sub.level_count == level =>
+                    {
                         sub.level_count += 1;
                     }
                     _ => runs.push((
-                        Subresources { base_level: level, level_count: 1, base_layer: layer, layer_count: 1 },
+                        Subresources {
+                            base_level: level,
+                            level_count: 1,
+                            base_layer: layer,
+                            layer_count: 1,
+                        },
                         src,
                         dst,
                     )),
@@ -69,16 +98,18 @@ impl SubresourceTracker {
         // Merge a layer into the previous one when their runs are identical but for the layer.
         let mut merged: Vec<Vec<(Subresources, SyncState, SyncState)>> = Vec::new();
         for runs in per_layer {
-            let same = merged.last().is_some_and(|prev: &Vec<(Subresources, SyncState, SyncState)>| {
-                prev.len() == runs.len()
-                    && prev.iter().zip(&runs).all(|(a, b)| {
-                        a.1 == b.1
-                            && a.2 == b.2
-                            && a.0.base_level == b.0.base_level
-                            && a.0.level_count == b.0.level_count
-                            && a.0.base_layer + a.0.layer_count == b.0.base_layer
-                    })
-            });
+            let same = merged
+                .last()
+                .is_some_and(|prev: &Vec<(Subresources, SyncState, SyncState)>| {
+                    prev.len() == runs.len()
+                        && prev.iter().zip(&runs).all(|(a, b)| {
+                            a.1 == b.1
+                                && a.2 == b.2
+                                && a.0.base_level == b.0.base_level
+                                && a.0.level_count == b.0.level_count
+                                && a.0.base_layer + a.0.layer_count == b.0.base_layer
+                        })
+                });
             if same {
                 for run in merged.last_mut().unwrap() {
                     run.0.layer_count += 1;
@@ -107,11 +138,21 @@ fn step(state: &mut SubState, next: SyncState, writes: bool) -> Option<(SyncStat
         None
     };
     if writes {
-        *state = SubState { layout: next, write: next.write_part(), reads: SyncState::UNDEFINED, visible: SyncState::UNDEFINED };
+        *state = SubState {
+            layout: next,
+            write: next.write_part(),
+            reads: SyncState::UNDEFINED,
+            visible: SyncState::UNDEFINED,
+        };
     } else if layout_change {
         // The transition is itself a write, visible to `next` already; later readers in
         // other stages chain on `next`'s stages.
-        *state = SubState { layout: next, write: next.execution_only(), reads: next, visible: next };
+        *state = SubState {
+            layout: next,
+            write: next.execution_only(),
+            reads: next,
+            visible: next,
+        };
     } else {
         state.reads = state.reads.union(next);
         if barrier.is_some() {
@@ -139,7 +180,10 @@ mod tests {
         assert_eq!(first, vec![(one(), SyncState::UNDEFINED, colour)]);
         let second = t.access(one(), sampled, false);
         assert_eq!(second, vec![(one(), colour.write_part(), sampled)]);
-        assert!(t.access(one(), sampled, false).is_empty(), "sample after sample needs no barrier");
+        assert!(
+            t.access(one(), sampled, false).is_empty(),
+            "sample after sample needs no barrier"
+        );
     }
 
     #[test]
@@ -150,7 +194,10 @@ mod tests {
         let compute_read = Access::StorageRead(ShaderStage::Compute).state();
         assert_eq!(t.access(one(), compute_read, false).len(), 1);
         let vertex_read = Access::StorageRead(ShaderStage::Vertex).state();
-        assert_eq!(t.access(one(), vertex_read, false), vec![(one(), storage.write_part(), vertex_read)]);
+        assert_eq!(
+            t.access(one(), vertex_read, false),
+            vec![(one(), storage.write_part(), vertex_read)]
+        );
         assert!(t.access(one(), compute_read, false).is_empty());
     }
 

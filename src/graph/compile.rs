@@ -7,8 +7,8 @@ use super::barriers::SubresourceTracker;
 use super::error::GraphError;
 use super::{AccessDecl, FrameGraph, Handle, ImageSize, QueueType, ResourceKind};
 use crate::gpu::{
-    Access, BufferUsage, ClearValue, Format, FormatFeatures, GpuContext, ImageUsage, LoadOp, ShaderStage, StoreOp,
-    Subresources, SyncState,
+    Access, BufferUsage, ClearValue, Format, FormatFeatures, GpuContext, ImageUsage, LoadOp, ShaderStage,
+    StoreOp, Subresources, SyncState,
 };
 
 /// The format support compile checks accesses against.
@@ -20,13 +20,20 @@ pub struct DeviceFormats {
 impl DeviceFormats {
     /// What `ctx`'s device supports, for every [`Format`].
     pub fn query(ctx: &GpuContext) -> Self {
-        let all = [Format::Rgba8Unorm, Format::Rgba8Srgb, Format::Rgba16Float, Format::DepthStencil];
+        let all = [
+            Format::Rgba8Unorm,
+            Format::Rgba8Srgb,
+            Format::Rgba16Float,
+            Format::DepthStencil,
+        ];
         Self::from_table(all.into_iter().map(|f| (f, ctx.format_features(f))))
     }
 
     /// A given table (formats not listed support nothing).
     pub fn from_table(table: impl IntoIterator<Item = (Format, FormatFeatures)>) -> Self {
-        Self { features: table.into_iter().collect() }
+        Self {
+            features: table.into_iter().collect(),
+        }
     }
 
     fn get(&self, format: Format) -> FormatFeatures {
@@ -182,7 +189,16 @@ impl FrameGraph<'_> {
         let (image_usage, buffer_usage) = self.usage(&live);
         let extents = self.extents();
         let (passes, final_barriers, last_use) = self.plan_passes(&order, &live, &writers, &readers);
-        Ok(CompiledGraph { passes, culled, final_barriers, lifetimes, image_usage, buffer_usage, extents, last_use })
+        Ok(CompiledGraph {
+            passes,
+            culled,
+            final_barriers,
+            lifetimes,
+            image_usage,
+            buffer_usage,
+            extents,
+            last_use,
+        })
     }
 
     /// Checks every access; returns the writer of each version.
@@ -193,9 +209,15 @@ impl FrameGraph<'_> {
                 self.check_access(p, decl, formats)?;
                 if let Some(produced) = decl.writes {
                     let resource = &self.resources[decl.handle.resource];
-                    let expected = Handle { resource: decl.handle.resource, version: decl.handle.version + 1 };
+                    let expected = Handle {
+                        resource: decl.handle.resource,
+                        version: decl.handle.version + 1,
+                    };
                     if produced != expected.version {
-                        let other = writers.get(&expected).map(|&(w, _)| self.passes[w].name.clone()).unwrap_or_default();
+                        let other = writers
+                            .get(&expected)
+                            .map(|&(w, _)| self.passes[w].name.clone())
+                            .unwrap_or_default();
                         return Err(GraphError::StaleWrite {
                             pass: pass.name.clone(),
                             other,
@@ -203,7 +225,13 @@ impl FrameGraph<'_> {
                             from: decl.handle.version,
                         });
                     }
-                    writers.insert(Handle { resource: decl.handle.resource, version: produced }, (p, i));
+                    writers.insert(
+                        Handle {
+                            resource: decl.handle.resource,
+                            version: produced,
+                        },
+                        (p, i),
+                    );
                 }
             }
             self.check_conflicts(p)?;
@@ -247,29 +275,44 @@ impl FrameGraph<'_> {
             return Err(fail("a buffer has no mip levels or layers".into()));
         }
         if access.is_write() && decl.writes.is_none() {
-            return Err(fail("a writing access must be declared with write, write_range or clear".into()));
+            return Err(fail(
+                "a writing access must be declared with write, write_range or clear".into(),
+            ));
         }
         if !access.is_write() && decl.writes.is_some() {
             return Err(fail("a read-only access cannot produce a new version".into()));
         }
         let stage_ok = match (pass.queue, access) {
             (QueueType::Graphics, _) => true,
-            (QueueType::Compute, Access::ColourAttachment | Access::DepthStencilRead | Access::DepthStencilWrite) => false,
+            (
+                QueueType::Compute,
+                Access::ColourAttachment | Access::DepthStencilRead | Access::DepthStencilWrite,
+            ) => false,
             (QueueType::Compute, Access::VertexBuffer | Access::IndexBuffer) => false,
             (
                 QueueType::Compute,
-                Access::SampledRead(s) | Access::StorageRead(s) | Access::StorageWrite(s) | Access::UniformBuffer(s),
+                Access::SampledRead(s)
+                | Access::StorageRead(s)
+                | Access::StorageWrite(s)
+                | Access::UniformBuffer(s),
             ) => s == ShaderStage::Compute,
             (QueueType::Compute, _) => true,
-            (QueueType::Transfer, a) => matches!(a, Access::TransferSrc | Access::TransferDst | Access::HostRead),
+            (QueueType::Transfer, a) => {
+                matches!(a, Access::TransferSrc | Access::TransferDst | Access::HostRead)
+            }
         };
         if !stage_ok {
             return Err(fail(format!("a {:?} pass cannot do that", pass.queue)));
         }
-        let Some(format) = format_of(&resource.kind) else { return Ok(()) };
+        let Some(format) = format_of(&resource.kind) else {
+            return Ok(());
+        };
         if let ResourceKind::TransientImage(desc) = &resource.kind {
             if desc.samples != 1 {
-                return Err(fail(format!("{} samples requested; multisampled transients are not supported", desc.samples)));
+                return Err(fail(format!(
+                    "{} samples requested; multisampled transients are not supported",
+                    desc.samples
+                )));
             }
         }
         let (levels, layers) = shape(&resource.kind);
@@ -279,24 +322,34 @@ impl FrameGraph<'_> {
             || range.base_level + range.level_count > levels
             || range.base_layer + range.layer_count > layers
         {
-            return Err(fail(format!("range {range:?} is outside its {levels} level(s) and {layers} layer(s)")));
+            return Err(fail(format!(
+                "range {range:?} is outside its {levels} level(s) and {layers} layer(s)"
+            )));
         }
         let features = formats.get(format);
         let (supported, what) = match access {
-            Access::ColourAttachment => (!format.is_depth_stencil() && features.colour_attachment, "colour attachment"),
-            Access::DepthStencilRead | Access::DepthStencilWrite => {
-                (format.is_depth_stencil() && features.depth_stencil_attachment, "depth-stencil attachment")
-            }
+            Access::ColourAttachment => (
+                !format.is_depth_stencil() && features.colour_attachment,
+                "colour attachment",
+            ),
+            Access::DepthStencilRead | Access::DepthStencilWrite => (
+                format.is_depth_stencil() && features.depth_stencil_attachment,
+                "depth-stencil attachment",
+            ),
             Access::SampledRead(_) => (features.sampled, "sampling"),
             Access::StorageRead(_) | Access::StorageWrite(_) => (features.storage, "storage"),
             Access::TransferSrc | Access::TransferDst => (features.transfer, "transfer"),
             _ => (true, ""),
         };
         if !supported {
-            return Err(fail(format!("format {format:?} does not support {what} on this device")));
+            return Err(fail(format!(
+                "format {format:?} does not support {what} on this device"
+            )));
         }
         if access.is_attachment() && (range.level_count != 1 || range.layer_count != 1) {
-            return Err(fail("an attachment is one mip level of one layer; name it with a range".into()));
+            return Err(fail(
+                "an attachment is one mip level of one layer; name it with a range".into(),
+            ));
         }
         Ok(())
     }
@@ -317,9 +370,13 @@ impl FrameGraph<'_> {
                 let both_read = a.writes.is_none() && b.writes.is_none();
                 let storage_rw = matches!(
                     (a.access, b.access),
-                    (Access::StorageRead(_) | Access::StorageWrite(_), Access::StorageRead(_) | Access::StorageWrite(_))
+                    (
+                        Access::StorageRead(_) | Access::StorageWrite(_),
+                        Access::StorageRead(_) | Access::StorageWrite(_)
+                    )
                 ) && (a.writes.is_none() || b.writes.is_none());
-                let compatible = (both_read && (!resource.kind.is_image() || sa.same_layout(sb))) || storage_rw;
+                let compatible =
+                    (both_read && (!resource.kind.is_image() || sa.same_layout(sb))) || storage_rw;
                 if !compatible {
                     return Err(GraphError::ConflictingAccess {
                         pass: pass.name.clone(),
@@ -336,6 +393,10 @@ impl FrameGraph<'_> {
     /// Passes reachable backwards over data edges from the roots: side-effect passes and
     /// passes that write imported resources.
     fn live_passes(&self, data_edges: &BTreeSet<(usize, usize)>) -> Vec<bool> {
+        let mut producers: Vec<Vec<usize>> = vec![Vec::new(); self.passes.len()];
+        for &(from, to) in data_edges {
+            producers[to].push(from);
+        }
         let mut live = vec![false; self.passes.len()];
         let mut stack: Vec<usize> = (0..self.passes.len())
             .filter(|&p| {
@@ -351,45 +412,54 @@ impl FrameGraph<'_> {
             if std::mem::replace(&mut live[p], true) {
                 continue;
             }
-            stack.extend(data_edges.iter().filter(|&&(_, to)| to == p).map(|&(from, _)| from).filter(|&f| !live[f]));
+            stack.extend(producers[p].iter().copied().filter(|&f| !live[f]));
         }
         live
     }
 
-    /// A topological order of the live passes; ties go to declaration order.
+    /// A topological order of the live passes (Kahn's algorithm); ties go to declaration
+    /// order.
     fn order(&self, live: &[bool], edges: BTreeSet<(usize, usize)>) -> Result<Vec<usize>, GraphError> {
-        let edges: Vec<(usize, usize)> = edges.into_iter().filter(|&(a, b)| live[a] && live[b]).collect();
-        let mut indegree = vec![0usize; self.passes.len()];
-        for &(_, b) in &edges {
+        let n = self.passes.len();
+        let mut successors: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut predecessors: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut indegree = vec![0usize; n];
+        for (a, b) in edges.into_iter().filter(|&(a, b)| live[a] && live[b]) {
+            successors[a].push(b);
+            predecessors[b].push(a);
             indegree[b] += 1;
         }
-        let mut ready: BTreeSet<usize> = (0..self.passes.len()).filter(|&p| live[p] && indegree[p] == 0).collect();
+        let mut ready: BTreeSet<usize> = (0..n).filter(|&p| live[p] && indegree[p] == 0).collect();
         let mut order = Vec::new();
         while let Some(p) = ready.pop_first() {
             order.push(p);
-            for &(_, b) in edges.iter().filter(|&&(a, _)| a == p) {
+            for &b in &successors[p] {
                 indegree[b] -= 1;
                 if indegree[b] == 0 {
                     ready.insert(b);
                 }
             }
         }
-        let live_count = live.iter().filter(|&&l| l).count();
-        if order.len() == live_count {
+        if order.len() == live.iter().filter(|&&l| l).count() {
             return Ok(order);
         }
         // Walk predecessors among the unplaced passes until one repeats: that is a cycle.
-        let stuck: Vec<usize> = (0..self.passes.len()).filter(|&p| live[p] && indegree[p] > 0).collect();
-        let mut path = vec![stuck[0]];
+        let start = (0..n)
+            .find(|&p| live[p] && indegree[p] > 0)
+            .expect("some pass was not placed");
+        let mut path = vec![start];
         loop {
             let current = *path.last().unwrap();
-            let previous = edges
+            let previous = *predecessors[current]
                 .iter()
-                .find(|&&(a, b)| b == current && indegree[a] > 0)
-                .map(|&(a, _)| a)
+                .find(|&&a| indegree[a] > 0)
                 .expect("an unplaced pass has an unplaced predecessor");
             if let Some(start) = path.iter().position(|&p| p == previous) {
-                let mut cycle: Vec<String> = path[start..].iter().rev().map(|&p| self.passes[p].name.clone()).collect();
+                let mut cycle: Vec<String> = path[start..]
+                    .iter()
+                    .rev()
+                    .map(|&p| self.passes[p].name.clone())
+                    .collect();
                 cycle.push(cycle[0].clone());
                 return Err(GraphError::Cycle { passes: cycle });
             }
@@ -411,14 +481,22 @@ impl FrameGraph<'_> {
     fn usage(&self, live: &[bool]) -> (Vec<ImageUsage>, Vec<BufferUsage>) {
         let mut images = vec![ImageUsage::empty(); self.resources.len()];
         let mut buffers = vec![BufferUsage::empty(); self.resources.len()];
-        for pass in self.passes.iter().enumerate().filter(|(p, _)| live[*p]).map(|(_, pass)| pass) {
+        for pass in self
+            .passes
+            .iter()
+            .enumerate()
+            .filter(|(p, _)| live[*p])
+            .map(|(_, pass)| pass)
+        {
             for decl in &pass.accesses {
                 let r = decl.handle.resource;
                 images[r] |= match decl.access {
                     Access::SampledRead(_) => ImageUsage::SAMPLED,
                     Access::StorageRead(_) | Access::StorageWrite(_) => ImageUsage::STORAGE,
                     Access::ColourAttachment => ImageUsage::COLOUR_ATTACHMENT,
-                    Access::DepthStencilRead | Access::DepthStencilWrite => ImageUsage::DEPTH_STENCIL_ATTACHMENT,
+                    Access::DepthStencilRead | Access::DepthStencilWrite => {
+                        ImageUsage::DEPTH_STENCIL_ATTACHMENT
+                    }
                     Access::TransferSrc => ImageUsage::TRANSFER_SRC,
                     Access::TransferDst => ImageUsage::TRANSFER_DST,
                     _ => ImageUsage::empty(),
@@ -446,9 +524,10 @@ impl FrameGraph<'_> {
                 ResourceKind::TransientImage(desc) => Some(match desc.size {
                     ImageSize::Absolute(w, h) => (w, h),
                     ImageSize::Output => (w, h),
-                    ImageSize::Relative(scale) => {
-                        (((w as f32 * scale) as u32).max(1), ((h as f32 * scale) as u32).max(1))
-                    }
+                    ImageSize::Relative(scale) => (
+                        ((w as f32 * scale) as u32).max(1),
+                        ((h as f32 * scale) as u32).max(1),
+                    ),
                 }),
                 _ => None,
             })
@@ -457,7 +536,9 @@ impl FrameGraph<'_> {
 
     fn initial_state(&self, resource: usize) -> SyncState {
         match &self.resources[resource].kind {
-            ResourceKind::ImportedImage { initial, .. } | ResourceKind::ImportedBuffer { initial, .. } => *initial,
+            ResourceKind::ImportedImage { initial, .. } | ResourceKind::ImportedBuffer { initial, .. } => {
+                *initial
+            }
             _ => SyncState::UNDEFINED,
         }
     }
@@ -476,16 +557,36 @@ impl FrameGraph<'_> {
             .map(|(r, resource)| {
                 let (levels, layers) = shape(&resource.kind);
                 let initial = self.initial_state(r);
-                let initial = if resource.kind.is_image() { initial } else { initial.without_layout() };
+                let initial = if resource.kind.is_image() {
+                    initial
+                } else {
+                    initial.without_layout()
+                };
                 SubresourceTracker::new(levels, layers, initial)
             })
             .collect();
+        // Versions that a live pass modifies (writes without discarding) need their contents.
+        let mut modified: BTreeSet<Handle> = BTreeSet::new();
+        for pass in self
+            .passes
+            .iter()
+            .enumerate()
+            .filter(|(p, _)| live[*p])
+            .map(|(_, pass)| pass)
+        {
+            modified.extend(
+                pass.accesses
+                    .iter()
+                    .filter(|d| d.writes.is_some() && d.clear.is_none())
+                    .map(|d| d.handle),
+            );
+        }
         let needed_later = |version: Handle| {
             self.resources[version.resource].kind.is_imported()
-                || readers.get(&version).is_some_and(|rs| rs.iter().any(|&r| live[r]))
-                || self.passes.iter().enumerate().any(|(p, pass)| {
-                    live[p] && pass.accesses.iter().any(|d| d.handle == version && d.writes.is_some() && d.clear.is_none())
-                })
+                || readers
+                    .get(&version)
+                    .is_some_and(|rs| rs.iter().any(|&r| live[r]))
+                || modified.contains(&version)
         };
         let mut plans = Vec::with_capacity(order.len());
         for &p in order {
@@ -496,9 +597,18 @@ impl FrameGraph<'_> {
                 let r = decl.handle.resource;
                 let is_image = self.resources[r].kind.is_image();
                 let range = self.range_of(decl);
-                let state = if is_image { decl.access.state() } else { decl.access.state().without_layout() };
+                let state = if is_image {
+                    decl.access.state()
+                } else {
+                    decl.access.state().without_layout()
+                };
                 for (sub, src, dst) in trackers[r].access(range, state, decl.writes.is_some()) {
-                    barriers.push(PlannedBarrier { resource: r, src, dst, range: is_image.then_some(sub) });
+                    barriers.push(PlannedBarrier {
+                        resource: r,
+                        src,
+                        dst,
+                        range: is_image.then_some(sub),
+                    });
                 }
                 if decl.access.is_attachment() {
                     let previous_defined = writers.get(&decl.handle).is_some_and(|&(w, _)| live[w])
@@ -510,8 +620,15 @@ impl FrameGraph<'_> {
                         None if previous_defined => LoadOp::Load,
                         None => LoadOp::DontCare,
                     };
-                    let result = Handle { resource: r, version: decl.writes.unwrap_or(decl.handle.version) };
-                    let store = if needed_later(result) { StoreOp::Store } else { StoreOp::DontCare };
+                    let result = Handle {
+                        resource: r,
+                        version: decl.writes.unwrap_or(decl.handle.version),
+                    };
+                    let store = if needed_later(result) {
+                        StoreOp::Store
+                    } else {
+                        StoreOp::DontCare
+                    };
                     attachments.push(AttachmentPlan {
                         resource: r,
                         level: range.base_level,
@@ -523,23 +640,42 @@ impl FrameGraph<'_> {
                 }
             }
             attachments.sort_by_key(|a| a.depth);
-            plans.push(PassPlan { pass: p, barriers, attachments });
+            plans.push(PassPlan {
+                pass: p,
+                barriers,
+                attachments,
+            });
         }
         let last_use = trackers.iter().map(SubresourceTracker::pending).collect();
         let mut final_barriers = Vec::new();
         for (r, resource) in self.resources.iter().enumerate() {
             let final_state = match &resource.kind {
-                ResourceKind::ImportedImage { final_state: Some(s), .. }
-                | ResourceKind::ImportedBuffer { final_state: Some(s), .. } => *s,
+                ResourceKind::ImportedImage {
+                    final_state: Some(s), ..
+                }
+                | ResourceKind::ImportedBuffer {
+                    final_state: Some(s), ..
+                } => *s,
                 _ => continue,
             };
             let (levels, layers) = shape(&resource.kind);
             let is_image = resource.kind.is_image();
-            let final_state = if is_image { final_state } else { final_state.without_layout() };
-            for (sub, src, dst) in
-                trackers[r].access(Subresources::all(levels, layers), final_state, final_state.writes())
-            {
-                final_barriers.push(PlannedBarrier { resource: r, src, dst, range: is_image.then_some(sub) });
+            let final_state = if is_image {
+                final_state
+            } else {
+                final_state.without_layout()
+            };
+            for (sub, src, dst) in trackers[r].access(
+                Subresources::all(levels, layers),
+                final_state,
+                final_state.writes(),
+            ) {
+                final_barriers.push(PlannedBarrier {
+                    resource: r,
+                    src,
+                    dst,
+                    range: is_image.then_some(sub),
+                });
             }
         }
         (plans, final_barriers, last_use)

@@ -24,12 +24,17 @@ impl FrameGraph<'_> {
         } else {
             String::new()
         };
-        format!("{name}{range}:{layout} [{} -> {}]", b.src.stage_names(), b.dst.stage_names())
+        format!(
+            "{name}{range}:{layout} [{} -> {}]",
+            b.src.stage_names(),
+            b.dst.stage_names()
+        )
     }
 
     /// The graph in Graphviz dot, as `compiled` plans it (`dot -Tpng` draws it).
     pub fn to_dot(&self, compiled: &CompiledGraph) -> String {
-        let mut out = String::from("digraph frame {\n  rankdir=LR;\n  node [fontname=\"Helvetica\", fontsize=10];\n");
+        let mut out =
+            String::from("digraph frame {\n  rankdir=LR;\n  node [fontname=\"Helvetica\", fontsize=10];\n");
         out.push_str("  edge [fontname=\"Helvetica\", fontsize=9];\n");
         for (position, plan) in compiled.passes.iter().enumerate() {
             let pass = &self.passes[plan.pass];
@@ -70,14 +75,19 @@ impl FrameGraph<'_> {
                     versions.insert(a.handle);
                 }
                 if let Some(v) = a.writes {
-                    versions.insert(super::Handle { resource: a.handle.resource, version: v });
+                    versions.insert(super::Handle {
+                        resource: a.handle.resource,
+                        version: v,
+                    });
                 }
             }
         }
         for h in &versions {
             let resource = &self.resources[h.resource];
             let (shape, colour) = match resource.kind {
-                ResourceKind::ImportedImage { .. } | ResourceKind::ImportedBuffer { .. } => ("doubleoctagon", "#ffe8b3"),
+                ResourceKind::ImportedImage { .. } | ResourceKind::ImportedBuffer { .. } => {
+                    ("doubleoctagon", "#ffe8b3")
+                }
                 ResourceKind::TransientImage(_) | ResourceKind::TransientBuffer(_) => ("ellipse", "#e2f0d9"),
             };
             let _ = writeln!(
@@ -91,7 +101,11 @@ impl FrameGraph<'_> {
         }
         for (p, pass) in self.passes.iter().enumerate() {
             let culled = compiled.culled.contains(&p);
-            let style = if culled { ", style=dashed, color=gray50" } else { "" };
+            let style = if culled {
+                ", style=dashed, color=gray50"
+            } else {
+                ""
+            };
             for a in &pass.accesses {
                 let access = format!("{:?}", a.access);
                 match a.writes {
@@ -110,8 +124,16 @@ impl FrameGraph<'_> {
                                 a.handle.resource, a.handle.version
                             );
                         }
-                        let verb = if a.clear.is_some() { format!("clear + {access}") } else { access };
-                        let _ = writeln!(out, "  p{p} -> r{}v{v} [label=\"{verb}\"{style}];", a.handle.resource);
+                        let verb = if a.clear.is_some() {
+                            format!("clear + {access}")
+                        } else {
+                            access
+                        };
+                        let _ = writeln!(
+                            out,
+                            "  p{p} -> r{}v{v} [label=\"{verb}\"{style}];",
+                            a.handle.resource
+                        );
                     }
                 }
             }

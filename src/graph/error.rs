@@ -14,7 +14,9 @@ pub enum GraphError {
         version: u32,
     },
     /// Two passes write the same version (one of them wrote from an old handle).
-    #[error("pass `{pass}` writes `{resource}` from version {from}, but version {from} was already overwritten by `{other}`")]
+    #[error(
+        "pass `{pass}` writes `{resource}` from version {from}, but version {from} was already overwritten by `{other}`"
+    )]
     StaleWrite {
         /// The writing pass.
         pass: String,

@@ -127,7 +127,12 @@ impl GraphCache {
         &self.alias_plan
     }
 
-    fn realize(&mut self, ctx: &GpuContext, graph: &FrameGraph<'_>, compiled: &mut CompiledGraph) -> Result<()> {
+    fn realize(
+        &mut self,
+        ctx: &GpuContext,
+        graph: &FrameGraph<'_>,
+        compiled: &mut CompiledGraph,
+    ) -> Result<()> {
         self.transient_images.clear();
         self.transient_buffers.clear();
         self.blocks.clear();
@@ -147,21 +152,27 @@ impl GraphCache {
                 }
                 ResourceKind::TransientBuffer(d) => {
                     let usage = compiled.buffer_usage[r];
-                    self.transient_buffers[r] =
-                        Some(Buffer::new(ctx, &resource.name, d.size, usage, BufferMemory::Device)?);
+                    self.transient_buffers[r] = Some(Buffer::new(
+                        ctx,
+                        &resource.name,
+                        d.size,
+                        usage,
+                        BufferMemory::Device,
+                    )?);
                 }
                 _ => {}
             }
         }
-        let image_desc = |&(r, format, width, height, mip_levels, layers): &(usize, _, u32, u32, u32, u32)| ImageDesc {
-            name: &graph.resources[r].name,
-            width,
-            height,
-            format,
-            usage: compiled.image_usage[r],
-            mip_levels,
-            layers,
-        };
+        let image_desc =
+            |&(r, format, width, height, mip_levels, layers): &(usize, _, u32, u32, u32, u32)| ImageDesc {
+                name: &graph.resources[r].name,
+                width,
+                height,
+                format,
+                usage: compiled.image_usage[r],
+                mip_levels,
+                layers,
+            };
         let mut requests = Vec::new();
         let mut type_bits = u32::MAX;
         for d in &descs {
@@ -186,13 +197,33 @@ impl GraphCache {
                 .placements
                 .iter()
                 .filter(|p| p.1 == block)
-                .map(|p| requests.iter().find(|(r, _)| r.resource == p.0).expect("planned from requests").1)
+                .map(|p| {
+                    requests
+                        .iter()
+                        .find(|(r, _)| r.resource == p.0)
+                        .expect("planned from requests")
+                        .1
+                })
                 .collect();
-            self.blocks.push(MemoryBlock::new(ctx, &format!("graph transients {block}"), size, &fits)?);
+            self.blocks.push(MemoryBlock::new(
+                ctx,
+                &format!("graph transients {block}"),
+                size,
+                &fits,
+            )?);
         }
         for d in &descs {
-            let &(_, block, offset) = plan.placements.iter().find(|p| p.0 == d.0).expect("every request is placed");
-            self.transient_images[d.0] = Some(Image::new_in_block(ctx, &image_desc(d), &self.blocks[block], offset)?);
+            let &(_, block, offset) = plan
+                .placements
+                .iter()
+                .find(|p| p.0 == d.0)
+                .expect("every request is placed");
+            self.transient_images[d.0] = Some(Image::new_in_block(
+                ctx,
+                &image_desc(d),
+                &self.blocks[block],
+                offset,
+            )?);
         }
         let last_use = compiled.last_use.clone();
         alias::apply(compiled, &plan, &last_use);
@@ -220,16 +251,35 @@ impl FrameGraph<'_> {
                     (d.format, d.mip_levels, d.layers, d.samples).hash(&mut h);
                 }
                 ResourceKind::TransientBuffer(d) => (1u8, d.size).hash(&mut h),
-                ResourceKind::ImportedImage { image, initial, final_state } => {
-                    (2u8, image.format(), image.mip_levels(), image.layers(), initial, final_state).hash(&mut h)
-                }
-                ResourceKind::ImportedBuffer { initial, final_state, .. } => (3u8, initial, final_state).hash(&mut h),
+                ResourceKind::ImportedImage {
+                    image,
+                    initial,
+                    final_state,
+                } => (
+                    2u8,
+                    image.format(),
+                    image.mip_levels(),
+                    image.layers(),
+                    initial,
+                    final_state,
+                )
+                    .hash(&mut h),
+                ResourceKind::ImportedBuffer {
+                    initial, final_state, ..
+                } => (3u8, initial, final_state).hash(&mut h),
             }
         }
         for p in &self.passes {
             (&p.name, p.queue, p.side_effect).hash(&mut h);
             for a in &p.accesses {
-                (a.handle, a.access, a.range, a.writes, a.clear.as_ref().map(clear_bits)).hash(&mut h);
+                (
+                    a.handle,
+                    a.access,
+                    a.range,
+                    a.writes,
+                    a.clear.as_ref().map(clear_bits),
+                )
+                    .hash(&mut h);
             }
         }
         h.finish()
@@ -249,7 +299,9 @@ impl FrameGraph<'_> {
             cache.key = Some(key);
             cache.compiles += 1;
         }
-        let FrameGraph { resources, passes, .. } = self;
+        let FrameGraph {
+            resources, passes, ..
+        } = self;
         let compiled = cache.compiled.as_ref().expect("compiled above");
         let images: Vec<Option<&Image>> = resources
             .iter()
@@ -292,12 +344,21 @@ impl FrameGraph<'_> {
                         store: a.store,
                         read_only: a.read_only,
                     };
-                    let colour: Vec<_> = plan.attachments.iter().filter(|a| !a.depth).map(attachment).collect();
+                    let colour: Vec<_> = plan
+                        .attachments
+                        .iter()
+                        .filter(|a| !a.depth)
+                        .map(attachment)
+                        .collect();
                     let depth = plan.attachments.iter().find(|a| a.depth).map(attachment);
                     rec.begin_rendering_with(&colour, depth);
                 }
                 if let Some(record) = records[plan.pass].take() {
-                    let mut pass = PassContext { rec: &mut *rec, images: &images, buffers: &buffers };
+                    let mut pass = PassContext {
+                        rec: &mut *rec,
+                        images: &images,
+                        buffers: &buffers,
+                    };
                     record(&mut pass)?;
                 }
                 if rendering {
@@ -315,7 +376,9 @@ impl FrameGraph<'_> {
         let gpu_times = match timestamps {
             Some(pool) => {
                 let ns = pool.read_ns(2 * compiled.passes.len() as u32)?;
-                ns.chunks(2).map(|t| Some(Duration::from_nanos((t[1] - t[0]).max(0.0) as u64))).collect()
+                ns.chunks(2)
+                    .map(|t| Some(Duration::from_nanos((t[1] - t[0]).max(0.0) as u64)))
+                    .collect()
             }
             None => vec![None; compiled.passes.len()],
         };
@@ -324,7 +387,10 @@ impl FrameGraph<'_> {
                 .passes
                 .iter()
                 .zip(gpu_times)
-                .map(|(plan, gpu)| PassTiming { name: names[plan.pass].clone(), gpu })
+                .map(|(plan, gpu)| PassTiming {
+                    name: names[plan.pass].clone(),
+                    gpu,
+                })
                 .collect(),
             culled: compiled.culled.iter().map(|&p| names[p].clone()).collect(),
             recompiled,
@@ -346,13 +412,28 @@ fn record_barriers(
         .iter()
         .filter_map(|b| {
             let range = b.range?;
-            Some((images[b.resource]?, ImageBarrier { src: b.src, dst: b.dst, range }))
+            Some((
+                images[b.resource]?,
+                ImageBarrier {
+                    src: b.src,
+                    dst: b.dst,
+                    range,
+                },
+            ))
         })
         .collect();
     let buffer_barriers: Vec<(&Buffer, BufferBarrier)> = barriers
         .iter()
         .filter(|b| b.range.is_none())
-        .filter_map(|b| Some((buffers[b.resource]?, BufferBarrier { src: b.src, dst: b.dst })))
+        .filter_map(|b| {
+            Some((
+                buffers[b.resource]?,
+                BufferBarrier {
+                    src: b.src,
+                    dst: b.dst,
+                },
+            ))
+        })
         .collect();
     rec.barriers(&image_barriers, &buffer_barriers);
 }

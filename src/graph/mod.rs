@@ -134,12 +134,21 @@ pub struct TransientImageDesc {
 impl TransientImageDesc {
     /// One level, one layer, one sample.
     pub fn new(size: ImageSize, format: Format) -> Self {
-        Self { size, format, mip_levels: 1, layers: 1, samples: 1 }
+        Self {
+            size,
+            format,
+            mip_levels: 1,
+            layers: 1,
+            samples: 1,
+        }
     }
 
     /// The same with `levels` mip levels.
     pub fn with_mips(self, levels: u32) -> Self {
-        Self { mip_levels: levels, ..self }
+        Self {
+            mip_levels: levels,
+            ..self
+        }
     }
 }
 
@@ -153,8 +162,16 @@ pub struct TransientBufferDesc {
 pub(crate) enum ResourceKind<'a> {
     TransientImage(TransientImageDesc),
     TransientBuffer(TransientBufferDesc),
-    ImportedImage { image: &'a Image, initial: SyncState, final_state: Option<SyncState> },
-    ImportedBuffer { buffer: &'a Buffer, initial: SyncState, final_state: Option<SyncState> },
+    ImportedImage {
+        image: &'a Image,
+        initial: SyncState,
+        final_state: Option<SyncState>,
+    },
+    ImportedBuffer {
+        buffer: &'a Buffer,
+        initial: SyncState,
+        final_state: Option<SyncState>,
+    },
 }
 
 impl ResourceKind<'_> {
@@ -212,7 +229,10 @@ impl fmt::Debug for FrameGraph<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("FrameGraph")
             .field("output", &self.output)
-            .field("resources", &self.resources.iter().map(|r| &r.name).collect::<Vec<_>>())
+            .field(
+                "resources",
+                &self.resources.iter().map(|r| &r.name).collect::<Vec<_>>(),
+            )
             .field("passes", &self.passes.iter().map(|p| &p.name).collect::<Vec<_>>())
             .finish()
     }
@@ -222,12 +242,23 @@ impl<'a> FrameGraph<'a> {
     /// An empty graph whose output (for [`ImageSize::Output`] and `Relative`) is
     /// `width`×`height`.
     pub fn new(width: u32, height: u32) -> Self {
-        Self { output: (width, height), resources: Vec::new(), passes: Vec::new() }
+        Self {
+            output: (width, height),
+            resources: Vec::new(),
+            passes: Vec::new(),
+        }
     }
 
     fn add_resource(&mut self, name: &str, kind: ResourceKind<'a>) -> Handle {
-        self.resources.push(ResourceNode { name: name.to_string(), kind, latest: 0 });
-        Handle { resource: self.resources.len() - 1, version: 0 }
+        self.resources.push(ResourceNode {
+            name: name.to_string(),
+            kind,
+            latest: 0,
+        });
+        Handle {
+            resource: self.resources.len() - 1,
+            version: 0,
+        }
     }
 
     /// Declares a transient image: it exists from its first to its last use in this frame.
@@ -250,7 +281,14 @@ impl<'a> FrameGraph<'a> {
         initial: SyncState,
         final_state: Option<SyncState>,
     ) -> Handle {
-        self.add_resource(name, ResourceKind::ImportedImage { image, initial, final_state })
+        self.add_resource(
+            name,
+            ResourceKind::ImportedImage {
+                image,
+                initial,
+                final_state,
+            },
+        )
     }
 
     /// Brings in a buffer that lives outside the graph (see [`import_image`](Self::import_image)).
@@ -261,7 +299,14 @@ impl<'a> FrameGraph<'a> {
         initial: SyncState,
         final_state: Option<SyncState>,
     ) -> Handle {
-        self.add_resource(name, ResourceKind::ImportedBuffer { buffer, initial, final_state })
+        self.add_resource(
+            name,
+            ResourceKind::ImportedBuffer {
+                buffer,
+                initial,
+                final_state,
+            },
+        )
     }
 
     /// Declares a pass. Passes run in an order the graph derives from their accesses; among
@@ -284,7 +329,11 @@ impl<'a> FrameGraph<'a> {
 
     /// Sets the closure that records the pass's commands. Attachments are already bound
     /// (rendering has begun) and barriers recorded when it runs.
-    pub fn set_record(&mut self, pass: PassId, record: impl FnOnce(&mut PassContext<'_, '_>) -> Result<()> + 'a) {
+    pub fn set_record(
+        &mut self,
+        pass: PassId,
+        record: impl FnOnce(&mut PassContext<'_, '_>) -> Result<()> + 'a,
+    ) {
         self.passes[pass.0].record = Some(Box::new(record));
     }
 
@@ -306,7 +355,13 @@ impl<'a> FrameGraph<'a> {
 
     /// Declares that `pass` writes `range` of `handle`; the other subresources keep their
     /// contents.
-    pub fn write_range(&mut self, pass: PassId, handle: Handle, access: Access, range: Subresources) -> Handle {
+    pub fn write_range(
+        &mut self,
+        pass: PassId,
+        handle: Handle,
+        access: Access,
+        range: Subresources,
+    ) -> Handle {
         self.declare_write(pass, handle, access, Some(range), None)
     }
 
@@ -328,7 +383,10 @@ impl<'a> FrameGraph<'a> {
         resource.latest += 1;
         let produced = resource.latest;
         self.declare(pass, handle, access, range, Some(produced), clear);
-        Handle { resource: handle.resource, version: produced }
+        Handle {
+            resource: handle.resource,
+            version: produced,
+        }
     }
 
     fn declare(
@@ -340,7 +398,13 @@ impl<'a> FrameGraph<'a> {
         writes: Option<u32>,
         clear: Option<ClearValue>,
     ) {
-        self.passes[pass.0].accesses.push(AccessDecl { handle, access, range, writes, clear });
+        self.passes[pass.0].accesses.push(AccessDecl {
+            handle,
+            access,
+            range,
+            writes,
+            clear,
+        });
     }
 
     /// Name of a resource.
@@ -353,3 +417,6 @@ impl<'a> FrameGraph<'a> {
         &self.passes[pass.0].name
     }
 }
+
+#[cfg(test)]
+mod tests;

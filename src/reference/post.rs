@@ -22,7 +22,11 @@ pub fn invert(image: &RgbaImage) -> RgbaImage {
 fn map(image: &RgbaImage, f: impl Fn(Vec3) -> Vec3) -> RgbaImage {
     let mut out = image.clone();
     for p in out.pixels_mut() {
-        let rgb = f(Vec3::new(unorm8_to_f32(p[0]), unorm8_to_f32(p[1]), unorm8_to_f32(p[2])));
+        let rgb = f(Vec3::new(
+            unorm8_to_f32(p[0]),
+            unorm8_to_f32(p[1]),
+            unorm8_to_f32(p[2]),
+        ));
         p.0 = [unorm8(rgb.x), unorm8(rgb.y), unorm8(rgb.z), p[3]];
     }
     out
@@ -35,7 +39,14 @@ mod tests {
     #[test]
     fn grayscale_of_primaries_and_white() {
         let image = RgbaImage::from_fn(4, 1, |x, _| {
-            image::Rgba([[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255, 255, 255, 7]][x as usize])
+            image::Rgba(
+                [
+                    [255, 0, 0, 255],
+                    [0, 255, 0, 255],
+                    [0, 0, 255, 255],
+                    [255, 255, 255, 7],
+                ][x as usize],
+            )
         });
         let grey: Vec<u8> = grayscale(&image).pixels().map(|p| p[0]).collect();
         assert_eq!(grey, vec![76, 150, 29, 255]);
@@ -44,7 +55,9 @@ mod tests {
 
     #[test]
     fn invert_twice_is_identity() {
-        let image = RgbaImage::from_fn(16, 16, |x, y| image::Rgba([(x * 16) as u8, (y * 16) as u8, 77, 200]));
+        let image = RgbaImage::from_fn(16, 16, |x, y| {
+            image::Rgba([(x * 16) as u8, (y * 16) as u8, 77, 200])
+        });
         assert_eq!(invert(&invert(&image)), image);
     }
 }

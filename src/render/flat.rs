@@ -6,8 +6,8 @@ use super::uniforms::vec3_bytes;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, Buffer, BufferUsage, ClearValue, DepthTest, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
-    SyncState, VertexAttribute, VertexFormat,
+    Access, Buffer, BufferUsage, ClearValue, DepthTest, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
 use crate::reference::colour::unorm8_to_f32;
@@ -31,7 +31,11 @@ impl FlatRenderer {
                     vertex: &shaders::FLAT_VERT,
                     fragment: &shaders::FLAT_FRAG,
                     vertex_stride: 12,
-                    attributes: &[VertexAttribute { location: 0, format: VertexFormat::Float3, offset: 0 }],
+                    attributes: &[VertexAttribute {
+                        location: 0,
+                        format: VertexFormat::Float3,
+                        offset: 0,
+                    }],
                     bindings: &[],
                     push_constant_size: 16,
                     colour_format: Format::Rgba8Unorm,
@@ -40,7 +44,10 @@ impl FlatRenderer {
                 },
             )
         };
-        Ok(Self { depth_tested: pipeline(Some(DepthTest { write: true }))?, untested: pipeline(None)? })
+        Ok(Self {
+            depth_tested: pipeline(Some(DepthTest { write: true }))?,
+            untested: pipeline(None)?,
+        })
     }
 
     /// Clears `target` to `clear`, draws `triangles` in order (with a transient depth buffer
@@ -59,16 +66,32 @@ impl FlatRenderer {
             &vec3_bytes(triangles.iter().flat_map(|t| t.positions)),
             BufferUsage::VERTEX,
         )?;
-        let pipeline = if depth_test { &self.depth_tested } else { &self.untested };
+        let pipeline = if depth_test {
+            &self.depth_tested
+        } else {
+            &self.untested
+        };
         let mut graph = FrameGraph::new(target.width(), target.height());
         let colour = target.import_colour(&mut graph);
         let vertex_input = graph.import_buffer("flat triangles", &vertices, SyncState::UNDEFINED, None);
         let pass = graph.add_pass("flat triangles", QueueType::Graphics);
-        let colour =
-            graph.clear(pass, colour, Access::ColourAttachment, ClearValue::Colour(clear.map(unorm8_to_f32)));
+        let colour = graph.clear(
+            pass,
+            colour,
+            Access::ColourAttachment,
+            ClearValue::Colour(clear.map(unorm8_to_f32)),
+        );
         if depth_test {
-            let depth = graph.create_image("depth", TransientImageDesc::new(ImageSize::Output, Format::DepthStencil));
-            graph.clear(pass, depth, Access::DepthStencilWrite, ClearValue::DepthStencil(1.0, 0));
+            let depth = graph.create_image(
+                "depth",
+                TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
+            );
+            graph.clear(
+                pass,
+                depth,
+                Access::DepthStencilWrite,
+                ClearValue::DepthStencil(1.0, 0),
+            );
         }
         graph.read(pass, vertex_input, Access::VertexBuffer);
         graph.set_record(pass, move |pass| {
@@ -77,7 +100,11 @@ impl FlatRenderer {
             rec.bind_pipeline(pipeline);
             rec.bind_vertex_buffer(vertices);
             for (i, triangle) in triangles.iter().enumerate() {
-                let colour: Vec<u8> = triangle.colour.iter().flat_map(|&c| unorm8_to_f32(c).to_ne_bytes()).collect();
+                let colour: Vec<u8> = triangle
+                    .colour
+                    .iter()
+                    .flat_map(|&c| unorm8_to_f32(c).to_ne_bytes())
+                    .collect();
                 rec.push_constants(pipeline, &colour);
                 rec.draw_range(3, 3 * i as u32);
             }

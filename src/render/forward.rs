@@ -13,9 +13,9 @@ use super::uniforms::{DrawPushConstants, FrameUniforms, f32_bytes, u32_bytes};
 use crate::error::{Error, Result};
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
-    Access, BindingKind, Buffer, BufferMemory, BufferUsage, ClearValue, DepthTest, Descriptor, DescriptorSet, Format,
-    GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, SamplerDesc, ShaderStage, SyncState,
-    VertexAttribute, VertexFormat,
+    Access, BindingKind, Buffer, BufferMemory, BufferUsage, ClearValue, DepthTest, Descriptor, DescriptorSet,
+    Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, SamplerDesc, ShaderStage,
+    SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::scene::{Material, Scene};
@@ -104,10 +104,19 @@ impl SceneRenderer {
             .enumerate()
             .map(|(i, mesh)| {
                 let vertex_bytes = f32_bytes(mesh.vertices.iter().flat_map(|v| {
-                    v.position.to_array().into_iter().chain(v.normal.to_array()).chain(v.uv.to_array())
+                    v.position
+                        .to_array()
+                        .into_iter()
+                        .chain(v.normal.to_array())
+                        .chain(v.uv.to_array())
                 }));
                 Ok(GpuMesh {
-                    vertices: Buffer::with_data(ctx, &format!("mesh {i} vertices"), &vertex_bytes, BufferUsage::VERTEX)?,
+                    vertices: Buffer::with_data(
+                        ctx,
+                        &format!("mesh {i} vertices"),
+                        &vertex_bytes,
+                        BufferUsage::VERTEX,
+                    )?,
                     indices: Buffer::with_data(
                         ctx,
                         &format!("mesh {i} indices"),
@@ -118,15 +127,30 @@ impl SceneRenderer {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let (textures, mip_sources): (Vec<Image>, Vec<MipSource>) =
-            scene.textures.iter().map(|t| upload_texture(ctx, t)).collect::<Result<Vec<_>>>()?.into_iter().unzip();
+        let (textures, mip_sources): (Vec<Image>, Vec<MipSource>) = scene
+            .textures
+            .iter()
+            .map(|t| upload_texture(ctx, t))
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .unzip();
         // Trilinear, anisotropic where the device supports it (gated inside `Sampler::new`).
         let sampler = Sampler::new(
             ctx,
-            &SamplerDesc { linear: true, linear_mips: true, repeat: true, max_anisotropy: Some(16.0) },
+            &SamplerDesc {
+                linear: true,
+                linear_mips: true,
+                repeat: true,
+                max_anisotropy: Some(16.0),
+            },
         )?;
-        let frame_uniforms =
-            Buffer::new(ctx, "frame uniforms", FrameUniforms::SIZE, BufferUsage::UNIFORM, BufferMemory::Upload)?;
+        let frame_uniforms = Buffer::new(
+            ctx,
+            "frame uniforms",
+            FrameUniforms::SIZE,
+            BufferUsage::UNIFORM,
+            BufferMemory::Upload,
+        )?;
 
         let mut pipelines = HashMap::new();
         for material in &scene.materials {
@@ -215,7 +239,9 @@ impl SceneRenderer {
     fn check_scene(&self, scene: &Scene) -> Result<()> {
         validate(scene)?;
         if scene.meshes.len() != self.meshes.len() || scene.materials.len() != self.material_sets.len() {
-            return Err(Error::InvalidScene("the scene's meshes or materials changed since upload".into()));
+            return Err(Error::InvalidScene(
+                "the scene's meshes or materials changed since upload".into(),
+            ));
         }
         Ok(())
     }
@@ -245,8 +271,12 @@ impl SceneRenderer {
         let mut graph = FrameGraph::new(target.width(), target.height());
         let sampled = Access::SampledRead(ShaderStage::Fragment).state();
         let output = target.import_colour(&mut graph);
-        let depth = graph.create_image("depth", TransientImageDesc::new(ImageSize::Output, Format::DepthStencil));
-        let uniforms = graph.import_buffer("frame uniforms", &self.frame_uniforms, SyncState::UNDEFINED, None);
+        let depth = graph.create_image(
+            "depth",
+            TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
+        );
+        let uniforms =
+            graph.import_buffer("frame uniforms", &self.frame_uniforms, SyncState::UNDEFINED, None);
         let textures: Vec<Handle> = self
             .textures
             .iter()
@@ -258,8 +288,18 @@ impl SceneRenderer {
             .iter()
             .enumerate()
             .map(|(i, m)| {
-                let v = graph.import_buffer(&format!("mesh {i} vertices"), &m.vertices, SyncState::UNDEFINED, None);
-                let ix = graph.import_buffer(&format!("mesh {i} indices"), &m.indices, SyncState::UNDEFINED, None);
+                let v = graph.import_buffer(
+                    &format!("mesh {i} vertices"),
+                    &m.vertices,
+                    SyncState::UNDEFINED,
+                    None,
+                );
+                let ix = graph.import_buffer(
+                    &format!("mesh {i} indices"),
+                    &m.indices,
+                    SyncState::UNDEFINED,
+                    None,
+                );
                 (v, ix)
             })
             .collect();
@@ -267,12 +307,24 @@ impl SceneRenderer {
         let scene_colour = if post.is_empty() {
             output
         } else {
-            graph.create_image("scene colour", TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm))
+            graph.create_image(
+                "scene colour",
+                TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm),
+            )
         };
         let forward = graph.add_pass("forward", QueueType::Graphics);
-        let mut colour =
-            graph.clear(forward, scene_colour, Access::ColourAttachment, ClearValue::Colour(scene.background));
-        graph.clear(forward, depth, Access::DepthStencilWrite, ClearValue::DepthStencil(1.0, 0));
+        let mut colour = graph.clear(
+            forward,
+            scene_colour,
+            Access::ColourAttachment,
+            ClearValue::Colour(scene.background),
+        );
+        graph.clear(
+            forward,
+            depth,
+            Access::DepthStencilWrite,
+            ClearValue::DepthStencil(1.0, 0),
+        );
         graph.read(forward, uniforms, Access::UniformBuffer(ShaderStage::Vertex));
         for &texture in &textures {
             graph.read(forward, texture, Access::SampledRead(ShaderStage::Fragment));
@@ -289,7 +341,10 @@ impl SceneRenderer {
                 let mesh = &self.meshes[object.mesh];
                 rec.bind_pipeline(pipeline);
                 rec.bind_descriptor_set(pipeline, &self.material_sets[object.material]);
-                let draw = DrawPushConstants { model: object.transform, base_colour: material.base_colour };
+                let draw = DrawPushConstants {
+                    model: object.transform,
+                    base_colour: material.base_colour,
+                };
                 rec.push_constants(pipeline, &draw.to_bytes());
                 rec.bind_vertex_buffer(&mesh.vertices);
                 rec.bind_index_buffer(&mesh.indices);
@@ -307,7 +362,9 @@ impl SceneRenderer {
                     TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm),
                 )
             };
-            colour = self.post.add_pass(ctx, &mut graph, effect, colour, destination, keep);
+            colour = self
+                .post
+                .add_pass(ctx, &mut graph, effect, colour, destination, keep);
         }
 
         target.add_readback_pass(&mut graph, colour);

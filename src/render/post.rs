@@ -6,8 +6,8 @@ use std::cell::RefCell;
 use crate::error::Result;
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
-    Access, BindingKind, Descriptor, DescriptorSet, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
-    Sampler, SamplerDesc, ShaderStage,
+    Access, BindingKind, Descriptor, DescriptorSet, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, Sampler, SamplerDesc, ShaderStage,
 };
 use crate::graph::{FrameGraph, Handle, QueueType};
 
@@ -66,9 +66,18 @@ impl PostPipelines {
         };
         let sampler = Sampler::new(
             ctx,
-            &SamplerDesc { linear: false, linear_mips: false, repeat: false, max_anisotropy: None },
+            &SamplerDesc {
+                linear: false,
+                linear_mips: false,
+                repeat: false,
+                max_anisotropy: None,
+            },
         )?;
-        Ok(Self { grayscale: pipeline(PostEffect::Grayscale)?, invert: pipeline(PostEffect::Invert)?, sampler })
+        Ok(Self {
+            grayscale: pipeline(PostEffect::Grayscale)?,
+            invert: pipeline(PostEffect::Invert)?,
+            sampler,
+        })
     }
 
     fn pipeline(&self, effect: PostEffect) -> &GraphicsPipeline {
@@ -95,7 +104,11 @@ impl PostPipelines {
         let written = graph.write(pass, destination, Access::ColourAttachment);
         let pipeline = self.pipeline(effect);
         graph.set_record(pass, move |pass| {
-            let set = DescriptorSet::new(ctx, pipeline, &[Descriptor::Texture(pass.image(source), &self.sampler)])?;
+            let set = DescriptorSet::new(
+                ctx,
+                pipeline,
+                &[Descriptor::Texture(pass.image(source), &self.sampler)],
+            )?;
             let rec = pass.recorder();
             rec.bind_pipeline(pipeline);
             rec.bind_descriptor_set(pipeline, &set);

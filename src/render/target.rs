@@ -51,7 +51,12 @@ impl OffscreenTarget {
     /// readback buffer, which ends the frame ready for the host to read.
     pub fn add_readback_pass<'a>(&'a self, graph: &mut FrameGraph<'a>, colour: Handle) {
         let buffer = self.readback.buffer();
-        let readback = graph.import_buffer("readback", buffer, SyncState::UNDEFINED, Some(Access::HostRead.state()));
+        let readback = graph.import_buffer(
+            "readback",
+            buffer,
+            SyncState::UNDEFINED,
+            Some(Access::HostRead.state()),
+        );
         let copy = graph.add_pass("readback", QueueType::Transfer);
         graph.read(copy, colour, Access::TransferSrc);
         graph.write(copy, readback, Access::TransferDst);

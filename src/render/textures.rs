@@ -3,7 +3,8 @@
 
 use crate::error::Result;
 use crate::gpu::{
-    Access, Buffer, BufferUsage, Format, GpuContext, Image, ImageDesc, ImageUsage, ShaderStage, Subresources, SyncState,
+    Access, Buffer, BufferUsage, Format, GpuContext, Image, ImageDesc, ImageUsage, ShaderStage, Subresources,
+    SyncState,
 };
 use crate::graph::{FrameGraph, GraphCache, Handle, QueueType};
 use crate::reference::mip::mip_chain;
@@ -45,7 +46,11 @@ pub fn add_mip_chain_passes(graph: &mut FrameGraph<'_>, image: Handle, levels: u
 pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, MipSource)> {
     let (width, height) = texture.image.dimensions();
     let levels = full_mip_levels(width, height);
-    let source = if ctx.capabilities().rgba8_linear_blit { MipSource::GpuBlit } else { MipSource::CpuBoxFilter };
+    let source = if ctx.capabilities().rgba8_linear_blit {
+        MipSource::GpuBlit
+    } else {
+        MipSource::CpuBoxFilter
+    };
     let image = Image::new(
         ctx,
         &ImageDesc {
@@ -61,7 +66,10 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
     // Level 0 only for blits; the whole chain when the CPU builds it.
     let uploaded: Vec<Vec<u8>> = match source {
         MipSource::GpuBlit => vec![texture.image.as_raw().clone()],
-        MipSource::CpuBoxFilter => mip_chain(&texture.image).into_iter().map(|l| l.into_raw()).collect(),
+        MipSource::CpuBoxFilter => mip_chain(&texture.image)
+            .into_iter()
+            .map(|l| l.into_raw())
+            .collect(),
     };
     let mut offsets = Vec::new();
     let mut bytes = Vec::new();
@@ -69,7 +77,12 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
         offsets.push(bytes.len() as u64);
         bytes.extend_from_slice(level);
     }
-    let staging = Buffer::with_data(ctx, &format!("{} staging", texture.name), &bytes, BufferUsage::TRANSFER_SRC)?;
+    let staging = Buffer::with_data(
+        ctx,
+        &format!("{} staging", texture.name),
+        &bytes,
+        BufferUsage::TRANSFER_SRC,
+    )?;
 
     let mut graph = FrameGraph::new(width, height);
     let sampled = Access::SampledRead(ShaderStage::Fragment).state();
@@ -82,12 +95,18 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
         upload,
         target,
         Access::TransferDst,
-        Subresources { base_level: 0, level_count: copied_levels, base_layer: 0, layer_count: 1 },
+        Subresources {
+            base_level: 0,
+            level_count: copied_levels,
+            base_layer: 0,
+            layer_count: 1,
+        },
     );
     graph.set_record(upload, move |pass| {
         let (buffer, image) = (pass.buffer(staged), pass.image(target));
         for (level, &offset) in offsets.iter().enumerate() {
-            pass.recorder().copy_buffer_to_image(buffer, offset, image, level as u32);
+            pass.recorder()
+                .copy_buffer_to_image(buffer, offset, image, level as u32);
         }
         Ok(())
     });

@@ -1,0 +1,164 @@
+//! Cases that exercise the frame graph itself: a multi-pass frame, a mip chain of graph
+//! passes, and aliased transients.
+
+use super::CaseOutput;
+use super::compare::Tolerance;
+use crate::error::{Error, Result};
+use crate::gpu::{Access, GpuContext, Readback, Subresources, SyncState};
+use crate::graph::{FrameGraph, GraphCache, QueueType};
+use crate::reference::mip::{downsample_box, mip_chain};
+use crate::render::{OffscreenTarget, PostEffect, SceneRenderer, upload_texture};
+use crate::scene::{Texture, default_scene};
+
+const SIZE: (u32, u32) = (160, 120);
+
+pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
+    let scene = default_scene();
+    let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
+    let mut renderer = SceneRenderer::new(ctx, &scene)?;
+    let (plain, _) = renderer.render(ctx, &scene, &target)?;
+    let (actual, report) = renderer.render_with(
+        ctx,
+        &scene,
+        &target,
+        &[PostEffect::Grayscale],
+        &mut GraphCache::default(),
+    )?;
+    let passes: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
+    if passes != ["forward", "post Grayscale", "readback"] {
+        return Err(Error::CheckFailed(format!("unexpected passes {passes:?}")));
+    }
+    Ok(CaseOutput {
+        expected: PostEffect::Grayscale.reference(&plain),
+        actual,
+        certain: None,
+        tolerance: Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        },
+        notes: vec![format!("{} barriers in the frame", report.barriers)],
+    })
+}
+
+/// A texture with detail at every scale: a smooth gradient plus a hashed pattern.
+fn test_texture(size: u32) -> Texture {
+    let image = image::RgbaImage::from_fn(size, size, |x, y| {
+        let hash = (x.wrapping_mul(73_856_093) ^ y.wrapping_mul(19_349_663)) % 97;
+        image::Rgba([
+            (x * 255 / size) as u8,
+            (y * 255 / size) as u8,
+            (hash * 2) as u8,
+            255 - (hash as u8),
+        ])
+    });
+    Texture {
+        name: "mip test".into(),
+        image,
+    }
+}
+
+/// Every level side by side in one image (level 0 on the left).
+fn mosaic(levels: &[image::RgbaImage]) -> image::RgbaImage {
+    let width = levels.iter().map(|l| l.width()).sum();
+    let height = levels[0].height();
+    let mut out = image::RgbaImage::new(width, height);
+    let mut x = 0;
+    for level in levels {
+        image::imageops::replace(&mut out, level, i64::from(x), 0);
+        x += level.width();
+    }
+    out
+}
+
+pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
+    let texture = test_texture(64);
+    let (image, source) = upload_texture(ctx, &texture)?;
+    let expected = mip_chain(&texture.image);
+    let readbacks: Vec<Readback> = expected
+        .iter()
+        .map(|l| Readback::new(ctx, l.width(), l.height()))
+        .collect::<Result<_>>()?;
+    let mut graph = FrameGraph::new(64, 64);
+    let sampled = Access::SampledRead(crate::gpu::ShaderStage::Fragment).state();
+    let texture_handle = graph.import_image("texture", &image, sampled, Some(sampled));
+    for (level, readback) in readbacks.iter().enumerate() {
+        let level = level as u32;
+        let buffer = readback.buffer();
+        let target = graph.import_buffer(
+            "level readback",
+            buffer,
+            SyncState::UNDEFINED,
+            Some(Access::HostRead.state()),
+        );
+        let pass = graph.add_pass(&format!("read level {level}"), QueueType::Transfer);
+        graph.read_range(
+            pass,
+            texture_handle,
+            Access::TransferSrc,
+            Subresources::level(level),
+        );
+        graph.write(pass, target, Access::TransferDst);
+        graph.set_record(pass, move |pass| {
+            let image = pass.image(texture_handle);
+            pass.recorder().copy_level_to_buffer(image, level, buffer);
+            Ok(())
+        });
+    }
+    graph.execute(ctx, &mut GraphCache::default())?;
+    let actual: Vec<_> = readbacks.iter().map(Readback::rgba8).collect();
+    // Each level against the box filter of the level the device made before it: one
+    // rounding step each, rather than rounding differences accumulated down the chain.
+    let mut stepwise = vec![texture.image.clone()];
+    stepwise.extend(actual.windows(2).map(|pair| downsample_box(&pair[0])));
+    Ok(CaseOutput {
+        expected: mosaic(&stepwise),
+        actual: mosaic(&actual),
+        certain: None,
+        tolerance: Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        },
+        notes: vec![format!("{} levels made by {source:?}", expected.len())],
+    })
+}
+
+pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
+    let scene = default_scene();
+    let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
+    let mut renderer = SceneRenderer::new(ctx, &scene)?;
+    // Scene -> t1 -> t2 -> t3 -> target: t1 and t3 never live at once.
+    let chain = [
+        PostEffect::Grayscale,
+        PostEffect::Invert,
+        PostEffect::Grayscale,
+        PostEffect::Invert,
+    ];
+    let mut plain_cache = GraphCache::new(false);
+    let (expected, plain) = renderer.render_with(ctx, &scene, &target, &chain, &mut plain_cache)?;
+    let mut aliased_cache = GraphCache::new(true);
+    let (actual, aliased) = renderer.render_with(ctx, &scene, &target, &chain, &mut aliased_cache)?;
+    let saved = aliased.transient_bytes_requested - aliased.transient_bytes_allocated;
+    if saved == 0 || plain.transient_bytes_allocated != plain.transient_bytes_requested {
+        return Err(Error::CheckFailed(format!(
+            "aliasing saved nothing: {} of {} bytes allocated",
+            aliased.transient_bytes_allocated, aliased.transient_bytes_requested
+        )));
+    }
+    // A second frame through the same cache reuses the compiled graph and its memory.
+    let (again, second) = renderer.render_with(ctx, &scene, &target, &chain, &mut aliased_cache)?;
+    if second.recompiled || aliased_cache.compiles() != 1 || again != actual {
+        return Err(Error::CheckFailed(
+            "the cached graph was recompiled or rendered differently".into(),
+        ));
+    }
+    Ok(CaseOutput {
+        expected,
+        actual,
+        certain: None,
+        tolerance: Tolerance::EXACT,
+        notes: vec![format!(
+            "transient memory: {} bytes without aliasing, {} with, {saved} saved",
+            aliased.transient_bytes_requested, aliased.transient_bytes_allocated
+        )],
+    })
+}
