@@ -30,9 +30,11 @@
 //! let scene = lightshow::scene::default_scene();
 //! let target = OffscreenTarget::new(&ctx, 160, 120)?;
 //! let mut renderer = SceneRenderer::new(&ctx, &scene)?;
-//! let (image, timings) = renderer.render(&ctx, &scene, &target)?;
+//! let (image, report) = renderer.render(&ctx, &scene, &target)?;
 //! assert_eq!(image.dimensions(), (160, 120));
-//! println!("drawn in {:?}", timings.draw);
+//! for pass in &report.passes {
+//!     println!("{}: {:?} on the GPU", pass.name, pass.gpu);
+//! }
 //! # Ok(())
 //! # }
 //! ```
