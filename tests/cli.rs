@@ -181,3 +181,23 @@ fn missing_driver_names_the_packages() {
     assert_fails_with(&output, "mesa-vulkan-drivers");
     assert_empty(&dir);
 }
+
+#[test]
+fn graph_dot_describes_the_frame() {
+    let output = lightshow(&["graph", "--dot", "--post", "grayscale"], &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let dot = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        dot.starts_with("digraph frame {") && dot.trim_end().ends_with('}'),
+        "{dot}"
+    );
+    for needle in [
+        "1. forward (Graphics)",
+        "2. post Grayscale (Graphics)",
+        "3. readback (Transfer)",
+        "barrier:",
+        "depth v1",
+    ] {
+        assert!(dot.contains(needle), "dot lacks `{needle}`:\n{dot}");
+    }
+}

@@ -259,21 +259,9 @@ impl<'a> Recorder<'a> {
     }
 
     /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`,
-    /// which must be in [`ImageState::TransferDst`].
+    /// which must be in TRANSFER_DST_OPTIMAL.
     pub fn copy_buffer_to_image(&mut self, buffer: &Buffer, offset: u64, image: &Image, level: u32) {
-        let region = [vk::BufferImageCopy::default()
-            .buffer_offset(offset)
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: image.aspect,
-                mip_level: level,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D {
-                width: (image.width() >> level).max(1),
-                height: (image.height() >> level).max(1),
-                depth: 1,
-            })];
+        let region = [level_region(image, level).buffer_offset(offset)];
         // SAFETY: recording command buffer; the caller put the image in TRANSFER_DST_OPTIMAL.
         unsafe {
             self.device().cmd_copy_buffer_to_image(
@@ -295,18 +283,7 @@ impl<'a> Recorder<'a> {
     /// Copies mip `level` of layer 0 of a colour `image` (in TRANSFER_SRC_OPTIMAL) into
     /// `buffer`, tightly packed.
     pub fn copy_level_to_buffer(&mut self, image: &Image, level: u32, buffer: &Buffer) {
-        let region = [vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: level,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D {
-                width: (image.width() >> level).max(1),
-                height: (image.height() >> level).max(1),
-                depth: 1,
-            })];
+        let region = [level_region(image, level)];
         // SAFETY: recording command buffer; the caller put the level in TRANSFER_SRC_OPTIMAL.
         unsafe {
             self.device().cmd_copy_image_to_buffer(
@@ -499,4 +476,20 @@ impl<'a> Recorder<'a> {
                 .cmd_draw_indexed(self.cmd, index_count, 1, first_index, 0, 0)
         };
     }
+}
+
+/// The whole of mip `level` of layer 0, tightly packed in the buffer.
+fn level_region(image: &Image, level: u32) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: image.aspect,
+            mip_level: level,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D {
+            width: (image.width() >> level).max(1),
+            height: (image.height() >> level).max(1),
+            depth: 1,
+        })
 }

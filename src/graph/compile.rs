@@ -478,16 +478,19 @@ impl FrameGraph<'_> {
         lifetimes
     }
 
+    /// The passes marked live, in declaration order.
+    fn live<'s>(&'s self, live: &'s [bool]) -> impl Iterator<Item = &'s super::PassNode<'s>> + 's {
+        self.passes
+            .iter()
+            .zip(live)
+            .filter(|(_, l)| **l)
+            .map(|(pass, _)| pass)
+    }
+
     fn usage(&self, live: &[bool]) -> (Vec<ImageUsage>, Vec<BufferUsage>) {
         let mut images = vec![ImageUsage::empty(); self.resources.len()];
         let mut buffers = vec![BufferUsage::empty(); self.resources.len()];
-        for pass in self
-            .passes
-            .iter()
-            .enumerate()
-            .filter(|(p, _)| live[*p])
-            .map(|(_, pass)| pass)
-        {
+        for pass in self.live(live) {
             for decl in &pass.accesses {
                 let r = decl.handle.resource;
                 images[r] |= match decl.access {
@@ -567,13 +570,7 @@ impl FrameGraph<'_> {
             .collect();
         // Versions that a live pass modifies (writes without discarding) need their contents.
         let mut modified: BTreeSet<Handle> = BTreeSet::new();
-        for pass in self
-            .passes
-            .iter()
-            .enumerate()
-            .filter(|(p, _)| live[*p])
-            .map(|(_, pass)| pass)
-        {
+        for pass in self.live(live) {
             modified.extend(
                 pass.accesses
                     .iter()

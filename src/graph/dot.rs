@@ -34,7 +34,7 @@ impl FrameGraph<'_> {
     /// The graph in Graphviz dot, as `compiled` plans it (`dot -Tpng` draws it).
     pub fn to_dot(&self, compiled: &CompiledGraph) -> String {
         let mut out =
-            String::from("digraph frame {\n  rankdir=LR;\n  node [fontname=\"Helvetica\", fontsize=10];\n");
+            String::from("digraph frame {\n  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=10];\n");
         out.push_str("  edge [fontname=\"Helvetica\", fontsize=9];\n");
         for (position, plan) in compiled.passes.iter().enumerate() {
             let pass = &self.passes[plan.pass];
@@ -148,6 +148,11 @@ impl FrameGraph<'_> {
                 let _ = writeln!(out, "  p{} -> end [style=invis];", last.pass);
             }
         }
+        out.push_str(
+            "  legend [shape=note, fontsize=9, label=\"passes: boxes, numbered in execution order; dashed: culled\\l\
+             imported resources: double octagons; transients: ellipses; vN: version N\\l\
+             barrier: resource: old layout -> new layout [source stages -> destination stages]\\l\"];\n",
+        );
         out.push_str("}\n");
         out
     }

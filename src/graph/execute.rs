@@ -80,6 +80,7 @@ pub struct FrameReport {
 /// same.
 pub struct GraphCache {
     aliasing: bool,
+    timing: bool,
     key: Option<u64>,
     compiled: Option<CompiledGraph>,
     alias_plan: AliasPlan,
@@ -101,6 +102,7 @@ impl GraphCache {
     pub fn new(aliasing: bool) -> Self {
         Self {
             aliasing,
+            timing: true,
             key: None,
             compiled: None,
             alias_plan: AliasPlan::default(),
@@ -110,6 +112,11 @@ impl GraphCache {
             timestamps: None,
             compiles: 0,
         }
+    }
+
+    /// The same cache with per-pass GPU timestamps on (the default) or off.
+    pub fn with_timing(self, timing: bool) -> Self {
+        Self { timing, ..self }
     }
 
     /// How many times a graph was compiled through this cache.
@@ -228,7 +235,11 @@ impl GraphCache {
         let last_use = compiled.last_use.clone();
         alias::apply(compiled, &plan, &last_use);
         self.alias_plan = plan;
-        self.timestamps = TimestampQueries::new(ctx, 2 * compiled.passes.len() as u32)?;
+        self.timestamps = if self.timing {
+            TimestampQueries::new(ctx, 2 * compiled.passes.len() as u32)?
+        } else {
+            None
+        };
         Ok(())
     }
 }

@@ -1,0 +1,190 @@
+//! Frame-graph benchmarks (run with `cargo bench --bench graph`). Figures are printed as
+//! medians and as ratios against a baseline measured in the same process.
+//!
+//! 1. Compile time of synthetic graphs of 10, 100 and 1,000 passes (CPU only), with the
+//!    per-pass cost so linear growth shows as a flat column.
+//! 2. The per-frame cost of executing a cached graph against recording the same commands by
+//!    hand, on the Vulkan device (lavapipe without a GPU), validation off.
+
+use std::time::{Duration, Instant};
+
+use lightshow::gpu::{
+    Access, ClearValue, ColourLoad, ContextOptions, Format, FormatFeatures, GpuContext, ImageState,
+    ShaderStage, Validation,
+};
+use lightshow::graph::{DeviceFormats, FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
+use lightshow::render::OffscreenTarget;
+
+fn median(mut samples: Vec<Duration>) -> Duration {
+    samples.sort();
+    samples[samples.len() / 2]
+}
+
+fn formats() -> DeviceFormats {
+    let all = FormatFeatures {
+        sampled: true,
+        linear_filter: true,
+        storage: true,
+        colour_attachment: true,
+        depth_stencil_attachment: false,
+        blit: true,
+        transfer: true,
+    };
+    DeviceFormats::from_table([(Format::Rgba8Unorm, all)])
+}
+
+/// A chain of `passes` passes: each samples the previous pass's image and renders a new one;
+/// every fourth pass also samples the image from three passes back, and every tenth writes
+/// an image nobody reads (so culling has work).
+fn synthetic(passes: usize) -> FrameGraph<'static> {
+    let mut graph = FrameGraph::new(256, 256);
+    let desc = TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm);
+    let mut outputs = Vec::with_capacity(passes);
+    for i in 0..passes {
+        let pass = graph.add_pass(&format!("pass {i}"), QueueType::Graphics);
+        let target = graph.create_image(&format!("image {i}"), desc);
+        if let Some(&previous) = outputs.last() {
+            graph.read(pass, previous, Access::SampledRead(ShaderStage::Fragment));
+        }
+        if i >= 3 && i % 4 == 0 {
+            graph.read(pass, outputs[i - 3], Access::SampledRead(ShaderStage::Fragment));
+        }
+        if i % 10 == 9 {
+            let dead = graph.add_pass(&format!("dead {i}"), QueueType::Graphics);
+            let unused = graph.create_image(&format!("unused {i}"), desc);
+            graph.clear(
+                dead,
+                unused,
+                Access::ColourAttachment,
+                ClearValue::Colour([0.0; 4]),
+            );
+        }
+        outputs.push(graph.clear(
+            pass,
+            target,
+            Access::ColourAttachment,
+            ClearValue::Colour([0.0; 4]),
+        ));
+    }
+    let last = graph.add_pass("present", QueueType::Graphics);
+    graph.read(
+        last,
+        *outputs.last().unwrap(),
+        Access::SampledRead(ShaderStage::Fragment),
+    );
+    graph.set_side_effect(last);
+    graph
+}
+
+fn bench_compile() {
+    println!("graph compile (validate, cull, order, barriers, lifetimes), median of 50:");
+    let formats = formats();
+    let mut baseline = None;
+    for n in [10, 100, 1000] {
+        let graph = synthetic(n);
+        let samples = (0..50)
+            .map(|_| {
+                let started = Instant::now();
+                let compiled = graph.compile(&formats).expect("synthetic graphs compile");
+                std::hint::black_box(&compiled);
+                started.elapsed()
+            })
+            .collect();
+        let t = median(samples);
+        let per_pass = t.as_secs_f64() * 1e9 / n as f64;
+        let base = *baseline.get_or_insert(per_pass);
+        println!(
+            "  {n:>5} passes: {:>9.1} us total, {per_pass:>7.0} ns/pass ({:.2}x the 10-pass cost per pass)",
+            t.as_secs_f64() * 1e6,
+            per_pass / base
+        );
+    }
+}
+
+fn bench_execute() {
+    let ctx = match GpuContext::new(&ContextOptions {
+        validation: Validation::Off,
+        ..ContextOptions::default()
+    }) {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            eprintln!("no Vulkan device for the execution benchmark: {e}");
+            std::process::exit(1);
+        }
+    };
+    let (w, h) = (256, 256);
+    let target = OffscreenTarget::new(&ctx, w, h).expect("target");
+    let colour = [0.2, 0.4, 0.6, 1.0];
+    let by_hand = || {
+        ctx.submit_and_wait("by hand", |rec| {
+            rec.transition(
+                &target.colour,
+                ImageState::Undefined,
+                ImageState::ColourAttachment,
+            );
+            rec.begin_rendering(&target.colour, ColourLoad::Clear(colour), None);
+            rec.end_rendering();
+            rec.transition(
+                &target.colour,
+                ImageState::ColourAttachment,
+                ImageState::TransferSrc,
+            );
+            target.readback.record(rec, &target.colour);
+            Ok(())
+        })
+        .expect("submit");
+    };
+    let mut timed_cache = GraphCache::default();
+    let mut untimed_cache = GraphCache::default().with_timing(false);
+    let by_graph = |cache: &mut GraphCache| {
+        let mut graph = FrameGraph::new(w, h);
+        let output = target.import_colour(&mut graph);
+        let pass = graph.add_pass("clear", QueueType::Graphics);
+        let cleared = graph.clear(pass, output, Access::ColourAttachment, ClearValue::Colour(colour));
+        target.add_readback_pass(&mut graph, cleared);
+        graph.execute(&ctx, cache).expect("execute");
+    };
+    // Warm up both (pipeline-free, but the first submissions allocate).
+    for _ in 0..20 {
+        by_hand();
+        by_graph(&mut timed_cache);
+        by_graph(&mut untimed_cache);
+    }
+    let (mut hand, mut timed, mut untimed) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..300 {
+        let t = Instant::now();
+        by_hand();
+        hand.push(t.elapsed());
+        let t = Instant::now();
+        by_graph(&mut untimed_cache);
+        untimed.push(t.elapsed());
+        let t = Instant::now();
+        by_graph(&mut timed_cache);
+        timed.push(t.elapsed());
+    }
+    let (hand, untimed, timed) = (median(hand), median(untimed), median(timed));
+    println!(
+        "per frame on `{}` ({w}x{h} clear + readback, record + submit + wait), median of 300:",
+        ctx.device_info().name
+    );
+    println!(
+        "  recorded by hand:        {:>8.1} us (baseline)",
+        hand.as_secs_f64() * 1e6
+    );
+    for (name, t) in [
+        ("cached graph, no timing", untimed),
+        ("cached graph, timestamps", timed),
+    ] {
+        println!(
+            "  {name:<24} {:>8.1} us ({:.2}x)",
+            t.as_secs_f64() * 1e6,
+            t.as_secs_f64() / hand.as_secs_f64()
+        );
+    }
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; `cargo test --benches` runs this once as a smoke test.
+    bench_compile();
+    bench_execute();
+}
