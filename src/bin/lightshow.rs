@@ -226,7 +226,7 @@ fn graph(options: &ContextOptions, dot: bool, post: &[PostArg]) -> Result<()> {
         })
         .collect();
     let keep = std::cell::RefCell::new(Vec::new());
-    let frame = renderer.build_frame(&ctx, &scene, &target, &effects, &keep);
+    let frame = renderer.build_frame(&ctx, &scene, &target, &effects, &keep)?;
     let compiled = frame.compile(&DeviceFormats::query(&ctx))?;
     print!("{}", frame.to_dot(&compiled));
     Ok(())

@@ -1,7 +1,7 @@
 //! Forward shading of a [`Scene`] as a frame graph: one depth-tested, Lambert-lit,
 //! optionally textured pass, optional post passes, and the readback copy.
 
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 use std::collections::HashMap;
 
 use glam::Vec4;
@@ -85,7 +85,8 @@ pub struct SceneRenderer {
     material_sets: Vec<DescriptorSet>,
     frame_uniforms: Buffer,
     textures: Vec<Image>,
-    post: PostPipelines,
+    /// Created on first use of a post effect.
+    post: OnceCell<PostPipelines>,
     cache: GraphCache,
     mip_sources: Vec<MipSource>,
     // Kept alive for the descriptor sets that refer to it.
@@ -191,7 +192,7 @@ impl SceneRenderer {
             material_sets,
             frame_uniforms,
             textures,
-            post: PostPipelines::new(ctx)?,
+            post: OnceCell::new(),
             cache: GraphCache::default(),
             mip_sources,
             _sampler: sampler,
@@ -230,7 +231,7 @@ impl SceneRenderer {
         self.check_scene(scene)?;
         self.write_uniforms(scene, target);
         let keep = RefCell::new(Vec::new());
-        let graph = self.build_frame(ctx, scene, target, post, &keep);
+        let graph = self.build_frame(ctx, scene, target, post, &keep)?;
         let report = graph.execute(ctx, cache)?;
         drop(keep);
         Ok((target.readback.rgba8(), report))
@@ -267,7 +268,10 @@ impl SceneRenderer {
         target: &'a OffscreenTarget,
         post: &[PostEffect],
         keep: &'a RefCell<Vec<DescriptorSet>>,
-    ) -> FrameGraph<'a> {
+    ) -> Result<FrameGraph<'a>> {
+        if !post.is_empty() && self.post.get().is_none() {
+            let _ = self.post.set(PostPipelines::new(ctx)?);
+        }
         let mut graph = FrameGraph::new(target.width(), target.height());
         let sampled = Access::SampledRead(ShaderStage::Fragment).state();
         let output = target.import_colour(&mut graph);
@@ -362,13 +366,12 @@ impl SceneRenderer {
                     TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm),
                 )
             };
-            colour = self
-                .post
-                .add_pass(ctx, &mut graph, effect, colour, destination, keep);
+            let pipelines = self.post.get().expect("created above");
+            colour = pipelines.add_pass(ctx, &mut graph, effect, colour, destination, keep);
         }
 
         target.add_readback_pass(&mut graph, colour);
-        graph
+        Ok(graph)
     }
 }
 

@@ -113,7 +113,8 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
     if source == MipSource::GpuBlit {
         add_mip_chain_passes(&mut graph, written, levels);
     }
-    graph.execute(ctx, &mut GraphCache::default())?;
+    // A one-off graph: no aliasing to plan, no timestamps to read.
+    graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
     Ok((image, source))
 }
 
