@@ -18,6 +18,7 @@
 //!   mip reduction), used by tests and by the library's own CPU paths.
 //! - [`conform`]: conformance cases and image comparison with explicit tolerances.
 //! - [`output`]: atomic PNG writes.
+//! - [`sampling`]: sampler descriptions, shared by the GPU and the CPU reference.
 //!
 //! ## Rendering offscreen
 //!
@@ -52,6 +53,7 @@ pub mod graph;
 pub mod output;
 pub mod reference;
 pub mod render;
+pub mod sampling;
 pub mod scene;
 
 pub use error::{Error, Result};

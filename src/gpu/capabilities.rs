@@ -61,6 +61,18 @@ pub struct DeviceInfo {
     pub capabilities: Capabilities,
 }
 
+impl Capabilities {
+    /// The anisotropy a sampler asking for `requested` gets: 1 without `samplerAnisotropy`,
+    /// else clamped to `maxSamplerAnisotropy`.
+    pub fn clamp_anisotropy(&self, requested: f32) -> f32 {
+        if requested <= 1.0 || !self.sampler_anisotropy {
+            1.0
+        } else {
+            requested.min(self.max_sampler_anisotropy)
+        }
+    }
+}
+
 impl DeviceInfo {
     pub(crate) fn query(instance: &ash::Instance, pd: vk::PhysicalDevice, index: usize) -> Self {
         let mut v12 = vk::PhysicalDeviceVulkan12Properties::default();

@@ -9,6 +9,7 @@ mod instance;
 mod memory;
 mod pipeline;
 mod query;
+mod sampler;
 pub mod shaders;
 mod sync;
 mod transfer;
@@ -23,10 +24,11 @@ pub use memory::{
     MemoryRequirements,
 };
 pub use pipeline::{
-    BindingKind, DepthTest, Descriptor, DescriptorSet, GraphicsPipeline, GraphicsPipelineDesc, Sampler,
-    SamplerDesc, VertexAttribute, VertexFormat,
+    BindingKind, DepthTest, Descriptor, DescriptorSet, GraphicsPipeline, GraphicsPipelineDesc,
+    VertexAttribute, VertexFormat,
 };
 pub use query::TimestampQueries;
+pub use sampler::{Sampler, SamplerCache};
 pub use shaders::ShaderStage;
 pub use sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 pub use transfer::Readback;

@@ -6,6 +6,7 @@ use ash::vk;
 
 use super::context::{DeviceShared, GpuContext};
 use super::memory::{Buffer, Format, Image};
+use super::sampler::Sampler;
 use super::shaders::{ShaderBinary, ShaderStage};
 use crate::error::{Error, Result, vk_error};
 
@@ -301,90 +302,6 @@ impl Drop for GraphicsPipeline {
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.set_layout, None);
         }
-    }
-}
-
-/// How a texture is filtered.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SamplerDesc {
-    /// Linear (true) or nearest (false) magnification and minification.
-    pub linear: bool,
-    /// Linear (true) or nearest (false) blending between mip levels.
-    pub linear_mips: bool,
-    /// Repeat (true) or clamp to edge (false).
-    pub repeat: bool,
-    /// Maximum anisotropy; `None` or 1 for isotropic. Clamped to the device limit, and ignored
-    /// (with a warning) on devices without `samplerAnisotropy`.
-    pub max_anisotropy: Option<f32>,
-}
-
-/// A `VkSampler`.
-pub struct Sampler {
-    shared: Arc<DeviceShared>,
-    pub(crate) raw: vk::Sampler,
-    anisotropy: Option<f32>,
-}
-
-impl Sampler {
-    /// Creates a sampler; optional anisotropy is gated on the device's support.
-    pub fn new(ctx: &GpuContext, desc: &SamplerDesc) -> Result<Self> {
-        let caps = ctx.capabilities();
-        let anisotropy = match desc.max_anisotropy.filter(|&a| a > 1.0) {
-            Some(_) if !caps.sampler_anisotropy => {
-                log::warn!(
-                    "samplerAnisotropy is not supported by `{}`: filtering isotropically",
-                    ctx.device_info().name
-                );
-                None
-            }
-            Some(a) => Some(a.min(caps.max_sampler_anisotropy)),
-            None => None,
-        };
-        let filter = if desc.linear {
-            vk::Filter::LINEAR
-        } else {
-            vk::Filter::NEAREST
-        };
-        let address = if desc.repeat {
-            vk::SamplerAddressMode::REPEAT
-        } else {
-            vk::SamplerAddressMode::CLAMP_TO_EDGE
-        };
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(filter)
-            .min_filter(filter)
-            .mipmap_mode(if desc.linear_mips {
-                vk::SamplerMipmapMode::LINEAR
-            } else {
-                vk::SamplerMipmapMode::NEAREST
-            })
-            .address_mode_u(address)
-            .address_mode_v(address)
-            .address_mode_w(address)
-            .anisotropy_enable(anisotropy.is_some())
-            .max_anisotropy(anisotropy.unwrap_or(1.0))
-            .min_lod(0.0)
-            .max_lod(vk::LOD_CLAMP_NONE);
-        // SAFETY: valid device; anisotropy only when the feature was enabled.
-        let raw =
-            unsafe { ctx.shared.device.create_sampler(&info, None) }.map_err(vk_error("vkCreateSampler"))?;
-        Ok(Self {
-            shared: ctx.shared.clone(),
-            raw,
-            anisotropy,
-        })
-    }
-
-    /// The anisotropy actually in effect, after gating and clamping.
-    pub fn anisotropy(&self) -> Option<f32> {
-        self.anisotropy
-    }
-}
-
-impl Drop for Sampler {
-    fn drop(&mut self) {
-        // SAFETY: no submission using the sampler is pending.
-        unsafe { self.shared.device.destroy_sampler(self.raw, None) };
     }
 }
 

@@ -14,10 +14,11 @@ use crate::error::{Error, Result};
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
     Access, BindingKind, Buffer, BufferMemory, BufferUsage, ClearValue, DepthTest, Descriptor, DescriptorSet,
-    Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, SamplerDesc, ShaderStage,
+    Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, ShaderStage,
     SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
+use crate::sampling::SamplerDesc;
 use crate::scene::{Material, Scene};
 
 /// Bytes per vertex: position (vec3), normal (vec3), uv (vec2).
@@ -138,12 +139,7 @@ impl SceneRenderer {
         // Trilinear, anisotropic where the device supports it (gated inside `Sampler::new`).
         let sampler = Sampler::new(
             ctx,
-            &SamplerDesc {
-                linear: true,
-                linear_mips: true,
-                repeat: true,
-                max_anisotropy: Some(16.0),
-            },
+            &SamplerDesc::TRILINEAR.with_anisotropy(16.0),
         )?;
         let frame_uniforms = Buffer::new(
             ctx,

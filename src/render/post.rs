@@ -7,9 +7,10 @@ use crate::error::Result;
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
     Access, BindingKind, Descriptor, DescriptorSet, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Sampler, SamplerDesc, ShaderStage,
+    GraphicsPipelineDesc, Sampler, ShaderStage,
 };
 use crate::graph::{FrameGraph, Handle, QueueType};
+use crate::sampling::{AddressMode, SamplerDesc};
 
 /// A post effect. Each has a CPU twin in [`crate::reference::post`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -66,12 +67,7 @@ impl PostPipelines {
         };
         let sampler = Sampler::new(
             ctx,
-            &SamplerDesc {
-                linear: false,
-                linear_mips: false,
-                repeat: false,
-                max_anisotropy: None,
-            },
+            &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge),
         )?;
         Ok(Self {
             grayscale: pipeline(PostEffect::Grayscale)?,
