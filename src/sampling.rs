@@ -96,18 +96,31 @@ impl SamplerDesc {
     };
 
     /// Bilinear, no mips, repeat.
-    pub const BILINEAR: Self = Self { mag_filter: Filter::Linear, min_filter: Filter::Linear, ..Self::NEAREST };
+    pub const BILINEAR: Self = Self {
+        mag_filter: Filter::Linear,
+        min_filter: Filter::Linear,
+        ..Self::NEAREST
+    };
 
     /// Trilinear (bilinear in two levels, blended), repeat.
-    pub const TRILINEAR: Self = Self { mip_mode: MipMode::Linear, ..Self::BILINEAR };
+    pub const TRILINEAR: Self = Self {
+        mip_mode: MipMode::Linear,
+        ..Self::BILINEAR
+    };
 
     /// The same with one address mode on every axis.
     pub fn with_address(self, mode: AddressMode) -> Self {
-        Self { address: [mode; 3], ..self }
+        Self {
+            address: [mode; 3],
+            ..self
+        }
     }
 
     /// The same with this maximum anisotropy.
     pub fn with_anisotropy(self, max_anisotropy: f32) -> Self {
-        Self { max_anisotropy, ..self }
+        Self {
+            max_anisotropy,
+            ..self
+        }
     }
 }

@@ -55,6 +55,10 @@ fn main() {
         canary_fires,
     ));
     trials.push(Trial::test("context_teardown_is_clean", teardown_is_clean));
+    trials.push(Trial::test(
+        "texture_verifier_rejects_the_wrong_sampler",
+        verifier_rejects_wrong_sampler,
+    ));
     libtest_mimic::run(&args, trials).exit();
 }
 
@@ -110,5 +114,79 @@ fn teardown_is_clean() -> Result<(), Failed> {
     match canary.count() {
         0 => Ok(()),
         n => Err(format!("{n} validation message(s) by teardown: {:#?}", canary.messages()).into()),
+    }
+}
+
+/// The lookup verifier is not a rubber stamp: trilinear output checked against the bounds
+/// for nearest filtering (and for a +1 LOD bias) must fail on many pixels.
+fn verifier_rejects_wrong_sampler() -> Result<(), Failed> {
+    use lightshow::conform::compare::{Tolerance, compare_within};
+    use lightshow::conform::texture_cases::{CLEAR, TILE, test_chain, tilted_plane};
+    use lightshow::conform::texture_verify::{LookupPrecision, QuadScene, textured_quad_bounds};
+    use lightshow::gpu::SamplerCache;
+    use lightshow::reference::colour::unorm8_to_f32;
+    use lightshow::reference::texture::TextureLevel;
+    use lightshow::render::{TexturedDraw, TexturedQuadRenderer, UvMapping, full_mip_levels, upload_levels};
+    use lightshow::sampling::SamplerDesc;
+
+    let ctx = GpuContext::new(&ContextOptions::validated())?;
+    let canary = ctx.canary();
+    let chain = test_chain();
+    let texture = upload_levels(&ctx, "verifier test", &chain, full_mip_levels(16, 16))?;
+    let levels: Vec<TextureLevel> = chain.iter().map(TextureLevel::from_rgba8).collect();
+    let target = OffscreenTarget::new(&ctx, TILE.0, TILE.1)?;
+    let samplers = SamplerCache::default();
+    let quad = tilted_plane();
+    let renderer = TexturedQuadRenderer::new(&ctx)?;
+    let sampler = samplers.get(&ctx, &SamplerDesc::TRILINEAR)?;
+    let draw = TexturedDraw {
+        quad: &quad,
+        texture: &texture,
+        sampler: &sampler,
+        mapping: UvMapping::Perspective,
+        clear: CLEAR.map(unorm8_to_f32),
+    };
+    let actual = renderer.render(&ctx, &target, &draw)?;
+    let caps = ctx.capabilities();
+    let precision = LookupPrecision {
+        sub_texel_bits: caps.sub_texel_precision_bits,
+        mipmap_bits: caps.mipmap_precision_bits,
+    };
+    let tolerance = Tolerance {
+        max_channel_error: 2,
+        max_outliers: 0,
+    };
+    let mut outcomes = Vec::new();
+    for (what, desc) in [
+        ("own", SamplerDesc::TRILINEAR),
+        ("nearest", SamplerDesc::NEAREST),
+        (
+            "biased",
+            SamplerDesc {
+                lod_bias: 1.0,
+                ..SamplerDesc::TRILINEAR
+            },
+        ),
+    ] {
+        let scene = QuadScene {
+            quad: &quad,
+            width: TILE.0,
+            height: TILE.1,
+            clear: CLEAR,
+            perspective: true,
+        };
+        let b = textured_quad_bounds(&scene, &levels, &desc, precision);
+        let c = compare_within(&b.lo, &b.hi, &actual, Some(&b.certain), tolerance);
+        outcomes.push((what, c.outliers, c.compared));
+    }
+    log::info!("verifier outliers (case, outliers, compared): {outcomes:?}");
+    drop((renderer, sampler, samplers, target, texture));
+    drop(ctx);
+    if canary.count() > 0 {
+        return Err(format!("validation: {:#?}", canary.messages()).into());
+    }
+    match outcomes.as_slice() {
+        [("own", 0, _), ("nearest", n, _), ("biased", b, _)] if *n > 100 && *b > 100 => Ok(()),
+        _ => Err(format!("expected (own: 0, nearest: >100, biased: >100) outliers, got {outcomes:?}").into()),
     }
 }

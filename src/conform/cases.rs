@@ -63,6 +63,45 @@ static CASES: &[Case] = &[
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",
         run: super::graph_cases::aliased_transients,
     },
+    Case {
+        name: "texture_filter_nearest",
+        summary: "nearest filtering, no mips, on a plane tilted to the horizon under repeat, mirrored repeat, \
+                  clamp to edge and clamp to border (white)",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::filter_nearest,
+    },
+    Case {
+        name: "texture_filter_bilinear",
+        summary: "bilinear filtering, no mips, under each address mode on the tilted plane",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::filter_bilinear,
+    },
+    Case {
+        name: "texture_filter_bilinear_nearest_mip",
+        summary: "bilinear filtering with the nearest mip level, under each address mode on the tilted plane",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::filter_bilinear_nearest_mip,
+    },
+    Case {
+        name: "texture_filter_trilinear",
+        summary: "trilinear filtering under each address mode on the tilted plane",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::filter_trilinear,
+    },
+    Case {
+        name: "texture_mip_selection",
+        summary: "levels of distinct flat colours: the selected level follows the reference band, with LOD bias, \
+                  a min LOD clamp and linear mip blending",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::mip_selection,
+    },
+    Case {
+        name: "texture_affine_vs_perspective",
+        summary: "the tilted quad with perspective-correct and with affine mapping (uv*w trick, no noperspective), \
+                  each within its own reference bounds, and clearly different from each other",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::affine_vs_perspective,
+    },
 ];
 
 /// Every case, in a stable order.
@@ -86,6 +125,7 @@ fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
         expected: image::RgbaImage::from_pixel(WIDTH, HEIGHT, image::Rgba(rgba8(colour))),
         actual: target.readback.rgba8(),
         certain: None,
+        bounds: None,
         tolerance: Tolerance::EXACT,
         notes: Vec::new(),
     })
@@ -108,6 +148,7 @@ fn compare_flat(ctx: &GpuContext, triangles: &[FlatTriangle], depth_test: bool) 
         expected: reference.image,
         actual,
         certain: Some(reference.certain),
+        bounds: None,
         tolerance: Tolerance::EXACT,
         notes: Vec::new(),
     })
@@ -209,6 +250,7 @@ fn default_scene_golden(ctx: &GpuContext) -> Result<CaseOutput> {
         expected,
         actual,
         certain: None,
+        bounds: None,
         tolerance: Tolerance {
             max_channel_error: 16,
             max_outliers: outliers,

@@ -72,8 +72,37 @@ pub fn compare(
     certain: Option<&[bool]>,
     tolerance: Tolerance,
 ) -> Comparison {
+    compare_within(expected, expected, actual, certain, tolerance)
+}
+
+/// How far `value` lies outside `lo..=hi`.
+fn outside(lo: u8, hi: u8, value: u8) -> u8 {
+    if value < lo {
+        lo - value
+    } else {
+        value.saturating_sub(hi)
+    }
+}
+
+/// Compares `actual` against per-pixel, per-channel bounds `lo..=hi` (every result a
+/// conforming device may produce) where `certain` (if given) is true.
+///
+/// # Panics
+/// If the sizes differ.
+pub fn compare_within(
+    lo: &RgbaImage,
+    hi: &RgbaImage,
+    actual: &RgbaImage,
+    certain: Option<&[bool]>,
+    tolerance: Tolerance,
+) -> Comparison {
     assert_eq!(
-        expected.dimensions(),
+        lo.dimensions(),
+        actual.dimensions(),
+        "compared images differ in size"
+    );
+    assert_eq!(
+        hi.dimensions(),
         actual.dimensions(),
         "compared images differ in size"
     );
@@ -84,18 +113,13 @@ pub fn compare(
         max_channel_error: 0,
         tolerance,
     };
-    for (i, (e, a)) in expected.pixels().zip(actual.pixels()).enumerate() {
+    for (i, ((l, h), a)) in lo.pixels().zip(hi.pixels()).zip(actual.pixels()).enumerate() {
         if certain.is_some_and(|c| !c[i]) {
             result.uncertain += 1;
             continue;
         }
         result.compared += 1;
-        let error =
-            e.0.iter()
-                .zip(a.0)
-                .map(|(&e, a)| e.abs_diff(a))
-                .max()
-                .unwrap_or(0);
+        let error = (0..4).map(|c| outside(l[c], h[c], a[c])).max().unwrap_or(0);
         result.max_channel_error = result.max_channel_error.max(error);
         if error > tolerance.max_channel_error {
             result.outliers += 1;
@@ -112,14 +136,30 @@ pub fn difference_image(
     certain: Option<&[bool]>,
     tolerance: Tolerance,
 ) -> RgbaImage {
-    let width = expected.width();
-    RgbaImage::from_fn(width, expected.height(), |x, y| {
+    difference_within(expected, expected, actual, certain, tolerance)
+}
+
+/// [`difference_image`] against bounds: the distance outside `lo..=hi`, scaled ×4; red over
+/// tolerance (the error mask); dark blue where not compared.
+pub fn difference_within(
+    lo: &RgbaImage,
+    hi: &RgbaImage,
+    actual: &RgbaImage,
+    certain: Option<&[bool]>,
+    tolerance: Tolerance,
+) -> RgbaImage {
+    let width = actual.width();
+    RgbaImage::from_fn(width, actual.height(), |x, y| {
         let i = (y * width + x) as usize;
-        let (e, a) = (expected.get_pixel(x, y).0, actual.get_pixel(x, y).0);
         if certain.is_some_and(|c| !c[i]) {
             return image::Rgba([0, 0, 96, 255]);
         }
-        let d = [0, 1, 2, 3].map(|c| e[c].abs_diff(a[c]));
+        let (l, h, a) = (
+            lo.get_pixel(x, y).0,
+            hi.get_pixel(x, y).0,
+            actual.get_pixel(x, y).0,
+        );
+        let d = [0, 1, 2, 3].map(|c| outside(l[c], h[c], a[c]));
         if d.iter().any(|&d| d > tolerance.max_channel_error) {
             image::Rgba([255, 0, 0, 255])
         } else {
@@ -157,12 +197,12 @@ impl std::fmt::Display for Artifacts {
 }
 
 /// Writes `expected.png`, `actual.png` and `difference.png` into `dir` (created if needed).
+/// `difference` is the image to store as the difference (see [`difference_image`]).
 pub fn write_artifacts(
     dir: &Path,
     expected: &RgbaImage,
     actual: &RgbaImage,
-    certain: Option<&[bool]>,
-    tolerance: Tolerance,
+    difference: &RgbaImage,
 ) -> Result<Artifacts> {
     std::fs::create_dir_all(dir).map_err(|source| crate::Error::Io {
         path: dir.to_path_buf(),
@@ -175,10 +215,7 @@ pub fn write_artifacts(
     };
     write_png_atomic(&artifacts.expected, expected)?;
     write_png_atomic(&artifacts.actual, actual)?;
-    write_png_atomic(
-        &artifacts.difference,
-        &difference_image(expected, actual, certain, tolerance),
-    )?;
+    write_png_atomic(&artifacts.difference, difference)?;
     Ok(artifacts)
 }
 

@@ -32,6 +32,7 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
         expected: PostEffect::Grayscale.reference(&plain),
         actual,
         certain: None,
+        bounds: None,
         tolerance: Tolerance {
             max_channel_error: 1,
             max_outliers: 0,
@@ -114,6 +115,7 @@ pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
         expected: mosaic(&stepwise),
         actual: mosaic(&actual),
         certain: None,
+        bounds: None,
         tolerance: Tolerance {
             max_channel_error: 1,
             max_outliers: 0,
@@ -155,6 +157,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
         expected,
         actual,
         certain: None,
+        bounds: None,
         tolerance: Tolerance::EXACT,
         notes: vec![format!(
             "transient memory: {} bytes without aliasing, {} with, {saved} saved",

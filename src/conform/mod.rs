@@ -6,6 +6,8 @@
 mod cases;
 pub mod compare;
 mod graph_cases;
+pub mod texture_cases;
+pub mod texture_verify;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -13,7 +15,7 @@ use std::time::{Duration, Instant};
 use image::RgbaImage;
 
 pub use cases::registry;
-use compare::{Artifacts, Comparison, Tolerance, compare, write_artifacts};
+use compare::{Artifacts, Comparison, Tolerance, compare_within, difference_within, write_artifacts};
 
 use crate::error::Result;
 use crate::gpu::{ContextOptions, GpuContext};
@@ -26,6 +28,9 @@ pub struct CaseOutput {
     pub actual: RgbaImage,
     /// Pixels a conforming device may render either way are `false`.
     pub certain: Option<Vec<bool>>,
+    /// Per-pixel bounds (lowest, highest) of every result a conforming device may produce;
+    /// when given, `actual` is compared against them and `expected` is only shown.
+    pub bounds: Option<(RgbaImage, RgbaImage)>,
     /// The tolerance, justified by [`Case::tolerance_reason`].
     pub tolerance: Tolerance,
     /// Measurements worth reporting (e.g. memory saved), shown with the verdict.
@@ -120,17 +125,16 @@ pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
                 Err(e) => failures.push(format!("case error: {e}")),
                 Ok(out) => {
                     report.notes = out.notes.clone();
-                    let comparison =
-                        compare(&out.expected, &out.actual, out.certain.as_deref(), out.tolerance);
+                    let certain = out.certain.as_deref();
+                    let (lo, hi) = out
+                        .bounds
+                        .as_ref()
+                        .map_or((&out.expected, &out.expected), |(l, h)| (l, h));
+                    let comparison = compare_within(lo, hi, &out.actual, certain, out.tolerance);
                     if !comparison.passed() || options.always_write_artifacts {
                         let dir = options.artifacts_dir.join(case.name);
-                        let written = write_artifacts(
-                            &dir,
-                            &out.expected,
-                            &out.actual,
-                            out.certain.as_deref(),
-                            out.tolerance,
-                        );
+                        let difference = difference_within(lo, hi, &out.actual, certain, out.tolerance);
+                        let written = write_artifacts(&dir, &out.expected, &out.actual, &difference);
                         match (comparison.passed(), written) {
                             (true, Ok(artifacts)) => report.artifacts = Some(artifacts),
                             (true, Err(e)) => log::warn!("writing artifacts of {} failed: {e}", case.name),

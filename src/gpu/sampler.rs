@@ -66,10 +66,20 @@ impl Sampler {
             .max_anisotropy(anisotropy)
             .mip_lod_bias(desc.lod_bias)
             .min_lod(desc.min_lod)
-            .max_lod(if max_lod == f32::MAX { vk::LOD_CLAMP_NONE } else { max_lod });
+            .max_lod(if max_lod == f32::MAX {
+                vk::LOD_CLAMP_NONE
+            } else {
+                max_lod
+            });
         // SAFETY: valid device; anisotropy only when the feature was enabled.
-        let raw = unsafe { ctx.shared.device.create_sampler(&info, None) }.map_err(vk_error("vkCreateSampler"))?;
-        Ok(Self { shared: ctx.shared.clone(), raw, desc: *desc, anisotropy })
+        let raw =
+            unsafe { ctx.shared.device.create_sampler(&info, None) }.map_err(vk_error("vkCreateSampler"))?;
+        Ok(Self {
+            shared: ctx.shared.clone(),
+            raw,
+            desc: *desc,
+            anisotropy,
+        })
     }
 
     /// The anisotropy in effect, after gating and clamping (1: isotropic).
@@ -90,7 +100,17 @@ impl Drop for Sampler {
     }
 }
 
-type SamplerKey = (Filter, Filter, MipMode, u32, [AddressMode; 3], BorderColour, u32, u32, u32);
+type SamplerKey = (
+    Filter,
+    Filter,
+    MipMode,
+    u32,
+    [AddressMode; 3],
+    BorderColour,
+    u32,
+    u32,
+    u32,
+);
 
 fn key(desc: &SamplerDesc) -> SamplerKey {
     (

@@ -7,3 +7,4 @@ pub mod lighting;
 pub mod mip;
 pub mod post;
 pub mod raster;
+pub mod texture;

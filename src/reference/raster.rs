@@ -196,3 +196,132 @@ mod tests {
         assert_eq!(count(&raster, green), 16);
     }
 }
+
+/// A quad of two triangles, (0, 1, 2) and (0, 2, 3), with clip-space vertices and texture
+/// coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TexturedQuad {
+    /// Clip-space positions (w > 0: in front of the eye).
+    pub clip: [glam::Vec4; 4],
+    /// Texture coordinates.
+    pub uv: [glam::Vec2; 4],
+}
+
+/// The texture coordinates a triangle interpolates at a pixel and at its four neighbours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvFootprint {
+    /// At the pixel centre.
+    pub centre: glam::Vec2,
+    /// One pixel right (+x).
+    pub right: glam::Vec2,
+    /// One pixel left.
+    pub left: glam::Vec2,
+    /// One pixel down (+y).
+    pub down: glam::Vec2,
+    /// One pixel up.
+    pub up: glam::Vec2,
+}
+
+impl TexturedQuad {
+    const TRIANGLES: [[usize; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+
+    fn screen(&self, width: u32, height: u32) -> [(f64, f64); 4] {
+        self.clip.map(|p| {
+            let (x, y) = (f64::from(p.x / p.w), f64::from(p.y / p.w));
+            (
+                (x + 1.0) * f64::from(width) / 2.0,
+                (y + 1.0) * f64::from(height) / 2.0,
+            )
+        })
+    }
+
+    /// Whether pixel (x, y)'s centre lies inside the quad at least `margin` pixels from its
+    /// outline (so the pixel and its neighbours are surely covered).
+    pub fn covers(&self, width: u32, height: u32, x: u32, y: u32, margin: f64) -> bool {
+        let s = self.screen(width, height);
+        let p = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+        // Signed distances to the four outline edges, positive on the same side as the
+        // quad's centroid.
+        let centroid = s
+            .iter()
+            .fold((0.0, 0.0), |acc, v| (acc.0 + v.0 / 4.0, acc.1 + v.1 / 4.0));
+        (0..4).all(|k| {
+            let (a, b) = (s[k], s[(k + 1) % 4]);
+            let d = |q: (f64, f64)| {
+                ((b.0 - a.0) * (q.1 - a.1) - (b.1 - a.1) * (q.0 - a.0)) / (b.0 - a.0).hypot(b.1 - a.1)
+            };
+            d(p) * d(centroid).signum() >= margin
+        })
+    }
+
+    /// For each triangle within `reach` pixels of pixel (x, y)'s centre, its texture
+    /// coordinates there and one pixel away along each axis, extrapolated from that
+    /// triangle as a GPU's helper invocations do. `perspective` picks perspective-correct
+    /// interpolation (`u/w, v/w, 1/w` linear in screen space) over affine.
+    pub fn footprints(
+        &self,
+        width: u32,
+        height: u32,
+        x: u32,
+        y: u32,
+        perspective: bool,
+        reach: f64,
+    ) -> Vec<UvFootprint> {
+        let s = self.screen(width, height);
+        let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+        let mut out = Vec::new();
+        for tri in Self::TRIANGLES {
+            let [a, b, c] = tri.map(|i| s[i]);
+            let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+            if area.abs() < 1e-12 {
+                continue;
+            }
+            let weights = |q: (f64, f64)| {
+                let wa = ((b.0 - q.0) * (c.1 - q.1) - (b.1 - q.1) * (c.0 - q.0)) / area;
+                let wb = ((c.0 - q.0) * (a.1 - q.1) - (c.1 - q.1) * (a.0 - q.0)) / area;
+                [wa, wb, 1.0 - wa - wb]
+            };
+            // Distance (in pixels) from the centre to the triangle, negative inside.
+            let edge_distance = |e0: (f64, f64), e1: (f64, f64), q: (f64, f64)| {
+                let d = ((e1.0 - e0.0) * (q.1 - e0.1) - (e1.1 - e0.1) * (q.0 - e0.0))
+                    / (e1.0 - e0.0).hypot(e1.1 - e0.1);
+                d * area.signum()
+            };
+            let inside = [(a, b), (b, c), (c, a)]
+                .iter()
+                .map(|&(e0, e1)| edge_distance(e0, e1, (px, py)))
+                .fold(f64::MAX, f64::min);
+            if inside < -reach {
+                continue;
+            }
+            let uv_at = |q: (f64, f64)| {
+                let w = weights(q);
+                if perspective {
+                    let inv_w = tri.map(|i| 1.0 / f64::from(self.clip[i].w));
+                    let denom: f64 = (0..3).map(|k| w[k] * inv_w[k]).sum();
+                    let u: f64 = (0..3)
+                        .map(|k| w[k] * inv_w[k] * f64::from(self.uv[tri[k]].x))
+                        .sum::<f64>()
+                        / denom;
+                    let v: f64 = (0..3)
+                        .map(|k| w[k] * inv_w[k] * f64::from(self.uv[tri[k]].y))
+                        .sum::<f64>()
+                        / denom;
+                    glam::Vec2::new(u as f32, v as f32)
+                } else {
+                    let u: f64 = (0..3).map(|k| w[k] * f64::from(self.uv[tri[k]].x)).sum();
+                    let v: f64 = (0..3).map(|k| w[k] * f64::from(self.uv[tri[k]].y)).sum();
+                    glam::Vec2::new(u as f32, v as f32)
+                }
+            };
+            out.push(UvFootprint {
+                centre: uv_at((px, py)),
+                right: uv_at((px + 1.0, py)),
+                left: uv_at((px - 1.0, py)),
+                down: uv_at((px, py + 1.0)),
+                up: uv_at((px, py - 1.0)),
+            });
+        }
+        out
+    }
+}

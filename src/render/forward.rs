@@ -14,8 +14,8 @@ use crate::error::{Error, Result};
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
     Access, BindingKind, Buffer, BufferMemory, BufferUsage, ClearValue, DepthTest, Descriptor, DescriptorSet,
-    Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, ShaderStage,
-    SyncState, VertexAttribute, VertexFormat,
+    Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState,
+    VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::sampling::SamplerDesc;
@@ -137,10 +137,7 @@ impl SceneRenderer {
             .into_iter()
             .unzip();
         // Trilinear, anisotropic where the device supports it (gated inside `Sampler::new`).
-        let sampler = Sampler::new(
-            ctx,
-            &SamplerDesc::TRILINEAR.with_anisotropy(16.0),
-        )?;
+        let sampler = Sampler::new(ctx, &SamplerDesc::TRILINEAR.with_anisotropy(16.0))?;
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",

@@ -6,6 +6,7 @@ mod flat;
 mod forward;
 mod post;
 mod target;
+mod textured;
 mod textures;
 mod uniforms;
 
@@ -13,5 +14,6 @@ pub use flat::FlatRenderer;
 pub use forward::SceneRenderer;
 pub use post::{PostEffect, PostPipelines};
 pub use target::OffscreenTarget;
-pub use textures::{MipSource, add_mip_chain_passes, full_mip_levels, upload_texture};
+pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
+pub use textures::{MipSource, add_mip_chain_passes, full_mip_levels, upload_levels, upload_texture};
 pub use uniforms::{DrawPushConstants, FrameUniforms};

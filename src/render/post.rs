@@ -65,10 +65,7 @@ impl PostPipelines {
                 },
             )
         };
-        let sampler = Sampler::new(
-            ctx,
-            &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge),
-        )?;
+        let sampler = Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))?;
         Ok(Self {
             grayscale: pipeline(PostEffect::Grayscale)?,
             invert: pipeline(PostEffect::Invert)?,

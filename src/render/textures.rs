@@ -28,8 +28,13 @@ pub enum MipSource {
 /// Adds one blit pass per level 1..`levels` to `graph`: pass i reads level i−1 as a transfer
 /// source and writes level i. Returns the version with every level written.
 pub fn add_mip_chain_passes(graph: &mut FrameGraph<'_>, image: Handle, levels: u32) -> Handle {
+    add_mip_chain_from(graph, image, 1, levels)
+}
+
+/// Blit passes for levels `first..levels`, each from the level above it.
+fn add_mip_chain_from(graph: &mut FrameGraph<'_>, image: Handle, first: u32, levels: u32) -> Handle {
     let mut current = image;
-    for level in 1..levels {
+    for level in first..levels {
         let pass = graph.add_pass(&format!("mip {level}"), QueueType::Transfer);
         graph.read_range(pass, current, Access::TransferSrc, Subresources::level(level - 1));
         current = graph.write_range(pass, current, Access::TransferDst, Subresources::level(level));
@@ -42,19 +47,33 @@ pub fn add_mip_chain_passes(graph: &mut FrameGraph<'_>, image: Handle, levels: u
     current
 }
 
-/// Uploads `texture` as a mipmapped RGBA8 image, left ready for fragment-shader sampling.
+/// Uploads `texture` as a mipmapped RGBA8 image, left ready for fragment-shader sampling:
+/// level 0 copied, the rest blitted by graph passes where the format allows linear blits,
+/// else the whole chain built on the CPU by the box filter.
 pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, MipSource)> {
     let (width, height) = texture.image.dimensions();
     let levels = full_mip_levels(width, height);
-    let source = if ctx.capabilities().rgba8_linear_blit {
-        MipSource::GpuBlit
-    } else {
-        MipSource::CpuBoxFilter
-    };
+    if !ctx.capabilities().rgba8_linear_blit {
+        return Ok((
+            upload_levels(ctx, &texture.name, &mip_chain(&texture.image), levels)?,
+            MipSource::CpuBoxFilter,
+        ));
+    }
+    Ok((
+        upload_levels(ctx, &texture.name, std::slice::from_ref(&texture.image), levels)?,
+        MipSource::GpuBlit,
+    ))
+}
+
+/// Uploads the given mip levels (level 0 first, each half the last) of a `levels`-level RGBA8
+/// image; levels not given are blitted from the last one given. The image ends ready for
+/// fragment-shader sampling.
+pub fn upload_levels(ctx: &GpuContext, name: &str, given: &[image::RgbaImage], levels: u32) -> Result<Image> {
+    let (width, height) = given[0].dimensions();
     let image = Image::new(
         ctx,
         &ImageDesc {
-            name: &texture.name,
+            name,
             width,
             height,
             format: Format::Rgba8Unorm,
@@ -63,41 +82,28 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
             layers: 1,
         },
     )?;
-    // Level 0 only for blits; the whole chain when the CPU builds it.
-    let uploaded: Vec<Vec<u8>> = match source {
-        MipSource::GpuBlit => vec![texture.image.as_raw().clone()],
-        MipSource::CpuBoxFilter => mip_chain(&texture.image)
-            .into_iter()
-            .map(|l| l.into_raw())
-            .collect(),
-    };
     let mut offsets = Vec::new();
     let mut bytes = Vec::new();
-    for level in &uploaded {
+    for level in given {
         offsets.push(bytes.len() as u64);
-        bytes.extend_from_slice(level);
+        bytes.extend_from_slice(level.as_raw());
     }
-    let staging = Buffer::with_data(
-        ctx,
-        &format!("{} staging", texture.name),
-        &bytes,
-        BufferUsage::TRANSFER_SRC,
-    )?;
+    let staging = Buffer::with_data(ctx, &format!("{name} staging"), &bytes, BufferUsage::TRANSFER_SRC)?;
 
     let mut graph = FrameGraph::new(width, height);
     let sampled = Access::SampledRead(ShaderStage::Fragment).state();
-    let target = graph.import_image(&texture.name, &image, SyncState::UNDEFINED, Some(sampled));
+    let target = graph.import_image(name, &image, SyncState::UNDEFINED, Some(sampled));
     let staged = graph.import_buffer("staging", &staging, SyncState::UNDEFINED, None);
-    let upload = graph.add_pass(&format!("upload {}", texture.name), QueueType::Transfer);
+    let upload = graph.add_pass(&format!("upload {name}"), QueueType::Transfer);
     graph.read(upload, staged, Access::TransferSrc);
-    let copied_levels = uploaded.len() as u32;
+    let copied = given.len() as u32;
     let written = graph.write_range(
         upload,
         target,
         Access::TransferDst,
         Subresources {
             base_level: 0,
-            level_count: copied_levels,
+            level_count: copied,
             base_layer: 0,
             layer_count: 1,
         },
@@ -110,12 +116,12 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
         }
         Ok(())
     });
-    if source == MipSource::GpuBlit {
-        add_mip_chain_passes(&mut graph, written, levels);
+    if copied < levels {
+        add_mip_chain_from(&mut graph, written, copied, levels);
     }
     // A one-off graph: no aliasing to plan, no timestamps to read.
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
-    Ok((image, source))
+    Ok(image)
 }
 
 #[cfg(test)]
