@@ -123,16 +123,17 @@ fn verifier_rejects_wrong_sampler() -> Result<(), Failed> {
     use lightshow::conform::compare::{Tolerance, compare_within};
     use lightshow::conform::texture_cases::{CLEAR, TILE, test_chain, tilted_plane};
     use lightshow::conform::texture_verify::{LookupPrecision, QuadScene, textured_quad_bounds};
+    use lightshow::gpu::Format;
     use lightshow::gpu::SamplerCache;
     use lightshow::reference::colour::unorm8_to_f32;
     use lightshow::reference::texture::TextureLevel;
-    use lightshow::render::{TexturedDraw, TexturedQuadRenderer, UvMapping, full_mip_levels, upload_levels};
+    use lightshow::render::{TexturedDraw, TexturedQuadRenderer, UvMapping, upload_levels};
     use lightshow::sampling::SamplerDesc;
 
     let ctx = GpuContext::new(&ContextOptions::validated())?;
     let canary = ctx.canary();
     let chain = test_chain();
-    let texture = upload_levels(&ctx, "verifier test", &chain, full_mip_levels(16, 16))?;
+    let (texture, _) = upload_levels(&ctx, "verifier test", Format::Rgba8Unorm, &chain)?;
     let levels: Vec<TextureLevel> = chain.iter().map(TextureLevel::from_rgba8).collect();
     let target = OffscreenTarget::new(&ctx, TILE.0, TILE.1)?;
     let samplers = SamplerCache::default();

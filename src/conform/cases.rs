@@ -58,6 +58,21 @@ static CASES: &[Case] = &[
         run: super::graph_cases::mip_chain_blit,
     },
     Case {
+        name: "mip_chain_npot",
+        summary: "a 37x23 mip chain: odd levels by the compute downsample (every covered texel, partial ones \
+                  weighted), even ones by blits, each level checked against the CPU box filter of the level above",
+        tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
+        run: super::graph_cases::mip_chain_npot,
+    },
+    Case {
+        name: "mip_chain_srgb_npot",
+        summary: "a 29x19 sRGB mip chain, averaged in linear space (blits decode sRGB; the compute pass samples \
+                  decoded and encodes before storing through a UNORM view)",
+        tolerance_reason: "1 code per level: the GPU's sRGB conversions are exact to within 0.6 codes (Vulkan's \
+                           precision rules), plus the final rounding",
+        run: super::graph_cases::mip_chain_srgb_npot,
+    },
+    Case {
         name: "aliased_transients",
         summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",

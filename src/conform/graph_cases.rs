@@ -6,9 +6,9 @@ use super::compare::Tolerance;
 use crate::error::{Error, Result};
 use crate::gpu::{Access, GpuContext, Readback, Subresources, SyncState};
 use crate::graph::{FrameGraph, GraphCache, QueueType};
-use crate::reference::mip::{downsample_box, mip_chain};
+use crate::reference::mip::{downsample_box, downsample_box_srgb};
 use crate::render::{OffscreenTarget, PostEffect, SceneRenderer, upload_texture};
-use crate::scene::{Texture, default_scene};
+use crate::scene::{Texture, TextureEncoding, default_scene};
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -42,19 +42,20 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
 }
 
 /// A texture with detail at every scale: a smooth gradient plus a hashed pattern.
-fn test_texture(size: u32) -> Texture {
-    let image = image::RgbaImage::from_fn(size, size, |x, y| {
+fn test_texture(width: u32, height: u32, encoding: TextureEncoding) -> Texture {
+    let image = image::RgbaImage::from_fn(width, height, |x, y| {
         let hash = (x.wrapping_mul(73_856_093) ^ y.wrapping_mul(19_349_663)) % 97;
         image::Rgba([
-            (x * 255 / size) as u8,
-            (y * 255 / size) as u8,
+            (x * 255 / width) as u8,
+            (y * 255 / height) as u8,
             (hash * 2) as u8,
             255 - (hash as u8),
         ])
     });
     Texture {
-        name: "mip test".into(),
+        name: format!("mip test {width}x{height}"),
         image,
+        encoding,
     }
 }
 
@@ -72,14 +73,29 @@ fn mosaic(levels: &[image::RgbaImage]) -> image::RgbaImage {
 }
 
 pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
-    let texture = test_texture(64);
-    let (image, source) = upload_texture(ctx, &texture)?;
-    let expected = mip_chain(&texture.image);
-    let readbacks: Vec<Readback> = expected
+    check_mip_chain(ctx, &test_texture(64, 64, TextureEncoding::Linear))
+}
+
+pub(super) fn mip_chain_npot(ctx: &GpuContext) -> Result<CaseOutput> {
+    check_mip_chain(ctx, &test_texture(37, 23, TextureEncoding::Linear))
+}
+
+pub(super) fn mip_chain_srgb_npot(ctx: &GpuContext) -> Result<CaseOutput> {
+    check_mip_chain(ctx, &test_texture(29, 19, TextureEncoding::Srgb))
+}
+
+/// Uploads `texture` (the GPU makes its chain), reads every level back through graph passes,
+/// and checks each level against the CPU box filter of the level the device made above it.
+fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
+    let (image, methods) = upload_texture(ctx, texture)?;
+    let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
+        .map(|l| ((image.width() >> l).max(1), (image.height() >> l).max(1)))
+        .collect();
+    let readbacks: Vec<Readback> = sizes
         .iter()
-        .map(|l| Readback::new(ctx, l.width(), l.height()))
+        .map(|&(w, h)| Readback::new(ctx, w, h))
         .collect::<Result<_>>()?;
-    let mut graph = FrameGraph::new(64, 64);
+    let mut graph = FrameGraph::new(image.width(), image.height());
     let sampled = Access::SampledRead(crate::gpu::ShaderStage::Fragment).state();
     let texture_handle = graph.import_image("texture", &image, sampled, Some(sampled));
     for (level, readback) in readbacks.iter().enumerate() {
@@ -109,8 +125,12 @@ pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
     let actual: Vec<_> = readbacks.iter().map(Readback::rgba8).collect();
     // Each level against the box filter of the level the device made before it: one
     // rounding step each, rather than rounding differences accumulated down the chain.
+    let downsample = match texture.encoding {
+        TextureEncoding::Srgb => downsample_box_srgb,
+        TextureEncoding::Linear => downsample_box,
+    };
     let mut stepwise = vec![texture.image.clone()];
-    stepwise.extend(actual.windows(2).map(|pair| downsample_box(&pair[0])));
+    stepwise.extend(actual.windows(2).map(|pair| downsample(&pair[0])));
     Ok(CaseOutput {
         expected: mosaic(&stepwise),
         actual: mosaic(&actual),
@@ -120,7 +140,10 @@ pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 1,
             max_outliers: 0,
         },
-        notes: vec![format!("{} levels made by {source:?}", expected.len())],
+        notes: vec![format!(
+            "{}x{} {:?}: levels 1.. made by {methods:?}",
+            sizes[0].0, sizes[0].1, texture.encoding
+        )],
     })
 }
 

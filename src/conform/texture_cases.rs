@@ -9,14 +9,12 @@ use super::CaseOutput;
 use super::compare::Tolerance;
 use super::texture_verify::{LookupBounds, LookupPrecision, QuadScene, textured_quad_bounds};
 use crate::error::{Error, Result};
-use crate::gpu::{GpuContext, SamplerCache};
+use crate::gpu::{Format, GpuContext, SamplerCache};
 use crate::reference::colour::unorm8_to_f32;
 use crate::reference::mip::mip_chain;
 use crate::reference::raster::TexturedQuad;
 use crate::reference::texture::TextureLevel;
-use crate::render::{
-    OffscreenTarget, TexturedDraw, TexturedQuadRenderer, UvMapping, full_mip_levels, upload_levels,
-};
+use crate::render::{OffscreenTarget, TexturedDraw, TexturedQuadRenderer, UvMapping, upload_levels};
 use crate::sampling::{AddressMode, BorderColour, MipMode, SamplerDesc};
 
 /// One quadrant of the case images, and the target size [`tilted_plane`] is made for.
@@ -79,12 +77,7 @@ fn render_tiles(
     quad: &TexturedQuad,
     tiles: &[(SamplerDesc, UvMapping)],
 ) -> Result<CaseOutput> {
-    let texture = upload_levels(
-        ctx,
-        "lookup test",
-        chain,
-        full_mip_levels(chain[0].width(), chain[0].height()),
-    )?;
+    let (texture, _) = upload_levels(ctx, "lookup test", Format::Rgba8Unorm, chain)?;
     let levels: Vec<TextureLevel> = chain.iter().map(TextureLevel::from_rgba8).collect();
     let renderer = TexturedQuadRenderer::new(ctx)?;
     let samplers = SamplerCache::default();

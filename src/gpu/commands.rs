@@ -3,8 +3,8 @@
 use ash::vk;
 
 use super::context::DeviceShared;
+use super::layout::{DescriptorSet, Pipeline};
 use super::memory::{Buffer, Image};
-use super::pipeline::{DescriptorSet, GraphicsPipeline};
 use super::query::TimestampQueries;
 use super::shaders::ShaderStage;
 use super::sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
@@ -406,23 +406,24 @@ impl<'a> Recorder<'a> {
         unsafe { self.device().cmd_end_rendering(self.cmd) };
     }
 
-    /// Binds a graphics pipeline.
-    pub fn bind_pipeline(&mut self, pipeline: &GraphicsPipeline) {
+    /// Binds a graphics or compute pipeline.
+    pub fn bind_pipeline(&mut self, pipeline: &impl Pipeline) {
         // SAFETY: recording command buffer; pipeline of this device.
         unsafe {
             self.device()
-                .cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.pipeline)
+                .cmd_bind_pipeline(self.cmd, pipeline.layout().bind_point, pipeline.raw())
         };
     }
 
     /// Binds descriptor set 0 for `pipeline`.
-    pub fn bind_descriptor_set(&mut self, pipeline: &GraphicsPipeline, set: &DescriptorSet) {
+    pub fn bind_descriptor_set(&mut self, pipeline: &impl Pipeline, set: &DescriptorSet) {
+        let layout = pipeline.layout();
         // SAFETY: the set was allocated with the pipeline's set layout.
         unsafe {
             self.device().cmd_bind_descriptor_sets(
                 self.cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                pipeline.layout,
+                layout.bind_point,
+                layout.layout,
                 0,
                 &[set.set],
                 &[],
@@ -430,18 +431,20 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Sets push constants (both vertex and fragment stages see them).
-    pub fn push_constants(&mut self, pipeline: &GraphicsPipeline, bytes: &[u8]) {
-        // SAFETY: the pipeline layout declares a vertex+fragment range of at least this size.
+    /// Sets push constants for every stage of `pipeline`.
+    pub fn push_constants(&mut self, pipeline: &impl Pipeline, bytes: &[u8]) {
+        let layout = pipeline.layout();
+        // SAFETY: the layout declares a range of at least this size for these stages.
         unsafe {
-            self.device().cmd_push_constants(
-                self.cmd,
-                pipeline.layout,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytes,
-            )
+            self.device()
+                .cmd_push_constants(self.cmd, layout.layout, layout.stages, 0, bytes)
         };
+    }
+
+    /// Dispatches `x`×`y`×`z` workgroups of the bound compute pipeline.
+    pub fn dispatch(&mut self, x: u32, y: u32, z: u32) {
+        // SAFETY: a compute pipeline and its descriptors are bound.
+        unsafe { self.device().cmd_dispatch(self.cmd, x, y, z) };
     }
 
     /// Binds a vertex buffer at binding 0.

@@ -234,6 +234,16 @@ impl Format {
         }
     }
 
+    /// The format storage access goes through: sRGB images are stored through a UNORM view
+    /// of the same texels.
+    pub fn storage_format(self) -> Self {
+        if self == Self::Rgba8Srgb {
+            Self::Rgba8Unorm
+        } else {
+            self
+        }
+    }
+
     /// Bytes per texel (for size estimates; the depth-stencil format counts as 4).
     pub fn texel_bytes(self) -> u64 {
         match self {
@@ -413,6 +423,8 @@ pub struct Image {
     pub(crate) raw: vk::Image,
     pub(crate) view: vk::ImageView,
     level_views: Vec<vk::ImageView>,
+    storage_views: Vec<vk::ImageView>,
+    usage: ImageUsage,
     memory: ImageMemory,
     pub(crate) aspect: vk::ImageAspectFlags,
     format: Format,
@@ -502,6 +514,12 @@ impl Image {
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage.0)
+            .flags(if Self::srgb_storage(desc.format, desc.usage) {
+                // Storage through a UNORM view of the same texels.
+                vk::ImageCreateFlags::MUTABLE_FORMAT | vk::ImageCreateFlags::EXTENDED_USAGE
+            } else {
+                vk::ImageCreateFlags::empty()
+            })
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: valid device and create info.
@@ -513,6 +531,8 @@ impl Image {
             raw,
             view: vk::ImageView::null(),
             level_views: Vec::new(),
+            storage_views: Vec::new(),
+            usage: desc.usage,
             memory: ImageMemory::None,
             aspect: desc.format.aspect(),
             format: desc.format,
@@ -538,44 +558,65 @@ impl Image {
         }
     }
 
-    fn create_views(&mut self) -> Result<()> {
+    fn srgb_storage(format: Format, usage: ImageUsage) -> bool {
+        format == Format::Rgba8Srgb && usage.contains(ImageUsage::STORAGE)
+    }
+
+    fn make_view(
+        &self,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        base_mip_level: u32,
+        level_count: u32,
+    ) -> Result<vk::ImageView> {
         let view_type = if self.layers > 1 {
             vk::ImageViewType::TYPE_2D_ARRAY
         } else {
             vk::ImageViewType::TYPE_2D
         };
-        let make = |base_mip_level, level_count| {
-            let info = vk::ImageViewCreateInfo::default()
-                .image(self.raw)
-                .view_type(view_type)
-                .format(self.format_vk())
-                .subresource_range(vk::ImageSubresourceRange {
-                    aspect_mask: self.aspect,
-                    base_mip_level,
-                    level_count,
-                    base_array_layer: 0,
-                    layer_count: self.layers,
-                });
-            // SAFETY: the image is bound to memory; the range is inside it.
-            unsafe { self.shared.device.create_image_view(&info, None) }
-                .map_err(vk_error("vkCreateImageView"))
+        let mut usage_info = vk::ImageViewUsageCreateInfo::default().usage(usage);
+        let info = vk::ImageViewCreateInfo::default()
+            .image(self.raw)
+            .view_type(view_type)
+            .format(format)
+            .subresource_range(vk::ImageSubresourceRange {
+                aspect_mask: self.aspect,
+                base_mip_level,
+                level_count,
+                base_array_layer: 0,
+                layer_count: self.layers,
+            })
+            .push_next(&mut usage_info);
+        // SAFETY: the image is bound to memory; the range is inside it; the usage is a subset
+        // of the image's.
+        unsafe { self.shared.device.create_image_view(&info, None) }.map_err(vk_error("vkCreateImageView"))
+    }
+
+    /// Creates the views; each is stored as soon as it exists, so `Drop` cleans up after a
+    /// failure part-way.
+    fn create_views(&mut self) -> Result<()> {
+        let format = self.format_vk();
+        let srgb_storage = Self::srgb_storage(self.format, self.usage);
+        // An sRGB view must not claim the storage usage its format lacks.
+        let usage = if srgb_storage {
+            self.usage.0 & !vk::ImageUsageFlags::STORAGE
+        } else {
+            self.usage.0
         };
-        let view = make(0, self.mip_levels)?;
-        let mut level_views = Vec::new();
+        self.view = self.make_view(format, usage, 0, self.mip_levels)?;
         if self.mip_levels > 1 {
             for level in 0..self.mip_levels {
-                match make(level, 1) {
-                    Ok(v) => level_views.push(v),
-                    Err(e) => {
-                        self.level_views = level_views;
-                        self.view = view;
-                        return Err(e);
-                    }
-                }
+                let view = self.make_view(format, usage, level, 1)?;
+                self.level_views.push(view);
             }
         }
-        self.view = view;
-        self.level_views = level_views;
+        if srgb_storage {
+            for level in 0..self.mip_levels {
+                let view =
+                    self.make_view(vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::STORAGE, level, 1)?;
+                self.storage_views.push(view);
+            }
+        }
         Ok(())
     }
 
@@ -599,6 +640,16 @@ impl Image {
             self.view
         } else {
             self.level_views[level as usize]
+        }
+    }
+
+    /// The view of one mip level for storage: the level view, or for sRGB images (which
+    /// cannot be storage images) a UNORM view of the same texels, which shaders encode to
+    /// sRGB themselves.
+    pub(crate) fn storage_level_view(&self, level: u32) -> vk::ImageView {
+        match self.storage_views.get(level as usize) {
+            Some(&view) => view,
+            None => self.level_view(level),
         }
     }
 
@@ -632,7 +683,12 @@ impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: submissions are waited on before their resources can be dropped.
         unsafe {
-            for &view in self.level_views.iter().chain([&self.view]) {
+            for &view in self
+                .level_views
+                .iter()
+                .chain(&self.storage_views)
+                .chain([&self.view])
+            {
                 if view != vk::ImageView::null() {
                     self.shared.device.destroy_image_view(view, None);
                 }

@@ -4,8 +4,10 @@
 
 mod capabilities;
 mod commands;
+mod compute;
 mod context;
 mod instance;
+mod layout;
 mod memory;
 mod pipeline;
 mod query;
@@ -17,16 +19,15 @@ mod validation;
 
 pub use capabilities::{Capabilities, DeviceInfo};
 pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, LoadOp, Recorder, StoreOp};
+pub use compute::ComputePipeline;
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use instance::list_devices;
+pub use layout::{BindingKind, Descriptor, DescriptorSet, Pipeline, PipelineLayout};
 pub use memory::{
     Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageUsage, MemoryBlock,
     MemoryRequirements,
 };
-pub use pipeline::{
-    BindingKind, DepthTest, Descriptor, DescriptorSet, GraphicsPipeline, GraphicsPipelineDesc,
-    VertexAttribute, VertexFormat,
-};
+pub use pipeline::{DepthTest, GraphicsPipeline, GraphicsPipelineDesc, VertexAttribute, VertexFormat};
 pub use query::TimestampQueries;
 pub use sampler::{Sampler, SamplerCache};
 pub use shaders::ShaderStage;

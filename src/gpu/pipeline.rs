@@ -1,14 +1,14 @@
-//! Graphics pipelines for dynamic rendering, their descriptor sets, and samplers.
+//! Graphics pipelines for dynamic rendering.
 
 use std::sync::Arc;
 
 use ash::vk;
 
 use super::context::{DeviceShared, GpuContext};
-use super::memory::{Buffer, Format, Image};
-use super::sampler::Sampler;
+use super::layout::{BindingKind, Pipeline, PipelineLayout, shader_module};
+use super::memory::Format;
 use super::shaders::{ShaderBinary, ShaderStage};
-use crate::error::{Error, Result, vk_error};
+use crate::error::{Error, Result};
 
 /// A vertex attribute's type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,15 +30,6 @@ pub struct VertexAttribute {
     pub format: VertexFormat,
     /// Byte offset in the vertex.
     pub offset: u32,
-}
-
-/// What a descriptor binding holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BindingKind {
-    /// A uniform buffer, seen by vertex and fragment shaders.
-    UniformBuffer,
-    /// A combined image sampler, seen by fragment shaders.
-    SampledTexture,
 }
 
 /// Depth testing for a pipeline.
@@ -77,15 +68,17 @@ pub struct GraphicsPipelineDesc<'a> {
 pub struct GraphicsPipeline {
     shared: Arc<DeviceShared>,
     pub(crate) pipeline: vk::Pipeline,
-    pub(crate) layout: vk::PipelineLayout,
-    pub(crate) set_layout: vk::DescriptorSetLayout,
-    bindings: Vec<BindingKind>,
+    layout: PipelineLayout,
 }
 
-fn shader_module(shared: &DeviceShared, binary: &ShaderBinary) -> Result<vk::ShaderModule> {
-    let info = vk::ShaderModuleCreateInfo::default().code(binary.spirv);
-    // SAFETY: the words are SPIR-V produced by shaderc at build time.
-    unsafe { shared.device.create_shader_module(&info, None) }.map_err(vk_error("vkCreateShaderModule"))
+impl Pipeline for GraphicsPipeline {
+    fn layout(&self) -> &PipelineLayout {
+        &self.layout
+    }
+
+    fn raw(&self) -> vk::Pipeline {
+        self.pipeline
+    }
 }
 
 impl GraphicsPipeline {
@@ -105,44 +98,13 @@ impl GraphicsPipeline {
         );
         let shared = ctx.shared.clone();
         let device = &shared.device;
-        let layout_bindings: Vec<_> = desc
-            .bindings
-            .iter()
-            .enumerate()
-            .map(|(i, kind)| {
-                let (ty, stages) = descriptor_type(*kind);
-                vk::DescriptorSetLayoutBinding::default()
-                    .binding(i as u32)
-                    .descriptor_type(ty)
-                    .descriptor_count(1)
-                    .stage_flags(stages)
-            })
-            .collect();
-        let set_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
-        // SAFETY: valid device and create info.
-        let set_layout = unsafe { device.create_descriptor_set_layout(&set_info, None) }
-            .map_err(vk_error("vkCreateDescriptorSetLayout"))?;
-        let mut pipeline = Self {
-            shared: shared.clone(),
-            pipeline: vk::Pipeline::null(),
-            layout: vk::PipelineLayout::null(),
-            set_layout,
-            bindings: desc.bindings.to_vec(),
-        };
-        let ranges = [vk::PushConstantRange {
-            stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-            offset: 0,
-            size: desc.push_constant_size,
-        }];
-        let set_layouts = [set_layout];
-        let mut layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
-        if desc.push_constant_size > 0 {
-            layout_info = layout_info.push_constant_ranges(&ranges);
-        }
-        // SAFETY: valid device and create info.
-        pipeline.layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
-            .map_err(vk_error("vkCreatePipelineLayout"))?;
-
+        let layout = PipelineLayout::new(
+            ctx,
+            desc.bindings,
+            desc.push_constant_size,
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            vk::PipelineBindPoint::GRAPHICS,
+        )?;
         let vertex_module = shader_module(&shared, desc.vertex)?;
         let fragment_module = match shader_module(&shared, desc.fragment) {
             Ok(m) => m,
@@ -152,35 +114,19 @@ impl GraphicsPipeline {
                 return Err(e);
             }
         };
-        let result = build_pipeline(
-            ctx,
-            &shared,
-            desc,
-            pipeline.layout,
-            vertex_module,
-            fragment_module,
-        );
+        let result = build_pipeline(ctx, &shared, desc, layout.layout, vertex_module, fragment_module);
         // SAFETY: modules are no longer needed once the pipeline exists (or failed).
         unsafe {
             device.destroy_shader_module(vertex_module, None);
             device.destroy_shader_module(fragment_module, None);
         }
-        pipeline.pipeline = result?;
-        shared.set_name(pipeline.pipeline, desc.name);
-        Ok(pipeline)
-    }
-}
-
-fn descriptor_type(kind: BindingKind) -> (vk::DescriptorType, vk::ShaderStageFlags) {
-    match kind {
-        BindingKind::UniformBuffer => (
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-        ),
-        BindingKind::SampledTexture => (
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::ShaderStageFlags::FRAGMENT,
-        ),
+        let pipeline = result?;
+        shared.set_name(pipeline, desc.name);
+        Ok(Self {
+            shared,
+            pipeline,
+            layout,
+        })
     }
 }
 
@@ -299,117 +245,6 @@ impl Drop for GraphicsPipeline {
         unsafe {
             let device = &self.shared.device;
             device.destroy_pipeline(self.pipeline, None);
-            device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_set_layout(self.set_layout, None);
         }
-    }
-}
-
-/// What one binding of a [`DescriptorSet`] points at.
-pub enum Descriptor<'a> {
-    /// A uniform buffer (whole).
-    Uniform(&'a Buffer),
-    /// A texture in [`ImageState::FragmentSampled`](super::ImageState::FragmentSampled) and
-    /// its sampler.
-    Texture(&'a Image, &'a Sampler),
-}
-
-/// Descriptor set 0 of a pipeline, in a pool of its own sized exactly for it.
-pub struct DescriptorSet {
-    shared: Arc<DeviceShared>,
-    pool: vk::DescriptorPool,
-    pub(crate) set: vk::DescriptorSet,
-}
-
-impl DescriptorSet {
-    /// Allocates and writes a set for `pipeline`; `descriptors[i]` fills binding `i`.
-    pub fn new(
-        ctx: &GpuContext,
-        pipeline: &GraphicsPipeline,
-        descriptors: &[Descriptor<'_>],
-    ) -> Result<Self> {
-        assert_eq!(
-            descriptors.len(),
-            pipeline.bindings.len(),
-            "one descriptor per pipeline binding"
-        );
-        let device = &ctx.shared.device;
-        let sizes: Vec<_> = pipeline
-            .bindings
-            .iter()
-            .map(|&kind| vk::DescriptorPoolSize {
-                ty: descriptor_type(kind).0,
-                descriptor_count: 1,
-            })
-            .collect();
-        let pool_info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(1)
-            .pool_sizes(&sizes);
-        // SAFETY: valid device and create info.
-        let pool = unsafe { device.create_descriptor_pool(&pool_info, None) }
-            .map_err(vk_error("vkCreateDescriptorPool"))?;
-        let mut this = Self {
-            shared: ctx.shared.clone(),
-            pool,
-            set: vk::DescriptorSet::null(),
-        };
-        let layouts = [pipeline.set_layout];
-        let alloc = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(pool)
-            .set_layouts(&layouts);
-        // SAFETY: the pool has room for exactly this set.
-        this.set = unsafe { device.allocate_descriptor_sets(&alloc) }
-            .map_err(vk_error("vkAllocateDescriptorSets"))?[0];
-
-        let buffer_infos: Vec<_> = descriptors
-            .iter()
-            .map(|d| match d {
-                Descriptor::Uniform(b) => vec![vk::DescriptorBufferInfo {
-                    buffer: b.raw,
-                    offset: 0,
-                    range: vk::WHOLE_SIZE,
-                }],
-                Descriptor::Texture(..) => vec![],
-            })
-            .collect();
-        let image_infos: Vec<_> = descriptors
-            .iter()
-            .map(|d| match d {
-                Descriptor::Texture(image, sampler) => vec![vk::DescriptorImageInfo {
-                    sampler: sampler.raw,
-                    image_view: image.view,
-                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                }],
-                Descriptor::Uniform(_) => vec![],
-            })
-            .collect();
-        let writes: Vec<_> = descriptors
-            .iter()
-            .enumerate()
-            .map(|(i, d)| {
-                let write = vk::WriteDescriptorSet::default()
-                    .dst_set(this.set)
-                    .dst_binding(i as u32);
-                match (d, pipeline.bindings[i]) {
-                    (Descriptor::Uniform(_), BindingKind::UniformBuffer) => write
-                        .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                        .buffer_info(&buffer_infos[i]),
-                    (Descriptor::Texture(..), BindingKind::SampledTexture) => write
-                        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                        .image_info(&image_infos[i]),
-                    _ => panic!("descriptor {i} does not match the pipeline's binding kind"),
-                }
-            })
-            .collect();
-        // SAFETY: the writes point at live infos and match the layout's bindings.
-        unsafe { device.update_descriptor_sets(&writes, &[]) };
-        Ok(this)
-    }
-}
-
-impl Drop for DescriptorSet {
-    fn drop(&mut self) {
-        // SAFETY: no submission using the set is pending; destroying the pool frees the set.
-        unsafe { self.shared.device.destroy_descriptor_pool(self.pool, None) };
     }
 }

@@ -337,7 +337,9 @@ impl FrameGraph<'_> {
                 "depth-stencil attachment",
             ),
             Access::SampledRead(_) => (features.sampled, "sampling"),
-            Access::StorageRead(_) | Access::StorageWrite(_) => (features.storage, "storage"),
+            Access::StorageRead(_) | Access::StorageWrite(_) => {
+                (formats.get(format.storage_format()).storage, "storage")
+            }
             Access::TransferSrc | Access::TransferDst => (features.transfer, "transfer"),
             _ => (true, ""),
         };

@@ -204,7 +204,7 @@ fn barriers_of_a_mip_chain_level_by_level() {
     let compiled = compile(&g);
     assert_eq!(
         names(&g, &compiled),
-        ["upload", "mip 1", "mip 2", "mip 3", "sample"]
+        ["upload", "mip 1 (blit)", "mip 2 (blit)", "mip 3 (blit)", "sample"]
     );
     let (src, dst) = (Access::TransferSrc.state(), Access::TransferDst.state());
     for level in 1..4u32 {

@@ -2,24 +2,61 @@
 
 use image::RgbaImage;
 
-/// The next mip level: each texel the rounded mean of a 2×2 block (edge texels repeat when a
-/// side is odd). A 1-texel side stays 1.
-pub fn downsample_box(level: &RgbaImage) -> RgbaImage {
+use super::colour::{linear_to_srgb, srgb_to_linear, unorm8, unorm8_to_f32};
+
+/// Each destination texel's source texels along one axis with their coverage: the
+/// destination texel `d` of `dst` covers source interval [d·src/dst, (d+1)·src/dst).
+fn coverage(src: u32, dst: u32, d: u32) -> Vec<(u32, f64)> {
+    let scale = f64::from(src) / f64::from(dst);
+    let (lo, hi) = (f64::from(d) * scale, f64::from(d + 1) * scale);
+    // `hi` can land a rounding error past the edge: never read beyond the last texel.
+    (lo.floor() as u32..(hi.ceil() as u32).min(src))
+        .map(|i| (i, hi.min(f64::from(i + 1)) - lo.max(f64::from(i))))
+        .filter(|&(_, w)| w > 0.0)
+        .collect()
+}
+
+fn downsample_with(level: &RgbaImage, decode: impl Fn(u8) -> f64, encode: impl Fn(f64) -> u8) -> RgbaImage {
     let (w, h) = level.dimensions();
     let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+    let area = f64::from(w) / f64::from(nw) * f64::from(h) / f64::from(nh);
     RgbaImage::from_fn(nw, nh, |x, y| {
-        let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
-        let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
-        let mut sum = [0u32; 4];
-        for &sy in &ys {
-            for &sx in &xs {
-                for (s, c) in sum.iter_mut().zip(level.get_pixel(sx, sy).0) {
-                    *s += u32::from(c);
+        let mut sum = [0.0f64; 4];
+        for (sy, wy) in coverage(h, nh, y) {
+            for (sx, wx) in coverage(w, nw, x) {
+                let texel = level.get_pixel(sx, sy).0;
+                for c in 0..4 {
+                    // Alpha is linear in every encoding.
+                    let v = if c == 3 {
+                        f64::from(texel[c]) / 255.0
+                    } else {
+                        decode(texel[c])
+                    };
+                    sum[c] += wx * wy * v;
                 }
             }
         }
-        image::Rgba(sum.map(|s| ((s + 2) / 4) as u8))
+        image::Rgba(std::array::from_fn(|c| {
+            let mean = sum[c] / area;
+            if c == 3 { unorm8(mean as f32) } else { encode(mean) }
+        }))
     })
+}
+
+/// The next mip level of UNORM data: each texel the mean of the source area it covers, with
+/// partial texels weighted by coverage (a 2×2 average for even sizes; a 3×3 level becomes
+/// the mean of all 9). A 1-texel side stays 1.
+pub fn downsample_box(level: &RgbaImage) -> RgbaImage {
+    downsample_with(level, |v| f64::from(v) / 255.0, |v| unorm8(v as f32))
+}
+
+/// [`downsample_box`] for sRGB-encoded colour: averaged in linear space.
+pub fn downsample_box_srgb(level: &RgbaImage) -> RgbaImage {
+    downsample_with(
+        level,
+        |v| f64::from(srgb_to_linear(unorm8_to_f32(v))),
+        |v| unorm8(linear_to_srgb(v as f32)),
+    )
 }
 
 /// The full chain down to 1×1, starting with `base`.
@@ -41,6 +78,34 @@ mod tests {
         let base = RgbaImage::new(8, 2);
         let sizes: Vec<_> = mip_chain(&base).iter().map(|l| l.dimensions()).collect();
         assert_eq!(sizes, vec![(8, 2), (4, 1), (2, 1), (1, 1)]);
+    }
+
+    #[test]
+    fn odd_sizes_average_every_covered_texel() {
+        // 3x3 -> 1x1: the mean of all nine.
+        let base = RgbaImage::from_fn(3, 3, |x, y| image::Rgba([(x * 3 + y) as u8 * 20, 0, 0, 255]));
+        let mean = (0..9).map(|v| v * 20).sum::<u32>() as f32 / 9.0;
+        assert_eq!(downsample_box(&base).get_pixel(0, 0)[0], mean.round() as u8);
+        // 5 -> 2: the middle texel counts half for each side.
+        let row = RgbaImage::from_fn(5, 1, |x, _| {
+            image::Rgba([[0, 0, 100, 200, 200][x as usize], 0, 0, 255])
+        });
+        let half = downsample_box(&row);
+        assert_eq!((half.get_pixel(0, 0)[0], half.get_pixel(1, 0)[0]), (20, 180));
+    }
+
+    #[test]
+    fn srgb_levels_average_in_linear_space() {
+        let base = RgbaImage::from_fn(2, 1, |x, _| {
+            if x == 0 {
+                image::Rgba([0, 0, 0, 255])
+            } else {
+                image::Rgba([255, 255, 255, 255])
+            }
+        });
+        // Linear mean 0.5 encodes to about 188, not 128.
+        assert_eq!(downsample_box_srgb(&base).get_pixel(0, 0)[0], 188);
+        assert_eq!(downsample_box(&base).get_pixel(0, 0)[0], 128);
     }
 
     #[test]

@@ -15,5 +15,8 @@ pub use forward::SceneRenderer;
 pub use post::{PostEffect, PostPipelines};
 pub use target::OffscreenTarget;
 pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
-pub use textures::{MipSource, add_mip_chain_passes, full_mip_levels, upload_levels, upload_texture};
+pub use textures::{
+    ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes, full_mip_levels,
+    plan_mips, upload_levels, upload_texture,
+};
 pub use uniforms::{DrawPushConstants, FrameUniforms};

@@ -1,13 +1,20 @@
-//! Texture upload through the frame graph: a copy pass for level 0 (or every level), then one
-//! blit pass per mip level, each reading level i−1 and writing level i of the same image.
+//! Texture upload through the frame graph: a copy pass for the levels the CPU provides, then
+//! one pass per remaining mip level, each reading level i−1 and writing level i of the same
+//! image. A level is blitted (linear filter) where the format supports it and the level above
+//! has even sides, so the blit's 2×2 average is exact; otherwise a compute pass takes the
+//! coverage-weighted mean, which handles odd sizes. Both average sRGB in linear space.
 
-use crate::error::Result;
+use std::cell::RefCell;
+
+use crate::error::{Error, Result};
+use crate::gpu::shaders;
 use crate::gpu::{
-    Access, Buffer, BufferUsage, Format, GpuContext, Image, ImageDesc, ImageUsage, ShaderStage, Subresources,
-    SyncState,
+    Access, BindingKind, Buffer, BufferUsage, ComputePipeline, Descriptor, DescriptorSet, Format, GpuContext,
+    Image, ImageDesc, ImageUsage, Sampler, ShaderStage, Subresources, SyncState,
 };
 use crate::graph::{FrameGraph, GraphCache, Handle, QueueType};
-use crate::reference::mip::mip_chain;
+use crate::reference::mip::{downsample_box, downsample_box_srgb};
+use crate::sampling::{AddressMode, SamplerDesc};
 use crate::scene::Texture;
 
 /// Mip levels of a full chain: floor(log2(max(w, h))) + 1.
@@ -15,80 +22,245 @@ pub fn full_mip_levels(width: u32, height: u32) -> u32 {
     32 - width.max(height).max(1).leading_zeros()
 }
 
-/// How a texture's mip chain was made.
+/// How one mip level is made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MipSource {
-    /// Linear blits on the GPU, one graph pass per level.
-    GpuBlit,
-    /// A 2×2 box filter on the CPU ([`crate::reference::mip`]), uploaded whole: the fallback
-    /// where the format has no linear-filtered blit.
-    CpuBoxFilter,
+pub enum MipMethod {
+    /// A linear-filtered `vkCmdBlitImage2` from the level above (even sides only).
+    Blit,
+    /// The downsample compute shader (coverage-weighted mean; any size).
+    Compute,
+    /// The CPU box filter ([`crate::reference::mip`]), uploaded with the image: the fallback
+    /// where the format supports neither linear blits nor storage.
+    Cpu,
 }
 
-/// Adds one blit pass per level 1..`levels` to `graph`: pass i reads level i−1 as a transfer
-/// source and writes level i. Returns the version with every level written.
+/// How each level of a chain is made: element i is level i + 1.
+pub fn plan_mips(ctx: &GpuContext, format: Format, width: u32, height: u32, levels: u32) -> Vec<MipMethod> {
+    let features = ctx.format_features(format);
+    let can_blit = features.blit && features.linear_filter;
+    // sRGB images are stored through a UNORM view.
+    let storage_format = if format == Format::Rgba8Srgb {
+        Format::Rgba8Unorm
+    } else {
+        format
+    };
+    let can_compute = ctx.format_features(storage_format).storage && features.sampled;
+    (1..levels)
+        .map(|level| {
+            let (w, h) = ((width >> (level - 1)).max(1), (height >> (level - 1)).max(1));
+            let even = (w % 2 == 0 || w == 1) && (h % 2 == 0 || h == 1);
+            match (can_blit && even, can_compute) {
+                (true, _) => MipMethod::Blit,
+                (false, true) => MipMethod::Compute,
+                (false, false) if can_blit => MipMethod::Blit,
+                (false, false) => MipMethod::Cpu,
+            }
+        })
+        .collect()
+}
+
+/// The downsample compute pipeline and the sampler it reads through.
+pub struct MipGenerator {
+    pipeline: ComputePipeline,
+    sampler: Sampler,
+}
+
+impl MipGenerator {
+    /// Creates the pipeline.
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        Ok(Self {
+            pipeline: ComputePipeline::new(
+                ctx,
+                "downsample",
+                &shaders::DOWNSAMPLE_COMP,
+                &[BindingKind::SampledTexture, BindingKind::StorageImage],
+                20,
+            )?,
+            sampler: Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))?,
+        })
+    }
+}
+
+/// What compute mip passes need while recording.
+#[derive(Clone, Copy)]
+pub struct ComputeMips<'a> {
+    /// The device.
+    pub ctx: &'a GpuContext,
+    /// The pipeline.
+    pub generator: &'a MipGenerator,
+    /// Where descriptor sets made while recording are kept until the graph has executed.
+    pub keep: &'a RefCell<Vec<DescriptorSet>>,
+}
+
+/// Adds one blit pass per level 1..`levels`: pass i reads level i−1 as a transfer source and
+/// writes level i. Returns the version with every level written.
 pub fn add_mip_chain_passes(graph: &mut FrameGraph<'_>, image: Handle, levels: u32) -> Handle {
-    add_mip_chain_from(graph, image, 1, levels)
+    let methods = vec![MipMethod::Blit; levels.saturating_sub(1) as usize];
+    add_mip_passes(graph, image, (0, 0), 1, &methods, None)
 }
 
-/// Blit passes for levels `first..levels`, each from the level above it.
-fn add_mip_chain_from(graph: &mut FrameGraph<'_>, image: Handle, first: u32, levels: u32) -> Handle {
+/// Adds a pass per level from `first`, made as `methods[level - 1]` says (`Cpu` levels are
+/// skipped: they were uploaded). `size` is level 0's size; compute passes need `compute`.
+///
+/// # Panics
+/// If a compute level is planned without `compute`.
+pub fn add_mip_passes<'a>(
+    graph: &mut FrameGraph<'a>,
+    image: Handle,
+    size: (u32, u32),
+    first: u32,
+    methods: &[MipMethod],
+    compute: Option<ComputeMips<'a>>,
+) -> Handle {
     let mut current = image;
-    for level in first..levels {
-        let pass = graph.add_pass(&format!("mip {level}"), QueueType::Transfer);
-        graph.read_range(pass, current, Access::TransferSrc, Subresources::level(level - 1));
-        current = graph.write_range(pass, current, Access::TransferDst, Subresources::level(level));
-        graph.set_record(pass, move |pass| {
-            let image = pass.image(image);
-            pass.recorder().blit_mip(image, level);
-            Ok(())
-        });
+    for level in first..=methods.len() as u32 {
+        match methods[level as usize - 1] {
+            MipMethod::Cpu => {}
+            MipMethod::Blit => {
+                let pass = graph.add_pass(&format!("mip {level} (blit)"), QueueType::Transfer);
+                graph.read_range(pass, current, Access::TransferSrc, Subresources::level(level - 1));
+                current = graph.write_range(pass, current, Access::TransferDst, Subresources::level(level));
+                graph.set_record(pass, move |pass| {
+                    let image = pass.image(image);
+                    pass.recorder().blit_mip(image, level);
+                    Ok(())
+                });
+            }
+            MipMethod::Compute => {
+                let ComputeMips { ctx, generator, keep } = compute.expect("compute mips need a generator");
+                let pass = graph.add_pass(&format!("mip {level} (compute)"), QueueType::Compute);
+                let source = (size.0 >> (level - 1)).max(1) as i32;
+                let source_h = (size.1 >> (level - 1)).max(1) as i32;
+                let dest = ((size.0 >> level).max(1), (size.1 >> level).max(1));
+                graph.read_range(
+                    pass,
+                    current,
+                    Access::SampledRead(ShaderStage::Compute),
+                    Subresources::level(level - 1),
+                );
+                current = graph.write_range(
+                    pass,
+                    current,
+                    Access::StorageWrite(ShaderStage::Compute),
+                    Subresources::level(level),
+                );
+                graph.set_record(pass, move |pass| {
+                    let img = pass.image(image);
+                    let set = DescriptorSet::new(
+                        ctx,
+                        &generator.pipeline,
+                        &[
+                            Descriptor::TextureLevel(img, level - 1, &generator.sampler),
+                            Descriptor::StorageLevel(img, level),
+                        ],
+                    )?;
+                    let encode = i32::from(img.format() == Format::Rgba8Srgb);
+                    let push: Vec<u8> = [source, source_h, dest.0 as i32, dest.1 as i32, encode]
+                        .iter()
+                        .flat_map(|v| v.to_ne_bytes())
+                        .collect();
+                    let rec = pass.recorder();
+                    rec.bind_pipeline(&generator.pipeline);
+                    rec.bind_descriptor_set(&generator.pipeline, &set);
+                    rec.push_constants(&generator.pipeline, &push);
+                    rec.dispatch(dest.0.div_ceil(8), dest.1.div_ceil(8), 1);
+                    keep.borrow_mut().push(set);
+                    Ok(())
+                });
+            }
+        }
     }
     current
 }
 
-/// Uploads `texture` as a mipmapped RGBA8 image, left ready for fragment-shader sampling:
-/// level 0 copied, the rest blitted by graph passes where the format allows linear blits,
-/// else the whole chain built on the CPU by the box filter.
+/// How a texture's chain was made, level by level (element i is level i + 1).
+pub type MipSource = Vec<MipMethod>;
+
+/// Uploads `texture` as a mipmapped image in its role's format (sRGB for colour, UNORM for
+/// data), with a full mip chain made on the GPU where the format allows; left ready for
+/// fragment-shader sampling.
 pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, MipSource)> {
-    let (width, height) = texture.image.dimensions();
-    let levels = full_mip_levels(width, height);
-    if !ctx.capabilities().rgba8_linear_blit {
-        return Ok((
-            upload_levels(ctx, &texture.name, &mip_chain(&texture.image), levels)?,
-            MipSource::CpuBoxFilter,
-        ));
-    }
-    Ok((
-        upload_levels(ctx, &texture.name, std::slice::from_ref(&texture.image), levels)?,
-        MipSource::GpuBlit,
-    ))
+    upload_levels(
+        ctx,
+        &texture.name,
+        texture.format(),
+        std::slice::from_ref(&texture.image),
+    )
 }
 
-/// Uploads the given mip levels (level 0 first, each half the last) of a `levels`-level RGBA8
-/// image; levels not given are blitted from the last one given. The image ends ready for
-/// fragment-shader sampling.
-pub fn upload_levels(ctx: &GpuContext, name: &str, given: &[image::RgbaImage], levels: u32) -> Result<Image> {
+/// Uploads `given` mip levels (level 0 first, each half the last) of a full-chain RGBA8 image
+/// in `format`; the remaining levels are made as [`plan_mips`] says. Returns the image, ready
+/// for fragment-shader sampling, and how each level was made.
+pub fn upload_levels(
+    ctx: &GpuContext,
+    name: &str,
+    format: Format,
+    given: &[image::RgbaImage],
+) -> Result<(Image, MipSource)> {
     let (width, height) = given[0].dimensions();
+    if width == 0 || height == 0 {
+        return Err(Error::InvalidSize {
+            width,
+            height,
+            reason: format!("texture `{name}` is empty"),
+        });
+    }
+    let levels = full_mip_levels(width, height);
+    let mut methods = plan_mips(ctx, format, width, height, levels);
+    for m in methods.iter_mut().take(given.len() - 1) {
+        *m = MipMethod::Cpu;
+    }
+    // Levels the GPU cannot make come from the CPU, which then makes every level after them.
+    let mut uploaded: Vec<image::RgbaImage> = given.to_vec();
+    if let Some(first_cpu) = methods
+        .iter()
+        .skip(given.len() - 1)
+        .position(|&m| m == MipMethod::Cpu)
+    {
+        let from = given.len() - 1 + first_cpu;
+        let downsample = if format == Format::Rgba8Srgb {
+            downsample_box_srgb
+        } else {
+            downsample_box
+        };
+        while uploaded.len() < levels as usize {
+            let next = downsample(uploaded.last().expect("level 0 is given"));
+            uploaded.push(next);
+        }
+        for m in methods.iter_mut().skip(from) {
+            *m = MipMethod::Cpu;
+        }
+    }
+    let compute_needed = methods.contains(&MipMethod::Compute);
+    let mut usage = ImageUsage::SAMPLED | ImageUsage::TRANSFER_DST | ImageUsage::TRANSFER_SRC;
+    if compute_needed {
+        usage |= ImageUsage::STORAGE;
+    }
     let image = Image::new(
         ctx,
         &ImageDesc {
             name,
             width,
             height,
-            format: Format::Rgba8Unorm,
-            usage: ImageUsage::SAMPLED | ImageUsage::TRANSFER_DST | ImageUsage::TRANSFER_SRC,
+            format,
+            usage,
             mip_levels: levels,
             layers: 1,
         },
     )?;
     let mut offsets = Vec::new();
     let mut bytes = Vec::new();
-    for level in given {
+    for level in &uploaded {
         offsets.push(bytes.len() as u64);
         bytes.extend_from_slice(level.as_raw());
     }
     let staging = Buffer::with_data(ctx, &format!("{name} staging"), &bytes, BufferUsage::TRANSFER_SRC)?;
+    let generator = if compute_needed {
+        Some(MipGenerator::new(ctx)?)
+    } else {
+        None
+    };
+    let keep = RefCell::new(Vec::new());
 
     let mut graph = FrameGraph::new(width, height);
     let sampled = Access::SampledRead(ShaderStage::Fragment).state();
@@ -96,7 +268,7 @@ pub fn upload_levels(ctx: &GpuContext, name: &str, given: &[image::RgbaImage], l
     let staged = graph.import_buffer("staging", &staging, SyncState::UNDEFINED, None);
     let upload = graph.add_pass(&format!("upload {name}"), QueueType::Transfer);
     graph.read(upload, staged, Access::TransferSrc);
-    let copied = given.len() as u32;
+    let copied = uploaded.len() as u32;
     let written = graph.write_range(
         upload,
         target,
@@ -116,12 +288,16 @@ pub fn upload_levels(ctx: &GpuContext, name: &str, given: &[image::RgbaImage], l
         }
         Ok(())
     });
-    if copied < levels {
-        add_mip_chain_from(&mut graph, written, copied, levels);
-    }
+    let compute = generator.as_ref().map(|generator| ComputeMips {
+        ctx,
+        generator,
+        keep: &keep,
+    });
+    add_mip_passes(&mut graph, written, (width, height), copied, &methods, compute);
     // A one-off graph: no aliasing to plan, no timestamps to read.
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
-    Ok(image)
+    drop(keep);
+    Ok((image, methods))
 }
 
 #[cfg(test)]

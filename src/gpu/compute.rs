@@ -1,0 +1,89 @@
+//! Compute pipelines.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::context::{DeviceShared, GpuContext};
+use super::layout::{BindingKind, Pipeline, PipelineLayout, shader_module};
+use super::shaders::{ShaderBinary, ShaderStage};
+use crate::error::{Error, Result};
+
+/// A compute pipeline with its layout.
+pub struct ComputePipeline {
+    shared: Arc<DeviceShared>,
+    pipeline: vk::Pipeline,
+    layout: PipelineLayout,
+}
+
+impl ComputePipeline {
+    /// Creates a pipeline running `shader` with descriptor set 0 = `bindings` and
+    /// `push_constant_size` bytes of push constants.
+    ///
+    /// # Panics
+    /// If `shader` is not a compute shader.
+    pub fn new(
+        ctx: &GpuContext,
+        name: &str,
+        shader: &'static ShaderBinary,
+        bindings: &[BindingKind],
+        push_constant_size: u32,
+    ) -> Result<Self> {
+        assert_eq!(
+            shader.stage,
+            ShaderStage::Compute,
+            "{} is not a compute shader",
+            shader.source
+        );
+        let layout = PipelineLayout::new(
+            ctx,
+            bindings,
+            push_constant_size,
+            vk::ShaderStageFlags::COMPUTE,
+            vk::PipelineBindPoint::COMPUTE,
+        )?;
+        let module = shader_module(&ctx.shared, shader)?;
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module)
+            .name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default()
+            .stage(stage)
+            .layout(layout.layout);
+        // SAFETY: the module and layout are live; the info points at locals.
+        let created = unsafe {
+            ctx.shared
+                .device
+                .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+        };
+        // SAFETY: the module is not needed once the pipeline exists (or failed).
+        unsafe { ctx.shared.device.destroy_shader_module(module, None) };
+        let pipeline = created.map(|p| p[0]).map_err(|(_, result)| Error::Vulkan {
+            call: "vkCreateComputePipelines",
+            result,
+        })?;
+        ctx.shared.set_name(pipeline, name);
+        Ok(Self {
+            shared: ctx.shared.clone(),
+            pipeline,
+            layout,
+        })
+    }
+}
+
+impl Pipeline for ComputePipeline {
+    fn layout(&self) -> &PipelineLayout {
+        &self.layout
+    }
+
+    fn raw(&self) -> vk::Pipeline {
+        self.pipeline
+    }
+}
+
+impl Drop for ComputePipeline {
+    fn drop(&mut self) {
+        // SAFETY: no submission using the pipeline is pending.
+        unsafe { self.shared.device.destroy_pipeline(self.pipeline, None) };
+    }
+}
