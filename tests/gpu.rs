@@ -59,6 +59,10 @@ fn main() {
         "texture_verifier_rejects_the_wrong_sampler",
         verifier_rejects_wrong_sampler,
     ));
+    trials.push(Trial::test(
+        "texture_over_the_device_limit_is_an_error",
+        texture_over_limit,
+    ));
     libtest_mimic::run(&args, trials).exit();
 }
 
@@ -189,5 +193,34 @@ fn verifier_rejects_wrong_sampler() -> Result<(), Failed> {
     match outcomes.as_slice() {
         [("own", 0, _), ("nearest", n, _), ("biased", b, _)] if *n > 100 && *b > 100 => Ok(()),
         _ => Err(format!("expected (own: 0, nearest: >100, biased: >100) outliers, got {outcomes:?}").into()),
+    }
+}
+
+/// A texture wider than `maxImageDimension2D` is refused with its name and the limit, before
+/// any Vulkan object is made for it.
+fn texture_over_limit() -> Result<(), Failed> {
+    use lightshow::render::upload_texture;
+    use lightshow::scene::{Texture, TextureEncoding};
+
+    let ctx = GpuContext::new(&ContextOptions::validated())?;
+    let canary = ctx.canary();
+    let limit = ctx.capabilities().max_image_dimension_2d;
+    let texture = Texture {
+        name: "too wide.png".into(),
+        image: image::RgbaImage::new(limit + 1, 1),
+        encoding: TextureEncoding::Srgb,
+    };
+    let message = match upload_texture(&ctx, &texture) {
+        Ok(_) => return Err("an over-limit texture was accepted".into()),
+        Err(e) => e.to_string(),
+    };
+    drop(ctx);
+    if canary.count() > 0 {
+        return Err(format!("validation: {:#?}", canary.messages()).into());
+    }
+    if message.contains("too wide.png") && message.contains("maxImageDimension2D") {
+        Ok(())
+    } else {
+        Err(format!("unclear message: {message}").into())
     }
 }

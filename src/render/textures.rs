@@ -15,7 +15,7 @@ use crate::gpu::{
 use crate::graph::{FrameGraph, GraphCache, Handle, QueueType};
 use crate::reference::mip::{downsample_box, downsample_box_srgb};
 use crate::sampling::{AddressMode, SamplerDesc};
-use crate::scene::Texture;
+use crate::scene::{Texture, TextureEncoding};
 
 /// Mip levels of a full chain: floor(log2(max(w, h))) + 1.
 pub fn full_mip_levels(width: u32, height: u32) -> u32 {
@@ -183,9 +183,17 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
     upload_levels(
         ctx,
         &texture.name,
-        texture.format(),
+        texture_format(texture),
         std::slice::from_ref(&texture.image),
     )
+}
+
+/// The GPU format for a texture's encoding.
+pub fn texture_format(texture: &Texture) -> Format {
+    match texture.encoding {
+        TextureEncoding::Srgb => Format::Rgba8Srgb,
+        TextureEncoding::Linear => Format::Rgba8Unorm,
+    }
 }
 
 /// Uploads `given` mip levels (level 0 first, each half the last) of a full-chain RGBA8 image
@@ -198,11 +206,17 @@ pub fn upload_levels(
     given: &[image::RgbaImage],
 ) -> Result<(Image, MipSource)> {
     let (width, height) = given[0].dimensions();
-    if width == 0 || height == 0 {
+    let limit = ctx.capabilities().max_image_dimension_2d;
+    if width == 0 || height == 0 || width > limit || height > limit {
+        let reason = if width == 0 || height == 0 {
+            format!("texture `{name}` is empty")
+        } else {
+            format!("texture `{name}` is over the device limit maxImageDimension2D = {limit}")
+        };
         return Err(Error::InvalidSize {
             width,
             height,
-            reason: format!("texture `{name}` is empty"),
+            reason,
         });
     }
     let levels = full_mip_levels(width, height);
