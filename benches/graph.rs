@@ -76,13 +76,13 @@ fn synthetic(passes: usize) -> FrameGraph<'static> {
     graph
 }
 
-fn bench_compile() {
-    println!("graph compile (validate, cull, order, barriers, lifetimes), median of 50:");
+fn bench_compile(runs: usize) {
+    println!("graph compile (validate, cull, order, barriers, lifetimes), median of {runs}:");
     let formats = formats();
     let mut baseline = None;
     for n in [10, 100, 1000] {
         let graph = synthetic(n);
-        let samples = (0..50)
+        let samples = (0..runs)
             .map(|_| {
                 let started = Instant::now();
                 let compiled = graph.compile(&formats).expect("synthetic graphs compile");
@@ -101,7 +101,7 @@ fn bench_compile() {
     }
 }
 
-fn bench_execute() {
+fn bench_execute(runs: usize) {
     let ctx = match GpuContext::new(&ContextOptions {
         validation: Validation::Off,
         ..ContextOptions::default()
@@ -151,7 +151,7 @@ fn bench_execute() {
         by_graph(&mut untimed_cache);
     }
     let (mut hand, mut timed, mut untimed) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..300 {
+    for _ in 0..runs {
         let t = Instant::now();
         by_hand();
         hand.push(t.elapsed());
@@ -164,7 +164,7 @@ fn bench_execute() {
     }
     let (hand, untimed, timed) = (median(hand), median(untimed), median(timed));
     println!(
-        "per frame on `{}` ({w}x{h} clear + readback, record + submit + wait), median of 300:",
+        "per frame on `{}` ({w}x{h} clear + readback, record + submit + wait), median of {runs}:",
         ctx.device_info().name
     );
     println!(
@@ -184,7 +184,8 @@ fn bench_execute() {
 }
 
 fn main() {
-    // `cargo bench` passes `--bench`; `cargo test --benches` runs this once as a smoke test.
-    bench_compile();
-    bench_execute();
+    // `cargo bench` passes --bench; under `cargo test` this runs once, briefly, as a smoke test.
+    let full = std::env::args().any(|a| a == "--bench");
+    bench_compile(if full { 50 } else { 1 });
+    bench_execute(if full { 300 } else { 5 });
 }
