@@ -32,6 +32,13 @@ fn main() {
             let options = options.clone();
             Trial::test(format!("conform::{}", case.name), move || {
                 let report = run_case(case, &options);
+                if let Some(expected) = &report.expected_failure {
+                    log::warn!(
+                        "{}: expected failure on `{}`: {expected}",
+                        case.name,
+                        report.device
+                    );
+                }
                 match report.failure {
                     None => {
                         if let Some(c) = report.comparison {

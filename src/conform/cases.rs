@@ -18,6 +18,7 @@ static CASES: &[Case] = &[
         summary: "a cleared RGBA8 target reads back as the clear colour, converted to UNORM",
         tolerance_reason: "exact: clear values k/255 convert to code k on any conforming device",
         run: clear_colour,
+        known_defects: &[],
     },
     Case {
         name: "flat_triangles",
@@ -25,12 +26,14 @@ static CASES: &[Case] = &[
         tolerance_reason: "exact on pixels whose centre is over one sub-pixel step from every edge; \
                            those within a step may go either way with vertex snapping and are skipped",
         run: flat_triangles,
+        known_defects: &[],
     },
     Case {
         name: "depth_test",
         summary: "overlapping and interpenetrating triangles drawn in mixed order keep the nearest fragment (LESS)",
         tolerance_reason: "exact on certain pixels; pixels near edges or where depths tie within 1e-4 are skipped",
         run: depth_test,
+        known_defects: &[],
     },
     Case {
         name: "default_scene",
@@ -39,6 +42,7 @@ static CASES: &[Case] = &[
                            may differ in LOD selection (mipmapPrecisionBits is only 4), in anisotropic \
                            footprints and by a pixel at silhouettes",
         run: default_scene_golden,
+        known_defects: &[],
     },
     Case {
         name: "post_grayscale",
@@ -46,6 +50,7 @@ static CASES: &[Case] = &[
                   grayscale of the scene rendered alone",
         tolerance_reason: "1 code: the GPU evaluates the luma dot product in float with its own rounding order",
         run: super::graph_cases::post_grayscale,
+        known_defects: &[],
     },
     Case {
         name: "mip_chain_blit",
@@ -56,6 +61,7 @@ static CASES: &[Case] = &[
                            checked against the box filter of the device's previous level, so errors cannot \
                            accumulate down the chain",
         run: super::graph_cases::mip_chain_blit,
+        known_defects: &[],
     },
     Case {
         name: "mip_chain_npot",
@@ -63,6 +69,7 @@ static CASES: &[Case] = &[
                   weighted), even ones by blits, each level checked against the CPU box filter of the level above",
         tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
         run: super::graph_cases::mip_chain_npot,
+        known_defects: &[],
     },
     Case {
         name: "mip_chain_srgb_npot",
@@ -71,12 +78,14 @@ static CASES: &[Case] = &[
         tolerance_reason: "1 code per level: the GPU's sRGB conversions are exact to within 0.6 codes (Vulkan's \
                            precision rules), plus the final rounding",
         run: super::graph_cases::mip_chain_srgb_npot,
+        known_defects: &[],
     },
     Case {
         name: "aliased_transients",
         summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",
         run: super::graph_cases::aliased_transients,
+        known_defects: &[],
     },
     Case {
         name: "texture_filter_nearest",
@@ -84,24 +93,28 @@ static CASES: &[Case] = &[
                   clamp to edge and clamp to border (white)",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         run: super::texture_cases::filter_nearest,
+        known_defects: &[],
     },
     Case {
         name: "texture_filter_bilinear",
         summary: "bilinear filtering, no mips, under each address mode on the tilted plane",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         run: super::texture_cases::filter_bilinear,
+        known_defects: &[],
     },
     Case {
         name: "texture_filter_bilinear_nearest_mip",
         summary: "bilinear filtering with the nearest mip level, under each address mode on the tilted plane",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         run: super::texture_cases::filter_bilinear_nearest_mip,
+        known_defects: &[],
     },
     Case {
         name: "texture_filter_trilinear",
         summary: "trilinear filtering under each address mode on the tilted plane",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         run: super::texture_cases::filter_trilinear,
+        known_defects: &[],
     },
     Case {
         name: "texture_mip_selection",
@@ -109,6 +122,7 @@ static CASES: &[Case] = &[
                   a min LOD clamp and linear mip blending",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         run: super::texture_cases::mip_selection,
+        known_defects: &[],
     },
     Case {
         name: "texture_affine_vs_perspective",
@@ -116,6 +130,32 @@ static CASES: &[Case] = &[
                   each within its own reference bounds, and clearly different from each other",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         run: super::texture_cases::affine_vs_perspective,
+        known_defects: &[],
+    },
+    Case {
+        name: "texture_noperspective",
+        summary: "the driver's own GLSL `noperspective` interpolation against the affine reference, on a quad \
+                  with a vertex left of and below the viewport (lightshow's affine mode does not use it)",
+        tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        run: super::texture_cases::noperspective,
+        known_defects: &[super::texture_cases::LAVAPIPE_NOPERSPECTIVE],
+    },
+    Case {
+        name: "texture_anisotropy_round_footprint",
+        summary: "anisotropic filtering (16) stays close to isotropic trilinear where the footprint is nearly round \
+                  (a facing quad), as VK-GL-CTS expects",
+        tolerance_reason: "a mean difference under 2 codes, and 8 codes on all but 1% of the quad: a round \
+                           footprint leaves an anisotropic filter free only in how it places its samples",
+        run: super::texture_cases::anisotropy_round_footprint,
+        known_defects: &[super::texture_cases::LAVAPIPE_ANISOTROPY],
+    },
+    Case {
+        name: "texture_anisotropy_grazing",
+        summary: "anisotropic filtering (16) differs from isotropic trilinear at grazing angles on the tilted plane",
+        tolerance_reason: "a check, not a comparison: at least 5% of the far plane must differ by more than \
+                           8 codes (skipped, and said so, on devices without samplerAnisotropy)",
+        run: super::texture_cases::anisotropy_grazing,
+        known_defects: &[],
     },
 ];
 

@@ -47,6 +47,19 @@ pub struct Case {
     pub tolerance_reason: &'static str,
     /// Renders and builds the expected image.
     pub run: fn(&GpuContext) -> Result<CaseOutput>,
+    /// Driver bugs this case is known to hit: a failure there is reported as expected.
+    pub known_defects: &'static [KnownDefect],
+}
+
+/// A driver bug, matched by device name and driver description.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KnownDefect {
+    /// Substring of the device name, e.g. `llvmpipe`.
+    pub device: &'static str,
+    /// Substring of the driver description, e.g. `Mesa 22.3.6`.
+    pub driver: &'static str,
+    /// What goes wrong.
+    pub what: &'static str,
 }
 
 /// How to run cases.
@@ -77,6 +90,9 @@ pub struct CaseReport {
     pub validation_messages: Vec<String>,
     /// The case's own measurements.
     pub notes: Vec<String>,
+    /// Set when the case failed in a way a known driver defect explains; `failure` is then
+    /// `None` and this holds the defect and the failure.
+    pub expected_failure: Option<String>,
     /// Wall time, context creation and teardown included.
     pub duration: Duration,
 }
@@ -100,13 +116,16 @@ pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
         artifacts: None,
         validation_messages: Vec::new(),
         notes: Vec::new(),
+        expected_failure: None,
         duration: Duration::ZERO,
     };
     let mut failures = Vec::new();
+    let mut driver = String::new();
     match GpuContext::new(&options.context) {
         Err(e) => failures.push(format!("no Vulkan context: {e}")),
         Ok(ctx) => {
             report.device = ctx.device_info().name.clone();
+            driver = ctx.device_info().driver.clone();
             let canary = ctx.canary();
             if !ctx.validation_enabled() {
                 log::warn!("case {} runs without validation", case.name);
@@ -154,6 +173,23 @@ pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
     }
     if !failures.is_empty() {
         report.failure = Some(failures.join("\n"));
+    }
+    // A failure a known defect of this driver explains is expected, unless validation
+    // complained (that is never the driver's known bug).
+    if report.failure.is_some() && report.validation_messages.is_empty() {
+        if let Some(defect) = case
+            .known_defects
+            .iter()
+            .find(|d| report.device.contains(d.device) && driver.contains(d.driver))
+        {
+            report.expected_failure = Some(format!(
+                "known defect of {} ({}): {}\n{}",
+                defect.device,
+                driver,
+                defect.what,
+                report.failure.take().unwrap_or_default()
+            ));
+        }
     }
     report.duration = started.elapsed();
     report

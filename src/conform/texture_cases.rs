@@ -272,3 +272,233 @@ pub(super) fn affine_vs_perspective(ctx: &GpuContext) -> Result<CaseOutput> {
     ));
     Ok(out)
 }
+
+/// lavapipe 22.3.6 interpolates `noperspective` varyings as one constant per triangle when a
+/// triangle crosses the near plane or has a vertex both left of and below the viewport.
+pub(super) const LAVAPIPE_NOPERSPECTIVE: super::KnownDefect = super::KnownDefect {
+    device: "llvmpipe",
+    driver: "Mesa 22.3.6",
+    what: "`noperspective` is wrong when a vertex lies left of and below the viewport or a triangle crosses \
+           the near plane (measured before as one constant per triangle; on this quad, 20 pixels along the \
+           viewport's bottom edge, up to 23 codes off); lightshow's affine mode avoids `noperspective`",
+};
+
+pub(super) fn noperspective(ctx: &GpuContext) -> Result<CaseOutput> {
+    // A vertex left of and below the viewport: the case the defect needs. Left: lightshow's
+    // own affine mapping (uv·w); right: the driver's `noperspective`. Both are checked
+    // against the affine reference.
+    let chain = test_chain();
+    let tiles = [
+        (SamplerDesc::TRILINEAR, UvMapping::Affine),
+        (SamplerDesc::TRILINEAR, UvMapping::DriverNoPerspective),
+    ];
+    render_tiles(ctx, &chain, &corner_quad(), &tiles)
+}
+
+/// A quad with its first vertex left of and below the viewport and a different w at every
+/// corner, so affine and perspective-correct mapping differ across it.
+pub fn corner_quad() -> TexturedQuad {
+    let ndc = [
+        Vec2::new(-1.6, 1.6),
+        Vec2::new(0.9, 0.8),
+        Vec2::new(0.8, -0.9),
+        Vec2::new(-0.7, -0.6),
+    ];
+    let w = [1.0, 2.5, 4.0, 1.5];
+    TexturedQuad {
+        clip: std::array::from_fn(|i| Vec4::new(ndc[i].x * w[i], ndc[i].y * w[i], 0.5 * w[i], w[i])),
+        uv: [
+            Vec2::new(0.0, 1.5),
+            Vec2::new(1.5, 1.5),
+            Vec2::new(1.5, 0.0),
+            Vec2::new(0.0, 0.0),
+        ],
+    }
+}
+
+/// A square facing the camera, minified about 4×, where anisotropic and isotropic
+/// footprints coincide.
+fn facing_quad() -> TexturedQuad {
+    let corners = [
+        Vec2::new(-0.8, 0.8),
+        Vec2::new(0.8, 0.8),
+        Vec2::new(0.8, -0.8),
+        Vec2::new(-0.8, -0.8),
+    ];
+    TexturedQuad {
+        clip: corners.map(|c| Vec4::new(c.x, c.y, 0.5, 1.0)),
+        uv: [
+            Vec2::new(0.0, 4.0),
+            Vec2::new(4.0, 4.0),
+            Vec2::new(4.0, 0.0),
+            Vec2::new(0.0, 0.0),
+        ],
+    }
+}
+
+/// Mean absolute difference per channel and the share of pixels differing by more than
+/// `threshold` codes, over pixels where `mask` holds.
+fn difference_stats(a: &RgbaImage, b: &RgbaImage, mask: &[bool], threshold: u8) -> (f64, f64) {
+    let (mut sum, mut over, mut n) = (0u64, 0usize, 0usize);
+    for (i, (p, q)) in a.pixels().zip(b.pixels()).enumerate().filter(|(i, _)| mask[*i]) {
+        let _ = i;
+        let d = (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0);
+        sum += u64::from(d);
+        over += usize::from(d > threshold);
+        n += 1;
+    }
+    let n = n.max(1) as f64;
+    (sum as f64 / n, over as f64 / n)
+}
+
+/// Isotropic and anisotropic renders of a facing quad and the tilted plane.
+struct AnisotropyRun {
+    iso: [RgbaImage; 2],
+    /// For 2, 4 and 16: the anisotropy in effect and the two renders.
+    aniso: Vec<(f32, [RgbaImage; 2])>,
+    /// Pixels inside each quad (facing, plane).
+    masks: [Vec<bool>; 2],
+}
+
+fn anisotropy_run(ctx: &GpuContext) -> Result<AnisotropyRun> {
+    let chain = test_chain();
+    let (texture, _) = upload_levels(ctx, "anisotropy test", Format::Rgba8Unorm, &chain)?;
+    let renderer = TexturedQuadRenderer::new(ctx)?;
+    let samplers = SamplerCache::default();
+    let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
+    let quads = [facing_quad(), tilted_plane()];
+    let render = |desc: &SamplerDesc| -> Result<[RgbaImage; 2]> {
+        let sampler = samplers.get(ctx, desc)?;
+        let draw = |quad| TexturedDraw {
+            quad,
+            texture: &texture,
+            sampler: &sampler,
+            mapping: UvMapping::Perspective,
+            clear: CLEAR.map(unorm8_to_f32),
+        };
+        Ok([
+            renderer.render(ctx, &target, &draw(&quads[0]))?,
+            renderer.render(ctx, &target, &draw(&quads[1]))?,
+        ])
+    };
+    let iso = render(&SamplerDesc::TRILINEAR)?;
+    let aniso = [2.0, 4.0, 16.0]
+        .into_iter()
+        .map(|a| {
+            Ok((
+                ctx.capabilities().clamp_anisotropy(a),
+                render(&SamplerDesc::TRILINEAR.with_anisotropy(a))?,
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let inside = |quad: &TexturedQuad| {
+        (0..TILE.0 * TILE.1)
+            .map(|i| quad.covers(TILE.0, TILE.1, i % TILE.0, i / TILE.0, 1.5))
+            .collect()
+    };
+    Ok(AnisotropyRun {
+        iso,
+        aniso,
+        masks: [inside(&quads[0]), inside(&quads[1])],
+    })
+}
+
+impl AnisotropyRun {
+    fn notes(&self) -> Vec<String> {
+        let identical = self.aniso.windows(2).all(|w| w[0].1 == w[1].1);
+        vec![
+            format!(
+                "anisotropy in effect for 2/4/16: {:?}",
+                self.aniso.iter().map(|a| a.0).collect::<Vec<_>>()
+            ),
+            if identical {
+                "anisotropy 2, 4 and 16 render bit-identical images on this driver (on/off only)".into()
+            } else {
+                "anisotropy 2, 4 and 16 render different images".into()
+            },
+        ]
+    }
+
+    /// Isotropic (expected) and anisotropic 16 (actual) side by side, compared on `tile`.
+    fn output(&self, tile: usize, tolerance: Tolerance, notes: Vec<String>) -> CaseOutput {
+        let side_by_side = |images: &[RgbaImage; 2]| {
+            let mut out = RgbaImage::new(TILE.0 * 2, TILE.1);
+            image::imageops::replace(&mut out, &images[0], 0, 0);
+            image::imageops::replace(&mut out, &images[1], i64::from(TILE.0), 0);
+            out
+        };
+        let mut certain = vec![false; (TILE.0 * 2 * TILE.1) as usize];
+        for (i, &m) in self.masks[tile].iter().enumerate() {
+            let (x, y) = (i as u32 % TILE.0 + tile as u32 * TILE.0, i as u32 / TILE.0);
+            certain[(y * TILE.0 * 2 + x) as usize] = m;
+        }
+        CaseOutput {
+            expected: side_by_side(&self.iso),
+            actual: side_by_side(&self.aniso[2].1),
+            certain: Some(certain),
+            bounds: None,
+            tolerance,
+            notes,
+        }
+    }
+}
+
+/// lavapipe 22.3.6 filters anisotropically with a coarser λ than isotropic trilinear even
+/// where the footprint is nearly round.
+pub(super) const LAVAPIPE_ANISOTROPY: super::KnownDefect = super::KnownDefect {
+    device: "llvmpipe",
+    driver: "Mesa 22.3.6",
+    what: "anisotropic filtering is blurrier than isotropic trilinear on a nearly round footprint (mean 22 codes \
+           on the facing quad), where the spec's λ = log2(ρmax/η) would make it at least as sharp",
+};
+
+pub(super) fn anisotropy_round_footprint(ctx: &GpuContext) -> Result<CaseOutput> {
+    let run = anisotropy_run(ctx)?;
+    let (mean, _) = difference_stats(&run.iso[0], &run.aniso[2].1[0], &run.masks[0], 8);
+    let mut notes = run.notes();
+    notes.push(format!(
+        "facing quad: mean difference from isotropic {mean:.2} codes"
+    ));
+    if mean > 2.0 {
+        return Err(Error::CheckFailed(format!(
+            "anisotropic filtering strays from isotropic where the footprint is round: {notes:?}"
+        )));
+    }
+    Ok(run.output(
+        0,
+        Tolerance {
+            max_channel_error: 8,
+            max_outliers: (TILE.0 * TILE.1 / 100) as usize,
+        },
+        notes,
+    ))
+}
+
+pub(super) fn anisotropy_grazing(ctx: &GpuContext) -> Result<CaseOutput> {
+    let run = anisotropy_run(ctx)?;
+    // The far two thirds of the plane, where the footprint is long.
+    let grazing: Vec<bool> = run.masks[1]
+        .iter()
+        .enumerate()
+        .map(|(i, &m)| m && (i as u32 / TILE.0) < TILE.1 * 2 / 3)
+        .collect();
+    let (_, share) = difference_stats(&run.iso[1], &run.aniso[2].1[1], &grazing, 8);
+    let mut notes = run.notes();
+    notes.push(format!(
+        "grazing plane: {:.0}% of pixels differ from isotropic by more than 8 codes",
+        share * 100.0
+    ));
+    if !ctx.capabilities().sampler_anisotropy {
+        notes.push(
+            "no samplerAnisotropy: every sampler was clamped to 1 (and logged); nothing to compare".into(),
+        );
+    } else if share < 0.05 {
+        return Err(Error::CheckFailed(format!(
+            "anisotropic filtering does not differ at grazing angles: {notes:?}"
+        )));
+    }
+    // The images are shown; the check above is the verdict, so nothing is compared here.
+    let mut out = run.output(1, Tolerance::EXACT, notes);
+    out.certain = Some(vec![false; out.actual.len() / 4]);
+    Ok(out)
+}

@@ -18,8 +18,12 @@ use crate::reference::raster::TexturedQuad;
 pub enum UvMapping {
     /// Perspective-correct (u/w, v/w, 1/w linear in screen space).
     Perspective,
-    /// Affine (u, v linear in screen space), as old software rasterizers did.
+    /// Affine (u, v linear in screen space), as old software rasterizers did; made from
+    /// perspective-correct interpolation of uv·w, so it is right on every driver.
     Affine,
+    /// Affine through GLSL `noperspective`: the driver's own, for checking drivers only
+    /// (lavapipe 22.3.6 gets it wrong, see the `texture_noperspective` case).
+    DriverNoPerspective,
 }
 
 /// One textured quad to draw.
@@ -41,6 +45,7 @@ pub struct TexturedDraw<'a> {
 pub struct TexturedQuadRenderer {
     perspective: GraphicsPipeline,
     affine: GraphicsPipeline,
+    noperspective: GraphicsPipeline,
 }
 
 impl TexturedQuadRenderer {
@@ -53,6 +58,10 @@ impl TexturedQuadRenderer {
                     &shaders::TEXTURED_FRAG_PERSPECTIVE,
                 ),
                 UvMapping::Affine => (&shaders::TEXTURED_VERT_AFFINE, &shaders::TEXTURED_FRAG_AFFINE),
+                UvMapping::DriverNoPerspective => (
+                    &shaders::TEXTURED_VERT_NOPERSPECTIVE,
+                    &shaders::TEXTURED_FRAG_NOPERSPECTIVE,
+                ),
             };
             GraphicsPipeline::new(
                 ctx,
@@ -84,6 +93,7 @@ impl TexturedQuadRenderer {
         Ok(Self {
             perspective: pipeline(UvMapping::Perspective)?,
             affine: pipeline(UvMapping::Affine)?,
+            noperspective: pipeline(UvMapping::DriverNoPerspective)?,
         })
     }
 
@@ -109,6 +119,7 @@ impl TexturedQuadRenderer {
         let pipeline = match mapping {
             UvMapping::Perspective => &self.perspective,
             UvMapping::Affine => &self.affine,
+            UvMapping::DriverNoPerspective => &self.noperspective,
         };
         let set = DescriptorSet::new(ctx, pipeline, &[Descriptor::Texture(texture, sampler)])?;
         let sampled = Access::SampledRead(ShaderStage::Fragment);

@@ -2,13 +2,14 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::{Camera, DirectionalLight, Material, Mesh, Object, Scene, checker_texture};
 
-/// The built-in scene: a checker-textured floor under a lit, textured cube and a plain
+/// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
+/// filtered anisotropically where the device can), under a lit, textured cube and a plain
 /// coloured one, seen in perspective from above and to the side.
 pub fn default_scene() -> Scene {
     let floor_texture = checker_texture("floor checker", 256, 8, [235, 235, 225, 255], [60, 70, 90, 255]);
     let cube_texture = checker_texture("cube checker", 64, 4, [255, 210, 120, 255], [200, 70, 40, 255]);
     Scene {
-        meshes: vec![Mesh::plane(24.0, 12.0), Mesh::cube(1.6)],
+        meshes: vec![Mesh::plane(400.0, 200.0), Mesh::cube(1.6)],
         textures: vec![floor_texture, cube_texture],
         materials: vec![
             Material {
@@ -54,7 +55,7 @@ pub fn default_scene() -> Scene {
             up: Vec3::Y,
             fov_y: 45f32.to_radians(),
             near: 0.1,
-            far: 100.0,
+            far: 1000.0,
         },
         light: DirectionalLight {
             direction: Vec3::new(0.35, 1.0, 0.55).normalize(),
