@@ -24,6 +24,8 @@ pub struct Capabilities {
     pub fill_mode_non_solid: bool,
     /// `maxImageDimension2D`: the largest render target side.
     pub max_image_dimension_2d: u32,
+    /// `maxImageDimension3D`.
+    pub max_image_dimension_3d: u32,
     /// `maxPushConstantsSize` in bytes.
     pub max_push_constants_size: u32,
     /// `subTexelPrecisionBits`.
@@ -119,6 +121,7 @@ impl DeviceInfo {
             max_clip_distances: limits.max_clip_distances,
             fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,
             max_image_dimension_2d: limits.max_image_dimension2_d,
+            max_image_dimension_3d: limits.max_image_dimension3_d,
             max_push_constants_size: limits.max_push_constants_size,
             sub_texel_precision_bits: limits.sub_texel_precision_bits,
             mipmap_precision_bits: limits.mipmap_precision_bits,

@@ -209,7 +209,7 @@ impl<'a> Recorder<'a> {
         let size = |l: u32| vk::Offset3D {
             x: (image.width() >> l).max(1) as i32,
             y: (image.height() >> l).max(1) as i32,
-            z: 1,
+            z: (image.depth() >> l).max(1) as i32,
         };
         let layers = |mip_level| vk::ImageSubresourceLayers {
             aspect_mask: image.aspect,
@@ -258,8 +258,8 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`,
-    /// which must be in TRANSFER_DST_OPTIMAL.
+    /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`
+    /// (every layer and slice), which must be in TRANSFER_DST_OPTIMAL.
     pub fn copy_buffer_to_image(&mut self, buffer: &Buffer, offset: u64, image: &Image, level: u32) {
         let region = [level_region(image, level).buffer_offset(offset)];
         // SAFETY: recording command buffer; the caller put the image in TRANSFER_DST_OPTIMAL.
@@ -280,8 +280,8 @@ impl<'a> Recorder<'a> {
         self.copy_level_to_buffer(image, 0, buffer);
     }
 
-    /// Copies mip `level` of layer 0 of a colour `image` (in TRANSFER_SRC_OPTIMAL) into
-    /// `buffer`, tightly packed.
+    /// Copies mip `level` (every layer and slice) of a colour `image` (in
+    /// TRANSFER_SRC_OPTIMAL) into `buffer`, tightly packed.
     pub fn copy_level_to_buffer(&mut self, image: &Image, level: u32, buffer: &Buffer) {
         let region = [level_region(image, level)];
         // SAFETY: recording command buffer; the caller put the level in TRANSFER_SRC_OPTIMAL.
@@ -481,18 +481,18 @@ impl<'a> Recorder<'a> {
     }
 }
 
-/// The whole of mip `level` of layer 0, tightly packed in the buffer.
+/// The whole of mip `level`, every layer (and slice), tightly packed in the buffer.
 fn level_region(image: &Image, level: u32) -> vk::BufferImageCopy {
     vk::BufferImageCopy::default()
         .image_subresource(vk::ImageSubresourceLayers {
             aspect_mask: image.aspect,
             mip_level: level,
             base_array_layer: 0,
-            layer_count: 1,
+            layer_count: image.layers(),
         })
         .image_extent(vk::Extent3D {
             width: (image.width() >> level).max(1),
             height: (image.height() >> level).max(1),
-            depth: 1,
+            depth: (image.depth() >> level).max(1),
         })
 }

@@ -352,8 +352,25 @@ pub struct ImageDesc<'a> {
     pub usage: ImageUsage,
     /// Mip levels (1 for none).
     pub mip_levels: u32,
-    /// Array layers (1 for a plain 2D image).
+    /// Array layers (1 for a plain image; 6 for a cube map).
     pub layers: u32,
+    /// 1D, 2D, 3D or cube.
+    pub dimension: ImageDimension,
+    /// Depth in texels (3D images; 1 otherwise).
+    pub depth: u32,
+}
+
+/// The shape of an image's texel grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ImageDimension {
+    /// A row of texels (`height` 1), sampled with `sampler1D`/`sampler1DArray`.
+    D1,
+    /// A 2D grid, sampled with `sampler2D`/`sampler2DArray`.
+    D2,
+    /// A 3D grid of `depth` slices, sampled with `sampler3D`.
+    D3,
+    /// Six square faces (layers +X, −X, +Y, −Y, +Z, −Z), sampled with `samplerCube`.
+    Cube,
 }
 
 /// Memory requirements of an image not yet bound.
@@ -432,6 +449,8 @@ pub struct Image {
     height: u32,
     mip_levels: u32,
     layers: u32,
+    dimension: ImageDimension,
+    depth: u32,
 }
 
 impl Image {
@@ -501,25 +520,55 @@ impl Image {
     fn new_unbound(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<Self> {
         ctx.check_image_size(desc.width, desc.height)?;
         let format = desc.format.vk(ctx)?;
+        let invalid = |reason: String| Error::InvalidSize {
+            width: desc.width,
+            height: desc.height,
+            reason,
+        };
+        let (image_type, depth, cube) = match desc.dimension {
+            ImageDimension::D1 if desc.height != 1 => {
+                return Err(invalid(format!("1D image `{}` must be 1 texel high", desc.name)));
+            }
+            ImageDimension::D1 => (vk::ImageType::TYPE_1D, 1, false),
+            ImageDimension::D2 => (vk::ImageType::TYPE_2D, 1, false),
+            ImageDimension::D3 => {
+                let limit = ctx.capabilities().max_image_dimension_3d;
+                if desc.depth == 0 || desc.width.max(desc.height).max(desc.depth) > limit {
+                    return Err(invalid(format!(
+                        "3D image `{}` has depth {} (limit maxImageDimension3D = {limit} on every side)",
+                        desc.name, desc.depth
+                    )));
+                }
+                (vk::ImageType::TYPE_3D, desc.depth, false)
+            }
+            ImageDimension::Cube if desc.width != desc.height || desc.layers != 6 => {
+                return Err(invalid(format!("cube map `{}` needs 6 square faces", desc.name)));
+            }
+            ImageDimension::Cube => (vk::ImageType::TYPE_2D, 1, true),
+        };
+        let mut flags = if Self::srgb_storage(desc.format, desc.usage) {
+            // Storage through a UNORM view of the same texels.
+            vk::ImageCreateFlags::MUTABLE_FORMAT | vk::ImageCreateFlags::EXTENDED_USAGE
+        } else {
+            vk::ImageCreateFlags::empty()
+        };
+        if cube {
+            flags |= vk::ImageCreateFlags::CUBE_COMPATIBLE;
+        }
         let info = vk::ImageCreateInfo::default()
-            .image_type(vk::ImageType::TYPE_2D)
+            .image_type(image_type)
             .format(format)
             .extent(vk::Extent3D {
                 width: desc.width,
                 height: desc.height,
-                depth: 1,
+                depth,
             })
             .mip_levels(desc.mip_levels.max(1))
             .array_layers(desc.layers.max(1))
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage.0)
-            .flags(if Self::srgb_storage(desc.format, desc.usage) {
-                // Storage through a UNORM view of the same texels.
-                vk::ImageCreateFlags::MUTABLE_FORMAT | vk::ImageCreateFlags::EXTENDED_USAGE
-            } else {
-                vk::ImageCreateFlags::empty()
-            })
+            .flags(flags)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: valid device and create info.
@@ -540,6 +589,8 @@ impl Image {
             height: desc.height,
             mip_levels: desc.mip_levels.max(1),
             layers: desc.layers.max(1),
+            dimension: desc.dimension,
+            depth: depth.max(1),
         })
     }
 
@@ -569,10 +620,13 @@ impl Image {
         base_mip_level: u32,
         level_count: u32,
     ) -> Result<vk::ImageView> {
-        let view_type = if self.layers > 1 {
-            vk::ImageViewType::TYPE_2D_ARRAY
-        } else {
-            vk::ImageViewType::TYPE_2D
+        let view_type = match (self.dimension, self.layers > 1) {
+            (ImageDimension::D1, false) => vk::ImageViewType::TYPE_1D,
+            (ImageDimension::D1, true) => vk::ImageViewType::TYPE_1D_ARRAY,
+            (ImageDimension::D2, false) => vk::ImageViewType::TYPE_2D,
+            (ImageDimension::D2, true) => vk::ImageViewType::TYPE_2D_ARRAY,
+            (ImageDimension::D3, _) => vk::ImageViewType::TYPE_3D,
+            (ImageDimension::Cube, _) => vk::ImageViewType::CUBE,
         };
         let mut usage_info = vk::ImageViewUsageCreateInfo::default().usage(usage);
         let info = vk::ImageViewCreateInfo::default()
@@ -676,6 +730,16 @@ impl Image {
     /// Format.
     pub fn format(&self) -> Format {
         self.format
+    }
+
+    /// 1D, 2D, 3D or cube.
+    pub fn dimension(&self) -> ImageDimension {
+        self.dimension
+    }
+
+    /// Depth in texels (1 unless 3D).
+    pub fn depth(&self) -> u32 {
+        self.depth
     }
 }
 

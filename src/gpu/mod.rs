@@ -24,8 +24,8 @@ pub use context::{ContextOptions, GpuContext, Validation};
 pub use instance::list_devices;
 pub use layout::{BindingKind, Descriptor, DescriptorSet, Pipeline, PipelineLayout};
 pub use memory::{
-    Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageUsage, MemoryBlock,
-    MemoryRequirements,
+    Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageDimension, ImageUsage,
+    MemoryBlock, MemoryRequirements,
 };
 pub use pipeline::{DepthTest, GraphicsPipeline, GraphicsPipelineDesc, VertexAttribute, VertexFormat};
 pub use query::TimestampQueries;

@@ -179,6 +179,8 @@ impl GraphCache {
                 usage: compiled.image_usage[r],
                 mip_levels,
                 layers,
+                dimension: crate::gpu::ImageDimension::D2,
+                depth: 1,
             };
         let mut requests = Vec::new();
         let mut type_bits = u32::MAX;

@@ -263,3 +263,161 @@ mod tests {
         assert!(lo <= 0.5f32.hypot(0.5) && 0.5f32.hypot(0.5) <= hi);
     }
 }
+
+/// A 3D texture level as float texels, x fastest, then y, then z.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Volume {
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// Depth.
+    pub depth: u32,
+    texels: Vec<Rgba>,
+}
+
+impl Volume {
+    /// A volume from a function of the integer texel position.
+    pub fn from_fn(width: u32, height: u32, depth: u32, f: impl Fn(u32, u32, u32) -> [u8; 4]) -> Self {
+        let mut texels = Vec::with_capacity((width * height * depth) as usize);
+        for z in 0..depth {
+            for y in 0..height {
+                for x in 0..width {
+                    texels.push(f(x, y, z).map(unorm8_to_f32));
+                }
+            }
+        }
+        Self {
+            width,
+            height,
+            depth,
+            texels,
+        }
+    }
+
+    /// The texels as RGBA8 bytes, in upload order.
+    pub fn to_rgba8_bytes(&self) -> Vec<u8> {
+        self.texels
+            .iter()
+            .flat_map(|t| t.map(super::colour::unorm8))
+            .collect()
+    }
+
+    fn texel(&self, i: i64, j: i64, k: i64, desc: &SamplerDesc) -> Rgba {
+        match (
+            wrap(i, self.width, desc.address[0]),
+            wrap(j, self.height, desc.address[1]),
+            wrap(k, self.depth, desc.address[2]),
+        ) {
+            (Some(i), Some(j), Some(k)) => self.texels[((k * self.height + j) * self.width + i) as usize],
+            _ => desc.border.rgba(),
+        }
+    }
+
+    /// Linear filtering in 3D: the 8 texels around (u, v, w), weighted by their distances
+    /// (bilinear in two slices, blended by the third fraction).
+    pub fn sample_linear(&self, u: f32, v: f32, w: f32, desc: &SamplerDesc) -> Rgba {
+        let coord = |c: f32, size: u32| {
+            let x = f64::from(c) * f64::from(size) - 0.5;
+            (x.floor() as i64, (x - x.floor()) as f32)
+        };
+        let ((i, a), (j, b), (k, c)) = (coord(u, self.width), coord(v, self.height), coord(w, self.depth));
+        let mut out = [0.0; 4];
+        for (dk, wk) in [(0, 1.0 - c), (1, c)] {
+            for (dj, wj) in [(0, 1.0 - b), (1, b)] {
+                for (di, wi) in [(0, 1.0 - a), (1, a)] {
+                    let t = self.texel(i + di, j + dj, k + dk, desc);
+                    for ch in 0..4 {
+                        out[ch] += wi * wj * wk * t[ch];
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The cube face a direction selects and the face coordinates (s, t) in 0..1, per the
+/// Vulkan spec's cube map face selection table (faces +X, −X, +Y, −Y, +Z, −Z are 0..5).
+/// Returns `None` where two axes tie for major: implementations may pick either face.
+pub fn cube_face(direction: glam::Vec3) -> Option<(usize, f32, f32)> {
+    let a = direction.abs();
+    let (face, sc, tc, ma) = if a.x > a.y && a.x > a.z {
+        if direction.x > 0.0 {
+            (0, -direction.z, -direction.y, a.x)
+        } else {
+            (1, direction.z, -direction.y, a.x)
+        }
+    } else if a.y > a.x && a.y > a.z {
+        if direction.y > 0.0 {
+            (2, direction.x, direction.z, a.y)
+        } else {
+            (3, direction.x, -direction.z, a.y)
+        }
+    } else if a.z > a.x && a.z > a.y {
+        if direction.z > 0.0 {
+            (4, direction.x, -direction.y, a.z)
+        } else {
+            (5, -direction.x, -direction.y, a.z)
+        }
+    } else {
+        return None;
+    };
+    Some((face, 0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)))
+}
+
+/// The array layer a layer coordinate selects: round to nearest even, clamped (Vulkan spec,
+/// "Cube Map Face Selection and Transformations" / layer selection).
+pub fn array_layer(r: f32, layers: u32) -> u32 {
+    (r.round_ties_even().max(0.0) as u32).min(layers - 1)
+}
+
+#[cfg(test)]
+mod shape_tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn cube_faces_follow_the_spec_table() {
+        assert_eq!(cube_face(Vec3::X).map(|f| f.0), Some(0));
+        assert_eq!(cube_face(-Vec3::Z).map(|f| f.0), Some(5));
+        // +X face: s runs along −z, t along −y.
+        let (_, s, t) = cube_face(Vec3::new(1.0, -0.5, -0.5)).unwrap();
+        assert!((s - 0.75).abs() < 1e-6 && (t - 0.75).abs() < 1e-6);
+        // +Y face: s along +x, t along +z.
+        let (face, s, t) = cube_face(Vec3::new(0.5, 1.0, -0.5)).unwrap();
+        assert_eq!(face, 2);
+        assert!((s - 0.75).abs() < 1e-6 && (t - 0.25).abs() < 1e-6);
+        assert_eq!(
+            cube_face(Vec3::new(1.0, 1.0, 0.0)),
+            None,
+            "a tie may go either way"
+        );
+    }
+
+    #[test]
+    fn layers_round_to_nearest_even_and_clamp() {
+        assert_eq!(
+            [
+                array_layer(1.3, 4),
+                array_layer(2.5, 4),
+                array_layer(3.5, 4),
+                array_layer(9.0, 4),
+                array_layer(-2.0, 4)
+            ],
+            [1, 2, 3, 3, 0]
+        );
+    }
+
+    #[test]
+    fn volume_linear_at_centres_and_between() {
+        let v = Volume::from_fn(2, 2, 2, |x, y, z| {
+            [(x * 200) as u8, (y * 200) as u8, (z * 200) as u8, 255]
+        });
+        let desc = SamplerDesc::BILINEAR.with_address(AddressMode::ClampToEdge);
+        let centre = v.sample_linear(0.25, 0.25, 0.75, &desc);
+        assert_eq!(centre, [0.0, 0.0, 200.0 / 255.0, 1.0]);
+        let middle = v.sample_linear(0.5, 0.5, 0.5, &desc);
+        assert!(middle[..3].iter().all(|&c| (c - 100.0 / 255.0).abs() < 1e-6));
+    }
+}

@@ -4,6 +4,7 @@
 
 mod flat;
 mod forward;
+mod lookup;
 mod post;
 mod target;
 mod textured;
@@ -12,11 +13,12 @@ mod uniforms;
 
 pub use flat::FlatRenderer;
 pub use forward::SceneRenderer;
+pub use lookup::{LookupRenderer, LookupShape};
 pub use post::{PostEffect, PostPipelines};
 pub use target::OffscreenTarget;
 pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
 pub use textures::{
-    ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes, full_mip_levels,
-    plan_mips, upload_levels, upload_texture,
+    ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes, check_cube_faces,
+    full_mip_levels, plan_mips, texture_format, upload_cube, upload_image, upload_levels, upload_texture,
 };
 pub use uniforms::{DrawPushConstants, FrameUniforms};

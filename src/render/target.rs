@@ -26,6 +26,8 @@ impl OffscreenTarget {
                 usage: ImageUsage::COLOUR_ATTACHMENT | ImageUsage::TRANSFER_SRC | ImageUsage::SAMPLED,
                 mip_levels: 1,
                 layers: 1,
+                dimension: crate::gpu::ImageDimension::D2,
+                depth: 1,
             },
         )?;
         let readback = Readback::new(ctx, width, height)?;

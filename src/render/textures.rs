@@ -260,6 +260,8 @@ pub fn upload_levels(
             usage,
             mip_levels: levels,
             layers: 1,
+            dimension: crate::gpu::ImageDimension::D2,
+            depth: 1,
         },
     )?;
     let mut offsets = Vec::new();
@@ -314,8 +316,138 @@ pub fn upload_levels(
     Ok((image, methods))
 }
 
+/// Uploads one level of texels (every layer or slice, tightly packed in `desc`'s order) into
+/// a new image of `desc` (one mip level), left ready for fragment-shader sampling.
+pub fn upload_image(ctx: &GpuContext, desc: &ImageDesc<'_>, texels: &[u8]) -> Result<Image> {
+    let expected = u64::from(desc.width)
+        * u64::from(desc.height)
+        * u64::from(desc.depth.max(1))
+        * u64::from(desc.layers.max(1))
+        * desc.format.texel_bytes();
+    if texels.len() as u64 != expected {
+        return Err(Error::InvalidSize {
+            width: desc.width,
+            height: desc.height,
+            reason: format!(
+                "`{}` was given {} bytes for {expected} bytes of texels",
+                desc.name,
+                texels.len()
+            ),
+        });
+    }
+    let desc = ImageDesc {
+        usage: desc.usage | ImageUsage::SAMPLED | ImageUsage::TRANSFER_DST,
+        mip_levels: 1,
+        ..*desc
+    };
+    let image = Image::new(ctx, &desc)?;
+    let staging = Buffer::with_data(
+        ctx,
+        &format!("{} staging", desc.name),
+        texels,
+        BufferUsage::TRANSFER_SRC,
+    )?;
+    let mut graph = FrameGraph::new(desc.width, desc.height);
+    let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+    let target = graph.import_image(desc.name, &image, SyncState::UNDEFINED, Some(sampled));
+    let staged = graph.import_buffer("staging", &staging, SyncState::UNDEFINED, None);
+    let upload = graph.add_pass(&format!("upload {}", desc.name), QueueType::Transfer);
+    graph.read(upload, staged, Access::TransferSrc);
+    graph.write(upload, target, Access::TransferDst);
+    graph.set_record(upload, move |pass| {
+        let (buffer, image) = (pass.buffer(staged), pass.image(target));
+        pass.recorder().copy_buffer_to_image(buffer, 0, image, 0);
+        Ok(())
+    });
+    graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
+    Ok(image)
+}
+
+/// Checks six cube faces (+X, −X, +Y, −Y, +Z, −Z) are square and the same size; returns the
+/// side.
+pub fn check_cube_faces(name: &str, faces: &[image::RgbaImage]) -> Result<u32> {
+    let invalid = |width, height, reason| {
+        Err(Error::InvalidSize {
+            width,
+            height,
+            reason,
+        })
+    };
+    let Some(first) = faces.first() else {
+        return invalid(0, 0, format!("cube map `{name}` has no faces"));
+    };
+    let (w, h) = first.dimensions();
+    if faces.len() != 6 {
+        return invalid(
+            w,
+            h,
+            format!("cube map `{name}` has {} faces, not 6", faces.len()),
+        );
+    }
+    if w != h || w == 0 {
+        return invalid(
+            w,
+            h,
+            format!("cube map `{name}`: face 0 (+X) is {w}x{h}, not square"),
+        );
+    }
+    for (i, face) in faces.iter().enumerate().skip(1) {
+        if face.dimensions() != (w, h) {
+            let (fw, fh) = face.dimensions();
+            return invalid(
+                fw,
+                fh,
+                format!("cube map `{name}`: face {i} is {fw}x{fh}, but face 0 (+X) is {w}x{h}"),
+            );
+        }
+    }
+    Ok(w)
+}
+
+/// Uploads six faces (+X, −X, +Y, −Y, +Z, −Z) as a cube map (one level) in `format`.
+pub fn upload_cube(
+    ctx: &GpuContext,
+    name: &str,
+    format: Format,
+    faces: &[image::RgbaImage],
+) -> Result<Image> {
+    let side = check_cube_faces(name, faces)?;
+    let texels: Vec<u8> = faces.iter().flat_map(|f| f.as_raw().iter().copied()).collect();
+    let desc = ImageDesc {
+        name,
+        width: side,
+        height: side,
+        format,
+        usage: ImageUsage::SAMPLED,
+        mip_levels: 1,
+        layers: 6,
+        dimension: crate::gpu::ImageDimension::Cube,
+        depth: 1,
+    };
+    upload_image(ctx, &desc, &texels)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn cube_faces_must_match() {
+        let square = image::RgbaImage::new(8, 8);
+        let mut faces = vec![square.clone(); 6];
+        assert_eq!(check_cube_faces("sky", &faces).unwrap(), 8);
+        faces[3] = image::RgbaImage::new(8, 4);
+        let e = check_cube_faces("sky", &faces).unwrap_err().to_string();
+        assert!(
+            e.contains("`sky`") && e.contains("face 3 is 8x4") && e.contains("8x8"),
+            "{e}"
+        );
+        let e = check_cube_faces("sky", &faces[..5]).unwrap_err().to_string();
+        assert!(e.contains("5 faces"), "{e}");
+        let e = check_cube_faces("sky", &vec![image::RgbaImage::new(8, 4); 6])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not square"), "{e}");
+    }
+
     use super::*;
 
     #[test]
