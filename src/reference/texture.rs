@@ -140,6 +140,14 @@ fn filter_level(level: &TextureLevel, u: f32, v: f32, filter: Filter, desc: &Sam
     }
 }
 
+/// The chapter's rule: a new level each time the texel-to-pixel ratio doubles, level =
+/// log2(ratio), its integer part picking the level (clamped to the chain). Vulkan's nearest
+/// mip selection rounds λ instead (see [`levels_for_lod`]), so it switches half a level
+/// earlier; lightshow samples the Vulkan way and keeps this for comparison and teaching.
+pub fn chapter_mip_level(texels_per_pixel: f32, level_count: usize) -> usize {
+    (texels_per_pixel.max(1.0).log2().floor() as usize).min(level_count - 1)
+}
+
 /// The levels a λ reads, with their weights (Vulkan spec, "Mipmapping"): one level for
 /// nearest (d = ⌈d′ + ½⌉ − 1) or no mips, two blended by the fraction of d′ for linear.
 pub fn levels_for_lod(lambda: f32, level_count: usize, mip_mode: MipMode) -> Vec<(usize, f32)> {
@@ -240,6 +248,14 @@ mod tests {
         };
         assert_eq!(sample_nearest(&level, 1.2, 0.5, &desc), [1.0; 4]);
         assert_eq!(sample_nearest(&level, 0.3, 0.5, &desc), level.at(1, 2));
+    }
+
+    #[test]
+    fn chapter_rule_truncates_where_vulkan_rounds() {
+        assert_eq!([1.0, 1.9, 2.0, 3.9, 4.0, 1000.0].map(|r| chapter_mip_level(r, 6)), [0, 0, 1, 1, 2, 5]);
+        // At a ratio of 1.5 (λ ≈ 0.58) Vulkan's nearest mode already reads level 1.
+        assert_eq!(levels_for_lod(1.5f32.log2(), 6, MipMode::Nearest), vec![(1, 1.0)]);
+        assert_eq!(chapter_mip_level(1.5, 6), 0);
     }
 
     #[test]
