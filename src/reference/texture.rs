@@ -252,7 +252,10 @@ mod tests {
 
     #[test]
     fn chapter_rule_truncates_where_vulkan_rounds() {
-        assert_eq!([1.0, 1.9, 2.0, 3.9, 4.0, 1000.0].map(|r| chapter_mip_level(r, 6)), [0, 0, 1, 1, 2, 5]);
+        assert_eq!(
+            [1.0, 1.9, 2.0, 3.9, 4.0, 1000.0].map(|r| chapter_mip_level(r, 6)),
+            [0, 0, 1, 1, 2, 5]
+        );
         // At a ratio of 1.5 (λ ≈ 0.58) Vulkan's nearest mode already reads level 1.
         assert_eq!(levels_for_lod(1.5f32.log2(), 6, MipMode::Nearest), vec![(1, 1.0)]);
         assert_eq!(chapter_mip_level(1.5, 6), 0);
