@@ -160,32 +160,28 @@ static CASES: &[Case] = &[
     Case {
         name: "texture_ramp_1d",
         summary: "a 1D ramp (bright to black) read along one coordinate, bilinear, clamped past both ends",
-        tolerance_reason: "2 codes beyond bounds that hold the coordinate moved a sub-texel step each way: the \
-                           8-bit rounding plus the filter-weight precision",
+        tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
         run: super::shape_cases::ramp_1d,
         known_defects: &[],
     },
     Case {
         name: "texture_volume_3d",
         summary: "an oblique slice through a 16³ 3D texture, linearly filtered in three dimensions",
-        tolerance_reason: "2 codes beyond bounds that hold the coordinate moved a sub-texel step each way: the \
-                           8-bit rounding plus the filter-weight precision",
+        tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
         run: super::shape_cases::volume_3d,
         known_defects: &[],
     },
     Case {
         name: "texture_cube_faces",
         summary: "cube-map face selection and orientation: six labelled faces looked up along ±x, ±y, ±z",
-        tolerance_reason: "2 codes beyond bounds that hold the coordinate moved a sub-texel step each way: the \
-                           8-bit rounding plus the filter-weight precision",
+        tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
         run: super::shape_cases::cube_faces,
         known_defects: &[],
     },
     Case {
         name: "texture_array_layers",
         summary: "2D-array layer selection: tile i reads layer coordinate i + 0.3, which rounds to layer i",
-        tolerance_reason: "2 codes beyond bounds that hold the coordinate moved a sub-texel step each way: the \
-                           8-bit rounding plus the filter-weight precision",
+        tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
         run: super::shape_cases::array_layers,
         known_defects: &[],
     },

@@ -17,8 +17,10 @@ use crate::reference::texture::{
 use crate::render::{LookupRenderer, LookupShape, OffscreenTarget, upload_cube, upload_image};
 use crate::sampling::{AddressMode, SamplerDesc};
 
-/// 2 codes: the 8-bit rounding of the result plus the filter-weight precision
-/// (subTexelPrecisionBits); the bounds already hold the coordinate error.
+/// Why the shape lookups get 2 codes beyond their bounds.
+pub(super) const SHAPE_TOLERANCE: &str = "2 codes beyond bounds that hold the coordinate moved a sub-texel step \
+    each way: the 8-bit rounding plus the filter-weight precision (subTexelPrecisionBits)";
+
 fn tolerance() -> Tolerance {
     Tolerance {
         max_channel_error: 2,

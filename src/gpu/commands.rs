@@ -2,9 +2,10 @@
 
 use ash::vk;
 
+use super::buffer::Buffer;
 use super::context::DeviceShared;
+use super::image::Image;
 use super::layout::{DescriptorSet, Pipeline};
-use super::memory::{Buffer, Image};
 use super::query::TimestampQueries;
 use super::shaders::ShaderStage;
 use super::sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};

@@ -5,8 +5,9 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::buffer::Buffer;
 use super::context::{DeviceShared, GpuContext};
-use super::memory::{Buffer, Image};
+use super::image::Image;
 use super::sampler::Sampler;
 use super::shaders::ShaderBinary;
 use crate::error::{Result, vk_error};

@@ -2,10 +2,13 @@
 //! and its canary, memory, images, pipelines, samplers, command recording and submission,
 //! uploads and readback. The rest of lightshow uses the typed wrappers here.
 
+mod buffer;
 mod capabilities;
 mod commands;
 mod compute;
 mod context;
+mod format;
+mod image;
 mod instance;
 mod layout;
 mod memory;
@@ -17,16 +20,16 @@ mod sync;
 mod transfer;
 mod validation;
 
+pub use buffer::{Buffer, BufferMemory, BufferUsage};
 pub use capabilities::{Capabilities, DeviceInfo};
 pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, LoadOp, Recorder, StoreOp};
 pub use compute::ComputePipeline;
 pub use context::{ContextOptions, GpuContext, Validation};
+pub use format::{Format, FormatFeatures};
+pub use image::{Image, ImageDesc, ImageDimension, ImageUsage};
 pub use instance::list_devices;
 pub use layout::{BindingKind, Descriptor, DescriptorSet, Pipeline, PipelineLayout};
-pub use memory::{
-    Buffer, BufferMemory, BufferUsage, Format, FormatFeatures, Image, ImageDesc, ImageDimension, ImageUsage,
-    MemoryBlock, MemoryRequirements,
-};
+pub use memory::{MemoryBlock, MemoryRequirements};
 pub use pipeline::{DepthTest, GraphicsPipeline, GraphicsPipelineDesc, VertexAttribute, VertexFormat};
 pub use query::TimestampQueries;
 pub use sampler::{Sampler, SamplerCache};

@@ -5,8 +5,8 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::context::{DeviceShared, GpuContext};
+use super::format::Format;
 use super::layout::{BindingKind, Pipeline, PipelineLayout, shader_module};
-use super::memory::Format;
 use super::shaders::{ShaderBinary, ShaderStage};
 use crate::error::{Error, Result};
 

@@ -1,8 +1,9 @@
 //! Readback of colour images into host memory.
 
+use super::buffer::{Buffer, BufferMemory, BufferUsage};
 use super::commands::Recorder;
 use super::context::GpuContext;
-use super::memory::{Buffer, BufferMemory, BufferUsage, Image};
+use super::image::Image;
 use crate::error::Result;
 
 /// A host-visible buffer that receives an RGBA8 image.

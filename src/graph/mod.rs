@@ -51,6 +51,7 @@ mod compile;
 mod dot;
 mod error;
 mod execute;
+mod validate;
 
 use std::fmt;
 

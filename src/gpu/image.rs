@@ -1,0 +1,432 @@
+//! Images (1D, 2D, 3D, cube, arrays) with their views, memory of their own or a place in a
+//! shared block. Each destroys itself in `Drop`.
+
+use std::ops::BitOr;
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use gpu_allocator::vulkan::Allocation;
+
+use super::context::{DeviceShared, GpuContext};
+use super::format::Format;
+use super::memory::{MemoryBlock, MemoryRequirements, allocate, free};
+use crate::error::{Error, Result, vk_error};
+
+/// What an image is used for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct ImageUsage(pub(crate) vk::ImageUsageFlags);
+
+impl ImageUsage {
+    /// Sampled in shaders.
+    pub const SAMPLED: Self = Self(vk::ImageUsageFlags::SAMPLED);
+    /// Storage image.
+    pub const STORAGE: Self = Self(vk::ImageUsageFlags::STORAGE);
+    /// Colour attachment.
+    pub const COLOUR_ATTACHMENT: Self = Self(vk::ImageUsageFlags::COLOR_ATTACHMENT);
+    /// Depth-stencil attachment.
+    pub const DEPTH_STENCIL_ATTACHMENT: Self = Self(vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT);
+    /// Copy or blit source.
+    pub const TRANSFER_SRC: Self = Self(vk::ImageUsageFlags::TRANSFER_SRC);
+    /// Copy or blit destination.
+    pub const TRANSFER_DST: Self = Self(vk::ImageUsageFlags::TRANSFER_DST);
+
+    /// No usage.
+    pub const fn empty() -> Self {
+        Self(vk::ImageUsageFlags::empty())
+    }
+
+    /// Whether every usage in `other` is in `self`.
+    pub fn contains(self, other: Self) -> bool {
+        self.0.contains(other.0)
+    }
+}
+
+impl BitOr for ImageUsage {
+    type Output = Self;
+    fn bitor(self, rhs: Self) -> Self {
+        Self(self.0 | rhs.0)
+    }
+}
+
+impl std::ops::BitOrAssign for ImageUsage {
+    fn bitor_assign(&mut self, rhs: Self) {
+        self.0 |= rhs.0;
+    }
+}
+
+/// Describes a 2D image (or 2D array).
+#[derive(Debug, Clone, Copy)]
+pub struct ImageDesc<'a> {
+    /// Debug name.
+    pub name: &'a str,
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Format.
+    pub format: Format,
+    /// Usage.
+    pub usage: ImageUsage,
+    /// Mip levels (1 for none).
+    pub mip_levels: u32,
+    /// Array layers (1 for a plain image; 6 for a cube map).
+    pub layers: u32,
+    /// 1D, 2D, 3D or cube.
+    pub dimension: ImageDimension,
+    /// Depth in texels (3D images; 1 otherwise).
+    pub depth: u32,
+}
+
+/// The shape of an image's texel grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ImageDimension {
+    /// A row of texels (`height` 1), sampled with `sampler1D`/`sampler1DArray`.
+    D1,
+    /// A 2D grid, sampled with `sampler2D`/`sampler2DArray`.
+    D2,
+    /// A 3D grid of `depth` slices, sampled with `sampler3D`.
+    D3,
+    /// Six square faces (layers +X, −X, +Y, −Y, +Z, −Z), sampled with `samplerCube`.
+    Cube,
+}
+
+enum ImageMemory {
+    None,
+    Own(Allocation),
+    /// Bound into a shared block, kept alive while the image is.
+    Shared {
+        _block: Arc<MemoryBlock>,
+    },
+}
+
+/// A 2D `VkImage` with its memory, a view of all its levels and a view per level.
+pub struct Image {
+    shared: Arc<DeviceShared>,
+    pub(crate) raw: vk::Image,
+    pub(crate) view: vk::ImageView,
+    level_views: Vec<vk::ImageView>,
+    storage_views: Vec<vk::ImageView>,
+    usage: ImageUsage,
+    memory: ImageMemory,
+    pub(crate) aspect: vk::ImageAspectFlags,
+    format: Format,
+    width: u32,
+    height: u32,
+    mip_levels: u32,
+    layers: u32,
+    dimension: ImageDimension,
+    depth: u32,
+}
+
+impl Image {
+    /// Creates an image with memory of its own. Sizes are checked against the device limit.
+    pub fn new(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<Self> {
+        let mut image = Self::new_unbound(ctx, desc)?;
+        let allocation = allocate(
+            &image.shared,
+            desc.name,
+            image.vk_requirements(),
+            MemoryLocation::GpuOnly,
+            false,
+        )?;
+        // SAFETY: fresh, suitably sized memory from this device.
+        unsafe {
+            image
+                .shared
+                .device
+                .bind_image_memory(image.raw, allocation.memory(), allocation.offset())
+        }
+        .map_err(vk_error("vkBindImageMemory"))?;
+        image.memory = ImageMemory::Own(allocation);
+        image.create_views()?;
+        Ok(image)
+    }
+
+    /// Creates an image bound at `offset` into `block`, which other images may share at
+    /// overlapping offsets (their contents are then undefined after each other's use).
+    pub fn new_in_block(
+        ctx: &GpuContext,
+        desc: &ImageDesc<'_>,
+        block: &Arc<MemoryBlock>,
+        offset: u64,
+    ) -> Result<Self> {
+        let mut image = Self::new_unbound(ctx, desc)?;
+        let requirements = image.requirements();
+        assert!(
+            offset % requirements.alignment == 0 && offset + requirements.size <= block.size(),
+            "image `{}` does not fit its memory block at offset {offset}",
+            desc.name
+        );
+        let allocation = block
+            .allocation
+            .as_ref()
+            .expect("a live block has its allocation");
+        // SAFETY: the range lies inside the block and meets the image's alignment.
+        unsafe {
+            image.shared.device.bind_image_memory(
+                image.raw,
+                allocation.memory(),
+                allocation.offset() + offset,
+            )
+        }
+        .map_err(vk_error("vkBindImageMemory"))?;
+        image.memory = ImageMemory::Shared {
+            _block: block.clone(),
+        };
+        image.create_views()?;
+        Ok(image)
+    }
+
+    /// The memory an image of `desc` needs, without keeping it (for planning aliasing).
+    pub fn requirements_for(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<MemoryRequirements> {
+        Ok(Self::new_unbound(ctx, desc)?.requirements())
+    }
+
+    fn new_unbound(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<Self> {
+        ctx.check_image_size(desc.width, desc.height)?;
+        let format = desc.format.vk(ctx)?;
+        let invalid = |reason: String| Error::InvalidSize {
+            width: desc.width,
+            height: desc.height,
+            reason,
+        };
+        let (image_type, depth, cube) = match desc.dimension {
+            ImageDimension::D1 if desc.height != 1 => {
+                return Err(invalid(format!("1D image `{}` must be 1 texel high", desc.name)));
+            }
+            ImageDimension::D1 => (vk::ImageType::TYPE_1D, 1, false),
+            ImageDimension::D2 => (vk::ImageType::TYPE_2D, 1, false),
+            ImageDimension::D3 => {
+                let limit = ctx.capabilities().max_image_dimension_3d;
+                if desc.depth == 0 || desc.width.max(desc.height).max(desc.depth) > limit {
+                    return Err(invalid(format!(
+                        "3D image `{}` has depth {} (limit maxImageDimension3D = {limit} on every side)",
+                        desc.name, desc.depth
+                    )));
+                }
+                (vk::ImageType::TYPE_3D, desc.depth, false)
+            }
+            ImageDimension::Cube if desc.width != desc.height || desc.layers != 6 => {
+                return Err(invalid(format!("cube map `{}` needs 6 square faces", desc.name)));
+            }
+            ImageDimension::Cube => (vk::ImageType::TYPE_2D, 1, true),
+        };
+        let mut flags = if Self::srgb_storage(desc.format, desc.usage) {
+            // Storage through a UNORM view of the same texels.
+            vk::ImageCreateFlags::MUTABLE_FORMAT | vk::ImageCreateFlags::EXTENDED_USAGE
+        } else {
+            vk::ImageCreateFlags::empty()
+        };
+        if cube {
+            flags |= vk::ImageCreateFlags::CUBE_COMPATIBLE;
+        }
+        let info = vk::ImageCreateInfo::default()
+            .image_type(image_type)
+            .format(format)
+            .extent(vk::Extent3D {
+                width: desc.width,
+                height: desc.height,
+                depth,
+            })
+            .mip_levels(desc.mip_levels.max(1))
+            .array_layers(desc.layers.max(1))
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage.0)
+            .flags(flags)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid device and create info.
+        let raw =
+            unsafe { ctx.shared.device.create_image(&info, None) }.map_err(vk_error("vkCreateImage"))?;
+        ctx.shared.set_name(raw, desc.name);
+        Ok(Self {
+            shared: ctx.shared.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            level_views: Vec::new(),
+            storage_views: Vec::new(),
+            usage: desc.usage,
+            memory: ImageMemory::None,
+            aspect: desc.format.aspect(),
+            format: desc.format,
+            width: desc.width,
+            height: desc.height,
+            mip_levels: desc.mip_levels.max(1),
+            layers: desc.layers.max(1),
+            dimension: desc.dimension,
+            depth: depth.max(1),
+        })
+    }
+
+    fn vk_requirements(&self) -> vk::MemoryRequirements {
+        // SAFETY: `raw` is a live image of this device.
+        unsafe { self.shared.device.get_image_memory_requirements(self.raw) }
+    }
+
+    /// The image's memory requirements.
+    pub fn requirements(&self) -> MemoryRequirements {
+        let r = self.vk_requirements();
+        MemoryRequirements {
+            size: r.size,
+            alignment: r.alignment,
+            memory_type_bits: r.memory_type_bits,
+        }
+    }
+
+    fn srgb_storage(format: Format, usage: ImageUsage) -> bool {
+        format == Format::Rgba8Srgb && usage.contains(ImageUsage::STORAGE)
+    }
+
+    fn make_view(
+        &self,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        base_mip_level: u32,
+        level_count: u32,
+    ) -> Result<vk::ImageView> {
+        let view_type = match (self.dimension, self.layers > 1) {
+            (ImageDimension::D1, false) => vk::ImageViewType::TYPE_1D,
+            (ImageDimension::D1, true) => vk::ImageViewType::TYPE_1D_ARRAY,
+            (ImageDimension::D2, false) => vk::ImageViewType::TYPE_2D,
+            (ImageDimension::D2, true) => vk::ImageViewType::TYPE_2D_ARRAY,
+            (ImageDimension::D3, _) => vk::ImageViewType::TYPE_3D,
+            (ImageDimension::Cube, _) => vk::ImageViewType::CUBE,
+        };
+        let mut usage_info = vk::ImageViewUsageCreateInfo::default().usage(usage);
+        let info = vk::ImageViewCreateInfo::default()
+            .image(self.raw)
+            .view_type(view_type)
+            .format(format)
+            .subresource_range(vk::ImageSubresourceRange {
+                aspect_mask: self.aspect,
+                base_mip_level,
+                level_count,
+                base_array_layer: 0,
+                layer_count: self.layers,
+            })
+            .push_next(&mut usage_info);
+        // SAFETY: the image is bound to memory; the range is inside it; the usage is a subset
+        // of the image's.
+        unsafe { self.shared.device.create_image_view(&info, None) }.map_err(vk_error("vkCreateImageView"))
+    }
+
+    /// Creates the views; each is stored as soon as it exists, so `Drop` cleans up after a
+    /// failure part-way.
+    fn create_views(&mut self) -> Result<()> {
+        let format = self.format_vk();
+        let srgb_storage = Self::srgb_storage(self.format, self.usage);
+        // An sRGB view must not claim the storage usage its format lacks.
+        let usage = if srgb_storage {
+            self.usage.0 & !vk::ImageUsageFlags::STORAGE
+        } else {
+            self.usage.0
+        };
+        self.view = self.make_view(format, usage, 0, self.mip_levels)?;
+        if self.mip_levels > 1 {
+            for level in 0..self.mip_levels {
+                let view = self.make_view(format, usage, level, 1)?;
+                self.level_views.push(view);
+            }
+        }
+        if srgb_storage {
+            for level in 0..self.mip_levels {
+                let view =
+                    self.make_view(vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::STORAGE, level, 1)?;
+                self.storage_views.push(view);
+            }
+        }
+        Ok(())
+    }
+
+    fn format_vk(&self) -> vk::Format {
+        match self.format {
+            Format::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
+            Format::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
+            Format::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
+            Format::DepthStencil => self
+                .shared
+                .info
+                .capabilities
+                .depth_stencil_format
+                .expect("checked at creation"),
+        }
+    }
+
+    /// The view of one mip level (for attachments).
+    pub(crate) fn level_view(&self, level: u32) -> vk::ImageView {
+        if self.mip_levels == 1 {
+            self.view
+        } else {
+            self.level_views[level as usize]
+        }
+    }
+
+    /// The view of one mip level for storage: the level view, or for sRGB images (which
+    /// cannot be storage images) a UNORM view of the same texels, which shaders encode to
+    /// sRGB themselves.
+    pub(crate) fn storage_level_view(&self, level: u32) -> vk::ImageView {
+        match self.storage_views.get(level as usize) {
+            Some(&view) => view,
+            None => self.level_view(level),
+        }
+    }
+
+    /// Width in texels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in texels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Number of mip levels.
+    pub fn mip_levels(&self) -> u32 {
+        self.mip_levels
+    }
+
+    /// Number of array layers.
+    pub fn layers(&self) -> u32 {
+        self.layers
+    }
+
+    /// Format.
+    pub fn format(&self) -> Format {
+        self.format
+    }
+
+    /// 1D, 2D, 3D or cube.
+    pub fn dimension(&self) -> ImageDimension {
+        self.dimension
+    }
+
+    /// Depth in texels (1 unless 3D).
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: submissions are waited on before their resources can be dropped.
+        unsafe {
+            for &view in self
+                .level_views
+                .iter()
+                .chain(&self.storage_views)
+                .chain([&self.view])
+            {
+                if view != vk::ImageView::null() {
+                    self.shared.device.destroy_image_view(view, None);
+                }
+            }
+            self.shared.device.destroy_image(self.raw, None);
+        }
+        if let ImageMemory::Own(allocation) = std::mem::replace(&mut self.memory, ImageMemory::None) {
+            free(&self.shared, Some(allocation));
+        }
+    }
+}
