@@ -1,42 +1,76 @@
 #version 460
+// @variant flat
+// @variant volume: VOLUME
 // One mip level from the one above it: each destination texel is the mean of the source
-// area it covers, with partial texels weighted by coverage, so odd sizes average every
-// texel (a 3x3 level becomes the mean of all 9). Twin: reference::mip::downsample_box.
+// area (or volume) it covers, with partial texels weighted by coverage, so odd sizes average
+// every texel (a 3x3 level becomes the mean of all 9). Twin: reference::mip.
 #include "colour.glsl"
 
+#ifdef VOLUME
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(set = 0, binding = 0) uniform sampler3D source;
+layout(set = 0, binding = 1, rgba8) uniform writeonly image3D destination;
+#else
 layout(local_size_x = 8, local_size_y = 8) in;
 // Sampled views decode sRGB, so the mean is taken in linear space.
 layout(set = 0, binding = 0) uniform sampler2D source;
 layout(set = 0, binding = 1, rgba8) uniform writeonly image2D destination;
+#endif
 
 layout(push_constant, std430) uniform Sizes {
-    ivec2 source_size;
-    ivec2 destination_size;
+    ivec4 source_size;      // xyz (z = 1 for 2D)
+    ivec4 destination_size; // xyz
     // 1: the destination is an sRGB image seen through a UNORM view; encode before storing.
     int encode_srgb;
 } sizes;
 
+// Coverage of source texel i by the destination interval [lo, hi).
+float coverage(int i, float lo, float hi) {
+    return min(hi, float(i + 1)) - max(lo, float(i));
+}
+
 void main() {
-    ivec2 d = ivec2(gl_GlobalInvocationID.xy);
-    if (any(greaterThanEqual(d, sizes.destination_size))) {
+    ivec3 d = ivec3(gl_GlobalInvocationID.xyz);
+    if (any(greaterThanEqual(d, sizes.destination_size.xyz))) {
         return;
     }
-    vec2 scale = vec2(sizes.source_size) / vec2(sizes.destination_size);
-    vec2 lo = vec2(d) * scale;
-    vec2 hi = lo + scale;
-    vec4 sum = vec4(0.0);
+    vec3 scale = vec3(sizes.source_size.xyz) / vec3(sizes.destination_size.xyz);
+    vec3 lo = vec3(d) * scale;
+    vec3 hi = lo + scale;
     // Rounding can put `hi` a hair past the edge: never fetch beyond the last texel.
-    ivec2 end = min(ivec2(ceil(hi)), sizes.source_size);
-    for (int y = int(floor(lo.y)); y < end.y; ++y) {
-        float wy = min(hi.y, float(y + 1)) - max(lo.y, float(y));
-        for (int x = int(floor(lo.x)); x < end.x; ++x) {
-            float wx = min(hi.x, float(x + 1)) - max(lo.x, float(x));
-            sum += wx * wy * texelFetch(source, ivec2(x, y), 0);
+    ivec3 end = min(ivec3(ceil(hi)), sizes.source_size.xyz);
+    vec4 sum = vec4(0.0);
+#ifdef VOLUME
+    for (int z = int(floor(lo.z)); z < end.z; ++z) {
+        float wz = coverage(z, lo.z, hi.z);
+#else
+    {
+        int z = 0;
+        float wz = 1.0;
+#endif
+        for (int y = int(floor(lo.y)); y < end.y; ++y) {
+            float wy = coverage(y, lo.y, hi.y);
+            for (int x = int(floor(lo.x)); x < end.x; ++x) {
+                float wx = coverage(x, lo.x, hi.x);
+#ifdef VOLUME
+                sum += wx * wy * wz * texelFetch(source, ivec3(x, y, z), 0);
+#else
+                sum += wx * wy * wz * texelFetch(source, ivec2(x, y), 0);
+#endif
+            }
         }
     }
+#ifdef VOLUME
+    vec4 mean = sum / (scale.x * scale.y * scale.z);
+#else
     vec4 mean = sum / (scale.x * scale.y);
+#endif
     if (sizes.encode_srgb != 0) {
         mean.rgb = srgb_encode(mean.rgb);
     }
+#ifdef VOLUME
     imageStore(destination, d, mean);
+#else
+    imageStore(destination, d.xy, mean);
+#endif
 }

@@ -81,6 +81,14 @@ static CASES: &[Case] = &[
         known_defects: &[],
     },
     Case {
+        name: "mip_chain_3d",
+        summary: "a 12x8x6 3D mip chain: even levels blitted, odd ones by the 3D compute downsample, each level \
+                  checked against the CPU 3D box filter of the level above",
+        tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
+        run: super::graph_cases::mip_chain_3d,
+        known_defects: &[],
+    },
+    Case {
         name: "aliased_transients",
         summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",

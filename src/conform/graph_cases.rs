@@ -1,13 +1,15 @@
 //! Cases that exercise the frame graph itself: a multi-pass frame, a mip chain of graph
 //! passes, and aliased transients.
 
+use image::RgbaImage;
+
 use super::CaseOutput;
 use super::compare::Tolerance;
 use crate::error::{Error, Result};
 use crate::gpu::{Access, GpuContext, Readback, Subresources, SyncState};
 use crate::graph::{FrameGraph, GraphCache, QueueType};
-use crate::reference::mip::{downsample_box, downsample_box_srgb};
-use crate::render::{OffscreenTarget, PostEffect, SceneRenderer, upload_texture};
+use crate::reference::mip::{VolumeLevel, downsample_box, downsample_box_srgb, downsample_volume};
+use crate::render::{OffscreenTarget, PostEffect, SceneRenderer, upload_texture, upload_volume};
 use crate::scene::{Texture, TextureEncoding, default_scene};
 
 const SIZE: (u32, u32) = (160, 120);
@@ -95,9 +97,90 @@ fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
         .iter()
         .map(|&(w, h)| Readback::new(ctx, w, h))
         .collect::<Result<_>>()?;
+    read_levels(ctx, &image, &readbacks)?;
+    let actual: Vec<_> = readbacks.iter().map(Readback::rgba8).collect();
+    // Each level against the box filter of the level the device made before it: one
+    // rounding step each, rather than rounding differences accumulated down the chain.
+    let downsample = match texture.encoding {
+        TextureEncoding::Srgb => downsample_box_srgb,
+        TextureEncoding::Linear => downsample_box,
+    };
+    let mut stepwise = vec![texture.image.clone()];
+    stepwise.extend(actual.windows(2).map(|pair| downsample(&pair[0])));
+    Ok(CaseOutput {
+        expected: mosaic(&stepwise),
+        actual: mosaic(&actual),
+        certain: None,
+        bounds: None,
+        tolerance: Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        },
+        notes: vec![format!(
+            "{}x{} {:?}: levels 1.. made by {methods:?}",
+            sizes[0].0, sizes[0].1, texture.encoding
+        )],
+    })
+}
+
+pub(super) fn mip_chain_3d(ctx: &GpuContext) -> Result<CaseOutput> {
+    // 12x8x6: sides go odd at different levels, so blits and the 3D compute pass both run.
+    let (w, h, d) = (12u32, 8u32, 6u32);
+    let texels: Vec<u8> = (0..w * h * d)
+        .flat_map(|i| {
+            let (x, y, z) = (i % w, (i / w) % h, i / (w * h));
+            let hash = (x.wrapping_mul(73) ^ y.wrapping_mul(151) ^ z.wrapping_mul(283)) % 97;
+            [(x * 21) as u8, (y * 31) as u8, (z * 42) as u8, 150 + hash as u8]
+        })
+        .collect();
+    let level0 = VolumeLevel {
+        width: w,
+        height: h,
+        depth: d,
+        texels,
+    };
+    let (image, methods) = upload_volume(ctx, "mip test volume", &level0)?;
+    let sizes: Vec<(u32, u32, u32)> = (0..image.mip_levels())
+        .map(|l| ((w >> l).max(1), (h >> l).max(1), (d >> l).max(1)))
+        .collect();
+    // Each level's slices stacked vertically: the copy writes them one after another.
+    let readbacks: Vec<Readback> = sizes
+        .iter()
+        .map(|&(lw, lh, ld)| Readback::new(ctx, lw, lh * ld))
+        .collect::<Result<_>>()?;
+    read_levels(ctx, &image, &readbacks)?;
+    let actual: Vec<RgbaImage> = readbacks.iter().map(Readback::rgba8).collect();
+    let as_volume = |img: &RgbaImage, (lw, lh, ld): (u32, u32, u32)| VolumeLevel {
+        width: lw,
+        height: lh,
+        depth: ld,
+        texels: img.as_raw().clone(),
+    };
+    let mut stepwise = vec![RgbaImage::from_raw(w, h * d, level0.texels.clone()).expect("whole level")];
+    for (i, pair) in actual.windows(2).enumerate() {
+        let next = downsample_volume(&as_volume(&pair[0], sizes[i]));
+        stepwise.push(
+            RgbaImage::from_raw(next.width, next.height * next.depth, next.texels).expect("whole level"),
+        );
+    }
+    Ok(CaseOutput {
+        expected: mosaic(&stepwise),
+        actual: mosaic(&actual),
+        certain: None,
+        bounds: None,
+        tolerance: Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        },
+        notes: vec![format!("{w}x{h}x{d}: levels 1.. made by {methods:?}")],
+    })
+}
+
+/// Copies every level of `image` into the matching readback buffer, through graph passes.
+fn read_levels(ctx: &GpuContext, image: &crate::gpu::Image, readbacks: &[Readback]) -> Result<()> {
     let mut graph = FrameGraph::new(image.width(), image.height());
     let sampled = Access::SampledRead(crate::gpu::ShaderStage::Fragment).state();
-    let texture_handle = graph.import_image("texture", &image, sampled, Some(sampled));
+    let texture_handle = graph.import_image("texture", image, sampled, Some(sampled));
     for (level, readback) in readbacks.iter().enumerate() {
         let level = level as u32;
         let buffer = readback.buffer();
@@ -122,29 +205,7 @@ fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
         });
     }
     graph.execute(ctx, &mut GraphCache::default())?;
-    let actual: Vec<_> = readbacks.iter().map(Readback::rgba8).collect();
-    // Each level against the box filter of the level the device made before it: one
-    // rounding step each, rather than rounding differences accumulated down the chain.
-    let downsample = match texture.encoding {
-        TextureEncoding::Srgb => downsample_box_srgb,
-        TextureEncoding::Linear => downsample_box,
-    };
-    let mut stepwise = vec![texture.image.clone()];
-    stepwise.extend(actual.windows(2).map(|pair| downsample(&pair[0])));
-    Ok(CaseOutput {
-        expected: mosaic(&stepwise),
-        actual: mosaic(&actual),
-        certain: None,
-        bounds: None,
-        tolerance: Tolerance {
-            max_channel_error: 1,
-            max_outliers: 0,
-        },
-        notes: vec![format!(
-            "{}x{} {:?}: levels 1.. made by {methods:?}",
-            sizes[0].0, sizes[0].1, texture.encoding
-        )],
-    })
+    Ok(())
 }
 
 pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {

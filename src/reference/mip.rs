@@ -59,6 +59,52 @@ pub fn downsample_box_srgb(level: &RgbaImage) -> RgbaImage {
     )
 }
 
+/// One level of a 3D RGBA8 texture: texels x fastest, then y, then z.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VolumeLevel {
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// Depth.
+    pub depth: u32,
+    /// RGBA8 bytes, `width * height * depth * 4` of them.
+    pub texels: Vec<u8>,
+}
+
+/// The next mip level of a 3D UNORM texture: each texel the coverage-weighted mean of the
+/// source volume it covers (as [`downsample_box`] in three dimensions).
+pub fn downsample_volume(level: &VolumeLevel) -> VolumeLevel {
+    let (w, h, d) = (level.width, level.height, level.depth);
+    let (nw, nh, nd) = ((w / 2).max(1), (h / 2).max(1), (d / 2).max(1));
+    let volume = f64::from(w) / f64::from(nw) * f64::from(h) / f64::from(nh) * f64::from(d) / f64::from(nd);
+    let mut texels = Vec::with_capacity((nw * nh * nd * 4) as usize);
+    for z in 0..nd {
+        for y in 0..nh {
+            for x in 0..nw {
+                let mut sum = [0.0f64; 4];
+                for (sz, wz) in coverage(d, nd, z) {
+                    for (sy, wy) in coverage(h, nh, y) {
+                        for (sx, wx) in coverage(w, nw, x) {
+                            let at = (((sz * h + sy) * w + sx) * 4) as usize;
+                            for c in 0..4 {
+                                sum[c] += wx * wy * wz * f64::from(level.texels[at + c]) / 255.0;
+                            }
+                        }
+                    }
+                }
+                texels.extend(sum.map(|s| unorm8((s / volume) as f32)));
+            }
+        }
+    }
+    VolumeLevel {
+        width: nw,
+        height: nh,
+        depth: nd,
+        texels,
+    }
+}
+
 /// The full chain down to 1×1, starting with `base`.
 pub fn mip_chain(base: &RgbaImage) -> Vec<RgbaImage> {
     let mut chain = vec![base.clone()];
@@ -92,6 +138,21 @@ mod tests {
         });
         let half = downsample_box(&row);
         assert_eq!((half.get_pixel(0, 0)[0], half.get_pixel(1, 0)[0]), (20, 180));
+    }
+
+    #[test]
+    fn volume_downsample_averages_all_covered_texels() {
+        // 3x1x3 -> 1x1x1: the mean of all nine.
+        let texels: Vec<u8> = (0..9u8).flat_map(|v| [v * 20, 0, 0, 255]).collect();
+        let level = VolumeLevel {
+            width: 3,
+            height: 1,
+            depth: 3,
+            texels,
+        };
+        let next = downsample_volume(&level);
+        assert_eq!((next.width, next.height, next.depth), (1, 1, 1));
+        assert_eq!(next.texels[0], 80);
     }
 
     #[test]

@@ -20,5 +20,6 @@ pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
 pub use textures::{
     ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes, check_cube_faces,
     full_mip_levels, plan_mips, texture_format, upload_cube, upload_image, upload_levels, upload_texture,
+    upload_volume,
 };
 pub use uniforms::{DrawPushConstants, FrameUniforms};

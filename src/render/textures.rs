@@ -10,10 +10,10 @@ use crate::error::{Error, Result};
 use crate::gpu::shaders;
 use crate::gpu::{
     Access, BindingKind, Buffer, BufferUsage, ComputePipeline, Descriptor, DescriptorSet, Format, GpuContext,
-    Image, ImageDesc, ImageUsage, Sampler, ShaderStage, Subresources, SyncState,
+    Image, ImageDesc, ImageDimension, ImageUsage, Sampler, ShaderStage, Subresources, SyncState,
 };
 use crate::graph::{FrameGraph, GraphCache, Handle, QueueType};
-use crate::reference::mip::{downsample_box, downsample_box_srgb};
+use crate::reference::mip::{VolumeLevel, downsample_box, downsample_box_srgb, downsample_volume};
 use crate::sampling::{AddressMode, SamplerDesc};
 use crate::scene::{Texture, TextureEncoding};
 
@@ -35,20 +35,16 @@ pub enum MipMethod {
 }
 
 /// How each level of a chain is made: element i is level i + 1.
-pub fn plan_mips(ctx: &GpuContext, format: Format, width: u32, height: u32, levels: u32) -> Vec<MipMethod> {
+pub fn plan_mips(ctx: &GpuContext, format: Format, size: (u32, u32, u32), levels: u32) -> Vec<MipMethod> {
     let features = ctx.format_features(format);
     let can_blit = features.blit && features.linear_filter;
-    // sRGB images are stored through a UNORM view.
-    let storage_format = if format == Format::Rgba8Srgb {
-        Format::Rgba8Unorm
-    } else {
-        format
-    };
-    let can_compute = ctx.format_features(storage_format).storage && features.sampled;
+    let can_compute = ctx.format_features(format.storage_format()).storage && features.sampled;
     (1..levels)
         .map(|level| {
-            let (w, h) = ((width >> (level - 1)).max(1), (height >> (level - 1)).max(1));
-            let even = (w % 2 == 0 || w == 1) && (h % 2 == 0 || h == 1);
+            let side = |s: u32| (s >> (level - 1)).max(1);
+            let even = [size.0, size.1, size.2]
+                .iter()
+                .all(|&s| side(s) % 2 == 0 || side(s) == 1);
             match (can_blit && even, can_compute) {
                 (true, _) => MipMethod::Blit,
                 (false, true) => MipMethod::Compute,
@@ -59,22 +55,25 @@ pub fn plan_mips(ctx: &GpuContext, format: Format, width: u32, height: u32, leve
         .collect()
 }
 
-/// The downsample compute pipeline and the sampler it reads through.
+/// The downsample compute pipelines (2D and 3D) and the sampler they read through.
 pub struct MipGenerator {
-    pipeline: ComputePipeline,
+    flat: ComputePipeline,
+    volume: ComputePipeline,
     sampler: Sampler,
 }
 
 impl MipGenerator {
-    /// Creates the pipeline.
+    /// Creates the pipelines.
     pub fn new(ctx: &GpuContext) -> Result<Self> {
+        let bindings = [BindingKind::SampledTexture, BindingKind::StorageImage];
         Ok(Self {
-            pipeline: ComputePipeline::new(
+            flat: ComputePipeline::new(ctx, "downsample", &shaders::DOWNSAMPLE_COMP_FLAT, &bindings, 36)?,
+            volume: ComputePipeline::new(
                 ctx,
-                "downsample",
-                &shaders::DOWNSAMPLE_COMP,
-                &[BindingKind::SampledTexture, BindingKind::StorageImage],
-                20,
+                "downsample 3D",
+                &shaders::DOWNSAMPLE_COMP_VOLUME,
+                &bindings,
+                36,
             )?,
             sampler: Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))?,
         })
@@ -96,18 +95,19 @@ pub struct ComputeMips<'a> {
 /// writes level i. Returns the version with every level written.
 pub fn add_mip_chain_passes(graph: &mut FrameGraph<'_>, image: Handle, levels: u32) -> Handle {
     let methods = vec![MipMethod::Blit; levels.saturating_sub(1) as usize];
-    add_mip_passes(graph, image, (0, 0), 1, &methods, None)
+    add_mip_passes(graph, image, (0, 0, 0), 1, &methods, None)
 }
 
 /// Adds a pass per level from `first`, made as `methods[level - 1]` says (`Cpu` levels are
-/// skipped: they were uploaded). `size` is level 0's size; compute passes need `compute`.
+/// skipped: they were uploaded). `size` is level 0's width, height and depth; compute passes
+/// need `compute`.
 ///
 /// # Panics
 /// If a compute level is planned without `compute`.
 pub fn add_mip_passes<'a>(
     graph: &mut FrameGraph<'a>,
     image: Handle,
-    size: (u32, u32),
+    size: (u32, u32, u32),
     first: u32,
     methods: &[MipMethod],
     compute: Option<ComputeMips<'a>>,
@@ -129,9 +129,13 @@ pub fn add_mip_passes<'a>(
             MipMethod::Compute => {
                 let ComputeMips { ctx, generator, keep } = compute.expect("compute mips need a generator");
                 let pass = graph.add_pass(&format!("mip {level} (compute)"), QueueType::Compute);
-                let source = (size.0 >> (level - 1)).max(1) as i32;
-                let source_h = (size.1 >> (level - 1)).max(1) as i32;
-                let dest = ((size.0 >> level).max(1), (size.1 >> level).max(1));
+                let side = |s: u32, l: u32| (s >> l).max(1);
+                let source = [
+                    side(size.0, level - 1),
+                    side(size.1, level - 1),
+                    side(size.2, level - 1),
+                ];
+                let dest = [side(size.0, level), side(size.1, level), side(size.2, level)];
                 graph.read_range(
                     pass,
                     current,
@@ -146,24 +150,32 @@ pub fn add_mip_passes<'a>(
                 );
                 graph.set_record(pass, move |pass| {
                     let img = pass.image(image);
+                    let (pipeline, group) = if img.dimension() == ImageDimension::D3 {
+                        (&generator.volume, 4)
+                    } else {
+                        (&generator.flat, 8)
+                    };
                     let set = DescriptorSet::new(
                         ctx,
-                        &generator.pipeline,
+                        pipeline,
                         &[
                             Descriptor::TextureLevel(img, level - 1, &generator.sampler),
                             Descriptor::StorageLevel(img, level),
                         ],
                     )?;
-                    let encode = i32::from(img.format() == Format::Rgba8Srgb);
-                    let push: Vec<u8> = [source, source_h, dest.0 as i32, dest.1 as i32, encode]
-                        .iter()
-                        .flat_map(|v| v.to_ne_bytes())
-                        .collect();
+                    let encode = u32::from(img.format() == Format::Rgba8Srgb);
+                    let push: Vec<u8> = [
+                        source[0], source[1], source[2], 0, dest[0], dest[1], dest[2], 0, encode,
+                    ]
+                    .iter()
+                    .flat_map(|v| v.to_ne_bytes())
+                    .collect();
                     let rec = pass.recorder();
-                    rec.bind_pipeline(&generator.pipeline);
-                    rec.bind_descriptor_set(&generator.pipeline, &set);
-                    rec.push_constants(&generator.pipeline, &push);
-                    rec.dispatch(dest.0.div_ceil(8), dest.1.div_ceil(8), 1);
+                    rec.bind_pipeline(pipeline);
+                    rec.bind_descriptor_set(pipeline, &set);
+                    rec.push_constants(pipeline, &push);
+                    let depth_groups = if group == 4 { dest[2].div_ceil(4) } else { 1 };
+                    rec.dispatch(dest[0].div_ceil(group), dest[1].div_ceil(group), depth_groups);
                     keep.borrow_mut().push(set);
                     Ok(())
                 });
@@ -206,12 +218,73 @@ pub fn upload_levels(
     given: &[image::RgbaImage],
 ) -> Result<(Image, MipSource)> {
     let (width, height) = given[0].dimensions();
-    let limit = ctx.capabilities().max_image_dimension_2d;
-    if width == 0 || height == 0 || width > limit || height > limit {
-        let reason = if width == 0 || height == 0 {
+    let srgb = format == Format::Rgba8Srgb;
+    let downsample = move |bytes: &[u8], (w, h, _): (u32, u32, u32)| {
+        let level = image::RgbaImage::from_raw(w, h, bytes.to_vec()).expect("levels are whole images");
+        if srgb {
+            downsample_box_srgb(&level)
+        } else {
+            downsample_box(&level)
+        }
+        .into_raw()
+    };
+    let given: Vec<Vec<u8>> = given.iter().map(|l| l.as_raw().clone()).collect();
+    upload_chain(
+        ctx,
+        name,
+        format,
+        ImageDimension::D2,
+        (width, height, 1),
+        given,
+        &downsample,
+    )
+}
+
+/// Uploads a 3D RGBA8 (UNORM) texture with a full mip chain made on the GPU (blits for even
+/// sides, the 3D compute downsample otherwise), left ready for fragment-shader sampling.
+pub fn upload_volume(ctx: &GpuContext, name: &str, level0: &VolumeLevel) -> Result<(Image, MipSource)> {
+    let size = (level0.width, level0.height, level0.depth);
+    let downsample = |bytes: &[u8], (width, height, depth): (u32, u32, u32)| {
+        downsample_volume(&VolumeLevel {
+            width,
+            height,
+            depth,
+            texels: bytes.to_vec(),
+        })
+        .texels
+    };
+    upload_chain(
+        ctx,
+        name,
+        Format::Rgba8Unorm,
+        ImageDimension::D3,
+        size,
+        vec![level0.texels.clone()],
+        &downsample,
+    )
+}
+
+/// The shared upload: the given levels copied, the rest made per [`plan_mips`], with the CPU
+/// `downsample` making every level from the first one the GPU cannot make.
+fn upload_chain(
+    ctx: &GpuContext,
+    name: &str,
+    format: Format,
+    dimension: ImageDimension,
+    size: (u32, u32, u32),
+    mut uploaded: Vec<Vec<u8>>,
+    downsample: &dyn Fn(&[u8], (u32, u32, u32)) -> Vec<u8>,
+) -> Result<(Image, MipSource)> {
+    let (width, height, depth) = size;
+    let limit = match dimension {
+        ImageDimension::D3 => ctx.capabilities().max_image_dimension_3d,
+        _ => ctx.capabilities().max_image_dimension_2d,
+    };
+    if width == 0 || height == 0 || depth == 0 || width.max(height).max(depth) > limit {
+        let reason = if width == 0 || height == 0 || depth == 0 {
             format!("texture `{name}` is empty")
         } else {
-            format!("texture `{name}` is over the device limit maxImageDimension2D = {limit}")
+            format!("texture `{name}` is over the device limit of {limit} texels a side")
         };
         return Err(Error::InvalidSize {
             width,
@@ -219,29 +292,23 @@ pub fn upload_levels(
             reason,
         });
     }
-    let levels = full_mip_levels(width, height);
-    let mut methods = plan_mips(ctx, format, width, height, levels);
-    for m in methods.iter_mut().take(given.len() - 1) {
+    let levels = full_mip_levels(width.max(depth), height);
+    let level_size = |l: u32| ((width >> l).max(1), (height >> l).max(1), (depth >> l).max(1));
+    let given = uploaded.len();
+    let mut methods = plan_mips(ctx, format, size, levels);
+    for m in methods.iter_mut().take(given - 1) {
         *m = MipMethod::Cpu;
     }
     // Levels the GPU cannot make come from the CPU, which then makes every level after them.
-    let mut uploaded: Vec<image::RgbaImage> = given.to_vec();
-    if let Some(first_cpu) = methods
-        .iter()
-        .skip(given.len() - 1)
-        .position(|&m| m == MipMethod::Cpu)
-    {
-        let from = given.len() - 1 + first_cpu;
-        let downsample = if format == Format::Rgba8Srgb {
-            downsample_box_srgb
-        } else {
-            downsample_box
-        };
+    if let Some(first_cpu) = methods.iter().skip(given - 1).position(|&m| m == MipMethod::Cpu) {
         while uploaded.len() < levels as usize {
-            let next = downsample(uploaded.last().expect("level 0 is given"));
+            let next = downsample(
+                uploaded.last().expect("level 0 is given"),
+                level_size(uploaded.len() as u32 - 1),
+            );
             uploaded.push(next);
         }
-        for m in methods.iter_mut().skip(from) {
+        for m in methods.iter_mut().skip(given - 1 + first_cpu) {
             *m = MipMethod::Cpu;
         }
     }
@@ -250,25 +317,23 @@ pub fn upload_levels(
     if compute_needed {
         usage |= ImageUsage::STORAGE;
     }
-    let image = Image::new(
-        ctx,
-        &ImageDesc {
-            name,
-            width,
-            height,
-            format,
-            usage,
-            mip_levels: levels,
-            layers: 1,
-            dimension: crate::gpu::ImageDimension::D2,
-            depth: 1,
-        },
-    )?;
+    let desc = ImageDesc {
+        name,
+        width,
+        height,
+        format,
+        usage,
+        mip_levels: levels,
+        layers: 1,
+        dimension,
+        depth,
+    };
+    let image = Image::new(ctx, &desc)?;
     let mut offsets = Vec::new();
     let mut bytes = Vec::new();
     for level in &uploaded {
         offsets.push(bytes.len() as u64);
-        bytes.extend_from_slice(level.as_raw());
+        bytes.extend_from_slice(level);
     }
     let staging = Buffer::with_data(ctx, &format!("{name} staging"), &bytes, BufferUsage::TRANSFER_SRC)?;
     let generator = if compute_needed {
@@ -309,7 +374,7 @@ pub fn upload_levels(
         generator,
         keep: &keep,
     });
-    add_mip_passes(&mut graph, written, (width, height), copied, &methods, compute);
+    add_mip_passes(&mut graph, written, size, copied, &methods, compute);
     // A one-off graph: no aliasing to plan, no timestamps to read.
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
     drop(keep);
@@ -421,7 +486,7 @@ pub fn upload_cube(
         usage: ImageUsage::SAMPLED,
         mip_levels: 1,
         layers: 6,
-        dimension: crate::gpu::ImageDimension::Cube,
+        dimension: ImageDimension::Cube,
         depth: 1,
     };
     upload_image(ctx, &desc, &texels)
