@@ -87,8 +87,8 @@ pub fn downsample_volume(level: &VolumeLevel) -> VolumeLevel {
                     for (sy, wy) in coverage(h, nh, y) {
                         for (sx, wx) in coverage(w, nw, x) {
                             let at = (((sz * h + sy) * w + sx) * 4) as usize;
-                            for c in 0..4 {
-                                sum[c] += wx * wy * wz * f64::from(level.texels[at + c]) / 255.0;
+                            for (sum, &texel) in sum.iter_mut().zip(&level.texels[at..at + 4]) {
+                                *sum += wx * wy * wz * f64::from(texel) / 255.0;
                             }
                         }
                     }

@@ -264,6 +264,9 @@ pub fn upload_volume(ctx: &GpuContext, name: &str, level0: &VolumeLevel) -> Resu
     )
 }
 
+/// Makes the next level's bytes from a level's bytes and size (width, height, depth).
+type Downsample<'a> = dyn Fn(&[u8], (u32, u32, u32)) -> Vec<u8> + 'a;
+
 /// The shared upload: the given levels copied, the rest made per [`plan_mips`], with the CPU
 /// `downsample` making every level from the first one the GPU cannot make.
 fn upload_chain(
@@ -273,18 +276,18 @@ fn upload_chain(
     dimension: ImageDimension,
     size: (u32, u32, u32),
     mut uploaded: Vec<Vec<u8>>,
-    downsample: &dyn Fn(&[u8], (u32, u32, u32)) -> Vec<u8>,
+    downsample: &Downsample<'_>,
 ) -> Result<(Image, MipSource)> {
     let (width, height, depth) = size;
-    let limit = match dimension {
-        ImageDimension::D3 => ctx.capabilities().max_image_dimension_3d,
-        _ => ctx.capabilities().max_image_dimension_2d,
+    let (limit, limit_name) = match dimension {
+        ImageDimension::D3 => (ctx.capabilities().max_image_dimension_3d, "maxImageDimension3D"),
+        _ => (ctx.capabilities().max_image_dimension_2d, "maxImageDimension2D"),
     };
     if width == 0 || height == 0 || depth == 0 || width.max(height).max(depth) > limit {
         let reason = if width == 0 || height == 0 || depth == 0 {
             format!("texture `{name}` is empty")
         } else {
-            format!("texture `{name}` is over the device limit of {limit} texels a side")
+            format!("texture `{name}` is over the device limit {limit_name} = {limit}")
         };
         return Err(Error::InvalidSize {
             width,
