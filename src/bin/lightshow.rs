@@ -49,6 +49,9 @@ enum Command {
         /// Print where the time went (device creation, upload, draws, readback, encode).
         #[arg(long)]
         timings: bool,
+        /// Maximum anisotropic filtering (1 for none); clamped to what the device offers.
+        #[arg(long, default_value_t = 16.0)]
+        anisotropy: f32,
     },
     /// Print the built-in scene's frame graph (passes, resource versions, barriers, culled
     /// passes) as Graphviz dot: `lightshow graph --dot | dot -Tpng -o graph.png`.
@@ -89,13 +92,24 @@ fn run(cli: Cli) -> Result<()> {
             width,
             height,
             timings,
-        } => render(&options, &output, width, height, timings),
+            anisotropy,
+        } => render(&options, &output, (width, height), timings, anisotropy),
         Command::Info => info(),
         Command::Graph { dot, post } => graph(&options, dot, &post),
     }
 }
 
-fn render(options: &ContextOptions, output: &Path, width: u32, height: u32, timings: bool) -> Result<()> {
+fn render(
+    options: &ContextOptions,
+    output: &Path,
+    size: (u32, u32),
+    timings: bool,
+    anisotropy: f32,
+) -> Result<()> {
+    let (width, height) = size;
+    if anisotropy.is_nan() || anisotropy < 1.0 {
+        bail!("--anisotropy must be at least 1, got {anisotropy}");
+    }
     if width == 0 || height == 0 {
         bail!("invalid size {width}x{height}: width and height must be at least 1");
     }
@@ -112,7 +126,7 @@ fn render(options: &ContextOptions, output: &Path, width: u32, height: u32, timi
     let scene = default_scene();
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
-    let mut renderer = SceneRenderer::new(&ctx, &scene)?;
+    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, anisotropy)?;
     phase("upload + pipelines", started);
 
     let (image, first) = renderer.render(&ctx, &scene, &target)?;

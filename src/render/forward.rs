@@ -95,10 +95,18 @@ pub struct SceneRenderer {
 }
 
 impl SceneRenderer {
-    /// Uploads `scene`'s meshes and textures (mip chains built by graph blit passes where the
-    /// format allows) and creates the pipelines its materials need. Fails with
-    /// [`Error::InvalidScene`] on dangling indices.
+    /// Uploads `scene`'s meshes and textures (mip chains made on the GPU where the format
+    /// allows) and creates the pipelines its materials need, with textures filtered
+    /// trilinearly at up to 16× anisotropy. Fails with [`Error::InvalidScene`] on dangling
+    /// indices.
     pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self> {
+        Self::with_anisotropy(ctx, scene, 16.0)
+    }
+
+    /// [`new`](Self::new) with another maximum anisotropy (1: isotropic). On CPU drivers
+    /// anisotropic filtering is expensive: lavapipe's 1080p forward pass takes ~7× longer at
+    /// 16 than at 1.
+    pub fn with_anisotropy(ctx: &GpuContext, scene: &Scene, max_anisotropy: f32) -> Result<Self> {
         validate(scene)?;
         let meshes = scene
             .meshes
@@ -137,7 +145,7 @@ impl SceneRenderer {
             .into_iter()
             .unzip();
         // Trilinear, anisotropic where the device supports it (gated inside `Sampler::new`).
-        let sampler = Sampler::new(ctx, &SamplerDesc::TRILINEAR.with_anisotropy(16.0))?;
+        let sampler = Sampler::new(ctx, &SamplerDesc::TRILINEAR.with_anisotropy(max_anisotropy))?;
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
