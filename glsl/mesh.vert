@@ -1,4 +1,6 @@
 #version 460
+// @variant perspective
+// @variant affine: AFFINE_UV
 #include "frame.glsl"
 
 layout(location = 0) in vec3 in_position;
@@ -12,6 +14,12 @@ void main() {
     // Inverse-transpose keeps normals perpendicular under non-uniform scale.
     mat3 normal_matrix = transpose(inverse(mat3(draw.model)));
     out_world_normal = normal_matrix * in_normal;
-    out_uv = in_uv;
     gl_Position = frame.view_proj * draw.model * vec4(in_position, 1.0);
+#ifdef AFFINE_UV
+    // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
+    // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).
+    out_uv = in_uv * gl_Position.w;
+#else
+    out_uv = in_uv;
+#endif
 }

@@ -193,6 +193,16 @@ static CASES: &[Case] = &[
         run: super::shape_cases::array_layers,
         known_defects: &[],
     },
+    Case {
+        name: "material_texture_mapping",
+        summary: "a scene material's mapping (perspective-correct, affine) in the forward pass, against the same \
+                  lookup bounds as the textured quad",
+        tolerance_reason: "3 codes beyond the lookup bounds: the 2 of the other lookups, plus 1 because the \
+                           scene's mip levels are GPU blits that may differ by a code from the CPU chain the \
+                           bounds are built from",
+        run: super::texture_cases::material_mapping,
+        known_defects: &[],
+    },
 ];
 
 /// Every case, in a stable order.

@@ -502,3 +502,118 @@ pub(super) fn anisotropy_grazing(ctx: &GpuContext) -> Result<CaseOutput> {
     out.certain = Some(vec![false; out.actual.len() / 4]);
     Ok(out)
 }
+
+/// The tilted plane as a scene: one textured material per mapping, lit so that shading is
+/// exactly the texture (light straight down at intensity 1, no ambient).
+fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
+    use crate::scene::{
+        Camera, DirectionalLight, Material, Mesh, Object, Scene, Texture, TextureEncoding, Vertex,
+    };
+    let quad = tilted_plane();
+    let corners = [(-1.5, 1.0), (1.5, 1.0), (1.5, -12.0), (-1.5, -12.0)];
+    let mesh = Mesh {
+        vertices: corners
+            .iter()
+            .zip(quad.uv)
+            .map(|(&(x, z), uv)| Vertex {
+                position: Vec3::new(x, 0.0, z),
+                normal: Vec3::Y,
+                uv,
+            })
+            .collect(),
+        indices: vec![0, 1, 2, 0, 2, 3],
+    };
+    Scene {
+        meshes: vec![mesh],
+        textures: vec![Texture {
+            name: "lookup test".into(),
+            image: test_chain().remove(0),
+            encoding: TextureEncoding::Linear,
+        }],
+        materials: vec![Material {
+            base_colour: glam::Vec4::ONE,
+            base_texture: Some(0),
+            mapping,
+        }],
+        objects: vec![Object {
+            mesh: 0,
+            material: 0,
+            transform: Mat4::IDENTITY,
+        }],
+        camera: Camera {
+            eye: Vec3::new(0.0, 1.2, 2.5),
+            target: Vec3::new(0.0, 0.0, -4.0),
+            up: Vec3::Y,
+            fov_y: 60f32.to_radians(),
+            near: 0.1,
+            far: 100.0,
+        },
+        light: DirectionalLight {
+            direction: Vec3::Y,
+            colour: Vec3::ONE,
+        },
+        ambient: Vec3::ZERO,
+        background: CLEAR.map(unorm8_to_f32),
+    }
+}
+
+pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::scene::TextureMapping;
+    // The forward pass with a material's mapping set, against the same lookup bounds as the
+    // textured quad: perspective-correct on the left, affine on the right.
+    let levels: Vec<TextureLevel> = test_chain().iter().map(TextureLevel::from_rgba8).collect();
+    let caps = ctx.capabilities();
+    let precision = LookupPrecision {
+        sub_texel_bits: caps.sub_texel_precision_bits,
+        mipmap_bits: caps.mipmap_precision_bits,
+    };
+    let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
+    let quad = tilted_plane();
+    let mut actual = RgbaImage::new(TILE.0 * 2, TILE.1);
+    let (mut lo, mut hi, mut nominal) = (actual.clone(), actual.clone(), actual.clone());
+    let mut certain = vec![false; (TILE.0 * 2 * TILE.1) as usize];
+    for (i, mapping) in [TextureMapping::Perspective, TextureMapping::Affine]
+        .into_iter()
+        .enumerate()
+    {
+        let scene = plane_scene(mapping);
+        let mut renderer = crate::render::SceneRenderer::with_anisotropy(ctx, &scene, 1.0)?;
+        let (image, _) = renderer.render(ctx, &scene, &target)?;
+        let perspective = mapping == TextureMapping::Perspective;
+        let b = textured_quad_bounds(
+            &QuadScene {
+                quad: &quad,
+                width: TILE.0,
+                height: TILE.1,
+                clear: CLEAR,
+                perspective,
+            },
+            &levels,
+            &SamplerDesc::TRILINEAR,
+            precision,
+        );
+        let x = i64::from(i as u32 * TILE.0);
+        image::imageops::replace(&mut actual, &image, x, 0);
+        image::imageops::replace(&mut lo, &b.lo, x, 0);
+        image::imageops::replace(&mut hi, &b.hi, x, 0);
+        image::imageops::replace(&mut nominal, &b.nominal, x, 0);
+        for (k, &c) in b.certain.iter().enumerate() {
+            let (px, py) = (k as u32 % TILE.0 + i as u32 * TILE.0, k as u32 / TILE.0);
+            certain[(py * TILE.0 * 2 + px) as usize] = c;
+        }
+    }
+    Ok(CaseOutput {
+        expected: nominal,
+        actual,
+        certain: Some(certain),
+        bounds: Some((lo, hi)),
+        // One code more than the other lookups: the scene's mip levels were blitted by the GPU
+        // and may differ from the CPU chain the bounds use by 1 code (mip_chain_blit checks
+        // those levels on their own).
+        tolerance: Tolerance {
+            max_channel_error: 3,
+            max_outliers: 0,
+        },
+        notes: vec!["a scene material with each mapping, drawn by the forward pass".into()],
+    })
+}

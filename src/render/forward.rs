@@ -19,7 +19,7 @@ use crate::gpu::{
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::sampling::SamplerDesc;
-use crate::scene::{Material, Scene};
+use crate::scene::{Material, Scene, TextureMapping};
 
 /// Bytes per vertex: position (vec3), normal (vec3), uv (vec2).
 const VERTEX_STRIDE: u32 = 32;
@@ -46,28 +46,32 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 3] = [
 enum MaterialVariant {
     Colour,
     Textured,
+    TexturedAffine,
 }
 
 impl MaterialVariant {
     fn of(material: &Material) -> Self {
-        if material.base_texture.is_some() {
-            Self::Textured
-        } else {
-            Self::Colour
+        match (material.base_texture.is_some(), material.mapping) {
+            (false, _) => Self::Colour,
+            (true, TextureMapping::Perspective) => Self::Textured,
+            (true, TextureMapping::Affine) => Self::TexturedAffine,
         }
     }
 
-    fn fragment_shader(self) -> &'static ShaderBinary {
+    fn shaders(self) -> (&'static ShaderBinary, &'static ShaderBinary) {
         match self {
-            Self::Colour => &shaders::MESH_FRAG_COLOUR,
-            Self::Textured => &shaders::MESH_FRAG_TEXTURED,
+            Self::Colour => (&shaders::MESH_VERT_PERSPECTIVE, &shaders::MESH_FRAG_COLOUR),
+            Self::Textured => (&shaders::MESH_VERT_PERSPECTIVE, &shaders::MESH_FRAG_TEXTURED),
+            Self::TexturedAffine => (&shaders::MESH_VERT_AFFINE, &shaders::MESH_FRAG_TEXTURED_AFFINE),
         }
     }
 
     fn bindings(self) -> &'static [BindingKind] {
         match self {
             Self::Colour => &[BindingKind::UniformBuffer],
-            Self::Textured => &[BindingKind::UniformBuffer, BindingKind::SampledTexture],
+            Self::Textured | Self::TexturedAffine => {
+                &[BindingKind::UniformBuffer, BindingKind::SampledTexture]
+            }
         }
     }
 }
@@ -162,8 +166,8 @@ impl SceneRenderer {
                     ctx,
                     &GraphicsPipelineDesc {
                         name: &format!("mesh {variant:?}"),
-                        vertex: &shaders::MESH_VERT,
-                        fragment: variant.fragment_shader(),
+                        vertex: variant.shaders().0,
+                        fragment: variant.shaders().1,
                         vertex_stride: VERTEX_STRIDE,
                         attributes: &VERTEX_ATTRIBUTES,
                         bindings: variant.bindings(),

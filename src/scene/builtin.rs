@@ -1,6 +1,6 @@
 use glam::{Mat4, Quat, Vec3, Vec4};
 
-use super::{Camera, DirectionalLight, Material, Mesh, Object, Scene, checker_texture};
+use super::{Camera, DirectionalLight, Material, Mesh, Object, Scene, TextureMapping, checker_texture};
 
 /// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
 /// filtered anisotropically where the device can), under a lit, textured cube and a plain
@@ -15,14 +15,17 @@ pub fn default_scene() -> Scene {
             Material {
                 base_colour: Vec4::ONE,
                 base_texture: Some(0),
+                mapping: TextureMapping::Perspective,
             },
             Material {
                 base_colour: Vec4::ONE,
                 base_texture: Some(1),
+                mapping: TextureMapping::Perspective,
             },
             Material {
                 base_colour: Vec4::new(0.25, 0.55, 0.9, 1.0),
                 base_texture: None,
+                mapping: TextureMapping::Perspective,
             },
         ],
         objects: vec![

@@ -20,6 +20,19 @@ pub struct Material {
     pub base_colour: Vec4,
     /// Index into [`Scene::textures`].
     pub base_texture: Option<usize>,
+    /// How texture coordinates are interpolated across its triangles.
+    pub mapping: TextureMapping,
+}
+
+/// How texture coordinates are interpolated across a triangle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum TextureMapping {
+    /// Perspective-correct: u/w, v/w and 1/w interpolated linearly in screen space.
+    #[default]
+    Perspective,
+    /// Affine: u and v interpolated linearly in screen space, as early software rasterizers
+    /// did; wrong under perspective, kept for comparison.
+    Affine,
 }
 
 /// A directional light (the sun): parallel rays, no attenuation.
