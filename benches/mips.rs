@@ -47,11 +47,7 @@ fn bench(size: u32, runs: usize) {
     let image = image::RgbaImage::from_fn(size, size, |x, y| {
         image::Rgba([(x % 251) as u8, (y % 241) as u8, ((x ^ y) % 239) as u8, 255])
     });
-    let texture = Texture {
-        name: "bench texture".into(),
-        image: image.clone(),
-        encoding: TextureEncoding::Linear,
-    };
+    let texture = Texture::rgba8("bench texture", image.clone(), TextureEncoding::Linear);
     let levels = full_mip_levels(size, size);
 
     // Baseline: the image crate, each level resized from the one above (triangle filter).

@@ -212,11 +212,11 @@ fn texture_over_limit() -> Result<(), Failed> {
     let ctx = GpuContext::new(&ContextOptions::validated())?;
     let canary = ctx.canary();
     let limit = ctx.capabilities().max_image_dimension_2d;
-    let texture = Texture {
-        name: "too wide.png".into(),
-        image: image::RgbaImage::new(limit + 1, 1),
-        encoding: TextureEncoding::Srgb,
-    };
+    let texture = Texture::rgba8(
+        "too wide.png",
+        image::RgbaImage::new(limit + 1, 1),
+        TextureEncoding::Srgb,
+    );
     let message = match upload_texture(&ctx, &texture) {
         Ok(_) => return Err("an over-limit texture was accepted".into()),
         Err(e) => e.to_string(),

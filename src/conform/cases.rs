@@ -89,6 +89,15 @@ static CASES: &[Case] = &[
         known_defects: &[],
     },
     Case {
+        name: "mip_chain_wide",
+        summary: "mip chains of a 16-bit UNORM texture (20x12) and a 32-bit float one (values past 1), checked value \
+                  by value in their own precision against the CPU box filter of the level above",
+        tolerance_reason: "2 LSB for 16-bit (filter rounding), 1e-5 relative for float (blit arithmetic); the \
+                           8-bit previews get 1 code",
+        run: super::graph_cases::mip_chain_wide,
+        known_defects: &[],
+    },
+    Case {
         name: "aliased_transients",
         summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",

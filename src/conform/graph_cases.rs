@@ -6,9 +6,11 @@ use image::RgbaImage;
 use super::CaseOutput;
 use super::compare::Tolerance;
 use crate::error::{Error, Result};
-use crate::gpu::{Access, GpuContext, Readback, Subresources, SyncState};
+use crate::gpu::{Access, Buffer, BufferMemory, BufferUsage, GpuContext, Readback, Subresources, SyncState};
 use crate::graph::{FrameGraph, GraphCache, QueueType};
-use crate::reference::mip::{VolumeLevel, downsample_box, downsample_box_srgb, downsample_volume};
+use crate::reference::mip::{
+    VolumeLevel, downsample_box, downsample_box_srgb, downsample_f64, downsample_volume,
+};
 use crate::render::{OffscreenTarget, PostEffect, SceneRenderer, upload_texture, upload_volume};
 use crate::scene::{Texture, TextureEncoding, default_scene};
 
@@ -54,11 +56,7 @@ fn test_texture(width: u32, height: u32, encoding: TextureEncoding) -> Texture {
             255 - (hash as u8),
         ])
     });
-    Texture {
-        name: format!("mip test {width}x{height}"),
-        image,
-        encoding,
-    }
+    Texture::rgba8(&format!("mip test {width}x{height}"), image, encoding)
 }
 
 /// Every level side by side in one image (level 0 on the left).
@@ -105,7 +103,7 @@ fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
         TextureEncoding::Srgb => downsample_box_srgb,
         TextureEncoding::Linear => downsample_box,
     };
-    let mut stepwise = vec![texture.image.clone()];
+    let mut stepwise = vec![texture.pixels.to_rgba8()];
     stepwise.extend(actual.windows(2).map(|pair| downsample(&pair[0])));
     Ok(CaseOutput {
         expected: mosaic(&stepwise),
@@ -178,12 +176,17 @@ pub(super) fn mip_chain_3d(ctx: &GpuContext) -> Result<CaseOutput> {
 
 /// Copies every level of `image` into the matching readback buffer, through graph passes.
 fn read_levels(ctx: &GpuContext, image: &crate::gpu::Image, readbacks: &[Readback]) -> Result<()> {
+    let buffers: Vec<&Buffer> = readbacks.iter().map(Readback::buffer).collect();
+    read_levels_into(ctx, image, &buffers)
+}
+
+/// [`read_levels`] into plain host-visible buffers, for formats other than RGBA8.
+fn read_levels_into(ctx: &GpuContext, image: &crate::gpu::Image, buffers: &[&Buffer]) -> Result<()> {
     let mut graph = FrameGraph::new(image.width(), image.height());
     let sampled = Access::SampledRead(crate::gpu::ShaderStage::Fragment).state();
     let texture_handle = graph.import_image("texture", image, sampled, Some(sampled));
-    for (level, readback) in readbacks.iter().enumerate() {
+    for (level, &buffer) in buffers.iter().enumerate() {
         let level = level as u32;
-        let buffer = readback.buffer();
         let target = graph.import_buffer(
             "level readback",
             buffer,
@@ -206,6 +209,143 @@ fn read_levels(ctx: &GpuContext, image: &crate::gpu::Image, readbacks: &[Readbac
     }
     graph.execute(ctx, &mut GraphCache::default())?;
     Ok(())
+}
+
+pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::scene::TexturePixels;
+    // 16-bit UNORM (20x12: odd levels come from the CPU, since the compute shader stores
+    // rgba8 only) and 32-bit float (16x16, values above 1), each level checked in its own
+    // precision against the CPU box filter of the level above.
+    let wide16 = image::ImageBuffer::from_fn(20, 12, |x, y| {
+        image::Rgba([
+            (x * 3000) as u16,
+            (y * 5000) as u16,
+            ((x * y) % 7 * 9000) as u16,
+            65535,
+        ])
+    });
+    let float = image::Rgba32FImage::from_fn(16, 16, |x, y| {
+        image::Rgba([x as f32 * 0.25, y as f32 * 0.1, ((x + y) % 3) as f32, 1.0])
+    });
+    let mut notes = Vec::new();
+    let mut previews = (Vec::new(), Vec::new());
+    for texture in [
+        Texture {
+            name: "wide 16".into(),
+            pixels: TexturePixels::Rgba16(wide16),
+            encoding: TextureEncoding::Linear,
+        },
+        Texture {
+            name: "float".into(),
+            pixels: TexturePixels::Rgba32F(float),
+            encoding: TextureEncoding::Linear,
+        },
+    ] {
+        let (image, methods) = upload_texture(ctx, &texture)?;
+        let texel_bytes = image.format().texel_bytes();
+        let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
+            .map(|l| ((image.width() >> l).max(1), (image.height() >> l).max(1)))
+            .collect();
+        let buffers: Vec<Buffer> = sizes
+            .iter()
+            .map(|&(w, h)| {
+                Buffer::new(
+                    ctx,
+                    "level readback",
+                    u64::from(w * h) * texel_bytes,
+                    BufferUsage::TRANSFER_DST,
+                    BufferMemory::Readback,
+                )
+            })
+            .collect::<Result<_>>()?;
+        read_levels_into(ctx, &image, &buffers.iter().collect::<Vec<_>>())?;
+        let values: Vec<Vec<f64>> = buffers
+            .iter()
+            .map(|b| match &texture.pixels {
+                TexturePixels::Rgba16(_) => b
+                    .read()
+                    .chunks_exact(2)
+                    .map(|c| f64::from(u16::from_ne_bytes([c[0], c[1]])) / 65535.0)
+                    .collect(),
+                _ => b
+                    .read()
+                    .chunks_exact(4)
+                    .map(|c| f64::from(f32::from_ne_bytes([c[0], c[1], c[2], c[3]])))
+                    .collect(),
+            })
+            .collect();
+        // 2 LSB for 16-bit (filter rounding); 1e-5 relative for float (blit arithmetic).
+        let allowed = |expected: f64| match &texture.pixels {
+            TexturePixels::Rgba16(_) => 2.0 / 65535.0,
+            _ => 1e-5 * expected.abs().max(1.0),
+        };
+        let mut worst = 0.0f64;
+        for (level, pair) in values.windows(2).enumerate() {
+            let (w, h) = sizes[level];
+            let expected = downsample_f64(&pair[0], (w, h, 1));
+            for (e, a) in expected.iter().zip(&pair[1]) {
+                if (e - a).abs() > allowed(*e) {
+                    return Err(Error::CheckFailed(format!(
+                        "{} level {}: {a} where the box filter gives {e} (methods {methods:?})",
+                        texture.name,
+                        level + 1
+                    )));
+                }
+                worst = worst.max((e - a).abs());
+            }
+        }
+        notes.push(format!(
+            "{} {:?}: levels 1.. made by {methods:?}, worst difference {worst:.2e}",
+            texture.name,
+            image.format()
+        ));
+        // 8-bit previews of every level, for people to look at.
+        let preview = |v: &[f64], (w, h): (u32, u32)| {
+            RgbaImage::from_fn(w, h, |x, y| {
+                let at = ((y * w + x) * 4) as usize;
+                image::Rgba(std::array::from_fn(|c| {
+                    crate::reference::colour::unorm8(v[at + c] as f32)
+                }))
+            })
+        };
+        previews.0.push(mosaic(
+            &values
+                .iter()
+                .zip(&sizes)
+                .map(|(v, &s)| preview(v, s))
+                .collect::<Vec<_>>(),
+        ));
+        let mut stepwise = vec![preview(&values[0], sizes[0])];
+        for (level, pair) in values.windows(2).enumerate() {
+            stepwise.push(preview(
+                &downsample_f64(&pair[0], (sizes[level].0, sizes[level].1, 1)),
+                sizes[level + 1],
+            ));
+        }
+        previews.1.push(mosaic(&stepwise));
+    }
+    let stack = |images: &[RgbaImage]| {
+        let width = images.iter().map(|i| i.width()).max().unwrap_or(1);
+        let mut out = RgbaImage::new(width, images.iter().map(|i| i.height()).sum());
+        let mut y = 0;
+        for image in images {
+            image::imageops::replace(&mut out, image, 0, i64::from(y));
+            y += image.height();
+        }
+        out
+    };
+    Ok(CaseOutput {
+        expected: stack(&previews.1),
+        actual: stack(&previews.0),
+        certain: None,
+        bounds: None,
+        // The verdict is the per-value check above; the previews round to 8 bits.
+        tolerance: Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        },
+        notes,
+    })
 }
 
 pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {

@@ -525,11 +525,11 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
     };
     Scene {
         meshes: vec![mesh],
-        textures: vec![Texture {
-            name: "lookup test".into(),
-            image: test_chain().remove(0),
-            encoding: TextureEncoding::Linear,
-        }],
+        textures: vec![Texture::rgba8(
+            "lookup test",
+            test_chain().remove(0),
+            TextureEncoding::Linear,
+        )],
         materials: vec![Material {
             base_colour: glam::Vec4::ONE,
             base_texture: Some(0),

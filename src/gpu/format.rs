@@ -12,8 +12,12 @@ pub enum Format {
     Rgba8Unorm,
     /// 8-bit RGBA with sRGB encoding (decoded to linear when sampled).
     Rgba8Srgb,
+    /// 16-bit UNORM RGBA.
+    Rgba16Unorm,
     /// 16-bit float RGBA.
     Rgba16Float,
+    /// 32-bit float RGBA.
+    Rgba32Float,
     /// The device's depth-stencil format (D24S8 or D32S8; see `Capabilities`).
     DepthStencil,
 }
@@ -24,21 +28,30 @@ impl Format {
         self == Self::DepthStencil
     }
 
+    /// The Vulkan format of a colour format (`None` for the device-chosen depth format).
+    pub(crate) fn vk_colour(self) -> Option<vk::Format> {
+        match self {
+            Self::Rgba8Unorm => Some(vk::Format::R8G8B8A8_UNORM),
+            Self::Rgba8Srgb => Some(vk::Format::R8G8B8A8_SRGB),
+            Self::Rgba16Unorm => Some(vk::Format::R16G16B16A16_UNORM),
+            Self::Rgba16Float => Some(vk::Format::R16G16B16A16_SFLOAT),
+            Self::Rgba32Float => Some(vk::Format::R32G32B32A32_SFLOAT),
+            Self::DepthStencil => None,
+        }
+    }
+
     /// The Vulkan format on `ctx`'s device.
     pub(crate) fn vk(self, ctx: &GpuContext) -> Result<vk::Format> {
-        Ok(match self {
-            Self::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
-            Self::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
-            Self::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
-            Self::DepthStencil => {
-                ctx.capabilities()
-                    .depth_stencil_format
-                    .ok_or_else(|| Error::Unsupported {
-                        device: ctx.device_info().name.clone(),
-                        what: "a depth-stencil attachment format (D24_UNORM_S8_UINT or D32_SFLOAT_S8_UINT)"
-                            .into(),
-                    })?
-            }
+        Ok(match self.vk_colour() {
+            Some(format) => format,
+            None => ctx
+                .capabilities()
+                .depth_stencil_format
+                .ok_or_else(|| Error::Unsupported {
+                    device: ctx.device_info().name.clone(),
+                    what: "a depth-stencil attachment format (D24_UNORM_S8_UINT or D32_SFLOAT_S8_UINT)"
+                        .into(),
+                })?,
         })
     }
 
@@ -60,11 +73,17 @@ impl Format {
         }
     }
 
+    /// Whether the downsample compute shader (which stores `rgba8`) can write it.
+    pub fn rgba8_storage(self) -> bool {
+        matches!(self, Self::Rgba8Unorm | Self::Rgba8Srgb)
+    }
+
     /// Bytes per texel (for size estimates; the depth-stencil format counts as 4).
     pub fn texel_bytes(self) -> u64 {
         match self {
             Self::Rgba8Unorm | Self::Rgba8Srgb | Self::DepthStencil => 4,
-            Self::Rgba16Float => 8,
+            Self::Rgba16Unorm | Self::Rgba16Float => 8,
+            Self::Rgba32Float => 16,
         }
     }
 }

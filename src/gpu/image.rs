@@ -341,17 +341,13 @@ impl Image {
     }
 
     fn format_vk(&self) -> vk::Format {
-        match self.format {
-            Format::Rgba8Unorm => vk::Format::R8G8B8A8_UNORM,
-            Format::Rgba8Srgb => vk::Format::R8G8B8A8_SRGB,
-            Format::Rgba16Float => vk::Format::R16G16B16A16_SFLOAT,
-            Format::DepthStencil => self
-                .shared
+        self.format.vk_colour().unwrap_or_else(|| {
+            self.shared
                 .info
                 .capabilities
                 .depth_stencil_format
-                .expect("checked at creation"),
-        }
+                .expect("checked at creation")
+        })
     }
 
     /// The view of one mip level (for attachments).

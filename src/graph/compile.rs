@@ -23,7 +23,9 @@ impl DeviceFormats {
         let all = [
             Format::Rgba8Unorm,
             Format::Rgba8Srgb,
+            Format::Rgba16Unorm,
             Format::Rgba16Float,
+            Format::Rgba32Float,
             Format::DepthStencil,
         ];
         Self::from_table(all.into_iter().map(|f| (f, ctx.format_features(f))))

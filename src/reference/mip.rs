@@ -59,6 +59,30 @@ pub fn downsample_box_srgb(level: &RgbaImage) -> RgbaImage {
     )
 }
 
+/// [`downsample_box`] on RGBA values of any precision (`width * height * 4` of them, x
+/// fastest), for 16-bit and float textures; `size` is (width, height, depth = 1).
+pub fn downsample_f64(values: &[f64], size: (u32, u32, u32)) -> Vec<f64> {
+    let (w, h, _) = size;
+    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+    let area = f64::from(w) / f64::from(nw) * f64::from(h) / f64::from(nh);
+    let mut out = Vec::with_capacity((nw * nh * 4) as usize);
+    for y in 0..nh {
+        for x in 0..nw {
+            let mut sum = [0.0f64; 4];
+            for (sy, wy) in coverage(h, nh, y) {
+                for (sx, wx) in coverage(w, nw, x) {
+                    let at = ((sy * w + sx) * 4) as usize;
+                    for (sum, v) in sum.iter_mut().zip(&values[at..at + 4]) {
+                        *sum += wx * wy * v;
+                    }
+                }
+            }
+            out.extend(sum.map(|s| s / area));
+        }
+    }
+    out
+}
+
 /// One level of a 3D RGBA8 texture: texels x fastest, then y, then z.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct VolumeLevel {

@@ -13,9 +13,12 @@ use crate::gpu::{
     Image, ImageDesc, ImageDimension, ImageUsage, Sampler, ShaderStage, Subresources, SyncState,
 };
 use crate::graph::{FrameGraph, GraphCache, Handle, QueueType};
-use crate::reference::mip::{VolumeLevel, downsample_box, downsample_box_srgb, downsample_volume};
+use crate::reference::colour::srgb_to_linear;
+use crate::reference::mip::{
+    VolumeLevel, downsample_box, downsample_box_srgb, downsample_f64, downsample_volume,
+};
 use crate::sampling::{AddressMode, SamplerDesc};
-use crate::scene::{Texture, TextureEncoding};
+use crate::scene::{Texture, TextureEncoding, TexturePixels};
 
 /// Mip levels of a full chain: floor(log2(max(w, h))) + 1.
 pub fn full_mip_levels(width: u32, height: u32) -> u32 {
@@ -38,7 +41,8 @@ pub enum MipMethod {
 pub fn plan_mips(ctx: &GpuContext, format: Format, size: (u32, u32, u32), levels: u32) -> Vec<MipMethod> {
     let features = ctx.format_features(format);
     let can_blit = features.blit && features.linear_filter;
-    let can_compute = ctx.format_features(format.storage_format()).storage && features.sampled;
+    let can_compute =
+        format.rgba8_storage() && ctx.format_features(format.storage_format()).storage && features.sampled;
     (1..levels)
         .map(|level| {
             let side = |s: u32| (s >> (level - 1)).max(1);
@@ -48,7 +52,7 @@ pub fn plan_mips(ctx: &GpuContext, format: Format, size: (u32, u32, u32), levels
             match (can_blit && even, can_compute) {
                 (true, _) => MipMethod::Blit,
                 (false, true) => MipMethod::Compute,
-                (false, false) if can_blit => MipMethod::Blit,
+                // A blit of an odd side is not a box filter: the CPU makes the rest exactly.
                 (false, false) => MipMethod::Cpu,
             }
         })
@@ -188,23 +192,86 @@ pub fn add_mip_passes<'a>(
 /// How a texture's chain was made, level by level (element i is level i + 1).
 pub type MipSource = Vec<MipMethod>;
 
-/// Uploads `texture` as a mipmapped image in its role's format (sRGB for colour, UNORM for
-/// data), with a full mip chain made on the GPU where the format allows; left ready for
-/// fragment-shader sampling.
+/// Uploads `texture` as a mipmapped image at its source's precision in its role's format
+/// (8-bit: sRGB for colour, UNORM for data; 16-bit: UNORM, sRGB decoded to linear; float:
+/// 32-bit float), with a full mip chain made on the GPU where the format allows; left ready
+/// for fragment-shader sampling.
 pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, MipSource)> {
-    upload_levels(
-        ctx,
-        &texture.name,
-        texture_format(texture),
-        std::slice::from_ref(&texture.image),
-    )
+    let format = texture_format(texture);
+    let (width, height) = texture.pixels.dimensions();
+    let size = (width, height, 1);
+    match &texture.pixels {
+        TexturePixels::Rgba8(image) => upload_levels(ctx, &texture.name, format, std::slice::from_ref(image)),
+        TexturePixels::Rgba16(image) => {
+            // No 16-bit sRGB format exists: sRGB sources are decoded to linear here.
+            let srgb = texture.encoding == TextureEncoding::Srgb;
+            let values: Vec<f64> = image
+                .pixels()
+                .flat_map(|p| {
+                    let v = p.0.map(|c| f64::from(c) / 65535.0);
+                    let decode = |c: f64| {
+                        if srgb {
+                            f64::from(srgb_to_linear(c as f32))
+                        } else {
+                            c
+                        }
+                    };
+                    [decode(v[0]), decode(v[1]), decode(v[2]), v[3]]
+                })
+                .collect();
+            let encode = |v: &[f64]| -> Vec<u8> {
+                v.iter()
+                    .flat_map(|&c| ((c.clamp(0.0, 1.0) * 65535.0).round() as u16).to_ne_bytes())
+                    .collect()
+            };
+            let decode = |b: &[u8]| -> Vec<f64> {
+                b.chunks_exact(2)
+                    .map(|c| f64::from(u16::from_ne_bytes([c[0], c[1]])) / 65535.0)
+                    .collect()
+            };
+            let downsample = |bytes: &[u8], s: (u32, u32, u32)| encode(&downsample_f64(&decode(bytes), s));
+            upload_chain(
+                ctx,
+                &texture.name,
+                format,
+                ImageDimension::D2,
+                size,
+                vec![encode(&values)],
+                &downsample,
+            )
+        }
+        TexturePixels::Rgba32F(image) => {
+            let bytes: Vec<u8> = image.as_raw().iter().flat_map(|c| c.to_ne_bytes()).collect();
+            let downsample = |bytes: &[u8], s: (u32, u32, u32)| -> Vec<u8> {
+                let values: Vec<f64> = bytes
+                    .chunks_exact(4)
+                    .map(|c| f64::from(f32::from_ne_bytes([c[0], c[1], c[2], c[3]])))
+                    .collect();
+                downsample_f64(&values, s)
+                    .iter()
+                    .flat_map(|&c| (c as f32).to_ne_bytes())
+                    .collect()
+            };
+            upload_chain(
+                ctx,
+                &texture.name,
+                format,
+                ImageDimension::D2,
+                size,
+                vec![bytes],
+                &downsample,
+            )
+        }
+    }
 }
 
 /// The GPU format for a texture's encoding.
 pub fn texture_format(texture: &Texture) -> Format {
-    match texture.encoding {
-        TextureEncoding::Srgb => Format::Rgba8Srgb,
-        TextureEncoding::Linear => Format::Rgba8Unorm,
+    match (&texture.pixels, texture.encoding) {
+        (TexturePixels::Rgba8(_), TextureEncoding::Srgb) => Format::Rgba8Srgb,
+        (TexturePixels::Rgba8(_), TextureEncoding::Linear) => Format::Rgba8Unorm,
+        (TexturePixels::Rgba16(_), _) => Format::Rgba16Unorm,
+        (TexturePixels::Rgba32F(_), _) => Format::Rgba32Float,
     }
 }
 
@@ -302,8 +369,9 @@ fn upload_chain(
     for m in methods.iter_mut().take(given - 1) {
         *m = MipMethod::Cpu;
     }
-    // Levels the GPU cannot make come from the CPU, which then makes every level after them.
-    if let Some(first_cpu) = methods.iter().skip(given - 1).position(|&m| m == MipMethod::Cpu) {
+    // If the GPU cannot make some level, the CPU makes the whole chain (one upload of
+    // contiguous levels, each made from the CPU's own level above).
+    if methods.iter().skip(given - 1).any(|&m| m == MipMethod::Cpu) {
         while uploaded.len() < levels as usize {
             let next = downsample(
                 uploaded.last().expect("level 0 is given"),
@@ -311,9 +379,7 @@ fn upload_chain(
             );
             uploaded.push(next);
         }
-        for m in methods.iter_mut().skip(given - 1 + first_cpu) {
-            *m = MipMethod::Cpu;
-        }
+        methods.iter_mut().for_each(|m| *m = MipMethod::Cpu);
     }
     let compute_needed = methods.contains(&MipMethod::Compute);
     let mut usage = ImageUsage::SAMPLED | ImageUsage::TRANSFER_DST | ImageUsage::TRANSFER_SRC;

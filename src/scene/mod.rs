@@ -9,7 +9,7 @@ mod texture;
 pub use builtin::default_scene;
 pub use camera::Camera;
 pub use mesh::{Mesh, Vertex};
-pub use texture::{Texture, TextureEncoding, TextureRole, checker_texture, load_texture};
+pub use texture::{Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture};
 
 use glam::{Mat4, Vec3, Vec4};
 

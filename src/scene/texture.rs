@@ -27,15 +27,57 @@ impl TextureRole {
     }
 }
 
-/// An RGBA8 image in memory, the source of one texture.
+/// Texels at the precision of their source.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TexturePixels {
+    /// 8 bits per channel.
+    Rgba8(image::RgbaImage),
+    /// 16 bits per channel (UNORM).
+    Rgba16(image::ImageBuffer<image::Rgba<u16>, Vec<u16>>),
+    /// 32-bit float per channel (HDR).
+    Rgba32F(image::Rgba32FImage),
+}
+
+impl TexturePixels {
+    /// Width and height.
+    pub fn dimensions(&self) -> (u32, u32) {
+        match self {
+            Self::Rgba8(i) => i.dimensions(),
+            Self::Rgba16(i) => i.dimensions(),
+            Self::Rgba32F(i) => i.dimensions(),
+        }
+    }
+
+    /// The texels rounded to 8 bits (for previews and 8-bit paths).
+    pub fn to_rgba8(&self) -> image::RgbaImage {
+        match self {
+            Self::Rgba8(i) => i.clone(),
+            Self::Rgba16(i) => image::DynamicImage::ImageRgba16(i.clone()).to_rgba8(),
+            Self::Rgba32F(i) => image::DynamicImage::ImageRgba32F(i.clone()).to_rgba8(),
+        }
+    }
+}
+
+/// An image in memory, the source of one texture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Texture {
     /// Name (shown in debug tools and error messages).
     pub name: String,
     /// Texels.
-    pub image: image::RgbaImage,
-    /// How the texels are encoded.
+    pub pixels: TexturePixels,
+    /// How the texels are encoded (float sources are always linear).
     pub encoding: TextureEncoding,
+}
+
+impl Texture {
+    /// An 8-bit texture.
+    pub fn rgba8(name: &str, image: image::RgbaImage, encoding: TextureEncoding) -> Self {
+        Self {
+            name: name.to_string(),
+            pixels: TexturePixels::Rgba8(image),
+            encoding,
+        }
+    }
 }
 
 /// A `size`×`size` checkerboard of `squares`×`squares` cells in two colours (linear).
@@ -44,55 +86,52 @@ pub fn checker_texture(name: &str, size: u32, squares: u32, a: [u8; 4], b: [u8; 
     let image = image::RgbaImage::from_fn(size, size, |x, y| {
         image::Rgba(if ((x / cell) + (y / cell)) % 2 == 0 { a } else { b })
     });
-    Texture {
-        name: name.to_string(),
-        image,
-        encoding: TextureEncoding::Linear,
-    }
+    Texture::rgba8(name, image, TextureEncoding::Linear)
 }
 
-/// Loads a PNG, JPEG or Radiance HDR file as a texture in `role`'s encoding. 16-bit sources
-/// are rounded to 8 bits; float (HDR) sources are clamped to 0..1 and always linear.
+/// Loads a PNG, JPEG or Radiance HDR file as a texture in `role`'s encoding, keeping its
+/// precision: 8-bit sources as RGBA8, 16-bit as RGBA16, float (HDR) as RGBA32F (always
+/// linear).
 pub fn load_texture(path: &std::path::Path, role: TextureRole) -> crate::Result<Texture> {
-    let image_error = |source| crate::Error::Image {
+    let io_error = |source| crate::Error::Io {
         path: path.to_path_buf(),
         source,
     };
-    let reader = image::ImageReader::open(path)
-        .map_err(|source| crate::Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?
+    let decoded = image::ImageReader::open(path)
+        .map_err(io_error)?
         .with_guessed_format()
-        .map_err(|source| crate::Error::Io {
+        .map_err(io_error)?
+        .decode()
+        .map_err(|source| crate::Error::Image {
             path: path.to_path_buf(),
             source,
         })?;
-    let decoded = reader.decode().map_err(image_error)?;
-    let float = matches!(
-        decoded.color(),
-        image::ColorType::Rgb32F | image::ColorType::Rgba32F
-    );
-    let image = decoded.to_rgba8();
-    if image.width() == 0 || image.height() == 0 {
+    let (width, height) = (decoded.width(), decoded.height());
+    if width == 0 || height == 0 {
         return Err(crate::Error::InvalidSize {
-            width: image.width(),
-            height: image.height(),
+            width,
+            height,
             reason: format!("{} holds no texels", path.display()),
         });
     }
+    use image::ColorType as C;
+    let (pixels, encoding) = match decoded.color() {
+        C::Rgb32F | C::Rgba32F => (
+            TexturePixels::Rgba32F(decoded.to_rgba32f()),
+            TextureEncoding::Linear,
+        ),
+        C::L16 | C::La16 | C::Rgb16 | C::Rgba16 => {
+            (TexturePixels::Rgba16(decoded.to_rgba16()), role.encoding())
+        }
+        _ => (TexturePixels::Rgba8(decoded.to_rgba8()), role.encoding()),
+    };
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let encoding = if float {
-        TextureEncoding::Linear
-    } else {
-        role.encoding()
-    };
     Ok(Texture {
         name,
-        image,
+        pixels,
         encoding,
     })
 }
@@ -116,8 +155,12 @@ mod tests {
         source.save(&png).unwrap();
         let loaded = load_texture(&png, TextureRole::Colour).unwrap();
         assert_eq!(
-            (loaded.image.clone(), loaded.encoding, loaded.name.as_str()),
-            (source.clone(), TextureEncoding::Srgb, "colour.png")
+            (loaded.pixels.clone(), loaded.encoding, loaded.name.as_str()),
+            (
+                TexturePixels::Rgba8(source.clone()),
+                TextureEncoding::Srgb,
+                "colour.png"
+            )
         );
         assert_eq!(
             load_texture(&png, TextureRole::Data).unwrap().encoding,
@@ -131,7 +174,7 @@ mod tests {
         assert_eq!(
             load_texture(&jpeg, TextureRole::Colour)
                 .unwrap()
-                .image
+                .pixels
                 .dimensions(),
             (8, 4)
         );
@@ -139,14 +182,24 @@ mod tests {
         image::ImageBuffer::<image::Rgba<u16>, _>::from_pixel(2, 2, image::Rgba([65535, 32768, 0, 65535]))
             .save(&wide)
             .unwrap();
+        match load_texture(&wide, TextureRole::Colour).unwrap().pixels {
+            TexturePixels::Rgba16(p) => assert_eq!(p.get_pixel(0, 0).0, [65535, 32768, 0, 65535]),
+            other => panic!("a 16-bit PNG loaded as {other:?}"),
+        }
+        let hdr = dir.join("sky.hdr");
+        image::Rgb32FImage::from_pixel(4, 2, image::Rgb([2.5, 0.5, 0.25]))
+            .save(&hdr)
+            .unwrap();
+        let loaded = load_texture(&hdr, TextureRole::Colour).unwrap();
         assert_eq!(
-            load_texture(&wide, TextureRole::Colour)
-                .unwrap()
-                .image
-                .get_pixel(0, 0)
-                .0,
-            [255, 128, 0, 255]
+            loaded.encoding,
+            TextureEncoding::Linear,
+            "float sources are linear"
         );
+        match loaded.pixels {
+            TexturePixels::Rgba32F(p) => assert_eq!(p.get_pixel(0, 0).0, [2.5, 0.5, 0.25, 1.0]),
+            other => panic!("an HDR file loaded as {other:?}"),
+        }
         std::fs::remove_dir_all(dir).unwrap();
     }
 
