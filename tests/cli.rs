@@ -201,3 +201,76 @@ fn graph_dot_describes_the_frame() {
         assert!(dot.contains(needle), "dot lacks `{needle}`:\n{dot}");
     }
 }
+
+#[test]
+fn normalmap_builds_from_a_height_map() {
+    let dir = scratch("normalmap");
+    let flat = dir.join("flat.png");
+    image::RgbaImage::from_pixel(6, 4, image::Rgba([100, 100, 100, 255]))
+        .save(&flat)
+        .unwrap();
+    let out = dir.join("normals.png");
+    let output = lightshow(
+        &[
+            "normalmap",
+            flat.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--strength",
+            "3",
+            "--clamp",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let normals = image::open(&out).unwrap().to_rgba8();
+    assert!(
+        normals.pixels().all(|p| p.0 == [128, 128, 255, 255]),
+        "a flat height map gives straight-up normals"
+    );
+    // A missing input names the file and writes nothing.
+    let missing = dir.join("missing.png");
+    let out2 = dir.join("never.png");
+    let output = lightshow(
+        &[
+            "normalmap",
+            missing.to_str().unwrap(),
+            "-o",
+            out2.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_fails_with(&output, "missing.png");
+    assert!(!out2.exists());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn render_grayscale_is_grey() {
+    let dir = scratch("grayscale");
+    let path = dir.join("grey.png");
+    let output = lightshow(
+        &[
+            "render",
+            "-o",
+            path.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--grayscale",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let image = image::open(&path).unwrap().to_rgba8();
+    assert!(
+        image.pixels().all(|p| p[0] == p[1] && p[1] == p[2]),
+        "every pixel grey"
+    );
+    assert!(
+        image.pixels().any(|p| p[0] != image.get_pixel(0, 0)[0]),
+        "not one flat colour"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

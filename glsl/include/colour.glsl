@@ -8,4 +8,9 @@ vec3 srgb_encode(vec3 linear) {
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
 }
 
+// The chapter's intensity: 0.299 R + 0.587 G + 0.114 B. Twin: reference::colour::intensity.
+float intensity(vec3 rgb) {
+    return dot(rgb, vec3(0.299, 0.587, 0.114));
+}
+
 #endif

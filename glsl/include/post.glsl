@@ -2,10 +2,11 @@
 #ifndef LIGHTSHOW_POST_GLSL
 #define LIGHTSHOW_POST_GLSL
 
-// Rec. 601 luma of the stored values, alpha kept.
+#include "colour.glsl"
+
+// The chapter's intensity of the stored values, alpha kept.
 vec4 grayscale(vec4 c) {
-    float y = dot(c.rgb, vec3(0.299, 0.587, 0.114));
-    return vec4(vec3(y), c.a);
+    return vec4(vec3(intensity(c.rgb)), c.a);
 }
 
 // 1 - rgb, alpha kept.

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
-use lightshow::graph::DeviceFormats;
+use lightshow::graph::{DeviceFormats, GraphCache};
 use lightshow::output::write_png_atomic;
 use lightshow::render::{OffscreenTarget, PostEffect, SceneRenderer};
 use lightshow::scene::default_scene;
@@ -33,26 +33,56 @@ struct Cli {
     command: Command,
 }
 
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Output PNG path (written atomically).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Width in pixels.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// Height in pixels.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Print where the time went (device creation, upload, draws, readback, encode).
+    #[arg(long)]
+    timings: bool,
+    /// Maximum anisotropic filtering (1 for none); clamped to what the device offers.
+    #[arg(long, default_value_t = 16.0)]
+    anisotropy: f32,
+    /// Add the grayscale post pass (the chapter's intensity, 0.299 R + 0.587 G + 0.114 B).
+    #[arg(long)]
+    grayscale: bool,
+}
+
+#[derive(clap::Args)]
+struct NormalmapArgs {
+    /// Height map (PNG, JPEG or HDR).
+    input: PathBuf,
+    /// Output normal map PNG (written atomically).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Bump strength S.
+    #[arg(long, default_value_t = 1.0)]
+    strength: f32,
+    /// The map tiles: differences wrap around the edges (the default).
+    #[arg(long, conflicts_with = "clamp")]
+    wrap: bool,
+    /// Edge texels repeat past the edges.
+    #[arg(long)]
+    clamp: bool,
+    /// Flip the green channel (DirectX-style y down).
+    #[arg(long)]
+    invert_y: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Render the built-in scene to a PNG, offscreen.
-    Render {
-        /// Output PNG path (written atomically).
-        #[arg(short, long)]
-        output: PathBuf,
-        /// Width in pixels.
-        #[arg(long, default_value_t = 1280)]
-        width: u32,
-        /// Height in pixels.
-        #[arg(long, default_value_t = 720)]
-        height: u32,
-        /// Print where the time went (device creation, upload, draws, readback, encode).
-        #[arg(long)]
-        timings: bool,
-        /// Maximum anisotropic filtering (1 for none); clamped to what the device offers.
-        #[arg(long, default_value_t = 16.0)]
-        anisotropy: f32,
-    },
+    Render(RenderArgs),
+    /// Build a normal map from a height map (its intensity is the height): central
+    /// differences, n = (-dh/dx*S, -dh/dy*S, 1), packed as n/2 + 1/2.
+    Normalmap(NormalmapArgs),
     /// Print the built-in scene's frame graph (passes, resource versions, barriers, culled
     /// passes) as Graphviz dot: `lightshow graph --dot | dot -Tpng -o graph.png`.
     Graph {
@@ -87,26 +117,23 @@ fn run(cli: Cli) -> Result<()> {
         options.validation = Validation::Off;
     }
     match cli.command {
-        Command::Render {
-            output,
-            width,
-            height,
-            timings,
-            anisotropy,
-        } => render(&options, &output, (width, height), timings, anisotropy),
+        Command::Render(args) => render(&options, &args),
+        Command::Normalmap(args) => normalmap(&args),
         Command::Info => info(),
         Command::Graph { dot, post } => graph(&options, dot, &post),
     }
 }
 
-fn render(
-    options: &ContextOptions,
-    output: &Path,
-    size: (u32, u32),
-    timings: bool,
-    anisotropy: f32,
-) -> Result<()> {
-    let (width, height) = size;
+fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
+    let RenderArgs {
+        ref output,
+        width,
+        height,
+        timings,
+        anisotropy,
+        grayscale,
+    } = *args;
+    let output = output.as_path();
     if anisotropy.is_nan() || anisotropy < 1.0 {
         bail!("--anisotropy must be at least 1, got {anisotropy}");
     }
@@ -129,11 +156,13 @@ fn render(
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, anisotropy)?;
     phase("upload + pipelines", started);
 
-    let (image, first) = renderer.render(&ctx, &scene, &target)?;
+    let post: &[PostEffect] = if grayscale { &[PostEffect::Grayscale] } else { &[] };
+    let mut cache = GraphCache::default();
+    let (image, first) = renderer.render_with(&ctx, &scene, &target, post, &mut cache)?;
     phases.push(("first frame (CPU wall)", first.cpu));
     let mut gpu_lines = Vec::new();
     if timings {
-        let (_, steady) = renderer.render(&ctx, &scene, &target)?;
+        let (_, steady) = renderer.render_with(&ctx, &scene, &target, post, &mut cache)?;
         phases.push(("steady frame (CPU wall)", steady.cpu));
         for (label, report) in [("first", &first), ("steady", &steady)] {
             for pass in &report.passes {
@@ -243,6 +272,29 @@ fn graph(options: &ContextOptions, dot: bool, post: &[PostArg]) -> Result<()> {
     let frame = renderer.build_frame(&ctx, &scene, &target, &effects, &keep)?;
     let compiled = frame.compile(&DeviceFormats::query(&ctx))?;
     print!("{}", frame.to_dot(&compiled));
+    Ok(())
+}
+
+fn normalmap(args: &NormalmapArgs) -> Result<()> {
+    use lightshow::reference::normal_map::{HeightEdges, NormalMapParams, build_normal_map};
+    use lightshow::scene::{TextureRole, load_texture};
+    if !args.strength.is_finite() {
+        bail!("--strength must be a finite number, got {}", args.strength);
+    }
+    check_output_dir(&args.output)?;
+    let height_map = load_texture(&args.input, TextureRole::Data)?.pixels.to_rgba8();
+    let edges = if args.clamp {
+        HeightEdges::Clamp
+    } else {
+        HeightEdges::Wrap
+    };
+    let params = NormalMapParams {
+        strength: args.strength,
+        edges,
+        invert_y: args.invert_y,
+    };
+    write_png_atomic(&args.output, &build_normal_map(&height_map, &params))?;
+    println!("wrote {}", args.output.display());
     Ok(())
 }
 

@@ -212,6 +212,14 @@ static CASES: &[Case] = &[
         run: super::texture_cases::material_mapping,
         known_defects: &[],
     },
+    Case {
+        name: "normal_map_gpu",
+        summary: "a normal map built from a height field by the frame-graph compute pass matches the CPU builder \
+                  (wrap and clamp edges, two strengths, y inverted)",
+        tolerance_reason: "1 code per channel, as the issue asks: float evaluation order and the final rounding",
+        run: super::shape_cases::normal_map_gpu,
+        known_defects: &[],
+    },
 ];
 
 /// Every case, in a stable order.

@@ -323,3 +323,52 @@ pub(super) fn array_layers(ctx: &GpuContext) -> Result<CaseOutput> {
         format!("{LAYERS} layers, tile i reads layer coordinate i + {offset}"),
     ))
 }
+
+/// A height field with a round bump, a ridge and fine noise.
+pub fn bump_height_map(width: u32, height: u32) -> RgbaImage {
+    RgbaImage::from_fn(width, height, |x, y| {
+        let (fx, fy) = (x as f32 / width as f32 - 0.5, y as f32 / height as f32 - 0.5);
+        let bump = (1.0 - (fx * fx + fy * fy) * 8.0).max(0.0).sqrt();
+        let ridge = ((x as f32) * 0.7).sin() * 0.1;
+        let noise = ((x.wrapping_mul(73) ^ y.wrapping_mul(151)) % 13) as f32 / 13.0 * 0.05;
+        let v = unorm8((bump * 0.8 + ridge + noise).clamp(0.0, 1.0));
+        image::Rgba([v, v / 2 + 60, v, 255])
+    })
+}
+
+pub(super) fn normal_map_gpu(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::reference::normal_map::{HeightEdges, NormalMapParams, build_normal_map};
+    use crate::render::NormalMapBuilder;
+    let height_map = bump_height_map(48, 40);
+    let builder = NormalMapBuilder::new(ctx)?;
+    let settings = [
+        NormalMapParams {
+            strength: 4.0,
+            edges: HeightEdges::Wrap,
+            invert_y: false,
+        },
+        NormalMapParams {
+            strength: 8.0,
+            edges: HeightEdges::Clamp,
+            invert_y: true,
+        },
+    ];
+    let mut expected = RgbaImage::new(96, 40);
+    let mut actual = RgbaImage::new(96, 40);
+    for (i, params) in settings.iter().enumerate() {
+        let x = i64::from(i as u32 * 48);
+        image::imageops::replace(&mut expected, &build_normal_map(&height_map, params), x, 0);
+        image::imageops::replace(&mut actual, &builder.build(ctx, &height_map, *params)?, x, 0);
+    }
+    Ok(CaseOutput {
+        expected,
+        actual,
+        certain: None,
+        bounds: None,
+        tolerance: Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        },
+        notes: vec!["left: wrap, strength 4; right: clamp, strength 8, y inverted".into()],
+    })
+}

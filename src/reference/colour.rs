@@ -16,6 +16,12 @@ pub fn unorm8_to_f32(value: u8) -> f32 {
     f32::from(value) / 255.0
 }
 
+/// The chapter's intensity (grey level) of an RGB colour: `0.299 R + 0.587 G + 0.114 B`
+/// (Rec. 601 luma). Twin: `intensity` in `glsl/include/colour.glsl`.
+pub fn intensity(rgb: glam::Vec3) -> f32 {
+    rgb.dot(glam::Vec3::new(0.299, 0.587, 0.114))
+}
+
 /// sRGB-encoded value to linear (IEC 61966-2-1).
 pub fn srgb_to_linear(v: f32) -> f32 {
     if v <= 0.04045 {

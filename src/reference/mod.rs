@@ -5,6 +5,7 @@
 pub mod colour;
 pub mod lighting;
 pub mod mip;
+pub mod normal_map;
 pub mod post;
 pub mod raster;
 pub mod texture;

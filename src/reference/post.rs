@@ -4,14 +4,11 @@
 use glam::Vec3;
 use image::RgbaImage;
 
-use super::colour::{unorm8, unorm8_to_f32};
-
-/// Rec. 601 luma weights.
-const LUMA: Vec3 = Vec3::new(0.299, 0.587, 0.114);
+use super::colour::{intensity, unorm8, unorm8_to_f32};
 
 /// Rec. 601 luma of each texel's stored values; alpha kept.
 pub fn grayscale(image: &RgbaImage) -> RgbaImage {
-    map(image, |rgb| Vec3::splat(rgb.dot(LUMA)))
+    map(image, |rgb| Vec3::splat(intensity(rgb)))
 }
 
 /// 1 − rgb; alpha kept.

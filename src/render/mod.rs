@@ -5,6 +5,7 @@
 mod flat;
 mod forward;
 mod lookup;
+mod normal_map;
 mod post;
 mod target;
 mod textured;
@@ -14,6 +15,7 @@ mod uniforms;
 pub use flat::FlatRenderer;
 pub use forward::SceneRenderer;
 pub use lookup::{LookupRenderer, LookupShape};
+pub use normal_map::NormalMapBuilder;
 pub use post::{PostEffect, PostPipelines};
 pub use target::OffscreenTarget;
 pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
