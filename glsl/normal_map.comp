@@ -1,5 +1,5 @@
 #version 460
-// A normal map from a height map: intensity as height, central differences,
+// A normal map from a height map: intensity as height, central differences (not halved),
 // n = (-dh/dx * S, -dh/dy * S, 1) normalised, packed as n * 0.5 + 0.5.
 // Twin: reference::normal_map.
 #include "colour.glsl"
@@ -25,9 +25,9 @@ void main() {
     if (any(greaterThanEqual(c, params.size))) {
         return;
     }
-    // Texture y runs up: rows go down the image.
-    float dh_dx = (height_at(c + ivec2(1, 0)) - height_at(c - ivec2(1, 0))) * 0.5;
-    float dh_dy = (height_at(c - ivec2(0, 1)) - height_at(c + ivec2(0, 1))) * 0.5;
+    // The chapter's differences: skip the centre texel, not halved; y is the row.
+    float dh_dx = height_at(c + ivec2(1, 0)) - height_at(c - ivec2(1, 0));
+    float dh_dy = height_at(c + ivec2(0, 1)) - height_at(c - ivec2(0, 1));
     vec3 n = normalize(vec3(-dh_dx * params.strength, -dh_dy * params.strength, 1.0));
     if (params.invert_y != 0) {
         n.y = -n.y;

@@ -81,7 +81,7 @@ enum Command {
     /// Render the built-in scene to a PNG, offscreen.
     Render(RenderArgs),
     /// Build a normal map from a height map (its intensity is the height): central
-    /// differences, n = (-dh/dx*S, -dh/dy*S, 1), packed as n/2 + 1/2.
+    /// differences h(x+1) - h(x-1), n = (-dh/dx*S, -dh/dy*S, 1) normalised, packed as n/2 + 1/2.
     Normalmap(NormalmapArgs),
     /// Print the built-in scene's frame graph (passes, resource versions, barriers, culled
     /// passes) as Graphviz dot: `lightshow graph --dot | dot -Tpng -o graph.png`.

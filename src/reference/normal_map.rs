@@ -1,6 +1,6 @@
 //! Normal maps built from height maps, the chapter's way: intensity as height, central
-//! differences, `n = (−∂h/∂x·S, −∂h/∂y·S, 1)` normalised, packed as `n·½ + ½`. Twin of
-//! `glsl/normal_map.comp`.
+//! differences `h(x+1) − h(x−1)` (not halved, as the chapter writes them), `n = (−∂h/∂x·S,
+//! −∂h/∂y·S, 1)` normalised, packed as `n·½ + ½`. Twin of `glsl/normal_map.comp`.
 
 use glam::Vec3;
 use image::RgbaImage;
@@ -51,8 +51,10 @@ pub fn heights(image: &RgbaImage) -> Vec<f32> {
         .collect()
 }
 
-/// The unit normal at texel (x, y) of a `width`×`height` height field. Texture y runs up
-/// (rows go down the image), so ∂h/∂y is taken from the row above minus the row below.
+/// The unit normal at texel (x, y) of a `width`×`height` height field, as the chapter builds
+/// it: `u = (1, 0, h(x+1, y) − h(x−1, y))`, `v = (0, 1, h(x, y+1) − h(x, y−1))` (y the row,
+/// going down; the differences skip the centre texel and are not halved), `n = u × v =
+/// (−u_z, −v_z, 1)` with the differences scaled by the strength, normalised.
 pub fn normal_at(h: &[f32], width: u32, height: u32, x: u32, y: u32, params: &NormalMapParams) -> Vec3 {
     let at = |dx: i64, dy: i64| {
         let wrap = |v: i64, n: u32| match params.edges {
@@ -61,8 +63,8 @@ pub fn normal_at(h: &[f32], width: u32, height: u32, x: u32, y: u32, params: &No
         };
         h[(wrap(i64::from(y) + dy, height) * width + wrap(i64::from(x) + dx, width)) as usize]
     };
-    let dh_dx = (at(1, 0) - at(-1, 0)) / 2.0;
-    let dh_dy = (at(0, -1) - at(0, 1)) / 2.0;
+    let dh_dx = at(1, 0) - at(-1, 0);
+    let dh_dy = at(0, 1) - at(0, -1);
     let n = Vec3::new(-dh_dx * params.strength, -dh_dy * params.strength, 1.0).normalize();
     if params.invert_y {
         Vec3::new(n.x, -n.y, n.z)
@@ -105,19 +107,20 @@ mod tests {
             invert_y: false,
         };
         let n = normal_at(&heights(&ramp), 8, 8, 3, 3, &params);
-        let expected = Vec3::new(-30.0 / 255.0 * 4.0, 0.0, 1.0).normalize();
+        let expected = Vec3::new(-60.0 / 255.0 * 4.0, 0.0, 1.0).normalize();
         assert!((n - expected).length() < 1e-5, "{n} vs {expected}");
-        // Height rising upwards (towards row 0): normals lean down (−y); inverted, up.
+        // Height rising towards row 0: the row difference is negative, so normals lean +y
+        // (rows run down); inverted, −y.
         let up = RgbaImage::from_fn(8, 8, |_, y| {
             let v = ((7 - y) * 30) as u8;
             image::Rgba([v, v, v, 255])
         });
-        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &params).y < 0.0);
+        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &params).y > 0.0);
         let inverted = NormalMapParams {
             invert_y: true,
             ..params
         };
-        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &inverted).y > 0.0);
+        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &inverted).y < 0.0);
     }
 
     #[test]
