@@ -1,7 +1,9 @@
 #version 460
 // @variant perspective
 // @variant affine: AFFINE_UV
+// @variant gouraud: SHADING_GOURAUD
 #include "frame.glsl"
+#include "lighting.glsl"
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
@@ -9,17 +11,29 @@ layout(location = 2) in vec2 in_uv;
 
 layout(location = 0) out vec3 out_world_normal;
 layout(location = 1) out vec2 out_uv;
+layout(location = 2) out vec3 out_world_position;
+layout(location = 3) out vec3 out_diffuse;
+layout(location = 4) out vec3 out_specular;
 
 void main() {
     // Inverse-transpose keeps normals perpendicular under non-uniform scale.
     mat3 normal_matrix = transpose(inverse(mat3(draw.model)));
     out_world_normal = normal_matrix * in_normal;
-    gl_Position = frame.view_proj * draw.model * vec4(in_position, 1.0);
+    vec4 world = draw.model * vec4(in_position, 1.0);
+    out_world_position = world.xyz;
+    gl_Position = frame.view_proj * world;
 #ifdef AFFINE_UV
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).
     out_uv = in_uv * gl_Position.w;
 #else
     out_uv = in_uv;
+#endif
+#ifdef SHADING_GOURAUD
+    // Gouraud: the lighting itself is what gets interpolated.
+    light_surface(world.xyz, normalize(out_world_normal), draw.specular.a, false, out_diffuse, out_specular);
+#else
+    out_diffuse = vec3(0.0);
+    out_specular = vec3(0.0);
 #endif
 }

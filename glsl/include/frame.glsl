@@ -4,15 +4,15 @@
 
 layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 view_proj;
-    vec4 light_direction; // xyz: unit vector from the surface towards the light
-    vec4 light_colour;    // rgb: diffuse intensity of the directional light
-    vec4 ambient;         // rgb: ambient intensity
+    vec4 eye;      // xyz: camera position (world)
+    uvec4 counts;  // x: number of lights
 } frame;
 
 // Per-draw values. Layout mirrors `render::DrawPushConstants`.
 layout(push_constant, std430) uniform Draw {
     mat4 model;
     vec4 base_colour;
+    vec4 specular; // rgb: specular colour, a: exponent m
 } draw;
 
 #endif

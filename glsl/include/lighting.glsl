@@ -1,12 +1,82 @@
-// Lighting formulas. Each has a CPU twin in src/reference/lighting.rs.
+// The chapter's light sources and lighting models. Each formula has a CPU twin in
+// src/reference/lighting.rs. Needs frame.glsl.
 #ifndef LIGHTSHOW_LIGHTING_GLSL
 #define LIGHTSHOW_LIGHTING_GLSL
 
-// Lambert diffuse with an ambient term: albedo * (ambient + light * max(N.L, 0)).
-// Twin: reference::lighting::lambert.
-vec3 lambert(vec3 albedo, vec3 normal, vec3 to_light, vec3 light_colour, vec3 ambient) {
-    float n_dot_l = max(dot(normal, to_light), 0.0);
-    return albedo * (ambient + light_colour * n_dot_l);
+const uint LIGHT_AMBIENT = 0u;
+const uint LIGHT_DIRECTIONAL = 1u;
+const uint LIGHT_POINT = 2u;
+const uint LIGHT_SPOT_EXPONENT = 3u;
+const uint LIGHT_SPOT_CONE = 4u;
+
+// Layout mirrors `render::GpuLight` (std430, 80 bytes).
+struct Light {
+    vec4 position_kind; // xyz: position; w: kind
+    vec4 direction;     // xyz: towards the light (directional) or the spot axis; w: spot exponent
+    vec4 colour;        // rgb
+    vec4 attenuation;   // xyz: a, b, c of 1 / (a + b d + c d^2)
+    vec4 cone;          // x: cos(inner), y: cos(outer)
+};
+
+layout(set = 0, binding = 1, std430) readonly buffer Lights {
+    Light lights[];
+};
+
+// 1 / (a + b d + c d^2). Twin: Attenuation::at.
+float attenuation(vec3 abc, float d) {
+    return 1.0 / (abc.x + abc.y * d + abc.z * d * d);
+}
+
+// The chapter's spot: max(axis . (v - p) / |v - p|, 0)^p. Twin: reference::lighting::spot_exponent.
+float spot_exponent(vec3 axis, vec3 light_to_point, float p) {
+    return pow(max(dot(axis, light_to_point), 0.0), p);
+}
+
+// glTF's cone: t = clamp((cos - cos_outer) / (cos_inner - cos_outer), 0, 1), then t^2.
+// Twin: reference::lighting::spot_cone.
+float spot_cone(vec3 axis, vec3 light_to_point, float cos_inner, float cos_outer) {
+    float t = clamp((dot(axis, light_to_point) - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+    return t * t;
+}
+
+// Diffuse and specular light reaching point p with unit normal n, seen from the eye; Lambert
+// diffuse, specular from the reflection vector (or Blinn's half vector) with exponent m.
+// Twin: reference::lighting::light_surface.
+void light_surface(vec3 p, vec3 n, float m, bool blinn, out vec3 diffuse, out vec3 specular) {
+    diffuse = vec3(0.0);
+    specular = vec3(0.0);
+    vec3 v = normalize(frame.eye.xyz - p);
+    for (uint i = 0u; i < frame.counts.x; ++i) {
+        Light light = lights[i];
+        uint kind = uint(light.position_kind.w);
+        if (kind == LIGHT_AMBIENT) {
+            diffuse += light.colour.rgb;
+            continue;
+        }
+        vec3 l;
+        float intensity = 1.0;
+        if (kind == LIGHT_DIRECTIONAL) {
+            l = normalize(light.direction.xyz);
+        } else {
+            vec3 to_light = light.position_kind.xyz - p;
+            float d = length(to_light);
+            l = to_light / d;
+            intensity = attenuation(light.attenuation.xyz, d);
+            if (kind == LIGHT_SPOT_EXPONENT) {
+                intensity *= spot_exponent(normalize(light.direction.xyz), -l, light.direction.w);
+            } else if (kind == LIGHT_SPOT_CONE) {
+                intensity *= spot_cone(normalize(light.direction.xyz), -l, light.cone.x, light.cone.y);
+            }
+        }
+        float n_dot_l = dot(n, l);
+        if (n_dot_l <= 0.0) {
+            continue;
+        }
+        vec3 c = light.colour.rgb * intensity;
+        diffuse += c * n_dot_l;
+        float s = blinn ? max(dot(n, normalize(l + v)), 0.0) : max(dot(reflect(-l, n), v), 0.0);
+        specular += c * pow(s, m);
+    }
 }
 
 #endif

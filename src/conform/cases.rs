@@ -220,6 +220,34 @@ static CASES: &[Case] = &[
         run: super::shape_cases::normal_map_gpu,
         known_defects: &[],
     },
+    Case {
+        name: "light_point_attenuation",
+        summary: "a coloured point light over a floor with three attenuations 1/(a + b d + c d^2), per pixel against the reference",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        run: super::lighting_cases::point_attenuation,
+        known_defects: &[],
+    },
+    Case {
+        name: "light_spot_falloff",
+        summary: "spot lights with the chapter's exponent p = 1, 10, 100 and glTF's inner/outer cone; black outside the cone",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        run: super::lighting_cases::spot_falloff,
+        known_defects: &[],
+    },
+    Case {
+        name: "shading_phong_vs_gouraud",
+        summary: "a highlight inside one large triangle: present with Phong and Blinn-Phong, absent with Gouraud, each matching its reference",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        run: super::lighting_cases::phong_against_gouraud,
+        known_defects: &[],
+    },
+    Case {
+        name: "shading_flat",
+        summary: "a flat-shaded cube: each face one Lambert colour from its face normal, against the reference rasterizer",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        run: super::lighting_cases::flat_cube,
+        known_defects: &[],
+    },
 ];
 
 /// Every case, in a stable order.

@@ -6,6 +6,7 @@
 mod cases;
 pub mod compare;
 mod graph_cases;
+mod lighting_cases;
 pub mod shape_cases;
 pub mod texture_cases;
 pub mod texture_verify;

@@ -507,7 +507,7 @@ pub(super) fn anisotropy_grazing(ctx: &GpuContext) -> Result<CaseOutput> {
 /// exactly the texture (light straight down at intensity 1, no ambient).
 fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
     use crate::scene::{
-        Camera, DirectionalLight, Material, Mesh, Object, Scene, Texture, TextureEncoding, Vertex,
+        Camera, Light, LightKind, Material, Mesh, Object, Scene, Texture, TextureEncoding, Vertex,
     };
     let quad = tilted_plane();
     let corners = [(-1.5, 1.0), (1.5, 1.0), (1.5, -12.0), (-1.5, -12.0)];
@@ -531,9 +531,8 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
             TextureEncoding::Linear,
         )],
         materials: vec![Material {
-            base_colour: glam::Vec4::ONE,
-            base_texture: Some(0),
             mapping,
+            ..Material::textured(0)
         }],
         objects: vec![Object {
             mesh: 0,
@@ -548,11 +547,11 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
             near: 0.1,
             far: 100.0,
         },
-        light: DirectionalLight {
-            direction: Vec3::Y,
+        lights: vec![Light {
+            name: "overhead".into(),
             colour: Vec3::ONE,
-        },
-        ambient: Vec3::ZERO,
+            kind: LightKind::Directional { direction: Vec3::Y },
+        }],
         background: CLEAR.map(unorm8_to_f32),
     }
 }

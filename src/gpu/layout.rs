@@ -21,6 +21,8 @@ pub enum BindingKind {
     SampledTexture,
     /// A storage image (one mip level, GENERAL layout), seen by compute shaders.
     StorageImage,
+    /// A read-only storage buffer (e.g. the lights).
+    StorageBuffer,
 }
 
 impl BindingKind {
@@ -29,6 +31,7 @@ impl BindingKind {
             Self::UniformBuffer => vk::DescriptorType::UNIFORM_BUFFER,
             Self::SampledTexture => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
             Self::StorageImage => vk::DescriptorType::STORAGE_IMAGE,
+            Self::StorageBuffer => vk::DescriptorType::STORAGE_BUFFER,
         }
     }
 }
@@ -123,6 +126,8 @@ pub(crate) fn shader_module(shared: &DeviceShared, binary: &ShaderBinary) -> Res
 pub enum Descriptor<'a> {
     /// A uniform buffer (whole).
     Uniform(&'a Buffer),
+    /// A storage buffer (whole).
+    Storage(&'a Buffer),
     /// A texture (every level) in SHADER_READ_ONLY_OPTIMAL, and its sampler.
     Texture(&'a Image, &'a Sampler),
     /// One mip level of a texture in SHADER_READ_ONLY_OPTIMAL, and its sampler.
@@ -181,7 +186,7 @@ impl DescriptorSet {
         let buffer_infos: Vec<Vec<vk::DescriptorBufferInfo>> = descriptors
             .iter()
             .map(|d| match d {
-                Descriptor::Uniform(b) => vec![vk::DescriptorBufferInfo {
+                Descriptor::Uniform(b) | Descriptor::Storage(b) => vec![vk::DescriptorBufferInfo {
                     buffer: b.raw,
                     offset: 0,
                     range: vk::WHOLE_SIZE,
@@ -207,7 +212,7 @@ impl DescriptorSet {
                         image_view: image.storage_level_view(*level),
                         image_layout: vk::ImageLayout::GENERAL,
                     }],
-                    Descriptor::Uniform(_) => vec![],
+                    Descriptor::Uniform(_) | Descriptor::Storage(_) => vec![],
                 }
             })
             .collect();
@@ -221,7 +226,8 @@ impl DescriptorSet {
                     .dst_binding(i as u32)
                     .descriptor_type(kind.vk());
                 match (d, kind) {
-                    (Descriptor::Uniform(_), BindingKind::UniformBuffer) => {
+                    (Descriptor::Uniform(_), BindingKind::UniformBuffer)
+                    | (Descriptor::Storage(_), BindingKind::StorageBuffer) => {
                         write.buffer_info(&buffer_infos[i])
                     }
                     (Descriptor::Texture(..) | Descriptor::TextureLevel(..), BindingKind::SampledTexture)

@@ -2,15 +2,96 @@
 
 use glam::Vec3;
 
+use crate::scene::{Light, LightKind, SpotFalloff};
+
 /// Lambert diffuse with an ambient term: `albedo * (ambient + light * max(N·L, 0))`.
 /// `normal` and `to_light` are unit vectors.
 pub fn lambert(albedo: Vec3, normal: Vec3, to_light: Vec3, light_colour: Vec3, ambient: Vec3) -> Vec3 {
     albedo * (ambient + light_colour * normal.dot(to_light).max(0.0))
 }
 
+/// The chapter's spot factor `max(axis · l, 0)^p`, `l` the unit vector from the light to the
+/// point.
+pub fn spot_exponent(axis: Vec3, light_to_point: Vec3, p: f32) -> f32 {
+    axis.dot(light_to_point).max(0.0).powf(p)
+}
+
+/// glTF's cone: `t = clamp((cos − cos_outer) / (cos_inner − cos_outer), 0, 1)`, then `t²`.
+pub fn spot_cone(axis: Vec3, light_to_point: Vec3, cos_inner: f32, cos_outer: f32) -> f32 {
+    let t = ((axis.dot(light_to_point) - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0);
+    t * t
+}
+
+/// Light reaching a surface point, split as the shader splits it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceLight {
+    /// Σ ambient + Σ colour·intensity·max(N·L, 0): multiplies the albedo.
+    pub diffuse: Vec3,
+    /// Σ colour·intensity·max(R·V, 0)^m (or (N·H)^m): multiplies the specular colour.
+    pub specular: Vec3,
+}
+
+/// The light `lights` bring to point `p` with unit normal `n`, seen from `eye`: Lambert
+/// diffuse, and specular from the reflection vector of the light about n (Blinn's half
+/// vector with `blinn`) with exponent `m`. Lights behind the surface bring nothing.
+pub fn light_surface(lights: &[Light], p: Vec3, n: Vec3, eye: Vec3, m: f32, blinn: bool) -> SurfaceLight {
+    let v = (eye - p).normalize();
+    let mut out = SurfaceLight::default();
+    for light in lights {
+        let (l, intensity) = match light.kind {
+            LightKind::Ambient => {
+                out.diffuse += light.colour;
+                continue;
+            }
+            LightKind::Directional { direction } => (direction.normalize(), 1.0),
+            LightKind::Point {
+                position,
+                attenuation,
+            } => {
+                let to_light = position - p;
+                (to_light.normalize(), attenuation.at(to_light.length()))
+            }
+            LightKind::Spot {
+                position,
+                direction,
+                falloff,
+                attenuation,
+            } => {
+                let to_light = position - p;
+                let l = to_light.normalize();
+                let axis = direction.normalize();
+                let spot = match falloff {
+                    SpotFalloff::Exponent(e) => spot_exponent(axis, -l, e),
+                    SpotFalloff::Cone { inner, outer } => spot_cone(axis, -l, inner.cos(), outer.cos()),
+                };
+                (l, attenuation.at(to_light.length()) * spot)
+            }
+        };
+        let n_dot_l = n.dot(l);
+        if n_dot_l <= 0.0 {
+            continue;
+        }
+        let c = light.colour * intensity;
+        out.diffuse += c * n_dot_l;
+        let s = if blinn {
+            n.dot((l + v).normalize()).max(0.0)
+        } else {
+            reflect(-l, n).dot(v).max(0.0)
+        };
+        out.specular += c * s.powf(m);
+    }
+    out
+}
+
+/// GLSL's `reflect`: `i − 2 (n·i) n`.
+pub fn reflect(i: Vec3, n: Vec3) -> Vec3 {
+    i - 2.0 * n.dot(i) * n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::Attenuation;
 
     #[test]
     fn lambert_follows_the_cosine_law_and_clamps_behind() {
@@ -28,5 +109,104 @@ mod tests {
         assert!((sixty - albedo * 0.5).abs().max_element() < 1e-6);
         let behind = lambert(albedo, Vec3::Y, -Vec3::Y, light, Vec3::splat(0.2));
         assert!((behind - albedo * 0.2).abs().max_element() < 1e-6);
+    }
+
+    #[test]
+    fn point_light_attenuates_and_spots_cut_off() {
+        let bulb = |kind| Light {
+            name: "l".into(),
+            colour: Vec3::ONE,
+            kind,
+        };
+        let att = Attenuation {
+            constant: 1.0,
+            linear: 0.0,
+            quadratic: 1.0,
+        };
+        let point = bulb(LightKind::Point {
+            position: Vec3::new(0.0, 2.0, 0.0),
+            attenuation: att,
+        });
+        let lit = light_surface(
+            &[point],
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::new(0.0, 5.0, 0.0),
+            1.0,
+            false,
+        );
+        assert!(
+            (lit.diffuse.x - 1.0 / 5.0).abs() < 1e-6,
+            "1/(1 + 2²) head on: {}",
+            lit.diffuse.x
+        );
+        let spot = |p| {
+            bulb(LightKind::Spot {
+                position: Vec3::new(0.0, 1.0, 0.0),
+                direction: -Vec3::Y,
+                falloff: SpotFalloff::Exponent(p),
+                attenuation: Attenuation::NONE,
+            })
+        };
+        // 45° off the axis: cos = 1/√2, so the factor is (1/√2)^p times N·L = 1/√2.
+        let at = Vec3::new(1.0, 0.0, 0.0);
+        for p in [1.0, 10.0, 100.0] {
+            let d = light_surface(&[spot(p)], at, Vec3::Y, Vec3::Y * 3.0, 1.0, false)
+                .diffuse
+                .x;
+            let expected = std::f32::consts::FRAC_1_SQRT_2.powf(p) * std::f32::consts::FRAC_1_SQRT_2;
+            assert!((d - expected).abs() < 1e-6, "p = {p}: {d} vs {expected}");
+        }
+        // Behind the spot (above its position) nothing arrives.
+        let behind = light_surface(
+            &[spot(1.0)],
+            Vec3::new(0.0, 2.0, 0.0),
+            -Vec3::Y,
+            Vec3::ZERO,
+            1.0,
+            false,
+        );
+        assert_eq!(behind.diffuse, Vec3::ZERO);
+    }
+
+    #[test]
+    fn the_highlight_peaks_on_the_mirror_direction() {
+        let sun = Light {
+            name: "s".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Directional {
+                direction: Vec3::new(1.0, 1.0, 0.0).normalize(),
+            },
+        };
+        let mirror_eye = Vec3::new(-10.0, 10.0, 0.0);
+        let peak = light_surface(
+            std::slice::from_ref(&sun),
+            Vec3::ZERO,
+            Vec3::Y,
+            mirror_eye,
+            50.0,
+            false,
+        )
+        .specular
+        .x;
+        assert!((peak - 1.0).abs() < 1e-5);
+        let off = light_surface(
+            std::slice::from_ref(&sun),
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::new(-10.0, 5.0, 3.0),
+            50.0,
+            false,
+        )
+        .specular
+        .x;
+        assert!(off < 0.1);
+        let blinn = light_surface(&[sun], Vec3::ZERO, Vec3::Y, mirror_eye, 50.0, true)
+            .specular
+            .x;
+        assert!(
+            (blinn - 1.0).abs() < 1e-5,
+            "Blinn's half vector is the normal on the mirror direction"
+        );
     }
 }

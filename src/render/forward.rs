@@ -9,7 +9,7 @@ use glam::Vec4;
 use super::post::{PostEffect, PostPipelines};
 use super::target::OffscreenTarget;
 use super::textures::{MipSource, upload_texture};
-use super::uniforms::{DrawPushConstants, FrameUniforms, f32_bytes, u32_bytes};
+use super::uniforms::{DrawPushConstants, FrameUniforms, GpuLight, f32_bytes, u32_bytes};
 use crate::error::{Error, Result};
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
@@ -19,7 +19,7 @@ use crate::gpu::{
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::sampling::SamplerDesc;
-use crate::scene::{Material, Scene, TextureMapping};
+use crate::scene::{MAX_LIGHTS, Material, Scene, ShadingModel, TextureMapping};
 
 /// Bytes per vertex: position (vec3), normal (vec3), uv (vec2).
 const VERTEX_STRIDE: u32 = 32;
@@ -41,37 +41,61 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 3] = [
     },
 ];
 
-/// The shader variant a material needs: its feature set picks the `#define`s.
+/// The shader variant a material needs: its shading model, whether it is textured, and its
+/// mapping pick the `#define`s (see `glsl/mesh.frag`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-enum MaterialVariant {
-    Colour,
-    Textured,
-    TexturedAffine,
+struct MaterialVariant {
+    shading: ShadingModel,
+    textured: bool,
+    affine: bool,
 }
 
 impl MaterialVariant {
     fn of(material: &Material) -> Self {
-        match (material.base_texture.is_some(), material.mapping) {
-            (false, _) => Self::Colour,
-            (true, TextureMapping::Perspective) => Self::Textured,
-            (true, TextureMapping::Affine) => Self::TexturedAffine,
+        let textured = material.base_texture.is_some();
+        Self {
+            shading: material.shading,
+            textured,
+            affine: textured && material.mapping == TextureMapping::Affine,
         }
     }
 
-    fn shaders(self) -> (&'static ShaderBinary, &'static ShaderBinary) {
-        match self {
-            Self::Colour => (&shaders::MESH_VERT_PERSPECTIVE, &shaders::MESH_FRAG_COLOUR),
-            Self::Textured => (&shaders::MESH_VERT_PERSPECTIVE, &shaders::MESH_FRAG_TEXTURED),
-            Self::TexturedAffine => (&shaders::MESH_VERT_AFFINE, &shaders::MESH_FRAG_TEXTURED_AFFINE),
-        }
+    /// The vertex and fragment shaders, or why this combination has none.
+    fn shaders(self) -> std::result::Result<(&'static ShaderBinary, &'static ShaderBinary), &'static str> {
+        use ShadingModel as S;
+        use shaders as sh;
+        let vertex = match (self.shading, self.affine) {
+            (S::Gouraud, false) => &sh::MESH_VERT_GOURAUD,
+            (S::Gouraud, true) => return Err("Gouraud shading with affine mapping"),
+            (_, true) => &sh::MESH_VERT_AFFINE,
+            (_, false) => &sh::MESH_VERT_PERSPECTIVE,
+        };
+        let fragment = match (self.shading, self.textured, self.affine) {
+            (S::Unlit, false, _) => &sh::MESH_FRAG_UNLIT_COLOUR,
+            (S::Unlit, true, false) => &sh::MESH_FRAG_UNLIT_TEXTURED,
+            (S::Flat, false, _) => &sh::MESH_FRAG_FLAT_COLOUR,
+            (S::Flat, true, false) => &sh::MESH_FRAG_FLAT_TEXTURED,
+            (S::Gouraud, false, _) => &sh::MESH_FRAG_GOURAUD_COLOUR,
+            (S::Gouraud, true, false) => &sh::MESH_FRAG_GOURAUD_TEXTURED,
+            (S::Phong, false, _) => &sh::MESH_FRAG_PHONG_COLOUR,
+            (S::Phong, true, false) => &sh::MESH_FRAG_PHONG_TEXTURED,
+            (S::Phong, true, true) => &sh::MESH_FRAG_PHONG_TEXTURED_AFFINE,
+            (S::BlinnPhong, false, _) => &sh::MESH_FRAG_BLINN_COLOUR,
+            (S::BlinnPhong, true, false) => &sh::MESH_FRAG_BLINN_TEXTURED,
+            (_, true, true) => return Err("affine mapping with a shading model other than Phong"),
+        };
+        Ok((vertex, fragment))
     }
 
     fn bindings(self) -> &'static [BindingKind] {
-        match self {
-            Self::Colour => &[BindingKind::UniformBuffer],
-            Self::Textured | Self::TexturedAffine => {
-                &[BindingKind::UniformBuffer, BindingKind::SampledTexture]
-            }
+        if self.textured {
+            &[
+                BindingKind::UniformBuffer,
+                BindingKind::StorageBuffer,
+                BindingKind::SampledTexture,
+            ]
+        } else {
+            &[BindingKind::UniformBuffer, BindingKind::StorageBuffer]
         }
     }
 }
@@ -89,6 +113,7 @@ pub struct SceneRenderer {
     pipelines: HashMap<MaterialVariant, GraphicsPipeline>,
     material_sets: Vec<DescriptorSet>,
     frame_uniforms: Buffer,
+    lights: Buffer,
     textures: Vec<Image>,
     /// Created on first use of a post effect.
     post: OnceCell<PostPipelines>,
@@ -150,6 +175,13 @@ impl SceneRenderer {
             .unzip();
         // Trilinear, anisotropic where the device supports it (gated inside `Sampler::new`).
         let sampler = Sampler::new(ctx, &SamplerDesc::TRILINEAR.with_anisotropy(max_anisotropy))?;
+        let lights = Buffer::new(
+            ctx,
+            "lights",
+            MAX_LIGHTS as u64 * GpuLight::SIZE,
+            BufferUsage::STORAGE,
+            BufferMemory::Upload,
+        )?;
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
@@ -162,12 +194,15 @@ impl SceneRenderer {
         for material in &scene.materials {
             let variant = MaterialVariant::of(material);
             if let std::collections::hash_map::Entry::Vacant(slot) = pipelines.entry(variant) {
+                let shaders = variant.shaders().map_err(|why| {
+                    Error::InvalidScene(format!("no shader for {why} (material {variant:?})"))
+                })?;
                 slot.insert(GraphicsPipeline::new(
                     ctx,
                     &GraphicsPipelineDesc {
                         name: &format!("mesh {variant:?}"),
-                        vertex: variant.shaders().0,
-                        fragment: variant.shaders().1,
+                        vertex: shaders.0,
+                        fragment: shaders.1,
                         vertex_stride: VERTEX_STRIDE,
                         attributes: &VERTEX_ATTRIBUTES,
                         bindings: variant.bindings(),
@@ -184,7 +219,8 @@ impl SceneRenderer {
             .iter()
             .map(|material| {
                 let variant = MaterialVariant::of(material);
-                let mut descriptors = vec![Descriptor::Uniform(&frame_uniforms)];
+                let mut descriptors =
+                    vec![Descriptor::Uniform(&frame_uniforms), Descriptor::Storage(&lights)];
                 if let Some(texture) = material.base_texture {
                     descriptors.push(Descriptor::Texture(&textures[texture], &sampler));
                 }
@@ -196,6 +232,7 @@ impl SceneRenderer {
             pipelines,
             material_sets,
             frame_uniforms,
+            lights,
             textures,
             post: OnceCell::new(),
             cache: GraphCache::default(),
@@ -256,11 +293,12 @@ impl SceneRenderer {
         let aspect = target.width() as f32 / target.height() as f32;
         let uniforms = FrameUniforms {
             view_proj: scene.camera.view_projection(aspect),
-            light_direction: scene.light.direction.normalize().extend(0.0),
-            light_colour: scene.light.colour.extend(0.0),
-            ambient: scene.ambient.extend(0.0),
+            eye: scene.camera.eye,
+            light_count: scene.lights.len() as u32,
         };
         self.frame_uniforms.write(0, &uniforms.to_bytes());
+        let bytes: Vec<u8> = scene.lights.iter().flat_map(GpuLight::bytes).collect();
+        self.lights.write(0, &bytes);
     }
 
     /// The frame graph of one frame: the forward pass (into `target`, or into a transient when
@@ -286,6 +324,7 @@ impl SceneRenderer {
         );
         let uniforms =
             graph.import_buffer("frame uniforms", &self.frame_uniforms, SyncState::UNDEFINED, None);
+        let lights = graph.import_buffer("lights", &self.lights, SyncState::UNDEFINED, None);
         let textures: Vec<Handle> = self
             .textures
             .iter()
@@ -335,6 +374,8 @@ impl SceneRenderer {
             ClearValue::DepthStencil(1.0, 0),
         );
         graph.read(forward, uniforms, Access::UniformBuffer(ShaderStage::Vertex));
+        graph.read(forward, lights, Access::StorageRead(ShaderStage::Vertex));
+        graph.read(forward, lights, Access::StorageRead(ShaderStage::Fragment));
         for &texture in &textures {
             graph.read(forward, texture, Access::SampledRead(ShaderStage::Fragment));
         }
@@ -350,10 +391,7 @@ impl SceneRenderer {
                 let mesh = &self.meshes[object.mesh];
                 rec.bind_pipeline(pipeline);
                 rec.bind_descriptor_set(pipeline, &self.material_sets[object.material]);
-                let draw = DrawPushConstants {
-                    model: object.transform,
-                    base_colour: material.base_colour,
-                };
+                let draw = DrawPushConstants::new(object.transform, material);
                 rec.push_constants(pipeline, &draw.to_bytes());
                 rec.bind_vertex_buffer(&mesh.vertices);
                 rec.bind_index_buffer(&mesh.indices);
@@ -381,11 +419,25 @@ impl SceneRenderer {
 }
 
 fn validate(scene: &Scene) -> Result<()> {
+    if scene.lights.len() > MAX_LIGHTS {
+        return Err(Error::InvalidScene(format!(
+            "{} lights, more than the {MAX_LIGHTS} a scene may have",
+            scene.lights.len()
+        )));
+    }
+    for light in &scene.lights {
+        light.validate().map_err(Error::InvalidScene)?;
+    }
     for (i, material) in scene.materials.iter().enumerate() {
         if let Some(t) = material.base_texture.filter(|&t| t >= scene.textures.len()) {
             return Err(Error::InvalidScene(format!(
                 "material {i} uses texture {t}, but there are {}",
                 scene.textures.len()
+            )));
+        }
+        if !material.specular.is_finite() || !material.shininess.is_finite() || material.shininess < 0.0 {
+            return Err(Error::InvalidScene(format!(
+                "material {i} has a non-finite specular colour or exponent"
             )));
         }
         if material.base_colour.cmplt(Vec4::ZERO).any() || !material.base_colour.is_finite() {

@@ -24,4 +24,4 @@ pub use textures::{
     full_mip_levels, plan_mips, texture_format, upload_cube, upload_image, upload_levels, upload_texture,
     upload_volume,
 };
-pub use uniforms::{DrawPushConstants, FrameUniforms};
+pub use uniforms::{DrawPushConstants, FrameUniforms, GpuLight};

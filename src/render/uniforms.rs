@@ -1,27 +1,32 @@
-//! CPU mirrors of the shader interface blocks in `glsl/include/frame.glsl`.
+//! CPU mirrors of the shader interface blocks in `glsl/include/frame.glsl` and
+//! `glsl/include/lighting.glsl`.
 
-use glam::{Mat4, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
-/// The `Frame` uniform block (std140): 112 bytes.
+use crate::scene::{Light, LightKind, Material, SpotFalloff};
+
+/// The `Frame` uniform block (std140): 96 bytes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameUniforms {
     /// World-to-clip.
     pub view_proj: Mat4,
-    /// xyz: unit vector towards the light.
-    pub light_direction: Vec4,
-    /// rgb: light intensity.
-    pub light_colour: Vec4,
-    /// rgb: ambient intensity.
-    pub ambient: Vec4,
+    /// Camera position.
+    pub eye: Vec3,
+    /// Lights in the light buffer.
+    pub light_count: u32,
 }
 
-/// The `Draw` push-constant block (std430): 80 bytes.
+/// The `Draw` push-constant block (std430): 96 bytes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrawPushConstants {
     /// Model-to-world.
     pub model: Mat4,
     /// RGBA multiplier.
     pub base_colour: Vec4,
+    /// Specular colour.
+    pub specular: Vec3,
+    /// Specular exponent m.
+    pub shininess: f32,
 }
 
 fn floats_to_bytes(floats: impl IntoIterator<Item = f32>) -> Vec<u8> {
@@ -30,23 +35,36 @@ fn floats_to_bytes(floats: impl IntoIterator<Item = f32>) -> Vec<u8> {
 
 impl FrameUniforms {
     /// Size of the block in bytes.
-    pub const SIZE: u64 = 112;
+    pub const SIZE: u64 = 96;
 
-    /// The block's bytes: every member is 16-byte aligned already, so std140 adds no padding.
+    /// The block's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let v = [self.light_direction, self.light_colour, self.ambient];
-        floats_to_bytes(
+        let mut bytes = floats_to_bytes(
             self.view_proj
                 .to_cols_array()
                 .into_iter()
-                .chain(v.iter().flat_map(|v| v.to_array())),
-        )
+                .chain(self.eye.extend(1.0).to_array()),
+        );
+        for v in [self.light_count, 0, 0, 0] {
+            bytes.extend(v.to_ne_bytes());
+        }
+        bytes
     }
 }
 
 impl DrawPushConstants {
     /// Size of the block in bytes.
-    pub const SIZE: u32 = 80;
+    pub const SIZE: u32 = 96;
+
+    /// The constants for drawing `material` with `model`.
+    pub fn new(model: Mat4, material: &Material) -> Self {
+        Self {
+            model,
+            base_colour: material.base_colour,
+            specular: material.specular,
+            shininess: material.shininess,
+        }
+    }
 
     /// The block's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -54,8 +72,71 @@ impl DrawPushConstants {
             self.model
                 .to_cols_array()
                 .into_iter()
-                .chain(self.base_colour.to_array()),
+                .chain(self.base_colour.to_array())
+                .chain(self.specular.extend(self.shininess).to_array()),
         )
+    }
+}
+
+/// One light in the light buffer (std430): 80 bytes.
+pub struct GpuLight;
+
+impl GpuLight {
+    /// Size of one light in bytes.
+    pub const SIZE: u64 = 80;
+
+    /// The light's bytes, in `glsl/include/lighting.glsl`'s `Light` layout.
+    pub fn bytes(light: &Light) -> Vec<u8> {
+        let none = crate::scene::Attenuation::NONE;
+        let (kind, position, direction, exponent, attenuation, cone) = match light.kind {
+            LightKind::Ambient => (0.0, Vec3::ZERO, Vec3::ZERO, 0.0, none, [0.0, 0.0]),
+            LightKind::Directional { direction } => (1.0, Vec3::ZERO, direction, 0.0, none, [0.0, 0.0]),
+            LightKind::Point {
+                position,
+                attenuation,
+            } => (2.0, position, Vec3::ZERO, 0.0, attenuation, [0.0, 0.0]),
+            LightKind::Spot {
+                position,
+                direction,
+                falloff: SpotFalloff::Exponent(p),
+                attenuation,
+            } => (3.0, position, direction, p, attenuation, [0.0, 0.0]),
+            LightKind::Spot {
+                position,
+                direction,
+                falloff: SpotFalloff::Cone { inner, outer },
+                attenuation,
+            } => (
+                4.0,
+                position,
+                direction,
+                0.0,
+                attenuation,
+                [inner.cos(), outer.cos()],
+            ),
+        };
+        floats_to_bytes([
+            position.x,
+            position.y,
+            position.z,
+            kind,
+            direction.x,
+            direction.y,
+            direction.z,
+            exponent,
+            light.colour.x,
+            light.colour.y,
+            light.colour.z,
+            0.0,
+            attenuation.constant,
+            attenuation.linear,
+            attenuation.quadratic,
+            0.0,
+            cone[0],
+            cone[1],
+            0.0,
+            0.0,
+        ])
     }
 }
 
@@ -82,15 +163,17 @@ mod tests {
     fn block_sizes_match_the_glsl_layouts() {
         let frame = FrameUniforms {
             view_proj: Mat4::IDENTITY,
-            light_direction: Vec4::X,
-            light_colour: Vec4::ONE,
-            ambient: Vec4::ZERO,
+            eye: Vec3::ZERO,
+            light_count: 3,
         };
         assert_eq!(frame.to_bytes().len() as u64, FrameUniforms::SIZE);
-        let draw = DrawPushConstants {
-            model: Mat4::IDENTITY,
-            base_colour: Vec4::ONE,
-        };
+        let draw = DrawPushConstants::new(Mat4::IDENTITY, &Material::coloured(Vec4::ONE));
         assert_eq!(draw.to_bytes().len() as u32, DrawPushConstants::SIZE);
+        let light = Light {
+            name: "l".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Ambient,
+        };
+        assert_eq!(GpuLight::bytes(&light).len() as u64, GpuLight::SIZE);
     }
 }

@@ -1,6 +1,6 @@
 use glam::{Mat4, Quat, Vec3, Vec4};
 
-use super::{Camera, DirectionalLight, Material, Mesh, Object, Scene, TextureMapping, checker_texture};
+use super::{Camera, Light, LightKind, Material, Mesh, Object, Scene, checker_texture};
 
 /// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
 /// filtered anisotropically where the device can), under a lit, textured cube and a plain
@@ -12,21 +12,9 @@ pub fn default_scene() -> Scene {
         meshes: vec![Mesh::plane(400.0, 200.0), Mesh::cube(1.6)],
         textures: vec![floor_texture, cube_texture],
         materials: vec![
-            Material {
-                base_colour: Vec4::ONE,
-                base_texture: Some(0),
-                mapping: TextureMapping::Perspective,
-            },
-            Material {
-                base_colour: Vec4::ONE,
-                base_texture: Some(1),
-                mapping: TextureMapping::Perspective,
-            },
-            Material {
-                base_colour: Vec4::new(0.25, 0.55, 0.9, 1.0),
-                base_texture: None,
-                mapping: TextureMapping::Perspective,
-            },
+            Material::textured(0),
+            Material::textured(1),
+            Material::coloured(Vec4::new(0.25, 0.55, 0.9, 1.0)),
         ],
         objects: vec![
             Object {
@@ -60,11 +48,20 @@ pub fn default_scene() -> Scene {
             near: 0.1,
             far: 1000.0,
         },
-        light: DirectionalLight {
-            direction: Vec3::new(0.35, 1.0, 0.55).normalize(),
-            colour: Vec3::splat(0.8),
-        },
-        ambient: Vec3::splat(0.2),
+        lights: vec![
+            Light {
+                name: "sky".into(),
+                colour: Vec3::splat(0.2),
+                kind: LightKind::Ambient,
+            },
+            Light {
+                name: "sun".into(),
+                colour: Vec3::splat(0.8),
+                kind: LightKind::Directional {
+                    direction: Vec3::new(0.35, 1.0, 0.55).normalize(),
+                },
+            },
+        ],
         background: [0.1, 0.12, 0.16, 1.0],
     }
 }

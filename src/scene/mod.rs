@@ -3,11 +3,13 @@
 
 mod builtin;
 mod camera;
+mod light;
 mod mesh;
 mod texture;
 
 pub use builtin::default_scene;
 pub use camera::Camera;
+pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{Mesh, Vertex};
 pub use texture::{Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture};
 
@@ -22,6 +24,50 @@ pub struct Material {
     pub base_texture: Option<usize>,
     /// How texture coordinates are interpolated across its triangles.
     pub mapping: TextureMapping,
+    /// How it is lit.
+    pub shading: ShadingModel,
+    /// Specular colour (zero: no highlight).
+    pub specular: Vec3,
+    /// Specular exponent m: 1 lights almost the whole object, 50 a tight spot.
+    pub shininess: f32,
+}
+
+impl Material {
+    /// A Phong-shaded material of one colour, no texture, no highlight.
+    pub fn coloured(base_colour: Vec4) -> Self {
+        Self {
+            base_colour,
+            base_texture: None,
+            mapping: TextureMapping::Perspective,
+            shading: ShadingModel::Phong,
+            specular: Vec3::ZERO,
+            shininess: 1.0,
+        }
+    }
+
+    /// A Phong-shaded textured material, no highlight.
+    pub fn textured(texture: usize) -> Self {
+        Self {
+            base_texture: Some(texture),
+            ..Self::coloured(Vec4::ONE)
+        }
+    }
+}
+
+/// How a material is lit (the chapter's shading models).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ShadingModel {
+    /// No lighting: the base colour as is.
+    Unlit,
+    /// Lambert with the face normal: one colour per polygon (no highlight).
+    Flat,
+    /// Lit per vertex (diffuse and specular), colour interpolated across the triangle.
+    Gouraud,
+    /// Lit per pixel from the interpolated normal, specular from the reflection vector.
+    #[default]
+    Phong,
+    /// As Phong, with Blinn's half-vector highlight.
+    BlinnPhong,
 }
 
 /// How texture coordinates are interpolated across a triangle.
@@ -35,15 +81,6 @@ pub enum TextureMapping {
     Affine,
 }
 
-/// A directional light (the sun): parallel rays, no attenuation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DirectionalLight {
-    /// Unit vector from surfaces towards the light.
-    pub direction: Vec3,
-    /// Diffuse intensity per channel.
-    pub colour: Vec3,
-}
-
 /// One placed mesh.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {
@@ -54,6 +91,10 @@ pub struct Object {
     /// Model-to-world transform.
     pub transform: Mat4,
 }
+
+/// The most lights a scene may have: what one light buffer holds (64 × 80 bytes; the real
+/// bound is the shader's loop cost, not Vulkan's buffer limits).
+pub const MAX_LIGHTS: usize = 256;
 
 /// Everything needed to render one frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,10 +109,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// The viewpoint.
     pub camera: Camera,
-    /// The key light.
-    pub light: DirectionalLight,
-    /// Ambient intensity per channel.
-    pub ambient: Vec3,
+    /// The lights (up to [`MAX_LIGHTS`]).
+    pub lights: Vec<Light>,
     /// Clear colour (RGBA, 0..1).
     pub background: [f32; 4],
 }

@@ -1,0 +1,434 @@
+//! Light sources and shading models on analytic geometry, against the CPU lighting
+//! reference: a floor plane (point-light attenuation, spot fall-off, Phong against Gouraud)
+//! and a flat-shaded cube.
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use image::RgbaImage;
+
+use super::CaseOutput;
+use super::compare::Tolerance;
+use crate::error::{Error, Result};
+use crate::gpu::GpuContext;
+use crate::reference::colour::{unorm8, unorm8_to_f32};
+use crate::reference::lighting::{SurfaceLight, light_surface};
+use crate::reference::raster::{FlatTriangle, TexturedQuad, rasterize};
+use crate::render::{OffscreenTarget, SceneRenderer};
+use crate::scene::{
+    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, SpotFalloff, Vertex,
+};
+
+/// One tile of the case images.
+const TILE: (u32, u32) = (96, 72);
+const BACKGROUND: [u8; 4] = [10, 12, 20, 255];
+const HALF: f32 = 4.0;
+/// Why the lighting cases get 2 codes.
+pub(super) const LIGHTING_TOLERANCE: &str = "2 codes: the GPU interpolates world positions and normals in f32 and \
+    evaluates pow/normalize with its own precision; the 8-bit rounding adds half a code";
+
+fn camera() -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 5.0, 6.0),
+        target: Vec3::new(0.0, 0.0, -0.5),
+        up: Vec3::Y,
+        fov_y: 50f32.to_radians(),
+        near: 0.1,
+        far: 100.0,
+    }
+}
+
+/// A floor square of side 2·HALF as two large triangles.
+fn floor_mesh() -> Mesh {
+    let corners = [(-HALF, HALF), (HALF, HALF), (HALF, -HALF), (-HALF, -HALF)];
+    Mesh {
+        vertices: corners
+            .iter()
+            .map(|&(x, z)| Vertex {
+                position: Vec3::new(x, 0.0, z),
+                normal: Vec3::Y,
+                uv: Vec2::ZERO,
+            })
+            .collect(),
+        indices: vec![0, 1, 2, 0, 2, 3],
+    }
+}
+
+fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
+    Scene {
+        meshes: vec![floor_mesh()],
+        textures: vec![],
+        materials: vec![material],
+        objects: vec![Object {
+            mesh: 0,
+            material: 0,
+            transform: Mat4::IDENTITY,
+        }],
+        camera: camera(),
+        lights,
+        background: BACKGROUND.map(unorm8_to_f32),
+    }
+}
+
+fn view_proj() -> Mat4 {
+    camera().view_projection(TILE.0 as f32 / TILE.1 as f32)
+}
+
+/// The floor as the lookup verifier's quad (for coverage).
+fn floor_quad() -> TexturedQuad {
+    let vp = view_proj();
+    let corners = [(-HALF, HALF), (HALF, HALF), (HALF, -HALF), (-HALF, -HALF)];
+    TexturedQuad {
+        clip: corners.map(|(x, z)| vp * Vec4::new(x, 0.0, z, 1.0)),
+        uv: [Vec2::ZERO; 4],
+    }
+}
+
+/// Where the ray through pixel (x, y) meets the floor plane.
+fn floor_point(x: u32, y: u32) -> Vec3 {
+    let inverse = view_proj().inverse();
+    let ndc = Vec2::new(
+        (x as f32 + 0.5) / TILE.0 as f32 * 2.0 - 1.0,
+        (y as f32 + 0.5) / TILE.1 as f32 * 2.0 - 1.0,
+    );
+    let near = inverse.project_point3(ndc.extend(0.0));
+    let far = inverse.project_point3(ndc.extend(1.0));
+    near + (far - near) * (near.y / (near.y - far.y))
+}
+
+fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
+    let c = material.base_colour.truncate() * light.diffuse + material.specular * light.specular;
+    [
+        unorm8(c.x),
+        unorm8(c.y),
+        unorm8(c.z),
+        unorm8(material.base_colour.w),
+    ]
+}
+
+/// The floor lit per pixel (Phong or Blinn-Phong), and the pixels far enough inside it.
+fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
+    let material = &scene.materials[0];
+    let quad = floor_quad();
+    let blinn = material.shading == ShadingModel::BlinnPhong;
+    let mut image = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
+    let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
+    for y in 0..TILE.1 {
+        for x in 0..TILE.0 {
+            let i = (y * TILE.0 + x) as usize;
+            if quad.covers(TILE.0, TILE.1, x, y, 1.0) {
+                let p = floor_point(x, y);
+                let lit = light_surface(
+                    &scene.lights,
+                    p,
+                    Vec3::Y,
+                    scene.camera.eye,
+                    material.shininess,
+                    blinn,
+                );
+                image.put_pixel(x, y, image::Rgba(shade(material, lit)));
+                certain[i] = true;
+            } else {
+                certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
+            }
+        }
+    }
+    (image, certain)
+}
+
+fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
+    let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
+    let mut renderer = SceneRenderer::new(ctx, scene)?;
+    Ok(renderer.render(ctx, scene, &target)?.0)
+}
+
+/// Tiles side by side, with their masks.
+fn side_by_side(tiles: &[(RgbaImage, RgbaImage, Vec<bool>)]) -> CaseOutput {
+    let width = TILE.0 * tiles.len() as u32;
+    let mut expected = RgbaImage::new(width, TILE.1);
+    let mut actual = RgbaImage::new(width, TILE.1);
+    let mut certain = vec![false; (width * TILE.1) as usize];
+    for (t, (e, a, c)) in tiles.iter().enumerate() {
+        let x0 = t as u32 * TILE.0;
+        image::imageops::replace(&mut expected, e, i64::from(x0), 0);
+        image::imageops::replace(&mut actual, a, i64::from(x0), 0);
+        for (i, &m) in c.iter().enumerate() {
+            let (x, y) = (i as u32 % TILE.0 + x0, i as u32 / TILE.0);
+            certain[(y * width + x) as usize] = m;
+        }
+    }
+    CaseOutput {
+        expected,
+        actual,
+        certain: Some(certain),
+        bounds: None,
+        tolerance: Tolerance {
+            max_channel_error: 2,
+            max_outliers: 0,
+        },
+        notes: Vec::new(),
+    }
+}
+
+fn grey() -> Material {
+    Material::coloured(Vec4::new(0.9, 0.9, 0.9, 1.0))
+}
+
+pub(super) fn point_attenuation(ctx: &GpuContext) -> Result<CaseOutput> {
+    // Three attenuations of one coloured point light 2 units above the floor.
+    let tiles = [
+        Attenuation {
+            constant: 1.0,
+            linear: 0.0,
+            quadratic: 0.0,
+        },
+        Attenuation {
+            constant: 1.0,
+            linear: 0.5,
+            quadratic: 0.0,
+        },
+        Attenuation {
+            constant: 1.0,
+            linear: 0.2,
+            quadratic: 0.3,
+        },
+    ]
+    .iter()
+    .map(|&attenuation| {
+        let light = Light {
+            name: "bulb".into(),
+            colour: Vec3::new(1.0, 0.8, 0.6),
+            kind: LightKind::Point {
+                position: Vec3::new(0.5, 2.0, -0.5),
+                attenuation,
+            },
+        };
+        let scene = floor_scene(vec![light], grey());
+        let (expected, certain) = floor_reference(&scene);
+        Ok((expected, render_tile(ctx, &scene)?, certain))
+    })
+    .collect::<Result<Vec<_>>>()?;
+    let mut out = side_by_side(&tiles);
+    out.notes
+        .push("attenuation (1,0,0), (1,0.5,0), (1,0.2,0.3) of a point light 2 units up".into());
+    Ok(out)
+}
+
+pub(super) fn spot_falloff(ctx: &GpuContext) -> Result<CaseOutput> {
+    // The chapter's exponent for p = 1, 10 and 100, and glTF's cone, pointing down at an
+    // angle; outside each cone the floor must be black.
+    let spot = |falloff| Light {
+        name: "spot".into(),
+        colour: Vec3::ONE,
+        kind: LightKind::Spot {
+            position: Vec3::new(-0.5, 3.0, 0.5),
+            direction: Vec3::new(0.2, -1.0, -0.2),
+            falloff,
+            attenuation: Attenuation::NONE,
+        },
+    };
+    let falloffs = [
+        SpotFalloff::Exponent(1.0),
+        SpotFalloff::Exponent(10.0),
+        SpotFalloff::Exponent(100.0),
+        SpotFalloff::Cone {
+            inner: 0.2,
+            outer: 0.45,
+        },
+    ];
+    let mut dark_outside = 0usize;
+    let mut tiles = Vec::new();
+    for falloff in falloffs {
+        let scene = floor_scene(vec![spot(falloff)], grey());
+        let (expected, certain) = floor_reference(&scene);
+        let actual = render_tile(ctx, &scene)?;
+        if let SpotFalloff::Cone { outer, .. } = falloff {
+            // Pixels whose floor point lies outside the outer cone are exactly black.
+            let LightKind::Spot {
+                position, direction, ..
+            } = scene.lights[0].kind
+            else {
+                unreachable!()
+            };
+            for (i, &c) in certain.iter().enumerate() {
+                let (x, y) = (i as u32 % TILE.0, i as u32 / TILE.0);
+                if !c || !floor_quad().covers(TILE.0, TILE.1, x, y, 1.0) {
+                    continue;
+                }
+                let p = floor_point(x, y);
+                if direction.normalize().dot((p - position).normalize()) < outer.cos() - 1e-3 {
+                    if actual.get_pixel(x, y).0[..3] != [0, 0, 0] {
+                        return Err(Error::CheckFailed(format!(
+                            "light outside the spot's outer cone at pixel ({x}, {y})"
+                        )));
+                    }
+                    dark_outside += 1;
+                }
+            }
+        }
+        tiles.push((expected, actual, certain));
+    }
+    let mut out = side_by_side(&tiles);
+    out.notes.push(format!(
+        "p = 1, 10, 100 and a cone (0.2, 0.45 rad); {dark_outside} floor pixels outside the cone, all black"
+    ));
+    Ok(out)
+}
+
+pub(super) fn phong_against_gouraud(ctx: &GpuContext) -> Result<CaseOutput> {
+    // A highlight in the middle of one large triangle: Phong shows it, Gouraud (lit at the
+    // corners only) cannot.
+    let sun = Light {
+        name: "sun".into(),
+        colour: Vec3::splat(0.6),
+        kind: LightKind::Directional {
+            direction: Vec3::new(0.0, 1.0, -0.9).normalize(),
+        },
+    };
+    let ambient = Light {
+        name: "sky".into(),
+        colour: Vec3::splat(0.1),
+        kind: LightKind::Ambient,
+    };
+    let material = |shading| Material {
+        shading,
+        specular: Vec3::splat(0.8),
+        shininess: 60.0,
+        ..Material::coloured(Vec4::new(0.3, 0.4, 0.8, 1.0))
+    };
+    let lights = vec![ambient, sun];
+    let phong_scene = floor_scene(lights.clone(), material(ShadingModel::Phong));
+    let (phong_expected, certain) = floor_reference(&phong_scene);
+    let phong = render_tile(ctx, &phong_scene)?;
+    let blinn_scene = floor_scene(lights.clone(), material(ShadingModel::BlinnPhong));
+    let (blinn_expected, _) = floor_reference(&blinn_scene);
+    let blinn = render_tile(ctx, &blinn_scene)?;
+    let gouraud_scene = floor_scene(lights, material(ShadingModel::Gouraud));
+    let gouraud_expected = gouraud_reference(&gouraud_scene);
+    let gouraud = render_tile(ctx, &gouraud_scene)?;
+    let peak = |image: &RgbaImage| image.pixels().map(|p| p[0]).max().unwrap_or(0);
+    let (phong_peak, gouraud_peak) = (peak(&phong), peak(&gouraud));
+    if phong_peak < 150 || gouraud_peak > 120 {
+        return Err(Error::CheckFailed(format!(
+            "expected a highlight with Phong and none with Gouraud; peak red {phong_peak} and {gouraud_peak}"
+        )));
+    }
+    let mut out = side_by_side(&[
+        (phong_expected, phong, certain.clone()),
+        (blinn_expected, blinn, certain.clone()),
+        (gouraud_expected, gouraud, certain),
+    ]);
+    out.notes
+        .push(format!("peak red: Phong {phong_peak}, Gouraud {gouraud_peak}"));
+    Ok(out)
+}
+
+/// Gouraud: the lighting at the four corners, interpolated perspective-correctly (colour is
+/// a `smooth` varying) across each triangle.
+fn gouraud_reference(scene: &Scene) -> RgbaImage {
+    let material = &scene.materials[0];
+    let corners = [(-HALF, HALF), (HALF, HALF), (HALF, -HALF), (-HALF, -HALF)];
+    let colours: Vec<Vec3> = corners
+        .iter()
+        .map(|&(x, z)| {
+            let lit = light_surface(
+                &scene.lights,
+                Vec3::new(x, 0.0, z),
+                Vec3::Y,
+                scene.camera.eye,
+                material.shininess,
+                false,
+            );
+            material.base_colour.truncate() * lit.diffuse + material.specular * lit.specular
+        })
+        .collect();
+    // Interpolate (r, g) and (b, 0) as texture coordinates through the quad's footprints.
+    let mut quad_rg = floor_quad();
+    quad_rg.uv = std::array::from_fn(|i| Vec2::new(colours[i].x, colours[i].y));
+    let mut quad_b = floor_quad();
+    quad_b.uv = std::array::from_fn(|i| Vec2::new(colours[i].z, 0.0));
+    RgbaImage::from_fn(TILE.0, TILE.1, |x, y| {
+        let rg = quad_rg.footprints(TILE.0, TILE.1, x, y, true, 0.0);
+        let b = quad_b.footprints(TILE.0, TILE.1, x, y, true, 0.0);
+        match (rg.first(), b.first()) {
+            (Some(rg), Some(b)) if quad_rg.covers(TILE.0, TILE.1, x, y, 0.0) => {
+                image::Rgba([unorm8(rg.centre.x), unorm8(rg.centre.y), unorm8(b.centre.x), 255])
+            }
+            _ => image::Rgba(BACKGROUND),
+        }
+    })
+}
+
+pub(super) fn flat_cube(ctx: &GpuContext) -> Result<CaseOutput> {
+    // Each face of a flat-shaded cube under a directional light is one colour: Lambert with
+    // its face normal, checked against the reference rasterizer.
+    let sun = Light {
+        name: "sun".into(),
+        colour: Vec3::splat(0.8),
+        kind: LightKind::Directional {
+            direction: Vec3::new(0.4, 1.0, 0.7).normalize(),
+        },
+    };
+    let ambient = Light {
+        name: "sky".into(),
+        colour: Vec3::splat(0.15),
+        kind: LightKind::Ambient,
+    };
+    let material = Material {
+        shading: ShadingModel::Flat,
+        ..Material::coloured(Vec4::new(0.9, 0.6, 0.3, 1.0))
+    };
+    let transform = Mat4::from_rotation_y(0.5) * Mat4::from_scale(Vec3::splat(3.0));
+    let scene = Scene {
+        meshes: vec![Mesh::cube(1.0)],
+        textures: vec![],
+        materials: vec![material.clone()],
+        objects: vec![Object {
+            mesh: 0,
+            material: 0,
+            transform,
+        }],
+        camera: camera(),
+        lights: vec![ambient, sun],
+        background: BACKGROUND.map(unorm8_to_f32),
+    };
+    let actual = render_tile(ctx, &scene)?;
+    // The reference: each front-facing triangle, projected, in its face's Lambert colour,
+    // depth-tested.
+    let vp = view_proj();
+    let cube = Mesh::cube(1.0);
+    let mut triangles = Vec::new();
+    for tri in cube.indices.chunks(3) {
+        let world: Vec<Vec3> = tri
+            .iter()
+            .map(|&i| transform.transform_point3(cube.vertices[i as usize].position))
+            .collect();
+        let normal = (world[1] - world[0]).cross(world[2] - world[0]).normalize();
+        if normal.dot(scene.camera.eye - world[0]) <= 0.0 {
+            continue;
+        }
+        let lit = light_surface(&scene.lights, world[0], normal, scene.camera.eye, 1.0, false);
+        let colour = shade(
+            &material,
+            SurfaceLight {
+                specular: Vec3::ZERO,
+                ..lit
+            },
+        );
+        let positions = [0, 1, 2].map(|k| vp.project_point3(world[k]));
+        triangles.push(FlatTriangle { positions, colour });
+    }
+    let reference = rasterize(
+        TILE.0,
+        TILE.1,
+        BACKGROUND,
+        &triangles,
+        true,
+        ctx.capabilities().sub_pixel_precision_bits,
+    );
+    let distinct: std::collections::HashSet<[u8; 4]> = actual.pixels().map(|p| p.0).collect();
+    let mut out = side_by_side(&[(reference.image, actual, reference.certain)]);
+    out.notes.push(format!(
+        "{} distinct colours in the image (background and the visible faces)",
+        distinct.len()
+    ));
+    Ok(out)
+}
