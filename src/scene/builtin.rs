@@ -1,10 +1,13 @@
 use glam::{Mat4, Quat, Vec3, Vec4};
 
-use super::{Camera, Light, LightKind, Material, Mesh, Object, Scene, checker_texture};
+use super::{
+    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, checker_texture,
+};
 
 /// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
-/// filtered anisotropically where the device can), under a lit, textured cube and a plain
-/// coloured one, seen in perspective from above and to the side.
+/// filtered anisotropically where the device can), a textured cube warmed by a point light,
+/// and a glossy blue cube under a spot light, with a sun and a sky, seen in perspective from
+/// above and to the side.
 pub fn default_scene() -> Scene {
     let floor_texture = checker_texture("floor checker", 256, 8, [235, 235, 225, 255], [60, 70, 90, 255]);
     let cube_texture = checker_texture("cube checker", 64, 4, [255, 210, 120, 255], [200, 70, 40, 255]);
@@ -14,7 +17,11 @@ pub fn default_scene() -> Scene {
         materials: vec![
             Material::textured(0),
             Material::textured(1),
-            Material::coloured(Vec4::new(0.25, 0.55, 0.9, 1.0)),
+            Material {
+                specular: Vec3::splat(0.7),
+                shininess: 40.0,
+                ..Material::coloured(Vec4::new(0.25, 0.55, 0.9, 1.0))
+            },
         ],
         objects: vec![
             Object {
@@ -59,6 +66,35 @@ pub fn default_scene() -> Scene {
                 colour: Vec3::splat(0.8),
                 kind: LightKind::Directional {
                     direction: Vec3::new(0.35, 1.0, 0.55).normalize(),
+                },
+            },
+            Light {
+                name: "warm bulb".into(),
+                colour: Vec3::new(1.0, 0.55, 0.25),
+                kind: LightKind::Point {
+                    position: Vec3::new(-2.6, 1.2, 1.6),
+                    attenuation: Attenuation {
+                        constant: 1.0,
+                        linear: 0.3,
+                        quadratic: 0.25,
+                    },
+                },
+            },
+            Light {
+                name: "spot".into(),
+                colour: Vec3::new(0.6, 0.8, 1.0),
+                kind: LightKind::Spot {
+                    position: Vec3::new(3.5, 4.0, 3.5),
+                    direction: Vec3::new(-0.45, -1.0, -0.5),
+                    falloff: SpotFalloff::Cone {
+                        inner: 0.18,
+                        outer: 0.32,
+                    },
+                    attenuation: Attenuation {
+                        constant: 1.0,
+                        linear: 0.0,
+                        quadratic: 0.02,
+                    },
                 },
             },
         ],
