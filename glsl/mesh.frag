@@ -1,27 +1,30 @@
 #version 460
-// @variant unlit_colour: SHADING_UNLIT
-// @variant unlit_textured: SHADING_UNLIT BASE_TEXTURE
-// @variant flat_colour: SHADING_FLAT
-// @variant flat_textured: SHADING_FLAT BASE_TEXTURE
-// @variant gouraud_colour: SHADING_GOURAUD
-// @variant gouraud_textured: SHADING_GOURAUD BASE_TEXTURE
-// @variant phong_colour: SHADING_PHONG
-// @variant phong_textured: SHADING_PHONG BASE_TEXTURE
-// @variant phong_textured_affine: SHADING_PHONG BASE_TEXTURE AFFINE_UV
-// @variant blinn_colour: SHADING_PHONG BLINN
-// @variant blinn_textured: SHADING_PHONG BLINN BASE_TEXTURE
+// @variant unlit: SHADING_UNLIT
+// @variant flat: SHADING_FLAT
+// @variant gouraud: SHADING_GOURAUD
+// @variant phong: SHADING_PHONG
+// @variant phong_affine: SHADING_PHONG AFFINE_UV
+// @variant blinn: SHADING_PHONG BLINN
+// Every material binds a base texture, three stage textures, a gloss map and an emission map
+// (1x1 defaults where it has none), so the stages are data, not variants: the combine op and
+// UV set of each stage come from push constants.
 #include "frame.glsl"
 #include "lighting.glsl"
+#include "combine.glsl"
 
 layout(location = 0) in vec3 in_world_normal;
 layout(location = 1) in vec2 in_uv;
 layout(location = 2) in vec3 in_world_position;
 layout(location = 3) in vec3 in_diffuse;
 layout(location = 4) in vec3 in_specular;
+layout(location = 5) in vec2 in_uv1;
 
-#ifdef BASE_TEXTURE
 layout(set = 0, binding = 2) uniform sampler2D base_texture;
-#endif
+layout(set = 0, binding = 3) uniform sampler2D stage0;
+layout(set = 0, binding = 4) uniform sampler2D stage1;
+layout(set = 0, binding = 5) uniform sampler2D stage2;
+layout(set = 0, binding = 6) uniform sampler2D gloss_map;
+layout(set = 0, binding = 7) uniform sampler2D emission_map;
 
 layout(location = 0) out vec4 out_colour;
 
@@ -31,15 +34,28 @@ const bool BLINN_HIGHLIGHT = true;
 const bool BLINN_HIGHLIGHT = false;
 #endif
 
+vec4 stage_texel(int index, vec2 uv) {
+    if (index == 0) {
+        return texture(stage0, uv);
+    } else if (index == 1) {
+        return texture(stage1, uv);
+    }
+    return texture(stage2, uv);
+}
+
 void main() {
-    vec4 albedo = draw.base_colour;
-#ifdef BASE_TEXTURE
 #ifdef AFFINE_UV
-    albedo *= texture(base_texture, in_uv * gl_FragCoord.w);
+    vec2 uv = in_uv * gl_FragCoord.w;
+    vec2 uv1 = in_uv1 * gl_FragCoord.w;
 #else
-    albedo *= texture(base_texture, in_uv);
+    vec2 uv = in_uv;
+    vec2 uv1 = in_uv1;
 #endif
-#endif
+    vec4 albedo = draw.base_colour * texture(base_texture, uv);
+    for (int i = 0; i < draw.stages.x; ++i) {
+        int packed = draw.stages[i + 1];
+        albedo = combine(packed & 15, albedo, stage_texel(i, (packed >> 4) == 1 ? uv1 : uv));
+    }
     vec3 diffuse;
     vec3 specular;
 #if defined(SHADING_UNLIT)
@@ -59,5 +75,7 @@ void main() {
 #else
     light_surface(in_world_position, normalize(in_world_normal), draw.specular.a, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
-    out_colour = vec4(albedo.rgb * diffuse + draw.specular.rgb * specular, albedo.a);
+    float gloss = texture(gloss_map, uv).r;
+    vec3 emitted = draw.emission.rgb * texture(emission_map, uv).rgb;
+    out_colour = vec4(albedo.rgb * diffuse + draw.specular.rgb * specular * gloss + emitted, albedo.a);
 }

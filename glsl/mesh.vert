@@ -8,12 +8,14 @@
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
+layout(location = 3) in vec2 in_uv1;
 
 layout(location = 0) out vec3 out_world_normal;
 layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec3 out_world_position;
 layout(location = 3) out vec3 out_diffuse;
 layout(location = 4) out vec3 out_specular;
+layout(location = 5) out vec2 out_uv1;
 
 void main() {
     // Inverse-transpose keeps normals perpendicular under non-uniform scale.
@@ -26,8 +28,10 @@ void main() {
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).
     out_uv = in_uv * gl_Position.w;
+    out_uv1 = in_uv1 * gl_Position.w;
 #else
     out_uv = in_uv;
+    out_uv1 = in_uv1;
 #endif
 #ifdef SHADING_GOURAUD
     // Gouraud: the lighting itself is what gets interpolated.

@@ -248,6 +248,21 @@ static CASES: &[Case] = &[
         run: super::lighting_cases::flat_cube,
         known_defects: &[],
     },
+    Case {
+        name: "material_combiners",
+        summary: "texture stages: modulate, decal, add and replace of a base texture and a stage texture",
+        tolerance_reason: "1 code: the formulas on single-colour textures, rounded once",
+        run: super::lighting_cases::combiners,
+        known_defects: &[],
+    },
+    Case {
+        name: "material_maps",
+        summary: "a light map on the second UV set (modulate), a gloss map scaling a highlight, and an emission map, \
+                  against the reference",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        run: super::lighting_cases::maps,
+        known_defects: &[],
+    },
 ];
 
 /// Every case, in a stable order.

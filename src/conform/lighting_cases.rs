@@ -42,10 +42,14 @@ fn floor_mesh() -> Mesh {
     Mesh {
         vertices: corners
             .iter()
-            .map(|&(x, z)| Vertex {
-                position: Vec3::new(x, 0.0, z),
-                normal: Vec3::Y,
-                uv: Vec2::ZERO,
+            .map(|&(x, z)| {
+                let uv = Vec2::new((x + HALF) / (2.0 * HALF), (HALF - z) / (2.0 * HALF));
+                Vertex {
+                    position: Vec3::new(x, 0.0, z),
+                    normal: Vec3::Y,
+                    uv,
+                    uv1: uv,
+                }
             })
             .collect(),
         indices: vec![0, 1, 2, 0, 2, 3],
@@ -430,5 +434,196 @@ pub(super) fn flat_cube(ctx: &GpuContext) -> Result<CaseOutput> {
         "{} distinct colours in the image (background and the visible faces)",
         distinct.len()
     ));
+    Ok(out)
+}
+
+/// A `size`×`size` texture from a function of the texel.
+fn texture_from(name: &str, size: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> crate::scene::Texture {
+    let image = RgbaImage::from_fn(size, size, |x, y| image::Rgba(f(x, y)));
+    crate::scene::Texture::rgba8(name, image, crate::scene::TextureEncoding::Linear)
+}
+
+fn render_tile_isotropic(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
+    let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
+    // Isotropic, so the reference's bilinear lookups at magnification are what the GPU does.
+    let mut renderer = SceneRenderer::with_anisotropy(ctx, scene, 1.0)?;
+    Ok(renderer.render(ctx, scene, &target)?.0)
+}
+
+pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::reference::combine::combine;
+    use crate::scene::{CombineOp, TextureStage};
+    // Unlit floors, one per op: base colour × a base texture, then one stage. The textures
+    // are single colours, so the results are the formulas alone.
+    let base = [200u8, 120, 60, 255];
+    let stage = [90u8, 180, 240, 160];
+    let mut tiles = Vec::new();
+    for op in [
+        CombineOp::Modulate,
+        CombineOp::Decal,
+        CombineOp::Add,
+        CombineOp::Replace,
+    ] {
+        let material = Material {
+            shading: ShadingModel::Unlit,
+            stages: vec![TextureStage {
+                texture: 1,
+                uv_set: 0,
+                op,
+            }],
+            ..Material::textured(0)
+        };
+        let mut scene = floor_scene(vec![], material);
+        scene.textures = vec![
+            texture_from("base", 4, |_, _| base),
+            texture_from("stage", 4, |_, _| stage),
+        ];
+        let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
+        let expected_colour = combine(op, colour(base), colour(stage)).to_array().map(unorm8);
+        let quad = floor_quad();
+        let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
+        let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
+        for y in 0..TILE.1 {
+            for x in 0..TILE.0 {
+                let i = (y * TILE.0 + x) as usize;
+                if quad.covers(TILE.0, TILE.1, x, y, 1.0) {
+                    expected.put_pixel(x, y, image::Rgba(expected_colour));
+                    certain[i] = true;
+                } else {
+                    certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
+                }
+            }
+        }
+        tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
+    }
+    let mut out = side_by_side(&tiles);
+    out.tolerance = Tolerance {
+        max_channel_error: 1,
+        max_outliers: 0,
+    };
+    out.notes
+        .push("modulate, decal, add, replace of (200,120,60,255) with (90,180,240,160)".into());
+    Ok(out)
+}
+
+pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::reference::texture::{TextureLevel, sample_bilinear};
+    use crate::sampling::SamplerDesc;
+    use crate::scene::{CombineOp, TextureStage};
+    // Three floors: a light map on the second UV set (darkened corners) modulating a grey
+    // base; a gloss map (bright left, dull right) scaling a highlight; an emission map.
+    let lightmap = texture_from("light map", 4, |x, y| {
+        let corner = (x == 0 || x == 3) && (y == 0 || y == 3);
+        if corner {
+            [60, 60, 70, 255]
+        } else {
+            [255, 250, 240, 255]
+        }
+    });
+    let gloss = texture_from(
+        "gloss map",
+        4,
+        |x, _| if x < 2 { [255; 4] } else { [40, 40, 40, 255] },
+    );
+    let emission = texture_from("emission map", 4, |x, y| {
+        [(x * 80) as u8, (y * 80) as u8, 200, 255]
+    });
+    let grey = texture_from("grey", 4, |_, _| [180, 180, 180, 255]);
+    let sun = Light {
+        name: "sun".into(),
+        colour: Vec3::splat(0.6),
+        kind: LightKind::Directional {
+            direction: Vec3::new(0.0, 1.0, -0.9).normalize(),
+        },
+    };
+    let sky = Light {
+        name: "sky".into(),
+        colour: Vec3::splat(0.3),
+        kind: LightKind::Ambient,
+    };
+    let bilinear = SamplerDesc::BILINEAR;
+    let level = |t: &crate::scene::Texture| TextureLevel::from_rgba8(&t.pixels.to_rgba8());
+    let (lightmap_level, gloss_level, emission_level, grey_level) =
+        (level(&lightmap), level(&gloss), level(&emission), level(&grey));
+
+    let setups: [(&str, Material, Vec<Light>); 3] = [
+        (
+            "light map",
+            Material {
+                shading: ShadingModel::Unlit,
+                stages: vec![TextureStage {
+                    texture: 1,
+                    uv_set: 1,
+                    op: CombineOp::Modulate,
+                }],
+                ..Material::textured(0)
+            },
+            vec![],
+        ),
+        (
+            "gloss map",
+            Material {
+                specular: Vec3::splat(0.9),
+                shininess: 30.0,
+                gloss_map: Some(2),
+                ..Material::coloured(Vec4::new(0.3, 0.4, 0.8, 1.0))
+            },
+            vec![sky.clone(), sun],
+        ),
+        (
+            "emission map",
+            Material {
+                emission: Vec3::new(1.0, 0.9, 0.8),
+                emission_map: Some(3),
+                ..Material::coloured(Vec4::ONE)
+            },
+            vec![],
+        ),
+    ];
+    let quad = floor_quad();
+    let mut tiles = Vec::new();
+    for (what, material, lights) in setups {
+        let mut scene = floor_scene(lights, material.clone());
+        scene.textures = vec![grey.clone(), lightmap.clone(), gloss.clone(), emission.clone()];
+        let actual = render_tile_isotropic(ctx, &scene)?;
+        let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
+        let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
+        for y in 0..TILE.1 {
+            for x in 0..TILE.0 {
+                let i = (y * TILE.0 + x) as usize;
+                if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
+                    certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
+                    continue;
+                }
+                let p = floor_point(x, y);
+                // `floor_mesh` gives uv and uv1 the same 0..1 mapping.
+                let uv = Vec2::new((p.x + HALF) / (2.0 * HALF), (HALF - p.z) / (2.0 * HALF));
+                let sample =
+                    |level: &TextureLevel| Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear));
+                let lit = light_surface(
+                    &scene.lights,
+                    p,
+                    Vec3::Y,
+                    scene.camera.eye,
+                    material.shininess,
+                    false,
+                );
+                let c = match what {
+                    "light map" => (sample(&grey_level) * sample(&lightmap_level)).truncate(),
+                    "gloss map" => {
+                        material.base_colour.truncate() * lit.diffuse
+                            + material.specular * lit.specular * sample(&gloss_level).x
+                    }
+                    _ => material.emission * sample(&emission_level).truncate(),
+                };
+                expected.put_pixel(x, y, image::Rgba([unorm8(c.x), unorm8(c.y), unorm8(c.z), 255]));
+                certain[i] = true;
+            }
+        }
+        tiles.push((expected, actual, certain));
+    }
+    let mut out = side_by_side(&tiles);
+    out.notes
+        .push("light map (uv1, modulate), gloss map, emission map on a floor".into());
     Ok(out)
 }

@@ -519,6 +519,7 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
                 position: Vec3::new(x, 0.0, z),
                 normal: Vec3::Y,
                 uv,
+                uv1: uv,
             })
             .collect(),
         indices: vec![0, 1, 2, 0, 2, 3],

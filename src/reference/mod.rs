@@ -3,6 +3,7 @@
 //! paths (mip chains for uploads) use them too, so there is one definition of each.
 
 pub mod colour;
+pub mod combine;
 pub mod lighting;
 pub mod mip;
 pub mod normal_map;

@@ -8,7 +8,7 @@ use glam::Vec4;
 
 use super::post::{PostEffect, PostPipelines};
 use super::target::OffscreenTarget;
-use super::textures::{MipSource, upload_texture};
+use super::textures::{MipSource, single_texel, upload_image, upload_texture};
 use super::uniforms::{DrawPushConstants, FrameUniforms, GpuLight, f32_bytes, u32_bytes};
 use crate::error::{Error, Result};
 use crate::gpu::shaders::{self, ShaderBinary};
@@ -19,11 +19,11 @@ use crate::gpu::{
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::sampling::SamplerDesc;
-use crate::scene::{MAX_LIGHTS, Material, Scene, ShadingModel, TextureMapping};
+use crate::scene::{MAX_LIGHTS, MAX_STAGES, Material, Scene, ShadingModel, TextureMapping};
 
-/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2).
-const VERTEX_STRIDE: u32 = 32;
-const VERTEX_ATTRIBUTES: [VertexAttribute; 3] = [
+/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2).
+const VERTEX_STRIDE: u32 = 40;
+const VERTEX_ATTRIBUTES: [VertexAttribute; 4] = [
     VertexAttribute {
         location: 0,
         format: VertexFormat::Float3,
@@ -39,24 +39,39 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 3] = [
         format: VertexFormat::Float2,
         offset: 24,
     },
+    VertexAttribute {
+        location: 3,
+        format: VertexFormat::Float2,
+        offset: 32,
+    },
 ];
 
-/// The shader variant a material needs: its shading model, whether it is textured, and its
-/// mapping pick the `#define`s (see `glsl/mesh.frag`).
+/// Descriptor set 0 of every mesh pipeline: frame uniforms, lights, then the base texture,
+/// three stage textures, the gloss map and the emission map.
+const MESH_BINDINGS: [BindingKind; 8] = [
+    BindingKind::UniformBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+];
+
+/// The shader variant a material needs: its shading model and mapping pick the `#define`s
+/// (see `glsl/mesh.frag`); texture stages and maps are data, not variants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 struct MaterialVariant {
     shading: ShadingModel,
-    textured: bool,
     affine: bool,
 }
 
 impl MaterialVariant {
     fn of(material: &Material) -> Self {
-        let textured = material.base_texture.is_some();
         Self {
             shading: material.shading,
-            textured,
-            affine: textured && material.mapping == TextureMapping::Affine,
+            affine: material.mapping == TextureMapping::Affine,
         }
     }
 
@@ -64,39 +79,15 @@ impl MaterialVariant {
     fn shaders(self) -> std::result::Result<(&'static ShaderBinary, &'static ShaderBinary), &'static str> {
         use ShadingModel as S;
         use shaders as sh;
-        let vertex = match (self.shading, self.affine) {
-            (S::Gouraud, false) => &sh::MESH_VERT_GOURAUD,
-            (S::Gouraud, true) => return Err("Gouraud shading with affine mapping"),
-            (_, true) => &sh::MESH_VERT_AFFINE,
-            (_, false) => &sh::MESH_VERT_PERSPECTIVE,
-        };
-        let fragment = match (self.shading, self.textured, self.affine) {
-            (S::Unlit, false, _) => &sh::MESH_FRAG_UNLIT_COLOUR,
-            (S::Unlit, true, false) => &sh::MESH_FRAG_UNLIT_TEXTURED,
-            (S::Flat, false, _) => &sh::MESH_FRAG_FLAT_COLOUR,
-            (S::Flat, true, false) => &sh::MESH_FRAG_FLAT_TEXTURED,
-            (S::Gouraud, false, _) => &sh::MESH_FRAG_GOURAUD_COLOUR,
-            (S::Gouraud, true, false) => &sh::MESH_FRAG_GOURAUD_TEXTURED,
-            (S::Phong, false, _) => &sh::MESH_FRAG_PHONG_COLOUR,
-            (S::Phong, true, false) => &sh::MESH_FRAG_PHONG_TEXTURED,
-            (S::Phong, true, true) => &sh::MESH_FRAG_PHONG_TEXTURED_AFFINE,
-            (S::BlinnPhong, false, _) => &sh::MESH_FRAG_BLINN_COLOUR,
-            (S::BlinnPhong, true, false) => &sh::MESH_FRAG_BLINN_TEXTURED,
-            (_, true, true) => return Err("affine mapping with a shading model other than Phong"),
-        };
-        Ok((vertex, fragment))
-    }
-
-    fn bindings(self) -> &'static [BindingKind] {
-        if self.textured {
-            &[
-                BindingKind::UniformBuffer,
-                BindingKind::StorageBuffer,
-                BindingKind::SampledTexture,
-            ]
-        } else {
-            &[BindingKind::UniformBuffer, BindingKind::StorageBuffer]
-        }
+        Ok(match (self.shading, self.affine) {
+            (S::Phong, true) => (&sh::MESH_VERT_AFFINE, &sh::MESH_FRAG_PHONG_AFFINE),
+            (_, true) => return Err("affine mapping with a shading model other than Phong"),
+            (S::Unlit, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_UNLIT),
+            (S::Flat, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_FLAT),
+            (S::Gouraud, false) => (&sh::MESH_VERT_GOURAUD, &sh::MESH_FRAG_GOURAUD),
+            (S::Phong, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_PHONG),
+            (S::BlinnPhong, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_BLINN),
+        })
     }
 }
 
@@ -115,6 +106,8 @@ pub struct SceneRenderer {
     frame_uniforms: Buffer,
     lights: Buffer,
     textures: Vec<Image>,
+    // The stand-in for absent textures, kept alive for the descriptor sets.
+    _white: Image,
     /// Created on first use of a post effect.
     post: OnceCell<PostPipelines>,
     cache: GraphCache,
@@ -148,6 +141,7 @@ impl SceneRenderer {
                         .into_iter()
                         .chain(v.normal.to_array())
                         .chain(v.uv.to_array())
+                        .chain(v.uv1.to_array())
                 }));
                 Ok(GpuMesh {
                     vertices: Buffer::with_data(
@@ -205,7 +199,7 @@ impl SceneRenderer {
                         fragment: shaders.1,
                         vertex_stride: VERTEX_STRIDE,
                         attributes: &VERTEX_ATTRIBUTES,
-                        bindings: variant.bindings(),
+                        bindings: &MESH_BINDINGS,
                         push_constant_size: DrawPushConstants::SIZE,
                         colour_format: Format::Rgba8Unorm,
                         depth: Some(DepthTest { write: true }),
@@ -214,17 +208,28 @@ impl SceneRenderer {
                 )?);
             }
         }
+        // 1x1 stand-ins where a material has no texture or map: white multiplies by one, and
+        // emission is scaled by its colour (zero unless set).
+        let white = upload_image(ctx, &single_texel("white", Format::Rgba8Unorm), &[255; 4])?;
         let material_sets = scene
             .materials
             .iter()
             .map(|material| {
-                let variant = MaterialVariant::of(material);
-                let mut descriptors =
-                    vec![Descriptor::Uniform(&frame_uniforms), Descriptor::Storage(&lights)];
-                if let Some(texture) = material.base_texture {
-                    descriptors.push(Descriptor::Texture(&textures[texture], &sampler));
-                }
-                DescriptorSet::new(ctx, &pipelines[&variant], &descriptors)
+                let texture = |index: Option<usize>| {
+                    Descriptor::Texture(index.map_or(&white, |t| &textures[t]), &sampler)
+                };
+                let stage = |i: usize| texture(material.stages.get(i).map(|s| s.texture));
+                let descriptors = [
+                    Descriptor::Uniform(&frame_uniforms),
+                    Descriptor::Storage(&lights),
+                    texture(material.base_texture),
+                    stage(0),
+                    stage(1),
+                    stage(2),
+                    texture(material.gloss_map),
+                    texture(material.emission_map),
+                ];
+                DescriptorSet::new(ctx, &pipelines[&MaterialVariant::of(material)], &descriptors)
             })
             .collect::<Result<Vec<_>>>()?;
         Ok(Self {
@@ -234,6 +239,7 @@ impl SceneRenderer {
             frame_uniforms,
             lights,
             textures,
+            _white: white,
             post: OnceCell::new(),
             cache: GraphCache::default(),
             mip_sources,
@@ -429,15 +435,48 @@ fn validate(scene: &Scene) -> Result<()> {
         light.validate().map_err(Error::InvalidScene)?;
     }
     for (i, material) in scene.materials.iter().enumerate() {
-        if let Some(t) = material.base_texture.filter(|&t| t >= scene.textures.len()) {
+        let name = if material.name.is_empty() {
+            format!("material {i}")
+        } else {
+            format!("material `{}`", material.name)
+        };
+        let maps = [
+            ("base texture", material.base_texture),
+            ("gloss map", material.gloss_map),
+            ("emission map", material.emission_map),
+        ]
+        .into_iter()
+        .chain(material.stages.iter().enumerate().map(|(k, st)| {
+            (
+                ["stage 0", "stage 1", "stage 2", "stage 3+"][k.min(3)],
+                Some(st.texture),
+            )
+        }));
+        for (map, index) in maps {
+            if let Some(t) = index.filter(|&t| t >= scene.textures.len()) {
+                return Err(Error::InvalidScene(format!(
+                    "{name}: its {map} is texture {t}, but the scene has {} textures",
+                    scene.textures.len()
+                )));
+            }
+        }
+        if material.stages.len() > MAX_STAGES {
             return Err(Error::InvalidScene(format!(
-                "material {i} uses texture {t}, but there are {}",
-                scene.textures.len()
+                "{name} has {} texture stages; at most {MAX_STAGES}",
+                material.stages.len()
             )));
+        }
+        if material.stages.iter().any(|st| st.uv_set > 1) {
+            return Err(Error::InvalidScene(format!(
+                "{name}: a stage names a UV set other than 0 or 1"
+            )));
+        }
+        if !material.emission.is_finite() {
+            return Err(Error::InvalidScene(format!("{name} has a non-finite emission")));
         }
         if !material.specular.is_finite() || !material.shininess.is_finite() || material.shininess < 0.0 {
             return Err(Error::InvalidScene(format!(
-                "material {i} has a non-finite specular colour or exponent"
+                "{name} has a non-finite specular colour or exponent"
             )));
         }
         if material.base_colour.cmplt(Vec4::ZERO).any() || !material.base_colour.is_finite() {
@@ -481,4 +520,47 @@ fn validate(scene: &Scene) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::scene::{Attenuation, Light, LightKind, default_scene};
+
+    #[test]
+    fn a_missing_map_names_the_material_and_the_map() {
+        let mut scene = default_scene();
+        scene.materials[2].name = "blue".into();
+        scene.materials[2].gloss_map = Some(7);
+        let e = validate(&scene).unwrap_err().to_string();
+        assert!(
+            e.contains("material `blue`") && e.contains("gloss map") && e.contains("texture 7"),
+            "{e}"
+        );
+        let mut scene = default_scene();
+        scene.materials[0].emission_map = Some(9);
+        let e = validate(&scene).unwrap_err().to_string();
+        assert!(e.contains("material 0") && e.contains("emission map"), "{e}");
+    }
+
+    #[test]
+    fn bad_lights_are_refused_before_any_gpu_work() {
+        let mut scene = default_scene();
+        scene.lights.push(Light {
+            name: "broken bulb".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Point {
+                position: Vec3::ZERO,
+                attenuation: Attenuation {
+                    constant: 0.0,
+                    linear: 0.0,
+                    quadratic: 0.0,
+                },
+            },
+        });
+        let e = validate(&scene).unwrap_err().to_string();
+        assert!(e.contains("broken bulb") && e.contains("a = b = c = 0"), "{e}");
+    }
 }

@@ -497,6 +497,21 @@ pub fn upload_image(ctx: &GpuContext, desc: &ImageDesc<'_>, texels: &[u8]) -> Re
     Ok(image)
 }
 
+/// The desc of a 1×1 sampled 2D image (stand-ins for absent textures).
+pub fn single_texel(name: &str, format: Format) -> ImageDesc<'_> {
+    ImageDesc {
+        name,
+        width: 1,
+        height: 1,
+        format,
+        usage: ImageUsage::SAMPLED,
+        mip_levels: 1,
+        layers: 1,
+        dimension: ImageDimension::D2,
+        depth: 1,
+    }
+}
+
 /// Checks six cube faces (+X, −X, +Y, −Y, +Z, −Z) are square and the same size; returns the
 /// side.
 pub fn check_cube_faces(name: &str, faces: &[image::RgbaImage]) -> Result<u32> {

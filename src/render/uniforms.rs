@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::scene::{Light, LightKind, Material, SpotFalloff};
+use crate::scene::{CombineOp, Light, LightKind, Material, SpotFalloff};
 
 /// The `Frame` uniform block (std140): 96 bytes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,7 +16,7 @@ pub struct FrameUniforms {
     pub light_count: u32,
 }
 
-/// The `Draw` push-constant block (std430): 96 bytes.
+/// The `Draw` push-constant block (std430): 128 bytes, the most Vulkan guarantees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrawPushConstants {
     /// Model-to-world.
@@ -27,6 +27,20 @@ pub struct DrawPushConstants {
     pub specular: Vec3,
     /// Specular exponent m.
     pub shininess: f32,
+    /// Stage count, then each stage as `op | uv_set << 4`.
+    pub stages: [i32; 4],
+    /// Emitted colour.
+    pub emission: Vec3,
+}
+
+/// The shader's code for a combine op (`glsl/include/combine.glsl`).
+fn op_code(op: CombineOp) -> i32 {
+    match op {
+        CombineOp::Modulate => 0,
+        CombineOp::Decal => 1,
+        CombineOp::Add => 2,
+        CombineOp::Replace => 3,
+    }
 }
 
 fn floats_to_bytes(floats: impl IntoIterator<Item = f32>) -> Vec<u8> {
@@ -54,27 +68,37 @@ impl FrameUniforms {
 
 impl DrawPushConstants {
     /// Size of the block in bytes.
-    pub const SIZE: u32 = 96;
+    pub const SIZE: u32 = 128;
 
-    /// The constants for drawing `material` with `model`.
+    /// The constants for drawing `material` with `model` (at most [`crate::scene::MAX_STAGES`]
+    /// stages are packed; the renderer refuses more).
     pub fn new(model: Mat4, material: &Material) -> Self {
+        let mut stages = [material.stages.len().min(3) as i32, 0, 0, 0];
+        for (slot, stage) in stages[1..].iter_mut().zip(&material.stages) {
+            *slot = op_code(stage.op) | i32::from(stage.uv_set) << 4;
+        }
         Self {
             model,
             base_colour: material.base_colour,
             specular: material.specular,
             shininess: material.shininess,
+            stages,
+            emission: material.emission,
         }
     }
 
     /// The block's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
-        floats_to_bytes(
+        let mut bytes = floats_to_bytes(
             self.model
                 .to_cols_array()
                 .into_iter()
                 .chain(self.base_colour.to_array())
                 .chain(self.specular.extend(self.shininess).to_array()),
-        )
+        );
+        bytes.extend(self.stages.iter().flat_map(|v| v.to_ne_bytes()));
+        bytes.extend(floats_to_bytes(self.emission.extend(0.0).to_array()));
+        bytes
     }
 }
 

@@ -9,6 +9,8 @@ pub struct Vertex {
     pub normal: Vec3,
     /// Texture coordinate.
     pub uv: Vec2,
+    /// Second texture coordinate (light maps).
+    pub uv1: Vec2,
 }
 
 /// An indexed triangle list with counter-clockwise front faces.
@@ -22,7 +24,7 @@ pub struct Mesh {
 
 impl Mesh {
     /// A square in the XZ plane centred on the origin, facing +Y, with texture coordinates
-    /// running 0..`uv_repeat` across it.
+    /// running 0..`uv_repeat` across it (the second set 0..1, for a light map).
     pub fn plane(size: f32, uv_repeat: f32) -> Self {
         let h = size / 2.0;
         let corners = [
@@ -37,6 +39,7 @@ impl Mesh {
                 position: Vec3::new(x, 0.0, z),
                 normal: Vec3::Y,
                 uv: Vec2::new(u, v) * uv_repeat,
+                uv1: Vec2::new(u, v),
             })
             .collect();
         Self {
@@ -64,6 +67,7 @@ impl Mesh {
                     position: (normal + u * su + v * sv) * h,
                     normal,
                     uv: Vec2::new((su + 1.0) / 2.0, (1.0 - sv) / 2.0),
+                    uv1: Vec2::new((su + 1.0) / 2.0, (1.0 - sv) / 2.0),
                 });
             }
             mesh.indices

@@ -15,9 +15,40 @@ pub use texture::{Texture, TextureEncoding, TexturePixels, TextureRole, checker_
 
 use glam::{Mat4, Vec3, Vec4};
 
-/// A surface's appearance: a base colour, optionally modulated by a texture.
+/// How a texture stage combines with the colour so far (the chapter's multitexturing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CombineOp {
+    /// `c · t`: light maps, spot halos (black in either gives black).
+    Modulate,
+    /// `(1 − t.a)·c + t.a·t`: the stage's texture painted over where its alpha is 1.
+    Decal,
+    /// `c + t`.
+    Add,
+    /// `t`.
+    Replace,
+}
+
+/// One texture stage: a texture, which UV set it reads, and how it combines.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct TextureStage {
+    /// Index into [`Scene::textures`].
+    pub texture: usize,
+    /// 0: the vertex's `uv`; 1: its `uv1` (light maps).
+    pub uv_set: u8,
+    /// How it combines with the colour so far.
+    pub op: CombineOp,
+}
+
+/// The most texture stages after the base texture.
+pub const MAX_STAGES: usize = 3;
+
+/// A surface's appearance: a base colour times an optional base texture, then up to
+/// [`MAX_STAGES`] texture stages applied in order, then lighting (with an optional gloss map
+/// scaling the highlight), then emission added.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
+    /// Name, for error messages (may be empty).
+    pub name: String,
     /// Linear RGBA multiplier (the texture, when present, is multiplied by it).
     pub base_colour: Vec4,
     /// Index into [`Scene::textures`].
@@ -30,18 +61,31 @@ pub struct Material {
     pub specular: Vec3,
     /// Specular exponent m: 1 lights almost the whole object, 50 a tight spot.
     pub shininess: f32,
+    /// Texture stages after the base texture, applied in order to the colour so far.
+    pub stages: Vec<TextureStage>,
+    /// Scales the specular term per texel (its red channel), on `uv`.
+    pub gloss_map: Option<usize>,
+    /// Emitted light, added after lighting (times `emission_map` on `uv` when present).
+    pub emission: Vec3,
+    /// Emission per texel.
+    pub emission_map: Option<usize>,
 }
 
 impl Material {
     /// A Phong-shaded material of one colour, no texture, no highlight.
     pub fn coloured(base_colour: Vec4) -> Self {
         Self {
+            name: String::new(),
             base_colour,
             base_texture: None,
             mapping: TextureMapping::Perspective,
             shading: ShadingModel::Phong,
             specular: Vec3::ZERO,
             shininess: 1.0,
+            stages: Vec::new(),
+            gloss_map: None,
+            emission: Vec3::ZERO,
+            emission_map: None,
         }
     }
 
