@@ -25,9 +25,10 @@ void main() {
     if (any(greaterThanEqual(c, params.size))) {
         return;
     }
-    // The chapter's differences: skip the centre texel, not halved; y is the row.
+    // The chapter's differences: skip the centre texel, not halved; y runs up the image
+    // (green up, as glTF expects), so y + 1 is the row above.
     float dh_dx = height_at(c + ivec2(1, 0)) - height_at(c - ivec2(1, 0));
-    float dh_dy = height_at(c + ivec2(0, 1)) - height_at(c - ivec2(0, 1));
+    float dh_dy = height_at(c - ivec2(0, 1)) - height_at(c + ivec2(0, 1));
     vec3 n = normalize(vec3(-dh_dx * params.strength, -dh_dy * params.strength, 1.0));
     if (params.invert_y != 0) {
         n.y = -n.y;

@@ -53,6 +53,7 @@ fn floor_mesh() -> Mesh {
             })
             .collect(),
         indices: vec![0, 1, 2, 0, 2, 3],
+        tangents: None,
     }
 }
 

@@ -523,6 +523,7 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
             })
             .collect(),
         indices: vec![0, 1, 2, 0, 2, 3],
+        tangents: None,
     };
     Scene {
         meshes: vec![mesh],

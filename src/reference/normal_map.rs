@@ -52,9 +52,10 @@ pub fn heights(image: &RgbaImage) -> Vec<f32> {
 }
 
 /// The unit normal at texel (x, y) of a `width`×`height` height field, as the chapter builds
-/// it: `u = (1, 0, h(x+1, y) − h(x−1, y))`, `v = (0, 1, h(x, y+1) − h(x, y−1))` (y the row,
-/// going down; the differences skip the centre texel and are not halved), `n = u × v =
-/// (−u_z, −v_z, 1)` with the differences scaled by the strength, normalised.
+/// it: `u = (1, 0, h(x+1, y) − h(x−1, y))`, `v = (0, 1, h(x, y+1) − h(x, y−1))` (y up the
+/// image, so y+1 is the row above; the differences skip the centre texel and are not
+/// halved), `n = u × v = (−u_z, −v_z, 1)` with the differences scaled by the strength,
+/// normalised. `invert_y` gives the DirectX convention (green down).
 pub fn normal_at(h: &[f32], width: u32, height: u32, x: u32, y: u32, params: &NormalMapParams) -> Vec3 {
     let at = |dx: i64, dy: i64| {
         let wrap = |v: i64, n: u32| match params.edges {
@@ -64,7 +65,8 @@ pub fn normal_at(h: &[f32], width: u32, height: u32, x: u32, y: u32, params: &No
         h[(wrap(i64::from(y) + dy, height) * width + wrap(i64::from(x) + dx, width)) as usize]
     };
     let dh_dx = at(1, 0) - at(-1, 0);
-    let dh_dy = at(0, 1) - at(0, -1);
+    // y runs up the image (green up, as glTF and OpenGL expect): the row above minus below.
+    let dh_dy = at(0, -1) - at(0, 1);
     let n = Vec3::new(-dh_dx * params.strength, -dh_dy * params.strength, 1.0).normalize();
     if params.invert_y {
         Vec3::new(n.x, -n.y, n.z)
@@ -109,18 +111,17 @@ mod tests {
         let n = normal_at(&heights(&ramp), 8, 8, 3, 3, &params);
         let expected = Vec3::new(-60.0 / 255.0 * 4.0, 0.0, 1.0).normalize();
         assert!((n - expected).length() < 1e-5, "{n} vs {expected}");
-        // Height rising towards row 0: the row difference is negative, so normals lean +y
-        // (rows run down); inverted, −y.
+        // Height rising up the image: normals lean down it (−y); inverted, up.
         let up = RgbaImage::from_fn(8, 8, |_, y| {
             let v = ((7 - y) * 30) as u8;
             image::Rgba([v, v, v, 255])
         });
-        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &params).y > 0.0);
+        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &params).y < 0.0);
         let inverted = NormalMapParams {
             invert_y: true,
             ..params
         };
-        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &inverted).y < 0.0);
+        assert!(normal_at(&heights(&up), 8, 8, 3, 3, &inverted).y > 0.0);
     }
 
     #[test]

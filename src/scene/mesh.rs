@@ -20,6 +20,9 @@ pub struct Mesh {
     pub vertices: Vec<Vertex>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// Per-vertex tangents (xyz, handedness in w) for normal mapping; when `None` the
+    /// renderer makes them with [`super::chapter_tangents`].
+    pub tangents: Option<Vec<glam::Vec4>>,
 }
 
 impl Mesh {
@@ -45,6 +48,7 @@ impl Mesh {
         Self {
             vertices,
             indices: vec![0, 1, 2, 0, 2, 3],
+            tangents: None,
         }
     }
 

@@ -5,12 +5,14 @@ mod builtin;
 mod camera;
 mod light;
 mod mesh;
+mod tangents;
 mod texture;
 
 pub use builtin::default_scene;
 pub use camera::Camera;
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{Mesh, Vertex};
+pub use tangents::{chapter_tangents, mikktspace_tangents};
 pub use texture::{Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture};
 
 use glam::{Mat4, Vec3, Vec4};
