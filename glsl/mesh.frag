@@ -18,6 +18,7 @@ layout(location = 2) in vec3 in_world_position;
 layout(location = 3) in vec3 in_diffuse;
 layout(location = 4) in vec3 in_specular;
 layout(location = 5) in vec2 in_uv1;
+layout(location = 6) in vec4 in_world_tangent;
 
 layout(set = 0, binding = 2) uniform sampler2D base_texture;
 layout(set = 0, binding = 3) uniform sampler2D stage0;
@@ -25,6 +26,7 @@ layout(set = 0, binding = 4) uniform sampler2D stage1;
 layout(set = 0, binding = 5) uniform sampler2D stage2;
 layout(set = 0, binding = 6) uniform sampler2D gloss_map;
 layout(set = 0, binding = 7) uniform sampler2D emission_map;
+layout(set = 0, binding = 8) uniform sampler2D normal_map;
 
 layout(location = 0) out vec4 out_colour;
 
@@ -73,7 +75,16 @@ void main() {
     diffuse = in_diffuse;
     specular = in_specular;
 #else
-    light_surface(in_world_position, normalize(in_world_normal), draw.specular.a, BLINN_HIGHLIGHT, diffuse, specular);
+    vec3 n = normalize(in_world_normal);
+    if (draw.emission.a > 0.5) {
+        // Dot3 bump mapping: the map's normal, from tangent space (t, n x t * w, n) to world.
+        // Twin: reference::lighting::perturb_normal.
+        vec3 t = normalize(in_world_tangent.xyz - n * dot(n, in_world_tangent.xyz));
+        vec3 b = cross(n, t) * in_world_tangent.w;
+        vec3 m = texture(normal_map, uv).xyz * 2.0 - 1.0;
+        n = normalize(t * m.x + b * m.y + n * m.z);
+    }
+    light_surface(in_world_position, n, draw.specular.a, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
     float gloss = texture(gloss_map, uv).r;
     vec3 emitted = draw.emission.rgb * texture(emission_map, uv).rgb;

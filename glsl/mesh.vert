@@ -9,6 +9,7 @@ layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in vec2 in_uv1;
+layout(location = 4) in vec4 in_tangent;
 
 layout(location = 0) out vec3 out_world_normal;
 layout(location = 1) out vec2 out_uv;
@@ -16,11 +17,13 @@ layout(location = 2) out vec3 out_world_position;
 layout(location = 3) out vec3 out_diffuse;
 layout(location = 4) out vec3 out_specular;
 layout(location = 5) out vec2 out_uv1;
+layout(location = 6) out vec4 out_world_tangent;
 
 void main() {
     // Inverse-transpose keeps normals perpendicular under non-uniform scale.
     mat3 normal_matrix = transpose(inverse(mat3(draw.model)));
     out_world_normal = normal_matrix * in_normal;
+    out_world_tangent = vec4(mat3(draw.model) * in_tangent.xyz, in_tangent.w);
     vec4 world = draw.model * vec4(in_position, 1.0);
     out_world_position = world.xyz;
     gl_Position = frame.view_proj * world;

@@ -14,7 +14,7 @@ layout(push_constant, std430) uniform Draw {
     vec4 base_colour;
     vec4 specular; // rgb: specular colour, a: exponent m
     ivec4 stages;  // x: stage count; y, z, w: stage 0..2 as op | uv_set << 4
-    vec4 emission; // rgb: emitted colour (times the emission map)
+    vec4 emission; // rgb: emitted colour (times the emission map); a: 1 with a normal map
 } draw;
 
 #endif

@@ -263,6 +263,16 @@ static CASES: &[Case] = &[
         run: super::lighting_cases::maps,
         known_defects: &[],
     },
+    Case {
+        name: "normal_mapped_bump",
+        summary: "a hemisphere bump: a height map made into a normal map by the chapter's builder, lit on a floor \
+                  by dot3 bump mapping in tangent space, against Lambert with the bump's analytic normals",
+        tolerance_reason: "6 codes on all but 2% of the floor: the normal map is 8-bit (about 0.4% per component), \
+                           central differences approximate the slope, and bilinear filtering blends normals; the \
+                           rim, where the height field kinks, is skipped",
+        run: super::lighting_cases::normal_mapped_bump,
+        known_defects: &[],
+    },
 ];
 
 /// Every case, in a stable order.

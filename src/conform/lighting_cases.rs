@@ -628,3 +628,108 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
         .push("light map (uv1, modulate), gloss map, emission map on a floor".into());
     Ok(out)
 }
+
+pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::reference::normal_map::{NormalMapParams, build_normal_map};
+    // A hemisphere bump in a height map, made into a normal map by the chapter's builder and
+    // lit on the floor (dot3 in tangent space), against Lambert with the bump's analytic
+    // normals.
+    const SIZE: u32 = 64;
+    let (centre, radius, amplitude, strength) = (Vec2::new(32.0, 18.0), 14.0f32, 0.8f32, 2.0f32);
+    let height = |x: f32, y: f32| {
+        let r2 = (Vec2::new(x, y) - centre).length_squared();
+        if r2 < radius * radius {
+            amplitude * (radius * radius - r2).sqrt() / radius
+        } else {
+            0.0
+        }
+    };
+    let height_map = RgbaImage::from_fn(SIZE, SIZE, |x, y| {
+        let v = unorm8(height(x as f32, y as f32));
+        image::Rgba([v, v, v, 255])
+    });
+    let params = NormalMapParams {
+        strength,
+        ..NormalMapParams::default()
+    };
+    let normal_map = crate::scene::Texture::rgba8(
+        "bump normals",
+        build_normal_map(&height_map, &params),
+        crate::scene::TextureEncoding::Linear,
+    );
+    let sun = Light {
+        name: "sun".into(),
+        colour: Vec3::splat(0.85),
+        kind: LightKind::Directional {
+            direction: Vec3::new(-0.6, 0.7, 0.4).normalize(),
+        },
+    };
+    let sky = Light {
+        name: "sky".into(),
+        colour: Vec3::splat(0.1),
+        kind: LightKind::Ambient,
+    };
+    let material = Material {
+        normal_map: Some(0),
+        ..grey()
+    };
+    let mut scene = floor_scene(vec![sky, sun], material.clone());
+    scene.textures = vec![normal_map];
+    let actual = render_tile_isotropic(ctx, &scene)?;
+    let quad = floor_quad();
+    let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
+    let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
+    for y in 0..TILE.1 {
+        for x in 0..TILE.0 {
+            let i = (y * TILE.0 + x) as usize;
+            if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
+                certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
+                continue;
+            }
+            let p = floor_point(x, y);
+            let uv = Vec2::new((p.x + HALF) / (2.0 * HALF), (HALF - p.z) / (2.0 * HALF));
+            let texel = uv * SIZE as f32 - Vec2::splat(0.5);
+            let r = (texel - centre).length();
+            // At the rim the height field has a kink the differences smear over ~2 texels.
+            if (r - radius).abs() < 2.5 {
+                continue;
+            }
+            // The chapter's differences are 2 texels wide, so the tangent-space normal is
+            // (−2S ∂h/∂x, 2S ∂h/∂row, 1) (y up the texture is minus the row direction).
+            let (hx, hy) = if r < radius {
+                let s = (radius * radius - r * r).sqrt();
+                (
+                    -amplitude * (texel.x - centre.x) / (radius * s),
+                    -amplitude * (texel.y - centre.y) / (radius * s),
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            let n_t = Vec3::new(-2.0 * strength * hx, 2.0 * strength * hy, 1.0).normalize();
+            // Tangent +x, bitangent up the texture (+z on this floor), normal +y.
+            let n = Vec3::new(n_t.x, n_t.z, n_t.y);
+            let lit = light_surface(&scene.lights, p, n, scene.camera.eye, 1.0, false);
+            expected.put_pixel(
+                x,
+                y,
+                image::Rgba(shade(
+                    &material,
+                    SurfaceLight {
+                        specular: Vec3::ZERO,
+                        ..lit
+                    },
+                )),
+            );
+            certain[i] = true;
+        }
+    }
+    let mut out = side_by_side(&[(expected, actual, certain)]);
+    out.tolerance = Tolerance {
+        max_channel_error: 6,
+        max_outliers: (TILE.0 * TILE.1 / 50) as usize,
+    };
+    out.notes.push(format!(
+        "hemisphere of radius {radius} texels, amplitude {amplitude}, strength {strength}"
+    ));
+    Ok(out)
+}

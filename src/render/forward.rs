@@ -19,11 +19,11 @@ use crate::gpu::{
 };
 use crate::graph::{FrameGraph, FrameReport, GraphCache, Handle, ImageSize, QueueType, TransientImageDesc};
 use crate::sampling::SamplerDesc;
-use crate::scene::{MAX_LIGHTS, MAX_STAGES, Material, Scene, ShadingModel, TextureMapping};
+use crate::scene::{MAX_LIGHTS, MAX_STAGES, Material, Scene, ShadingModel, TextureMapping, chapter_tangents};
 
-/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2).
-const VERTEX_STRIDE: u32 = 40;
-const VERTEX_ATTRIBUTES: [VertexAttribute; 4] = [
+/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2), tangent (vec4).
+const VERTEX_STRIDE: u32 = 56;
+const VERTEX_ATTRIBUTES: [VertexAttribute; 5] = [
     VertexAttribute {
         location: 0,
         format: VertexFormat::Float3,
@@ -44,13 +44,19 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 4] = [
         format: VertexFormat::Float2,
         offset: 32,
     },
+    VertexAttribute {
+        location: 4,
+        format: VertexFormat::Float4,
+        offset: 40,
+    },
 ];
 
 /// Descriptor set 0 of every mesh pipeline: frame uniforms, lights, then the base texture,
-/// three stage textures, the gloss map and the emission map.
-const MESH_BINDINGS: [BindingKind; 8] = [
+/// three stage textures, the gloss map, the emission map and the normal map.
+const MESH_BINDINGS: [BindingKind; 9] = [
     BindingKind::UniformBuffer,
     BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
     BindingKind::SampledTexture,
     BindingKind::SampledTexture,
     BindingKind::SampledTexture,
@@ -108,6 +114,7 @@ pub struct SceneRenderer {
     textures: Vec<Image>,
     // The stand-in for absent textures, kept alive for the descriptor sets.
     _white: Image,
+    _flat_normal: Image,
     /// Created on first use of a post effect.
     post: OnceCell<PostPipelines>,
     cache: GraphCache,
@@ -135,13 +142,15 @@ impl SceneRenderer {
             .iter()
             .enumerate()
             .map(|(i, mesh)| {
-                let vertex_bytes = f32_bytes(mesh.vertices.iter().flat_map(|v| {
+                let tangents = mesh.tangents.clone().unwrap_or_else(|| chapter_tangents(mesh));
+                let vertex_bytes = f32_bytes(mesh.vertices.iter().zip(&tangents).flat_map(|(v, t)| {
                     v.position
                         .to_array()
                         .into_iter()
                         .chain(v.normal.to_array())
                         .chain(v.uv.to_array())
                         .chain(v.uv1.to_array())
+                        .chain(t.to_array())
                 }));
                 Ok(GpuMesh {
                     vertices: Buffer::with_data(
@@ -211,6 +220,11 @@ impl SceneRenderer {
         // 1x1 stand-ins where a material has no texture or map: white multiplies by one, and
         // emission is scaled by its colour (zero unless set).
         let white = upload_image(ctx, &single_texel("white", Format::Rgba8Unorm), &[255; 4])?;
+        let flat_normal = upload_image(
+            ctx,
+            &single_texel("flat normal", Format::Rgba8Unorm),
+            &[128, 128, 255, 255],
+        )?;
         let material_sets = scene
             .materials
             .iter()
@@ -228,6 +242,10 @@ impl SceneRenderer {
                     stage(2),
                     texture(material.gloss_map),
                     texture(material.emission_map),
+                    Descriptor::Texture(
+                        material.normal_map.map_or(&flat_normal, |t| &textures[t]),
+                        &sampler,
+                    ),
                 ];
                 DescriptorSet::new(ctx, &pipelines[&MaterialVariant::of(material)], &descriptors)
             })
@@ -240,6 +258,7 @@ impl SceneRenderer {
             lights,
             textures,
             _white: white,
+            _flat_normal: flat_normal,
             post: OnceCell::new(),
             cache: GraphCache::default(),
             mip_sources,
@@ -444,6 +463,7 @@ fn validate(scene: &Scene) -> Result<()> {
             ("base texture", material.base_texture),
             ("gloss map", material.gloss_map),
             ("emission map", material.emission_map),
+            ("normal map", material.normal_map),
         ]
         .into_iter()
         .chain(material.stages.iter().enumerate().map(|(k, st)| {

@@ -31,6 +31,8 @@ pub struct DrawPushConstants {
     pub stages: [i32; 4],
     /// Emitted colour.
     pub emission: Vec3,
+    /// Whether the material's normal map perturbs the normal.
+    pub normal_mapped: bool,
 }
 
 /// The shader's code for a combine op (`glsl/include/combine.glsl`).
@@ -84,6 +86,7 @@ impl DrawPushConstants {
             shininess: material.shininess,
             stages,
             emission: material.emission,
+            normal_mapped: material.normal_map.is_some(),
         }
     }
 
@@ -97,7 +100,11 @@ impl DrawPushConstants {
                 .chain(self.specular.extend(self.shininess).to_array()),
         );
         bytes.extend(self.stages.iter().flat_map(|v| v.to_ne_bytes()));
-        bytes.extend(floats_to_bytes(self.emission.extend(0.0).to_array()));
+        bytes.extend(floats_to_bytes(
+            self.emission
+                .extend(if self.normal_mapped { 1.0 } else { 0.0 })
+                .to_array(),
+        ));
         bytes
     }
 }

@@ -71,6 +71,9 @@ pub struct Material {
     pub emission: Vec3,
     /// Emission per texel.
     pub emission_map: Option<usize>,
+    /// A tangent-space normal map (green up), for dot3 bump mapping with Phong and
+    /// Blinn-Phong shading.
+    pub normal_map: Option<usize>,
 }
 
 impl Material {
@@ -88,6 +91,7 @@ impl Material {
             gloss_map: None,
             emission: Vec3::ZERO,
             emission_map: None,
+            normal_map: None,
         }
     }
 
