@@ -1,19 +1,29 @@
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::{
-    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, checker_texture,
+    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture,
+    TextureEncoding, checker_texture,
 };
+use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 
 /// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
 /// filtered anisotropically where the device can), a textured cube warmed by a point light,
-/// and a glossy blue cube under a spot light, with a sun and a sky, seen in perspective from
-/// above and to the side.
+/// a glossy blue cube under a spot light, and behind them a brick wall bump-mapped from a
+/// height map built at load time, with a wet glossy patch and a neon sign, under a sun and a
+/// sky, seen in perspective from above and to the side.
 pub fn default_scene() -> Scene {
     let floor_texture = checker_texture("floor checker", 256, 8, [235, 235, 225, 255], [60, 70, 90, 255]);
     let cube_texture = checker_texture("cube checker", 64, 4, [255, 210, 120, 255], [200, 70, 40, 255]);
     Scene {
-        meshes: vec![Mesh::plane(400.0, 200.0), Mesh::cube(1.6)],
-        textures: vec![floor_texture, cube_texture],
+        meshes: vec![Mesh::plane(400.0, 200.0), Mesh::cube(1.6), Mesh::plane(1.0, 1.0)],
+        textures: vec![
+            floor_texture,
+            cube_texture,
+            wall_colour(),
+            wall_normals(),
+            wall_gloss(),
+            sign_glow(),
+        ],
         materials: vec![
             Material::textured(0),
             Material::textured(1),
@@ -21,6 +31,23 @@ pub fn default_scene() -> Scene {
                 specular: Vec3::splat(0.7),
                 shininess: 40.0,
                 ..Material::coloured(Vec4::new(0.25, 0.55, 0.9, 1.0))
+            },
+            // A brick wall, bump-mapped from a height map built at load time, with a wet,
+            // glossy patch from a gloss map.
+            Material {
+                name: "brick wall".into(),
+                normal_map: Some(3),
+                gloss_map: Some(4),
+                specular: Vec3::splat(0.6),
+                shininess: 30.0,
+                ..Material::textured(2)
+            },
+            // A neon sign: dark glass, emission from an emission map.
+            Material {
+                name: "sign".into(),
+                emission: Vec3::new(1.0, 0.35, 0.8),
+                emission_map: Some(5),
+                ..Material::coloured(Vec4::new(0.05, 0.05, 0.06, 1.0))
             },
         ],
         objects: vec![
@@ -44,6 +71,25 @@ pub fn default_scene() -> Scene {
                     Vec3::splat(0.6),
                     Quat::from_rotation_y(-0.4),
                     Vec3::new(1.5, 0.48, 1.2),
+                ),
+            },
+            // The plane faces +Y; stand it up facing +Z behind the cubes.
+            Object {
+                mesh: 2,
+                material: 3,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::new(7.0, 1.0, 2.4),
+                    Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+                    Vec3::new(-0.8, 1.2, -2.6),
+                ),
+            },
+            Object {
+                mesh: 2,
+                material: 4,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::new(1.8, 1.0, 0.5),
+                    Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+                    Vec3::new(1.4, 1.75, -2.55),
                 ),
             },
         ],
@@ -100,4 +146,72 @@ pub fn default_scene() -> Scene {
         ],
         background: [0.1, 0.12, 0.16, 1.0],
     }
+}
+
+/// Bricks 128×64 texels, 8 courses of 4 (offset every other course), in mortar.
+fn brick_layout(x: u32, y: u32) -> (bool, u32) {
+    let course = y / 8;
+    let shift = if course % 2 == 0 { 0 } else { 16 };
+    let brick = (x + shift) / 32;
+    let mortar = y % 8 == 0 || (x + shift) % 32 == 0;
+    (mortar, brick * 7 + course * 13)
+}
+
+fn wall_colour() -> Texture {
+    let image = image::RgbaImage::from_fn(128, 64, |x, y| {
+        let (mortar, id) = brick_layout(x, y);
+        if mortar {
+            image::Rgba([170, 165, 155, 255])
+        } else {
+            let shade = (id * 37 % 40) as u8;
+            image::Rgba([150 + shade, 60 + shade / 2, 45, 255])
+        }
+    });
+    Texture::rgba8("brick colour", image, TextureEncoding::Linear)
+}
+
+/// The bricks' normal map, built from their height map (mortar recessed) when the scene loads.
+fn wall_normals() -> Texture {
+    let heights = image::RgbaImage::from_fn(128, 64, |x, y| {
+        let (mortar, _) = brick_layout(x, y);
+        let v = if mortar {
+            40
+        } else {
+            200 + ((x * 7 + y * 13) % 9) as u8 * 3
+        };
+        image::Rgba([v, v, v, 255])
+    });
+    let params = NormalMapParams {
+        strength: 1.5,
+        ..NormalMapParams::default()
+    };
+    Texture::rgba8(
+        "brick normals",
+        build_normal_map(&heights, &params),
+        TextureEncoding::Linear,
+    )
+}
+
+/// A wet patch: glossy in a soft disc, dull elsewhere.
+fn wall_gloss() -> Texture {
+    let image = image::RgbaImage::from_fn(64, 32, |x, y| {
+        let d = ((x as f32 - 40.0) / 14.0).hypot((y as f32 - 20.0) / 8.0);
+        let g = (255.0 * (1.0 - d).clamp(0.0, 1.0)).max(20.0) as u8;
+        image::Rgba([g, g, g, 255])
+    });
+    Texture::rgba8("wet patch", image, TextureEncoding::Linear)
+}
+
+/// Neon strokes: a frame and three bars, glowing.
+fn sign_glow() -> Texture {
+    let image = image::RgbaImage::from_fn(96, 28, |x, y| {
+        let frame = x < 3 || x > 92 || y < 3 || y > 24;
+        let bars = (10..20).contains(&y)
+            && [(14, 30), (40, 56), (66, 82)]
+                .iter()
+                .any(|&(a, b)| (a..b).contains(&x));
+        let v = if frame || bars { 255 } else { 10 };
+        image::Rgba([v, v, v, 255])
+    });
+    Texture::rgba8("sign glow", image, TextureEncoding::Linear)
 }
