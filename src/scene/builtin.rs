@@ -205,7 +205,7 @@ fn wall_gloss() -> Texture {
 /// Neon strokes: a frame and three bars, glowing.
 fn sign_glow() -> Texture {
     let image = image::RgbaImage::from_fn(96, 28, |x, y| {
-        let frame = x < 3 || x > 92 || y < 3 || y > 24;
+        let frame = !(3..=92).contains(&x) || !(3..=24).contains(&y);
         let bars = (10..20).contains(&y)
             && [(14, 30), (40, 56), (66, 82)]
                 .iter()
