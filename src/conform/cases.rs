@@ -273,6 +273,15 @@ static CASES: &[Case] = &[
         run: super::lighting_cases::normal_mapped_bump,
         known_defects: &[],
     },
+    Case {
+        name: "light_types_on_a_sphere",
+        summary: "a Phong sphere lit by a directional, a point and a spot (cone) light, against the same lights on \
+                  the true sphere, ray cast per pixel",
+        tolerance_reason: "4 codes on all but 0.5% of each tile: the 96x48 tessellation sits slightly inside the \
+                           true sphere and interpolates its normals; silhouette pixels are skipped",
+        run: super::lighting_cases::sphere_lights,
+        known_defects: &[],
+    },
 ];
 
 /// Every case, in a stable order.

@@ -733,3 +733,114 @@ pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
     ));
     Ok(out)
 }
+
+pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
+    // A finely tessellated Phong sphere lit by each light type in turn, against the same
+    // lights on the true sphere (ray cast per pixel).
+    const RADIUS: f32 = 1.5;
+    let centre = Vec3::new(0.0, 1.5, 0.0);
+    let falloff = SpotFalloff::Cone {
+        inner: 0.15,
+        outer: 0.35,
+    };
+    let lights = [
+        LightKind::Directional {
+            direction: Vec3::new(0.5, 0.8, 0.4).normalize(),
+        },
+        LightKind::Point {
+            position: Vec3::new(1.8, 3.0, 2.2),
+            attenuation: Attenuation {
+                constant: 1.0,
+                linear: 0.1,
+                quadratic: 0.05,
+            },
+        },
+        LightKind::Spot {
+            position: Vec3::new(-1.0, 4.5, 3.0),
+            direction: (centre - Vec3::new(-1.0, 4.5, 3.0)).normalize(),
+            falloff,
+            attenuation: Attenuation::NONE,
+        },
+    ];
+    let material = Material {
+        specular: Vec3::splat(0.5),
+        shininess: 20.0,
+        ..Material::coloured(Vec4::new(0.8, 0.5, 0.3, 1.0))
+    };
+    let cam = camera();
+    let vp = view_proj();
+    let inverse = vp.inverse();
+    let pixel_world = 2.0 * (cam.fov_y / 2.0).tan() / TILE.1 as f32;
+    let mut tiles = Vec::new();
+    for kind in lights {
+        let light = Light {
+            name: "light".into(),
+            colour: Vec3::new(1.0, 0.95, 0.9),
+            kind,
+        };
+        let scene = Scene {
+            meshes: vec![Mesh::sphere(RADIUS, 96, 48)],
+            textures: vec![],
+            materials: vec![material.clone()],
+            objects: vec![Object {
+                mesh: 0,
+                material: 0,
+                transform: Mat4::from_translation(centre),
+            }],
+            camera: cam,
+            lights: vec![
+                Light {
+                    name: "sky".into(),
+                    colour: Vec3::splat(0.08),
+                    kind: LightKind::Ambient,
+                },
+                light,
+            ],
+            background: BACKGROUND.map(unorm8_to_f32),
+        };
+        let actual = render_tile(ctx, &scene)?;
+        let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
+        let mut certain = vec![true; (TILE.0 * TILE.1) as usize];
+        for y in 0..TILE.1 {
+            for x in 0..TILE.0 {
+                let ndc = Vec2::new(
+                    (x as f32 + 0.5) / TILE.0 as f32 * 2.0 - 1.0,
+                    (y as f32 + 0.5) / TILE.1 as f32 * 2.0 - 1.0,
+                );
+                let near = inverse.project_point3(ndc.extend(0.0));
+                let dir = (inverse.project_point3(ndc.extend(1.0)) - near).normalize();
+                let oc = near - centre;
+                let b = oc.dot(dir);
+                let closest = (oc - dir * b).length();
+                // Near the silhouette the tessellated outline and the true one differ.
+                let slack = 2.0 * pixel_world * (centre - cam.eye).length();
+                let i = (y * TILE.0 + x) as usize;
+                if (closest - RADIUS).abs() < slack {
+                    certain[i] = false;
+                    continue;
+                }
+                if closest > RADIUS {
+                    continue;
+                }
+                let t = -b - (RADIUS * RADIUS - closest * closest).sqrt();
+                let p = near + dir * t;
+                let n = (p - centre).normalize();
+                let lit = light_surface(&scene.lights, p, n, cam.eye, material.shininess, false);
+                expected.put_pixel(x, y, image::Rgba(shade(&material, lit)));
+            }
+        }
+        let _ = vp;
+        tiles.push((expected, actual, certain));
+    }
+    let mut out = side_by_side(&tiles);
+    // The facets of a 96x48 sphere leave it up to 0.05% of its radius inside the true
+    // sphere, and interpolated normals differ by up to ~0.03°: a few codes at most, more on
+    // the tight highlight.
+    out.tolerance = Tolerance {
+        max_channel_error: 4,
+        max_outliers: (TILE.0 * TILE.1 / 200) as usize,
+    };
+    out.notes
+        .push("directional, point and spot (cone) light on a Phong sphere".into());
+    Ok(out)
+}

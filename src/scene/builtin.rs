@@ -1,8 +1,8 @@
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::{
-    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture,
-    TextureEncoding, checker_texture,
+    Attenuation, Camera, CombineOp, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture,
+    TextureEncoding, TextureStage, checker_texture,
 };
 use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 
@@ -23,6 +23,8 @@ pub fn default_scene() -> Scene {
             wall_normals(),
             wall_gloss(),
             sign_glow(),
+            rug_weave(),
+            rug_light_map(),
         ],
         materials: vec![
             Material::textured(0),
@@ -49,6 +51,16 @@ pub fn default_scene() -> Scene {
                 emission_map: Some(5),
                 ..Material::coloured(Vec4::new(0.05, 0.05, 0.06, 1.0))
             },
+            // A rug whose corners a light map darkens (second UV set, modulate).
+            Material {
+                name: "rug".into(),
+                stages: vec![TextureStage {
+                    texture: 7,
+                    uv_set: 1,
+                    op: CombineOp::Modulate,
+                }],
+                ..Material::textured(6)
+            },
         ],
         objects: vec![
             Object {
@@ -71,6 +83,15 @@ pub fn default_scene() -> Scene {
                     Vec3::splat(0.6),
                     Quat::from_rotation_y(-0.4),
                     Vec3::new(1.5, 0.48, 1.2),
+                ),
+            },
+            Object {
+                mesh: 2,
+                material: 5,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::new(5.0, 1.0, 4.0),
+                    Quat::IDENTITY,
+                    Vec3::new(-0.4, 0.01, 0.6),
                 ),
             },
             // The plane faces +Y; stand it up facing +Z behind the cubes.
@@ -214,4 +235,31 @@ fn sign_glow() -> Texture {
         image::Rgba([v, v, v, 255])
     });
     Texture::rgba8("sign glow", image, TextureEncoding::Linear)
+}
+
+/// A woven rug: two tones in a fine diagonal weave.
+fn rug_weave() -> Texture {
+    let image = image::RgbaImage::from_fn(64, 64, |x, y| {
+        let warp = ((x + y) / 2) % 4 < 2;
+        if warp {
+            image::Rgba([150, 40, 50, 255])
+        } else {
+            image::Rgba([200, 150, 70, 255])
+        }
+    });
+    Texture::rgba8("rug weave", image, TextureEncoding::Linear)
+}
+
+/// Light reaching the rug: full in the middle, falling off into its corners.
+fn rug_light_map() -> Texture {
+    let image = image::RgbaImage::from_fn(32, 32, |x, y| {
+        let (u, v) = (
+            (x as f32 + 0.5) / 32.0 * 2.0 - 1.0,
+            (y as f32 + 0.5) / 32.0 * 2.0 - 1.0,
+        );
+        let corner = (u.abs() * v.abs()).powf(1.5);
+        let l = (255.0 * (1.0 - 0.8 * corner)) as u8;
+        image::Rgba([l, l, l, 255])
+    });
+    Texture::rgba8("rug light map", image, TextureEncoding::Linear)
 }

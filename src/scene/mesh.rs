@@ -81,6 +81,38 @@ impl Mesh {
     }
 }
 
+impl Mesh {
+    /// A UV sphere of `radius` centred on the origin: `segments` around, `rings` from pole to
+    /// pole, smooth normals, u around and v from the north pole down.
+    pub fn sphere(radius: f32, segments: u32, rings: u32) -> Self {
+        let mut mesh = Self::default();
+        for ring in 0..=rings {
+            let v = ring as f32 / rings as f32;
+            let theta = v * std::f32::consts::PI;
+            for segment in 0..=segments {
+                let u = segment as f32 / segments as f32;
+                let phi = u * std::f32::consts::TAU;
+                let normal = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
+                let uv = Vec2::new(u, v);
+                mesh.vertices.push(Vertex {
+                    position: normal * radius,
+                    normal,
+                    uv,
+                    uv1: uv,
+                });
+            }
+        }
+        let row = segments + 1;
+        for ring in 0..rings {
+            for segment in 0..segments {
+                let (a, b) = (ring * row + segment, (ring + 1) * row + segment);
+                mesh.indices.extend([a, b, b + 1, a, b + 1, a + 1]);
+            }
+        }
+        mesh
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -108,6 +140,27 @@ mod tests {
                 "vertex not on its face plane"
             );
         }
+    }
+
+    #[test]
+    fn sphere_winds_outward_with_unit_normals() {
+        let sphere = Mesh::sphere(2.0, 16, 8);
+        for v in &sphere.vertices {
+            assert!((v.normal.length() - 1.0).abs() < 1e-5 && (v.position - v.normal * 2.0).length() < 1e-5);
+        }
+        // Skip the degenerate triangles at the poles.
+        let mut outward = sphere.clone();
+        outward.indices = sphere
+            .indices
+            .chunks(3)
+            .filter(|t| {
+                let [a, b, c] = [0, 1, 2].map(|i| sphere.vertices[t[i] as usize].position);
+                (b - a).cross(c - a).length() > 1e-6
+            })
+            .flatten()
+            .copied()
+            .collect();
+        assert_outward(&outward);
     }
 
     #[test]
