@@ -553,14 +553,14 @@ mod tests {
     fn a_missing_map_names_the_material_and_the_map() {
         let mut scene = default_scene();
         scene.materials[2].name = "blue".into();
-        scene.materials[2].gloss_map = Some(7);
+        scene.materials[2].gloss_map = Some(99);
         let e = validate(&scene).unwrap_err().to_string();
         assert!(
-            e.contains("material `blue`") && e.contains("gloss map") && e.contains("texture 7"),
+            e.contains("material `blue`") && e.contains("gloss map") && e.contains("texture 99"),
             "{e}"
         );
         let mut scene = default_scene();
-        scene.materials[0].emission_map = Some(9);
+        scene.materials[0].emission_map = Some(98);
         let e = validate(&scene).unwrap_err().to_string();
         assert!(e.contains("material 0") && e.contains("emission map"), "{e}");
     }
