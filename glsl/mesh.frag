@@ -54,7 +54,8 @@ void main() {
     vec2 uv1 = in_uv1;
 #endif
     vec4 albedo = draw.base_colour * texture(base_texture, uv);
-    for (int i = 0; i < draw.stages.x; ++i) {
+    int stage_count = draw.stages.x & 15;
+    for (int i = 0; i < stage_count; ++i) {
         int packed = draw.stages[i + 1];
         albedo = combine(packed & 15, albedo, stage_texel(i, (packed >> 4) == 1 ? uv1 : uv));
     }
@@ -86,7 +87,8 @@ void main() {
     }
     light_surface(in_world_position, n, draw.specular.a, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
-    float gloss = texture(gloss_map, uv).r;
-    vec3 emitted = draw.emission.rgb * texture(emission_map, uv).rgb;
+    // Maps a material lacks are not sampled at all (bits 8 and 9 of stages.x).
+    float gloss = (draw.stages.x & 256) != 0 ? texture(gloss_map, uv).r : 1.0;
+    vec3 emitted = (draw.stages.x & 512) != 0 ? draw.emission.rgb * texture(emission_map, uv).rgb : draw.emission.rgb;
     out_colour = vec4(albedo.rgb * diffuse + draw.specular.rgb * specular * gloss + emitted, albedo.a);
 }

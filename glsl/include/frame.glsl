@@ -13,7 +13,8 @@ layout(push_constant, std430) uniform Draw {
     mat4 model;
     vec4 base_colour;
     vec4 specular; // rgb: specular colour, a: exponent m
-    ivec4 stages;  // x: stage count; y, z, w: stage 0..2 as op | uv_set << 4
+    ivec4 stages;  // x: stage count | 256 with a gloss map | 512 with an emission map;
+                   // y, z, w: stage 0..2 as op | uv_set << 4
     vec4 emission; // rgb: emitted colour (times the emission map); a: 1 with a normal map
 } draw;
 

@@ -27,7 +27,8 @@ pub struct DrawPushConstants {
     pub specular: Vec3,
     /// Specular exponent m.
     pub shininess: f32,
-    /// Stage count, then each stage as `op | uv_set << 4`.
+    /// Stage count (with bit 8 set for a gloss map and bit 9 for an emission map), then each
+    /// stage as `op | uv_set << 4`.
     pub stages: [i32; 4],
     /// Emitted colour.
     pub emission: Vec3,
@@ -75,7 +76,9 @@ impl DrawPushConstants {
     /// The constants for drawing `material` with `model` (at most [`crate::scene::MAX_STAGES`]
     /// stages are packed; the renderer refuses more).
     pub fn new(model: Mat4, material: &Material) -> Self {
-        let mut stages = [material.stages.len().min(3) as i32, 0, 0, 0];
+        let flags =
+            i32::from(material.gloss_map.is_some()) << 8 | i32::from(material.emission_map.is_some()) << 9;
+        let mut stages = [material.stages.len().min(3) as i32 | flags, 0, 0, 0];
         for (slot, stage) in stages[1..].iter_mut().zip(&material.stages) {
             *slot = op_code(stage.op) | i32::from(stage.uv_set) << 4;
         }
