@@ -109,34 +109,50 @@ fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
     ]
 }
 
-/// The floor lit per pixel (Phong or Blinn-Phong), and the pixels far enough inside it.
-fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
-    let material = &scene.materials[0];
+/// The floor texture coordinate (uv and uv1 alike) at a floor point, as `floor_mesh` maps it.
+fn floor_uv(p: Vec3) -> Vec2 {
+    Vec2::new((p.x + HALF) / (2.0 * HALF), (HALF - p.z) / (2.0 * HALF))
+}
+
+/// A reference image of the floor: `colour_at(point, uv)` for pixels far enough inside it
+/// (`None` leaves a pixel unchecked), the background far enough outside, and the mask of the
+/// pixels checked.
+fn floor_image(colour_at: impl Fn(Vec3, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
     let quad = floor_quad();
-    let blinn = material.shading == ShadingModel::BlinnPhong;
     let mut image = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
     let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
     for y in 0..TILE.1 {
         for x in 0..TILE.0 {
             let i = (y * TILE.0 + x) as usize;
-            if quad.covers(TILE.0, TILE.1, x, y, 1.0) {
-                let p = floor_point(x, y);
-                let lit = light_surface(
-                    &scene.lights,
-                    p,
-                    Vec3::Y,
-                    scene.camera.eye,
-                    material.shininess,
-                    blinn,
-                );
-                image.put_pixel(x, y, image::Rgba(shade(material, lit)));
-                certain[i] = true;
-            } else {
+            if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
                 certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
+                continue;
+            }
+            let p = floor_point(x, y);
+            if let Some(colour) = colour_at(p, floor_uv(p)) {
+                image.put_pixel(x, y, image::Rgba(colour));
+                certain[i] = true;
             }
         }
     }
     (image, certain)
+}
+
+/// The floor lit per pixel (Phong or Blinn-Phong).
+fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
+    let material = &scene.materials[0];
+    let blinn = material.shading == ShadingModel::BlinnPhong;
+    floor_image(|p, _| {
+        let lit = light_surface(
+            &scene.lights,
+            p,
+            Vec3::Y,
+            scene.camera.eye,
+            material.shininess,
+            blinn,
+        );
+        Some(shade(material, lit))
+    })
 }
 
 fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
@@ -481,20 +497,7 @@ pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
         ];
         let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
         let expected_colour = combine(op, colour(base), colour(stage)).to_array().map(unorm8);
-        let quad = floor_quad();
-        let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
-        let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
-        for y in 0..TILE.1 {
-            for x in 0..TILE.0 {
-                let i = (y * TILE.0 + x) as usize;
-                if quad.covers(TILE.0, TILE.1, x, y, 1.0) {
-                    expected.put_pixel(x, y, image::Rgba(expected_colour));
-                    certain[i] = true;
-                } else {
-                    certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
-                }
-            }
-        }
+        let (expected, certain) = floor_image(|_, _| Some(expected_colour));
         tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
     }
     let mut out = side_by_side(&tiles);
@@ -581,46 +584,32 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
             vec![],
         ),
     ];
-    let quad = floor_quad();
     let mut tiles = Vec::new();
     for (what, material, lights) in setups {
         let mut scene = floor_scene(lights, material.clone());
         scene.textures = vec![grey.clone(), lightmap.clone(), gloss.clone(), emission.clone()];
         let actual = render_tile_isotropic(ctx, &scene)?;
-        let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
-        let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
-        for y in 0..TILE.1 {
-            for x in 0..TILE.0 {
-                let i = (y * TILE.0 + x) as usize;
-                if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
-                    certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
-                    continue;
+        let (expected, certain) = floor_image(|p, uv| {
+            let sample =
+                |level: &TextureLevel| Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear));
+            let lit = light_surface(
+                &scene.lights,
+                p,
+                Vec3::Y,
+                scene.camera.eye,
+                material.shininess,
+                false,
+            );
+            let c = match what {
+                "light map" => (sample(&grey_level) * sample(&lightmap_level)).truncate(),
+                "gloss map" => {
+                    material.base_colour.truncate() * lit.diffuse
+                        + material.specular * lit.specular * sample(&gloss_level).x
                 }
-                let p = floor_point(x, y);
-                // `floor_mesh` gives uv and uv1 the same 0..1 mapping.
-                let uv = Vec2::new((p.x + HALF) / (2.0 * HALF), (HALF - p.z) / (2.0 * HALF));
-                let sample =
-                    |level: &TextureLevel| Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear));
-                let lit = light_surface(
-                    &scene.lights,
-                    p,
-                    Vec3::Y,
-                    scene.camera.eye,
-                    material.shininess,
-                    false,
-                );
-                let c = match what {
-                    "light map" => (sample(&grey_level) * sample(&lightmap_level)).truncate(),
-                    "gloss map" => {
-                        material.base_colour.truncate() * lit.diffuse
-                            + material.specular * lit.specular * sample(&gloss_level).x
-                    }
-                    _ => material.emission * sample(&emission_level).truncate(),
-                };
-                expected.put_pixel(x, y, image::Rgba([unorm8(c.x), unorm8(c.y), unorm8(c.z), 255]));
-                certain[i] = true;
-            }
-        }
+                _ => material.emission * sample(&emission_level).truncate(),
+            };
+            Some([unorm8(c.x), unorm8(c.y), unorm8(c.z), 255])
+        });
         tiles.push((expected, actual, certain));
     }
     let mut out = side_by_side(&tiles);
@@ -676,53 +665,36 @@ pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
     let mut scene = floor_scene(vec![sky, sun], material.clone());
     scene.textures = vec![normal_map];
     let actual = render_tile_isotropic(ctx, &scene)?;
-    let quad = floor_quad();
-    let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
-    let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
-    for y in 0..TILE.1 {
-        for x in 0..TILE.0 {
-            let i = (y * TILE.0 + x) as usize;
-            if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
-                certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
-                continue;
-            }
-            let p = floor_point(x, y);
-            let uv = Vec2::new((p.x + HALF) / (2.0 * HALF), (HALF - p.z) / (2.0 * HALF));
-            let texel = uv * SIZE as f32 - Vec2::splat(0.5);
-            let r = (texel - centre).length();
-            // At the rim the height field has a kink the differences smear over ~2 texels.
-            if (r - radius).abs() < 2.5 {
-                continue;
-            }
-            // The chapter's differences are 2 texels wide, so the tangent-space normal is
-            // (−2S ∂h/∂x, 2S ∂h/∂row, 1) (y up the texture is minus the row direction).
-            let (hx, hy) = if r < radius {
-                let s = (radius * radius - r * r).sqrt();
-                (
-                    -amplitude * (texel.x - centre.x) / (radius * s),
-                    -amplitude * (texel.y - centre.y) / (radius * s),
-                )
-            } else {
-                (0.0, 0.0)
-            };
-            let n_t = Vec3::new(-2.0 * strength * hx, 2.0 * strength * hy, 1.0).normalize();
-            // Tangent +x, bitangent up the texture (+z on this floor), normal +y.
-            let n = Vec3::new(n_t.x, n_t.z, n_t.y);
-            let lit = light_surface(&scene.lights, p, n, scene.camera.eye, 1.0, false);
-            expected.put_pixel(
-                x,
-                y,
-                image::Rgba(shade(
-                    &material,
-                    SurfaceLight {
-                        specular: Vec3::ZERO,
-                        ..lit
-                    },
-                )),
-            );
-            certain[i] = true;
+    let (expected, certain) = floor_image(|p, uv| {
+        let texel = uv * SIZE as f32 - Vec2::splat(0.5);
+        let r = (texel - centre).length();
+        // At the rim the height field has a kink the differences smear over ~2 texels.
+        if (r - radius).abs() < 2.5 {
+            return None;
         }
-    }
+        // The chapter's differences are 2 texels wide, so the tangent-space normal is
+        // (−2S ∂h/∂x, 2S ∂h/∂row, 1) (y up the texture is minus the row direction).
+        let (hx, hy) = if r < radius {
+            let s = (radius * radius - r * r).sqrt();
+            (
+                -amplitude * (texel.x - centre.x) / (radius * s),
+                -amplitude * (texel.y - centre.y) / (radius * s),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let n_t = Vec3::new(-2.0 * strength * hx, 2.0 * strength * hy, 1.0).normalize();
+        // Tangent +x, bitangent up the texture (+z on this floor), normal +y.
+        let n = Vec3::new(n_t.x, n_t.z, n_t.y);
+        let lit = light_surface(&scene.lights, p, n, scene.camera.eye, 1.0, false);
+        Some(shade(
+            &material,
+            SurfaceLight {
+                specular: Vec3::ZERO,
+                ..lit
+            },
+        ))
+    });
     let mut out = side_by_side(&[(expected, actual, certain)]);
     out.tolerance = Tolerance {
         max_channel_error: 6,
