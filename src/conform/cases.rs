@@ -252,7 +252,7 @@ static CASES: &[Case] = &[
         name: "material_combiners",
         summary: "texture stages: modulate, decal, add and replace of a base texture and a stage texture",
         tolerance_reason: "1 code: the formulas on single-colour textures, rounded once",
-        run: super::lighting_cases::combiners,
+        run: super::material_cases::combiners,
         known_defects: &[],
     },
     Case {
@@ -260,7 +260,7 @@ static CASES: &[Case] = &[
         summary: "a light map on the second UV set (modulate), a gloss map scaling a highlight, and an emission map, \
                   against the reference",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
-        run: super::lighting_cases::maps,
+        run: super::material_cases::maps,
         known_defects: &[],
     },
     Case {
@@ -270,7 +270,7 @@ static CASES: &[Case] = &[
         tolerance_reason: "6 codes on all but 2% of the floor: the normal map is 8-bit (about 0.4% per component), \
                            central differences approximate the slope, and bilinear filtering blends normals; the \
                            rim, where the height field kinks, is skipped",
-        run: super::lighting_cases::normal_mapped_bump,
+        run: super::material_cases::normal_mapped_bump,
         known_defects: &[],
     },
     Case {

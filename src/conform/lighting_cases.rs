@@ -18,8 +18,8 @@ use crate::scene::{
 };
 
 /// One tile of the case images.
-const TILE: (u32, u32) = (96, 72);
-const BACKGROUND: [u8; 4] = [10, 12, 20, 255];
+pub(super) const TILE: (u32, u32) = (96, 72);
+pub(super) const BACKGROUND: [u8; 4] = [10, 12, 20, 255];
 const HALF: f32 = 4.0;
 /// Why the lighting cases get 2 codes.
 pub(super) const LIGHTING_TOLERANCE: &str = "2 codes: the GPU interpolates world positions and normals in f32 and \
@@ -57,7 +57,7 @@ fn floor_mesh() -> Mesh {
     }
 }
 
-fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
+pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
     Scene {
         meshes: vec![floor_mesh()],
         textures: vec![],
@@ -99,7 +99,7 @@ fn floor_point(x: u32, y: u32) -> Vec3 {
     near + (far - near) * (near.y / (near.y - far.y))
 }
 
-fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
+pub(super) fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
     let c = material.base_colour.truncate() * light.diffuse + material.specular * light.specular;
     [
         unorm8(c.x),
@@ -117,7 +117,7 @@ fn floor_uv(p: Vec3) -> Vec2 {
 /// A reference image of the floor: `colour_at(point, uv)` for pixels far enough inside it
 /// (`None` leaves a pixel unchecked), the background far enough outside, and the mask of the
 /// pixels checked.
-fn floor_image(colour_at: impl Fn(Vec3, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
+pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
     let quad = floor_quad();
     let mut image = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
     let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
@@ -162,7 +162,7 @@ fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
 }
 
 /// Tiles side by side, with their masks.
-fn side_by_side(tiles: &[(RgbaImage, RgbaImage, Vec<bool>)]) -> CaseOutput {
+pub(super) fn side_by_side(tiles: &[(RgbaImage, RgbaImage, Vec<bool>)]) -> CaseOutput {
     let width = TILE.0 * tiles.len() as u32;
     let mut expected = RgbaImage::new(width, TILE.1);
     let mut actual = RgbaImage::new(width, TILE.1);
@@ -189,7 +189,7 @@ fn side_by_side(tiles: &[(RgbaImage, RgbaImage, Vec<bool>)]) -> CaseOutput {
     }
 }
 
-fn grey() -> Material {
+pub(super) fn grey() -> Material {
     Material::coloured(Vec4::new(0.9, 0.9, 0.9, 1.0))
 }
 
@@ -450,258 +450,6 @@ pub(super) fn flat_cube(ctx: &GpuContext) -> Result<CaseOutput> {
     out.notes.push(format!(
         "{} distinct colours in the image (background and the visible faces)",
         distinct.len()
-    ));
-    Ok(out)
-}
-
-/// A `size`×`size` texture from a function of the texel.
-fn texture_from(name: &str, size: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> crate::scene::Texture {
-    let image = RgbaImage::from_fn(size, size, |x, y| image::Rgba(f(x, y)));
-    crate::scene::Texture::rgba8(name, image, crate::scene::TextureEncoding::Linear)
-}
-
-fn render_tile_isotropic(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
-    let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
-    // Isotropic, so the reference's bilinear lookups at magnification are what the GPU does.
-    let mut renderer = SceneRenderer::with_anisotropy(ctx, scene, 1.0)?;
-    Ok(renderer.render(ctx, scene, &target)?.0)
-}
-
-pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
-    use crate::reference::combine::combine;
-    use crate::scene::{CombineOp, TextureStage};
-    // Unlit floors, one per op: base colour × a base texture, then one stage. The textures
-    // are single colours, so the results are the formulas alone.
-    let base = [200u8, 120, 60, 255];
-    let stage = [90u8, 180, 240, 160];
-    let mut tiles = Vec::new();
-    for op in [
-        CombineOp::Modulate,
-        CombineOp::Decal,
-        CombineOp::Add,
-        CombineOp::Replace,
-    ] {
-        let material = Material {
-            shading: ShadingModel::Unlit,
-            stages: vec![TextureStage {
-                texture: 1,
-                uv_set: 0,
-                op,
-            }],
-            ..Material::textured(0)
-        };
-        let mut scene = floor_scene(vec![], material);
-        scene.textures = vec![
-            texture_from("base", 4, |_, _| base),
-            texture_from("stage", 4, |_, _| stage),
-        ];
-        let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
-        let expected_colour = combine(op, colour(base), colour(stage)).to_array().map(unorm8);
-        let (expected, certain) = floor_image(|_, _| Some(expected_colour));
-        tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
-    }
-    let mut out = side_by_side(&tiles);
-    out.tolerance = Tolerance {
-        max_channel_error: 1,
-        max_outliers: 0,
-    };
-    out.notes
-        .push("modulate, decal, add, replace of (200,120,60,255) with (90,180,240,160)".into());
-    Ok(out)
-}
-
-pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
-    use crate::reference::texture::{TextureLevel, sample_bilinear};
-    use crate::sampling::SamplerDesc;
-    use crate::scene::{CombineOp, TextureStage};
-    // Three floors: a light map on the second UV set (darkened corners) modulating a grey
-    // base; a gloss map (bright left, dull right) scaling a highlight; an emission map.
-    let lightmap = texture_from("light map", 4, |x, y| {
-        let corner = (x == 0 || x == 3) && (y == 0 || y == 3);
-        if corner {
-            [60, 60, 70, 255]
-        } else {
-            [255, 250, 240, 255]
-        }
-    });
-    let gloss = texture_from(
-        "gloss map",
-        4,
-        |x, _| if x < 2 { [255; 4] } else { [40, 40, 40, 255] },
-    );
-    let emission = texture_from("emission map", 4, |x, y| {
-        [(x * 80) as u8, (y * 80) as u8, 200, 255]
-    });
-    let grey = texture_from("grey", 4, |_, _| [180, 180, 180, 255]);
-    let sun = Light {
-        name: "sun".into(),
-        colour: Vec3::splat(0.6),
-        kind: LightKind::Directional {
-            direction: Vec3::new(0.0, 1.0, -0.9).normalize(),
-        },
-    };
-    let sky = Light {
-        name: "sky".into(),
-        colour: Vec3::splat(0.3),
-        kind: LightKind::Ambient,
-    };
-    let bilinear = SamplerDesc::BILINEAR;
-    let level = |t: &crate::scene::Texture| TextureLevel::from_rgba8(&t.pixels.to_rgba8());
-    let (lightmap_level, gloss_level, emission_level, grey_level) =
-        (level(&lightmap), level(&gloss), level(&emission), level(&grey));
-
-    let setups: [(&str, Material, Vec<Light>); 3] = [
-        (
-            "light map",
-            Material {
-                shading: ShadingModel::Unlit,
-                stages: vec![TextureStage {
-                    texture: 1,
-                    uv_set: 1,
-                    op: CombineOp::Modulate,
-                }],
-                ..Material::textured(0)
-            },
-            vec![],
-        ),
-        (
-            "gloss map",
-            Material {
-                specular: Vec3::splat(0.9),
-                shininess: 30.0,
-                gloss_map: Some(2),
-                ..Material::coloured(Vec4::new(0.3, 0.4, 0.8, 1.0))
-            },
-            vec![sky.clone(), sun],
-        ),
-        (
-            "emission map",
-            Material {
-                emission: Vec3::new(1.0, 0.9, 0.8),
-                emission_map: Some(3),
-                ..Material::coloured(Vec4::ONE)
-            },
-            vec![],
-        ),
-    ];
-    let mut tiles = Vec::new();
-    for (what, material, lights) in setups {
-        let mut scene = floor_scene(lights, material.clone());
-        scene.textures = vec![grey.clone(), lightmap.clone(), gloss.clone(), emission.clone()];
-        let actual = render_tile_isotropic(ctx, &scene)?;
-        let (expected, certain) = floor_image(|p, uv| {
-            let sample =
-                |level: &TextureLevel| Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear));
-            let lit = light_surface(
-                &scene.lights,
-                p,
-                Vec3::Y,
-                scene.camera.eye,
-                material.shininess,
-                false,
-            );
-            let c = match what {
-                "light map" => (sample(&grey_level) * sample(&lightmap_level)).truncate(),
-                "gloss map" => {
-                    material.base_colour.truncate() * lit.diffuse
-                        + material.specular * lit.specular * sample(&gloss_level).x
-                }
-                _ => material.emission * sample(&emission_level).truncate(),
-            };
-            Some([unorm8(c.x), unorm8(c.y), unorm8(c.z), 255])
-        });
-        tiles.push((expected, actual, certain));
-    }
-    let mut out = side_by_side(&tiles);
-    out.notes
-        .push("light map (uv1, modulate), gloss map, emission map on a floor".into());
-    Ok(out)
-}
-
-pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
-    use crate::reference::normal_map::{NormalMapParams, build_normal_map};
-    // A hemisphere bump in a height map, made into a normal map by the chapter's builder and
-    // lit on the floor (dot3 in tangent space), against Lambert with the bump's analytic
-    // normals.
-    const SIZE: u32 = 64;
-    let (centre, radius, amplitude, strength) = (Vec2::new(32.0, 18.0), 14.0f32, 0.8f32, 2.0f32);
-    let height = |x: f32, y: f32| {
-        let r2 = (Vec2::new(x, y) - centre).length_squared();
-        if r2 < radius * radius {
-            amplitude * (radius * radius - r2).sqrt() / radius
-        } else {
-            0.0
-        }
-    };
-    let height_map = RgbaImage::from_fn(SIZE, SIZE, |x, y| {
-        let v = unorm8(height(x as f32, y as f32));
-        image::Rgba([v, v, v, 255])
-    });
-    let params = NormalMapParams {
-        strength,
-        ..NormalMapParams::default()
-    };
-    let normal_map = crate::scene::Texture::rgba8(
-        "bump normals",
-        build_normal_map(&height_map, &params),
-        crate::scene::TextureEncoding::Linear,
-    );
-    let sun = Light {
-        name: "sun".into(),
-        colour: Vec3::splat(0.85),
-        kind: LightKind::Directional {
-            direction: Vec3::new(-0.6, 0.7, 0.4).normalize(),
-        },
-    };
-    let sky = Light {
-        name: "sky".into(),
-        colour: Vec3::splat(0.1),
-        kind: LightKind::Ambient,
-    };
-    let material = Material {
-        normal_map: Some(0),
-        ..grey()
-    };
-    let mut scene = floor_scene(vec![sky, sun], material.clone());
-    scene.textures = vec![normal_map];
-    let actual = render_tile_isotropic(ctx, &scene)?;
-    let (expected, certain) = floor_image(|p, uv| {
-        let texel = uv * SIZE as f32 - Vec2::splat(0.5);
-        let r = (texel - centre).length();
-        // At the rim the height field has a kink the differences smear over ~2 texels.
-        if (r - radius).abs() < 2.5 {
-            return None;
-        }
-        // The chapter's differences are 2 texels wide, so the tangent-space normal is
-        // (−2S ∂h/∂x, 2S ∂h/∂row, 1) (y up the texture is minus the row direction).
-        let (hx, hy) = if r < radius {
-            let s = (radius * radius - r * r).sqrt();
-            (
-                -amplitude * (texel.x - centre.x) / (radius * s),
-                -amplitude * (texel.y - centre.y) / (radius * s),
-            )
-        } else {
-            (0.0, 0.0)
-        };
-        let n_t = Vec3::new(-2.0 * strength * hx, 2.0 * strength * hy, 1.0).normalize();
-        // Tangent +x, bitangent up the texture (+z on this floor), normal +y.
-        let n = Vec3::new(n_t.x, n_t.z, n_t.y);
-        let lit = light_surface(&scene.lights, p, n, scene.camera.eye, 1.0, false);
-        Some(shade(
-            &material,
-            SurfaceLight {
-                specular: Vec3::ZERO,
-                ..lit
-            },
-        ))
-    });
-    let mut out = side_by_side(&[(expected, actual, certain)]);
-    out.tolerance = Tolerance {
-        max_channel_error: 6,
-        max_outliers: (TILE.0 * TILE.1 / 50) as usize,
-    };
-    out.notes.push(format!(
-        "hemisphere of radius {radius} texels, amplitude {amplitude}, strength {strength}"
     ));
     Ok(out)
 }

@@ -7,6 +7,7 @@ mod cases;
 pub mod compare;
 mod graph_cases;
 mod lighting_cases;
+mod material_cases;
 pub mod shape_cases;
 pub mod texture_cases;
 pub mod texture_verify;
