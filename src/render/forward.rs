@@ -133,8 +133,8 @@ impl SceneRenderer {
     }
 
     /// [`new`](Self::new) with another maximum anisotropy (1: isotropic). On CPU drivers
-    /// anisotropic filtering is expensive: lavapipe's 1080p forward pass takes ~7× longer at
-    /// 16 than at 1.
+    /// anisotropic filtering is expensive: lavapipe's 1080p forward pass of the showcase takes
+    /// about three times longer at 16 than at 1.
     pub fn with_anisotropy(ctx: &GpuContext, scene: &Scene, max_anisotropy: f32) -> Result<Self> {
         validate(scene)?;
         let meshes = scene
