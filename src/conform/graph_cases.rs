@@ -105,20 +105,27 @@ fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
     };
     let mut stepwise = vec![texture.pixels.to_rgba8()];
     stepwise.extend(actual.windows(2).map(|pair| downsample(&pair[0])));
-    Ok(CaseOutput {
-        expected: mosaic(&stepwise),
-        actual: mosaic(&actual),
+    let note = format!(
+        "{}x{} {:?}: levels 1.. made by {methods:?}",
+        sizes[0].0, sizes[0].1, texture.encoding
+    );
+    Ok(chain_output(&stepwise, &actual, note))
+}
+
+/// The output of a mip-chain case: every level side by side, each within one step of its
+/// stepwise CPU filter (one rounding of the device's filter arithmetic).
+fn chain_output(stepwise: &[RgbaImage], actual: &[RgbaImage], note: String) -> CaseOutput {
+    CaseOutput {
+        expected: mosaic(stepwise),
+        actual: mosaic(actual),
         certain: None,
         bounds: None,
         tolerance: Tolerance {
             max_channel_error: 1,
             max_outliers: 0,
         },
-        notes: vec![format!(
-            "{}x{} {:?}: levels 1.. made by {methods:?}",
-            sizes[0].0, sizes[0].1, texture.encoding
-        )],
-    })
+        notes: vec![note],
+    }
 }
 
 pub(super) fn mip_chain_3d(ctx: &GpuContext) -> Result<CaseOutput> {
@@ -161,17 +168,8 @@ pub(super) fn mip_chain_3d(ctx: &GpuContext) -> Result<CaseOutput> {
             RgbaImage::from_raw(next.width, next.height * next.depth, next.texels).expect("whole level"),
         );
     }
-    Ok(CaseOutput {
-        expected: mosaic(&stepwise),
-        actual: mosaic(&actual),
-        certain: None,
-        bounds: None,
-        tolerance: Tolerance {
-            max_channel_error: 1,
-            max_outliers: 0,
-        },
-        notes: vec![format!("{w}x{h}x{d}: levels 1.. made by {methods:?}")],
-    })
+    let note = format!("{w}x{h}x{d}: levels 1.. made by {methods:?}");
+    Ok(chain_output(&stepwise, &actual, note))
 }
 
 /// Copies every level of `image` into the matching readback buffer, through graph passes.

@@ -13,6 +13,7 @@ use crate::graph::{FrameGraph, GraphCache, Handle, QueueType};
 use crate::reference::normal_map::{HeightEdges, NormalMapParams};
 use crate::sampling::{AddressMode, SamplerDesc};
 
+use super::target::add_readback_pass;
 use super::textures::upload_image;
 
 /// The normal-map compute pipeline.
@@ -108,22 +109,8 @@ impl NormalMapBuilder {
         let mut graph = FrameGraph::new(width, height);
         let heights_handle = graph.import_image("height map", &heights, sampled, None);
         let normals_handle = graph.import_image("normal map", &normals, SyncState::UNDEFINED, None);
-        let buffer = readback.buffer();
-        let out = graph.import_buffer(
-            "readback",
-            buffer,
-            SyncState::UNDEFINED,
-            Some(Access::HostRead.state()),
-        );
         let written = self.add_pass(ctx, &mut graph, heights_handle, normals_handle, params, &keep);
-        let copy = graph.add_pass("readback", QueueType::Transfer);
-        graph.read(copy, written, Access::TransferSrc);
-        graph.write(copy, out, Access::TransferDst);
-        graph.set_record(copy, move |pass| {
-            let image = pass.image(written);
-            pass.recorder().copy_image_to_buffer(image, buffer);
-            Ok(())
-        });
+        add_readback_pass(&mut graph, written, &readback);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
         drop(keep);
         Ok(readback.rgba8())

@@ -52,20 +52,26 @@ impl OffscreenTarget {
     /// Adds the pass that copies `colour` (a version of this target's colour image) into the
     /// readback buffer, which ends the frame ready for the host to read.
     pub fn add_readback_pass<'a>(&'a self, graph: &mut FrameGraph<'a>, colour: Handle) {
-        let buffer = self.readback.buffer();
-        let readback = graph.import_buffer(
-            "readback",
-            buffer,
-            SyncState::UNDEFINED,
-            Some(Access::HostRead.state()),
-        );
-        let copy = graph.add_pass("readback", QueueType::Transfer);
-        graph.read(copy, colour, Access::TransferSrc);
-        graph.write(copy, readback, Access::TransferDst);
-        graph.set_record(copy, move |pass| {
-            let image = pass.image(colour);
-            pass.recorder().copy_image_to_buffer(image, buffer);
-            Ok(())
-        });
+        add_readback_pass(graph, colour, &self.readback);
     }
+}
+
+/// Adds a transfer pass that copies `colour` (an RGBA8 image version of the readback's size)
+/// into `readback`, which ends the frame ready for the host to read.
+pub(crate) fn add_readback_pass<'a>(graph: &mut FrameGraph<'a>, colour: Handle, readback: &'a Readback) {
+    let buffer = readback.buffer();
+    let readback = graph.import_buffer(
+        "readback",
+        buffer,
+        SyncState::UNDEFINED,
+        Some(Access::HostRead.state()),
+    );
+    let copy = graph.add_pass("readback", QueueType::Transfer);
+    graph.read(copy, colour, Access::TransferSrc);
+    graph.write(copy, readback, Access::TransferDst);
+    graph.set_record(copy, move |pass| {
+        let image = pass.image(colour);
+        pass.recorder().copy_image_to_buffer(image, buffer);
+        Ok(())
+    });
 }
