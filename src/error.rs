@@ -77,6 +77,15 @@ pub enum Error {
     #[error("invalid scene: {0}")]
     InvalidScene(String),
 
+    /// A file or value given to lightshow cannot be used as it is.
+    #[error("{what}: {message}")]
+    InvalidInput {
+        /// The file or parameter.
+        what: String,
+        /// What is wrong with it, and what would fix it.
+        message: String,
+    },
+
     /// A frame graph does not compile.
     #[error("frame graph: {0}")]
     Graph(#[from] crate::graph::GraphError),

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use libtest_mimic::{Arguments, Failed, Trial};
-use lightshow::conform::{RunOptions, registry, run_case};
+use lightshow::conform::{CaseReport, RunOptions, Verdict, registry, run_case, run_case_with};
 use lightshow::gpu::{ColourLoad, ContextOptions, GpuContext, ImageState};
 use lightshow::render::OffscreenTarget;
 
@@ -22,9 +22,8 @@ fn main() {
     let args = Arguments::from_args();
     // LIGHTSHOW_ARTIFACTS=all keeps the images of passing cases too, to look at them.
     let options = RunOptions {
-        context: ContextOptions::validated(),
-        artifacts_dir: artifacts_dir(),
         always_write_artifacts: std::env::var("LIGHTSHOW_ARTIFACTS").is_ok_and(|v| v == "all"),
+        ..RunOptions::new(artifacts_dir())
     };
     let mut trials: Vec<Trial> = registry()
         .iter()
@@ -32,28 +31,7 @@ fn main() {
             let options = options.clone();
             Trial::test(format!("conform::{}", case.name), move || {
                 let report = run_case(case, &options);
-                if let Some(expected) = &report.expected_failure {
-                    log::warn!(
-                        "{}: expected failure on `{}`: {expected}",
-                        case.name,
-                        report.device
-                    );
-                }
-                match report.failure {
-                    None => {
-                        if let Some(c) = report.comparison {
-                            log::info!("{}: {c}", case.name);
-                        }
-                        for note in &report.notes {
-                            log::info!("{}: {note}", case.name);
-                        }
-                        Ok(())
-                    }
-                    Some(failure) => Err(Failed::from(format!(
-                        "{} on `{}`:\n{failure}",
-                        case.name, report.device
-                    ))),
-                }
+                verdict_of(&report)
             })
         })
         .collect();
@@ -70,7 +48,101 @@ fn main() {
         "texture_over_the_device_limit_is_an_error",
         texture_over_limit,
     ));
+    trials.push(Trial::test(
+        "known_defect_with_a_wrong_signature_fails",
+        wrong_signature_fails,
+    ));
     libtest_mimic::run(&args, trials).exit();
+}
+
+/// A case's verdict as a test result: expected failures (and known defects no longer seen)
+/// pass with a warning; an unsupported feature fails here, since the suite's own device
+/// (lavapipe) has every feature the cases use.
+fn verdict_of(report: &CaseReport) -> Result<(), Failed> {
+    let name = report.name;
+    if let Some(c) = report.comparison {
+        log::info!("{name}: {c}");
+    }
+    for check in &report.checks {
+        log::info!("{name}: {check}");
+    }
+    for note in &report.notes {
+        log::info!("{name}: {note}");
+    }
+    match &report.verdict {
+        Verdict::Pass => Ok(()),
+        Verdict::ExpectedFailure(defect) => {
+            log::warn!(
+                "{name}: expected failure on `{}` (known defect `{defect}`):\n{}",
+                report.device,
+                report.problems.join("\n")
+            );
+            Ok(())
+        }
+        Verdict::DefectNotSeen(defect) => {
+            log::warn!(
+                "{name}: passed on `{}`, where the known defect `{defect}` was expected: the driver may be \
+                 fixed; update src/conform/known-defects.toml",
+                report.device
+            );
+            Ok(())
+        }
+        Verdict::Unsupported(_) | Verdict::Fail => Err(Failed::from(format!(
+            "{name} on `{}` ({:?}):\n{}",
+            report.device,
+            report.verdict,
+            report.problems.join("\n")
+        ))),
+    }
+}
+
+/// Known defects are matched by signature: faults injected into a known-defect case's output
+/// (pixels outside the defect's region, too many pixels, a check outside its measured range)
+/// fail it, even on the driver with the defect.
+fn wrong_signature_fails() -> Result<(), Failed> {
+    let find = |name: &str| registry().iter().find(|c| c.name == name).expect("registered");
+    let options = RunOptions::new(artifacts_dir().join("injected"));
+    let noperspective = find("texture_noperspective");
+    let clean = run_case(noperspective, &options);
+    let on_defect_driver = matches!(clean.verdict, Verdict::ExpectedFailure(_));
+    log::info!("texture_noperspective as rendered: {:?}", clean.verdict);
+    // 100 pixels in the middle of the left tile (lightshow's own affine mapping), 40 codes off.
+    let off_region = run_case_with(noperspective, &options, |out| {
+        for i in 0..100 {
+            let p = out.actual.get_pixel_mut(30 + i % 10, 30 + i / 10);
+            p.0[0] = p.0[0].wrapping_add(40);
+        }
+    });
+    // The run the issue reported: thousands of pixels up to 190 codes off in the right tile.
+    let everywhere = run_case_with(noperspective, &options, |out| {
+        for p in out.actual.pixels_mut().skip(96).step_by(2) {
+            p.0[1] = p.0[1].wrapping_add(190);
+        }
+    });
+    let anisotropy = find("texture_anisotropy_round_footprint");
+    let far_off = run_case_with(anisotropy, &options, |out| {
+        for check in &mut out.checks {
+            check.value = 60.0;
+        }
+    });
+    let verdicts = [
+        ("pixels outside the region", &off_region),
+        ("thousands of pixels", &everywhere),
+        ("a check outside its measured range", &far_off),
+    ];
+    for (what, report) in verdicts {
+        if report.verdict != Verdict::Fail {
+            return Err(format!(
+                "{what}: {:?}, expected Fail: {:#?}",
+                report.verdict, report.problems
+            )
+            .into());
+        }
+        if on_defect_driver && !report.problems.iter().any(|p| p.contains("does not explain")) {
+            return Err(format!("{what}: the failure does not say the defect fails to explain it").into());
+        }
+    }
+    Ok(())
 }
 
 /// Proves the canary works: copying from an image still in COLOR_ATTACHMENT_OPTIMAL (the

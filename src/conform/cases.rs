@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::compare::Tolerance;
-use super::{Case, CaseOutput};
+use super::{Case, CaseOutput, Measured};
 use crate::error::Result;
 use crate::gpu::{Access, ClearValue, GpuContext};
 use crate::graph::{FrameGraph, GraphCache, QueueType};
@@ -17,23 +17,23 @@ static CASES: &[Case] = &[
         name: "clear_colour",
         summary: "a cleared RGBA8 target reads back as the clear colour, converted to UNORM",
         tolerance_reason: "exact: clear values k/255 convert to code k on any conforming device",
+        measured: Measured::EXACT,
         run: clear_colour,
-        known_defects: &[],
     },
     Case {
         name: "flat_triangles",
         summary: "flat triangles (large, thin, off-screen-crossing, sharing an edge) against the reference rasterizer",
         tolerance_reason: "exact on pixels whose centre is over one sub-pixel step from every edge; \
                            those within a step may go either way with vertex snapping and are skipped",
+        measured: Measured::EXACT,
         run: flat_triangles,
-        known_defects: &[],
     },
     Case {
         name: "depth_test",
         summary: "overlapping and interpenetrating triangles drawn in mixed order keep the nearest fragment (LESS)",
         tolerance_reason: "exact on certain pixels; pixels near edges or where depths tie within 1e-4 are skipped",
+        measured: Measured::EXACT,
         run: depth_test,
-        known_defects: &[],
     },
     Case {
         name: "default_scene",
@@ -41,16 +41,16 @@ static CASES: &[Case] = &[
         tolerance_reason: "up to 16 codes on up to 1% of pixels: the golden was made on lavapipe; other drivers \
                            may differ in LOD selection (mipmapPrecisionBits is only 4), in anisotropic \
                            footprints and by a pixel at silhouettes",
+        measured: Measured::EXACT,
         run: default_scene_golden,
-        known_defects: &[],
     },
     Case {
         name: "post_grayscale",
         summary: "a multi-pass frame graph (scene -> grayscale post pass sampling it -> readback) matches the CPU \
                   grayscale of the scene rendered alone",
         tolerance_reason: "1 code: the GPU evaluates the luma dot product in float with its own rounding order",
+        measured: Measured::codes(1),
         run: super::graph_cases::post_grayscale,
-        known_defects: &[],
     },
     Case {
         name: "mip_chain_blit",
@@ -60,16 +60,16 @@ static CASES: &[Case] = &[
                            the rounding (lavapipe rounds up where the box filter rounds half up); each level is \
                            checked against the box filter of the device's previous level, so errors cannot \
                            accumulate down the chain",
+        measured: Measured::codes(1),
         run: super::graph_cases::mip_chain_blit,
-        known_defects: &[],
     },
     Case {
         name: "mip_chain_npot",
         summary: "a 37x23 mip chain: odd levels by the compute downsample (every covered texel, partial ones \
                   weighted), even ones by blits, each level checked against the CPU box filter of the level above",
         tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
+        measured: Measured::codes(1),
         run: super::graph_cases::mip_chain_npot,
-        known_defects: &[],
     },
     Case {
         name: "mip_chain_srgb_npot",
@@ -77,16 +77,16 @@ static CASES: &[Case] = &[
                   decoded and encodes before storing through a UNORM view)",
         tolerance_reason: "1 code per level: the GPU's sRGB conversions are exact to within 0.6 codes (Vulkan's \
                            precision rules), plus the final rounding",
+        measured: Measured::codes(1),
         run: super::graph_cases::mip_chain_srgb_npot,
-        known_defects: &[],
     },
     Case {
         name: "mip_chain_3d",
         summary: "a 12x8x6 3D mip chain: even levels blitted, odd ones by the 3D compute downsample, each level \
                   checked against the CPU 3D box filter of the level above",
         tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
+        measured: Measured::codes(1),
         run: super::graph_cases::mip_chain_3d,
-        known_defects: &[],
     },
     Case {
         name: "mip_chain_wide",
@@ -94,68 +94,68 @@ static CASES: &[Case] = &[
                   by value in their own precision against the CPU box filter of the level above",
         tolerance_reason: "2 LSB for 16-bit (filter rounding), 1e-5 relative for float (blit arithmetic); the \
                            8-bit previews get 1 code",
+        measured: Measured::EXACT,
         run: super::graph_cases::mip_chain_wide,
-        known_defects: &[],
     },
     Case {
         name: "aliased_transients",
         summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",
+        measured: Measured::EXACT,
         run: super::graph_cases::aliased_transients,
-        known_defects: &[],
     },
     Case {
         name: "texture_filter_nearest",
         summary: "nearest filtering, no mips, on a plane tilted to the horizon under repeat, mirrored repeat, \
                   clamp to edge and clamp to border (white)",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::texture_cases::filter_nearest,
-        known_defects: &[],
     },
     Case {
         name: "texture_filter_bilinear",
         summary: "bilinear filtering, no mips, under each address mode on the tilted plane",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::texture_cases::filter_bilinear,
-        known_defects: &[],
     },
     Case {
         name: "texture_filter_bilinear_nearest_mip",
         summary: "bilinear filtering with the nearest mip level, under each address mode on the tilted plane",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::texture_cases::filter_bilinear_nearest_mip,
-        known_defects: &[],
     },
     Case {
         name: "texture_filter_trilinear",
         summary: "trilinear filtering under each address mode on the tilted plane",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::texture_cases::filter_trilinear,
-        known_defects: &[],
     },
     Case {
         name: "texture_mip_selection",
         summary: "levels of distinct flat colours: the selected level follows the reference band, with LOD bias, \
                   a min LOD clamp and linear mip blending",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::texture_cases::mip_selection,
-        known_defects: &[],
     },
     Case {
         name: "texture_affine_vs_perspective",
         summary: "the tilted quad with perspective-correct and with affine mapping (uv*w trick, no noperspective), \
                   each within its own reference bounds, and clearly different from each other",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::texture_cases::affine_vs_perspective,
-        known_defects: &[],
     },
     Case {
         name: "texture_noperspective",
         summary: "the driver's own GLSL `noperspective` interpolation against the affine reference, on a quad \
                   with a vertex left of and below the viewport (lightshow's affine mode does not use it)",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::texture_cases::noperspective,
-        known_defects: &[super::texture_cases::LAVAPIPE_NOPERSPECTIVE],
     },
     Case {
         name: "texture_anisotropy_round_footprint",
@@ -163,44 +163,44 @@ static CASES: &[Case] = &[
                   (a facing quad), as VK-GL-CTS expects",
         tolerance_reason: "a mean difference under 2 codes, and 8 codes on all but 1% of the quad: a round \
                            footprint leaves an anisotropic filter free only in how it places its samples",
+        measured: Measured::EXACT,
         run: super::texture_cases::anisotropy_round_footprint,
-        known_defects: &[super::texture_cases::LAVAPIPE_ANISOTROPY],
     },
     Case {
         name: "texture_anisotropy_grazing",
         summary: "anisotropic filtering (16) differs from isotropic trilinear at grazing angles on the tilted plane",
         tolerance_reason: "a check, not a comparison: at least 5% of the far plane must differ by more than \
                            8 codes (skipped, and said so, on devices without samplerAnisotropy)",
+        measured: Measured::EXACT,
         run: super::texture_cases::anisotropy_grazing,
-        known_defects: &[],
     },
     Case {
         name: "texture_ramp_1d",
         summary: "a 1D ramp (bright to black) read along one coordinate, bilinear, clamped past both ends",
         tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::shape_cases::ramp_1d,
-        known_defects: &[],
     },
     Case {
         name: "texture_volume_3d",
         summary: "an oblique slice through a 16³ 3D texture, linearly filtered in three dimensions",
         tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::shape_cases::volume_3d,
-        known_defects: &[],
     },
     Case {
         name: "texture_cube_faces",
         summary: "cube-map face selection and orientation: six labelled faces looked up along ±x, ±y, ±z",
         tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::shape_cases::cube_faces,
-        known_defects: &[],
     },
     Case {
         name: "texture_array_layers",
         summary: "2D-array layer selection: tile i reads layer coordinate i + 0.3, which rounds to layer i",
         tolerance_reason: super::shape_cases::SHAPE_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::shape_cases::array_layers,
-        known_defects: &[],
     },
     Case {
         name: "material_texture_mapping",
@@ -209,59 +209,59 @@ static CASES: &[Case] = &[
         tolerance_reason: "3 codes beyond the lookup bounds: the 2 of the other lookups, plus 1 because the \
                            scene's mip levels are GPU blits that may differ by a code from the CPU chain the \
                            bounds are built from",
+        measured: Measured::codes(2),
         run: super::texture_cases::material_mapping,
-        known_defects: &[],
     },
     Case {
         name: "normal_map_gpu",
         summary: "a normal map built from a height field by the frame-graph compute pass matches the CPU builder \
                   (wrap and clamp edges, two strengths, y inverted)",
         tolerance_reason: "1 code per channel, as the issue asks: float evaluation order and the final rounding",
+        measured: Measured::EXACT,
         run: super::shape_cases::normal_map_gpu,
-        known_defects: &[],
     },
     Case {
         name: "light_point_attenuation",
         summary: "a coloured point light over a floor with three attenuations 1/(a + b d + c d^2), per pixel against the reference",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::lighting_cases::point_attenuation,
-        known_defects: &[],
     },
     Case {
         name: "light_spot_falloff",
         summary: "spot lights with the chapter's exponent p = 1, 10, 100 and glTF's inner/outer cone; black outside the cone",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::lighting_cases::spot_falloff,
-        known_defects: &[],
     },
     Case {
         name: "shading_phong_vs_gouraud",
         summary: "a highlight inside one large triangle: present with Phong and Blinn-Phong, absent with Gouraud, each matching its reference",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::lighting_cases::phong_against_gouraud,
-        known_defects: &[],
     },
     Case {
         name: "shading_flat",
         summary: "a flat-shaded cube: each face one Lambert colour from its face normal, against the reference rasterizer",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::EXACT,
         run: super::lighting_cases::flat_cube,
-        known_defects: &[],
     },
     Case {
         name: "material_combiners",
         summary: "texture stages: modulate, decal, add and replace of a base texture and a stage texture",
         tolerance_reason: "1 code: the formulas on single-colour textures, rounded once",
+        measured: Measured::EXACT,
         run: super::material_cases::combiners,
-        known_defects: &[],
     },
     Case {
         name: "material_maps",
         summary: "a light map on the second UV set (modulate), a gloss map scaling a highlight, and an emission map, \
                   against the reference",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::codes(1),
         run: super::material_cases::maps,
-        known_defects: &[],
     },
     Case {
         name: "normal_mapped_bump",
@@ -270,8 +270,8 @@ static CASES: &[Case] = &[
         tolerance_reason: "6 codes on all but 2% of the floor: the normal map is 8-bit (about 0.4% per component), \
                            central differences approximate the slope, and bilinear filtering blends normals; the \
                            rim, where the height field kinks, is skipped",
+        measured: Measured::codes(3),
         run: super::material_cases::normal_mapped_bump,
-        known_defects: &[],
     },
     Case {
         name: "light_types_on_a_sphere",
@@ -279,8 +279,8 @@ static CASES: &[Case] = &[
                   the true sphere, ray cast per pixel",
         tolerance_reason: "4 codes on all but 0.5% of each tile: the 96x48 tessellation sits slightly inside the \
                            true sphere and interpolates its normals; silhouette pixels are skipped",
+        measured: Measured::codes(1),
         run: super::lighting_cases::sphere_lights,
-        known_defects: &[],
     },
 ];
 
@@ -307,6 +307,7 @@ fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
         certain: None,
         bounds: None,
         tolerance: Tolerance::EXACT,
+        checks: Vec::new(),
         notes: Vec::new(),
     })
 }
@@ -330,6 +331,7 @@ fn compare_flat(ctx: &GpuContext, triangles: &[FlatTriangle], depth_test: bool) 
         certain: Some(reference.certain),
         bounds: None,
         tolerance: Tolerance::EXACT,
+        checks: Vec::new(),
         notes: Vec::new(),
     })
 }
@@ -435,6 +437,7 @@ fn default_scene_golden(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 16,
             max_outliers: outliers,
         },
+        checks: Vec::new(),
         notes: Vec::new(),
     })
 }

@@ -128,6 +128,60 @@ pub fn compare_within(
     result
 }
 
+/// A compared pixel over the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Outlier {
+    /// Column.
+    pub x: u32,
+    /// Row.
+    pub y: u32,
+    /// How many codes the worst channel lies outside the allowed range.
+    pub error: u8,
+}
+
+/// Every compared pixel of `actual` over `tolerance` against the bounds `lo..=hi`, in row
+/// order (what [`compare_within`] counts as outliers).
+pub fn outliers_within(
+    lo: &RgbaImage,
+    hi: &RgbaImage,
+    actual: &RgbaImage,
+    certain: Option<&[bool]>,
+    tolerance: Tolerance,
+) -> Vec<Outlier> {
+    let width = actual.width();
+    lo.pixels()
+        .zip(hi.pixels())
+        .zip(actual.pixels())
+        .enumerate()
+        .filter(|(i, _)| certain.is_none_or(|c| c[*i]))
+        .filter_map(|(i, ((l, h), a))| {
+            let error = (0..4).map(|c| outside(l[c], h[c], a[c])).max().unwrap_or(0);
+            (error > tolerance.max_channel_error).then_some(Outlier {
+                x: i as u32 % width,
+                y: i as u32 / width,
+                error,
+            })
+        })
+        .collect()
+}
+
+/// Where and how large the outliers are, in a line: their count, bounding box and largest
+/// error.
+pub fn describe_outliers(outliers: &[Outlier]) -> String {
+    let Some(first) = outliers.first() else {
+        return "no pixels over tolerance".into();
+    };
+    let (mut x0, mut x1, mut y0, mut y1, mut worst) = (first.x, first.x, first.y, first.y, 0);
+    for o in outliers {
+        (x0, x1, y0, y1) = (x0.min(o.x), x1.max(o.x), y0.min(o.y), y1.max(o.y));
+        worst = worst.max(o.error);
+    }
+    format!(
+        "{} pixel(s) over tolerance in x {x0}..={x1}, y {y0}..={y1}, up to {worst} codes outside the allowed range",
+        outliers.len()
+    )
+}
+
 /// A difference image: black where equal, the absolute difference scaled ×4 elsewhere,
 /// pure red where a pixel is over tolerance, dark blue where the pixel was not compared.
 pub fn difference_image(
@@ -254,5 +308,26 @@ mod tests {
         assert_eq!((c.compared, c.uncertain, c.outliers), (15, 1, 0));
         let diff = difference_image(&solid(0), &actual, Some(&certain), Tolerance::EXACT);
         assert_eq!(diff.get_pixel(3, 3).0, [0, 0, 96, 255]);
+    }
+
+    #[test]
+    fn outliers_are_listed_where_they_are() {
+        let mut actual = solid(100);
+        actual.put_pixel(2, 1, image::Rgba([90, 100, 100, 255]));
+        actual.put_pixel(3, 3, image::Rgba([101, 100, 100, 255]));
+        let tol = Tolerance {
+            max_channel_error: 1,
+            max_outliers: 0,
+        };
+        let found = outliers_within(&solid(100), &solid(100), &actual, None, tol);
+        assert_eq!(
+            found,
+            vec![Outlier {
+                x: 2,
+                y: 1,
+                error: 10
+            }]
+        );
+        assert_eq!(compare(&solid(100), &actual, None, tol).outliers, found.len());
     }
 }

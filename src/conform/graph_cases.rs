@@ -41,6 +41,7 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 1,
             max_outliers: 0,
         },
+        checks: Vec::new(),
         notes: vec![format!("{} barriers in the frame", report.barriers)],
     })
 }
@@ -124,6 +125,7 @@ fn chain_output(stepwise: &[RgbaImage], actual: &[RgbaImage], note: String) -> C
             max_channel_error: 1,
             max_outliers: 0,
         },
+        checks: Vec::new(),
         notes: vec![note],
     }
 }
@@ -342,6 +344,7 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 1,
             max_outliers: 0,
         },
+        checks: Vec::new(),
         notes,
     })
 }
@@ -381,6 +384,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
         certain: None,
         bounds: None,
         tolerance: Tolerance::EXACT,
+        checks: Vec::new(),
         notes: vec![format!(
             "transient memory: {} bytes without aliasing, {} with, {saved} saved",
             aliased.transient_bytes_requested, aliased.transient_bytes_allocated

@@ -185,6 +185,7 @@ pub(super) fn side_by_side(tiles: &[(RgbaImage, RgbaImage, Vec<bool>)]) -> CaseO
             max_channel_error: 2,
             max_outliers: 0,
         },
+        checks: Vec::new(),
         notes: Vec::new(),
     }
 }

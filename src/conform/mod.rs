@@ -5,6 +5,7 @@
 
 mod cases;
 pub mod compare;
+pub mod defects;
 mod graph_cases;
 mod lighting_cases;
 mod material_cases;
@@ -18,12 +19,17 @@ use std::time::{Duration, Instant};
 use image::RgbaImage;
 
 pub use cases::registry;
-use compare::{Artifacts, Comparison, Tolerance, compare_within, difference_within, write_artifacts};
+use compare::{
+    Artifacts, Comparison, Outlier, Tolerance, compare_within, difference_within, outliers_within,
+    write_artifacts,
+};
+use defects::{Failure, KnownDefect};
 
-use crate::error::Result;
-use crate::gpu::{ContextOptions, GpuContext};
+use crate::error::{Error, Result};
+use crate::gpu::{ContextOptions, DeviceInfo, GpuContext};
 
-/// What a case produced: the two images and how they may differ.
+/// What a case produced: the two images, how they may differ, and any checks beyond the
+/// image comparison.
 pub struct CaseOutput {
     /// The reference image.
     pub expected: RgbaImage,
@@ -36,8 +42,116 @@ pub struct CaseOutput {
     pub bounds: Option<(RgbaImage, RgbaImage)>,
     /// The tolerance, justified by [`Case::tolerance_reason`].
     pub tolerance: Tolerance,
+    /// Measured values with the range the case allows them; each must hold.
+    pub checks: Vec<Check>,
     /// Measurements worth reporting (e.g. memory saved), shown with the verdict.
     pub notes: Vec<String>,
+}
+
+impl CaseOutput {
+    /// An output compared pixel for pixel (every pixel certain) with no checks or notes.
+    pub fn images(expected: RgbaImage, actual: RgbaImage, tolerance: Tolerance) -> Self {
+        Self {
+            expected,
+            actual,
+            certain: None,
+            bounds: None,
+            tolerance,
+            checks: Vec::new(),
+            notes: Vec::new(),
+        }
+    }
+}
+
+/// A measured value and the range a case allows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// What is measured, e.g. `facing_quad_mean_difference`.
+    pub name: &'static str,
+    /// The value measured.
+    pub value: f64,
+    /// The smallest value allowed.
+    pub min: f64,
+    /// The largest value allowed.
+    pub max: f64,
+}
+
+impl Check {
+    /// A value that must be at most `max`.
+    pub fn at_most(name: &'static str, value: f64, max: f64) -> Self {
+        Self {
+            name,
+            value,
+            min: f64::NEG_INFINITY,
+            max,
+        }
+    }
+
+    /// A value that must be at least `min`.
+    pub fn at_least(name: &'static str, value: f64, min: f64) -> Self {
+        Self {
+            name,
+            value,
+            min,
+            max: f64::INFINITY,
+        }
+    }
+
+    /// A value that must equal `expected` (counts, flags as 0/1).
+    pub fn equals(name: &'static str, value: f64, expected: f64) -> Self {
+        Self {
+            name,
+            value,
+            min: expected,
+            max: expected,
+        }
+    }
+
+    /// Whether the value is in range.
+    pub fn passed(&self) -> bool {
+        (self.min..=self.max).contains(&self.value)
+    }
+}
+
+impl std::fmt::Display for Check {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let range = match (self.min.is_finite(), self.max.is_finite()) {
+            (true, true) if self.min == self.max => format!("= {}", self.min),
+            (true, true) => format!("in {}..={}", self.min, self.max),
+            (false, true) => format!("<= {}", self.max),
+            (true, false) => format!(">= {}", self.min),
+            (false, false) => "any".into(),
+        };
+        write!(f, "{} = {:.4} (allowed {range})", self.name, self.value)
+    }
+}
+
+/// What a case measured on the reference driver (lavapipe, Mesa 22.3.x), stated beside its
+/// tolerance: on that driver a larger error fails the case, so the statement stays true and a
+/// change that moves pixels there is seen even within the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Measured {
+    /// The largest per-channel error among compared pixels (codes outside the bounds when
+    /// the case has bounds).
+    pub max_error: u8,
+    /// Compared pixels over the tolerance.
+    pub outliers: usize,
+}
+
+impl Measured {
+    /// No error at all.
+    pub const EXACT: Self = Self {
+        max_error: 0,
+        outliers: 0,
+    };
+
+    /// At most `max_error` codes, no outliers.
+    pub const fn codes(max_error: u8) -> Self {
+        Self {
+            max_error,
+            outliers: 0,
+        }
+    }
 }
 
 /// One conformance case.
@@ -48,21 +162,22 @@ pub struct Case {
     pub summary: &'static str,
     /// Why its tolerance is what it is.
     pub tolerance_reason: &'static str,
+    /// What it measured on the reference driver.
+    pub measured: Measured,
     /// Renders and builds the expected image.
     pub run: fn(&GpuContext) -> Result<CaseOutput>,
-    /// Driver bugs this case is known to hit: a failure there is reported as expected.
-    pub known_defects: &'static [KnownDefect],
 }
 
-/// A driver bug, matched by device name and driver description.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct KnownDefect {
-    /// Substring of the device name, e.g. `llvmpipe`.
-    pub device: &'static str,
-    /// Substring of the driver description, e.g. `Mesa 22.3.6`.
-    pub driver: &'static str,
-    /// What goes wrong.
-    pub what: &'static str,
+/// The driver [`Measured`] figures come from: `driverID` and versions.
+pub const REFERENCE_DRIVER: (&str, &str) = ("MESA_LLVMPIPE", ">=22.3.0, <22.4.0");
+
+/// Whether `device` runs the driver the measured figures come from.
+pub fn is_reference_driver(device: &DeviceInfo) -> bool {
+    device.driver_id == REFERENCE_DRIVER.0
+        && device
+            .driver_version()
+            .zip(semver::VersionReq::parse(REFERENCE_DRIVER.1).ok())
+            .is_some_and(|(v, req)| req.matches(&v))
 }
 
 /// How to run cases.
@@ -74,6 +189,37 @@ pub struct RunOptions {
     pub artifacts_dir: PathBuf,
     /// Write the PNGs for passing cases too (to look at what was compared).
     pub always_write_artifacts: bool,
+    /// The known driver defects to match failures against.
+    pub known_defects: Vec<KnownDefect>,
+}
+
+impl RunOptions {
+    /// Validation required, the built-in defect list, artifacts under `artifacts_dir` on
+    /// failure only.
+    pub fn new(artifacts_dir: PathBuf) -> Self {
+        Self {
+            context: ContextOptions::validated(),
+            artifacts_dir,
+            always_write_artifacts: false,
+            known_defects: defects::built_in().to_vec(),
+        }
+    }
+}
+
+/// How a case ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// Within tolerance, every check held, no validation message.
+    Pass,
+    /// Anything else that no known defect explains.
+    Fail,
+    /// Failed exactly as a known defect of this driver does (the defect's id).
+    ExpectedFailure(String),
+    /// Passed where a known defect of this driver was expected (the defect's id): the
+    /// driver may have been fixed, and the defect list wants updating.
+    DefectNotSeen(String),
+    /// The device lacks an optional feature the case needs (named).
+    Unsupported(String),
 }
 
 /// A case's outcome.
@@ -83,117 +229,176 @@ pub struct CaseReport {
     pub name: &'static str,
     /// The device it ran on (empty if none could be created).
     pub device: String,
-    /// `None` when passed; otherwise every reason it failed.
-    pub failure: Option<String>,
+    /// The device's driver.
+    pub driver: String,
+    /// How it ended.
+    pub verdict: Verdict,
+    /// Every reason it did not pass (also for expected failures); empty when it passed.
+    pub problems: Vec<String>,
     /// The image comparison, when the case got that far.
     pub comparison: Option<Comparison>,
-    /// Images written for a failed comparison.
+    /// The pixels over tolerance.
+    pub outliers: Vec<Outlier>,
+    /// The case's checks.
+    pub checks: Vec<Check>,
+    /// Images written (on failure, or always when asked).
     pub artifacts: Option<Artifacts>,
     /// Validation warnings and errors, including those at teardown.
     pub validation_messages: Vec<String>,
     /// The case's own measurements.
     pub notes: Vec<String>,
-    /// Set when the case failed in a way a known driver defect explains; `failure` is then
-    /// `None` and this holds the defect and the failure.
-    pub expected_failure: Option<String>,
     /// Wall time, context creation and teardown included.
     pub duration: Duration,
 }
 
 impl CaseReport {
-    /// Whether the case passed.
-    pub fn passed(&self) -> bool {
-        self.failure.is_none()
+    /// Whether the verdict is a failure no known defect explains.
+    pub fn failed(&self) -> bool {
+        self.verdict == Verdict::Fail
     }
 }
 
 /// Runs one case on a fresh context, so teardown (object-tracking) messages are attributed to
 /// it too.
 pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
+    run_case_with(case, options, |_| {})
+}
+
+/// [`run_case`], with `alter` applied to the case's output before it is judged: for tests
+/// that show a wrong result is caught (an injected fault), never for real runs.
+pub fn run_case_with(case: &Case, options: &RunOptions, alter: impl FnOnce(&mut CaseOutput)) -> CaseReport {
     let started = Instant::now();
     let mut report = CaseReport {
         name: case.name,
         device: String::new(),
-        failure: None,
+        driver: String::new(),
+        verdict: Verdict::Fail,
+        problems: Vec::new(),
         comparison: None,
+        outliers: Vec::new(),
+        checks: Vec::new(),
         artifacts: None,
         validation_messages: Vec::new(),
         notes: Vec::new(),
-        expected_failure: None,
         duration: Duration::ZERO,
     };
-    let mut failures = Vec::new();
-    let mut driver = String::new();
-    match GpuContext::new(&options.context) {
-        Err(e) => failures.push(format!("no Vulkan context: {e}")),
-        Ok(ctx) => {
-            report.device = ctx.device_info().name.clone();
-            driver = ctx.device_info().driver.clone();
-            let canary = ctx.canary();
-            if !ctx.validation_enabled() {
-                log::warn!("case {} runs without validation", case.name);
+    let ctx = match GpuContext::new(&options.context) {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            report.problems.push(format!("no Vulkan context: {e}"));
+            report.duration = started.elapsed();
+            return report;
+        }
+    };
+    let info = ctx.device_info().clone();
+    report.device = info.name.clone();
+    report.driver = info.driver.clone();
+    let canary = ctx.canary();
+    if !ctx.validation_enabled() {
+        log::warn!("case {} runs without validation", case.name);
+    }
+    let output = (case.run)(&ctx);
+    drop(ctx);
+    report.validation_messages = canary.messages();
+    // Problems no driver defect can explain.
+    let mut hard = Vec::new();
+    if canary.count() > 0 {
+        hard.push(format!(
+            "{} validation message(s):\n  {}",
+            canary.count(),
+            report.validation_messages.join("\n  ")
+        ));
+    }
+    let mut unsupported = None;
+    let mut failed_checks: Vec<(&str, f64)> = Vec::new();
+    match output {
+        Err(Error::Unsupported { device, what }) => {
+            unsupported = Some(format!("{what} (on `{device}`)"));
+        }
+        Err(e) => hard.push(format!("case error: {e}")),
+        Ok(mut out) => {
+            alter(&mut out);
+            report.notes = out.notes.clone();
+            let certain = out.certain.as_deref();
+            let (lo, hi) = out
+                .bounds
+                .as_ref()
+                .map_or((&out.expected, &out.expected), |(l, h)| (l, h));
+            let comparison = compare_within(lo, hi, &out.actual, certain, out.tolerance);
+            if !comparison.passed() {
+                report.outliers = outliers_within(lo, hi, &out.actual, certain, out.tolerance);
             }
-            let output = (case.run)(&ctx);
-            drop(ctx);
-            report.validation_messages = canary.messages();
-            if canary.count() > 0 {
-                failures.push(format!(
-                    "{} validation message(s):\n  {}",
-                    canary.count(),
-                    report.validation_messages.join("\n  ")
-                ));
+            for check in out.checks.iter().filter(|c| !c.passed()) {
+                failed_checks.push((check.name, check.value));
+                report.problems.push(format!("check failed: {check}"));
             }
-            match output {
-                Err(e) => failures.push(format!("case error: {e}")),
-                Ok(out) => {
-                    report.notes = out.notes.clone();
-                    let certain = out.certain.as_deref();
-                    let (lo, hi) = out
-                        .bounds
-                        .as_ref()
-                        .map_or((&out.expected, &out.expected), |(l, h)| (l, h));
-                    let comparison = compare_within(lo, hi, &out.actual, certain, out.tolerance);
-                    if !comparison.passed() || options.always_write_artifacts {
-                        let dir = options.artifacts_dir.join(case.name);
-                        let difference = difference_within(lo, hi, &out.actual, certain, out.tolerance);
-                        let written = write_artifacts(&dir, &out.expected, &out.actual, &difference);
-                        match (comparison.passed(), written) {
-                            (true, Ok(artifacts)) => report.artifacts = Some(artifacts),
-                            (true, Err(e)) => log::warn!("writing artifacts of {} failed: {e}", case.name),
-                            (false, Ok(artifacts)) => {
-                                failures.push(format!("image mismatch: {comparison}; see {artifacts}"));
-                                report.artifacts = Some(artifacts);
-                            }
-                            (false, Err(e)) => failures.push(format!(
-                                "image mismatch: {comparison}; writing artifacts failed: {e}"
-                            )),
+            if !comparison.passed() || options.always_write_artifacts {
+                let dir = options.artifacts_dir.join(case.name);
+                let difference = difference_within(lo, hi, &out.actual, certain, out.tolerance);
+                match write_artifacts(&dir, &out.expected, &out.actual, &difference) {
+                    Ok(artifacts) => {
+                        if !comparison.passed() {
+                            report.problems.push(format!(
+                                "image mismatch: {comparison}; {}; see {artifacts}",
+                                compare::describe_outliers(&report.outliers)
+                            ));
                         }
+                        report.artifacts = Some(artifacts);
                     }
-                    report.comparison = Some(comparison);
+                    Err(e) if comparison.passed() => {
+                        log::warn!("writing artifacts of {} failed: {e}", case.name)
+                    }
+                    Err(e) => report.problems.push(format!(
+                        "image mismatch: {comparison}; writing artifacts failed: {e}"
+                    )),
                 }
             }
+            report.checks = out.checks;
+            report.comparison = Some(comparison);
         }
     }
-    if !failures.is_empty() {
-        report.failure = Some(failures.join("\n"));
-    }
-    // A failure a known defect of this driver explains is expected, unless validation
-    // complained (that is never the driver's known bug).
-    if report.failure.is_some() && report.validation_messages.is_empty() {
-        if let Some(defect) = case
-            .known_defects
-            .iter()
-            .find(|d| report.device.contains(d.device) && driver.contains(d.driver))
+    let defect = options.known_defects.iter().find(|d| d.applies(case.name, &info));
+    let soft_failure = !report.problems.is_empty();
+    report.verdict = if !hard.is_empty() {
+        Verdict::Fail
+    } else if let Some(what) = unsupported {
+        report.problems.push(format!("unsupported: {what}"));
+        Verdict::Unsupported(what)
+    } else if soft_failure {
+        let failure = Failure {
+            outliers: &report.outliers,
+            failed_checks: &failed_checks,
+        };
+        match defect {
+            Some(d) if d.explains(&failure) => Verdict::ExpectedFailure(d.id.clone()),
+            Some(d) => {
+                report.problems.push(format!(
+                    "the known defect `{}` of this driver does not explain this failure: its signature is {:?}",
+                    d.id, d.symptoms
+                ));
+                Verdict::Fail
+            }
+            None => Verdict::Fail,
+        }
+    } else if let Some(d) = defect {
+        Verdict::DefectNotSeen(d.id.clone())
+    } else {
+        Verdict::Pass
+    };
+    // On the reference driver the documented measurement is a bound too.
+    if let (Some(c), Verdict::Pass | Verdict::DefectNotSeen(_)) = (&report.comparison, &report.verdict) {
+        if is_reference_driver(&info)
+            && (c.max_channel_error > case.measured.max_error || c.outliers > case.measured.outliers)
         {
-            report.expected_failure = Some(format!(
-                "known defect of {} ({}): {}\n{}",
-                defect.device,
-                driver,
-                defect.what,
-                report.failure.take().unwrap_or_default()
+            report.problems.push(format!(
+                "on the reference driver the case measured max error {} and {} outliers, more than the {} and {} \
+                 it documents: a change moved pixels; find out why, or re-measure and update `measured`",
+                c.max_channel_error, c.outliers, case.measured.max_error, case.measured.outliers
             ));
+            report.verdict = Verdict::Fail;
         }
     }
+    report.problems.extend(hard);
     report.duration = started.elapsed();
     report
 }

@@ -83,6 +83,7 @@ fn output(actual: RgbaImage, b: (RgbaImage, RgbaImage, RgbaImage, Vec<bool>), no
         certain: Some(b.3),
         bounds: Some((b.1, b.2)),
         tolerance: tolerance(),
+        checks: Vec::new(),
         notes: vec![note],
     }
 }
@@ -369,6 +370,7 @@ pub(super) fn normal_map_gpu(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 1,
             max_outliers: 0,
         },
+        checks: Vec::new(),
         notes: vec!["left: wrap, strength 4; right: clamp, strength 8, y inverted".into()],
     })
 }

@@ -131,6 +131,7 @@ fn render_tiles(
         certain: Some(certain),
         bounds: Some((grid(&|p| &p.1.lo), grid(&|p| &p.1.hi))),
         tolerance: tolerance(),
+        checks: Vec::new(),
         notes: vec![format!("{} distinct samplers made", samplers.len())],
     })
 }
@@ -272,16 +273,6 @@ pub(super) fn affine_vs_perspective(ctx: &GpuContext) -> Result<CaseOutput> {
     ));
     Ok(out)
 }
-
-/// lavapipe 22.3.6 interpolates `noperspective` varyings as one constant per triangle when a
-/// triangle crosses the near plane or has a vertex both left of and below the viewport.
-pub(super) const LAVAPIPE_NOPERSPECTIVE: super::KnownDefect = super::KnownDefect {
-    device: "llvmpipe",
-    driver: "Mesa 22.3.6",
-    what: "`noperspective` is wrong when a vertex lies left of and below the viewport or a triangle crosses \
-           the near plane (measured before as one constant per triangle; on this quad, 20 pixels along the \
-           viewport's bottom edge, up to 23 codes off); lightshow's affine mode avoids `noperspective`",
-};
 
 pub(super) fn noperspective(ctx: &GpuContext) -> Result<CaseOutput> {
     // A vertex left of and below the viewport: the case the defect needs. Left: lightshow's
@@ -438,40 +429,27 @@ impl AnisotropyRun {
             certain: Some(certain),
             bounds: None,
             tolerance,
+            checks: Vec::new(),
             notes,
         }
     }
 }
 
-/// lavapipe 22.3.6 filters anisotropically with a coarser λ than isotropic trilinear even
-/// where the footprint is nearly round.
-pub(super) const LAVAPIPE_ANISOTROPY: super::KnownDefect = super::KnownDefect {
-    device: "llvmpipe",
-    driver: "Mesa 22.3.6",
-    what: "anisotropic filtering is blurrier than isotropic trilinear on a nearly round footprint (mean 22 codes \
-           on the facing quad), where the spec's λ = log2(ρmax/η) would make it at least as sharp",
-};
-
 pub(super) fn anisotropy_round_footprint(ctx: &GpuContext) -> Result<CaseOutput> {
     let run = anisotropy_run(ctx)?;
     let (mean, _) = difference_stats(&run.iso[0], &run.aniso[2].1[0], &run.masks[0], 8);
-    let mut notes = run.notes();
-    notes.push(format!(
-        "facing quad: mean difference from isotropic {mean:.2} codes"
-    ));
-    if mean > 2.0 {
-        return Err(Error::CheckFailed(format!(
-            "anisotropic filtering strays from isotropic where the footprint is round: {notes:?}"
-        )));
-    }
-    Ok(run.output(
+    let notes = run.notes();
+    let mut out = run.output(
         0,
         Tolerance {
             max_channel_error: 8,
             max_outliers: (TILE.0 * TILE.1 / 100) as usize,
         },
         notes,
-    ))
+    );
+    out.checks
+        .push(super::Check::at_most("facing_quad_mean_difference", mean, 2.0));
+    Ok(out)
 }
 
 pub(super) fn anisotropy_grazing(ctx: &GpuContext) -> Result<CaseOutput> {
@@ -615,6 +593,7 @@ pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 3,
             max_outliers: 0,
         },
+        checks: Vec::new(),
         notes: vec!["a scene material with each mapping, drawn by the forward pass".into()],
     })
 }

@@ -22,6 +22,9 @@ pub struct Capabilities {
     pub max_clip_distances: u32,
     /// `fillModeNonSolid` (optional: wireframe debugging).
     pub fill_mode_non_solid: bool,
+    /// `shaderStorageImageExtendedFormats` (optional: storage images of formats such as
+    /// RGBA16 UNORM, used by the downsample pass for 16-bit mip chains).
+    pub storage_image_extended_formats: bool,
     /// `maxImageDimension2D`: the largest render target side.
     pub max_image_dimension_2d: u32,
     /// `maxImageDimension3D`.
@@ -57,8 +60,14 @@ pub struct DeviceInfo {
     pub device_type: vk::PhysicalDeviceType,
     /// `apiVersion`.
     pub api_version: u32,
-    /// Driver name and info, e.g. `llvmpipe` / `Mesa 22.3.6 (LLVM 15.0.6)`.
+    /// Driver name and info, e.g. `llvmpipe / Mesa 22.3.6 (LLVM 15.0.6)`.
     pub driver: String,
+    /// `driverID` as Vulkan spells it without its prefix, e.g. `MESA_LLVMPIPE`.
+    pub driver_id: String,
+    /// `driverName`, e.g. `llvmpipe`.
+    pub driver_name: String,
+    /// `driverInfo`, e.g. `Mesa 22.3.6 (LLVM 15.0.6)`.
+    pub driver_info: String,
     /// What lightshow would enable and use.
     pub capabilities: Capabilities,
 }
@@ -102,15 +111,16 @@ impl DeviceInfo {
             .into_iter()
             .find(|&f| format_features(f).contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT));
         let rgba8 = format_features(vk::Format::R8G8B8A8_UNORM);
-        let driver = format!(
-            "{} / {}",
-            v12.driver_name_as_c_str()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            v12.driver_info_as_c_str()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default()
-        );
+        let driver_name = v12
+            .driver_name_as_c_str()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let driver_info = v12
+            .driver_info_as_c_str()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let driver = format!("{driver_name} / {driver_info}");
+        let driver_id = format!("{:?}", v12.driver_id);
         let capabilities = Capabilities {
             dynamic_rendering: v13_features.dynamic_rendering == vk::TRUE,
             synchronization2: v13_features.synchronization2 == vk::TRUE,
@@ -120,6 +130,7 @@ impl DeviceInfo {
             shader_clip_distance: features.shader_clip_distance == vk::TRUE,
             max_clip_distances: limits.max_clip_distances,
             fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,
+            storage_image_extended_formats: features.shader_storage_image_extended_formats == vk::TRUE,
             max_image_dimension_2d: limits.max_image_dimension2_d,
             max_image_dimension_3d: limits.max_image_dimension3_d,
             max_push_constants_size: limits.max_push_constants_size,
@@ -145,8 +156,17 @@ impl DeviceInfo {
             device_type: props.device_type,
             api_version: props.api_version,
             driver,
+            driver_id,
+            driver_name,
+            driver_info,
             capabilities,
         }
+    }
+
+    /// The driver's version as `major.minor.patch`, read from the first dotted number in
+    /// `driverInfo` (`Mesa 22.3.6 (LLVM 15.0.6)` gives 22.3.6; a missing part is 0).
+    pub fn driver_version(&self) -> Option<semver::Version> {
+        parse_driver_version(&self.driver_info)
     }
 
     /// `apiVersion` as `major.minor.patch`.
@@ -204,5 +224,33 @@ impl DeviceInfo {
             Ok(index) => index == self.index,
             Err(_) => self.name.to_lowercase().contains(&selector.trim().to_lowercase()),
         }
+    }
+}
+
+/// The first dotted number in a driver description, as a version (`535.104.05` gives
+/// 535.104.5, `1.2` gives 1.2.0).
+pub fn parse_driver_version(info: &str) -> Option<semver::Version> {
+    info.split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .find(|token| token.contains('.') && token.starts_with(|c: char| c.is_ascii_digit()))
+        .and_then(|token| {
+            let mut parts = token.split('.').filter(|p| !p.is_empty()).map(str::parse::<u64>);
+            let major = parts.next()?.ok()?;
+            let minor = parts.next().unwrap_or(Ok(0)).ok()?;
+            let patch = parts.next().unwrap_or(Ok(0)).ok()?;
+            Some(semver::Version::new(major, minor, patch))
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_driver_version;
+
+    #[test]
+    fn driver_versions_are_read_from_driver_info() {
+        let v = |s| parse_driver_version(s).map(|v| v.to_string());
+        assert_eq!(v("Mesa 22.3.6 (LLVM 15.0.6)").as_deref(), Some("22.3.6"));
+        assert_eq!(v("535.104.05").as_deref(), Some("535.104.5"));
+        assert_eq!(v("Mesa 24.1").as_deref(), Some("24.1.0"));
+        assert_eq!(v("no version here"), None);
     }
 }

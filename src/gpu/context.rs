@@ -333,7 +333,8 @@ fn create_device(
     let core = vk::PhysicalDeviceFeatures::default()
         .sampler_anisotropy(caps.sampler_anisotropy)
         .shader_clip_distance(caps.shader_clip_distance)
-        .fill_mode_non_solid(caps.fill_mode_non_solid);
+        .fill_mode_non_solid(caps.fill_mode_non_solid)
+        .shader_storage_image_extended_formats(caps.storage_image_extended_formats);
     let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
         .dynamic_rendering(true)
         .synchronization2(true)
