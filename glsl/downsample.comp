@@ -1,20 +1,23 @@
 #version 460
-// @variant flat
-// @variant volume: VOLUME
+// @variant flat: STORE_FORMAT=rgba8
+// @variant flat_rgba16: STORE_FORMAT=rgba16
+// @variant flat_rgba32f: STORE_FORMAT=rgba32f
+// @variant volume: VOLUME STORE_FORMAT=rgba8
 // One mip level from the one above it: each destination texel is the mean of the source
 // area (or volume) it covers, with partial texels weighted by coverage, so odd sizes average
-// every texel (a 3x3 level becomes the mean of all 9). Twin: reference::mip.
+// every texel (a 3x3 level becomes the mean of all 9). Stored in the image's own format
+// (8-bit, 16-bit UNORM or 32-bit float), so no format needs the CPU. Twin: reference::mip.
 #include "colour.glsl"
 
 #ifdef VOLUME
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform sampler3D source;
-layout(set = 0, binding = 1, rgba8) uniform writeonly image3D destination;
+layout(set = 0, binding = 1, STORE_FORMAT) uniform writeonly image3D destination;
 #else
 layout(local_size_x = 8, local_size_y = 8) in;
 // Sampled views decode sRGB, so the mean is taken in linear space.
 layout(set = 0, binding = 0) uniform sampler2D source;
-layout(set = 0, binding = 1, rgba8) uniform writeonly image2D destination;
+layout(set = 0, binding = 1, STORE_FORMAT) uniform writeonly image2D destination;
 #endif
 
 layout(push_constant, std430) uniform Sizes {

@@ -15,8 +15,14 @@
 layout(location = 0) in vec3 in_world_normal;
 layout(location = 1) in vec2 in_uv;
 layout(location = 2) in vec3 in_world_position;
-layout(location = 3) in vec3 in_diffuse;
-layout(location = 4) in vec3 in_specular;
+#ifdef SHADING_FLAT
+// Flat shading: the provoking vertex's lighting, one value per triangle.
+#define LIGHT_INTERPOLATION flat
+#else
+#define LIGHT_INTERPOLATION
+#endif
+layout(location = 3) LIGHT_INTERPOLATION in vec3 in_diffuse;
+layout(location = 4) LIGHT_INTERPOLATION in vec3 in_specular;
 layout(location = 5) in vec2 in_uv1;
 layout(location = 6) in vec4 in_world_tangent;
 
@@ -65,12 +71,9 @@ void main() {
     diffuse = vec3(1.0);
     specular = vec3(0.0);
 #elif defined(SHADING_FLAT)
-    // The face normal from the position's screen derivatives; no highlight.
-    vec3 face = normalize(cross(dFdx(in_world_position), dFdy(in_world_position)));
-    if (dot(face, in_world_normal) < 0.0) {
-        face = -face;
-    }
-    light_surface(in_world_position, face, 1.0, false, diffuse, specular);
+    // Lit once per triangle by the vertex shader, at its provoking vertex with the face normal
+    // (the renderer draws flat materials from a faceted copy of the mesh); no highlight.
+    diffuse = in_diffuse;
     specular = vec3(0.0);
 #elif defined(SHADING_GOURAUD)
     diffuse = in_diffuse;

@@ -2,6 +2,7 @@
 // @variant perspective
 // @variant affine: AFFINE_UV
 // @variant gouraud: SHADING_GOURAUD
+// @variant flat: SHADING_FLAT
 #include "frame.glsl"
 #include "lighting.glsl"
 
@@ -14,8 +15,14 @@ layout(location = 4) in vec4 in_tangent;
 layout(location = 0) out vec3 out_world_normal;
 layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec3 out_world_position;
-layout(location = 3) out vec3 out_diffuse;
-layout(location = 4) out vec3 out_specular;
+#ifdef SHADING_FLAT
+// Flat shading: the fragment shader takes the provoking (first) vertex's lighting.
+#define LIGHT_INTERPOLATION flat
+#else
+#define LIGHT_INTERPOLATION
+#endif
+layout(location = 3) LIGHT_INTERPOLATION out vec3 out_diffuse;
+layout(location = 4) LIGHT_INTERPOLATION out vec3 out_specular;
 layout(location = 5) out vec2 out_uv1;
 layout(location = 6) out vec4 out_world_tangent;
 
@@ -36,8 +43,9 @@ void main() {
     out_uv = in_uv;
     out_uv1 = in_uv1;
 #endif
-#ifdef SHADING_GOURAUD
-    // Gouraud: the lighting itself is what gets interpolated.
+#if defined(SHADING_GOURAUD) || defined(SHADING_FLAT)
+    // Gouraud: the lighting itself is what gets interpolated. Flat: the same per vertex, but
+    // only the provoking vertex's counts; its normal is the face normal (faceted mesh).
     light_surface(world.xyz, normalize(out_world_normal), draw.specular.a, false, out_diffuse, out_specular);
 #else
     out_diffuse = vec3(0.0);

@@ -27,9 +27,17 @@ float attenuation(vec3 abc, float d) {
     return 1.0 / (abc.x + abc.y * d + abc.z * d * d);
 }
 
-// The chapter's spot: max(axis . (v - p) / |v - p|, 0)^p. Twin: reference::lighting::spot_exponent.
+// The chapter's spot: max(axis . (v - p) / |v - p|, 0)^p, and 0 behind the spot whatever p
+// (GLSL leaves pow(0, 0) undefined). Twin: reference::lighting::spot_exponent.
 float spot_exponent(vec3 axis, vec3 light_to_point, float p) {
-    return pow(max(dot(axis, light_to_point), 0.0), p);
+    float c = dot(axis, light_to_point);
+    return c > 0.0 ? pow(c, p) : 0.0;
+}
+
+// A highlight term s^m, and 0 where s <= 0 (past the reflection) whatever m.
+// Twin: reference::lighting::highlight.
+float highlight(float s, float m) {
+    return s > 0.0 ? pow(s, m) : 0.0;
 }
 
 // glTF's cone: t = clamp((cos - cos_outer) / (cos_inner - cos_outer), 0, 1), then t^2.
@@ -74,8 +82,8 @@ void light_surface(vec3 p, vec3 n, float m, bool blinn, out vec3 diffuse, out ve
         }
         vec3 c = light.colour.rgb * intensity;
         diffuse += c * n_dot_l;
-        float s = blinn ? max(dot(n, normalize(l + v)), 0.0) : max(dot(reflect(-l, n), v), 0.0);
-        specular += c * pow(s, m);
+        float s = blinn ? dot(n, normalize(l + v)) : dot(reflect(-l, n), v);
+        specular += c * highlight(s, m);
     }
 }
 

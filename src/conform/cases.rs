@@ -38,9 +38,11 @@ static CASES: &[Case] = &[
     Case {
         name: "default_scene",
         summary: "the built-in scene (textured, mipmapped, lit, depth-tested) matches its stored golden",
-        tolerance_reason: "up to 16 codes on up to 1% of pixels: the golden was made on lavapipe; other drivers \
-                           may differ in LOD selection (mipmapPrecisionBits is only 4), in anisotropic \
-                           footprints and by a pixel at silhouettes",
+        tolerance_reason: "on the golden's driver (lavapipe, Mesa 22.3.x) 1 code and no outliers (measured 0): a \
+                           point release built on another LLVM may round a code differently. On other drivers up to 16 \
+                           codes on up to 1% of pixels, a smoke test only: they may differ in LOD selection \
+                           (mipmapPrecisionBits is only 4), anisotropic footprints and silhouette pixels, and the \
+                           technique cases are the real checks there",
         measured: Measured::EXACT,
         run: default_scene_golden,
     },
@@ -89,11 +91,22 @@ static CASES: &[Case] = &[
         run: super::graph_cases::mip_chain_3d,
     },
     Case {
+        name: "mip_chain_3d_partial",
+        summary: "a 7x5x3 3D mip chain made by the 3D compute downsample: scales of 7/3, 5/2 and 3 in the first step, \
+                  so texels cover their sources partly in every direction, each level checked against the CPU 3D box \
+                  filter of the level above",
+        tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
+        measured: Measured::codes(1),
+        run: super::graph_cases::mip_chain_3d_partial,
+    },
+    Case {
         name: "mip_chain_wide",
-        summary: "mip chains of a 16-bit UNORM texture (20x12) and a 32-bit float one (values past 1), checked value \
-                  by value in their own precision against the CPU box filter of the level above",
-        tolerance_reason: "2 LSB for 16-bit (filter rounding), 1e-5 relative for float (blit arithmetic); the \
-                           8-bit previews get 1 code",
+        summary: "mip chains of a 16-bit UNORM texture (20x12) and a 32-bit float one (13x9, values past 1), made by \
+                  blits and by the compute pass storing each format, checked value by value in their own precision \
+                  against the CPU box filter of the level above",
+        tolerance_reason: "checks: 1 LSB for 16-bit (one rounding of the mean; measured 0.5 LSB), 2e-6 relative for \
+                           float (f32 sums of up to 9 weighted texels; measured 8.3e-7); the 8-bit previews get 1 code \
+                           (measured 0)",
         measured: Measured::EXACT,
         run: super::graph_cases::mip_chain_wide,
     },
@@ -243,10 +256,19 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "shading_flat",
-        summary: "a flat-shaded cube: each face one Lambert colour from its face normal, against the reference rasterizer",
+        summary: "flat shading, one colour per triangle lit at its provoking (first) vertex with the face normal: a \
+                  cube under a sun and a 32-triangle floor under a point light, against the reference rasterizer",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
         measured: Measured::EXACT,
-        run: super::lighting_cases::flat_cube,
+        run: super::shading_cases::flat_shading,
+    },
+    Case {
+        name: "shading_exponent_zero",
+        summary: "exponents of 0: a spot with p = 0 lights the half-space in front of it and leaves the floor behind \
+                  it black; a highlight with m = 0 is full where the reflection faces the eye and absent past it",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::shading_cases::exponent_zero,
     },
     Case {
         name: "material_combiners",
@@ -267,9 +289,9 @@ static CASES: &[Case] = &[
         name: "normal_mapped_bump",
         summary: "a hemisphere bump: a height map made into a normal map by the chapter's builder, lit on a floor \
                   by dot3 bump mapping in tangent space, against Lambert with the bump's analytic normals",
-        tolerance_reason: "6 codes on all but 2% of the floor: the normal map is 8-bit (about 0.4% per component), \
-                           central differences approximate the slope, and bilinear filtering blends normals; the \
-                           rim, where the height field kinks, is skipped",
+        tolerance_reason: "4 codes (measured 3): the normal map is 8-bit (about 0.4% per component), central \
+                           differences approximate the slope and bilinear filtering blends normals; the rim, where \
+                           the height field kinks, is skipped",
         measured: Measured::codes(3),
         run: super::material_cases::normal_mapped_bump,
     },
@@ -277,8 +299,9 @@ static CASES: &[Case] = &[
         name: "light_types_on_a_sphere",
         summary: "a Phong sphere lit by a directional, a point and a spot (cone) light, against the same lights on \
                   the true sphere, ray cast per pixel",
-        tolerance_reason: "4 codes on all but 0.5% of each tile: the 96x48 tessellation sits slightly inside the \
-                           true sphere and interpolates its normals; silhouette pixels are skipped",
+        tolerance_reason: "2 codes (measured 1): the lighting cases' 2, which already hold the 96x48 tessellation \
+                           sitting up to 0.05% of the radius inside the true sphere with interpolated normals; \
+                           silhouette pixels are skipped",
         measured: Measured::codes(1),
         run: super::lighting_cases::sphere_lights,
     },
@@ -427,17 +450,26 @@ fn default_scene_golden(ctx: &GpuContext) -> Result<CaseOutput> {
     let expected = image::load_from_memory(GOLDEN_PNG)
         .expect("the embedded golden is a valid PNG")
         .to_rgba8();
-    let outliers = (GOLDEN_SIZE.0 * GOLDEN_SIZE.1 / 100) as usize;
-    Ok(CaseOutput {
-        expected,
-        actual,
-        certain: None,
-        bounds: None,
-        tolerance: Tolerance {
-            max_channel_error: 16,
-            max_outliers: outliers,
-        },
-        checks: Vec::new(),
-        notes: Vec::new(),
-    })
+    // The golden's own driver must reproduce it; elsewhere it is a smoke test (the
+    // technique cases carry the verdict there), with room for LOD and footprint differences.
+    let (tolerance, note) = if super::is_reference_driver(ctx.device_info()) {
+        (
+            Tolerance {
+                max_channel_error: 1,
+                max_outliers: 0,
+            },
+            "the golden's driver: 1 code, no outliers",
+        )
+    } else {
+        (
+            Tolerance {
+                max_channel_error: 16,
+                max_outliers: (GOLDEN_SIZE.0 * GOLDEN_SIZE.1 / 100) as usize,
+            },
+            "another driver than the golden's: 16 codes on up to 1% of pixels (a smoke test)",
+        )
+    };
+    let mut out = CaseOutput::images(expected, actual, tolerance);
+    out.notes.push(note.into());
+    Ok(out)
 }

@@ -3,15 +3,19 @@
 
 use image::RgbaImage;
 
-use super::CaseOutput;
 use super::compare::Tolerance;
+use super::{CaseOutput, Check};
 use crate::error::{Error, Result};
+use crate::gpu::Format;
 use crate::gpu::{Access, Buffer, BufferMemory, BufferUsage, GpuContext, Readback, Subresources, SyncState};
 use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::mip::{
     VolumeLevel, downsample_box, downsample_box_srgb, downsample_f64, downsample_volume,
 };
-use crate::render::{OffscreenTarget, PostEffect, SceneRenderer, upload_texture, upload_volume};
+use crate::render::{
+    MipMethod, OffscreenTarget, PostEffect, SceneRenderer, blit_mips_unsupported, compute_mips_unsupported,
+    texture_format, upload_texture, upload_volume,
+};
 use crate::scene::{Texture, TextureEncoding, default_scene};
 
 const SIZE: (u32, u32) = (160, 120);
@@ -73,21 +77,82 @@ fn mosaic(levels: &[image::RgbaImage]) -> image::RgbaImage {
     out
 }
 
+/// Which GPU methods a mip-chain case says made its levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Claim {
+    /// Every level by a blit.
+    Blits,
+    /// Some by the compute downsample, the rest by blits; none by the CPU.
+    ComputeAndBlits,
+}
+
+impl Claim {
+    /// Fails as unsupported when the device cannot do what the case claims, so a claim is
+    /// never checked against levels the CPU had to make.
+    fn require(self, ctx: &GpuContext, format: Format, volume: bool) -> Result<()> {
+        let missing = blit_mips_unsupported(ctx, format).or_else(|| match self {
+            Self::Blits => None,
+            Self::ComputeAndBlits => compute_mips_unsupported(ctx, format, volume),
+        });
+        match missing {
+            Some(what) => Err(Error::Unsupported {
+                device: ctx.device_info().name.clone(),
+                what,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Checks that the levels were made as claimed: none on the CPU, and every one a blit
+    /// (claimed blits) or at least one by the compute pass.
+    fn checks(self, methods: &[MipMethod]) -> Vec<Check> {
+        let count = |m| methods.iter().filter(|&&x| x == m).count() as f64;
+        let mut checks = vec![Check::equals(
+            "levels_made_on_the_cpu",
+            count(MipMethod::Cpu),
+            0.0,
+        )];
+        match self {
+            Self::Blits => checks.push(Check::equals(
+                "levels_made_by_blits",
+                count(MipMethod::Blit),
+                methods.len() as f64,
+            )),
+            Self::ComputeAndBlits => checks.push(Check::at_least(
+                "levels_made_by_compute",
+                count(MipMethod::Compute),
+                1.0,
+            )),
+        }
+        checks
+    }
+}
+
 pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
-    check_mip_chain(ctx, &test_texture(64, 64, TextureEncoding::Linear))
+    check_mip_chain(ctx, &test_texture(64, 64, TextureEncoding::Linear), Claim::Blits)
 }
 
 pub(super) fn mip_chain_npot(ctx: &GpuContext) -> Result<CaseOutput> {
-    check_mip_chain(ctx, &test_texture(37, 23, TextureEncoding::Linear))
+    check_mip_chain(
+        ctx,
+        &test_texture(37, 23, TextureEncoding::Linear),
+        Claim::ComputeAndBlits,
+    )
 }
 
 pub(super) fn mip_chain_srgb_npot(ctx: &GpuContext) -> Result<CaseOutput> {
-    check_mip_chain(ctx, &test_texture(29, 19, TextureEncoding::Srgb))
+    check_mip_chain(
+        ctx,
+        &test_texture(29, 19, TextureEncoding::Srgb),
+        Claim::ComputeAndBlits,
+    )
 }
 
-/// Uploads `texture` (the GPU makes its chain), reads every level back through graph passes,
-/// and checks each level against the CPU box filter of the level the device made above it.
-fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
+/// Uploads `texture` (the GPU makes its chain as `claim` says), reads every level back
+/// through graph passes, and checks each level against the CPU box filter of the level the
+/// device made above it.
+fn check_mip_chain(ctx: &GpuContext, texture: &Texture, claim: Claim) -> Result<CaseOutput> {
+    claim.require(ctx, texture_format(texture), false)?;
     let (image, methods) = upload_texture(ctx, texture)?;
     let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
         .map(|l| ((image.width() >> l).max(1), (image.height() >> l).max(1)))
@@ -110,7 +175,9 @@ fn check_mip_chain(ctx: &GpuContext, texture: &Texture) -> Result<CaseOutput> {
         "{}x{} {:?}: levels 1.. made by {methods:?}",
         sizes[0].0, sizes[0].1, texture.encoding
     );
-    Ok(chain_output(&stepwise, &actual, note))
+    let mut out = chain_output(&stepwise, &actual, note);
+    out.checks = claim.checks(&methods);
+    Ok(out)
 }
 
 /// The output of a mip-chain case: every level side by side, each within one step of its
@@ -132,7 +199,19 @@ fn chain_output(stepwise: &[RgbaImage], actual: &[RgbaImage], note: String) -> C
 
 pub(super) fn mip_chain_3d(ctx: &GpuContext) -> Result<CaseOutput> {
     // 12x8x6: sides go odd at different levels, so blits and the 3D compute pass both run.
-    let (w, h, d) = (12u32, 8u32, 6u32);
+    check_volume_chain(ctx, (12, 8, 6))
+}
+
+pub(super) fn mip_chain_3d_partial(ctx: &GpuContext) -> Result<CaseOutput> {
+    // 7x5x3 -> 3x2x1 -> 1x1x1: scales of 7/3, 5/2 and 3 in the first step, so destination
+    // texels cover source texels partly, in every direction.
+    check_volume_chain(ctx, (7, 5, 3))
+}
+
+/// A hashed volume of `(w, h, d)` texels uploaded with a GPU chain, each level read back and
+/// checked against the CPU 3D box filter of the level the device made above it.
+fn check_volume_chain(ctx: &GpuContext, (w, h, d): (u32, u32, u32)) -> Result<CaseOutput> {
+    Claim::ComputeAndBlits.require(ctx, Format::Rgba8Unorm, true)?;
     let texels: Vec<u8> = (0..w * h * d)
         .flat_map(|i| {
             let (x, y, z) = (i % w, (i / w) % h, i / (w * h));
@@ -171,7 +250,9 @@ pub(super) fn mip_chain_3d(ctx: &GpuContext) -> Result<CaseOutput> {
         );
     }
     let note = format!("{w}x{h}x{d}: levels 1.. made by {methods:?}");
-    Ok(chain_output(&stepwise, &actual, note))
+    let mut out = chain_output(&stepwise, &actual, note);
+    out.checks = Claim::ComputeAndBlits.checks(&methods);
+    Ok(out)
 }
 
 /// Copies every level of `image` into the matching readback buffer, through graph passes.
@@ -213,9 +294,9 @@ fn read_levels_into(ctx: &GpuContext, image: &crate::gpu::Image, buffers: &[&Buf
 
 pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
     use crate::scene::TexturePixels;
-    // 16-bit UNORM (20x12: odd levels come from the CPU, since the compute shader stores
-    // rgba8 only) and 32-bit float (16x16, values above 1), each level checked in its own
-    // precision against the CPU box filter of the level above.
+    // 16-bit UNORM (20x12) and 32-bit float (13x9, values above 1): both go odd, so blits and
+    // the compute pass storing each format run; each level checked in its own precision
+    // against the CPU box filter of the level above.
     let wide16 = image::ImageBuffer::from_fn(20, 12, |x, y| {
         image::Rgba([
             (x * 3000) as u16,
@@ -224,10 +305,11 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
             65535,
         ])
     });
-    let float = image::Rgba32FImage::from_fn(16, 16, |x, y| {
+    let float = image::Rgba32FImage::from_fn(13, 9, |x, y| {
         image::Rgba([x as f32 * 0.25, y as f32 * 0.1, ((x + y) % 3) as f32, 1.0])
     });
     let mut notes = Vec::new();
+    let mut checks = Vec::new();
     let mut previews = (Vec::new(), Vec::new());
     for texture in [
         Texture {
@@ -241,7 +323,9 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
             encoding: TextureEncoding::Linear,
         },
     ] {
+        Claim::ComputeAndBlits.require(ctx, texture_format(&texture), false)?;
         let (image, methods) = upload_texture(ctx, &texture)?;
+        checks.extend(Claim::ComputeAndBlits.checks(&methods));
         let texel_bytes = image.format().texel_bytes();
         let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
             .map(|l| ((image.width() >> l).max(1), (image.height() >> l).max(1)))
@@ -274,28 +358,33 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
                     .collect(),
             })
             .collect();
-        // 2 LSB for 16-bit (filter rounding); 1e-5 relative for float (blit arithmetic).
-        let allowed = |expected: f64| match &texture.pixels {
-            TexturePixels::Rgba16(_) => 2.0 / 65535.0,
-            _ => 1e-5 * expected.abs().max(1.0),
+        // 1 LSB for 16-bit (one rounding of the mean; measured 0.5); 2e-6 relative for float
+        // (f32 sums of up to 9 weighted texels; measured 8.3e-7 on values up to 3).
+        // The error in the format's own unit: LSBs for 16-bit, relative (to at least 1) for float.
+        let sixteen = matches!(texture.pixels, TexturePixels::Rgba16(_));
+        let (check_name, allowed) = if sixteen {
+            ("worst_16_bit_error_lsb", 1.0)
+        } else {
+            ("worst_float_relative_error", 2e-6)
+        };
+        let unit = |e: f64, a: f64| {
+            if sixteen {
+                (e - a).abs() * 65535.0
+            } else {
+                (e - a).abs() / e.abs().max(1.0)
+            }
         };
         let mut worst = 0.0f64;
         for (level, pair) in values.windows(2).enumerate() {
             let (w, h) = sizes[level];
             let expected = downsample_f64(&pair[0], (w, h, 1));
             for (e, a) in expected.iter().zip(&pair[1]) {
-                if (e - a).abs() > allowed(*e) {
-                    return Err(Error::CheckFailed(format!(
-                        "{} level {}: {a} where the box filter gives {e} (methods {methods:?})",
-                        texture.name,
-                        level + 1
-                    )));
-                }
-                worst = worst.max((e - a).abs());
+                worst = worst.max(unit(*e, *a));
             }
         }
+        checks.push(Check::at_most(check_name, worst, allowed));
         notes.push(format!(
-            "{} {:?}: levels 1.. made by {methods:?}, worst difference {worst:.2e}",
+            "{} {:?}: levels 1.. made by {methods:?}, worst error {worst:.2e} ({check_name})",
             texture.name,
             image.format()
         ));
@@ -344,7 +433,7 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
             max_channel_error: 1,
             max_outliers: 0,
         },
-        checks: Vec::new(),
+        checks,
         notes,
     })
 }

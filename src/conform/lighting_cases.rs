@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
 use crate::reference::colour::{unorm8, unorm8_to_f32};
 use crate::reference::lighting::{SurfaceLight, light_surface};
-use crate::reference::raster::{FlatTriangle, TexturedQuad, rasterize};
+use crate::reference::raster::TexturedQuad;
 use crate::render::{OffscreenTarget, SceneRenderer};
 use crate::scene::{
     Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, SpotFalloff, Vertex,
@@ -25,7 +25,7 @@ const HALF: f32 = 4.0;
 pub(super) const LIGHTING_TOLERANCE: &str = "2 codes: the GPU interpolates world positions and normals in f32 and \
     evaluates pow/normalize with its own precision; the 8-bit rounding adds half a code";
 
-fn camera() -> Camera {
+pub(super) fn camera() -> Camera {
     Camera {
         eye: Vec3::new(0.0, 5.0, 6.0),
         target: Vec3::new(0.0, 0.0, -0.5),
@@ -36,19 +36,20 @@ fn camera() -> Camera {
     }
 }
 
-/// A floor square of side 2·HALF as two large triangles.
+/// A floor square of side 2·HALF as two large triangles; its second UV set is the first
+/// turned a quarter and scaled (see [`floor_uv1`]), so a stage reading the wrong set shows.
 fn floor_mesh() -> Mesh {
     let corners = [(-HALF, HALF), (HALF, HALF), (HALF, -HALF), (-HALF, -HALF)];
     Mesh {
         vertices: corners
             .iter()
             .map(|&(x, z)| {
-                let uv = Vec2::new((x + HALF) / (2.0 * HALF), (HALF - z) / (2.0 * HALF));
+                let p = Vec3::new(x, 0.0, z);
                 Vertex {
-                    position: Vec3::new(x, 0.0, z),
+                    position: p,
                     normal: Vec3::Y,
-                    uv,
-                    uv1: uv,
+                    uv: floor_uv(p),
+                    uv1: floor_uv1(p),
                 }
             })
             .collect(),
@@ -73,12 +74,12 @@ pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
     }
 }
 
-fn view_proj() -> Mat4 {
+pub(super) fn view_proj() -> Mat4 {
     camera().view_projection(TILE.0 as f32 / TILE.1 as f32)
 }
 
 /// The floor as the lookup verifier's quad (for coverage).
-fn floor_quad() -> TexturedQuad {
+pub(super) fn floor_quad() -> TexturedQuad {
     let vp = view_proj();
     let corners = [(-HALF, HALF), (HALF, HALF), (HALF, -HALF), (-HALF, -HALF)];
     TexturedQuad {
@@ -88,7 +89,7 @@ fn floor_quad() -> TexturedQuad {
 }
 
 /// Where the ray through pixel (x, y) meets the floor plane.
-fn floor_point(x: u32, y: u32) -> Vec3 {
+pub(super) fn floor_point(x: u32, y: u32) -> Vec3 {
     let inverse = view_proj().inverse();
     let ndc = Vec2::new(
         (x as f32 + 0.5) / TILE.0 as f32 * 2.0 - 1.0,
@@ -109,15 +110,22 @@ pub(super) fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
     ]
 }
 
-/// The floor texture coordinate (uv and uv1 alike) at a floor point, as `floor_mesh` maps it.
+/// The floor's first texture coordinate at a floor point, as `floor_mesh` maps it.
 fn floor_uv(p: Vec3) -> Vec2 {
     Vec2::new((p.x + HALF) / (2.0 * HALF), (HALF - p.z) / (2.0 * HALF))
 }
 
-/// A reference image of the floor: `colour_at(point, uv)` for pixels far enough inside it
-/// (`None` leaves a pixel unchecked), the background far enough outside, and the mask of the
-/// pixels checked.
-pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
+/// The floor's second texture coordinate: the first turned a quarter and scaled, u1 = 0.2 +
+/// 0.6 v and v1 = 0.1 + 0.8 u (linear in the position, so interpolation keeps it exact).
+fn floor_uv1(p: Vec3) -> Vec2 {
+    let uv = floor_uv(p);
+    Vec2::new(0.2 + 0.6 * uv.y, 0.1 + 0.8 * uv.x)
+}
+
+/// A reference image of the floor: `colour_at(point, uv, uv1)` for pixels far enough inside
+/// it (`None` leaves a pixel unchecked), the background far enough outside, and the mask of
+/// the pixels checked.
+pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
     let quad = floor_quad();
     let mut image = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
     let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
@@ -129,7 +137,7 @@ pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2) -> Option<[u8; 4]>) -> 
                 continue;
             }
             let p = floor_point(x, y);
-            if let Some(colour) = colour_at(p, floor_uv(p)) {
+            if let Some(colour) = colour_at(p, floor_uv(p), floor_uv1(p)) {
                 image.put_pixel(x, y, image::Rgba(colour));
                 certain[i] = true;
             }
@@ -139,10 +147,10 @@ pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2) -> Option<[u8; 4]>) -> 
 }
 
 /// The floor lit per pixel (Phong or Blinn-Phong).
-fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
+pub(super) fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
     let material = &scene.materials[0];
     let blinn = material.shading == ShadingModel::BlinnPhong;
-    floor_image(|p, _| {
+    floor_image(|p, _, _| {
         let lit = light_surface(
             &scene.lights,
             p,
@@ -155,7 +163,7 @@ fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
     })
 }
 
-fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
+pub(super) fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
     let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
     let mut renderer = SceneRenderer::new(ctx, scene)?;
     Ok(renderer.render(ctx, scene, &target)?.0)
@@ -379,82 +387,6 @@ fn gouraud_reference(scene: &Scene) -> RgbaImage {
     })
 }
 
-pub(super) fn flat_cube(ctx: &GpuContext) -> Result<CaseOutput> {
-    // Each face of a flat-shaded cube under a directional light is one colour: Lambert with
-    // its face normal, checked against the reference rasterizer.
-    let sun = Light {
-        name: "sun".into(),
-        colour: Vec3::splat(0.8),
-        kind: LightKind::Directional {
-            direction: Vec3::new(0.4, 1.0, 0.7).normalize(),
-        },
-    };
-    let ambient = Light {
-        name: "sky".into(),
-        colour: Vec3::splat(0.15),
-        kind: LightKind::Ambient,
-    };
-    let material = Material {
-        shading: ShadingModel::Flat,
-        ..Material::coloured(Vec4::new(0.9, 0.6, 0.3, 1.0))
-    };
-    let transform = Mat4::from_rotation_y(0.5) * Mat4::from_scale(Vec3::splat(3.0));
-    let scene = Scene {
-        meshes: vec![Mesh::cube(1.0)],
-        textures: vec![],
-        materials: vec![material.clone()],
-        objects: vec![Object {
-            mesh: 0,
-            material: 0,
-            transform,
-        }],
-        camera: camera(),
-        lights: vec![ambient, sun],
-        background: BACKGROUND.map(unorm8_to_f32),
-    };
-    let actual = render_tile(ctx, &scene)?;
-    // The reference: each front-facing triangle, projected, in its face's Lambert colour,
-    // depth-tested.
-    let vp = view_proj();
-    let cube = Mesh::cube(1.0);
-    let mut triangles = Vec::new();
-    for tri in cube.indices.chunks(3) {
-        let world: Vec<Vec3> = tri
-            .iter()
-            .map(|&i| transform.transform_point3(cube.vertices[i as usize].position))
-            .collect();
-        let normal = (world[1] - world[0]).cross(world[2] - world[0]).normalize();
-        if normal.dot(scene.camera.eye - world[0]) <= 0.0 {
-            continue;
-        }
-        let lit = light_surface(&scene.lights, world[0], normal, scene.camera.eye, 1.0, false);
-        let colour = shade(
-            &material,
-            SurfaceLight {
-                specular: Vec3::ZERO,
-                ..lit
-            },
-        );
-        let positions = [0, 1, 2].map(|k| vp.project_point3(world[k]));
-        triangles.push(FlatTriangle { positions, colour });
-    }
-    let reference = rasterize(
-        TILE.0,
-        TILE.1,
-        BACKGROUND,
-        &triangles,
-        true,
-        ctx.capabilities().sub_pixel_precision_bits,
-    );
-    let distinct: std::collections::HashSet<[u8; 4]> = actual.pixels().map(|p| p.0).collect();
-    let mut out = side_by_side(&[(reference.image, actual, reference.certain)]);
-    out.notes.push(format!(
-        "{} distinct colours in the image (background and the visible faces)",
-        distinct.len()
-    ));
-    Ok(out)
-}
-
 pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
     // A finely tessellated Phong sphere lit by each light type in turn, against the same
     // lights on the true sphere (ray cast per pixel).
@@ -554,12 +486,11 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
         tiles.push((expected, actual, certain));
     }
     let mut out = side_by_side(&tiles);
-    // The facets of a 96x48 sphere leave it up to 0.05% of its radius inside the true
-    // sphere, and interpolated normals differ by up to ~0.03°: a few codes at most, more on
-    // the tight highlight.
+    // The facets of a 96x48 sphere sit up to 0.05% of its radius inside the true sphere and
+    // interpolate its normals: measured 1 code, as the flat cases; silhouettes are skipped.
     out.tolerance = Tolerance {
-        max_channel_error: 4,
-        max_outliers: (TILE.0 * TILE.1 / 200) as usize,
+        max_channel_error: 2,
+        max_outliers: 0,
     };
     out.notes
         .push("directional, point and spot (cone) light on a Phong sphere".into());

@@ -57,7 +57,7 @@ pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
         ];
         let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
         let expected_colour = combine(op, colour(base), colour(stage)).to_array().map(unorm8);
-        let (expected, certain) = floor_image(|_, _| Some(expected_colour));
+        let (expected, certain) = floor_image(|_, _, _| Some(expected_colour));
         tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
     }
     let mut out = side_by_side(&tiles);
@@ -74,14 +74,14 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
     use crate::reference::texture::{TextureLevel, sample_bilinear};
     use crate::sampling::SamplerDesc;
     use crate::scene::{CombineOp, TextureStage};
-    // Three floors: a light map on the second UV set (darkened corners) modulating a grey
-    // base; a gloss map (bright left, dull right) scaling a highlight; an emission map.
+    // Three floors: a light map on the second UV set (a ramp with one dark corner: no
+    // symmetry hides a wrong UV set) modulating a grey base; a gloss map (bright left, dull
+    // right) scaling a highlight; an emission map.
     let lightmap = texture_from("light map", 4, |x, y| {
-        let corner = (x == 0 || x == 3) && (y == 0 || y == 3);
-        if corner {
-            [60, 60, 70, 255]
+        if x == 0 && y == 0 {
+            [30, 40, 60, 255]
         } else {
-            [255, 250, 240, 255]
+            [(120 + x * 45) as u8, (255 - y * 40) as u8, 200, 255]
         }
     });
     let gloss = texture_from(
@@ -149,9 +149,11 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
         let mut scene = floor_scene(lights, material.clone());
         scene.textures = vec![grey.clone(), lightmap.clone(), gloss.clone(), emission.clone()];
         let actual = render_tile_isotropic(ctx, &scene)?;
-        let (expected, certain) = floor_image(|p, uv| {
-            let sample =
-                |level: &TextureLevel| Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear));
+        let (expected, certain) = floor_image(|p, uv, uv1| {
+            let at = |level: &TextureLevel, uv: Vec2| {
+                Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear))
+            };
+            let sample = |level: &TextureLevel| at(level, uv);
             let lit = light_surface(
                 &scene.lights,
                 p,
@@ -161,7 +163,7 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
                 false,
             );
             let c = match what {
-                "light map" => (sample(&grey_level) * sample(&lightmap_level)).truncate(),
+                "light map" => (sample(&grey_level) * at(&lightmap_level, uv1)).truncate(),
                 "gloss map" => {
                     material.base_colour.truncate() * lit.diffuse
                         + material.specular * lit.specular * sample(&gloss_level).x
@@ -225,7 +227,7 @@ pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
     let mut scene = floor_scene(vec![sky, sun], material.clone());
     scene.textures = vec![normal_map];
     let actual = render_tile_isotropic(ctx, &scene)?;
-    let (expected, certain) = floor_image(|p, uv| {
+    let (expected, certain) = floor_image(|p, uv, _| {
         let texel = uv * SIZE as f32 - Vec2::splat(0.5);
         let r = (texel - centre).length();
         // At the rim the height field has a kink the differences smear over ~2 texels.
@@ -257,8 +259,8 @@ pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
     });
     let mut out = side_by_side(&[(expected, actual, certain)]);
     out.tolerance = Tolerance {
-        max_channel_error: 6,
-        max_outliers: (TILE.0 * TILE.1 / 50) as usize,
+        max_channel_error: 4,
+        max_outliers: 0,
     };
     out.notes.push(format!(
         "hemisphere of radius {radius} texels, amplitude {amplitude}, strength {strength}"

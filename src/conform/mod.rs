@@ -9,6 +9,7 @@ pub mod defects;
 mod graph_cases;
 mod lighting_cases;
 mod material_cases;
+mod shading_cases;
 pub mod shape_cases;
 pub mod texture_cases;
 pub mod texture_verify;
@@ -122,7 +123,12 @@ impl std::fmt::Display for Check {
             (true, false) => format!(">= {}", self.min),
             (false, false) => "any".into(),
         };
-        write!(f, "{} = {:.4} (allowed {range})", self.name, self.value)
+        let v = self.value;
+        if v != 0.0 && v.abs() < 1e-3 {
+            write!(f, "{} = {v:.3e} (allowed {range})", self.name)
+        } else {
+            write!(f, "{} = {v:.4} (allowed {range})", self.name)
+        }
     }
 }
 

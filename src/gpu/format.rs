@@ -73,11 +73,6 @@ impl Format {
         }
     }
 
-    /// Whether the downsample compute shader (which stores `rgba8`) can write it.
-    pub fn rgba8_storage(self) -> bool {
-        matches!(self, Self::Rgba8Unorm | Self::Rgba8Srgb)
-    }
-
     /// Bytes per texel (for size estimates; the depth-stencil format counts as 4).
     pub fn texel_bytes(self) -> u64 {
         match self {

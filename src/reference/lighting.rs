@@ -11,9 +11,16 @@ pub fn lambert(albedo: Vec3, normal: Vec3, to_light: Vec3, light_colour: Vec3, a
 }
 
 /// The chapter's spot factor `max(axis · l, 0)^p`, `l` the unit vector from the light to the
-/// point.
+/// point; 0 behind the spot (axis · l ≤ 0) whatever p, so p = 0 lights the front half-space
+/// only (Rust's `0.0.powf(0.0)` is 1, GLSL's `pow(0, 0)` undefined: neither is used there).
 pub fn spot_exponent(axis: Vec3, light_to_point: Vec3, p: f32) -> f32 {
-    axis.dot(light_to_point).max(0.0).powf(p)
+    let c = axis.dot(light_to_point);
+    if c > 0.0 { c.powf(p) } else { 0.0 }
+}
+
+/// A highlight term `s^m`, and 0 where s ≤ 0 (facing away from the reflection) whatever m.
+pub fn highlight(s: f32, m: f32) -> f32 {
+    if s > 0.0 { s.powf(m) } else { 0.0 }
 }
 
 /// glTF's cone: `t = clamp((cos − cos_outer) / (cos_inner − cos_outer), 0, 1)`, then `t²`.
@@ -74,11 +81,11 @@ pub fn light_surface(lights: &[Light], p: Vec3, n: Vec3, eye: Vec3, m: f32, blin
         let c = light.colour * intensity;
         out.diffuse += c * n_dot_l;
         let s = if blinn {
-            n.dot((l + v).normalize()).max(0.0)
+            n.dot((l + v).normalize())
         } else {
-            reflect(-l, n).dot(v).max(0.0)
+            reflect(-l, n).dot(v)
         };
-        out.specular += c * s.powf(m);
+        out.specular += c * highlight(s, m);
     }
     out
 }
@@ -167,6 +174,24 @@ mod tests {
             false,
         );
         assert_eq!(behind.diffuse, Vec3::ZERO);
+    }
+
+    #[test]
+    fn exponent_zero_is_one_in_front_and_zero_behind() {
+        let axis = -Vec3::Y;
+        assert_eq!(spot_exponent(axis, Vec3::new(0.6, -0.8, 0.0), 0.0), 1.0);
+        assert_eq!(
+            spot_exponent(axis, Vec3::new(1.0, 0.0, 0.0), 0.0),
+            0.0,
+            "on the edge"
+        );
+        assert_eq!(spot_exponent(axis, Vec3::Y, 0.0), 0.0, "behind");
+        assert_eq!(spot_exponent(axis, Vec3::Y, 3.0), 0.0);
+        assert!((spot_exponent(axis, Vec3::new(0.6, -0.8, 0.0), 2.0) - 0.64).abs() < 1e-6);
+        assert_eq!(highlight(0.3, 0.0), 1.0);
+        assert_eq!(highlight(0.0, 0.0), 0.0);
+        assert_eq!(highlight(-0.5, 0.0), 0.0);
+        assert!((highlight(0.5, 2.0) - 0.25).abs() < 1e-7);
     }
 
     #[test]

@@ -89,7 +89,7 @@ impl MaterialVariant {
             (S::Phong, true) => (&sh::MESH_VERT_AFFINE, &sh::MESH_FRAG_PHONG_AFFINE),
             (_, true) => return Err("affine mapping with a shading model other than Phong"),
             (S::Unlit, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_UNLIT),
-            (S::Flat, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_FLAT),
+            (S::Flat, false) => (&sh::MESH_VERT_FLAT, &sh::MESH_FRAG_FLAT),
             (S::Gouraud, false) => (&sh::MESH_VERT_GOURAUD, &sh::MESH_FRAG_GOURAUD),
             (S::Phong, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_PHONG),
             (S::BlinnPhong, false) => (&sh::MESH_VERT_PERSPECTIVE, &sh::MESH_FRAG_BLINN),
@@ -103,10 +103,43 @@ struct GpuMesh {
     index_count: u32,
 }
 
+impl GpuMesh {
+    /// Uploads `mesh` with its tangents (made by the chapter's solve when it has none).
+    fn upload(ctx: &GpuContext, name: &str, mesh: &crate::scene::Mesh) -> Result<Self> {
+        let tangents = mesh.tangents.clone().unwrap_or_else(|| chapter_tangents(mesh));
+        let vertex_bytes = f32_bytes(mesh.vertices.iter().zip(&tangents).flat_map(|(v, t)| {
+            v.position
+                .to_array()
+                .into_iter()
+                .chain(v.normal.to_array())
+                .chain(v.uv.to_array())
+                .chain(v.uv1.to_array())
+                .chain(t.to_array())
+        }));
+        Ok(Self {
+            vertices: Buffer::with_data(
+                ctx,
+                &format!("{name} vertices"),
+                &vertex_bytes,
+                BufferUsage::VERTEX,
+            )?,
+            indices: Buffer::with_data(
+                ctx,
+                &format!("{name} indices"),
+                &u32_bytes(&mesh.indices),
+                BufferUsage::INDEX,
+            )?,
+            index_count: mesh.indices.len() as u32,
+        })
+    }
+}
+
 /// GPU copies of a scene's meshes and textures, the pipelines its materials need, and the
 /// frame graph cache its frames run through.
 pub struct SceneRenderer {
     meshes: Vec<GpuMesh>,
+    /// Faceted copies (see [`crate::scene::Mesh::faceted`]) of the meshes flat materials draw.
+    faceted: HashMap<usize, GpuMesh>,
     pipelines: HashMap<MaterialVariant, GraphicsPipeline>,
     material_sets: Vec<DescriptorSet>,
     frame_uniforms: Buffer,
@@ -141,34 +174,18 @@ impl SceneRenderer {
             .meshes
             .iter()
             .enumerate()
-            .map(|(i, mesh)| {
-                let tangents = mesh.tangents.clone().unwrap_or_else(|| chapter_tangents(mesh));
-                let vertex_bytes = f32_bytes(mesh.vertices.iter().zip(&tangents).flat_map(|(v, t)| {
-                    v.position
-                        .to_array()
-                        .into_iter()
-                        .chain(v.normal.to_array())
-                        .chain(v.uv.to_array())
-                        .chain(v.uv1.to_array())
-                        .chain(t.to_array())
-                }));
-                Ok(GpuMesh {
-                    vertices: Buffer::with_data(
-                        ctx,
-                        &format!("mesh {i} vertices"),
-                        &vertex_bytes,
-                        BufferUsage::VERTEX,
-                    )?,
-                    indices: Buffer::with_data(
-                        ctx,
-                        &format!("mesh {i} indices"),
-                        &u32_bytes(&mesh.indices),
-                        BufferUsage::INDEX,
-                    )?,
-                    index_count: mesh.indices.len() as u32,
-                })
-            })
+            .map(|(i, mesh)| GpuMesh::upload(ctx, &format!("mesh {i}"), mesh))
             .collect::<Result<Vec<_>>>()?;
+        let mut faceted = HashMap::new();
+        for object in &scene.objects {
+            if scene.materials[object.material].shading == ShadingModel::Flat
+                && !faceted.contains_key(&object.mesh)
+            {
+                let mesh = scene.meshes[object.mesh].faceted();
+                let name = format!("mesh {} faceted", object.mesh);
+                faceted.insert(object.mesh, GpuMesh::upload(ctx, &name, &mesh)?);
+            }
+        }
         let (textures, mip_sources): (Vec<Image>, Vec<MipSource>) = scene
             .textures
             .iter()
@@ -252,6 +269,7 @@ impl SceneRenderer {
             .collect::<Result<Vec<_>>>()?;
         Ok(Self {
             meshes,
+            faceted,
             pipelines,
             material_sets,
             frame_uniforms,
@@ -356,23 +374,23 @@ impl SceneRenderer {
             .zip(&scene.textures)
             .map(|(image, t)| graph.import_image(&t.name, image, sampled, Some(sampled)))
             .collect();
+        let mut faceted: Vec<_> = self.faceted.iter().collect();
+        faceted.sort_by_key(|(i, _)| **i);
         let meshes: Vec<(Handle, Handle)> = self
             .meshes
             .iter()
             .enumerate()
-            .map(|(i, m)| {
+            .map(|(i, m)| (format!("mesh {i}"), m))
+            .chain(faceted.into_iter().map(|(i, m)| (format!("mesh {i} faceted"), m)))
+            .map(|(name, m)| {
                 let v = graph.import_buffer(
-                    &format!("mesh {i} vertices"),
+                    &format!("{name} vertices"),
                     &m.vertices,
                     SyncState::UNDEFINED,
                     None,
                 );
-                let ix = graph.import_buffer(
-                    &format!("mesh {i} indices"),
-                    &m.indices,
-                    SyncState::UNDEFINED,
-                    None,
-                );
+                let ix =
+                    graph.import_buffer(&format!("{name} indices"), &m.indices, SyncState::UNDEFINED, None);
                 (v, ix)
             })
             .collect();
@@ -413,7 +431,10 @@ impl SceneRenderer {
             for object in &scene.objects {
                 let material = &scene.materials[object.material];
                 let pipeline = &self.pipelines[&MaterialVariant::of(material)];
-                let mesh = &self.meshes[object.mesh];
+                let mesh = match material.shading {
+                    ShadingModel::Flat => &self.faceted[&object.mesh],
+                    _ => &self.meshes[object.mesh],
+                };
                 rec.bind_pipeline(pipeline);
                 rec.bind_descriptor_set(pipeline, &self.material_sets[object.material]);
                 let draw = DrawPushConstants::new(object.transform, material);

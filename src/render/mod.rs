@@ -20,8 +20,8 @@ pub use post::{PostEffect, PostPipelines};
 pub use target::OffscreenTarget;
 pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
 pub use textures::{
-    ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes, check_cube_faces,
-    full_mip_levels, plan_mips, texture_format, upload_cube, upload_image, upload_levels, upload_texture,
-    upload_volume,
+    ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes,
+    blit_mips_unsupported, check_cube_faces, compute_mips_unsupported, full_mip_levels, plan_mips,
+    texture_format, upload_cube, upload_image, upload_levels, upload_texture, upload_volume,
 };
 pub use uniforms::{DrawPushConstants, FrameUniforms, GpuLight};

@@ -37,12 +37,53 @@ pub enum MipMethod {
     Cpu,
 }
 
-/// How each level of a chain is made: element i is level i + 1.
-pub fn plan_mips(ctx: &GpuContext, format: Format, size: (u32, u32, u32), levels: u32) -> Vec<MipMethod> {
+/// Why the device cannot make mip levels of `format` with linear blits, or `None` when it
+/// can.
+pub fn blit_mips_unsupported(ctx: &GpuContext, format: Format) -> Option<String> {
     let features = ctx.format_features(format);
-    let can_blit = features.blit && features.linear_filter;
-    let can_compute =
-        format.rgba8_storage() && ctx.format_features(format.storage_format()).storage && features.sampled;
+    (!(features.blit && features.linear_filter)).then(|| format!("linear-filtered blits of {format:?}"))
+}
+
+/// Why the device cannot make mip levels of `format` (of a 3D texture with `volume`) with the
+/// downsample compute pass, or `None` when it can.
+pub fn compute_mips_unsupported(ctx: &GpuContext, format: Format, volume: bool) -> Option<String> {
+    if downsample_shader(format, volume).is_none() {
+        let shape = if volume { "3D" } else { "2D" };
+        return Some(format!("a downsample shader storing {shape} {format:?}"));
+    }
+    let storage = format.storage_format();
+    if !ctx.format_features(format).sampled || !ctx.format_features(storage).storage {
+        return Some(format!("sampled {format:?} and storage {storage:?} images"));
+    }
+    // The shader's `rgba16` layout qualifier is one of SPIR-V's extended storage formats.
+    if storage == Format::Rgba16Unorm && !ctx.capabilities().storage_image_extended_formats {
+        return Some("shaderStorageImageExtendedFormats (for rgba16 storage images)".into());
+    }
+    None
+}
+
+/// The downsample shader variant that stores `format` (through its storage view), if any.
+fn downsample_shader(format: Format, volume: bool) -> Option<&'static shaders::ShaderBinary> {
+    match (format.storage_format(), volume) {
+        (Format::Rgba8Unorm, false) => Some(&shaders::DOWNSAMPLE_COMP_FLAT),
+        (Format::Rgba16Unorm, false) => Some(&shaders::DOWNSAMPLE_COMP_FLAT_RGBA16),
+        (Format::Rgba32Float, false) => Some(&shaders::DOWNSAMPLE_COMP_FLAT_RGBA32F),
+        (Format::Rgba8Unorm, true) => Some(&shaders::DOWNSAMPLE_COMP_VOLUME),
+        _ => None,
+    }
+}
+
+/// How each level of a chain is made: element i is level i + 1. `size` is level 0's width,
+/// height and depth; `volume` says it is a 3D texture.
+pub fn plan_mips(
+    ctx: &GpuContext,
+    format: Format,
+    size: (u32, u32, u32),
+    volume: bool,
+    levels: u32,
+) -> Vec<MipMethod> {
+    let can_blit = blit_mips_unsupported(ctx, format).is_none();
+    let can_compute = compute_mips_unsupported(ctx, format, volume).is_none();
     (1..levels)
         .map(|level| {
             let side = |s: u32| (s >> (level - 1)).max(1);
@@ -59,28 +100,46 @@ pub fn plan_mips(ctx: &GpuContext, format: Format, size: (u32, u32, u32), levels
         .collect()
 }
 
-/// The downsample compute pipelines (2D and 3D) and the sampler they read through.
+/// The downsample compute pipelines, each made when a level first needs it, and the sampler
+/// they read through.
 pub struct MipGenerator {
-    flat: ComputePipeline,
-    volume: ComputePipeline,
+    pipelines: RefCell<Vec<(&'static shaders::ShaderBinary, std::rc::Rc<ComputePipeline>)>>,
     sampler: Sampler,
 }
 
 impl MipGenerator {
-    /// Creates the pipelines.
+    /// Creates the sampler; pipelines come on first use.
     pub fn new(ctx: &GpuContext) -> Result<Self> {
-        let bindings = [BindingKind::SampledTexture, BindingKind::StorageImage];
         Ok(Self {
-            flat: ComputePipeline::new(ctx, "downsample", &shaders::DOWNSAMPLE_COMP_FLAT, &bindings, 36)?,
-            volume: ComputePipeline::new(
-                ctx,
-                "downsample 3D",
-                &shaders::DOWNSAMPLE_COMP_VOLUME,
-                &bindings,
-                36,
-            )?,
+            pipelines: RefCell::new(Vec::new()),
             sampler: Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))?,
         })
+    }
+
+    /// The pipeline storing `format` (3D with `volume`).
+    fn pipeline(
+        &self,
+        ctx: &GpuContext,
+        format: Format,
+        volume: bool,
+    ) -> Result<std::rc::Rc<ComputePipeline>> {
+        let shader = downsample_shader(format, volume).ok_or_else(|| Error::Unsupported {
+            device: ctx.device_info().name.clone(),
+            what: format!("a downsample pass for {format:?}"),
+        })?;
+        if let Some((_, p)) = self
+            .pipelines
+            .borrow()
+            .iter()
+            .find(|(s, _)| std::ptr::eq(*s, shader))
+        {
+            return Ok(p.clone());
+        }
+        let bindings = [BindingKind::SampledTexture, BindingKind::StorageImage];
+        let name = format!("downsample {}", shader.variant);
+        let pipeline = std::rc::Rc::new(ComputePipeline::new(ctx, &name, shader, &bindings, 36)?);
+        self.pipelines.borrow_mut().push((shader, pipeline.clone()));
+        Ok(pipeline)
     }
 }
 
@@ -154,11 +213,10 @@ pub fn add_mip_passes<'a>(
                 );
                 graph.set_record(pass, move |pass| {
                     let img = pass.image(image);
-                    let (pipeline, group) = if img.dimension() == ImageDimension::D3 {
-                        (&generator.volume, 4)
-                    } else {
-                        (&generator.flat, 8)
-                    };
+                    let volume = img.dimension() == ImageDimension::D3;
+                    let group = if volume { 4 } else { 8 };
+                    let pipeline = generator.pipeline(ctx, img.format(), volume)?;
+                    let pipeline = &*pipeline;
                     let set = DescriptorSet::new(
                         ctx,
                         pipeline,
@@ -365,7 +423,7 @@ fn upload_chain(
     let levels = full_mip_levels(width.max(depth), height);
     let level_size = |l: u32| ((width >> l).max(1), (height >> l).max(1), (depth >> l).max(1));
     let given = uploaded.len();
-    let mut methods = plan_mips(ctx, format, size, levels);
+    let mut methods = plan_mips(ctx, format, size, dimension == ImageDimension::D3, levels);
     for m in methods.iter_mut().take(given - 1) {
         *m = MipMethod::Cpu;
     }

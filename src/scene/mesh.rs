@@ -113,6 +113,35 @@ impl Mesh {
     }
 }
 
+impl Mesh {
+    /// The same triangles with their own three vertices each, every normal the triangle's
+    /// face normal (turned to the side of its first vertex's normal), in the same order: what
+    /// flat shading draws, since the GPU lights each triangle at its provoking (first) vertex.
+    /// Tangents, when given, are carried over.
+    pub fn faceted(&self) -> Mesh {
+        let mut vertices = Vec::with_capacity(self.indices.len());
+        let mut tangents = self
+            .tangents
+            .as_ref()
+            .map(|_| Vec::with_capacity(self.indices.len()));
+        for tri in self.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| self.vertices[tri[k] as usize]);
+            let face = (b.position - a.position).cross(c.position - a.position);
+            let face = if face.dot(a.normal) < 0.0 { -face } else { face };
+            let normal = face.try_normalize().unwrap_or(a.normal);
+            vertices.extend([a, b, c].map(|v| Vertex { normal, ..v }));
+            if let (Some(out), Some(given)) = (tangents.as_mut(), self.tangents.as_ref()) {
+                out.extend(tri.iter().map(|&i| given[i as usize]));
+            }
+        }
+        Mesh {
+            indices: (0..vertices.len() as u32).collect(),
+            vertices,
+            tangents,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -161,6 +190,24 @@ mod tests {
             .copied()
             .collect();
         assert_outward(&outward);
+    }
+
+    #[test]
+    fn faceted_meshes_carry_face_normals_in_the_same_order() {
+        let sphere = Mesh::sphere(1.0, 8, 4);
+        let faceted = sphere.faceted();
+        assert_eq!(faceted.vertices.len(), sphere.indices.len());
+        for (k, tri) in sphere.indices.chunks(3).enumerate() {
+            let [a, b, c] = [0, 1, 2].map(|i| sphere.vertices[tri[i] as usize].position);
+            let face = (b - a).cross(c - a);
+            for i in 0..3 {
+                let v = faceted.vertices[3 * k + i];
+                assert_eq!(v.position, [a, b, c][i], "first vertex stays first");
+                if face.length() > 1e-6 {
+                    assert!((v.normal - face.normalize()).length() < 1e-5, "face normal");
+                }
+            }
+        }
     }
 
     #[test]
