@@ -46,6 +46,107 @@ fn assert_fails_with(output: &Output, needle: &str) {
     );
 }
 
+/// Runs `lightshow normalmap` on `heights` (written as a grey PNG) with `args`, and reads the
+/// result.
+fn normalmap_of(name: &str, heights: &image::RgbaImage, args: &[&str]) -> image::RgbaImage {
+    let dir = scratch(name);
+    let input = dir.join("heights.png");
+    heights.save(&input).unwrap();
+    let out = dir.join("normals.png");
+    let mut all = vec!["normalmap", input.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let output = lightshow(&all, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let normals = image::open(&out).unwrap().to_rgba8();
+    std::fs::remove_dir_all(dir).unwrap();
+    normals
+}
+
+/// The packed normal (n/2 + 1/2 in codes) for central differences `dx` = h(x+1) − h(x−1) and
+/// `dy` = h(row above) − h(row below), at strength `s`: worked out here, apart from the tool.
+fn packed(dx: f32, dy: f32, s: f32) -> [u8; 3] {
+    let n = glam::Vec3::new(-dx * s, -dy * s, 1.0).normalize();
+    n.to_array().map(|c| ((c * 0.5 + 0.5) * 255.0).round() as u8)
+}
+
+fn close(a: [u8; 4], b: [u8; 3]) -> bool {
+    a.iter().zip(b).all(|(&a, b)| a.abs_diff(b) <= 1)
+}
+
+#[test]
+fn normalmap_of_ramps_tilts_against_the_slope_with_the_chapters_values() {
+    // Heights rising to the right by 10 codes a texel: h(x+1) − h(x−1) = 20/255 everywhere
+    // inside, so n = (−20/255·S, 0, 1) normalised: red below 128 (facing left, down the
+    // slope), green 128.
+    let ramp_x = image::RgbaImage::from_fn(12, 6, |x, _| {
+        let v = (40 + 10 * x) as u8;
+        image::Rgba([v, v, v, 255])
+    });
+    let normals = normalmap_of("ramp-x", &ramp_x, &["--strength", "3", "--clamp"]);
+    let expected = packed(20.0 / 255.0, 0.0, 3.0);
+    assert!(expected[0] < 128 && expected[1] == 128, "{expected:?}");
+    for x in 1..11 {
+        for y in 0..6 {
+            let p = normals.get_pixel(x, y).0;
+            assert!(close(p, expected), "({x}, {y}): {p:?}, expected {expected:?}");
+        }
+    }
+    // At the clamped edge the difference spans one texel: h(1) − h(0) = 10/255.
+    assert!(close(normals.get_pixel(0, 2).0, packed(10.0 / 255.0, 0.0, 3.0)));
+    // Heights rising down the image: y runs up it, so the row above is lower, the slope
+    // points down and the normal up: green over 128. --invert-y flips it.
+    let ramp_y = image::RgbaImage::from_fn(6, 12, |_, y| {
+        let v = (40 + 10 * y) as u8;
+        image::Rgba([v, v, v, 255])
+    });
+    let up = packed(0.0, -20.0 / 255.0, 2.0);
+    assert!(up[1] > 128 && up[0] == 128, "{up:?}");
+    let normals = normalmap_of("ramp-y", &ramp_y, &["--strength", "2", "--clamp"]);
+    assert!(
+        close(normals.get_pixel(3, 5).0, up),
+        "{:?}",
+        normals.get_pixel(3, 5)
+    );
+    let inverted = normalmap_of(
+        "ramp-y-inv",
+        &ramp_y,
+        &["--strength", "2", "--clamp", "--invert-y"],
+    );
+    let down = packed(0.0, 20.0 / 255.0, 2.0);
+    assert!(
+        close(inverted.get_pixel(3, 5).0, down),
+        "{:?}",
+        inverted.get_pixel(3, 5)
+    );
+}
+
+#[test]
+fn normalmap_of_a_bump_points_away_from_it_on_every_side() {
+    // One raised texel (height 200/255) on a flat field: its four neighbours see it across
+    // one central difference each, and tilt away from it; the bump's own texel stays flat.
+    let mut bump = image::RgbaImage::from_pixel(9, 9, image::Rgba([0, 0, 0, 255]));
+    bump.put_pixel(4, 4, image::Rgba([200, 200, 200, 255]));
+    let normals = normalmap_of("bump", &bump, &["--strength", "1"]);
+    let h = 200.0 / 255.0;
+    let cases = [
+        ((3, 4), packed(h, 0.0, 1.0), "left: faces left"),
+        ((5, 4), packed(-h, 0.0, 1.0), "right: faces right"),
+        ((4, 3), packed(0.0, -h, 1.0), "above: faces up"),
+        ((4, 5), packed(0.0, h, 1.0), "below: faces down"),
+        ((4, 4), packed(0.0, 0.0, 1.0), "the bump itself: flat"),
+        ((0, 0), packed(0.0, 0.0, 1.0), "far away: flat"),
+    ];
+    for ((x, y), expected, what) in cases {
+        let p = normals.get_pixel(x, y).0;
+        assert!(
+            close(p, expected),
+            "{what} at ({x}, {y}): {p:?}, expected {expected:?}"
+        );
+    }
+    assert!(normals.get_pixel(3, 4)[0] < 128 && normals.get_pixel(5, 4)[0] > 128);
+    assert!(normals.get_pixel(4, 3)[1] > 128 && normals.get_pixel(4, 5)[1] < 128);
+}
+
 #[test]
 fn render_writes_a_png_of_the_requested_size() {
     let dir = scratch("render");
@@ -82,6 +183,65 @@ fn render_writes_a_png_of_the_requested_size() {
         "a temporary was left behind"
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn render_matches_the_library_and_the_showcase_golden() {
+    // The binary's PNG holds exactly what the library renders on the same device (sizes,
+    // readback and encoding are the CLI's only part), its corner is the background, and it
+    // is the showcase (against the golden, at the cross-driver tolerance: the golden case is
+    // the strict check).
+    let dir = scratch("render-golden");
+    let path = dir.join("golden-size.png");
+    let output = lightshow(
+        &[
+            "--validate",
+            "render",
+            "-o",
+            path.to_str().unwrap(),
+            "--width",
+            "320",
+            "--height",
+            "240",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "render failed: {}", stderr(&output));
+    let cli = image::open(&path).unwrap().to_rgba8();
+    std::fs::remove_dir_all(dir).unwrap();
+
+    use lightshow::gpu::{ContextOptions, GpuContext};
+    use lightshow::render::{OffscreenTarget, SceneRenderer};
+    let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
+    let scene = lightshow::scene::default_scene();
+    let target = OffscreenTarget::new(&ctx, 320, 240).unwrap();
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let (library, _) = renderer.render(&ctx, &scene, &target).unwrap();
+    let differing = cli.pixels().zip(library.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(
+        differing, 0,
+        "the CLI's PNG differs from the library's render on {differing} pixels"
+    );
+
+    let background = lightshow::reference::colour::rgba8(scene.background);
+    assert_eq!(
+        cli.get_pixel(0, 0).0,
+        background,
+        "the top-left corner shows the background"
+    );
+
+    let golden = image::load_from_memory(include_bytes!("golden/default_scene.png"))
+        .unwrap()
+        .to_rgba8();
+    let far_off = cli
+        .pixels()
+        .zip(golden.pixels())
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 16))
+        .count();
+    assert!(
+        far_off <= (320 * 240 / 100),
+        "{far_off} pixels more than 16 codes from the showcase golden"
+    );
 }
 
 #[test]

@@ -30,8 +30,10 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "depth_test",
-        summary: "overlapping and interpenetrating triangles drawn in mixed order keep the nearest fragment (LESS)",
-        tolerance_reason: "exact on certain pixels; pixels near edges or where depths tie within 1e-4 are skipped",
+        summary: "overlapping and interpenetrating triangles drawn in mixed order keep the nearest fragment (LESS); \
+                  a triangle drawn twice in two colours keeps the first (an exact tie)",
+        tolerance_reason: "exact on certain pixels; pixels near edges, or where different surfaces' depths lie within \
+                           1e-4, are skipped (an exact tie is compared: invariance gives both draws the same depth)",
         measured: Measured::EXACT,
         run: depth_test,
     },
@@ -118,6 +120,22 @@ static CASES: &[Case] = &[
         run: super::graph_cases::aliased_transients,
     },
     Case {
+        name: "graph_load_keeps_contents",
+        summary: "a second pass draws over the colour attachment a first pass cleared and drew: the graph must \
+                  LOAD it (checked in pixels, and the load op it recorded)",
+        tolerance_reason: "exact on pixels over one sub-pixel step from every edge, as flat_triangles",
+        measured: Measured::EXACT,
+        run: super::pass_cases::load_keeps_contents,
+    },
+    Case {
+        name: "graph_storage_same_layout",
+        summary: "compute passes write, read-modify-write and read one storage image in GENERAL (no layout \
+                  change), then copy it: the graph's same-layout barriers, under synchronization validation",
+        tolerance_reason: "exact: 8-bit UNORM values k/255 plus k'/255 store exactly",
+        measured: Measured::EXACT,
+        run: super::pass_cases::storage_same_layout,
+    },
+    Case {
         name: "texture_filter_nearest",
         summary: "nearest filtering, no mips, on a plane tilted to the horizon under repeat, mirrored repeat, \
                   clamp to edge and clamp to border (white)",
@@ -149,7 +167,8 @@ static CASES: &[Case] = &[
     Case {
         name: "texture_mip_selection",
         summary: "levels of distinct flat colours: the selected level follows the reference band, with LOD bias, \
-                  a min LOD clamp and linear mip blending",
+                  a min LOD clamp and linear mip blending; and with a bias of -0.5 every clear pixel reads the level \
+                  the chapter's rule (the integer part of log2 of the texel/pixel ratio) picks",
         tolerance_reason: super::texture_cases::LOOKUP_TOLERANCE,
         measured: Measured::EXACT,
         run: super::texture_cases::mip_selection,
@@ -181,9 +200,13 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "texture_anisotropy_grazing",
-        summary: "anisotropic filtering (16) differs from isotropic trilinear at grazing angles on the tilted plane",
-        tolerance_reason: "a check, not a comparison: at least 5% of the far plane must differ by more than \
-                           8 codes (skipped, and said so, on devices without samplerAnisotropy)",
+        summary: "anisotropic filtering (16) on the far two thirds of the tilted plane, against the spec's example \
+                  scheme (N = ceil(eta) trilinear samples along the major axis at lambda = log2(rho_max/eta)) computed \
+                  on the CPU",
+        tolerance_reason: "a band, since the scheme is implementation-dependent: 40 codes per pixel on all but 10% of \
+                           pixels, a mean distance of at most 6 codes, and at most 0.6 times the distance of \
+                           isotropic trilinear from the scheme (so a filter that is not anisotropic fails); measured \
+                           on lavapipe: mean 18.4 against trilinear's 8.4, a known defect",
         measured: Measured::EXACT,
         run: super::texture_cases::anisotropy_grazing,
     },
@@ -434,9 +457,38 @@ fn depth_test(ctx: &GpuContext) -> Result<CaseOutput> {
             [0.0, 0.95, 0.9],
             [60, 220, 220, 255],
         ),
+        // An exact tie: one triangle drawn twice in two colours; LESS keeps the first.
+        tri(
+            [-0.95, -0.95, 0.3],
+            [-0.3, -0.95, 0.15],
+            [-0.95, -0.35, 0.45],
+            TIE_FIRST,
+        ),
+        tri(
+            [-0.95, -0.95, 0.3],
+            [-0.3, -0.95, 0.15],
+            [-0.95, -0.35, 0.45],
+            [250, 250, 250, 255],
+        ),
     ];
-    compare_flat(ctx, &triangles, true)
+    let mut out = compare_flat(ctx, &triangles, true)?;
+    // The reference models the tie rather than masking it: its pixels are compared.
+    let tie_pixels = out
+        .expected
+        .pixels()
+        .zip(out.certain.as_deref().unwrap_or(&[]))
+        .filter(|(p, c)| **c && p.0 == TIE_FIRST)
+        .count();
+    out.checks.push(super::Check::at_least(
+        "tie_pixels_compared",
+        tie_pixels as f64,
+        40.0,
+    ));
+    Ok(out)
 }
+
+/// The first colour of depth_test's tied pair, which must win.
+const TIE_FIRST: [u8; 4] = [250, 140, 30, 255];
 
 /// Size the golden was rendered at.
 const GOLDEN_SIZE: (u32, u32) = (320, 240);

@@ -9,6 +9,7 @@ pub mod defects;
 mod graph_cases;
 mod lighting_cases;
 mod material_cases;
+mod pass_cases;
 mod shading_cases;
 pub mod shape_cases;
 pub mod texture_cases;

@@ -14,6 +14,8 @@ use crate::reference::colour::unorm8_to_f32;
 use crate::reference::mip::mip_chain;
 use crate::reference::raster::TexturedQuad;
 use crate::reference::texture::TextureLevel;
+#[cfg(doc)]
+use crate::reference::texture::chapter_mip_level;
 use crate::render::{OffscreenTarget, TexturedDraw, TexturedQuadRenderer, UvMapping, upload_levels};
 use crate::sampling::{AddressMode, BorderColour, MipMode, SamplerDesc};
 
@@ -234,8 +236,87 @@ pub(super) fn mip_selection(ctx: &GpuContext) -> Result<CaseOutput> {
             },
             UvMapping::Perspective,
         ),
+        // The chapter's rule (the integer part of log2 of the texel/pixel ratio) is Vulkan's
+        // nearest-mip rounding with a bias of −½.
+        (
+            SamplerDesc {
+                lod_bias: -0.5,
+                ..nearest_mip
+            },
+            UvMapping::Perspective,
+        ),
     ];
-    render_tiles(ctx, &banded_chain(), &tilted_plane(), &tiles)
+    let mut out = render_tiles(ctx, &banded_chain(), &tilted_plane(), &tiles)?;
+    let (agree, disagree) = chapter_rule_agreement(&out, 4);
+    out.checks.push(super::Check::at_least(
+        "pixels_on_the_chapters_level",
+        agree as f64,
+        1000.0,
+    ));
+    out.checks.push(super::Check::equals(
+        "pixels_off_the_chapters_level",
+        disagree as f64,
+        0.0,
+    ));
+    out.notes.push(format!(
+        "tile 5 (nearest mip, bias -0.5): {agree} pixels read the level the chapter's rule picks, {disagree} another"
+    ));
+    Ok(out)
+}
+
+/// In tile `tile` of a mip-selection output (banded levels, level k's red = 45·k), how many
+/// pixels read the level [`chapter_mip_level`] picks from the texel/pixel ratio, and how
+/// many another; pixels where the ratios from the one-sided derivatives pick different
+/// levels, or lie within ¼ of a level switch in log2 (where a device's ρ approximation may
+/// pick either), are left out.
+fn chapter_rule_agreement(out: &CaseOutput, tile: u32) -> (usize, usize) {
+    use crate::reference::texture::{chapter_mip_level, scale_factor};
+    let quad = tilted_plane();
+    let (x0, y0) = ((tile % 2) * TILE.0, (tile / 2) * TILE.1);
+    let width = out.actual.width();
+    let (mut agree, mut disagree) = (0, 0);
+    for y in 0..TILE.1 {
+        for x in 0..TILE.0 {
+            if !out
+                .certain
+                .as_ref()
+                .is_some_and(|c| c[((y0 + y) * width + x0 + x) as usize])
+            {
+                continue;
+            }
+            let Some(f) = quad
+                .footprints(TILE.0, TILE.1, x, y, true, 0.0)
+                .into_iter()
+                .next()
+            else {
+                continue;
+            };
+            // Both one-sided derivatives on each axis (a 2x2 quad uses one of them); the
+            // pixel counts only where every ratio they give is clear of a level switch.
+            let ratios: Vec<f32> = [f.right - f.centre, f.centre - f.left]
+                .iter()
+                .flat_map(|dx| {
+                    [f.down - f.centre, f.centre - f.up]
+                        .map(|dy| scale_factor(dx.x, dx.y, dy.x, dy.y, 32, 32))
+                })
+                .collect();
+            let clear = |r: f32| r <= 1.0 || (0.25..=0.75).contains(&r.log2().fract());
+            let chapter = chapter_mip_level(ratios[0], 6);
+            if !ratios
+                .iter()
+                .all(|&r| clear(r) && chapter_mip_level(r, 6) == chapter)
+            {
+                continue;
+            }
+            let level = (f32::from(out.actual.get_pixel(x0 + x, y0 + y)[0]) / 45.0).round() as usize;
+            if level == chapter {
+                agree += 1;
+            } else {
+                disagree += 1;
+            }
+        }
+    }
+    (agree, disagree)
 }
 
 pub(super) fn affine_vs_perspective(ctx: &GpuContext) -> Result<CaseOutput> {
@@ -452,34 +533,101 @@ pub(super) fn anisotropy_round_footprint(ctx: &GpuContext) -> Result<CaseOutput>
     Ok(out)
 }
 
+/// Per-pixel references of the tilted plane under 16x anisotropic filtering (the spec's
+/// example scheme) and under isotropic trilinear, with the mask of pixels where both are
+/// defined (inside the plane, its far two thirds where the footprint is long).
+fn grazing_references(mask: &[bool]) -> (RgbaImage, RgbaImage, Vec<bool>) {
+    use crate::reference::anisotropy::sample_anisotropic;
+    use crate::reference::colour::unorm8;
+    use crate::reference::texture::sample;
+    let levels: Vec<TextureLevel> = test_chain().iter().map(TextureLevel::from_rgba8).collect();
+    let quad = tilted_plane();
+    let aniso_desc = SamplerDesc::TRILINEAR.with_anisotropy(16.0);
+    let mut aniso = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(CLEAR));
+    let mut iso = aniso.clone();
+    let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
+    for y in 0..TILE.1 * 2 / 3 {
+        for x in 0..TILE.0 {
+            let i = (y * TILE.0 + x) as usize;
+            let Some(f) = quad
+                .footprints(TILE.0, TILE.1, x, y, true, 0.0)
+                .into_iter()
+                .next()
+            else {
+                continue;
+            };
+            if !mask[i] {
+                continue;
+            }
+            let (d_dx, d_dy) = (f.right - f.centre, f.down - f.centre);
+            let a = sample_anisotropic(&levels, f.centre, d_dx, d_dy, &aniso_desc);
+            let rho = crate::reference::texture::scale_factor(d_dx.x, d_dx.y, d_dy.x, d_dy.y, 16, 16);
+            let t = sample(
+                &levels,
+                f.centre.x,
+                f.centre.y,
+                crate::reference::texture::lod(rho, &SamplerDesc::TRILINEAR),
+                &SamplerDesc::TRILINEAR,
+            );
+            aniso.put_pixel(x, y, image::Rgba(a.map(unorm8)));
+            iso.put_pixel(x, y, image::Rgba(t.map(unorm8)));
+            certain[i] = true;
+        }
+    }
+    (aniso, iso, certain)
+}
+
 pub(super) fn anisotropy_grazing(ctx: &GpuContext) -> Result<CaseOutput> {
+    if !ctx.capabilities().sampler_anisotropy {
+        return Err(Error::Unsupported {
+            device: ctx.device_info().name.clone(),
+            what: "samplerAnisotropy".into(),
+        });
+    }
     let run = anisotropy_run(ctx)?;
-    // The far two thirds of the plane, where the footprint is long.
-    let grazing: Vec<bool> = run.masks[1]
-        .iter()
-        .enumerate()
-        .map(|(i, &m)| m && (i as u32 / TILE.0) < TILE.1 * 2 / 3)
-        .collect();
-    let (_, share) = difference_stats(&run.iso[1], &run.aniso[2].1[1], &grazing, 8);
+    let actual = &run.aniso[2].1[1];
+    let (aniso_ref, iso_ref, certain) = grazing_references(&run.masks[1]);
+    // How far the device's anisotropic result is from the spec's scheme, and how far
+    // isotropic trilinear is from it: a real anisotropic filter must sit clearly nearer.
+    let (to_aniso, _) = difference_stats(actual, &aniso_ref, &certain, 8);
+    let (iso_to_aniso, _) = difference_stats(&iso_ref, &aniso_ref, &certain, 8);
+    let (device_iso_to_aniso, share_differing) = difference_stats(&run.iso[1], actual, &certain, 8);
     let mut notes = run.notes();
     notes.push(format!(
-        "grazing plane: {:.0}% of pixels differ from isotropic by more than 8 codes",
-        share * 100.0
+        "grazing plane: mean distance from the spec's anisotropic scheme {to_aniso:.2} codes (isotropic trilinear: \
+         {iso_to_aniso:.2}); the device's isotropic and anisotropic renders differ by {device_iso_to_aniso:.2} \
+         codes on average, {:.0}% of pixels by more than 8",
+        share_differing * 100.0
     ));
-    if !ctx.capabilities().sampler_anisotropy {
-        notes.push(
-            "no samplerAnisotropy: every sampler was clamped to 1 (and logged); nothing to compare".into(),
-        );
-    } else if share < 0.05 {
-        return Err(Error::CheckFailed(format!(
-            "anisotropic filtering does not differ at grazing angles: {notes:?}"
-        )));
-    }
-    // The images are shown; the check above is the verdict, so nothing is compared here.
-    let mut out = run.output(1, Tolerance::EXACT, notes);
-    out.certain = Some(vec![false; out.actual.len() / 4]);
+    let mut out = CaseOutput {
+        expected: aniso_ref,
+        actual: actual.clone(),
+        certain: Some(certain),
+        bounds: None,
+        tolerance: Tolerance {
+            max_channel_error: GRAZING_BAND.0,
+            max_outliers: GRAZING_BAND.1,
+        },
+        checks: Vec::new(),
+        notes,
+    };
+    out.checks.push(super::Check::at_most(
+        "mean_distance_from_the_anisotropic_scheme",
+        to_aniso,
+        GRAZING_MEAN,
+    ));
+    out.checks.push(super::Check::at_most(
+        "anisotropic_over_isotropic_distance_ratio",
+        to_aniso / iso_to_aniso.max(1e-6),
+        0.6,
+    ));
     Ok(out)
 }
+
+/// The grazing case's band: per-pixel codes and how many of its 546 compared pixels may be
+/// over them, and the largest mean distance.
+const GRAZING_BAND: (u8, usize) = (40, 55);
+const GRAZING_MEAN: f64 = 6.0;
 
 /// The tilted plane as a scene: one textured material per mapping, lit so that shading is
 /// exactly the texture (light straight down at intensity 1, no ambient).

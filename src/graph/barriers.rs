@@ -202,6 +202,37 @@ mod tests {
     }
 
     #[test]
+    fn storage_writes_in_one_layout_are_ordered_and_made_visible() {
+        // Compute write, then a compute read-modify-write, then a compute read, all in
+        // GENERAL: no transition, so only these barriers order them.
+        let mut t = SubresourceTracker::new(1, 1, SyncState::UNDEFINED);
+        let write = Access::StorageWrite(ShaderStage::Compute).state();
+        let read = Access::StorageRead(ShaderStage::Compute).state();
+        assert_eq!(
+            t.access(one(), write, true).len(),
+            1,
+            "the transition from UNDEFINED"
+        );
+        assert_eq!(
+            t.access(one(), write, true),
+            vec![(one(), write.write_part(), write)],
+            "write after write waits for the first write and makes it visible"
+        );
+        assert_eq!(
+            t.access(one(), read, false),
+            vec![(one(), write.write_part(), read)],
+            "read after write"
+        );
+        assert!(
+            t.access(one(), read, false).is_empty(),
+            "a second read needs nothing"
+        );
+        let again = t.access(one(), write, true);
+        assert_eq!(again.len(), 1, "write after read");
+        assert!(again[0].1.covers(read.execution_only()), "waits for the read");
+    }
+
+    #[test]
     fn write_after_read_waits_for_the_readers_only() {
         let mut t = SubresourceTracker::new(1, 1, SyncState::UNDEFINED);
         let dst = Access::TransferDst.state();

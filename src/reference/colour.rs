@@ -54,4 +54,17 @@ mod tests {
         assert_eq!(unorm8(2.0), 255);
         assert_eq!(unorm8(0.5), 128);
     }
+
+    #[test]
+    fn srgb_encoding_round_trips_and_clamps() {
+        for code in 0..=255u8 {
+            let v = unorm8_to_f32(code);
+            assert_eq!(unorm8(linear_to_srgb(srgb_to_linear(v))), code);
+        }
+        // The linear segment and the knee.
+        assert!((linear_to_srgb(0.002) - 0.002 * 12.92).abs() < 1e-7);
+        assert!((srgb_to_linear(0.5) - 0.214_041).abs() < 1e-5);
+        assert!((linear_to_srgb(2.0) - 1.0).abs() < 1e-6, "over 1 clamps");
+        assert_eq!(linear_to_srgb(-1.0), 0.0, "below 0 clamps");
+    }
 }

@@ -4,12 +4,6 @@ use glam::Vec3;
 
 use crate::scene::{Light, LightKind, SpotFalloff};
 
-/// Lambert diffuse with an ambient term: `albedo * (ambient + light * max(N·L, 0))`.
-/// `normal` and `to_light` are unit vectors.
-pub fn lambert(albedo: Vec3, normal: Vec3, to_light: Vec3, light_colour: Vec3, ambient: Vec3) -> Vec3 {
-    albedo * (ambient + light_colour * normal.dot(to_light).max(0.0))
-}
-
 /// The chapter's spot factor `max(axis · l, 0)^p`, `l` the unit vector from the light to the
 /// point; 0 behind the spot (axis · l ≤ 0) whatever p, so p = 0 lights the front half-space
 /// only (Rust's `0.0.powf(0.0)` is 1, GLSL's `pow(0, 0)` undefined: neither is used there).
@@ -100,22 +94,50 @@ mod tests {
     use super::*;
     use crate::scene::Attenuation;
 
+    fn sun(direction: Vec3) -> Light {
+        Light {
+            name: "sun".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Directional { direction },
+        }
+    }
+
     #[test]
     fn lambert_follows_the_cosine_law_and_clamps_behind() {
-        let albedo = Vec3::new(1.0, 0.5, 0.25);
-        let light = Vec3::ONE;
-        let head_on = lambert(albedo, Vec3::Y, Vec3::Y, light, Vec3::ZERO);
-        assert_eq!(head_on, albedo);
-        let sixty = lambert(
-            albedo,
-            Vec3::Y,
-            Vec3::new(3f32.sqrt() / 2.0, 0.5, 0.0),
-            light,
-            Vec3::ZERO,
+        let eye = Vec3::new(0.0, 5.0, 0.0);
+        let lit =
+            |direction: Vec3| light_surface(&[sun(direction)], Vec3::ZERO, Vec3::Y, eye, 1.0, false).diffuse;
+        assert!((lit(Vec3::Y) - Vec3::ONE).abs().max_element() < 1e-6, "head on");
+        let sixty = lit(Vec3::new(3f32.sqrt() / 2.0, 0.5, 0.0));
+        assert!(
+            (sixty - Vec3::splat(0.5)).abs().max_element() < 1e-6,
+            "cos 60° = 0.5"
         );
-        assert!((sixty - albedo * 0.5).abs().max_element() < 1e-6);
-        let behind = lambert(albedo, Vec3::Y, -Vec3::Y, light, Vec3::splat(0.2));
-        assert!((behind - albedo * 0.2).abs().max_element() < 1e-6);
+        assert_eq!(lit(-Vec3::Y), Vec3::ZERO, "from behind: nothing");
+        assert_eq!(lit(Vec3::X), Vec3::ZERO, "grazing (N·L = 0): nothing");
+        let ambient = Light {
+            name: "sky".into(),
+            colour: Vec3::splat(0.2),
+            kind: LightKind::Ambient,
+        };
+        let with_sky = light_surface(&[ambient, sun(-Vec3::Y)], Vec3::ZERO, Vec3::Y, eye, 1.0, false);
+        assert_eq!(
+            with_sky.diffuse,
+            Vec3::splat(0.2),
+            "ambient alone reaches a surface facing away"
+        );
+        assert_eq!(with_sky.specular, Vec3::ZERO);
+    }
+
+    #[test]
+    fn the_cone_is_full_inside_zero_outside_and_squared_between() {
+        let (inner, outer) = (0.2f32.cos(), 0.4f32.cos());
+        let at = |angle: f32| spot_cone(Vec3::X, Vec3::new(angle.cos(), angle.sin(), 0.0), inner, outer);
+        assert_eq!(at(0.0), 1.0);
+        assert_eq!(at(0.1), 1.0, "inside the inner cone: clamped to 1");
+        assert_eq!(at(0.5), 0.0, "outside the outer cone: clamped to 0");
+        let t = (0.3f32.cos() - outer) / (inner - outer);
+        assert!((at(0.3) - t * t).abs() < 1e-6, "t² between");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! small rasterizer. Tests compare lavapipe's pixels against these; the library's own CPU
 //! paths (mip chains for uploads) use them too, so there is one definition of each.
 
+pub mod anisotropy;
 pub mod colour;
 pub mod combine;
 pub mod lighting;

@@ -4,12 +4,15 @@
 //!
 //! Each pixel also gets a certainty flag. Implementations may snap differently by one
 //! sub-pixel step, so a pixel whose centre lies within one step of an edge may go either way;
-//! comparisons skip such pixels. Depth ties within `DEPTH_TIE` are treated the same way.
+//! comparisons skip such pixels. Depths of different surfaces closer than `DEPTH_TIE` are
+//! treated the same way. An exact tie (the same triangle drawn again) is certain: Vulkan's
+//! invariance rules give the same depth for the same vertices, so LESS keeps the first.
 
 use glam::Vec3;
 use image::RgbaImage;
 
-/// Depths closer than this may be ordered either way (well above f32 interpolation error).
+/// Different depths closer than this may be ordered either way (well above f32 interpolation
+/// error).
 const DEPTH_TIE: f32 = 1e-4;
 
 /// A triangle in normalised device coordinates (x, y in −1..1 with y down, z depth in 0..1)
@@ -91,7 +94,8 @@ pub fn rasterize(
                     + weights[1] * f64::from(z[1])
                     + weights[2] * f64::from(z[2])) as f32;
                 if depth_test {
-                    if (fragment_depth - depth[index]).abs() < DEPTH_TIE {
+                    let gap = (fragment_depth - depth[index]).abs();
+                    if gap > 0.0 && gap < DEPTH_TIE {
                         certain[index] = false;
                     }
                     if fragment_depth >= depth[index] {
@@ -194,6 +198,27 @@ mod tests {
         assert_eq!(count(&raster, RED), 16);
         let raster = rasterize(4, 4, BLACK, &[full(0.3, RED), full(0.7, green)], false, 8);
         assert_eq!(count(&raster, green), 16);
+    }
+
+    #[test]
+    fn an_exact_depth_tie_keeps_the_first_and_is_certain() {
+        let full = |z, colour| FlatTriangle {
+            positions: [
+                Vec3::new(-1.0, -1.0, z),
+                Vec3::new(3.0, -1.0, z),
+                Vec3::new(-1.0, 3.0, 0.9),
+            ],
+            colour,
+        };
+        let green = [0, 255, 0, 255];
+        let raster = rasterize(4, 4, BLACK, &[full(0.3, RED), full(0.3, green)], true, 8);
+        assert_eq!(count(&raster, RED), 16, "LESS keeps the first of a tie");
+        assert!(raster.certain.iter().all(|&c| c), "an exact tie is certain");
+        let near_tie = rasterize(4, 4, BLACK, &[full(0.3, RED), full(0.30001, green)], true, 8);
+        assert!(
+            near_tie.certain.iter().all(|&c| !c),
+            "a near tie may go either way"
+        );
     }
 }
 

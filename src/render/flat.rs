@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
     Access, Buffer, BufferUsage, ClearValue, DepthTest, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, SyncState, VertexAttribute, VertexFormat,
+    GraphicsPipelineDesc, LoadOp, Recorder, SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
 use crate::reference::colour::unorm8_to_f32;
@@ -48,6 +48,62 @@ impl FlatRenderer {
             depth_tested: pipeline(Some(DepthTest { write: true }))?,
             untested: pipeline(None)?,
         })
+    }
+
+    /// Clears `target` to `clear` in a first pass drawing `passes[0]`, then draws each later
+    /// slice in a pass of its own over what the earlier ones left (no depth test), and reads
+    /// the result back. Returns the image and the load op the graph chose for the colour
+    /// attachment of each pass.
+    pub fn render_in_passes(
+        &self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        clear: [u8; 4],
+        passes: &[&[FlatTriangle]],
+    ) -> Result<(image::RgbaImage, Vec<LoadOp>)> {
+        let vertices = Buffer::with_data(
+            ctx,
+            "flat triangles",
+            &vec3_bytes(passes.iter().flat_map(|p| p.iter().flat_map(|t| t.positions))),
+            BufferUsage::VERTEX,
+        )?;
+        let mut graph = FrameGraph::new(target.width(), target.height());
+        let mut colour = target.import_colour(&mut graph);
+        let vertex_input = graph.import_buffer("flat triangles", &vertices, SyncState::UNDEFINED, None);
+        let mut first_vertex = 0;
+        for (i, &triangles) in passes.iter().enumerate() {
+            let pass = graph.add_pass(&format!("flat triangles {i}"), QueueType::Graphics);
+            colour = if i == 0 {
+                let clear = ClearValue::Colour(clear.map(unorm8_to_f32));
+                graph.clear(pass, colour, Access::ColourAttachment, clear)
+            } else {
+                graph.write(pass, colour, Access::ColourAttachment)
+            };
+            graph.read(pass, vertex_input, Access::VertexBuffer);
+            let pipeline = &self.untested;
+            graph.set_record(pass, move |pass| {
+                let vertices = pass.buffer(vertex_input);
+                let rec = pass.recorder();
+                rec.bind_pipeline(pipeline);
+                rec.bind_vertex_buffer(vertices);
+                record_triangles(rec, pipeline, triangles, first_vertex);
+                Ok(())
+            });
+            first_vertex += 3 * triangles.len() as u32;
+        }
+        target.add_readback_pass(&mut graph, colour);
+        let mut cache = GraphCache::default();
+        graph.execute(ctx, &mut cache)?;
+        let loads = cache
+            .compiled()
+            .map(|c| {
+                c.passes
+                    .iter()
+                    .filter_map(|p| p.attachments.first().map(|a| a.load))
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok((target.readback.rgba8(), loads))
     }
 
     /// Clears `target` to `clear`, draws `triangles` in order (with a transient depth buffer
@@ -99,19 +155,29 @@ impl FlatRenderer {
             let rec = pass.recorder();
             rec.bind_pipeline(pipeline);
             rec.bind_vertex_buffer(vertices);
-            for (i, triangle) in triangles.iter().enumerate() {
-                let colour: Vec<u8> = triangle
-                    .colour
-                    .iter()
-                    .flat_map(|&c| unorm8_to_f32(c).to_ne_bytes())
-                    .collect();
-                rec.push_constants(pipeline, &colour);
-                rec.draw_range(3, 3 * i as u32);
-            }
+            record_triangles(rec, pipeline, triangles, 0);
             Ok(())
         });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::default())?;
         Ok(target.readback.rgba8())
+    }
+}
+
+/// One draw per triangle, its colour in push constants; vertices from `first_vertex` on.
+fn record_triangles(
+    rec: &mut Recorder<'_>,
+    pipeline: &GraphicsPipeline,
+    triangles: &[FlatTriangle],
+    first_vertex: u32,
+) {
+    for (i, triangle) in triangles.iter().enumerate() {
+        let colour: Vec<u8> = triangle
+            .colour
+            .iter()
+            .flat_map(|&c| unorm8_to_f32(c).to_ne_bytes())
+            .collect();
+        rec.push_constants(pipeline, &colour);
+        rec.draw_range(3, first_vertex + 3 * i as u32);
     }
 }
