@@ -147,25 +147,28 @@ fn normalmap_of_a_bump_points_away_from_it_on_every_side() {
     assert!(normals.get_pixel(4, 3)[1] > 128 && normals.get_pixel(4, 5)[1] < 128);
 }
 
+/// `lightshow --validate render` of the showcase at `width`×`height` into `path`, read back.
+fn render_with_validation(path: &Path, width: u32, height: u32) -> image::RgbaImage {
+    let (w, h) = (width.to_string(), height.to_string());
+    let args = [
+        "--validate",
+        "render",
+        "-o",
+        path.to_str().unwrap(),
+        "--width",
+        &w,
+        "--height",
+        &h,
+    ];
+    let output = lightshow(&args, &[]);
+    assert!(output.status.success(), "render failed: {}", stderr(&output));
+    image::open(path).unwrap().to_rgba8()
+}
+
 #[test]
 fn render_writes_a_png_of_the_requested_size() {
     let dir = scratch("render");
-    let path = dir.join("scene.png");
-    let output = lightshow(
-        &[
-            "--validate",
-            "render",
-            "-o",
-            path.to_str().unwrap(),
-            "--width",
-            "200",
-            "--height",
-            "120",
-        ],
-        &[],
-    );
-    assert!(output.status.success(), "render failed: {}", stderr(&output));
-    let image = image::open(&path).unwrap().to_rgba8();
+    let image = render_with_validation(&dir.join("scene.png"), 200, 120);
     assert_eq!(image.dimensions(), (200, 120));
     let distinct: std::collections::HashSet<_> = image.pixels().map(|p| p.0).collect();
     assert!(
@@ -192,22 +195,7 @@ fn render_matches_the_library_and_the_showcase_golden() {
     // is the showcase (against the golden, at the cross-driver tolerance: the golden case is
     // the strict check).
     let dir = scratch("render-golden");
-    let path = dir.join("golden-size.png");
-    let output = lightshow(
-        &[
-            "--validate",
-            "render",
-            "-o",
-            path.to_str().unwrap(),
-            "--width",
-            "320",
-            "--height",
-            "240",
-        ],
-        &[],
-    );
-    assert!(output.status.success(), "render failed: {}", stderr(&output));
-    let cli = image::open(&path).unwrap().to_rgba8();
+    let cli = render_with_validation(&dir.join("golden-size.png"), 320, 240);
     std::fs::remove_dir_all(dir).unwrap();
 
     use lightshow::gpu::{ContextOptions, GpuContext};
