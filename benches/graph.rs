@@ -12,7 +12,9 @@ use lightshow::gpu::{
     Access, ClearValue, ColourLoad, ContextOptions, Format, FormatFeatures, GpuContext, ImageState,
     ShaderStage, Validation,
 };
-use lightshow::graph::{DeviceFormats, FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
+use lightshow::graph::{
+    DeviceFormats, FrameGraph, GraphCache, ImageNode, ImageSize, QueueType, TransientImageDesc,
+};
 use lightshow::render::OffscreenTarget;
 
 fn median(mut samples: Vec<Duration>) -> Duration {
@@ -39,40 +41,41 @@ fn formats() -> DeviceFormats {
 fn synthetic(passes: usize) -> FrameGraph<'static> {
     let mut graph = FrameGraph::new(256, 256);
     let desc = TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm);
-    let mut outputs = Vec::with_capacity(passes);
+    let sampled = Access::SampledRead(ShaderStage::Fragment);
+    let mut outputs: Vec<ImageNode> = Vec::with_capacity(passes);
     for i in 0..passes {
-        let pass = graph.add_pass(&format!("pass {i}"), QueueType::Graphics);
-        let target = graph.create_image(&format!("image {i}"), desc);
+        if i % 10 == 9 {
+            let mut unused = graph.create_image(&format!("unused {i}"), desc);
+            graph
+                .pass(&format!("dead {i}"), QueueType::Graphics)
+                .clear(
+                    &mut unused,
+                    Access::ColourAttachment,
+                    ClearValue::Colour([0.0; 4]),
+                )
+                .record(|_| Ok(()));
+        }
+        let mut target = graph.create_image(&format!("image {i}"), desc);
+        let mut pass = graph.pass(&format!("pass {i}"), QueueType::Graphics);
         if let Some(&previous) = outputs.last() {
-            graph.read(pass, previous, Access::SampledRead(ShaderStage::Fragment));
+            pass = pass.read(previous, sampled);
         }
         if i >= 3 && i % 4 == 0 {
-            graph.read(pass, outputs[i - 3], Access::SampledRead(ShaderStage::Fragment));
+            pass = pass.read(outputs[i - 3], sampled);
         }
-        if i % 10 == 9 {
-            let dead = graph.add_pass(&format!("dead {i}"), QueueType::Graphics);
-            let unused = graph.create_image(&format!("unused {i}"), desc);
-            graph.clear(
-                dead,
-                unused,
-                Access::ColourAttachment,
-                ClearValue::Colour([0.0; 4]),
-            );
-        }
-        outputs.push(graph.clear(
-            pass,
-            target,
+        pass.clear(
+            &mut target,
             Access::ColourAttachment,
             ClearValue::Colour([0.0; 4]),
-        ));
+        )
+        .record(|_| Ok(()));
+        outputs.push(target);
     }
-    let last = graph.add_pass("present", QueueType::Graphics);
-    graph.read(
-        last,
-        *outputs.last().unwrap(),
-        Access::SampledRead(ShaderStage::Fragment),
-    );
-    graph.set_side_effect(last);
+    graph
+        .pass("present", QueueType::Graphics)
+        .read(*outputs.last().unwrap(), sampled)
+        .side_effect()
+        .record(|_| Ok(()));
     graph
 }
 
@@ -138,10 +141,12 @@ fn bench_execute(runs: usize) {
     let mut untimed_cache = GraphCache::default().with_timing(false);
     let by_graph = |cache: &mut GraphCache| {
         let mut graph = FrameGraph::new(w, h);
-        let output = target.import_colour(&mut graph);
-        let pass = graph.add_pass("clear", QueueType::Graphics);
-        let cleared = graph.clear(pass, output, Access::ColourAttachment, ClearValue::Colour(colour));
-        target.add_readback_pass(&mut graph, cleared);
+        let mut output = target.import_colour(&mut graph);
+        graph
+            .pass("clear", QueueType::Graphics)
+            .clear(&mut output, Access::ColourAttachment, ClearValue::Colour(colour))
+            .record(|_| Ok(()));
+        target.add_readback_pass(&mut graph, output);
         graph.execute(&ctx, cache).expect("execute");
     };
     // Warm up both (pipeline-free, but the first submissions allocate).

@@ -1,16 +1,22 @@
-//! An engine's first hour with lightshow: create a context (validation on), draw the built-in
-//! scene through a frame graph with a post pass of your own choosing added, see what the graph
-//! decided (order, barriers, culling, per-pass GPU time), and write a PNG.
+//! An engine's first hour with lightshow: create a context (validation on), build a frame of
+//! its own from lightshow's pass functions with a pass of its own in the middle, see what the
+//! graph decided (order, barriers, culling, per-pass GPU time), and write a PNG.
+//!
+//! The frame: the opaque pass draws the built-in scene into an HDR image, a grayscale post
+//! pass follows, then **our pass** copies the HDR image into a host buffer of ours (an engine
+//! would meter exposure from it), then the output transform and the readback.
 //!
 //! `cargo run --example custom_pass -- out.png`
 
-use std::cell::RefCell;
-
-use lightshow::gpu::{ContextOptions, GpuContext, Validation};
-use lightshow::graph::{DeviceFormats, GraphCache};
+use lightshow::gpu::{Access, ContextOptions, Format, GpuContext, Readback, SyncState, Validation};
+use lightshow::graph::{DeviceFormats, FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
 use lightshow::output::write_png_atomic;
-use lightshow::render::{OffscreenTarget, PostEffect, SceneRenderer};
-use lightshow::scene::default_scene;
+use lightshow::render::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
+use lightshow::render::passes::output::add_output_pass;
+use lightshow::render::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
+use lightshow::render::passes::readback::add_readback_pass;
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer, View};
+use lightshow::showcase::default_scene;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args()
@@ -27,26 +33,89 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
 
     let scene = default_scene();
-    let target = OffscreenTarget::new(&ctx, 640, 360)?;
+    let (width, height) = (640, 360);
+    let target = OffscreenTarget::new(&ctx, width, height)?;
     let mut renderer = SceneRenderer::new(&ctx, &scene)?;
+    // Our buffer: the HDR image's texels, for the host to read after the frame.
+    let ours = Readback::of_format(&ctx, width, height, HDR_FORMAT)?;
 
-    // Look at the frame before running it: the graph compiles without recording anything.
-    let keep = RefCell::new(Vec::new());
-    let frame = renderer.build_frame(&ctx, &scene, &target, &[PostEffect::Grayscale], &keep)?;
-    let compiled = frame.compile(&DeviceFormats::query(&ctx))?;
-    println!(
-        "{} passes, {} barriers, {} culled",
-        compiled.passes.len(),
-        compiled.barrier_count(),
-        compiled.culled.len()
-    );
-    drop(frame);
-
-    // Run it twice through one cache: the second frame reuses the compiled graph and memory.
     let mut cache = GraphCache::default();
     for frame in 0..2 {
-        let (image, report) =
-            renderer.render_with(&ctx, &scene, &target, &[PostEffect::Grayscale], &mut cache)?;
+        // The renderer writes this frame's views, transforms and lights.
+        let view = View::of_camera(&scene.camera, width, height);
+        renderer.prepare(&scene, &target, &FramePlan::views(vec![view]))?;
+
+        let mut graph = FrameGraph::new(width, height);
+        let scene_nodes = renderer.scene_gpu().import(&mut graph);
+        let frame_nodes = renderer.frame_data().import(&mut graph);
+        let inputs = SceneInputs {
+            scene: renderer.scene_gpu(),
+            frame: renderer.frame_data(),
+            scene_nodes: &scene_nodes,
+            frame_nodes: &frame_nodes,
+        };
+        let hdr = TransientImageDesc::new(ImageSize::Output, HDR_FORMAT);
+        let mut targets = OpaqueTargets {
+            colour: graph.create_image("scene colour", hdr),
+            layer: 0,
+            depth: graph.create_image(
+                "depth",
+                TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
+            ),
+        };
+        add_opaque_pass(
+            &mut graph,
+            inputs,
+            0,
+            &view,
+            &mut targets,
+            TargetLoad::Clear(scene.background),
+        );
+        let mut grey = graph.create_image("grey", hdr);
+        let post = renderer.post_pipelines(&ctx)?;
+        add_post_pass(&mut graph, post, PostEffect::Grayscale, targets.colour, &mut grey);
+
+        // Our own pass: declare what it reads and writes, and record its commands. The graph
+        // puts the barriers around it and never culls it (it writes an imported buffer).
+        let mut our_buffer = graph.import_buffer(
+            "our copy",
+            ours.buffer(),
+            SyncState::UNDEFINED,
+            Some(Access::HostRead.state()),
+        );
+        let buffer = ours.buffer();
+        graph
+            .pass("our HDR copy", QueueType::Transfer)
+            .read(grey, Access::TransferSrc)
+            .write(&mut our_buffer, Access::TransferDst)
+            .record(move |pass| {
+                let image = pass.image(grey);
+                pass.recorder().copy_image_to_buffer(image, buffer);
+                Ok(())
+            });
+
+        let mut output = target.import_colour(&mut graph);
+        add_output_pass(
+            &mut graph,
+            renderer.output_pipeline(),
+            scene.tonemap,
+            grey,
+            &mut output,
+        );
+        add_readback_pass(&mut graph, output, &target.readback);
+
+        if frame == 0 {
+            // Look at the frame before running it: the graph compiles without recording.
+            let compiled = graph.compile(&DeviceFormats::query(&ctx))?;
+            println!(
+                "{} passes, {} barriers, {} culled",
+                compiled.passes.len(),
+                compiled.barrier_count(),
+                compiled.culled.len()
+            );
+        }
+        // Run it through one cache: the second frame reuses the compiled graph and memory.
+        let report = graph.execute(&ctx, &mut cache)?;
         println!(
             "frame {frame}: recompiled {}, {:?} on the CPU",
             report.recompiled, report.cpu
@@ -54,12 +123,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for pass in &report.passes {
             println!("  {:<16} {:?} on the GPU", pass.name, pass.gpu);
         }
+        let texels = ours.rgba_f32();
+        let mean = texels.iter().map(|t| t[0]).sum::<f32>() / texels.len() as f32;
+        println!("  our pass saw a mean linear intensity of {mean:.3}");
         if frame == 1 {
-            write_png_atomic(path.as_ref(), &image)?;
+            write_png_atomic(path.as_ref(), &target.readback.rgba8())?;
         }
     }
     let canary = ctx.canary();
-    drop((renderer, target, ctx));
+    drop((renderer, ours, target, ctx));
     println!("wrote {path}; validation messages: {}", canary.count());
     Ok(())
 }

@@ -1,13 +1,9 @@
 #version 460
-// @variant unlit: SHADING_UNLIT
-// @variant flat: SHADING_FLAT
-// @variant gouraud: SHADING_GOURAUD
-// @variant phong: SHADING_PHONG
-// @variant phong_affine: SHADING_PHONG AFFINE_UV
-// @variant blinn: SHADING_PHONG BLINN
-// Every material binds a base texture, three stage textures, a gloss map and an emission map
-// (1x1 defaults where it has none), so the stages are data, not variants: the combine op and
-// UV set of each stage come from push constants.
+// @axis shading: unlit flat gouraud phong blinn
+// @axis mapping: perspective affine
+// Mesh fragments in linear light, into the HDR target. The material is data (the material
+// buffer, and its textures in descriptor set 1 with 1x1 stand-ins where it has none), so the
+// only variants are the shading model and the mapping.
 #include "frame.glsl"
 #include "lighting.glsl"
 #include "combine.glsl"
@@ -26,44 +22,52 @@ layout(location = 4) LIGHT_INTERPOLATION in vec3 in_specular;
 layout(location = 5) in vec2 in_uv1;
 layout(location = 6) in vec4 in_world_tangent;
 
-layout(set = 0, binding = 2) uniform sampler2D base_texture;
-layout(set = 0, binding = 3) uniform sampler2D stage0;
-layout(set = 0, binding = 4) uniform sampler2D stage1;
-layout(set = 0, binding = 5) uniform sampler2D stage2;
-layout(set = 0, binding = 6) uniform sampler2D gloss_map;
-layout(set = 0, binding = 7) uniform sampler2D emission_map;
-layout(set = 0, binding = 8) uniform sampler2D normal_map;
+layout(set = 1, binding = 0) uniform sampler2D base_texture;
+layout(set = 1, binding = 1) uniform sampler2D stage0;
+layout(set = 1, binding = 2) uniform sampler2D stage1;
+layout(set = 1, binding = 3) uniform sampler2D stage2;
+layout(set = 1, binding = 4) uniform sampler2D gloss_map;
+layout(set = 1, binding = 5) uniform sampler2D emission_map;
+layout(set = 1, binding = 6) uniform sampler2D normal_map;
 
 layout(location = 0) out vec4 out_colour;
 
-#ifdef BLINN
+#ifdef SHADING_BLINN
 const bool BLINN_HIGHLIGHT = true;
 #else
 const bool BLINN_HIGHLIGHT = false;
 #endif
 
-vec4 stage_texel(int index, vec2 uv) {
-    if (index == 0) {
-        return texture(stage0, uv);
-    } else if (index == 1) {
-        return texture(stage1, uv);
+// Lookups under a branch on a material field take explicit gradients: lavapipe runs helper
+// invocations with storage-buffer reads masked to zero, so a branch on a material field can
+// leave them out of an implicit-derivative lookup at triangle edges.
+vec4 stage_texel(uint index, vec2 uv, vec2 dx, vec2 dy) {
+    if (index == 0u) {
+        return textureGrad(stage0, uv, dx, dy);
+    } else if (index == 1u) {
+        return textureGrad(stage1, uv, dx, dy);
     }
-    return texture(stage2, uv);
+    return textureGrad(stage2, uv, dx, dy);
 }
 
 void main() {
-#ifdef AFFINE_UV
+    Material material = materials[draw.material];
+#ifdef MAPPING_AFFINE
     vec2 uv = in_uv * gl_FragCoord.w;
     vec2 uv1 = in_uv1 * gl_FragCoord.w;
 #else
     vec2 uv = in_uv;
     vec2 uv1 = in_uv1;
 #endif
-    vec4 albedo = draw.base_colour * texture(base_texture, uv);
-    int stage_count = draw.stages.x & 15;
-    for (int i = 0; i < stage_count; ++i) {
-        int packed = draw.stages[i + 1];
-        albedo = combine(packed & 15, albedo, stage_texel(i, (packed >> 4) == 1 ? uv1 : uv));
+    vec2 uv_dx = dFdx(uv);
+    vec2 uv_dy = dFdy(uv);
+    vec2 uv1_dx = dFdx(uv1);
+    vec2 uv1_dy = dFdy(uv1);
+    vec4 albedo = material.base_colour * texture(base_texture, uv);
+    for (uint i = 0u; i < material.stage_count; ++i) {
+        bool second = material.stage_uv_set[i] == 1u;
+        vec4 texel = second ? stage_texel(i, uv1, uv1_dx, uv1_dy) : stage_texel(i, uv, uv_dx, uv_dy);
+        albedo = combine(int(material.stage_op[i]), albedo, texel);
     }
     vec3 diffuse;
     vec3 specular;
@@ -80,18 +84,21 @@ void main() {
     specular = in_specular;
 #else
     vec3 n = normalize(in_world_normal);
-    if (draw.emission.a > 0.5) {
+    if (material.normal_mapped != 0u) {
         // Dot3 bump mapping: the map's normal, from tangent space (t, n x t * w, n) to world.
-        // Twin: reference::lighting::perturb_normal.
+        // Twin: the analytic normals of conform::material_cases::normal_mapped_bump.
         vec3 t = normalize(in_world_tangent.xyz - n * dot(n, in_world_tangent.xyz));
         vec3 b = cross(n, t) * in_world_tangent.w;
-        vec3 m = texture(normal_map, uv).xyz * 2.0 - 1.0;
+        vec3 m = textureGrad(normal_map, uv, uv_dx, uv_dy).xyz * 2.0 - 1.0;
         n = normalize(t * m.x + b * m.y + n * m.z);
     }
-    light_surface(in_world_position, n, draw.specular.a, BLINN_HIGHLIGHT, diffuse, specular);
+    light_surface(views[draw.view].eye, in_world_position, n, material.shininess, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
-    // Maps a material lacks are not sampled at all (bits 8 and 9 of stages.x).
-    float gloss = (draw.stages.x & 256) != 0 ? texture(gloss_map, uv).r : 1.0;
-    vec3 emitted = (draw.stages.x & 512) != 0 ? draw.emission.rgb * texture(emission_map, uv).rgb : draw.emission.rgb;
-    out_colour = vec4(albedo.rgb * diffuse + draw.specular.rgb * specular * gloss + emitted, albedo.a);
+    // Maps a material lacks are not sampled at all.
+    float gloss = material.gloss_mapped != 0u ? textureGrad(gloss_map, uv, uv_dx, uv_dy).r : 1.0;
+    vec3 emitted = material.emission;
+    if (material.emission_mapped != 0u) {
+        emitted *= textureGrad(emission_map, uv, uv_dx, uv_dy).rgb;
+    }
+    out_colour = vec4(albedo.rgb * diffuse + material.specular * specular * gloss + emitted, albedo.a);
 }

@@ -1,8 +1,12 @@
 #version 460
-// @variant perspective
-// @variant affine: AFFINE_UV
-// @variant gouraud: SHADING_GOURAUD
-// @variant flat: SHADING_FLAT
+// @axis lighting: per_pixel per_vertex per_face
+// @axis mapping: perspective affine
+// @axis clip: plane none
+// Mesh vertices: world position and normal from the object, clip position from the view.
+// Lighting per vertex (Gouraud) or per face (flat: only the provoking vertex's counts, and
+// the renderer draws flat materials from a faceted mesh, so its normal is the face's) happens
+// here; per pixel, in mesh.frag. `clip: plane` writes the view's clip plane as a clip
+// distance (devices without shaderClipDistance get `none`).
 #include "frame.glsl"
 #include "lighting.glsl"
 
@@ -12,29 +16,38 @@ layout(location = 2) in vec2 in_uv;
 layout(location = 3) in vec2 in_uv1;
 layout(location = 4) in vec4 in_tangent;
 
-layout(location = 0) out vec3 out_world_normal;
-layout(location = 1) out vec2 out_uv;
-layout(location = 2) out vec3 out_world_position;
-#ifdef SHADING_FLAT
-// Flat shading: the fragment shader takes the provoking (first) vertex's lighting.
+#ifdef LIGHTING_PER_FACE
 #define LIGHT_INTERPOLATION flat
 #else
 #define LIGHT_INTERPOLATION
 #endif
+layout(location = 0) out vec3 out_world_normal;
+layout(location = 1) out vec2 out_uv;
+layout(location = 2) out vec3 out_world_position;
 layout(location = 3) LIGHT_INTERPOLATION out vec3 out_diffuse;
 layout(location = 4) LIGHT_INTERPOLATION out vec3 out_specular;
 layout(location = 5) out vec2 out_uv1;
 layout(location = 6) out vec4 out_world_tangent;
 
+#ifdef CLIP_PLANE
+out gl_PerVertex {
+    vec4 gl_Position;
+    float gl_ClipDistance[1];
+};
+#endif
+
 void main() {
-    // Inverse-transpose keeps normals perpendicular under non-uniform scale.
-    mat3 normal_matrix = transpose(inverse(mat3(draw.model)));
-    out_world_normal = normal_matrix * in_normal;
-    out_world_tangent = vec4(mat3(draw.model) * in_tangent.xyz, in_tangent.w);
-    vec4 world = draw.model * vec4(in_position, 1.0);
+    View view = views[draw.view];
+    Object object = objects[draw.object];
+    vec4 world = object.model * vec4(in_position, 1.0);
     out_world_position = world.xyz;
-    gl_Position = frame.view_proj * world;
-#ifdef AFFINE_UV
+    out_world_normal = mat3(object.normal_matrix) * in_normal;
+    out_world_tangent = vec4(mat3(object.model) * in_tangent.xyz, in_tangent.w);
+    gl_Position = view.view_proj * world;
+#ifdef CLIP_PLANE
+    gl_ClipDistance[0] = view.clip_enabled != 0u ? dot(view.clip_plane.xyz, world.xyz) + view.clip_plane.w : 1.0;
+#endif
+#ifdef MAPPING_AFFINE
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).
     out_uv = in_uv * gl_Position.w;
@@ -43,10 +56,9 @@ void main() {
     out_uv = in_uv;
     out_uv1 = in_uv1;
 #endif
-#if defined(SHADING_GOURAUD) || defined(SHADING_FLAT)
-    // Gouraud: the lighting itself is what gets interpolated. Flat: the same per vertex, but
-    // only the provoking vertex's counts; its normal is the face normal (faceted mesh).
-    light_surface(world.xyz, normalize(out_world_normal), draw.specular.a, false, out_diffuse, out_specular);
+#if defined(LIGHTING_PER_VERTEX) || defined(LIGHTING_PER_FACE)
+    float m = materials[draw.material].shininess;
+    light_surface(view.eye, world.xyz, normalize(out_world_normal), m, false, out_diffuse, out_specular);
 #else
     out_diffuse = vec3(0.0);
     out_specular = vec3(0.0);

@@ -1,8 +1,8 @@
 #version 460
 // @variant grayscale: POST_GRAYSCALE
 // @variant invert: POST_INVERT
-// Full-screen post effects; each reads exactly the texel under the fragment.
-// Twins: reference::post.
+// Full-screen post effects on linear HDR light, before the output transform; each reads
+// exactly the texel under the fragment. Twins: reference::post.
 #include "post.glsl"
 
 layout(set = 0, binding = 0) uniform sampler2D source;

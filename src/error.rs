@@ -75,7 +75,7 @@ pub enum Error {
 
     /// A scene refers to something it does not contain, or holds unusable data.
     #[error("invalid scene: {0}")]
-    InvalidScene(String),
+    Scene(#[from] crate::scene::SceneError),
 
     /// A file or value given to lightshow cannot be used as it is.
     #[error("{what}: {message}")]

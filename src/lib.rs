@@ -55,5 +55,6 @@ pub mod reference;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod showcase;
 
 pub use error::{Error, Result};

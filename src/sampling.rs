@@ -109,7 +109,7 @@ impl SamplerDesc {
     };
 
     /// The same with one address mode on every axis.
-    pub fn with_address(self, mode: AddressMode) -> Self {
+    pub const fn with_address(self, mode: AddressMode) -> Self {
         Self {
             address: [mode; 3],
             ..self
@@ -117,7 +117,7 @@ impl SamplerDesc {
     }
 
     /// The same with this maximum anisotropy.
-    pub fn with_anisotropy(self, max_anisotropy: f32) -> Self {
+    pub const fn with_anisotropy(self, max_anisotropy: f32) -> Self {
         Self {
             max_anisotropy,
             ..self

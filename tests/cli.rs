@@ -201,7 +201,7 @@ fn render_matches_the_library_and_the_showcase_golden() {
     use lightshow::gpu::{ContextOptions, GpuContext};
     use lightshow::render::{OffscreenTarget, SceneRenderer};
     let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
-    let scene = lightshow::scene::default_scene();
+    let scene = lightshow::showcase::default_scene();
     let target = OffscreenTarget::new(&ctx, 320, 240).unwrap();
     let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
     let (library, _) = renderer.render(&ctx, &scene, &target).unwrap();
@@ -211,11 +211,15 @@ fn render_matches_the_library_and_the_showcase_golden() {
         "the CLI's PNG differs from the library's render on {differing} pixels"
     );
 
-    let background = lightshow::reference::colour::rgba8(scene.background);
-    assert_eq!(
-        cli.get_pixel(0, 0).0,
-        background,
-        "the top-left corner shows the background"
+    let background = lightshow::reference::tonemap::display_from_hdr(
+        scene.tonemap,
+        glam::Vec4::from_array(scene.background),
+    );
+    // Within a code: the half-float target may round either way (see `stored_in_hdr`).
+    let corner = cli.get_pixel(0, 0).0;
+    assert!(
+        corner.iter().zip(background).all(|(&a, b)| a.abs_diff(b) <= 1),
+        "the top-left corner shows the background: {corner:?}, expected {background:?}"
     );
 
     let golden = image::load_from_memory(include_bytes!("golden/default_scene.png"))
@@ -340,9 +344,10 @@ fn graph_dot_describes_the_frame() {
         "{dot}"
     );
     for needle in [
-        "1. forward (Graphics)",
+        "1. opaque view 0 (Graphics)",
         "2. post Grayscale (Graphics)",
-        "3. readback (Transfer)",
+        "3. output (Graphics)",
+        "4. readback (Transfer)",
         "barrier:",
         "depth v1",
     ] {

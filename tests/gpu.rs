@@ -184,7 +184,7 @@ fn teardown_is_clean() -> Result<(), Failed> {
         return Err("validation is not enabled".into());
     }
     let canary = ctx.canary();
-    let scene = lightshow::scene::default_scene();
+    let scene = lightshow::showcase::default_scene();
     let target = OffscreenTarget::new(&ctx, 32, 32)?;
     let mut renderer = lightshow::render::SceneRenderer::new(&ctx, &scene)?;
     let (image, _) = renderer.render(&ctx, &scene, &target)?;
@@ -204,13 +204,16 @@ fn teardown_is_clean() -> Result<(), Failed> {
 /// for nearest filtering (and for a +1 LOD bias) must fail on many pixels.
 fn verifier_rejects_wrong_sampler() -> Result<(), Failed> {
     use lightshow::conform::compare::{Tolerance, compare_within};
+    use lightshow::conform::renderers::{TexturedDraw, TexturedQuadRenderer, UvMapping};
     use lightshow::conform::texture_cases::{CLEAR, TILE, test_chain, tilted_plane};
-    use lightshow::conform::texture_verify::{LookupPrecision, QuadScene, textured_quad_bounds};
+    use lightshow::conform::texture_verify::{
+        LookupOutput, LookupPrecision, QuadScene, textured_quad_bounds,
+    };
     use lightshow::gpu::Format;
     use lightshow::gpu::SamplerCache;
     use lightshow::reference::colour::unorm8_to_f32;
     use lightshow::reference::texture::TextureLevel;
-    use lightshow::render::{TexturedDraw, TexturedQuadRenderer, UvMapping, upload_levels};
+    use lightshow::render::upload_levels;
     use lightshow::sampling::SamplerDesc;
 
     let ctx = GpuContext::new(&ContextOptions::validated())?;
@@ -258,6 +261,7 @@ fn verifier_rejects_wrong_sampler() -> Result<(), Failed> {
             height: TILE.1,
             clear: CLEAR,
             perspective: true,
+            output: LookupOutput::Stored,
         };
         let b = textured_quad_bounds(&scene, &levels, &desc, precision);
         let c = compare_within(&b.lo, &b.hi, &actual, Some(&b.certain), tolerance);

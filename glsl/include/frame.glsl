@@ -1,21 +1,63 @@
-// Per-frame uniforms shared by every mesh shader. Layout mirrors `render::FrameUniforms`.
+// The per-frame data every mesh shader reads (descriptor set 0), and the per-draw indices.
+// Layouts mirror `render::layouts` (std430); each block's twin is named there.
 #ifndef LIGHTSHOW_FRAME_GLSL
 #define LIGHTSHOW_FRAME_GLSL
 
-layout(set = 0, binding = 0, std140) uniform Frame {
+// One view: a camera, and an optional world-space clip plane (points with
+// dot(plane.xyz, p) + plane.w < 0 are clipped). Twin: render::layouts::GpuView.
+struct View {
     mat4 view_proj;
-    vec4 eye;      // xyz: camera position (world)
-    uvec4 counts;  // x: number of lights
-} frame;
+    mat4 view;
+    vec3 eye;
+    uint clip_enabled;
+    vec4 clip_plane;
+};
 
-// Per-draw values. Layout mirrors `render::DrawPushConstants`.
-layout(push_constant, std430) uniform Draw {
+// One placed object. Twin: render::layouts::GpuObject.
+struct Object {
     mat4 model;
-    vec4 base_colour;
-    vec4 specular; // rgb: specular colour, a: exponent m
-    ivec4 stages;  // x: stage count | 256 with a gloss map | 512 with an emission map;
-                   // y, z, w: stage 0..2 as op | uv_set << 4
-    vec4 emission; // rgb: emitted colour (times the emission map); a: 1 with a normal map
+    mat4 normal_matrix; // inverse transpose of the model matrix's upper 3x3
+};
+
+// One material, named fields only. Twin: render::layouts::GpuMaterial. The last group is
+// reserved, with defaults, for what later issues fill in (fog, glTF alpha and PBR,
+// refraction, mirrors).
+struct Material {
+    vec4 base_colour;       // linear RGBA
+    vec3 specular;          // specular colour
+    float shininess;        // exponent m
+    vec3 emission;          // emitted colour (times the emission map)
+    uint stage_count;       // texture stages after the base texture
+    uint stage_op[3];       // COMBINE_* of each stage
+    uint stage_uv_set[3];   // 0: uv, 1: uv1
+    uint gloss_mapped;      // 1: the gloss map scales the highlight
+    uint emission_mapped;   // 1: the emission map scales the emission
+    uint normal_mapped;     // 1: the normal map perturbs the normal
+    uint fogged;            // 1: fog applies (reserved: fog)
+    uint alpha_mode;        // 0 opaque, 1 mask, 2 blend (reserved: glTF)
+    float alpha_cutoff;     // (reserved: glTF)
+    float metallic;         // (reserved: glTF PBR)
+    float roughness;        // (reserved: glTF PBR)
+    float ior;              // index of refraction (reserved: refraction)
+    float absorption;       // (reserved: mirrors)
+    vec3 mirror_tint;       // (reserved: mirrors)
+};
+
+layout(set = 0, binding = 0, std430) readonly buffer Views {
+    View views[];
+};
+layout(set = 0, binding = 1, std430) readonly buffer Objects {
+    Object objects[];
+};
+layout(set = 0, binding = 2, std430) readonly buffer Materials {
+    Material materials[];
+};
+
+// Which object, material and view a draw uses. Twin: render::layouts::DrawIndices.
+layout(push_constant, std430) uniform Draw {
+    uint object;
+    uint material;
+    uint view;
 } draw;
 
 #endif

@@ -1,5 +1,5 @@
 // The chapter's light sources and lighting models. Each formula has a CPU twin in
-// src/reference/lighting.rs. Needs frame.glsl.
+// src/reference/lighting.rs.
 #ifndef LIGHTSHOW_LIGHTING_GLSL
 #define LIGHTSHOW_LIGHTING_GLSL
 
@@ -18,7 +18,9 @@ struct Light {
     vec4 cone;          // x: cos(inner), y: cos(outer)
 };
 
-layout(set = 0, binding = 1, std430) readonly buffer Lights {
+// The scene's lights (descriptor set 0). Twin: render::layouts::GpuLight.
+layout(set = 0, binding = 3, std430) readonly buffer Lights {
+    uint light_count;
     Light lights[];
 };
 
@@ -47,14 +49,14 @@ float spot_cone(vec3 axis, vec3 light_to_point, float cos_inner, float cos_outer
     return t * t;
 }
 
-// Diffuse and specular light reaching point p with unit normal n, seen from the eye; Lambert
+// Diffuse and specular light reaching point p with unit normal n, seen from `eye`; Lambert
 // diffuse, specular from the reflection vector (or Blinn's half vector) with exponent m.
 // Twin: reference::lighting::light_surface.
-void light_surface(vec3 p, vec3 n, float m, bool blinn, out vec3 diffuse, out vec3 specular) {
+void light_surface(vec3 eye, vec3 p, vec3 n, float m, bool blinn, out vec3 diffuse, out vec3 specular) {
     diffuse = vec3(0.0);
     specular = vec3(0.0);
-    vec3 v = normalize(frame.eye.xyz - p);
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    vec3 v = normalize(eye - p);
+    for (uint i = 0u; i < light_count; ++i) {
         Light light = lights[i];
         uint kind = uint(light.position_kind.w);
         if (kind == LIGHT_AMBIENT) {

@@ -4,7 +4,7 @@
 
 #include "colour.glsl"
 
-// The chapter's intensity of the stored values, alpha kept.
+// The chapter's intensity of linear light, alpha kept.
 vec4 grayscale(vec4 c) {
     return vec4(vec3(intensity(c.rgb)), c.a);
 }

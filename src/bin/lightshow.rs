@@ -8,8 +8,8 @@ use clap::{Parser, Subcommand};
 use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
 use lightshow::graph::{DeviceFormats, GraphCache};
 use lightshow::output::write_png_atomic;
-use lightshow::render::{OffscreenTarget, PostEffect, SceneRenderer};
-use lightshow::scene::default_scene;
+use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
+use lightshow::showcase::default_scene;
 
 #[derive(Parser)]
 #[command(
@@ -268,8 +268,8 @@ fn graph(options: &ContextOptions, dot: bool, post: &[PostArg]) -> Result<()> {
             PostArg::Invert => PostEffect::Invert,
         })
         .collect();
-    let keep = std::cell::RefCell::new(Vec::new());
-    let frame = renderer.build_frame(&ctx, &scene, &target, &effects, &keep)?;
+    let plan = FramePlan::camera().with_post(&effects);
+    let frame = renderer.build_frame(&ctx, &scene, &target, &plan)?;
     let compiled = frame.compile(&DeviceFormats::query(&ctx))?;
     print!("{}", frame.to_dot(&compiled));
     Ok(())

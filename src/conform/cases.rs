@@ -3,14 +3,15 @@
 use glam::Vec3;
 
 use super::compare::Tolerance;
+use super::renderers::FlatRenderer;
 use super::{Case, CaseOutput, Measured};
 use crate::error::Result;
 use crate::gpu::{Access, ClearValue, GpuContext};
 use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::colour::rgba8;
 use crate::reference::raster::{FlatTriangle, rasterize};
-use crate::render::{FlatRenderer, OffscreenTarget, SceneRenderer};
-use crate::scene::default_scene;
+use crate::render::{OffscreenTarget, SceneRenderer};
+use crate::showcase::default_scene;
 
 static CASES: &[Case] = &[
     Case {
@@ -242,10 +243,9 @@ static CASES: &[Case] = &[
         name: "material_texture_mapping",
         summary: "a scene material's mapping (perspective-correct, affine) in the forward pass, against the same \
                   lookup bounds as the textured quad",
-        tolerance_reason: "3 codes beyond the lookup bounds: the 2 of the other lookups, plus 1 because the \
-                           scene's mip levels are GPU blits that may differ by a code from the CPU chain the \
-                           bounds are built from",
-        measured: Measured::codes(2),
+        tolerance_reason: "2 codes beyond the lookup bounds (measured 1), as the other lookups; the bounds are \
+                           made in linear light and encoded as the output pass encodes",
+        measured: Measured::codes(1),
         run: super::texture_cases::material_mapping,
     },
     Case {
@@ -296,16 +296,19 @@ static CASES: &[Case] = &[
     Case {
         name: "material_combiners",
         summary: "texture stages: modulate, decal, add and replace of a base texture and a stage texture",
-        tolerance_reason: "1 code: the formulas on single-colour textures, rounded once",
-        measured: Measured::EXACT,
+        tolerance_reason: "1 code: the formulas on single-colour textures, rounded once after the sRGB encoding of the \
+                           output transform (measured 1)",
+        measured: Measured::codes(1),
         run: super::material_cases::combiners,
     },
     Case {
         name: "material_maps",
         summary: "a light map on the second UV set (modulate), a gloss map scaling a highlight, and an emission map, \
                   against the reference",
-        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
-        measured: Measured::codes(1),
+        tolerance_reason: "1 code beyond bounds made in linear light (measured 0): the reference ± 2^-subTexelPrecisionBits \
+                           (filter weights) and 2^-11 relative (the half-float target), through the sRGB encoding, \
+                           whose slope near black would otherwise turn a weight's rounding into a dozen codes",
+        measured: Measured::EXACT,
         run: super::material_cases::maps,
     },
     Case {
@@ -315,7 +318,7 @@ static CASES: &[Case] = &[
         tolerance_reason: "4 codes (measured 3): the normal map is 8-bit (about 0.4% per component), central \
                            differences approximate the slope and bilinear filtering blends normals; the rim, where \
                            the height field kinks, is skipped",
-        measured: Measured::codes(3),
+        measured: Measured::codes(2),
         run: super::material_cases::normal_mapped_bump,
     },
     Case {
@@ -342,10 +345,12 @@ fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
     let target = OffscreenTarget::new(ctx, WIDTH, HEIGHT)?;
     let colour = [51.0 / 255.0, 102.0 / 255.0, 204.0 / 255.0, 1.0];
     let mut graph = FrameGraph::new(WIDTH, HEIGHT);
-    let output = target.import_colour(&mut graph);
-    let pass = graph.add_pass("clear", QueueType::Graphics);
-    let cleared = graph.clear(pass, output, Access::ColourAttachment, ClearValue::Colour(colour));
-    target.add_readback_pass(&mut graph, cleared);
+    let mut output = target.import_colour(&mut graph);
+    graph
+        .pass("clear", QueueType::Graphics)
+        .clear(&mut output, Access::ColourAttachment, ClearValue::Colour(colour))
+        .record(|_| Ok(()));
+    target.add_readback_pass(&mut graph, output);
     graph.execute(ctx, &mut GraphCache::default())?;
     Ok(CaseOutput {
         expected: image::RgbaImage::from_pixel(WIDTH, HEIGHT, image::Rgba(rgba8(colour))),

@@ -12,19 +12,25 @@ use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::mip::{
     VolumeLevel, downsample_box, downsample_box_srgb, downsample_f64, downsample_volume,
 };
+use crate::reference::tonemap::display;
 use crate::render::{
     MipMethod, OffscreenTarget, PostEffect, SceneRenderer, blit_mips_unsupported, compute_mips_unsupported,
     texture_format, upload_texture, upload_volume,
 };
-use crate::scene::{Texture, TextureEncoding, default_scene};
+use crate::scene::{Texture, TextureEncoding};
+use crate::showcase::default_scene;
 
 const SIZE: (u32, u32) = (160, 120);
 
 pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
+    // The scene's linear HDR image (read back before the output transform), then the same
+    // frame with the grayscale pass: the twin is the grayscale of the HDR image, through the
+    // display transform.
     let scene = default_scene();
-    let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
+    let target = OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    let (plain, _) = renderer.render(ctx, &scene, &target)?;
+    renderer.render(ctx, &scene, &target)?;
+    let hdr = target.hdr_pixels().expect("made with an HDR readback");
     let (actual, report) = renderer.render_with(
         ctx,
         &scene,
@@ -33,21 +39,32 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
         &mut GraphCache::default(),
     )?;
     let passes: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
-    if passes != ["forward", "post Grayscale", "readback"] {
+    if passes
+        != [
+            "opaque view 0",
+            "post Grayscale",
+            "readback hdr",
+            "output",
+            "readback",
+        ]
+    {
         return Err(Error::CheckFailed(format!("unexpected passes {passes:?}")));
     }
-    Ok(CaseOutput {
-        expected: PostEffect::Grayscale.reference(&plain),
+    let expected = RgbaImage::from_fn(SIZE.0, SIZE.1, |x, y| {
+        let linear = glam::Vec4::from_array(hdr[(y * SIZE.0 + x) as usize]);
+        image::Rgba(display(scene.tonemap, PostEffect::Grayscale.reference(linear)))
+    });
+    let mut out = CaseOutput::images(
+        expected,
         actual,
-        certain: None,
-        bounds: None,
-        tolerance: Tolerance {
+        Tolerance {
             max_channel_error: 1,
             max_outliers: 0,
         },
-        checks: Vec::new(),
-        notes: vec![format!("{} barriers in the frame", report.barriers)],
-    })
+    );
+    out.notes
+        .push(format!("{} barriers in the frame", report.barriers));
+    Ok(out)
 }
 
 /// A texture with detail at every scale: a smooth gradient plus a hashed pattern.
@@ -265,28 +282,24 @@ fn read_levels(ctx: &GpuContext, image: &crate::gpu::Image, readbacks: &[Readbac
 fn read_levels_into(ctx: &GpuContext, image: &crate::gpu::Image, buffers: &[&Buffer]) -> Result<()> {
     let mut graph = FrameGraph::new(image.width(), image.height());
     let sampled = Access::SampledRead(crate::gpu::ShaderStage::Fragment).state();
-    let texture_handle = graph.import_image("texture", image, sampled, Some(sampled));
+    let texture = graph.import_image("texture", image, sampled, Some(sampled));
     for (level, &buffer) in buffers.iter().enumerate() {
         let level = level as u32;
-        let target = graph.import_buffer(
+        let mut target = graph.import_buffer(
             "level readback",
             buffer,
             SyncState::UNDEFINED,
             Some(Access::HostRead.state()),
         );
-        let pass = graph.add_pass(&format!("read level {level}"), QueueType::Transfer);
-        graph.read_range(
-            pass,
-            texture_handle,
-            Access::TransferSrc,
-            Subresources::level(level),
-        );
-        graph.write(pass, target, Access::TransferDst);
-        graph.set_record(pass, move |pass| {
-            let image = pass.image(texture_handle);
-            pass.recorder().copy_level_to_buffer(image, level, buffer);
-            Ok(())
-        });
+        graph
+            .pass(&format!("read level {level}"), QueueType::Transfer)
+            .read_range(texture, Access::TransferSrc, Subresources::level(level))
+            .write(&mut target, Access::TransferDst)
+            .record(move |pass| {
+                let image = pass.image(texture);
+                pass.recorder().copy_level_to_buffer(image, level, buffer);
+                Ok(())
+            });
     }
     graph.execute(ctx, &mut GraphCache::default())?;
     Ok(())
@@ -316,11 +329,13 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
             name: "wide 16".into(),
             pixels: TexturePixels::Rgba16(wide16),
             encoding: TextureEncoding::Linear,
+            sampler: crate::scene::DEFAULT_SAMPLER,
         },
         Texture {
             name: "float".into(),
             pixels: TexturePixels::Rgba32F(float),
             encoding: TextureEncoding::Linear,
+            sampler: crate::scene::DEFAULT_SAMPLER,
         },
     ] {
         Claim::ComputeAndBlits.require(ctx, texture_format(&texture), false)?;

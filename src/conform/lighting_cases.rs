@@ -9,12 +9,14 @@ use super::CaseOutput;
 use super::compare::Tolerance;
 use crate::error::{Error, Result};
 use crate::gpu::GpuContext;
-use crate::reference::colour::{unorm8, unorm8_to_f32};
+use crate::reference::colour::linear_of_display;
 use crate::reference::lighting::{SurfaceLight, light_surface};
 use crate::reference::raster::TexturedQuad;
+use crate::reference::tonemap::{display, display_from_hdr};
 use crate::render::{OffscreenTarget, SceneRenderer};
 use crate::scene::{
-    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, SpotFalloff, Vertex,
+    Attenuation, Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, SpotFalloff, Tonemap,
+    Vertex,
 };
 
 /// One tile of the case images.
@@ -70,7 +72,8 @@ pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
         }],
         camera: camera(),
         lights,
-        background: BACKGROUND.map(unorm8_to_f32),
+        background: linear_of_display(BACKGROUND),
+        tonemap: Tonemap::None,
     }
 }
 
@@ -100,14 +103,17 @@ pub(super) fn floor_point(x: u32, y: u32) -> Vec3 {
     near + (far - near) * (near.y / (near.y - far.y))
 }
 
-pub(super) fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
+/// The linear light of `material` lit by `light`: albedo × diffuse + specular colour ×
+/// specular.
+pub(super) fn shade_linear(material: &Material, light: SurfaceLight) -> Vec4 {
     let c = material.base_colour.truncate() * light.diffuse + material.specular * light.specular;
-    [
-        unorm8(c.x),
-        unorm8(c.y),
-        unorm8(c.z),
-        unorm8(material.base_colour.w),
-    ]
+    c.extend(material.base_colour.w)
+}
+
+/// What the renderer stores for `material` lit by `light`: [`shade_linear`], then the
+/// display transform (no tone mapping).
+pub(super) fn shade(material: &Material, light: SurfaceLight) -> [u8; 4] {
+    display_from_hdr(Tonemap::None, shade_linear(material, light))
 }
 
 /// The floor's first texture coordinate at a floor point, as `floor_mesh` maps it.
@@ -171,26 +177,124 @@ pub(super) fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> 
 
 /// Tiles side by side, with their masks.
 pub(super) fn side_by_side(tiles: &[(RgbaImage, RgbaImage, Vec<bool>)]) -> CaseOutput {
-    let width = TILE.0 * tiles.len() as u32;
-    let mut expected = RgbaImage::new(width, TILE.1);
-    let mut actual = RgbaImage::new(width, TILE.1);
-    let mut certain = vec![false; (width * TILE.1) as usize];
-    for (t, (e, a, c)) in tiles.iter().enumerate() {
-        let x0 = t as u32 * TILE.0;
-        image::imageops::replace(&mut expected, e, i64::from(x0), 0);
-        image::imageops::replace(&mut actual, a, i64::from(x0), 0);
-        for (i, &m) in c.iter().enumerate() {
-            let (x, y) = (i as u32 % TILE.0 + x0, i as u32 / TILE.0);
-            certain[(y * width + x) as usize] = m;
-        }
-    }
     CaseOutput {
-        expected,
-        actual,
-        certain: Some(certain),
+        expected: mosaic(&tiles.iter().map(|t| &t.0).collect::<Vec<_>>()),
+        actual: mosaic(&tiles.iter().map(|t| &t.1).collect::<Vec<_>>()),
+        certain: Some(mosaic_mask(&tiles.iter().map(|t| &t.2[..]).collect::<Vec<_>>())),
         bounds: None,
         tolerance: Tolerance {
             max_channel_error: 2,
+            max_outliers: 0,
+        },
+        checks: Vec::new(),
+        notes: Vec::new(),
+    }
+}
+
+/// Tiles of `TILE` size side by side in one image.
+fn mosaic(tiles: &[&RgbaImage]) -> RgbaImage {
+    let mut out = RgbaImage::new(TILE.0 * tiles.len() as u32, TILE.1);
+    for (t, tile) in tiles.iter().enumerate() {
+        image::imageops::replace(&mut out, *tile, i64::from(t as u32 * TILE.0), 0);
+    }
+    out
+}
+
+/// Their masks side by side, as [`mosaic`] lays the tiles.
+fn mosaic_mask(masks: &[&[bool]]) -> Vec<bool> {
+    let width = TILE.0 * masks.len() as u32;
+    let mut certain = vec![false; (width * TILE.1) as usize];
+    for (t, mask) in masks.iter().enumerate() {
+        for (i, &m) in mask.iter().enumerate() {
+            let (x, y) = (i as u32 % TILE.0 + t as u32 * TILE.0, i as u32 / TILE.0);
+            certain[(y * width + x) as usize] = m;
+        }
+    }
+    certain
+}
+
+/// How far a textured floor's linear light may stray before the display transform: texture
+/// filtering weights are exact to `2^-subTexelPrecisionBits`, so a bilinear lookup may move by
+/// that much of a unit texel range, and the half-float target rounds by 2^-11 relative. The
+/// bounds go through the sRGB encoding, whose slope near black magnifies them: an error made
+/// in linear light is judged in linear light.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LinearMargin {
+    /// Absolute, in linear light.
+    pub(super) abs: f32,
+    /// Relative to the value.
+    pub(super) rel: f32,
+}
+
+impl LinearMargin {
+    /// The margin of filtered texture lookups on `ctx`'s device.
+    pub(super) fn texel(ctx: &GpuContext) -> Self {
+        Self {
+            abs: 2f32.powi(-(ctx.capabilities().sub_texel_precision_bits as i32)),
+            rel: 2f32.powi(-11),
+        }
+    }
+}
+
+/// A floor tile's reference as per-pixel bounds: `colour_at` gives linear light (`None`
+/// leaves a pixel unchecked), the bounds are it ± `margin` through the display transform.
+pub(super) struct BoundedTile {
+    pub(super) expected: RgbaImage,
+    pub(super) lo: RgbaImage,
+    pub(super) hi: RgbaImage,
+    pub(super) certain: Vec<bool>,
+}
+
+pub(super) fn floor_bounds(
+    margin: LinearMargin,
+    colour_at: impl Fn(Vec3, Vec2, Vec2) -> Option<Vec4>,
+) -> BoundedTile {
+    let quad = floor_quad();
+    let background = image::Rgba(BACKGROUND);
+    let mut tile = BoundedTile {
+        expected: RgbaImage::from_pixel(TILE.0, TILE.1, background),
+        lo: RgbaImage::from_pixel(TILE.0, TILE.1, background),
+        hi: RgbaImage::from_pixel(TILE.0, TILE.1, background),
+        certain: vec![false; (TILE.0 * TILE.1) as usize],
+    };
+    for y in 0..TILE.1 {
+        for x in 0..TILE.0 {
+            let i = (y * TILE.0 + x) as usize;
+            if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
+                tile.certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
+                continue;
+            }
+            let p = floor_point(x, y);
+            if let Some(c) = colour_at(p, floor_uv(p), floor_uv1(p)) {
+                let d = (c.truncate().abs() * margin.rel + Vec3::splat(margin.abs)).extend(0.0);
+                tile.expected
+                    .put_pixel(x, y, image::Rgba(display(Tonemap::None, c)));
+                tile.lo
+                    .put_pixel(x, y, image::Rgba(display(Tonemap::None, c - d)));
+                tile.hi
+                    .put_pixel(x, y, image::Rgba(display(Tonemap::None, c + d)));
+                tile.certain[i] = true;
+            }
+        }
+    }
+    tile
+}
+
+/// Bounded tiles side by side with what the device rendered; `tolerance` codes beyond the
+/// bounds (the final rounding).
+pub(super) fn side_by_side_bounded(tiles: &[(BoundedTile, RgbaImage)], tolerance: u8) -> CaseOutput {
+    let row = |pick: &dyn Fn(&(BoundedTile, RgbaImage)) -> &RgbaImage| {
+        mosaic(&tiles.iter().map(pick).collect::<Vec<_>>())
+    };
+    CaseOutput {
+        expected: row(&|t| &t.0.expected),
+        actual: row(&|t| &t.1),
+        certain: Some(mosaic_mask(
+            &tiles.iter().map(|t| &t.0.certain[..]).collect::<Vec<_>>(),
+        )),
+        bounds: Some((row(&|t| &t.0.lo), row(&|t| &t.0.hi))),
+        tolerance: Tolerance {
+            max_channel_error: tolerance,
             max_outliers: 0,
         },
         checks: Vec::new(),
@@ -352,7 +456,7 @@ pub(super) fn phong_against_gouraud(ctx: &GpuContext) -> Result<CaseOutput> {
 }
 
 /// Gouraud: the lighting at the four corners, interpolated perspective-correctly (colour is
-/// a `smooth` varying) across each triangle.
+/// a `smooth` varying, in linear light) across each triangle, then displayed.
 fn gouraud_reference(scene: &Scene) -> RgbaImage {
     let material = &scene.materials[0];
     let corners = [(-HALF, HALF), (HALF, HALF), (HALF, -HALF), (-HALF, -HALF)];
@@ -380,7 +484,11 @@ fn gouraud_reference(scene: &Scene) -> RgbaImage {
         let b = quad_b.footprints(TILE.0, TILE.1, x, y, true, 0.0);
         match (rg.first(), b.first()) {
             (Some(rg), Some(b)) if quad_rg.covers(TILE.0, TILE.1, x, y, 0.0) => {
-                image::Rgba([unorm8(rg.centre.x), unorm8(rg.centre.y), unorm8(b.centre.x), 255])
+                // Interpolated in linear light, then the display transform.
+                image::Rgba(display(
+                    Tonemap::None,
+                    Vec4::new(rg.centre.x, rg.centre.y, b.centre.x, 1.0),
+                ))
             }
             _ => image::Rgba(BACKGROUND),
         }
@@ -449,7 +557,8 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
                 },
                 light,
             ],
-            background: BACKGROUND.map(unorm8_to_f32),
+            background: linear_of_display(BACKGROUND),
+            tonemap: Tonemap::None,
         };
         let actual = render_tile(ctx, &scene)?;
         let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));

@@ -6,13 +6,17 @@ use image::RgbaImage;
 
 use super::CaseOutput;
 use super::compare::Tolerance;
-use super::lighting_cases::{TILE, floor_image, floor_scene, grey, shade, side_by_side};
+use super::lighting_cases::{
+    LinearMargin, TILE, floor_bounds, floor_image, floor_scene, grey, shade, side_by_side,
+    side_by_side_bounded,
+};
 use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::reference::colour::{unorm8, unorm8_to_f32};
 use crate::reference::lighting::{SurfaceLight, light_surface};
+use crate::reference::tonemap::display;
 use crate::render::{OffscreenTarget, SceneRenderer};
-use crate::scene::{Light, LightKind, Material, Scene, ShadingModel};
+use crate::scene::{Light, LightKind, Material, Scene, ShadingModel, Tonemap};
 
 /// A `size`×`size` texture from a function of the texel.
 fn texture_from(name: &str, size: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> crate::scene::Texture {
@@ -56,7 +60,7 @@ pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
             texture_from("stage", 4, |_, _| stage),
         ];
         let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
-        let expected_colour = combine(op, colour(base), colour(stage)).to_array().map(unorm8);
+        let expected_colour = display(Tonemap::None, combine(op, colour(base), colour(stage)));
         let (expected, certain) = floor_image(|_, _, _| Some(expected_colour));
         tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
     }
@@ -145,11 +149,12 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
         ),
     ];
     let mut tiles = Vec::new();
+    let margin = LinearMargin::texel(ctx);
     for (what, material, lights) in setups {
         let mut scene = floor_scene(lights, material.clone());
         scene.textures = vec![grey.clone(), lightmap.clone(), gloss.clone(), emission.clone()];
         let actual = render_tile_isotropic(ctx, &scene)?;
-        let (expected, certain) = floor_image(|p, uv, uv1| {
+        let reference = floor_bounds(margin, |p, uv, uv1| {
             let at = |level: &TextureLevel, uv: Vec2| {
                 Vec4::from_array(sample_bilinear(level, uv.x, uv.y, &bilinear))
             };
@@ -170,11 +175,11 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
                 }
                 _ => material.emission * sample(&emission_level).truncate(),
             };
-            Some([unorm8(c.x), unorm8(c.y), unorm8(c.z), 255])
+            Some(c.extend(1.0))
         });
-        tiles.push((expected, actual, certain));
+        tiles.push((reference, actual));
     }
-    let mut out = side_by_side(&tiles);
+    let mut out = side_by_side_bounded(&tiles, 1);
     out.notes
         .push("light map (uv1, modulate), gloss map, emission map on a floor".into());
     Ok(out)

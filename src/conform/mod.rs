@@ -10,6 +10,7 @@ mod graph_cases;
 mod lighting_cases;
 mod material_cases;
 mod pass_cases;
+pub mod renderers;
 mod shading_cases;
 pub mod shape_cases;
 pub mod texture_cases;

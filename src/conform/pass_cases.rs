@@ -7,15 +7,16 @@ use glam::Vec3;
 use image::RgbaImage;
 
 use super::compare::Tolerance;
+use super::renderers::FlatRenderer;
 use super::{CaseOutput, Check};
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, ComputePipeline, Descriptor, DescriptorSet, Format, GpuContext, LoadOp, ShaderStage,
+    Access, BindingKind, ComputePipeline, Descriptor, Format, FrameSet, GpuContext, LoadOp, ShaderStage,
 };
-use crate::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
+use crate::graph::{FrameGraph, GraphCache, ImageSize, Node, QueueType, TransientImageDesc};
 use crate::reference::raster::{FlatTriangle, rasterize};
-use crate::render::{FlatRenderer, OffscreenTarget};
+use crate::render::OffscreenTarget;
 
 const SIZE: (u32, u32) = (64, 48);
 
@@ -76,25 +77,24 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
     // fill A (compute write) -> accumulate A (compute read-modify-write) -> copy A to B
     // (compute read of A, write of B) -> readback of B. A stays in GENERAL throughout, so no
     // layout transition hides a missing barrier.
-    let one = [BindingKind::StorageImage];
-    let two = [BindingKind::StorageImage, BindingKind::StorageImage];
-    let fill = ComputePipeline::new(ctx, "fill", &shaders::STORAGE_PATTERN_COMP_FILL, &one, 32)?;
+    let one: &[BindingKind] = &[BindingKind::StorageImage];
+    let two: &[BindingKind] = &[BindingKind::StorageImage, BindingKind::StorageImage];
+    let fill = ComputePipeline::new(ctx, "fill", &shaders::STORAGE_PATTERN_COMP_FILL, &[one], 32)?;
     let accumulate = ComputePipeline::new(
         ctx,
         "accumulate",
         &shaders::STORAGE_PATTERN_COMP_ACCUMULATE,
-        &one,
+        &[one],
         32,
     )?;
     let copy = ComputePipeline::new(
         ctx,
         "swizzle copy",
         &shaders::STORAGE_PATTERN_COMP_SWIZZLE_COPY,
-        &two,
+        &[two],
         32,
     )?;
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
-    let sets = std::cell::RefCell::new(Vec::new());
     // std430: ivec2 size, 8 bytes of padding, vec4 add.
     let push: Vec<u8> = [SIZE.0 as i32, SIZE.1 as i32, 0, 0]
         .iter()
@@ -106,44 +106,44 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
     let desc = TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm);
     let a = graph.create_image("A", desc);
     let b = graph.create_image("B", desc);
+    let (mut a_version, mut b_version) = (a, b);
     let write = Access::StorageWrite(ShaderStage::Compute);
-    let (sets, ctx_ref) = (&sets, ctx);
-    let fill_pass = graph.add_pass("fill A", QueueType::Compute);
-    let a1 = graph.write(fill_pass, a, write);
     let fill = &fill;
-    graph.set_record(fill_pass, move |pass| {
-        let set = DescriptorSet::new(ctx_ref, fill, &[Descriptor::StorageLevel(pass.image(a), 0)])?;
-        record_dispatch(pass.recorder(), fill, &set, push);
-        sets.borrow_mut().push(set);
-        Ok(())
-    });
-    let accumulate_pass = graph.add_pass("accumulate A", QueueType::Compute);
-    let a2 = graph.write(accumulate_pass, a1, write);
+    graph
+        .pass("fill A", QueueType::Compute)
+        .write(&mut a_version, write)
+        .record(move |pass| {
+            let set = pass.descriptor_set(fill, 0, &[Descriptor::StorageLevel(pass.image(a), 0)])?;
+            record_dispatch(pass.recorder(), fill, &set, push);
+            Ok(())
+        });
     let accumulate = &accumulate;
-    graph.set_record(accumulate_pass, move |pass| {
-        let set = DescriptorSet::new(ctx_ref, accumulate, &[Descriptor::StorageLevel(pass.image(a), 0)])?;
-        record_dispatch(pass.recorder(), accumulate, &set, push);
-        sets.borrow_mut().push(set);
-        Ok(())
-    });
-    let copy_pass = graph.add_pass("copy A to B", QueueType::Compute);
-    graph.read(copy_pass, a2, Access::StorageRead(ShaderStage::Compute));
-    let b1 = graph.write(copy_pass, b, write);
+    graph
+        .pass("accumulate A", QueueType::Compute)
+        .write(&mut a_version, write)
+        .record(move |pass| {
+            let set = pass.descriptor_set(accumulate, 0, &[Descriptor::StorageLevel(pass.image(a), 0)])?;
+            record_dispatch(pass.recorder(), accumulate, &set, push);
+            Ok(())
+        });
     let copy = &copy;
-    graph.set_record(copy_pass, move |pass| {
-        let set = DescriptorSet::new(
-            ctx_ref,
-            copy,
-            &[
-                Descriptor::StorageLevel(pass.image(a), 0),
-                Descriptor::StorageLevel(pass.image(b), 0),
-            ],
-        )?;
-        record_dispatch(pass.recorder(), copy, &set, push);
-        sets.borrow_mut().push(set);
-        Ok(())
-    });
-    target.add_readback_pass(&mut graph, b1);
+    graph
+        .pass("copy A to B", QueueType::Compute)
+        .read(a_version, Access::StorageRead(ShaderStage::Compute))
+        .write(&mut b_version, write)
+        .record(move |pass| {
+            let set = pass.descriptor_set(
+                copy,
+                0,
+                &[
+                    Descriptor::StorageLevel(pass.image(a), 0),
+                    Descriptor::StorageLevel(pass.image(b), 0),
+                ],
+            )?;
+            record_dispatch(pass.recorder(), copy, &set, push);
+            Ok(())
+        });
+    target.add_readback_pass(&mut graph, b_version);
     let mut cache = GraphCache::default();
     let report = graph.execute(ctx, &mut cache)?;
     // With the write-after-write barrier before `accumulate` removed, synchronization
@@ -151,7 +151,10 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
     // checked too.
     let accumulate_barriers = cache.compiled().map_or(0, |c| {
         c.passes.iter().find(|p| p.pass == 1).map_or(0, |p| {
-            p.barriers.iter().filter(|b| b.resource == a.resource()).count()
+            p.barriers
+                .iter()
+                .filter(|b| b.resource == a.handle().resource())
+                .count()
         })
     });
     let mut out = CaseOutput::images(
@@ -174,11 +177,11 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
 fn record_dispatch(
     rec: &mut crate::gpu::Recorder<'_>,
     pipeline: &ComputePipeline,
-    set: &DescriptorSet,
+    set: &FrameSet,
     push: &[u8],
 ) {
     rec.bind_pipeline(pipeline);
-    rec.bind_descriptor_set(pipeline, set);
+    rec.bind_descriptor_set(pipeline, 0, set);
     rec.push_constants(pipeline, push);
     rec.dispatch(SIZE.0.div_ceil(8), SIZE.1.div_ceil(8), 1);
 }

@@ -10,7 +10,6 @@ use super::lighting_cases::{
 use super::{CaseOutput, Check};
 use crate::error::Result;
 use crate::gpu::GpuContext;
-use crate::reference::colour::unorm8_to_f32;
 use crate::reference::lighting::{SurfaceLight, light_surface, reflect};
 use crate::reference::raster::{FlatTriangle, Raster, rasterize};
 use crate::scene::{
@@ -119,7 +118,8 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
         }],
         camera: camera(),
         lights: vec![sky.clone(), sun],
-        background: BACKGROUND.map(unorm8_to_f32),
+        background: crate::reference::colour::linear_of_display(BACKGROUND),
+        tonemap: crate::scene::Tonemap::None,
     };
     // Right: a 4x4 grid floor under a close point light, where lighting each fragment at its
     // own position (or a triangle at another vertex) shows.

@@ -8,13 +8,14 @@ use image::RgbaImage;
 
 use super::CaseOutput;
 use super::compare::Tolerance;
+use super::renderers::{LookupRenderer, LookupShape};
 use crate::error::Result;
 use crate::gpu::{Format, GpuContext, ImageDesc, ImageDimension, ImageUsage, Sampler};
 use crate::reference::colour::unorm8;
 use crate::reference::texture::{
     Rgba, TextureLevel, Volume, array_layer, cube_face, sample_bilinear, sample_nearest,
 };
-use crate::render::{LookupRenderer, LookupShape, OffscreenTarget, upload_cube, upload_image};
+use crate::render::{OffscreenTarget, upload_cube, upload_image};
 use crate::sampling::{AddressMode, SamplerDesc};
 
 /// Why the shape lookups get 2 codes beyond their bounds.

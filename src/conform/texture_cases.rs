@@ -7,7 +7,8 @@ use image::RgbaImage;
 
 use super::CaseOutput;
 use super::compare::Tolerance;
-use super::texture_verify::{LookupBounds, LookupPrecision, QuadScene, textured_quad_bounds};
+use super::renderers::{TexturedDraw, TexturedQuadRenderer, UvMapping};
+use super::texture_verify::{LookupBounds, LookupOutput, LookupPrecision, QuadScene, textured_quad_bounds};
 use crate::error::{Error, Result};
 use crate::gpu::{Format, GpuContext, SamplerCache};
 use crate::reference::colour::unorm8_to_f32;
@@ -16,7 +17,7 @@ use crate::reference::raster::TexturedQuad;
 use crate::reference::texture::TextureLevel;
 #[cfg(doc)]
 use crate::reference::texture::chapter_mip_level;
-use crate::render::{OffscreenTarget, TexturedDraw, TexturedQuadRenderer, UvMapping, upload_levels};
+use crate::render::{OffscreenTarget, upload_levels};
 use crate::sampling::{AddressMode, BorderColour, MipMode, SamplerDesc};
 
 /// One quadrant of the case images, and the target size [`tilted_plane`] is made for.
@@ -106,6 +107,7 @@ fn render_tiles(
             height: TILE.1,
             clear: CLEAR,
             perspective: *mapping == UvMapping::Perspective,
+            output: LookupOutput::Stored,
         };
         let bounds = textured_quad_bounds(&scene, &levels, desc, precision);
         parts.push((actual, bounds));
@@ -680,7 +682,8 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
             colour: Vec3::ONE,
             kind: LightKind::Directional { direction: Vec3::Y },
         }],
-        background: CLEAR.map(unorm8_to_f32),
+        background: crate::reference::colour::linear_of_display(CLEAR),
+        tonemap: crate::scene::Tonemap::None,
     }
 }
 
@@ -714,6 +717,7 @@ pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
                 height: TILE.1,
                 clear: CLEAR,
                 perspective,
+                output: LookupOutput::Srgb,
             },
             &levels,
             &SamplerDesc::TRILINEAR,
@@ -734,13 +738,7 @@ pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
         actual,
         certain: Some(certain),
         bounds: Some((lo, hi)),
-        // One code more than the other lookups: the scene's mip levels were blitted by the GPU
-        // and may differ from the CPU chain the bounds use by 1 code (mip_chain_blit checks
-        // those levels on their own).
-        tolerance: Tolerance {
-            max_channel_error: 3,
-            max_outliers: 0,
-        },
+        tolerance: tolerance(),
         checks: Vec::new(),
         notes: vec!["a scene material with each mapping, drawn by the forward pass".into()],
     })

@@ -48,6 +48,36 @@ const SHARED_EDGE_REACH: f64 = 1.5;
 /// (used for derivatives) are then covered too.
 const OUTLINE_MARGIN: f64 = 1.5;
 
+/// How a lookup's value reaches the target's 8 bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LookupOutput {
+    /// Stored as it is (UNORM): the texture-quad renderer's target.
+    #[default]
+    Stored,
+    /// Through the display transform (clamp, sRGB encoding): a scene render, whose shading
+    /// passes the texel through as linear light.
+    Srgb,
+}
+
+impl LookupOutput {
+    fn encode(self, value: f32) -> u8 {
+        match self {
+            Self::Stored => unorm8(value),
+            Self::Srgb => unorm8(crate::reference::colour::linear_to_srgb(value)),
+        }
+    }
+
+    /// An RGBA lookup as the target holds it (alpha is never encoded).
+    fn rgba(self, c: Rgba) -> [u8; 4] {
+        [
+            self.encode(c[0]),
+            self.encode(c[1]),
+            self.encode(c[2]),
+            unorm8(c[3]),
+        ]
+    }
+}
+
 /// What was drawn: a textured quad over a cleared target.
 #[derive(Debug, Clone, Copy)]
 pub struct QuadScene<'a> {
@@ -61,6 +91,8 @@ pub struct QuadScene<'a> {
     pub clear: [u8; 4],
     /// Perspective-correct (true) or affine interpolation.
     pub perspective: bool,
+    /// How values reach the target (the bounds are encoded the same way, from exact values).
+    pub output: LookupOutput,
 }
 
 /// Bounds for `scene`, sampling `chain` through `desc`.
@@ -76,6 +108,7 @@ pub fn textured_quad_bounds(
         height,
         clear,
         perspective,
+        output,
     } = *scene;
     let mut nominal = RgbaImage::from_pixel(width, height, image::Rgba(clear));
     let mut lo = nominal.clone();
@@ -106,10 +139,10 @@ pub fn textured_quad_bounds(
                 nominal.put_pixel(
                     x,
                     y,
-                    image::Rgba(sample(chain, f.centre.x, f.centre.y, lambda, desc).map(unorm8)),
+                    image::Rgba(output.rgba(sample(chain, f.centre.x, f.centre.y, lambda, desc))),
                 );
-                lo.put_pixel(x, y, image::Rgba(min.map(unorm8)));
-                hi.put_pixel(x, y, image::Rgba(max.map(unorm8)));
+                lo.put_pixel(x, y, image::Rgba(output.rgba(min)));
+                hi.put_pixel(x, y, image::Rgba(output.rgba(max)));
                 certain[(y * width + x) as usize] = true;
             }
         }

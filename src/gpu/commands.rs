@@ -4,9 +4,11 @@ use ash::vk;
 
 use super::buffer::Buffer;
 use super::context::DeviceShared;
+use super::descriptors::BindableSet;
 use super::image::Image;
-use super::layout::{DescriptorSet, Pipeline};
+use super::layout::Pipeline;
 use super::query::TimestampQueries;
+use super::raster_state::RasterState;
 use super::shaders::ShaderStage;
 use super::sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 
@@ -69,19 +71,46 @@ pub enum ClearValue {
     Colour([f32; 4]),
     /// Depth and stencil.
     DepthStencil(f32, u32),
+    /// Depth only: the stencil keeps its contents.
+    Depth(f32),
+    /// Stencil only: the depth keeps its contents.
+    Stencil(u32),
 }
 
-/// One attachment of a dynamic-rendering pass (at one mip level).
+impl ClearValue {
+    /// Whether every aspect is cleared, so earlier contents are discarded whole.
+    pub fn discards_all(self) -> bool {
+        matches!(self, Self::Colour(_) | Self::DepthStencil(..))
+    }
+
+    /// Whether the depth aspect is cleared.
+    pub fn clears_depth(self) -> bool {
+        matches!(self, Self::DepthStencil(..) | Self::Depth(_))
+    }
+
+    /// Whether the stencil aspect is cleared.
+    pub fn clears_stencil(self) -> bool {
+        matches!(self, Self::DepthStencil(..) | Self::Stencil(_))
+    }
+}
+
+/// One attachment of a dynamic-rendering pass (one mip level of one layer).
 #[derive(Clone, Copy)]
 pub struct Attachment<'a> {
     /// The image, already in the attachment layout.
     pub image: &'a Image,
     /// Mip level rendered to.
     pub level: u32,
-    /// Load op.
+    /// Array layer (cube face) rendered to.
+    pub layer: u32,
+    /// Load op (of the depth aspect, for a depth-stencil attachment).
     pub load: LoadOp,
-    /// Store op.
+    /// Store op (likewise).
     pub store: StoreOp,
+    /// Load op of the stencil aspect of a depth-stencil attachment.
+    pub stencil_load: LoadOp,
+    /// Store op of the stencil aspect.
+    pub stencil_store: StoreOp,
     /// Whether the pass only tests depth (read-only depth-stencil layout).
     pub read_only: bool,
 }
@@ -304,31 +333,38 @@ impl<'a> Recorder<'a> {
         let colour = Attachment {
             image: colour,
             level: 0,
+            layer: 0,
             load: match load {
                 ColourLoad::Clear(rgba) => LoadOp::Clear(ClearValue::Colour(rgba)),
                 ColourLoad::Load => LoadOp::Load,
             },
             store: StoreOp::Store,
+            stencil_load: LoadOp::DontCare,
+            stencil_store: StoreOp::DontCare,
             read_only: false,
         };
         let depth = depth.map(|(image, value)| Attachment {
             image,
             level: 0,
+            layer: 0,
             load: LoadOp::Clear(ClearValue::DepthStencil(value, 0)),
             store: StoreOp::DontCare,
+            stencil_load: LoadOp::Clear(ClearValue::DepthStencil(value, 0)),
+            stencil_store: StoreOp::DontCare,
             read_only: false,
         });
         self.begin_rendering_with(&[colour], depth);
     }
 
     /// Begins dynamic rendering with the given attachments (all the same size, each already
-    /// in its attachment layout), and sets a viewport and scissor covering them.
+    /// in its attachment layout), sets a viewport and scissor covering them, and the default
+    /// [`RasterState`] (passes set their own).
     ///
     /// # Panics
     /// With no attachment at all.
     pub fn begin_rendering_with(&mut self, colour: &[Attachment<'_>], depth: Option<Attachment<'_>>) {
-        let info = |a: &Attachment<'_>, layout| {
-            let (load_op, clear) = match a.load {
+        let info = |a: &Attachment<'_>, layout, load: LoadOp, store: StoreOp| {
+            let (load_op, clear) = match load {
                 LoadOp::Clear(value) => (vk::AttachmentLoadOp::CLEAR, value),
                 LoadOp::Load => (vk::AttachmentLoadOp::LOAD, ClearValue::Colour([0.0; 4])),
                 LoadOp::DontCare => (vk::AttachmentLoadOp::DONT_CARE, ClearValue::Colour([0.0; 4])),
@@ -340,12 +376,18 @@ impl<'a> Recorder<'a> {
                 ClearValue::DepthStencil(depth, stencil) => vk::ClearValue {
                     depth_stencil: vk::ClearDepthStencilValue { depth, stencil },
                 },
+                ClearValue::Depth(depth) => vk::ClearValue {
+                    depth_stencil: vk::ClearDepthStencilValue { depth, stencil: 0 },
+                },
+                ClearValue::Stencil(stencil) => vk::ClearValue {
+                    depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil },
+                },
             };
             vk::RenderingAttachmentInfo::default()
-                .image_view(a.image.level_view(a.level))
+                .image_view(a.image.attachment_view(a.level, a.layer))
                 .image_layout(layout)
                 .load_op(load_op)
-                .store_op(match a.store {
+                .store_op(match store {
                     StoreOp::Store => vk::AttachmentStoreOp::STORE,
                     StoreOp::DontCare => vk::AttachmentStoreOp::DONT_CARE,
                 })
@@ -353,16 +395,20 @@ impl<'a> Recorder<'a> {
         };
         let colour_infos: Vec<_> = colour
             .iter()
-            .map(|a| info(a, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL))
+            .map(|a| info(a, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, a.load, a.store))
             .collect();
-        let depth_info = depth.as_ref().map(|a| {
+        let depth_layout = |a: &Attachment<'_>| {
             let access = if a.read_only {
                 Access::DepthStencilRead
             } else {
                 Access::DepthStencilWrite
             };
-            info(a, access.state().layout)
-        });
+            access.state().layout
+        };
+        let depth_info = depth.as_ref().map(|a| info(a, depth_layout(a), a.load, a.store));
+        let stencil_info = depth
+            .as_ref()
+            .map(|a| info(a, depth_layout(a), a.stencil_load, a.stencil_store));
         let first = colour
             .first()
             .or(depth.as_ref())
@@ -379,10 +425,12 @@ impl<'a> Recorder<'a> {
             .render_area(area)
             .layer_count(1)
             .color_attachments(&colour_infos);
-        if let (Some(depth_info), Some(depth)) = (depth_info.as_ref(), depth.as_ref()) {
+        if let (Some(depth_info), Some(stencil_info), Some(depth)) =
+            (depth_info.as_ref(), stencil_info.as_ref(), depth.as_ref())
+        {
             rendering = rendering.depth_attachment(depth_info);
             if depth.image.aspect.contains(vk::ImageAspectFlags::STENCIL) {
-                rendering = rendering.stencil_attachment(depth_info);
+                rendering = rendering.stencil_attachment(stencil_info);
             }
         }
         let viewport = [vk::Viewport {
@@ -398,6 +446,54 @@ impl<'a> Recorder<'a> {
             self.device().cmd_begin_rendering(self.cmd, &rendering);
             self.device().cmd_set_viewport(self.cmd, 0, &viewport);
             self.device().cmd_set_scissor(self.cmd, 0, &[area]);
+        }
+        self.set_raster_state(&RasterState::default());
+    }
+
+    /// Sets the viewport and scissor to the rectangle at (`x`, `y`) of `width`×`height` pixels
+    /// (depth range 0..1).
+    pub fn set_viewport(&mut self, x: u32, y: u32, width: u32, height: u32) {
+        let viewport = [vk::Viewport {
+            x: x as f32,
+            y: y as f32,
+            width: width as f32,
+            height: height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        }];
+        let scissor = [vk::Rect2D {
+            offset: vk::Offset2D {
+                x: x as i32,
+                y: y as i32,
+            },
+            extent: vk::Extent2D { width, height },
+        }];
+        // SAFETY: recording command buffer inside a rendering scope.
+        unsafe {
+            self.device().cmd_set_viewport(self.cmd, 0, &viewport);
+            self.device().cmd_set_scissor(self.cmd, 0, &scissor);
+        }
+    }
+
+    /// Sets culling, front face, depth test and stencil test for the draws that follow
+    /// (dynamic state every graphics pipeline takes).
+    pub fn set_raster_state(&mut self, state: &RasterState) {
+        let device = self.device();
+        let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
+        // SAFETY: recording command buffer; Vulkan 1.3 core dynamic state.
+        unsafe {
+            device.cmd_set_cull_mode(self.cmd, state.vk_cull());
+            device.cmd_set_front_face(self.cmd, state.vk_front_face());
+            device.cmd_set_depth_test_enable(self.cmd, state.depth.test);
+            device.cmd_set_depth_write_enable(self.cmd, state.depth.write);
+            device.cmd_set_depth_compare_op(self.cmd, state.depth.compare.vk());
+            device.cmd_set_stencil_test_enable(self.cmd, state.stencil.is_some());
+            let stencil = state.stencil.unwrap_or(crate::gpu::StencilState::equal(0));
+            let (fail, pass, depth_fail, compare) = stencil.ops();
+            device.cmd_set_stencil_op(self.cmd, faces, fail, pass, depth_fail, compare);
+            device.cmd_set_stencil_compare_mask(self.cmd, faces, stencil.compare_mask);
+            device.cmd_set_stencil_write_mask(self.cmd, faces, stencil.write_mask);
+            device.cmd_set_stencil_reference(self.cmd, faces, stencil.reference);
         }
     }
 
@@ -416,17 +512,17 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Binds descriptor set 0 for `pipeline`.
-    pub fn bind_descriptor_set(&mut self, pipeline: &impl Pipeline, set: &DescriptorSet) {
+    /// Binds `set` as descriptor set `index` of `pipeline`.
+    pub fn bind_descriptor_set(&mut self, pipeline: &impl Pipeline, index: u32, set: &impl BindableSet) {
         let layout = pipeline.layout();
-        // SAFETY: the set was allocated with the pipeline's set layout.
+        // SAFETY: the set was allocated with the pipeline's layout for that index.
         unsafe {
             self.device().cmd_bind_descriptor_sets(
                 self.cmd,
                 layout.bind_point,
                 layout.layout,
-                0,
-                &[set.set],
+                index,
+                &[set.raw_set()],
                 &[],
             )
         };

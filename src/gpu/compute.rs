@@ -17,8 +17,8 @@ pub struct ComputePipeline {
 }
 
 impl ComputePipeline {
-    /// Creates a pipeline running `shader` with descriptor set 0 = `bindings` and
-    /// `push_constant_size` bytes of push constants.
+    /// Creates a pipeline running `shader` with descriptor sets `sets` (`sets[s][i]` is
+    /// binding `i` of set `s`) and `push_constant_size` bytes of push constants.
     ///
     /// # Panics
     /// If `shader` is not a compute shader.
@@ -26,7 +26,7 @@ impl ComputePipeline {
         ctx: &GpuContext,
         name: &str,
         shader: &'static ShaderBinary,
-        bindings: &[BindingKind],
+        sets: &[&[BindingKind]],
         push_constant_size: u32,
     ) -> Result<Self> {
         assert_eq!(
@@ -37,7 +37,7 @@ impl ComputePipeline {
         );
         let layout = PipelineLayout::new(
             ctx,
-            bindings,
+            sets,
             push_constant_size,
             vk::ShaderStageFlags::COMPUTE,
             vk::PipelineBindPoint::COMPUTE,

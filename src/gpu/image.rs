@@ -107,6 +107,8 @@ pub struct Image {
     pub(crate) view: vk::ImageView,
     level_views: Vec<vk::ImageView>,
     storage_views: Vec<vk::ImageView>,
+    /// For layered attachment images: a 2D view of each (level, layer), level-major.
+    layer_views: Vec<vk::ImageView>,
     usage: ImageUsage,
     memory: ImageMemory,
     pub(crate) aspect: vk::ImageAspectFlags,
@@ -247,6 +249,7 @@ impl Image {
             view: vk::ImageView::null(),
             level_views: Vec::new(),
             storage_views: Vec::new(),
+            layer_views: Vec::new(),
             usage: desc.usage,
             memory: ImageMemory::None,
             aspect: desc.format.aspect(),
@@ -279,21 +282,25 @@ impl Image {
         format == Format::Rgba8Srgb && usage.contains(ImageUsage::STORAGE)
     }
 
+    /// A view of levels `base_mip_level..+level_count` of every layer, or of one `layer` (a
+    /// 2D view, for rendering into it).
     fn make_view(
         &self,
         format: vk::Format,
         usage: vk::ImageUsageFlags,
         base_mip_level: u32,
         level_count: u32,
+        layer: Option<u32>,
     ) -> Result<vk::ImageView> {
-        let view_type = match (self.dimension, self.layers > 1) {
+        let view_type = match (self.dimension, self.layers > 1 && layer.is_none()) {
             (ImageDimension::D1, false) => vk::ImageViewType::TYPE_1D,
             (ImageDimension::D1, true) => vk::ImageViewType::TYPE_1D_ARRAY,
-            (ImageDimension::D2, false) => vk::ImageViewType::TYPE_2D,
+            (ImageDimension::D2 | ImageDimension::Cube, false) => vk::ImageViewType::TYPE_2D,
             (ImageDimension::D2, true) => vk::ImageViewType::TYPE_2D_ARRAY,
             (ImageDimension::D3, _) => vk::ImageViewType::TYPE_3D,
-            (ImageDimension::Cube, _) => vk::ImageViewType::CUBE,
+            (ImageDimension::Cube, true) => vk::ImageViewType::CUBE,
         };
+        let (base_array_layer, layer_count) = layer.map_or((0, self.layers), |l| (l, 1));
         let mut usage_info = vk::ImageViewUsageCreateInfo::default().usage(usage);
         let info = vk::ImageViewCreateInfo::default()
             .image(self.raw)
@@ -303,8 +310,8 @@ impl Image {
                 aspect_mask: self.aspect,
                 base_mip_level,
                 level_count,
-                base_array_layer: 0,
-                layer_count: self.layers,
+                base_array_layer,
+                layer_count,
             })
             .push_next(&mut usage_info);
         // SAFETY: the image is bound to memory; the range is inside it; the usage is a subset
@@ -323,18 +330,33 @@ impl Image {
         } else {
             self.usage.0
         };
-        self.view = self.make_view(format, usage, 0, self.mip_levels)?;
+        self.view = self.make_view(format, usage, 0, self.mip_levels, None)?;
         if self.mip_levels > 1 {
             for level in 0..self.mip_levels {
-                let view = self.make_view(format, usage, level, 1)?;
+                let view = self.make_view(format, usage, level, 1, None)?;
                 self.level_views.push(view);
             }
         }
         if srgb_storage {
             for level in 0..self.mip_levels {
-                let view =
-                    self.make_view(vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::STORAGE, level, 1)?;
+                let view = self.make_view(
+                    vk::Format::R8G8B8A8_UNORM,
+                    vk::ImageUsageFlags::STORAGE,
+                    level,
+                    1,
+                    None,
+                )?;
                 self.storage_views.push(view);
+            }
+        }
+        let attachment =
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT;
+        if self.layers > 1 && self.usage.0.intersects(attachment) {
+            for level in 0..self.mip_levels {
+                for layer in 0..self.layers {
+                    let view = self.make_view(format, usage, level, 1, Some(layer))?;
+                    self.layer_views.push(view);
+                }
             }
         }
         Ok(())
@@ -350,7 +372,16 @@ impl Image {
         })
     }
 
-    /// The view of one mip level (for attachments).
+    /// The view to render into `layer` of mip `level`.
+    pub(crate) fn attachment_view(&self, level: u32, layer: u32) -> vk::ImageView {
+        if self.layers > 1 {
+            self.layer_views[(level * self.layers + layer) as usize]
+        } else {
+            self.level_view(level)
+        }
+    }
+
+    /// The view of one mip level (every layer).
     pub(crate) fn level_view(&self, level: u32) -> vk::ImageView {
         if self.mip_levels == 1 {
             self.view
@@ -413,6 +444,7 @@ impl Drop for Image {
                 .level_views
                 .iter()
                 .chain(&self.storage_views)
+                .chain(&self.layer_views)
                 .chain([&self.view])
             {
                 if view != vk::ImageView::null() {

@@ -32,14 +32,10 @@ pub struct VertexAttribute {
     pub offset: u32,
 }
 
-/// Depth testing for a pipeline.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DepthTest {
-    /// Whether passing fragments write depth.
-    pub write: bool,
-}
-
-/// Describes a graphics pipeline (triangle lists, one colour attachment).
+/// Describes a graphics pipeline (triangle lists, one colour attachment). Cull mode, front
+/// face, depth test, write and compare, and the whole stencil test are dynamic state (Vulkan
+/// 1.3 core), set per draw with [`Recorder::set_raster_state`](super::Recorder::set_raster_state),
+/// so views that flip the front face or test the stencil share one pipeline.
 #[derive(Debug, Clone, Copy)]
 pub struct GraphicsPipelineDesc<'a> {
     /// Debug name.
@@ -52,17 +48,31 @@ pub struct GraphicsPipelineDesc<'a> {
     pub vertex_stride: u32,
     /// Vertex attributes.
     pub attributes: &'a [VertexAttribute],
-    /// Descriptor set 0, binding `i` is `bindings[i]`.
-    pub bindings: &'a [BindingKind],
+    /// Descriptor set `s`, binding `i` is `sets[s][i]`.
+    pub sets: &'a [&'a [BindingKind]],
     /// Push-constant bytes (vertex and fragment stages).
     pub push_constant_size: u32,
     /// Colour attachment format.
     pub colour_format: Format,
-    /// Depth testing (LESS) against a [`Format::DepthStencil`] attachment, or none.
-    pub depth: Option<DepthTest>,
-    /// Cull back faces (counter-clockwise front faces).
-    pub cull_back_faces: bool,
+    /// Whether it renders with a [`Format::DepthStencil`] attachment.
+    pub depth_stencil: bool,
 }
+
+/// The dynamic states every graphics pipeline takes from the command buffer.
+const DYNAMIC_STATES: [vk::DynamicState; 12] = [
+    vk::DynamicState::VIEWPORT,
+    vk::DynamicState::SCISSOR,
+    vk::DynamicState::CULL_MODE,
+    vk::DynamicState::FRONT_FACE,
+    vk::DynamicState::DEPTH_TEST_ENABLE,
+    vk::DynamicState::DEPTH_WRITE_ENABLE,
+    vk::DynamicState::DEPTH_COMPARE_OP,
+    vk::DynamicState::STENCIL_TEST_ENABLE,
+    vk::DynamicState::STENCIL_OP,
+    vk::DynamicState::STENCIL_COMPARE_MASK,
+    vk::DynamicState::STENCIL_WRITE_MASK,
+    vk::DynamicState::STENCIL_REFERENCE,
+];
 
 /// A graphics pipeline with its layout and descriptor-set layout.
 pub struct GraphicsPipeline {
@@ -100,7 +110,7 @@ impl GraphicsPipeline {
         let device = &shared.device;
         let layout = PipelineLayout::new(
             ctx,
-            desc.bindings,
+            desc.sets,
             desc.push_constant_size,
             vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
             vk::PipelineBindPoint::GRAPHICS,
@@ -181,34 +191,26 @@ fn build_pipeline(
     let viewport = vk::PipelineViewportStateCreateInfo::default()
         .viewport_count(1)
         .scissor_count(1);
+    // Cull mode, front face, depth and stencil state are dynamic; these are placeholders.
     let raster = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
-        .cull_mode(if desc.cull_back_faces {
-            vk::CullModeFlags::BACK
-        } else {
-            vk::CullModeFlags::NONE
-        })
-        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .line_width(1.0);
     let multisample =
         vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
-    let depth_stencil = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(desc.depth.is_some())
-        .depth_write_enable(desc.depth.is_some_and(|d| d.write))
-        .depth_compare_op(vk::CompareOp::LESS);
+    let depth_stencil = vk::PipelineDepthStencilStateCreateInfo::default();
     let blend_attachments =
         [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&DYNAMIC_STATES);
     assert!(
         !desc.colour_format.is_depth_stencil(),
         "a depth format is not a colour attachment format"
     );
     let colour_formats = [desc.colour_format.vk(ctx)?];
-    let depth_format = match desc.depth {
-        Some(_) => Format::DepthStencil.vk(ctx)?,
-        None => vk::Format::UNDEFINED,
+    let depth_format = if desc.depth_stencil {
+        Format::DepthStencil.vk(ctx)?
+    } else {
+        vk::Format::UNDEFINED
     };
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(&colour_formats)

@@ -3,20 +3,27 @@
 use super::buffer::{Buffer, BufferMemory, BufferUsage};
 use super::commands::Recorder;
 use super::context::GpuContext;
+use super::format::Format;
 use super::image::Image;
 use crate::error::Result;
 
-/// A host-visible buffer that receives an RGBA8 image.
+/// A host-visible buffer that receives an image (RGBA8 by default, or a float format).
 pub struct Readback {
     buffer: Buffer,
     width: u32,
     height: u32,
+    format: Format,
 }
 
 impl Readback {
     /// A readback buffer for a `width`×`height` RGBA8 image.
     pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<Self> {
-        let size = u64::from(width) * u64::from(height) * 4;
+        Self::of_format(ctx, width, height, Format::Rgba8Unorm)
+    }
+
+    /// A readback buffer for a `width`×`height` image of `format` (a colour format).
+    pub fn of_format(ctx: &GpuContext, width: u32, height: u32, format: Format) -> Result<Self> {
+        let size = u64::from(width) * u64::from(height) * format.texel_bytes();
         let buffer = Buffer::new(
             ctx,
             "readback",
@@ -28,7 +35,13 @@ impl Readback {
             buffer,
             width,
             height,
+            format,
         })
+    }
+
+    /// The format it receives.
+    pub fn format(&self) -> Format {
+        self.format
     }
 
     /// The buffer (for frame graphs that import it).
@@ -48,9 +61,42 @@ impl Readback {
         rec.buffer_to_host(&self.buffer);
     }
 
-    /// The texels, row-major and tightly packed, after the submission finished.
+    /// The texels of an 8-bit readback, row-major and tightly packed, after the submission
+    /// finished.
+    ///
+    /// # Panics
+    /// If the readback is not of an 8-bit format: a programming error.
     pub fn rgba8(&self) -> image::RgbaImage {
+        assert_eq!(
+            self.format.texel_bytes(),
+            4,
+            "rgba8() of a {:?} readback",
+            self.format
+        );
         image::RgbaImage::from_raw(self.width, self.height, self.buffer.read().to_vec())
             .expect("readback buffer holds exactly width*height*4 bytes")
+    }
+
+    /// The texels of a float readback (RGBA16F or RGBA32F) as `f32`, row-major.
+    ///
+    /// # Panics
+    /// If the readback is not of a float format.
+    pub fn rgba_f32(&self) -> Vec<[f32; 4]> {
+        let bytes = self.buffer.read();
+        match self.format {
+            Format::Rgba16Float => bytes
+                .chunks_exact(8)
+                .map(|t| std::array::from_fn(|c| half::f16::from_ne_bytes([t[2 * c], t[2 * c + 1]]).to_f32()))
+                .collect(),
+            Format::Rgba32Float => bytes
+                .chunks_exact(16)
+                .map(|t| {
+                    std::array::from_fn(|c| {
+                        f32::from_ne_bytes(t[4 * c..4 * c + 4].try_into().expect("4 bytes"))
+                    })
+                })
+                .collect(),
+            other => panic!("rgba_f32() of a {other:?} readback"),
+        }
     }
 }

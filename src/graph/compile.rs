@@ -63,10 +63,16 @@ pub struct AttachmentPlan {
     pub resource: usize,
     /// Mip level rendered to.
     pub level: u32,
-    /// Load op.
+    /// Array layer (cube face) rendered to.
+    pub layer: u32,
+    /// Load op (of the depth aspect for a depth-stencil attachment).
     pub load: LoadOp,
-    /// Store op.
+    /// Store op (likewise).
     pub store: StoreOp,
+    /// Load op of the stencil aspect (depth-stencil attachments).
+    pub stencil_load: LoadOp,
+    /// Store op of the stencil aspect.
+    pub stencil_store: StoreOp,
     /// Depth-stencil (true) or colour.
     pub depth: bool,
     /// Depth-stencil tested but not written.
@@ -124,6 +130,15 @@ impl FrameGraph<'_> {
         })
     }
 
+    /// Whether a write discards every earlier content of its resource: a clear of every
+    /// aspect, over every level and layer. A clear of one layer keeps the others, and a
+    /// depth-only clear keeps the stencil.
+    pub(crate) fn discards(&self, decl: &AccessDecl) -> bool {
+        let (levels, layers) = shape(&self.resources[decl.handle.resource].kind);
+        decl.clear.is_some_and(ClearValue::discards_all)
+            && self.range_of(decl) == Subresources::all(levels, layers)
+    }
+
     /// Validates, culls, orders and plans the graph against `formats`.
     pub fn compile(&self, formats: &DeviceFormats) -> Result<CompiledGraph, GraphError> {
         let writers = self.validate(formats)?;
@@ -149,7 +164,7 @@ impl FrameGraph<'_> {
                     }
                     Some(_) => {
                         if let Some(w) = producer {
-                            if decl.clear.is_none() {
+                            if !self.discards(decl) {
                                 data_edges.insert((w, p));
                             }
                             order_edges.insert((w, p));
@@ -313,7 +328,7 @@ impl FrameGraph<'_> {
         (images, buffers)
     }
 
-    fn extents(&self) -> Vec<Option<(u32, u32)>> {
+    pub(crate) fn extents(&self) -> Vec<Option<(u32, u32)>> {
         let (w, h) = self.output;
         self.resources
             .iter()
@@ -368,7 +383,7 @@ impl FrameGraph<'_> {
             modified.extend(
                 pass.accesses
                     .iter()
-                    .filter(|d| d.writes.is_some() && d.clear.is_none())
+                    .filter(|d| d.writes.is_some() && !self.discards(d))
                     .map(|d| d.handle),
             );
         }
@@ -406,11 +421,15 @@ impl FrameGraph<'_> {
                         || (decl.handle.version == 0
                             && self.resources[r].kind.is_imported()
                             && !self.initial_state(r).is_undefined());
-                    let load = match decl.clear {
-                        Some(value) => LoadOp::Clear(value),
-                        None if previous_defined => LoadOp::Load,
-                        None => LoadOp::DontCare,
+                    // Each aspect: cleared, or loaded when earlier contents exist.
+                    let aspect_load = |cleared: bool| match decl.clear {
+                        Some(value) if cleared => LoadOp::Clear(value),
+                        _ if previous_defined => LoadOp::Load,
+                        _ => LoadOp::DontCare,
                     };
+                    let colour = decl.access == Access::ColourAttachment;
+                    let load = aspect_load(colour || decl.clear.is_some_and(ClearValue::clears_depth));
+                    let stencil_load = aspect_load(decl.clear.is_some_and(ClearValue::clears_stencil));
                     let result = Handle {
                         resource: r,
                         version: decl.writes.unwrap_or(decl.handle.version),
@@ -423,9 +442,12 @@ impl FrameGraph<'_> {
                     attachments.push(AttachmentPlan {
                         resource: r,
                         level: range.base_level,
+                        layer: range.base_layer,
                         load,
                         store,
-                        depth: decl.access != Access::ColourAttachment,
+                        stencil_load,
+                        stencil_store: store,
+                        depth: !colour,
                         read_only: decl.access == Access::DepthStencilRead,
                     });
                 }
@@ -478,5 +500,7 @@ pub(crate) fn clear_bits(value: &ClearValue) -> [u32; 5] {
     match value {
         ClearValue::Colour(c) => [0, c[0].to_bits(), c[1].to_bits(), c[2].to_bits(), c[3].to_bits()],
         ClearValue::DepthStencil(d, s) => [1, d.to_bits(), *s, 0, 0],
+        ClearValue::Depth(d) => [2, d.to_bits(), 0, 0, 0],
+        ClearValue::Stencil(s) => [3, *s, 0, 0, 0],
     }
 }

@@ -71,7 +71,7 @@ impl FrameGraph<'_> {
         let mut versions = std::collections::BTreeSet::new();
         for pass in &self.passes {
             for a in &pass.accesses {
-                if a.writes.is_none() || (a.clear.is_none() && a.handle.version > 0) {
+                if a.writes.is_none() || (!self.discards(a) && a.handle.version > 0) {
                     versions.insert(a.handle);
                 }
                 if let Some(v) = a.writes {
@@ -117,7 +117,7 @@ impl FrameGraph<'_> {
                         );
                     }
                     Some(v) => {
-                        if a.clear.is_none() && a.handle.version > 0 {
+                        if !self.discards(a) && a.handle.version > 0 {
                             let _ = writeln!(
                                 out,
                                 "  r{}v{} -> p{p} [label=\"keeps\", style=dotted];",

@@ -45,6 +45,14 @@ pub enum GraphError {
         /// The other.
         second: String,
     },
+    /// A resource's description cannot be made.
+    #[error("resource `{resource}` cannot be created: {reason}")]
+    InvalidResource {
+        /// The resource.
+        resource: String,
+        /// Why not.
+        reason: String,
+    },
     /// The resource's kind, desc or format does not allow the access.
     #[error("pass `{pass}` cannot access `{resource}` as {access}: {reason}")]
     UnsupportedAccess {

@@ -8,11 +8,11 @@ use std::time::{Duration, Instant};
 
 use super::alias::{self, AliasPlan, AliasRequest, plan_aliasing};
 use super::compile::{CompiledGraph, DeviceFormats, PlannedBarrier, clear_bits};
-use super::{FrameGraph, Handle, ImageSize, RecordFn, ResourceKind};
+use super::{BufferNode, FrameGraph, ImageNode, ImageSize, RecordFn, ResourceKind};
 use crate::error::Result;
 use crate::gpu::{
-    Attachment, Buffer, BufferBarrier, BufferMemory, GpuContext, Image, ImageBarrier, ImageDesc, MemoryBlock,
-    Recorder, TimestampQueries,
+    Attachment, Buffer, BufferBarrier, BufferMemory, Descriptor, DescriptorArena, FrameSet, GpuContext,
+    Image, ImageBarrier, ImageDesc, MemoryBlock, Pipeline, Recorder, TimestampQueries,
 };
 
 /// What a pass's record closure works with.
@@ -20,6 +20,7 @@ pub struct PassContext<'a, 'r> {
     rec: &'a mut Recorder<'r>,
     images: &'a [Option<&'a Image>],
     buffers: &'a [Option<&'a Buffer>],
+    descriptors: &'a DescriptorArena,
 }
 
 impl<'a, 'r> PassContext<'a, 'r> {
@@ -28,20 +29,25 @@ impl<'a, 'r> PassContext<'a, 'r> {
         self.rec
     }
 
-    /// The physical image behind `handle` (any version).
-    ///
-    /// # Panics
-    /// If `handle` is a buffer.
-    pub fn image(&self, handle: Handle) -> &'a Image {
-        self.images[handle.resource].expect("the handle names an image")
+    /// The physical image behind `node` (any version).
+    pub fn image(&self, node: ImageNode) -> &'a Image {
+        self.images[node.0.resource].expect("an ImageNode always names an image of its graph")
     }
 
-    /// The physical buffer behind `handle`.
-    ///
-    /// # Panics
-    /// If `handle` is an image.
-    pub fn buffer(&self, handle: Handle) -> &'a Buffer {
-        self.buffers[handle.resource].expect("the handle names a buffer")
+    /// The physical buffer behind `node`.
+    pub fn buffer(&self, node: BufferNode) -> &'a Buffer {
+        self.buffers[node.0.resource].expect("a BufferNode always names a buffer of its graph")
+    }
+
+    /// A descriptor set `index` of `pipeline` for this frame, from the graph cache's arena:
+    /// valid until the cache executes its next frame.
+    pub fn descriptor_set(
+        &self,
+        pipeline: &impl Pipeline,
+        index: u32,
+        descriptors: &[Descriptor<'_>],
+    ) -> Result<FrameSet> {
+        self.descriptors.allocate(pipeline, index, descriptors)
     }
 }
 
@@ -88,6 +94,9 @@ pub struct GraphCache {
     transient_buffers: Vec<Option<Buffer>>,
     blocks: Vec<Arc<MemoryBlock>>,
     timestamps: Option<TimestampQueries>,
+    /// The per-frame descriptor sets passes ask for; reset at the start of each frame (the
+    /// previous one has finished by then: execution waits).
+    descriptors: Option<DescriptorArena>,
     compiles: usize,
 }
 
@@ -110,6 +119,7 @@ impl GraphCache {
             transient_buffers: Vec::new(),
             blocks: Vec::new(),
             timestamps: None,
+            descriptors: None,
             compiles: 0,
         }
     }
@@ -155,7 +165,7 @@ impl GraphCache {
             match &resource.kind {
                 ResourceKind::TransientImage(d) => {
                     let (width, height) = compiled.extents[r].expect("transient images have extents");
-                    descs.push((r, d.format, width, height, d.mip_levels, d.layers));
+                    descs.push((r, d.format, width, height, d.mip_levels, d.layers, d.cube));
                 }
                 ResourceKind::TransientBuffer(d) => {
                     let usage = compiled.buffer_usage[r];
@@ -171,16 +181,22 @@ impl GraphCache {
             }
         }
         let image_desc =
-            |&(r, format, width, height, mip_levels, layers): &(usize, _, u32, u32, u32, u32)| ImageDesc {
-                name: &graph.resources[r].name,
-                width,
-                height,
-                format,
-                usage: compiled.image_usage[r],
-                mip_levels,
-                layers,
-                dimension: crate::gpu::ImageDimension::D2,
-                depth: 1,
+            |&(r, format, width, height, mip_levels, layers, cube): &(usize, _, u32, u32, u32, u32, bool)| {
+                ImageDesc {
+                    name: &graph.resources[r].name,
+                    width,
+                    height,
+                    format,
+                    usage: compiled.image_usage[r],
+                    mip_levels,
+                    layers,
+                    dimension: if cube {
+                        crate::gpu::ImageDimension::Cube
+                    } else {
+                        crate::gpu::ImageDimension::D2
+                    },
+                    depth: 1,
+                }
             };
         let mut requests = Vec::new();
         let mut type_bits = u32::MAX;
@@ -261,7 +277,7 @@ impl FrameGraph<'_> {
                         ImageSize::Output => 1u8.hash(&mut h),
                         ImageSize::Relative(s) => (2u8, s.to_bits()).hash(&mut h),
                     }
-                    (d.format, d.mip_levels, d.layers, d.samples).hash(&mut h);
+                    (d.format, d.mip_levels, d.layers, d.cube, d.samples).hash(&mut h);
                 }
                 ResourceKind::TransientBuffer(d) => (1u8, d.size).hash(&mut h),
                 ResourceKind::ImportedImage {
@@ -335,7 +351,15 @@ impl FrameGraph<'_> {
             })
             .collect();
         let names: Vec<String> = passes.iter().map(|p| p.name.clone()).collect();
-        let mut records: Vec<Option<RecordFn<'_>>> = passes.into_iter().map(|p| p.record).collect();
+        let mut records: Vec<Option<RecordFn<'_>>> = passes.into_iter().map(|p| Some(p.record)).collect();
+        let descriptors = match &mut cache.descriptors {
+            Some(arena) => {
+                arena.reset()?;
+                arena
+            }
+            slot @ None => slot.insert(DescriptorArena::new(ctx)),
+        };
+        let descriptors = &*descriptors;
         let timestamps = cache.timestamps.as_ref();
 
         ctx.submit_and_wait("frame graph", |rec| {
@@ -353,8 +377,11 @@ impl FrameGraph<'_> {
                     let attachment = |a: &super::compile::AttachmentPlan| Attachment {
                         image: images[a.resource].expect("attachments are images"),
                         level: a.level,
+                        layer: a.layer,
                         load: a.load,
                         store: a.store,
+                        stencil_load: a.stencil_load,
+                        stencil_store: a.stencil_store,
                         read_only: a.read_only,
                     };
                     let colour: Vec<_> = plan
@@ -371,6 +398,7 @@ impl FrameGraph<'_> {
                         rec: &mut *rec,
                         images: &images,
                         buffers: &buffers,
+                        descriptors,
                     };
                     record(&mut pass)?;
                 }

@@ -20,23 +20,26 @@
 //! let mut cache = GraphCache::default();
 //!
 //! let mut graph = FrameGraph::new(64, 64);
-//! let colour = graph.create_image("colour", TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm));
-//! let target = graph.import_buffer("readback", readback.buffer(), SyncState::UNDEFINED, Some(Access::HostRead.state()));
+//! let mut colour = graph.create_image("colour", TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm));
+//! let mut target = graph.import_buffer("readback", readback.buffer(), SyncState::UNDEFINED, Some(Access::HostRead.state()));
 //!
 //! // A pass that clears `colour`: the graph begins rendering with a CLEAR load op.
-//! let clear = graph.add_pass("clear", QueueType::Graphics);
-//! let colour = graph.clear(clear, colour, Access::ColourAttachment, ClearValue::Colour([0.2, 0.4, 0.6, 1.0]));
+//! graph
+//!     .pass("clear", QueueType::Graphics)
+//!     .clear(&mut colour, Access::ColourAttachment, ClearValue::Colour([0.2, 0.4, 0.6, 1.0]))
+//!     .record(|_| Ok(()));
 //!
 //! // A pass that copies it into the readback buffer: the graph puts the layout transition
 //! // and the barrier to the host in between.
-//! let copy = graph.add_pass("copy out", QueueType::Transfer);
-//! graph.read(copy, colour, Access::TransferSrc);
-//! graph.write(copy, target, Access::TransferDst);
-//! graph.set_record(copy, move |pass| {
-//!     let (image, buffer) = (pass.image(colour), pass.buffer(target));
-//!     pass.recorder().copy_image_to_buffer(image, buffer);
-//!     Ok(())
-//! });
+//! graph
+//!     .pass("copy out", QueueType::Transfer)
+//!     .read(colour, Access::TransferSrc)
+//!     .write(&mut target, Access::TransferDst)
+//!     .record(move |pass| {
+//!         let (image, buffer) = (pass.image(colour), pass.buffer(target));
+//!         pass.recorder().copy_image_to_buffer(image, buffer);
+//!         Ok(())
+//!     });
 //!
 //! let report = graph.execute(&ctx, &mut cache)?;
 //! assert_eq!(readback.rgba8().get_pixel(0, 0).0, [51, 102, 153, 255]);
@@ -79,6 +82,46 @@ impl Handle {
     /// Version (0: the contents before any pass; each write adds one).
     pub fn version(self) -> u32 {
         self.version
+    }
+}
+
+/// A version of an image in a graph. Only image accesses and [`PassContext::image`] take it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ImageNode(Handle);
+
+/// A version of a buffer in a graph. Only [`PassContext::buffer`] and buffer accesses take it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct BufferNode(Handle);
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::ImageNode {}
+    impl Sealed for super::BufferNode {}
+}
+
+/// An [`ImageNode`] or a [`BufferNode`]: what passes read and write.
+pub trait Node: Copy + sealed::Sealed {
+    /// The resource and version.
+    fn handle(self) -> Handle;
+    #[doc(hidden)]
+    fn at_version(self, version: u32) -> Self;
+}
+
+impl Node for ImageNode {
+    fn handle(self) -> Handle {
+        self.0
+    }
+    fn at_version(self, version: u32) -> Self {
+        Self(Handle { version, ..self.0 })
+    }
+}
+
+impl Node for BufferNode {
+    fn handle(self) -> Handle {
+        self.0
+    }
+    fn at_version(self, version: u32) -> Self {
+        Self(Handle { version, ..self.0 })
     }
 }
 
@@ -128,6 +171,9 @@ pub struct TransientImageDesc {
     pub mip_levels: u32,
     /// Array layers.
     pub layers: u32,
+    /// Whether the image is a cube map (6 layers, square): sampled as one, rendered into a
+    /// face at a time.
+    pub cube: bool,
     /// Samples per texel (only 1 is supported so far).
     pub samples: u32,
 }
@@ -140,7 +186,22 @@ impl TransientImageDesc {
             format,
             mip_levels: 1,
             layers: 1,
+            cube: false,
             samples: 1,
+        }
+    }
+
+    /// The same as an array of `layers` layers.
+    pub fn with_layers(self, layers: u32) -> Self {
+        Self { layers, ..self }
+    }
+
+    /// The same as a cube map: 6 layers, +X, −X, +Y, −Y, +Z, −Z (the size must be square).
+    pub fn cube(self) -> Self {
+        Self {
+            layers: 6,
+            cube: true,
+            ..self
         }
     }
 
@@ -214,7 +275,7 @@ pub(crate) struct PassNode<'a> {
     pub(crate) queue: QueueType,
     pub(crate) accesses: Vec<AccessDecl>,
     pub(crate) side_effect: bool,
-    pub(crate) record: Option<RecordFn<'a>>,
+    pub(crate) record: RecordFn<'a>,
 }
 
 /// A frame's passes and resources, declared for one execution. Build it, then
@@ -263,13 +324,13 @@ impl<'a> FrameGraph<'a> {
     }
 
     /// Declares a transient image: it exists from its first to its last use in this frame.
-    pub fn create_image(&mut self, name: &str, desc: TransientImageDesc) -> Handle {
-        self.add_resource(name, ResourceKind::TransientImage(desc))
+    pub fn create_image(&mut self, name: &str, desc: TransientImageDesc) -> ImageNode {
+        ImageNode(self.add_resource(name, ResourceKind::TransientImage(desc)))
     }
 
     /// Declares a transient buffer.
-    pub fn create_buffer(&mut self, name: &str, desc: TransientBufferDesc) -> Handle {
-        self.add_resource(name, ResourceKind::TransientBuffer(desc))
+    pub fn create_buffer(&mut self, name: &str, desc: TransientBufferDesc) -> BufferNode {
+        BufferNode(self.add_resource(name, ResourceKind::TransientBuffer(desc)))
     }
 
     /// Brings in an image that lives outside the graph, in state `initial`; after the frame
@@ -281,15 +342,15 @@ impl<'a> FrameGraph<'a> {
         image: &'a Image,
         initial: SyncState,
         final_state: Option<SyncState>,
-    ) -> Handle {
-        self.add_resource(
+    ) -> ImageNode {
+        ImageNode(self.add_resource(
             name,
             ResourceKind::ImportedImage {
                 image,
                 initial,
                 final_state,
             },
-        )
+        ))
     }
 
     /// Brings in a buffer that lives outside the graph (see [`import_image`](Self::import_image)).
@@ -299,123 +360,149 @@ impl<'a> FrameGraph<'a> {
         buffer: &'a Buffer,
         initial: SyncState,
         final_state: Option<SyncState>,
-    ) -> Handle {
-        self.add_resource(
+    ) -> BufferNode {
+        BufferNode(self.add_resource(
             name,
             ResourceKind::ImportedBuffer {
                 buffer,
                 initial,
                 final_state,
             },
-        )
+        ))
     }
 
-    /// Declares a pass. Passes run in an order the graph derives from their accesses; among
-    /// independent passes, declaration order.
-    pub fn add_pass(&mut self, name: &str, queue: QueueType) -> PassId {
-        self.passes.push(PassNode {
+    /// Starts declaring a pass: name what it reads and writes, then
+    /// [`record`](PassBuilder::record) it. Passes run in an order the graph derives from
+    /// their accesses; among independent passes, declaration order.
+    pub fn pass<'g>(&'g mut self, name: &str, queue: QueueType) -> PassBuilder<'g, 'a> {
+        PassBuilder {
+            graph: self,
             name: name.to_string(),
             queue,
             accesses: Vec::new(),
             side_effect: false,
-            record: None,
-        });
-        PassId(self.passes.len() - 1)
-    }
-
-    /// Marks a pass as having effects outside the graph, so it is never culled.
-    pub fn set_side_effect(&mut self, pass: PassId) {
-        self.passes[pass.0].side_effect = true;
-    }
-
-    /// Sets the closure that records the pass's commands. Attachments are already bound
-    /// (rendering has begun) and barriers recorded when it runs.
-    pub fn set_record(
-        &mut self,
-        pass: PassId,
-        record: impl FnOnce(&mut PassContext<'_, '_>) -> Result<()> + 'a,
-    ) {
-        self.passes[pass.0].record = Some(Box::new(record));
-    }
-
-    /// Declares that `pass` reads every subresource of `handle`.
-    pub fn read(&mut self, pass: PassId, handle: Handle, access: Access) {
-        self.declare(pass, handle, access, None, None, None);
-    }
-
-    /// Declares that `pass` reads `range` of `handle`.
-    pub fn read_range(&mut self, pass: PassId, handle: Handle, access: Access, range: Subresources) {
-        self.declare(pass, handle, access, Some(range), None, None);
-    }
-
-    /// Declares that `pass` writes `handle` (keeping what it does not overwrite), and returns
-    /// the version it produces.
-    pub fn write(&mut self, pass: PassId, handle: Handle, access: Access) -> Handle {
-        self.declare_write(pass, handle, access, None, None)
-    }
-
-    /// Declares that `pass` writes `range` of `handle`; the other subresources keep their
-    /// contents.
-    pub fn write_range(
-        &mut self,
-        pass: PassId,
-        handle: Handle,
-        access: Access,
-        range: Subresources,
-    ) -> Handle {
-        self.declare_write(pass, handle, access, Some(range), None)
-    }
-
-    /// Declares that `pass` discards `handle`'s contents, clears it to `value` and writes it
-    /// (for attachments: a CLEAR load op).
-    pub fn clear(&mut self, pass: PassId, handle: Handle, access: Access, value: ClearValue) -> Handle {
-        self.declare_write(pass, handle, access, None, Some(value))
-    }
-
-    fn declare_write(
-        &mut self,
-        pass: PassId,
-        handle: Handle,
-        access: Access,
-        range: Option<Subresources>,
-        clear: Option<ClearValue>,
-    ) -> Handle {
-        let resource = &mut self.resources[handle.resource];
-        resource.latest += 1;
-        let produced = resource.latest;
-        self.declare(pass, handle, access, range, Some(produced), clear);
-        Handle {
-            resource: handle.resource,
-            version: produced,
         }
     }
 
-    fn declare(
-        &mut self,
-        pass: PassId,
-        handle: Handle,
-        access: Access,
-        range: Option<Subresources>,
-        writes: Option<u32>,
-        clear: Option<ClearValue>,
-    ) {
-        self.passes[pass.0].accesses.push(AccessDecl {
-            handle,
-            access,
-            range,
-            writes,
-            clear,
-        });
-    }
-
     /// Name of a resource.
-    pub fn resource_name(&self, handle: Handle) -> &str {
-        &self.resources[handle.resource].name
+    pub fn resource_name(&self, node: impl Node) -> &str {
+        &self.resources[node.handle().resource].name
     }
 
     /// Name of a pass.
     pub fn pass_name(&self, pass: PassId) -> &str {
         &self.passes[pass.0].name
+    }
+}
+
+/// A pass being declared. Each access names a resource version; a write moves the caller's
+/// node to the version it produces. Nothing is added to the graph until
+/// [`record`](Self::record), so no pass exists without its commands.
+#[must_use = "a pass is added to the graph only by `record`"]
+pub struct PassBuilder<'g, 'a> {
+    graph: &'g mut FrameGraph<'a>,
+    name: String,
+    queue: QueueType,
+    accesses: Vec<AccessDecl>,
+    side_effect: bool,
+}
+
+impl<'a> PassBuilder<'_, 'a> {
+    fn declare(mut self, handle: Handle, access: Access, range: Option<Subresources>) -> Self {
+        self.accesses.push(AccessDecl {
+            handle,
+            access,
+            range,
+            writes: None,
+            clear: None,
+        });
+        self
+    }
+
+    fn declare_write<N: Node>(
+        mut self,
+        node: &mut N,
+        access: Access,
+        range: Option<Subresources>,
+        clear: Option<ClearValue>,
+    ) -> Self {
+        let handle = node.handle();
+        let resource = &mut self.graph.resources[handle.resource];
+        resource.latest += 1;
+        let produced = resource.latest;
+        self.accesses.push(AccessDecl {
+            handle,
+            access,
+            range,
+            writes: Some(produced),
+            clear,
+        });
+        *node = node.at_version(produced);
+        self
+    }
+
+    /// The pass reads every subresource of `node`.
+    pub fn read(self, node: impl Node, access: Access) -> Self {
+        self.declare(node.handle(), access, None)
+    }
+
+    /// The pass reads each of `nodes`.
+    pub fn read_all<N: Node>(self, nodes: impl IntoIterator<Item = N>, access: Access) -> Self {
+        nodes.into_iter().fold(self, |pass, node| pass.read(node, access))
+    }
+
+    /// The pass reads `range` of `node`.
+    pub fn read_range(self, node: ImageNode, access: Access, range: Subresources) -> Self {
+        self.declare(node.0, access, Some(range))
+    }
+
+    /// The pass writes `node`, keeping what it does not overwrite; `node` becomes the version
+    /// it produces.
+    pub fn write<N: Node>(self, node: &mut N, access: Access) -> Self {
+        self.declare_write(node, access, None, None)
+    }
+
+    /// The pass writes `range` of `node` (an attachment: one level of one layer); the other
+    /// subresources keep their contents.
+    pub fn write_range(self, node: &mut ImageNode, access: Access, range: Subresources) -> Self {
+        self.declare_write(node, access, Some(range), None)
+    }
+
+    /// The pass clears `node` to `value` and writes it (for attachments: a CLEAR load op). A
+    /// value that clears every aspect discards the earlier contents; [`ClearValue::Depth`]
+    /// keeps the stencil, and [`ClearValue::Stencil`] the depth.
+    pub fn clear(self, node: &mut ImageNode, access: Access, value: ClearValue) -> Self {
+        self.declare_write(node, access, None, Some(value))
+    }
+
+    /// [`clear`](Self::clear) of one subresource (one layer of a cube, say).
+    pub fn clear_range(
+        self,
+        node: &mut ImageNode,
+        access: Access,
+        range: Subresources,
+        value: ClearValue,
+    ) -> Self {
+        self.declare_write(node, access, Some(range), Some(value))
+    }
+
+    /// The pass has effects outside the graph, so it is never culled.
+    pub fn side_effect(mut self) -> Self {
+        self.side_effect = true;
+        self
+    }
+
+    /// Adds the pass with the closure that records its commands: attachments are bound
+    /// (rendering has begun) and barriers recorded when it runs.
+    pub fn record(self, record: impl FnOnce(&mut PassContext<'_, '_>) -> Result<()> + 'a) -> PassId {
+        self.graph.passes.push(PassNode {
+            name: self.name,
+            queue: self.queue,
+            accesses: self.accesses,
+            side_effect: self.side_effect,
+            record: Box::new(record),
+        });
+        PassId(self.graph.passes.len() - 1)
     }
 }
 

@@ -45,6 +45,10 @@ fn clear_value() -> ClearValue {
     ClearValue::Colour([0.0; 4])
 }
 
+fn nothing(_: &mut PassContext<'_, '_>) -> crate::Result<()> {
+    Ok(())
+}
+
 fn compile(graph: &FrameGraph<'_>) -> CompiledGraph {
     let compiled = graph.compile(&formats()).expect("the graph compiles");
     for plan in &compiled.passes {
@@ -67,9 +71,9 @@ fn names(graph: &FrameGraph<'_>, compiled: &CompiledGraph) -> Vec<String> {
         .collect()
 }
 
-fn barrier(resource: Handle, src: SyncState, dst: SyncState, range: Subresources) -> PlannedBarrier {
+fn barrier(resource: impl Node, src: SyncState, dst: SyncState, range: Subresources) -> PlannedBarrier {
     PlannedBarrier {
-        resource: resource.resource,
+        resource: resource.handle().resource,
         src,
         dst,
         range: Some(range),
@@ -79,17 +83,22 @@ fn barrier(resource: Handle, src: SyncState, dst: SyncState, range: Subresources
 #[test]
 fn culls_passes_nothing_uses_and_keeps_side_effects() {
     let mut g = FrameGraph::new(8, 8);
-    let a = g.create_image("a", colour_desc());
-    let unused = g.create_image("unused", colour_desc());
-    let make_a = g.add_pass("make a", QueueType::Graphics);
-    let a1 = g.clear(make_a, a, Access::ColourAttachment, clear_value());
-    let make_unused = g.add_pass("make unused", QueueType::Graphics);
-    g.clear(make_unused, unused, Access::ColourAttachment, clear_value());
-    let use_a = g.add_pass("use a", QueueType::Graphics);
-    g.read(use_a, a1, SAMPLED);
-    g.set_side_effect(use_a);
-    let alone = g.add_pass("side effect alone", QueueType::Compute);
-    g.set_side_effect(alone);
+    let mut a = g.create_image("a", colour_desc());
+    let mut unused = g.create_image("unused", colour_desc());
+    g.pass("make a", QueueType::Graphics)
+        .clear(&mut a, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    let make_unused = g
+        .pass("make unused", QueueType::Graphics)
+        .clear(&mut unused, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    g.pass("use a", QueueType::Graphics)
+        .read(a, SAMPLED)
+        .side_effect()
+        .record(nothing);
+    g.pass("side effect alone", QueueType::Compute)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
     assert_eq!(names(&g, &compiled), ["make a", "use a", "side effect alone"]);
     assert_eq!(compiled.culled, vec![make_unused.index()]);
@@ -98,14 +107,18 @@ fn culls_passes_nothing_uses_and_keeps_side_effects() {
 #[test]
 fn a_clear_makes_the_previous_writer_dead() {
     let mut g = FrameGraph::new(8, 8);
-    let t = g.create_image("t", colour_desc());
-    let first = g.add_pass("first", QueueType::Graphics);
-    let t1 = g.clear(first, t, Access::ColourAttachment, clear_value());
-    let second = g.add_pass("second", QueueType::Graphics);
-    let t2 = g.clear(second, t1, Access::ColourAttachment, clear_value());
-    let reader = g.add_pass("reader", QueueType::Graphics);
-    g.read(reader, t2, SAMPLED);
-    g.set_side_effect(reader);
+    let mut t = g.create_image("t", colour_desc());
+    let first = g
+        .pass("first", QueueType::Graphics)
+        .clear(&mut t, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    g.pass("second", QueueType::Graphics)
+        .clear(&mut t, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    g.pass("reader", QueueType::Graphics)
+        .read(t, SAMPLED)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
     assert_eq!(names(&g, &compiled), ["second", "reader"]);
     assert_eq!(compiled.culled, vec![first.index()]);
@@ -115,17 +128,20 @@ fn a_clear_makes_the_previous_writer_dead() {
 fn orders_by_dependencies_not_declaration() {
     let mut g = FrameGraph::new(8, 8);
     let t = g.create_image("t", colour_desc());
-    // Declared first, but reads what the later-declared pass writes.
-    let consumer = g.add_pass("consumer", QueueType::Graphics);
-    let producer = g.add_pass("producer", QueueType::Graphics);
-    let t1 = g.clear(producer, t, Access::ColourAttachment, clear_value());
-    g.read(consumer, t1, SAMPLED);
-    g.set_side_effect(consumer);
+    // Declared first, but reads version 1, which the later-declared pass writes.
+    g.pass("consumer", QueueType::Graphics)
+        .read(t.at_version(1), SAMPLED)
+        .side_effect()
+        .record(nothing);
+    let mut t1 = t;
+    g.pass("producer", QueueType::Graphics)
+        .clear(&mut t1, Access::ColourAttachment, clear_value())
+        .record(nothing);
     // A later writer of `t` must wait for the consumer (write after read).
-    let overwriter = g.add_pass("overwriter", QueueType::Graphics);
-    let t2 = g.write(overwriter, t1, Access::ColourAttachment);
-    g.set_side_effect(overwriter);
-    let _ = t2;
+    g.pass("overwriter", QueueType::Graphics)
+        .write(&mut t1, Access::ColourAttachment)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
     assert_eq!(names(&g, &compiled), ["producer", "consumer", "overwriter"]);
 }
@@ -134,14 +150,16 @@ fn orders_by_dependencies_not_declaration() {
 fn barriers_write_then_sample_then_sample() {
     let mut g = FrameGraph::new(8, 8);
     let t = g.create_image("t", colour_desc());
-    let draw = g.add_pass("draw", QueueType::Graphics);
-    let t1 = g.clear(draw, t, Access::ColourAttachment, clear_value());
-    let first = g.add_pass("sample 1", QueueType::Graphics);
-    g.read(first, t1, SAMPLED);
-    g.set_side_effect(first);
-    let second = g.add_pass("sample 2", QueueType::Graphics);
-    g.read(second, t1, SAMPLED);
-    g.set_side_effect(second);
+    let mut t1 = t;
+    g.pass("draw", QueueType::Graphics)
+        .clear(&mut t1, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    for name in ["sample 1", "sample 2"] {
+        g.pass(name, QueueType::Graphics)
+            .read(t1, SAMPLED)
+            .side_effect()
+            .record(nothing);
+    }
     let compiled = compile(&g);
     let one = Subresources::all(1, 1);
     let colour = Access::ColourAttachment.state();
@@ -172,12 +190,14 @@ fn barriers_write_then_sample_then_sample() {
 #[test]
 fn barrier_attachment_to_transfer() {
     let mut g = FrameGraph::new(8, 8);
-    let t = g.create_image("t", colour_desc());
-    let draw = g.add_pass("draw", QueueType::Graphics);
-    let t1 = g.clear(draw, t, Access::ColourAttachment, clear_value());
-    let copy = g.add_pass("copy", QueueType::Transfer);
-    g.read(copy, t1, Access::TransferSrc);
-    g.set_side_effect(copy);
+    let mut t = g.create_image("t", colour_desc());
+    g.pass("draw", QueueType::Graphics)
+        .clear(&mut t, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    g.pass("copy", QueueType::Transfer)
+        .read(t, Access::TransferSrc)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
     let b = compiled.passes[1].barriers[0];
     assert_eq!(compiled.passes[1].barriers.len(), 1);
@@ -195,12 +215,15 @@ fn barriers_of_a_mip_chain_level_by_level() {
         "t",
         TransientImageDesc::new(ImageSize::Absolute(8, 8), Format::Rgba8Unorm).with_mips(4),
     );
-    let upload = g.add_pass("upload", QueueType::Transfer);
-    let t1 = g.write_range(upload, t, Access::TransferDst, Subresources::level(0));
+    let mut t1 = t;
+    g.pass("upload", QueueType::Transfer)
+        .write_range(&mut t1, Access::TransferDst, Subresources::level(0))
+        .record(nothing);
     let chain = add_mip_chain_passes(&mut g, t1, 4);
-    let sample = g.add_pass("sample", QueueType::Graphics);
-    g.read(sample, chain, SAMPLED);
-    g.set_side_effect(sample);
+    g.pass("sample", QueueType::Graphics)
+        .read(chain, SAMPLED)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
     assert_eq!(
         names(&g, &compiled),
@@ -238,26 +261,28 @@ fn barriers_of_a_mip_chain_level_by_level() {
 #[test]
 fn load_and_store_ops_follow_the_data() {
     let mut g = FrameGraph::new(8, 8);
-    let colour = g.create_image("colour", colour_desc());
-    let depth = g.create_image(
+    let mut colour = g.create_image("colour", colour_desc());
+    let mut depth = g.create_image(
         "depth",
         TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
     );
-    let draw = g.add_pass("draw", QueueType::Graphics);
-    let c1 = g.clear(draw, colour, Access::ColourAttachment, clear_value());
-    g.clear(
-        draw,
-        depth,
-        Access::DepthStencilWrite,
-        ClearValue::DepthStencil(1.0, 0),
-    );
-    let overlay = g.add_pass("overlay", QueueType::Graphics);
-    let c2 = g.write(overlay, c1, Access::ColourAttachment);
-    let scratch = g.create_image("scratch", colour_desc());
-    let scratch_pass = g.add_pass("scratch", QueueType::Graphics);
-    g.write(scratch_pass, scratch, Access::ColourAttachment);
-    g.read(scratch_pass, c2, SAMPLED);
-    g.set_side_effect(scratch_pass);
+    g.pass("draw", QueueType::Graphics)
+        .clear(&mut colour, Access::ColourAttachment, clear_value())
+        .clear(
+            &mut depth,
+            Access::DepthStencilWrite,
+            ClearValue::DepthStencil(1.0, 0),
+        )
+        .record(nothing);
+    g.pass("overlay", QueueType::Graphics)
+        .write(&mut colour, Access::ColourAttachment)
+        .record(nothing);
+    let mut scratch = g.create_image("scratch", colour_desc());
+    g.pass("scratch", QueueType::Graphics)
+        .write(&mut scratch, Access::ColourAttachment)
+        .read(colour, SAMPLED)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
     let draw_plan = &compiled.passes[0];
     assert_eq!(draw_plan.attachments.len(), 2);
@@ -282,6 +307,190 @@ fn load_and_store_ops_follow_the_data() {
 }
 
 #[test]
+fn depth_and_stencil_load_ops_are_inferred_each() {
+    // Pass 1 clears both and writes the stencil; pass 2 clears only depth (a mirror's reset)
+    // and must load the stencil; pass 3 clears only the stencil and must load depth.
+    let mut g = FrameGraph::new(8, 8);
+    let mut colour = g.create_image("colour", colour_desc());
+    let mut depth = g.create_image(
+        "depth",
+        TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
+    );
+    let ds = Access::DepthStencilWrite;
+    g.pass("mark", QueueType::Graphics)
+        .clear(&mut colour, Access::ColourAttachment, clear_value())
+        .clear(&mut depth, ds, ClearValue::DepthStencil(1.0, 0))
+        .record(nothing);
+    let mark = depth;
+    g.pass("reset depth", QueueType::Graphics)
+        .write(&mut colour, Access::ColourAttachment)
+        .clear(&mut depth, ds, ClearValue::Depth(1.0))
+        .record(nothing);
+    g.pass("reset stencil", QueueType::Graphics)
+        .write(&mut colour, Access::ColourAttachment)
+        .clear(&mut depth, ds, ClearValue::Stencil(3))
+        .record(nothing);
+    g.pass("readback", QueueType::Transfer)
+        .read(colour, Access::TransferSrc)
+        .side_effect()
+        .record(nothing);
+    let compiled = compile(&g);
+    assert_eq!(
+        names(&g, &compiled),
+        ["mark", "reset depth", "reset stencil", "readback"]
+    );
+    let depth_plan = |p: usize| *compiled.passes[p].attachments.iter().find(|a| a.depth).unwrap();
+    let mark_plan = depth_plan(0);
+    assert_eq!(
+        (mark_plan.load, mark_plan.stencil_load),
+        (
+            LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)),
+            LoadOp::Clear(ClearValue::DepthStencil(1.0, 0))
+        )
+    );
+    assert_eq!(
+        mark_plan.stencil_store,
+        StoreOp::Store,
+        "the stencil is needed by the next pass"
+    );
+    let reset = depth_plan(1);
+    assert_eq!(
+        (reset.load, reset.stencil_load),
+        (LoadOp::Clear(ClearValue::Depth(1.0)), LoadOp::Load)
+    );
+    let stencil = depth_plan(2);
+    assert_eq!(
+        (stencil.load, stencil.stencil_load),
+        (LoadOp::Load, LoadOp::Clear(ClearValue::Stencil(3)))
+    );
+    assert_eq!(
+        stencil.store,
+        StoreOp::DontCare,
+        "nothing reads depth after the last pass"
+    );
+    // A depth-only clear keeps the stencil, so "mark" is not culled as dead.
+    assert!(compiled.culled.is_empty());
+    let _ = mark;
+}
+
+#[test]
+fn layers_of_a_cube_are_rendered_and_sampled_one_by_one() {
+    let mut g = FrameGraph::new(8, 8);
+    let cube = g.create_image(
+        "cube",
+        TransientImageDesc::new(ImageSize::Absolute(4, 4), Format::Rgba8Unorm).cube(),
+    );
+    let mut faces = cube;
+    for layer in 0..6 {
+        let range = Subresources {
+            base_layer: layer,
+            ..Subresources::level(0)
+        };
+        g.pass(&format!("face {layer}"), QueueType::Graphics)
+            .clear_range(&mut faces, Access::ColourAttachment, range, clear_value())
+            .record(nothing);
+    }
+    g.pass("sample", QueueType::Graphics)
+        .read(faces, SAMPLED)
+        .side_effect()
+        .record(nothing);
+    let compiled = compile(&g);
+    // A clear of one face keeps the others: no face pass is culled.
+    assert_eq!(compiled.passes.len(), 7, "{:?}", compiled.culled);
+    let colour = Access::ColourAttachment.state();
+    for layer in 0..6u32 {
+        let plan = &compiled.passes[layer as usize];
+        let range = Subresources {
+            base_layer: layer,
+            ..Subresources::level(0)
+        };
+        assert_eq!(
+            plan.barriers,
+            vec![barrier(cube, SyncState::UNDEFINED, colour, range)],
+            "face {layer}"
+        );
+        assert_eq!((plan.attachments[0].layer, plan.attachments[0].level), (layer, 0));
+    }
+    // One barrier moves all six faces to sampling.
+    assert_eq!(
+        compiled.passes[6].barriers,
+        vec![barrier(
+            cube,
+            colour.write_part(),
+            SAMPLED.state(),
+            Subresources::all(1, 6)
+        )]
+    );
+    assert_eq!(
+        compiled.image_usage[cube.handle().resource],
+        ImageUsage::COLOUR_ATTACHMENT | ImageUsage::SAMPLED
+    );
+}
+
+#[test]
+fn layered_levels_are_tracked_apart() {
+    // Layer 1 level 1 written; layer 0 level 1 untouched: only layer 1's barrier waits.
+    let mut g = FrameGraph::new(8, 8);
+    let t = g.create_image(
+        "array",
+        TransientImageDesc::new(ImageSize::Absolute(8, 8), Format::Rgba8Unorm)
+            .with_mips(2)
+            .with_layers(2),
+    );
+    let at = |level: u32, layer: u32| Subresources {
+        base_level: level,
+        level_count: 1,
+        base_layer: layer,
+        layer_count: 1,
+    };
+    let mut t1 = t;
+    g.pass("write 1/1", QueueType::Transfer)
+        .write_range(&mut t1, Access::TransferDst, at(1, 1))
+        .record(nothing);
+    g.pass("read all", QueueType::Transfer)
+        .read(t1, Access::TransferSrc)
+        .side_effect()
+        .record(nothing);
+    let compiled = compile(&g);
+    let (dst, src) = (Access::TransferDst.state(), Access::TransferSrc.state());
+    let barriers = &compiled.passes[1].barriers;
+    assert!(
+        barriers.contains(&barrier(t, dst.write_part(), src, at(1, 1))),
+        "{barriers:?}"
+    );
+    assert!(
+        barriers
+            .iter()
+            .any(|b| b.src == SyncState::UNDEFINED && b.range.is_some_and(|r| r.base_layer == 0)),
+        "layer 0 comes from nothing: {barriers:?}"
+    );
+}
+
+#[test]
+fn error_a_cube_that_is_not_square() {
+    let mut g = FrameGraph::new(8, 4);
+    let mut cube = g.create_image(
+        "sky",
+        TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm).cube(),
+    );
+    g.pass("p", QueueType::Graphics)
+        .clear_range(
+            &mut cube,
+            Access::ColourAttachment,
+            Subresources::level(0),
+            clear_value(),
+        )
+        .side_effect()
+        .record(nothing);
+    let e = error_of(&g);
+    assert!(
+        matches!(e, GraphError::InvalidResource { ref resource, .. } if resource == "sky"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("8x4"), "{e}");
+}
+
+#[test]
 fn lifetimes_and_usage_are_inferred() {
     let mut g = FrameGraph::new(16, 8);
     let a = g.create_image("a", colour_desc());
@@ -289,24 +498,29 @@ fn lifetimes_and_usage_are_inferred() {
         "b",
         TransientImageDesc::new(ImageSize::Relative(0.5), Format::Rgba8Unorm),
     );
-    let p0 = g.add_pass("p0", QueueType::Graphics);
-    let a1 = g.clear(p0, a, Access::ColourAttachment, clear_value());
-    let p1 = g.add_pass("p1", QueueType::Graphics);
-    g.read(p1, a1, SAMPLED);
-    let b1 = g.write(p1, b, Access::ColourAttachment);
-    let p2 = g.add_pass("p2", QueueType::Transfer);
-    g.read(p2, b1, Access::TransferSrc);
-    g.set_side_effect(p2);
+    let (mut a1, mut b1) = (a, b);
+    g.pass("p0", QueueType::Graphics)
+        .clear(&mut a1, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    g.pass("p1", QueueType::Graphics)
+        .read(a1, SAMPLED)
+        .write(&mut b1, Access::ColourAttachment)
+        .record(nothing);
+    g.pass("p2", QueueType::Transfer)
+        .read(b1, Access::TransferSrc)
+        .side_effect()
+        .record(nothing);
     let compiled = compile(&g);
-    assert_eq!(compiled.lifetimes[a.resource], Some((0, 1)));
-    assert_eq!(compiled.lifetimes[b.resource], Some((1, 2)));
-    assert_eq!(compiled.extents[b.resource], Some((8, 4)));
+    let (ra, rb) = (a.handle().resource, b.handle().resource);
+    assert_eq!(compiled.lifetimes[ra], Some((0, 1)));
+    assert_eq!(compiled.lifetimes[rb], Some((1, 2)));
+    assert_eq!(compiled.extents[rb], Some((8, 4)));
     assert_eq!(
-        compiled.image_usage[a.resource],
+        compiled.image_usage[ra],
         ImageUsage::COLOUR_ATTACHMENT | ImageUsage::SAMPLED
     );
     assert_eq!(
-        compiled.image_usage[b.resource],
+        compiled.image_usage[rb],
         ImageUsage::COLOUR_ATTACHMENT | ImageUsage::TRANSFER_SRC
     );
 }
@@ -319,9 +533,10 @@ fn error_of(graph: &FrameGraph<'_>) -> GraphError {
 fn error_read_before_write() {
     let mut g = FrameGraph::new(8, 8);
     let t = g.create_image("never written", colour_desc());
-    let p = g.add_pass("reader", QueueType::Graphics);
-    g.read(p, t, SAMPLED);
-    g.set_side_effect(p);
+    g.pass("reader", QueueType::Graphics)
+        .read(t, SAMPLED)
+        .side_effect()
+        .record(nothing);
     let e = error_of(&g);
     assert_eq!(
         e,
@@ -337,15 +552,18 @@ fn error_read_before_write() {
 #[test]
 fn error_cycle() {
     let mut g = FrameGraph::new(8, 8);
-    let x = g.create_image("x", colour_desc());
-    let y = g.create_image("y", colour_desc());
-    let a = g.add_pass("a", QueueType::Graphics);
-    let b = g.add_pass("b", QueueType::Graphics);
-    let x1 = g.clear(a, x, Access::ColourAttachment, clear_value());
-    let y1 = g.clear(b, y, Access::ColourAttachment, clear_value());
-    g.read(a, y1, SAMPLED);
-    g.read(b, x1, SAMPLED);
-    g.set_side_effect(a);
+    let mut x = g.create_image("x", colour_desc());
+    let mut y = g.create_image("y", colour_desc());
+    // a reads what b writes, and b what a writes.
+    g.pass("a", QueueType::Graphics)
+        .clear(&mut x, Access::ColourAttachment, clear_value())
+        .read(y.at_version(1), SAMPLED)
+        .side_effect()
+        .record(nothing);
+    g.pass("b", QueueType::Graphics)
+        .clear(&mut y, Access::ColourAttachment, clear_value())
+        .read(x, SAMPLED)
+        .record(nothing);
     match error_of(&g) {
         GraphError::Cycle { passes } => {
             assert_eq!(passes.len(), 3);
@@ -359,13 +577,16 @@ fn error_cycle() {
 #[test]
 fn error_conflicting_accesses_in_one_pass() {
     let mut g = FrameGraph::new(8, 8);
-    let t = g.create_image("t", colour_desc());
-    let p0 = g.add_pass("make", QueueType::Graphics);
-    let t1 = g.clear(p0, t, Access::ColourAttachment, clear_value());
-    let p1 = g.add_pass("feedback", QueueType::Graphics);
-    g.read(p1, t1, SAMPLED);
-    g.write(p1, t1, Access::ColourAttachment);
-    g.set_side_effect(p1);
+    let mut t = g.create_image("t", colour_desc());
+    g.pass("make", QueueType::Graphics)
+        .clear(&mut t, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    let t1 = t;
+    g.pass("feedback", QueueType::Graphics)
+        .read(t1, SAMPLED)
+        .write(&mut t, Access::ColourAttachment)
+        .side_effect()
+        .record(nothing);
     let e = error_of(&g);
     assert!(
         matches!(e, GraphError::ConflictingAccess { ref pass, ref resource, .. } if pass == "feedback" && resource == "t"),
@@ -376,93 +597,114 @@ fn error_conflicting_accesses_in_one_pass() {
 #[test]
 fn disjoint_mip_levels_in_one_pass_do_not_conflict() {
     let mut g = FrameGraph::new(8, 8);
-    let t = g.create_image(
+    let mut t = g.create_image(
         "t",
         TransientImageDesc::new(ImageSize::Absolute(8, 8), Format::Rgba8Unorm).with_mips(2),
     );
-    let p0 = g.add_pass("level 0", QueueType::Transfer);
-    let t1 = g.write_range(p0, t, Access::TransferDst, Subresources::level(0));
-    let p1 = g.add_pass("level 1", QueueType::Transfer);
-    g.read_range(p1, t1, Access::TransferSrc, Subresources::level(0));
-    g.write_range(p1, t1, Access::TransferDst, Subresources::level(1));
-    g.set_side_effect(p1);
+    g.pass("level 0", QueueType::Transfer)
+        .write_range(&mut t, Access::TransferDst, Subresources::level(0))
+        .record(nothing);
+    let t1 = t;
+    g.pass("level 1", QueueType::Transfer)
+        .read_range(t1, Access::TransferSrc, Subresources::level(0))
+        .write_range(&mut t, Access::TransferDst, Subresources::level(1))
+        .side_effect()
+        .record(nothing);
     compile(&g);
 }
 
 #[test]
 fn error_unsupported_accesses() {
     type Build = Box<dyn Fn(&mut FrameGraph<'_>)>;
+    let one =
+        |access: Access, queue: QueueType, desc: TransientImageDesc, range: Option<Subresources>| -> Build {
+            Box::new(move |g| {
+                let mut t = g.create_image("t", desc);
+                let pass = g.pass("p", queue);
+                let pass = match (access, range) {
+                    (Access::DepthStencilWrite, _) => {
+                        pass.clear(&mut t, access, ClearValue::DepthStencil(1.0, 0))
+                    }
+                    (_, Some(range)) => pass.write_range(&mut t, access, range),
+                    _ => pass.clear(&mut t, access, clear_value()),
+                };
+                pass.side_effect().record(nothing);
+            })
+        };
     let cases: Vec<(&str, Build)> = vec![
         (
             "depth attachment on a colour format",
-            Box::new(|g| {
-                let t = g.create_image("t", colour_desc());
-                let p = g.add_pass("p", QueueType::Graphics);
-                g.clear(p, t, Access::DepthStencilWrite, ClearValue::DepthStencil(1.0, 0));
-                g.set_side_effect(p);
-            }),
+            one(
+                Access::DepthStencilWrite,
+                QueueType::Graphics,
+                colour_desc(),
+                None,
+            ),
         ),
         (
             "colour attachment on a sample-only format",
-            Box::new(|g| {
-                let t = g.create_image("t", TransientImageDesc::new(ImageSize::Output, Format::Rgba8Srgb));
-                let p = g.add_pass("p", QueueType::Graphics);
-                g.clear(p, t, Access::ColourAttachment, clear_value());
-                g.set_side_effect(p);
-            }),
+            one(
+                Access::ColourAttachment,
+                QueueType::Graphics,
+                TransientImageDesc::new(ImageSize::Output, Format::Rgba8Srgb),
+                None,
+            ),
         ),
         (
             "a mip level the image does not have",
-            Box::new(|g| {
-                let t = g.create_image("t", colour_desc());
-                let p = g.add_pass("p", QueueType::Transfer);
-                g.write_range(p, t, Access::TransferDst, Subresources::level(3));
-                g.set_side_effect(p);
-            }),
+            one(
+                Access::TransferDst,
+                QueueType::Transfer,
+                colour_desc(),
+                Some(Subresources::level(3)),
+            ),
         ),
         (
             "a buffer access on an image",
             Box::new(|g| {
-                let t = g.create_image("t", colour_desc());
-                let p0 = g.add_pass("p0", QueueType::Transfer);
-                let t1 = g.write(p0, t, Access::TransferDst);
-                let p = g.add_pass("p", QueueType::Graphics);
-                g.read(p, t1, Access::VertexBuffer);
-                g.set_side_effect(p);
+                let mut t = g.create_image("t", colour_desc());
+                g.pass("p0", QueueType::Transfer)
+                    .write(&mut t, Access::TransferDst)
+                    .record(nothing);
+                g.pass("p", QueueType::Graphics)
+                    .read(t, Access::VertexBuffer)
+                    .side_effect()
+                    .record(nothing);
             }),
         ),
         (
             "an attachment in a transfer pass",
-            Box::new(|g| {
-                let t = g.create_image("t", colour_desc());
-                let p = g.add_pass("p", QueueType::Transfer);
-                g.clear(p, t, Access::ColourAttachment, clear_value());
-                g.set_side_effect(p);
-            }),
+            one(Access::ColourAttachment, QueueType::Transfer, colour_desc(), None),
         ),
         (
             "multisampled transient",
-            Box::new(|g| {
-                let t = g.create_image(
-                    "t",
-                    TransientImageDesc {
-                        samples: 4,
-                        ..colour_desc()
-                    },
-                );
-                let p = g.add_pass("p", QueueType::Graphics);
-                g.clear(p, t, Access::ColourAttachment, clear_value());
-                g.set_side_effect(p);
-            }),
+            one(
+                Access::ColourAttachment,
+                QueueType::Graphics,
+                TransientImageDesc {
+                    samples: 4,
+                    ..colour_desc()
+                },
+                None,
+            ),
         ),
         (
             "an attachment over several mip levels",
-            Box::new(|g| {
-                let t = g.create_image("t", colour_desc().with_mips(3));
-                let p = g.add_pass("p", QueueType::Graphics);
-                g.clear(p, t, Access::ColourAttachment, clear_value());
-                g.set_side_effect(p);
-            }),
+            one(
+                Access::ColourAttachment,
+                QueueType::Graphics,
+                colour_desc().with_mips(3),
+                None,
+            ),
+        ),
+        (
+            "an attachment over several layers",
+            one(
+                Access::ColourAttachment,
+                QueueType::Graphics,
+                colour_desc().with_layers(2),
+                None,
+            ),
         ),
     ];
     for (what, build) in cases {
@@ -480,14 +722,18 @@ fn error_unsupported_accesses() {
 #[test]
 fn error_stale_write() {
     let mut g = FrameGraph::new(8, 8);
-    let t = g.create_image("t", colour_desc());
-    let a = g.add_pass("a", QueueType::Graphics);
-    let t1 = g.clear(a, t, Access::ColourAttachment, clear_value());
-    let b = g.add_pass("b", QueueType::Graphics);
-    g.write(b, t1, Access::ColourAttachment);
-    let c = g.add_pass("c", QueueType::Graphics);
-    g.write(c, t1, Access::ColourAttachment);
-    g.set_side_effect(c);
+    let mut t = g.create_image("t", colour_desc());
+    g.pass("a", QueueType::Graphics)
+        .clear(&mut t, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    let mut stale = t;
+    g.pass("b", QueueType::Graphics)
+        .write(&mut t, Access::ColourAttachment)
+        .record(nothing);
+    g.pass("c", QueueType::Graphics)
+        .write(&mut stale, Access::ColourAttachment)
+        .side_effect()
+        .record(nothing);
     let e = error_of(&g);
     assert_eq!(
         e,
@@ -503,15 +749,18 @@ fn error_stale_write() {
 #[test]
 fn dot_shows_passes_versions_culling_and_barriers() {
     let mut g = FrameGraph::new(8, 8);
-    let t = g.create_image("scene", colour_desc());
-    let draw = g.add_pass("draw", QueueType::Graphics);
-    let t1 = g.clear(draw, t, Access::ColourAttachment, clear_value());
-    let unused = g.add_pass("unused", QueueType::Graphics);
-    let u = g.create_image("u", colour_desc());
-    g.clear(unused, u, Access::ColourAttachment, clear_value());
-    let post = g.add_pass("post", QueueType::Graphics);
-    g.read(post, t1, SAMPLED);
-    g.set_side_effect(post);
+    let mut t = g.create_image("scene", colour_desc());
+    g.pass("draw", QueueType::Graphics)
+        .clear(&mut t, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    let mut u = g.create_image("u", colour_desc());
+    g.pass("unused", QueueType::Graphics)
+        .clear(&mut u, Access::ColourAttachment, clear_value())
+        .record(nothing);
+    g.pass("post", QueueType::Graphics)
+        .read(t, SAMPLED)
+        .side_effect()
+        .record(nothing);
     let dot = g.to_dot(&compile(&g));
     assert!(dot.starts_with("digraph frame {"));
     assert!(dot.contains("1. draw (Graphics)") && dot.contains("2. post (Graphics)"));

@@ -36,6 +36,20 @@ impl FrameGraph<'_> {
         &self,
         formats: &DeviceFormats,
     ) -> Result<HashMap<Handle, (usize, usize)>, GraphError> {
+        for (r, resource) in self.resources.iter().enumerate() {
+            if let ResourceKind::TransientImage(desc) = &resource.kind {
+                let (w, h) = self.extents()[r].expect("transient images have extents");
+                if desc.cube && (w != h || desc.layers != 6) {
+                    return Err(GraphError::InvalidResource {
+                        resource: resource.name.clone(),
+                        reason: format!(
+                            "a cube map needs 6 square layers; this one is {w}x{h} with {} layers",
+                            desc.layers
+                        ),
+                    });
+                }
+            }
+        }
         let mut writers: HashMap<Handle, (usize, usize)> = HashMap::new();
         for (p, pass) in self.passes.iter().enumerate() {
             for (i, decl) in pass.accesses.iter().enumerate() {

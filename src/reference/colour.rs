@@ -41,6 +41,14 @@ pub fn linear_to_srgb(v: f32) -> f32 {
     }
 }
 
+/// The linear RGBA whose display transform (no tone mapping) is the 8-bit colour `rgba8`:
+/// its colour decoded from sRGB, its alpha as it is. A scene whose background is this
+/// renders `rgba8` exactly.
+pub fn linear_of_display(rgba8: [u8; 4]) -> [f32; 4] {
+    let [r, g, b, a] = rgba8.map(unorm8_to_f32);
+    [srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), a]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

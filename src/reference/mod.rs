@@ -11,3 +11,4 @@ pub mod normal_map;
 pub mod post;
 pub mod raster;
 pub mod texture;
+pub mod tonemap;

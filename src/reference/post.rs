@@ -1,32 +1,18 @@
-//! Post effects, twins of `glsl/include/post.glsl`, on RGBA8 images as the GPU sees them
-//! (UNORM in, UNORM out).
+//! Post effects, twins of `glsl/include/post.glsl`, on linear RGBA as the GPU's HDR images
+//! hold it (before the output transform).
 
-use glam::Vec3;
-use image::RgbaImage;
+use glam::{Vec3, Vec4};
 
-use super::colour::{intensity, unorm8, unorm8_to_f32};
+use super::colour::intensity;
 
-/// Rec. 601 luma of each texel's stored values; alpha kept.
-pub fn grayscale(image: &RgbaImage) -> RgbaImage {
-    map(image, |rgb| Vec3::splat(intensity(rgb)))
+/// The chapter's intensity (Rec. 601 weights) of linear light, in every channel; alpha kept.
+pub fn grayscale(colour: Vec4) -> Vec4 {
+    Vec3::splat(intensity(colour.truncate())).extend(colour.w)
 }
 
 /// 1 − rgb; alpha kept.
-pub fn invert(image: &RgbaImage) -> RgbaImage {
-    map(image, |rgb| Vec3::ONE - rgb)
-}
-
-fn map(image: &RgbaImage, f: impl Fn(Vec3) -> Vec3) -> RgbaImage {
-    let mut out = image.clone();
-    for p in out.pixels_mut() {
-        let rgb = f(Vec3::new(
-            unorm8_to_f32(p[0]),
-            unorm8_to_f32(p[1]),
-            unorm8_to_f32(p[2]),
-        ));
-        p.0 = [unorm8(rgb.x), unorm8(rgb.y), unorm8(rgb.z), p[3]];
-    }
-    out
+pub fn invert(colour: Vec4) -> Vec4 {
+    (Vec3::ONE - colour.truncate()).extend(colour.w)
 }
 
 #[cfg(test)]
@@ -35,26 +21,18 @@ mod tests {
 
     #[test]
     fn grayscale_of_primaries_and_white() {
-        let image = RgbaImage::from_fn(4, 1, |x, _| {
-            image::Rgba(
-                [
-                    [255, 0, 0, 255],
-                    [0, 255, 0, 255],
-                    [0, 0, 255, 255],
-                    [255, 255, 255, 7],
-                ][x as usize],
-            )
-        });
-        let grey: Vec<u8> = grayscale(&image).pixels().map(|p| p[0]).collect();
-        assert_eq!(grey, vec![76, 150, 29, 255]);
-        assert_eq!(grayscale(&image).get_pixel(3, 0)[3], 7);
+        let grey = |c: [f32; 4]| grayscale(Vec4::from_array(c));
+        assert!((grey([1.0, 0.0, 0.0, 1.0]).x - 0.299).abs() < 1e-6);
+        assert!((grey([0.0, 1.0, 0.0, 1.0]).y - 0.587).abs() < 1e-6);
+        assert!((grey([0.0, 0.0, 1.0, 1.0]).z - 0.114).abs() < 1e-6);
+        let white = grey([1.0, 1.0, 1.0, 0.25]);
+        assert!((white.x - 1.0).abs() < 1e-6 && white.w == 0.25);
     }
 
     #[test]
     fn invert_twice_is_identity() {
-        let image = RgbaImage::from_fn(16, 16, |x, y| {
-            image::Rgba([(x * 16) as u8, (y * 16) as u8, 77, 200])
-        });
-        assert_eq!(invert(&invert(&image)), image);
+        let c = Vec4::new(0.2, 0.7, 1.5, 0.5);
+        assert!((invert(invert(c)) - c).abs().max_element() < 1e-6);
+        assert_eq!(invert(c).w, 0.5);
     }
 }

@@ -1,27 +1,38 @@
-//! Turns scenes (and analytic test geometry) into frame-graph passes: the forward shading
-//! pass, post effects, texture uploads with mip chains, and a flat-colour pass for raster
-//! tests, drawn into an offscreen target and read back.
+//! Turns scenes into frame-graph passes. [`SceneGpu`] holds a scene's data on the GPU
+//! (meshes, textures with their samplers, the material buffer, pipelines), [`FrameData`] the
+//! per-frame views, transforms and lights, and [`passes`] one file per kind of pass; a
+//! [`FramePlan`] composes them into a frame, and [`SceneRenderer`] runs it.
+//!
+//! Colour: shading runs in linear light into an RGBA16F target
+//! ([`HDR_FORMAT`](passes::post::HDR_FORMAT)); post effects work there too; one output pass
+//! applies the display transform, the scene's tone mapping then sRGB encoding, into the
+//! 8-bit target. sRGB textures are decoded by the sampler.
 
-mod flat;
-mod forward;
-mod lookup;
-mod normal_map;
-mod post;
+mod frame;
+mod frame_data;
+mod layouts;
+pub mod passes;
+mod renderer;
+mod scene_gpu;
 mod target;
-mod textured;
 mod textures;
-mod uniforms;
+mod view;
 
-pub use flat::FlatRenderer;
-pub use forward::SceneRenderer;
-pub use lookup::{LookupRenderer, LookupShape};
-pub use normal_map::NormalMapBuilder;
-pub use post::{PostEffect, PostPipelines};
-pub use target::OffscreenTarget;
-pub use textured::{TexturedDraw, TexturedQuadRenderer, UvMapping};
-pub use textures::{
+pub use frame::FramePlan;
+pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
+pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView};
+pub(crate) use layouts::{f32_bytes, vec3_bytes};
+pub use passes::mips::{
     ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes,
-    blit_mips_unsupported, check_cube_faces, compute_mips_unsupported, full_mip_levels, plan_mips,
-    texture_format, upload_cube, upload_image, upload_levels, upload_texture, upload_volume,
+    blit_mips_unsupported, compute_mips_unsupported, plan_mips,
 };
-pub use uniforms::{DrawPushConstants, FrameUniforms, GpuLight};
+pub use passes::normal_map::NormalMapBuilder;
+pub use passes::post::{HDR_FORMAT, PostEffect, PostPipelines};
+pub use renderer::SceneRenderer;
+pub use scene_gpu::{MeshShaders, SceneGpu, SceneNodes};
+pub use target::OffscreenTarget;
+pub use textures::{
+    TextureUploader, check_cube_faces, full_mip_levels, single_texel, texture_format, upload_cube,
+    upload_image, upload_levels, upload_texture, upload_volume,
+};
+pub use view::{View, Viewport};

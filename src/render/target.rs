@@ -1,14 +1,20 @@
-use crate::error::Result;
-use crate::gpu::{Access, Format, GpuContext, Image, ImageDesc, ImageUsage, Readback, SyncState};
-use crate::graph::{FrameGraph, Handle, QueueType};
+//! The offscreen target frames end in: an 8-bit colour image the output pass writes, and
+//! the buffer it is read back through.
 
-/// An offscreen RGBA8 colour target and the buffer it is read back through. Depth and any
-/// intermediate images are frame-graph transients.
+use crate::error::Result;
+use crate::gpu::{Format, GpuContext, Image, ImageDesc, ImageUsage, Readback, SyncState};
+use crate::graph::{FrameGraph, ImageNode};
+
+/// An offscreen RGBA8 colour target (display-referred: sRGB-encoded by the output pass) and
+/// the buffer it is read back through. Depth and the HDR image are frame-graph transients.
 pub struct OffscreenTarget {
     /// RGBA8 colour attachment, also a copy source for readback.
     pub colour: Image,
     /// Host-visible copy of `colour` after a frame.
     pub readback: Readback,
+    /// When asked for, a host-visible copy of the frame's linear HDR image (RGBA16F), as it
+    /// was before the output transform.
+    pub hdr: Option<Readback>,
 }
 
 impl OffscreenTarget {
@@ -31,7 +37,31 @@ impl OffscreenTarget {
             },
         )?;
         let readback = Readback::new(ctx, width, height)?;
-        Ok(Self { colour, readback })
+        Ok(Self {
+            colour,
+            readback,
+            hdr: None,
+        })
+    }
+
+    /// [`new`](Self::new), and frames also copy their linear HDR image into
+    /// [`hdr`](Self::hdr) (for checking the output transform, and for HDR file formats).
+    pub fn with_hdr_readback(ctx: &GpuContext, width: u32, height: u32) -> Result<Self> {
+        Ok(Self {
+            hdr: Some(Readback::of_format(
+                ctx,
+                width,
+                height,
+                super::passes::post::HDR_FORMAT,
+            )?),
+            ..Self::new(ctx, width, height)?
+        })
+    }
+
+    /// The linear RGBA of the last frame's HDR image, row-major (when made
+    /// [`with_hdr_readback`](Self::with_hdr_readback)).
+    pub fn hdr_pixels(&self) -> Option<Vec<[f32; 4]>> {
+        self.hdr.as_ref().map(Readback::rgba_f32)
     }
 
     /// Width in pixels.
@@ -45,33 +75,13 @@ impl OffscreenTarget {
     }
 
     /// Imports the colour image into `graph` (contents undefined at the start of the frame).
-    pub fn import_colour<'a>(&'a self, graph: &mut FrameGraph<'a>) -> Handle {
+    pub fn import_colour<'a>(&'a self, graph: &mut FrameGraph<'a>) -> ImageNode {
         graph.import_image("target colour", &self.colour, SyncState::UNDEFINED, None)
     }
 
     /// Adds the pass that copies `colour` (a version of this target's colour image) into the
     /// readback buffer, which ends the frame ready for the host to read.
-    pub fn add_readback_pass<'a>(&'a self, graph: &mut FrameGraph<'a>, colour: Handle) {
-        add_readback_pass(graph, colour, &self.readback);
+    pub fn add_readback_pass<'a>(&'a self, graph: &mut FrameGraph<'a>, colour: ImageNode) {
+        super::passes::readback::add_readback_pass(graph, colour, &self.readback);
     }
-}
-
-/// Adds a transfer pass that copies `colour` (an RGBA8 image version of the readback's size)
-/// into `readback`, which ends the frame ready for the host to read.
-pub(crate) fn add_readback_pass<'a>(graph: &mut FrameGraph<'a>, colour: Handle, readback: &'a Readback) {
-    let buffer = readback.buffer();
-    let readback = graph.import_buffer(
-        "readback",
-        buffer,
-        SyncState::UNDEFINED,
-        Some(Access::HostRead.state()),
-    );
-    let copy = graph.add_pass("readback", QueueType::Transfer);
-    graph.read(copy, colour, Access::TransferSrc);
-    graph.write(copy, readback, Access::TransferDst);
-    graph.set_record(copy, move |pass| {
-        let image = pass.image(colour);
-        pass.recorder().copy_image_to_buffer(image, buffer);
-        Ok(())
-    });
 }

@@ -87,10 +87,15 @@ pub struct Light {
 impl Light {
     /// Checks the parameters: finite numbers, a non-zero attenuation, unit-able directions, a
     /// sane cone. Logs a warning when the intensity at distance 0 would exceed 1 (a < 1).
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), super::SceneError> {
         let name = &self.name;
         let finite = |v: &[f32]| v.iter().all(|x| x.is_finite());
-        let bad = |what: &str| Err(format!("light `{name}`: {what}"));
+        let bad = |what: &str| {
+            Err(super::SceneError::Light {
+                light: name.clone(),
+                problem: what.to_string(),
+            })
+        };
         if !finite(&self.colour.to_array()) {
             return bad("colour is not a finite number");
         }
@@ -196,7 +201,8 @@ mod tests {
             quadratic: 0.0,
         })
         .validate()
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(
             zero.contains("`bulb`") && zero.contains("a = b = c = 0"),
             "{zero}"
@@ -206,11 +212,12 @@ mod tests {
             ..Attenuation::NONE
         })
         .validate()
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(nan.contains("`bulb`") && nan.contains("not finite"), "{nan}");
         let mut inf = point(Attenuation::NONE);
         inf.colour.x = f32::INFINITY;
-        assert!(inf.validate().unwrap_err().contains("colour"));
+        assert!(inf.validate().unwrap_err().to_string().contains("colour"));
         let cone = Light {
             name: "spot".into(),
             colour: Vec3::ONE,
@@ -224,7 +231,7 @@ mod tests {
                 attenuation: Attenuation::NONE,
             },
         };
-        assert!(cone.validate().unwrap_err().contains("inner < outer"));
+        assert!(cone.validate().unwrap_err().to_string().contains("inner < outer"));
         assert!(point(Attenuation::NONE).validate().is_ok());
     }
 }

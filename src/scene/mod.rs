@@ -1,19 +1,22 @@
-//! The CPU-side scene model: meshes, materials, textures, a camera and lights. It knows
-//! nothing of Vulkan; `render` turns it into GPU work.
+//! The CPU-side scene model: meshes, materials, textures, a camera and lights, and its
+//! validation ([`Scene::validate`]). It knows nothing of Vulkan; `render` turns it into GPU
+//! work, and importers make it.
 
-mod builtin;
 mod camera;
 mod light;
 mod mesh;
 mod tangents;
 mod texture;
+mod validate;
 
-pub use builtin::default_scene;
 pub use camera::Camera;
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{Mesh, Vertex};
 pub use tangents::{chapter_tangents, mikktspace_tangents};
-pub use texture::{Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture};
+pub use texture::{
+    DEFAULT_SAMPLER, Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture,
+};
+pub use validate::SceneError;
 
 use glam::{Mat4, Vec3, Vec4};
 
@@ -142,9 +145,24 @@ pub struct Object {
     pub transform: Mat4,
 }
 
-/// The most lights a scene may have: what one light buffer holds (64 × 80 bytes; the real
-/// bound is the shader's loop cost, not Vulkan's buffer limits).
+/// The most lights a scene may have: what one light buffer holds (256 × 80 bytes = 20 KiB;
+/// the real bound is the shader's per-fragment loop, not Vulkan's buffer limits).
 pub const MAX_LIGHTS: usize = 256;
+
+/// The tone mapping of the display transform: how linear light, which may exceed 1, becomes
+/// a displayable value before sRGB encoding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Tonemap {
+    /// Clamp to 0..1: the chapter's classic models, whose lights are set so that nothing
+    /// should exceed 1.
+    #[default]
+    None,
+    /// Khronos PBR Neutral: keeps base colours up to 0.8 as they are and compresses highlights
+    /// towards white (the default for glTF).
+    KhronosNeutral,
+    /// ACES filmic, Stephen Hill's fit of the reference rendering and output transforms.
+    Aces,
+}
 
 /// Everything needed to render one frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -161,6 +179,8 @@ pub struct Scene {
     pub camera: Camera,
     /// The lights (up to [`MAX_LIGHTS`]).
     pub lights: Vec<Light>,
-    /// Clear colour (RGBA, 0..1).
+    /// Clear colour (linear RGBA, 0..1).
     pub background: [f32; 4],
+    /// The display transform's tone mapping.
+    pub tonemap: Tonemap,
 }

@@ -1,6 +1,6 @@
 //! Tangent frames for normal mapping: the chapter's per-triangle solve, accumulated per
 //! vertex, Gram-Schmidt orthogonalised, handedness in w; and MikkTSpace (what glTF requires)
-//! through the `mikktspace` crate.
+//! through the `bevy_mikktspace` crate (a dependency-free port of the reference implementation).
 
 use glam::{Vec2, Vec3, Vec4};
 
@@ -57,7 +57,7 @@ struct MikkMesh<'a> {
     tangents: Vec<Vec4>,
 }
 
-impl mikktspace::Geometry for MikkMesh<'_> {
+impl bevy_mikktspace::Geometry for MikkMesh<'_> {
     fn num_faces(&self) -> usize {
         self.mesh.indices.len() / 3
     }
@@ -85,20 +85,28 @@ impl mikktspace::Geometry for MikkMesh<'_> {
         [uv.x, 1.0 - uv.y]
     }
 
-    fn set_tangent_encoded(&mut self, tangent: [f32; 4], face: usize, vert: usize) {
-        self.tangents[self.mesh.indices[face * 3 + vert] as usize] = Vec4::from_array(tangent);
+    fn set_tangent(&mut self, tangent: Option<bevy_mikktspace::TangentSpace>, face: usize, vert: usize) {
+        // A vertex MikkTSpace leaves without a tangent space (degenerate) gets the default.
+        let encoded = tangent.unwrap_or_default().tangent_encoded();
+        self.tangents[self.mesh.indices[face * 3 + vert] as usize] = Vec4::from_array(encoded);
     }
 }
 
 /// Per-vertex MikkTSpace tangents (w: handedness), as glTF requires for meshes that come
 /// without tangents. Vertices shared between faces get the tangent MikkTSpace gives their
-/// last face (it agrees across faces of one smoothing group). `None` where MikkTSpace fails.
-pub fn mikktspace_tangents(mesh: &Mesh) -> Option<Vec<Vec4>> {
+/// last face (it agrees across faces of one smoothing group); a vertex of degenerate faces
+/// only gets MikkTSpace's default, +x with w = −1.
+pub fn mikktspace_tangents(mesh: &Mesh) -> Vec<Vec4> {
     let mut geometry = MikkMesh {
         mesh,
         tangents: vec![Vec4::ZERO; mesh.vertices.len()],
     };
-    mikktspace::generate_tangents(&mut geometry).then_some(geometry.tangents)
+    // The crate's error type has no values today; should one appear, the tangents stay
+    // at their defaults rather than stopping a render.
+    if let Err(e) = bevy_mikktspace::generate_tangents(&mut geometry) {
+        log::warn!("MikkTSpace could not generate tangents: {e}");
+    }
+    geometry.tangents
 }
 
 #[cfg(test)]
@@ -173,7 +181,7 @@ mod tests {
     #[test]
     fn mikktspace_agrees_on_a_plain_quad() {
         let mesh = quad(Mat3::IDENTITY, false);
-        let mikk = mikktspace_tangents(&mesh).expect("MikkTSpace runs");
+        let mikk = mikktspace_tangents(&mesh);
         for (m, c) in mikk.iter().zip(chapter_tangents(&mesh)) {
             assert!(
                 (m.truncate() - c.truncate()).length() < 1e-4 && m.w == c.w,

@@ -1,10 +1,16 @@
+/// The sampler a texture gets unless it names one: trilinear, repeating, anisotropic up to 16
+/// where the device can (renderers may cap the anisotropy).
+pub const DEFAULT_SAMPLER: crate::sampling::SamplerDesc =
+    crate::sampling::SamplerDesc::TRILINEAR.with_anisotropy(16.0);
+
 /// How a texture's stored values relate to light.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TextureEncoding {
-    /// sRGB-encoded colour (photographs, painted colour maps): sampled as linear values.
+    /// sRGB-encoded colour (photographs, painted colour maps): decoded to linear light by the
+    /// sampler.
     Srgb,
-    /// Values used as stored: data maps (normals, heights, gloss) and colours authored for
-    /// lightshow's display-referred shading, like the built-in scene's.
+    /// Values used as stored: data maps (normals, heights, gloss, light maps) and colours
+    /// given in linear light.
     Linear,
 }
 
@@ -67,6 +73,8 @@ pub struct Texture {
     pub pixels: TexturePixels,
     /// How the texels are encoded (float sources are always linear).
     pub encoding: TextureEncoding,
+    /// How it is sampled: each texture has its own sampler, as in glTF.
+    pub sampler: crate::sampling::SamplerDesc,
 }
 
 impl Texture {
@@ -76,17 +84,23 @@ impl Texture {
             name: name.to_string(),
             pixels: TexturePixels::Rgba8(image),
             encoding,
+            sampler: DEFAULT_SAMPLER,
         }
+    }
+
+    /// The same texture sampled through `sampler`.
+    pub fn with_sampler(self, sampler: crate::sampling::SamplerDesc) -> Self {
+        Self { sampler, ..self }
     }
 }
 
-/// A `size`×`size` checkerboard of `squares`×`squares` cells in two colours (linear).
+/// A `size`×`size` checkerboard of `squares`×`squares` cells in two sRGB colours.
 pub fn checker_texture(name: &str, size: u32, squares: u32, a: [u8; 4], b: [u8; 4]) -> Texture {
     let cell = (size / squares.max(1)).max(1);
     let image = image::RgbaImage::from_fn(size, size, |x, y| {
         image::Rgba(if ((x / cell) + (y / cell)) % 2 == 0 { a } else { b })
     });
-    Texture::rgba8(name, image, TextureEncoding::Linear)
+    Texture::rgba8(name, image, TextureEncoding::Srgb)
 }
 
 /// Loads a PNG, JPEG or Radiance HDR file as a texture in `role`'s encoding, keeping its
@@ -133,6 +147,7 @@ pub fn load_texture(path: &std::path::Path, role: TextureRole) -> crate::Result<
         name,
         pixels,
         encoding,
+        sampler: DEFAULT_SAMPLER,
     })
 }
 

@@ -1,17 +1,15 @@
 //! A textured quad in clip space, perspective-correct or affine, with any sampler: the GPU
 //! side of the texture-sampling conformance cases.
 
-use super::target::OffscreenTarget;
-use super::uniforms::f32_bytes;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, Buffer, BufferUsage, ClearValue, Descriptor, DescriptorSet, Format, GpuContext,
-    GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute,
-    VertexFormat,
+    Access, BindingKind, Buffer, BufferUsage, ClearValue, Descriptor, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::raster::TexturedQuad;
+use crate::render::{OffscreenTarget, f32_bytes};
 
 /// How texture coordinates are interpolated across a triangle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -82,11 +80,10 @@ impl TexturedQuadRenderer {
                             offset: 16,
                         },
                     ],
-                    bindings: &[BindingKind::SampledTexture],
+                    sets: &[&[BindingKind::SampledTexture]],
                     push_constant_size: 0,
                     colour_format: Format::Rgba8Unorm,
-                    depth: None,
-                    cull_back_faces: false,
+                    depth_stencil: false,
                 },
             )
         };
@@ -121,26 +118,30 @@ impl TexturedQuadRenderer {
             UvMapping::Affine => &self.affine,
             UvMapping::DriverNoPerspective => &self.noperspective,
         };
-        let set = DescriptorSet::new(ctx, pipeline, &[Descriptor::Texture(texture, sampler)])?;
         let sampled = Access::SampledRead(ShaderStage::Fragment);
         let mut graph = FrameGraph::new(target.width(), target.height());
-        let colour = target.import_colour(&mut graph);
-        let texture_handle = graph.import_image("texture", texture, sampled.state(), Some(sampled.state()));
+        let mut colour = target.import_colour(&mut graph);
+        let texture_node = graph.import_image("texture", texture, sampled.state(), Some(sampled.state()));
         let vertex_input = graph.import_buffer("quad vertices", &vertices, SyncState::UNDEFINED, None);
-        let pass = graph.add_pass("textured quad", QueueType::Graphics);
-        let colour = graph.clear(pass, colour, Access::ColourAttachment, ClearValue::Colour(clear));
-        graph.read(pass, texture_handle, sampled);
-        graph.read(pass, vertex_input, Access::VertexBuffer);
-        let set = &set;
-        graph.set_record(pass, move |pass| {
-            let vertices = pass.buffer(vertex_input);
-            let rec = pass.recorder();
-            rec.bind_pipeline(pipeline);
-            rec.bind_descriptor_set(pipeline, set);
-            rec.bind_vertex_buffer(vertices);
-            rec.draw_range(6, 0);
-            Ok(())
-        });
+        graph
+            .pass("textured quad", QueueType::Graphics)
+            .clear(&mut colour, Access::ColourAttachment, ClearValue::Colour(clear))
+            .read(texture_node, sampled)
+            .read(vertex_input, Access::VertexBuffer)
+            .record(move |pass| {
+                let set = pass.descriptor_set(
+                    pipeline,
+                    0,
+                    &[Descriptor::Texture(pass.image(texture_node), sampler)],
+                )?;
+                let vertices = pass.buffer(vertex_input);
+                let rec = pass.recorder();
+                rec.bind_pipeline(pipeline);
+                rec.bind_descriptor_set(pipeline, 0, &set);
+                rec.bind_vertex_buffer(vertices);
+                rec.draw_range(6, 0);
+                Ok(())
+            });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
         Ok(target.readback.rgba8())

@@ -1,17 +1,16 @@
 //! Flat-coloured triangles given in NDC, as a frame graph: the GPU side of the analytic raster
 //! tests.
 
-use super::target::OffscreenTarget;
-use super::uniforms::vec3_bytes;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, Buffer, BufferUsage, ClearValue, DepthTest, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, LoadOp, Recorder, SyncState, VertexAttribute, VertexFormat,
+    Access, Buffer, BufferUsage, ClearValue, DepthState, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, LoadOp, RasterState, Recorder, SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
 use crate::reference::colour::unorm8_to_f32;
 use crate::reference::raster::FlatTriangle;
+use crate::render::{OffscreenTarget, vec3_bytes};
 
 /// Draws [`FlatTriangle`]s, with or without a depth test, for comparison with
 /// [`crate::reference::raster::rasterize`].
@@ -36,17 +35,16 @@ impl FlatRenderer {
                         format: VertexFormat::Float3,
                         offset: 0,
                     }],
-                    bindings: &[],
+                    sets: &[],
                     push_constant_size: 16,
                     colour_format: Format::Rgba8Unorm,
-                    depth,
-                    cull_back_faces: false,
+                    depth_stencil: depth,
                 },
             )
         };
         Ok(Self {
-            depth_tested: pipeline(Some(DepthTest { write: true }))?,
-            untested: pipeline(None)?,
+            depth_tested: pipeline(true)?,
+            untested: pipeline(false)?,
         })
     }
 
@@ -72,16 +70,15 @@ impl FlatRenderer {
         let vertex_input = graph.import_buffer("flat triangles", &vertices, SyncState::UNDEFINED, None);
         let mut first_vertex = 0;
         for (i, &triangles) in passes.iter().enumerate() {
-            let pass = graph.add_pass(&format!("flat triangles {i}"), QueueType::Graphics);
-            colour = if i == 0 {
+            let pass = graph.pass(&format!("flat triangles {i}"), QueueType::Graphics);
+            let pass = if i == 0 {
                 let clear = ClearValue::Colour(clear.map(unorm8_to_f32));
-                graph.clear(pass, colour, Access::ColourAttachment, clear)
+                pass.clear(&mut colour, Access::ColourAttachment, clear)
             } else {
-                graph.write(pass, colour, Access::ColourAttachment)
+                pass.write(&mut colour, Access::ColourAttachment)
             };
-            graph.read(pass, vertex_input, Access::VertexBuffer);
             let pipeline = &self.untested;
-            graph.set_record(pass, move |pass| {
+            pass.read(vertex_input, Access::VertexBuffer).record(move |pass| {
                 let vertices = pass.buffer(vertex_input);
                 let rec = pass.recorder();
                 rec.bind_pipeline(pipeline);
@@ -128,32 +125,37 @@ impl FlatRenderer {
             &self.untested
         };
         let mut graph = FrameGraph::new(target.width(), target.height());
-        let colour = target.import_colour(&mut graph);
+        let mut colour = target.import_colour(&mut graph);
         let vertex_input = graph.import_buffer("flat triangles", &vertices, SyncState::UNDEFINED, None);
-        let pass = graph.add_pass("flat triangles", QueueType::Graphics);
-        let colour = graph.clear(
-            pass,
-            colour,
+        let mut depth = graph.create_image(
+            "depth",
+            TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
+        );
+        let mut pass = graph.pass("flat triangles", QueueType::Graphics).clear(
+            &mut colour,
             Access::ColourAttachment,
             ClearValue::Colour(clear.map(unorm8_to_f32)),
         );
         if depth_test {
-            let depth = graph.create_image(
-                "depth",
-                TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
-            );
-            graph.clear(
-                pass,
-                depth,
+            pass = pass.clear(
+                &mut depth,
                 Access::DepthStencilWrite,
                 ClearValue::DepthStencil(1.0, 0),
             );
         }
-        graph.read(pass, vertex_input, Access::VertexBuffer);
-        graph.set_record(pass, move |pass| {
+        let state = RasterState {
+            depth: if depth_test {
+                DepthState::LESS_WRITE
+            } else {
+                DepthState::OFF
+            },
+            ..RasterState::default()
+        };
+        pass.read(vertex_input, Access::VertexBuffer).record(move |pass| {
             let vertices = pass.buffer(vertex_input);
             let rec = pass.recorder();
             rec.bind_pipeline(pipeline);
+            rec.set_raster_state(&state);
             rec.bind_vertex_buffer(vertices);
             record_triangles(rec, pipeline, triangles, 0);
             Ok(())

@@ -1,10 +1,14 @@
+//! The built-in showcase scene, the one `lightshow render` draws without a scene file. It
+//! lives outside `scene` because it uses the library's CPU tools (the normal-map builder) to
+//! make its textures.
+
 use glam::{Mat4, Quat, Vec3, Vec4};
 
-use super::{
-    Attenuation, Camera, CombineOp, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture,
-    TextureEncoding, TextureStage, checker_texture,
-};
 use crate::reference::normal_map::{NormalMapParams, build_normal_map};
+use crate::scene::{
+    Attenuation, Camera, CombineOp, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture,
+    TextureEncoding, TextureStage, Tonemap, checker_texture,
+};
 
 /// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
 /// filtered anisotropically where the device can), a textured cube warmed by a point light,
@@ -32,7 +36,7 @@ pub fn default_scene() -> Scene {
             Material {
                 specular: Vec3::splat(0.7),
                 shininess: 40.0,
-                ..Material::coloured(Vec4::new(0.25, 0.55, 0.9, 1.0))
+                ..Material::coloured(srgb(0.25, 0.55, 0.9))
             },
             // A brick wall, bump-mapped from a height map built at load time, with a wet,
             // glossy patch from a gloss map.
@@ -49,7 +53,7 @@ pub fn default_scene() -> Scene {
                 name: "sign".into(),
                 emission: Vec3::new(1.0, 0.35, 0.8),
                 emission_map: Some(5),
-                ..Material::coloured(Vec4::new(0.05, 0.05, 0.06, 1.0))
+                ..Material::coloured(srgb(0.05, 0.05, 0.06))
             },
             // A rug whose corners a light map darkens (second UV set, modulate).
             Material {
@@ -125,7 +129,7 @@ pub fn default_scene() -> Scene {
         lights: vec![
             Light {
                 name: "sky".into(),
-                colour: Vec3::splat(0.2),
+                colour: Vec3::splat(0.05),
                 kind: LightKind::Ambient,
             },
             Light {
@@ -165,8 +169,15 @@ pub fn default_scene() -> Scene {
                 },
             },
         ],
-        background: [0.1, 0.12, 0.16, 1.0],
+        background: srgb(0.1, 0.12, 0.16).to_array(),
+        tonemap: Tonemap::None,
     }
+}
+
+/// A colour picked on screen (sRGB), as the linear light the renderer works in.
+fn srgb(r: f32, g: f32, b: f32) -> Vec4 {
+    use crate::reference::colour::srgb_to_linear;
+    Vec4::new(srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), 1.0)
 }
 
 /// Bricks 128×64 texels, 8 courses of 4 (offset every other course), in mortar.
@@ -188,7 +199,7 @@ fn wall_colour() -> Texture {
             image::Rgba([150 + shade, 60 + shade / 2, 45, 255])
         }
     });
-    Texture::rgba8("brick colour", image, TextureEncoding::Linear)
+    Texture::rgba8("brick colour", image, TextureEncoding::Srgb)
 }
 
 /// The bricks' normal map, built from their height map (mortar recessed) when the scene loads.
@@ -234,7 +245,7 @@ fn sign_glow() -> Texture {
         let v = if frame || bars { 255 } else { 10 };
         image::Rgba([v, v, v, 255])
     });
-    Texture::rgba8("sign glow", image, TextureEncoding::Linear)
+    Texture::rgba8("sign glow", image, TextureEncoding::Srgb)
 }
 
 /// A woven rug: two tones in a fine diagonal weave.
@@ -247,7 +258,7 @@ fn rug_weave() -> Texture {
             image::Rgba([200, 150, 70, 255])
         }
     });
-    Texture::rgba8("rug weave", image, TextureEncoding::Linear)
+    Texture::rgba8("rug weave", image, TextureEncoding::Srgb)
 }
 
 /// Light reaching the rug: full in the middle, falling off into its corners.

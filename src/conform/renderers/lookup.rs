@@ -1,13 +1,13 @@
 //! Full-screen lookups of 1D, 3D, cube and array textures, for the texture-shape cases.
 
-use super::target::OffscreenTarget;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, ClearValue, Descriptor, DescriptorSet, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Image, Sampler, ShaderStage,
+    Access, BindingKind, ClearValue, Descriptor, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
+    Image, Sampler, ShaderStage,
 };
 use crate::graph::{FrameGraph, GraphCache, QueueType};
+use crate::render::OffscreenTarget;
 
 /// Which texture shape a lookup reads, and how its coordinates come from the pixel position
 /// f (0..1 across the target): see `glsl/lookup.frag`.
@@ -46,11 +46,10 @@ impl LookupRenderer {
                     fragment,
                     vertex_stride: 0,
                     attributes: &[],
-                    bindings: &[BindingKind::SampledTexture],
+                    sets: &[&[BindingKind::SampledTexture]],
                     push_constant_size: 64,
                     colour_format: Format::Rgba8Unorm,
-                    depth: None,
-                    cull_back_faces: false,
+                    depth_stencil: false,
                 };
                 Ok((shape, GraphicsPipeline::new(ctx, &desc)?))
             })
@@ -75,32 +74,36 @@ impl LookupRenderer {
             .find(|(s, _)| *s == shape)
             .expect("one pipeline per shape")
             .1;
-        let set = DescriptorSet::new(ctx, pipeline, &[Descriptor::Texture(texture, sampler)])?;
         let mut push: Vec<f32> = params.iter().flatten().copied().collect();
         push.extend([target.width() as f32, target.height() as f32, 0.0, 0.0]);
         let push: Vec<u8> = push.iter().flat_map(|v| v.to_ne_bytes()).collect();
         let sampled = Access::SampledRead(ShaderStage::Fragment);
         let mut graph = FrameGraph::new(target.width(), target.height());
-        let colour = target.import_colour(&mut graph);
-        let texture_handle =
+        let mut colour = target.import_colour(&mut graph);
+        let texture_node =
             graph.import_image("lookup texture", texture, sampled.state(), Some(sampled.state()));
-        let pass = graph.add_pass(&format!("lookup {shape:?}"), QueueType::Graphics);
-        let colour = graph.clear(
-            pass,
-            colour,
-            Access::ColourAttachment,
-            ClearValue::Colour([0.0, 0.0, 0.0, 1.0]),
-        );
-        graph.read(pass, texture_handle, sampled);
-        let (set, push) = (&set, &push);
-        graph.set_record(pass, move |pass| {
-            let rec = pass.recorder();
-            rec.bind_pipeline(pipeline);
-            rec.bind_descriptor_set(pipeline, set);
-            rec.push_constants(pipeline, push);
-            rec.draw_range(3, 0);
-            Ok(())
-        });
+        let push = &push;
+        graph
+            .pass(&format!("lookup {shape:?}"), QueueType::Graphics)
+            .clear(
+                &mut colour,
+                Access::ColourAttachment,
+                ClearValue::Colour([0.0, 0.0, 0.0, 1.0]),
+            )
+            .read(texture_node, sampled)
+            .record(move |pass| {
+                let set = pass.descriptor_set(
+                    pipeline,
+                    0,
+                    &[Descriptor::Texture(pass.image(texture_node), sampler)],
+                )?;
+                let rec = pass.recorder();
+                rec.bind_pipeline(pipeline);
+                rec.bind_descriptor_set(pipeline, 0, &set);
+                rec.push_constants(pipeline, push);
+                rec.draw_range(3, 0);
+                Ok(())
+            });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
         Ok(target.readback.rgba8())

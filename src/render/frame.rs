@@ -1,0 +1,173 @@
+//! A frame plan: which views are drawn, which post effects follow, and the output transform,
+//! turned into a frame graph from the pass functions of [`super::passes`].
+
+use super::frame_data::MAX_VIEWS;
+use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
+use super::passes::output::add_output_pass;
+use super::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
+use super::passes::readback::add_readback_pass;
+use super::renderer::SceneRenderer;
+use super::target::OffscreenTarget;
+use super::view::View;
+use crate::error::{Error, Result};
+use crate::gpu::{Format, GpuContext};
+use crate::graph::{FrameGraph, ImageSize, TransientImageDesc};
+use crate::scene::Scene;
+
+/// What one frame draws.
+#[derive(Debug, Clone, Default)]
+pub struct FramePlan {
+    /// The views, drawn in order into the one HDR target (the first clears it); empty: the
+    /// scene's camera over the whole target.
+    pub views: Vec<View>,
+    /// Post effects on the HDR image, in order, before the output transform.
+    pub post: Vec<PostEffect>,
+}
+
+impl FramePlan {
+    /// The scene's camera over the whole target, no post effects.
+    pub fn camera() -> Self {
+        Self::default()
+    }
+
+    /// These views, no post effects.
+    pub fn views(views: Vec<View>) -> Self {
+        Self {
+            views,
+            post: Vec::new(),
+        }
+    }
+
+    /// The same plan with `post` effects after the views.
+    pub fn with_post(self, post: &[PostEffect]) -> Self {
+        Self {
+            post: post.to_vec(),
+            ..self
+        }
+    }
+
+    /// The views drawn for `scene` into `target`: the plan's, or the scene's camera.
+    pub fn resolved_views(&self, scene: &Scene, target: &OffscreenTarget) -> Vec<View> {
+        if self.views.is_empty() {
+            vec![View::of_camera(&scene.camera, target.width(), target.height())]
+        } else {
+            self.views.clone()
+        }
+    }
+
+    /// Checks the views against the device and the target.
+    pub(crate) fn check(
+        &self,
+        views: &[View],
+        renderer: &SceneRenderer,
+        target: &OffscreenTarget,
+    ) -> Result<()> {
+        let bad = |message: String| {
+            Err(Error::InvalidInput {
+                what: "frame plan".into(),
+                message,
+            })
+        };
+        if views.len() > MAX_VIEWS {
+            return bad(format!(
+                "{} views, more than the {MAX_VIEWS} a frame may draw",
+                views.len()
+            ));
+        }
+        for (i, view) in views.iter().enumerate() {
+            if view.clip_plane.is_some() && !renderer.scene_gpu().clip_planes() {
+                return Err(Error::Unsupported {
+                    device: "this device".into(),
+                    what: format!("shaderClipDistance (view {i} has a clip plane)"),
+                });
+            }
+            if let Some(v) = view.viewport {
+                if v.width == 0
+                    || v.height == 0
+                    || v.x + v.width > target.width()
+                    || v.y + v.height > target.height()
+                {
+                    return bad(format!(
+                        "view {i}'s viewport {}x{} at ({}, {}) is empty or leaves the {}x{} target",
+                        v.width,
+                        v.height,
+                        v.x,
+                        v.y,
+                        target.width(),
+                        target.height()
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The frame's graph: an opaque pass per view into an HDR transient (with a transient
+    /// depth-stencil image), the post passes, the output transform into `target`, and the
+    /// readback. The renderer's frame data must hold `views` already.
+    pub fn build<'a>(
+        &self,
+        renderer: &'a SceneRenderer,
+        ctx: &GpuContext,
+        scene: &'a Scene,
+        target: &'a OffscreenTarget,
+        views: &[View],
+    ) -> Result<FrameGraph<'a>> {
+        let post_pipelines = if self.post.is_empty() {
+            None
+        } else {
+            Some(renderer.post_pipelines(ctx)?)
+        };
+        let mut graph = FrameGraph::new(target.width(), target.height());
+        let mut output = target.import_colour(&mut graph);
+        let scene_nodes = renderer.scene_gpu().import(&mut graph);
+        let frame_nodes = renderer.frame_data().import(&mut graph);
+        let mut targets = OpaqueTargets {
+            colour: graph.create_image(
+                "scene colour",
+                TransientImageDesc::new(ImageSize::Output, HDR_FORMAT),
+            ),
+            layer: 0,
+            depth: graph.create_image(
+                "depth",
+                TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
+            ),
+        };
+        let inputs = SceneInputs {
+            scene: renderer.scene_gpu(),
+            frame: renderer.frame_data(),
+            scene_nodes: &scene_nodes,
+            frame_nodes: &frame_nodes,
+        };
+        for (i, view) in views.iter().enumerate() {
+            let load = if i == 0 {
+                TargetLoad::Clear(scene.background)
+            } else {
+                TargetLoad::Keep
+            };
+            add_opaque_pass(&mut graph, inputs, i as u32, view, &mut targets, load);
+        }
+        let mut colour = targets.colour;
+        for (i, &effect) in self.post.iter().enumerate() {
+            let pipelines = post_pipelines.expect("made above when there are post effects");
+            let mut destination = graph.create_image(
+                &format!("post {i} colour"),
+                TransientImageDesc::new(ImageSize::Output, HDR_FORMAT),
+            );
+            add_post_pass(&mut graph, pipelines, effect, colour, &mut destination);
+            colour = destination;
+        }
+        if let Some(hdr) = &target.hdr {
+            add_readback_pass(&mut graph, colour, hdr);
+        }
+        add_output_pass(
+            &mut graph,
+            renderer.output_pipeline(),
+            scene.tonemap,
+            colour,
+            &mut output,
+        );
+        add_readback_pass(&mut graph, output, &target.readback);
+        Ok(graph)
+    }
+}

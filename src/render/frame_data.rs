@@ -1,0 +1,115 @@
+//! Per-frame data of the mesh shaders (descriptor set 0): the frame's views, the objects'
+//! transforms and the lights, in host-visible buffers written before each frame, plus the
+//! material buffer of the scene.
+
+use super::layouts::{GpuLight, GpuLights, GpuObject, GpuView};
+use super::scene_gpu::SceneGpu;
+use super::view::View;
+use crate::error::{Error, Result};
+use crate::gpu::{Buffer, BufferMemory, BufferUsage, Descriptor, DescriptorSet, GpuContext, SyncState};
+use crate::graph::{BufferNode, FrameGraph};
+use crate::scene::{MAX_LIGHTS, Scene};
+
+/// The most views one frame may draw (mirror levels and cube faces are views too).
+pub const MAX_VIEWS: usize = 64;
+
+/// The per-frame buffers and the descriptor set that binds them.
+pub struct FrameData {
+    views: Buffer,
+    objects: Buffer,
+    lights: Buffer,
+    view_count: usize,
+    set: DescriptorSet,
+}
+
+/// The per-frame buffers as nodes of one frame graph.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameNodes {
+    /// The view buffer.
+    pub views: BufferNode,
+    /// The object buffer.
+    pub objects: BufferNode,
+    /// The light buffer.
+    pub lights: BufferNode,
+}
+
+impl FrameData {
+    /// Buffers for `objects` objects, [`MAX_VIEWS`] views and [`MAX_LIGHTS`] lights, bound
+    /// with `scene`'s material buffer.
+    pub fn new(ctx: &GpuContext, scene: &SceneGpu, objects: usize) -> Result<Self> {
+        let upload =
+            |name: &str, size: u64| Buffer::new(ctx, name, size, BufferUsage::STORAGE, BufferMemory::Upload);
+        let views = upload("views", MAX_VIEWS as u64 * GpuView::SIZE)?;
+        let objects_buffer = upload("objects", objects.max(1) as u64 * GpuObject::SIZE)?;
+        let lights = upload("lights", GpuLights::HEADER + MAX_LIGHTS as u64 * GpuLight::SIZE)?;
+        let pipeline = scene
+            .pipelines
+            .values()
+            .next()
+            .ok_or_else(|| Error::InvalidInput {
+                what: "scene".into(),
+                message: "it has no materials, so nothing can be drawn".into(),
+            })?;
+        let set = DescriptorSet::new(
+            ctx,
+            pipeline,
+            0,
+            &[
+                Descriptor::Storage(&views),
+                Descriptor::Storage(&objects_buffer),
+                Descriptor::Storage(&scene.materials),
+                Descriptor::Storage(&lights),
+            ],
+        )?;
+        Ok(Self {
+            views,
+            objects: objects_buffer,
+            lights,
+            view_count: 0,
+            set,
+        })
+    }
+
+    /// Writes this frame's views, the objects' transforms and the lights of `scene`.
+    pub fn write(&mut self, scene: &Scene, views: &[View]) -> Result<()> {
+        if views.len() > MAX_VIEWS {
+            return Err(Error::InvalidInput {
+                what: "frame".into(),
+                message: format!(
+                    "{} views, more than the {MAX_VIEWS} a frame may draw",
+                    views.len()
+                ),
+            });
+        }
+        let view_bytes: Vec<u8> = views.iter().flat_map(|v| v.gpu().to_bytes()).collect();
+        self.views.write(0, &view_bytes);
+        self.view_count = views.len();
+        let object_bytes: Vec<u8> = scene
+            .objects
+            .iter()
+            .flat_map(|o| GpuObject { model: o.transform }.to_bytes())
+            .collect();
+        self.objects.write(0, &object_bytes);
+        self.lights.write(0, &GpuLights::bytes(&scene.lights));
+        Ok(())
+    }
+
+    /// Views written for the current frame.
+    pub fn view_count(&self) -> usize {
+        self.view_count
+    }
+
+    /// Descriptor set 0 of the mesh pipelines.
+    pub(crate) fn set(&self) -> &DescriptorSet {
+        &self.set
+    }
+
+    /// Imports the buffers into `graph` (written by the host before the frame).
+    pub fn import<'a>(&'a self, graph: &mut FrameGraph<'a>) -> FrameNodes {
+        FrameNodes {
+            views: graph.import_buffer("views", &self.views, SyncState::UNDEFINED, None),
+            objects: graph.import_buffer("objects", &self.objects, SyncState::UNDEFINED, None),
+            lights: graph.import_buffer("lights", &self.lights, SyncState::UNDEFINED, None),
+        }
+    }
+}

@@ -1,0 +1,363 @@
+//! CPU mirrors of the shader blocks in `glsl/include/frame.glsl` and
+//! `glsl/include/lighting.glsl` (std430), each written field by field at the offset the GLSL
+//! layout gives it.
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+use crate::scene::{CombineOp, Light, LightKind, Material, SpotFalloff};
+
+/// Little helper that appends std430 fields and checks offsets as it goes.
+struct Std430 {
+    bytes: Vec<u8>,
+}
+
+impl Std430 {
+    fn new() -> Self {
+        Self { bytes: Vec::new() }
+    }
+
+    fn at(&mut self, offset: usize) -> &mut Self {
+        assert_eq!(self.bytes.len(), offset, "std430 field offset");
+        self
+    }
+
+    fn f32s(&mut self, values: impl IntoIterator<Item = f32>) -> &mut Self {
+        for v in values {
+            self.bytes.extend(v.to_ne_bytes());
+        }
+        self
+    }
+
+    fn u32s(&mut self, values: impl IntoIterator<Item = u32>) -> &mut Self {
+        for v in values {
+            self.bytes.extend(v.to_ne_bytes());
+        }
+        self
+    }
+
+    fn mat4(&mut self, m: Mat4) -> &mut Self {
+        self.f32s(m.to_cols_array())
+    }
+
+    fn finish(&mut self, size: usize) -> Vec<u8> {
+        assert_eq!(self.bytes.len(), size, "std430 block size");
+        std::mem::take(&mut self.bytes)
+    }
+}
+
+/// One view (`View` in frame.glsl): 160 bytes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GpuView {
+    /// World to clip.
+    pub view_proj: Mat4,
+    /// World to view.
+    pub view: Mat4,
+    /// The eye in world space.
+    pub eye: Vec3,
+    /// World-space plane `(n, d)`: points with `n·p + d < 0` are clipped; `None`: no clip.
+    pub clip_plane: Option<Vec4>,
+}
+
+impl GpuView {
+    /// Bytes of one view.
+    pub const SIZE: u64 = 160;
+
+    /// The block's bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        Std430::new()
+            .at(0)
+            .mat4(self.view_proj)
+            .at(64)
+            .mat4(self.view)
+            .at(128)
+            .f32s(self.eye.to_array())
+            .at(140)
+            .u32s([u32::from(self.clip_plane.is_some())])
+            .at(144)
+            .f32s(self.clip_plane.unwrap_or(Vec4::ZERO).to_array())
+            .finish(Self::SIZE as usize)
+    }
+}
+
+/// One placed object (`Object` in frame.glsl): 128 bytes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GpuObject {
+    /// Model to world.
+    pub model: Mat4,
+}
+
+impl GpuObject {
+    /// Bytes of one object.
+    pub const SIZE: u64 = 128;
+
+    /// The block's bytes: the model matrix and the inverse transpose of its upper 3×3
+    /// (normals stay perpendicular under non-uniform scale; made once here, not per vertex).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let normal = Mat4::from_mat3(Mat3::from_mat4(self.model).inverse().transpose());
+        Std430::new()
+            .at(0)
+            .mat4(self.model)
+            .at(64)
+            .mat4(normal)
+            .finish(Self::SIZE as usize)
+    }
+}
+
+/// The shader's code for a combine op (`glsl/include/combine.glsl`).
+fn op_code(op: CombineOp) -> u32 {
+    match op {
+        CombineOp::Modulate => 0,
+        CombineOp::Decal => 1,
+        CombineOp::Add => 2,
+        CombineOp::Replace => 3,
+    }
+}
+
+/// One material (`Material` in frame.glsl): 128 bytes of named fields.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GpuMaterial {
+    /// Linear RGBA multiplier.
+    pub base_colour: Vec4,
+    /// Specular colour.
+    pub specular: Vec3,
+    /// Specular exponent m.
+    pub shininess: f32,
+    /// Emitted colour.
+    pub emission: Vec3,
+    /// Texture stages after the base texture (at most [`crate::scene::MAX_STAGES`]).
+    pub stage_count: u32,
+    /// Combine op of each stage.
+    pub stage_op: [u32; 3],
+    /// UV set of each stage.
+    pub stage_uv_set: [u32; 3],
+    /// Whether a gloss map scales the highlight.
+    pub gloss_mapped: bool,
+    /// Whether an emission map scales the emission.
+    pub emission_mapped: bool,
+    /// Whether a normal map perturbs the normal.
+    pub normal_mapped: bool,
+}
+
+impl GpuMaterial {
+    /// Bytes of one material.
+    pub const SIZE: u64 = 128;
+
+    /// The material's GPU fields.
+    pub fn new(material: &Material) -> Self {
+        let mut stage_op = [0; 3];
+        let mut stage_uv_set = [0; 3];
+        for (k, stage) in material.stages.iter().take(3).enumerate() {
+            stage_op[k] = op_code(stage.op);
+            stage_uv_set[k] = u32::from(stage.uv_set);
+        }
+        Self {
+            base_colour: material.base_colour,
+            specular: material.specular,
+            shininess: material.shininess,
+            emission: material.emission,
+            stage_count: material.stages.len().min(3) as u32,
+            stage_op,
+            stage_uv_set,
+            gloss_mapped: material.gloss_map.is_some(),
+            emission_mapped: material.emission_map.is_some(),
+            normal_mapped: material.normal_map.is_some(),
+        }
+    }
+
+    /// The block's bytes. The reserved fields get the defaults their features will need:
+    /// fogged, opaque with a 0.5 cutoff, dielectric, rough, an index of refraction of 1,
+    /// no absorption, a white tint.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        Std430::new()
+            .at(0)
+            .f32s(self.base_colour.to_array())
+            .at(16)
+            .f32s(self.specular.to_array())
+            .at(28)
+            .f32s([self.shininess])
+            .at(32)
+            .f32s(self.emission.to_array())
+            .at(44)
+            .u32s([self.stage_count])
+            .at(48)
+            .u32s(self.stage_op)
+            .at(60)
+            .u32s(self.stage_uv_set)
+            .at(72)
+            .u32s([
+                u32::from(self.gloss_mapped),
+                u32::from(self.emission_mapped),
+                u32::from(self.normal_mapped),
+            ])
+            .at(84)
+            // fogged, alpha_mode, alpha_cutoff (reserved).
+            .u32s([1, 0])
+            .f32s([0.5])
+            .at(96)
+            // metallic, roughness, ior, absorption (reserved).
+            .f32s([0.0, 1.0, 1.0, 0.0])
+            .at(112)
+            // mirror_tint (reserved), and the struct's padding to 16.
+            .f32s([1.0, 1.0, 1.0, 0.0])
+            .finish(Self::SIZE as usize)
+    }
+}
+
+/// The light buffer: a count, then [`GpuLight`]s from offset 16.
+pub struct GpuLights;
+
+impl GpuLights {
+    /// Bytes before the first light.
+    pub const HEADER: u64 = 16;
+
+    /// The buffer's bytes for `lights`.
+    pub fn bytes(lights: &[Light]) -> Vec<u8> {
+        let mut bytes = Std430::new()
+            .u32s([lights.len() as u32, 0, 0, 0])
+            .finish(Self::HEADER as usize);
+        for light in lights {
+            bytes.extend(GpuLight::bytes(light));
+        }
+        bytes
+    }
+}
+
+/// One light in the light buffer (std430): 80 bytes.
+pub struct GpuLight;
+
+impl GpuLight {
+    /// Size of one light in bytes.
+    pub const SIZE: u64 = 80;
+
+    /// The light's bytes, in `glsl/include/lighting.glsl`'s `Light` layout.
+    pub fn bytes(light: &Light) -> Vec<u8> {
+        let none = crate::scene::Attenuation::NONE;
+        let (kind, position, direction, exponent, attenuation, cone) = match light.kind {
+            LightKind::Ambient => (0.0, Vec3::ZERO, Vec3::ZERO, 0.0, none, [0.0, 0.0]),
+            LightKind::Directional { direction } => (1.0, Vec3::ZERO, direction, 0.0, none, [0.0, 0.0]),
+            LightKind::Point {
+                position,
+                attenuation,
+            } => (2.0, position, Vec3::ZERO, 0.0, attenuation, [0.0, 0.0]),
+            LightKind::Spot {
+                position,
+                direction,
+                falloff: SpotFalloff::Exponent(p),
+                attenuation,
+            } => (3.0, position, direction, p, attenuation, [0.0, 0.0]),
+            LightKind::Spot {
+                position,
+                direction,
+                falloff: SpotFalloff::Cone { inner, outer },
+                attenuation,
+            } => (
+                4.0,
+                position,
+                direction,
+                0.0,
+                attenuation,
+                [inner.cos(), outer.cos()],
+            ),
+        };
+        Std430::new()
+            .at(0)
+            .f32s(position.extend(kind).to_array())
+            .at(16)
+            .f32s(direction.extend(exponent).to_array())
+            .at(32)
+            .f32s(light.colour.extend(0.0).to_array())
+            .at(48)
+            .f32s([
+                attenuation.constant,
+                attenuation.linear,
+                attenuation.quadratic,
+                0.0,
+            ])
+            .at(64)
+            .f32s([cone[0], cone[1], 0.0, 0.0])
+            .finish(Self::SIZE as usize)
+    }
+}
+
+/// The per-draw push constants (`Draw` in frame.glsl): indices only, 12 bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DrawIndices {
+    /// Into the object buffer.
+    pub object: u32,
+    /// Into the material buffer.
+    pub material: u32,
+    /// Into the view buffer.
+    pub view: u32,
+}
+
+impl DrawIndices {
+    /// Push-constant bytes.
+    pub const SIZE: u32 = 12;
+    // Push constants carry indices only: at most 64 bytes.
+    const _FITS: () = assert!(Self::SIZE <= 64);
+
+    /// The block's bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        Std430::new()
+            .u32s([self.object, self.material, self.view])
+            .finish(Self::SIZE as usize)
+    }
+}
+
+/// Any `f32` sequence as bytes (vertex data).
+pub(crate) fn f32_bytes(floats: impl IntoIterator<Item = f32>) -> Vec<u8> {
+    floats.into_iter().flat_map(f32::to_ne_bytes).collect()
+}
+
+/// Vertex positions as tightly packed `vec3`s.
+pub(crate) fn vec3_bytes(points: impl IntoIterator<Item = Vec3>) -> Vec<u8> {
+    f32_bytes(points.into_iter().flat_map(|p| p.to_array()))
+}
+
+/// `u32` indices as bytes.
+pub(crate) fn u32_bytes(values: &[u32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_ne_bytes()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_have_their_glsl_sizes_and_offsets() {
+        // Each `to_bytes` asserts its offsets and size as it writes.
+        let view = GpuView {
+            view_proj: Mat4::IDENTITY,
+            view: Mat4::IDENTITY,
+            eye: Vec3::ONE,
+            clip_plane: Some(Vec4::Y),
+        };
+        assert_eq!(view.to_bytes().len() as u64, GpuView::SIZE);
+        let object = GpuObject {
+            model: Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0)),
+        };
+        let bytes = object.to_bytes();
+        assert_eq!(bytes.len() as u64, GpuObject::SIZE);
+        // The normal matrix of a stretch by 2 along x halves x.
+        let normal_xx = f32::from_ne_bytes(bytes[64..68].try_into().unwrap());
+        assert!((normal_xx - 0.5).abs() < 1e-6);
+        let material = GpuMaterial::new(&Material::coloured(Vec4::ONE));
+        assert_eq!(material.to_bytes().len() as u64, GpuMaterial::SIZE);
+        let light = Light {
+            name: "l".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Ambient,
+        };
+        assert_eq!(GpuLight::bytes(&light).len() as u64, GpuLight::SIZE);
+        assert_eq!(
+            GpuLights::bytes(&[light.clone(), light]).len() as u64,
+            GpuLights::HEADER + 2 * GpuLight::SIZE
+        );
+        let push = DrawIndices {
+            object: 1,
+            material: 2,
+            view: 3,
+        };
+        assert_eq!(push.to_bytes().len() as u32, DrawIndices::SIZE);
+    }
+}

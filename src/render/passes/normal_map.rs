@@ -1,0 +1,111 @@
+//! Normal maps built on the GPU from height maps, as a frame-graph compute pass (for normal
+//! maps made at load time). Twin of [`crate::reference::normal_map`].
+
+use super::readback::add_readback_pass;
+use crate::error::Result;
+use crate::gpu::shaders;
+use crate::gpu::{
+    Access, BindingKind, ComputePipeline, Descriptor, Format, GpuContext, Image, ImageDesc, ImageDimension,
+    ImageUsage, Readback, Sampler, ShaderStage, SyncState,
+};
+use crate::graph::{FrameGraph, GraphCache, ImageNode, QueueType};
+use crate::reference::normal_map::{HeightEdges, NormalMapParams};
+use crate::render::upload_image;
+use crate::sampling::{AddressMode, SamplerDesc};
+
+/// The normal-map compute pipeline.
+pub struct NormalMapBuilder {
+    pipeline: ComputePipeline,
+    sampler: Sampler,
+}
+
+impl NormalMapBuilder {
+    /// Creates the pipeline.
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        Ok(Self {
+            pipeline: ComputePipeline::new(
+                ctx,
+                "normal map",
+                &shaders::NORMAL_MAP_COMP,
+                &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
+                20,
+            )?,
+            sampler: Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))?,
+        })
+    }
+
+    /// Adds a compute pass reading the height map `heights` (level 0) and writing all of
+    /// `normals` (an RGBA8 UNORM image of the same size, storage usage); `normals` becomes the
+    /// written version.
+    pub fn add_pass<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        heights: ImageNode,
+        normals: &mut ImageNode,
+        params: NormalMapParams,
+    ) {
+        let target = *normals;
+        graph
+            .pass("normal map", QueueType::Compute)
+            .read(heights, Access::SampledRead(ShaderStage::Compute))
+            .write(normals, Access::StorageWrite(ShaderStage::Compute))
+            .record(move |pass| {
+                let (source, target) = (pass.image(heights), pass.image(target));
+                let set = pass.descriptor_set(
+                    &self.pipeline,
+                    0,
+                    &[
+                        Descriptor::TextureLevel(source, 0, &self.sampler),
+                        Descriptor::StorageLevel(target, 0),
+                    ],
+                )?;
+                let mut push = Vec::with_capacity(20);
+                push.extend((source.width() as i32).to_ne_bytes());
+                push.extend((source.height() as i32).to_ne_bytes());
+                push.extend(params.strength.to_ne_bytes());
+                push.extend(i32::from(params.edges == HeightEdges::Wrap).to_ne_bytes());
+                push.extend(i32::from(params.invert_y).to_ne_bytes());
+                let rec = pass.recorder();
+                rec.bind_pipeline(&self.pipeline);
+                rec.bind_descriptor_set(&self.pipeline, 0, &set);
+                rec.push_constants(&self.pipeline, &push);
+                rec.dispatch(source.width().div_ceil(8), source.height().div_ceil(8), 1);
+                Ok(())
+            });
+    }
+
+    /// Builds the normal map of `height_map` on the GPU and reads it back.
+    pub fn build(
+        &self,
+        ctx: &GpuContext,
+        height_map: &image::RgbaImage,
+        params: NormalMapParams,
+    ) -> Result<image::RgbaImage> {
+        let (width, height) = height_map.dimensions();
+        let desc = |name, usage| ImageDesc {
+            name,
+            width,
+            height,
+            format: Format::Rgba8Unorm,
+            usage,
+            mip_levels: 1,
+            layers: 1,
+            dimension: ImageDimension::D2,
+            depth: 1,
+        };
+        let heights = upload_image(ctx, &desc("height map", ImageUsage::SAMPLED), height_map.as_raw())?;
+        let normals = Image::new(
+            ctx,
+            &desc("normal map", ImageUsage::STORAGE | ImageUsage::TRANSFER_SRC),
+        )?;
+        let readback = Readback::new(ctx, width, height)?;
+        let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+        let mut graph = FrameGraph::new(width, height);
+        let heights_node = graph.import_image("height map", &heights, sampled, None);
+        let mut normals_node = graph.import_image("normal map", &normals, SyncState::UNDEFINED, None);
+        self.add_pass(&mut graph, heights_node, &mut normals_node, params);
+        add_readback_pass(&mut graph, normals_node, &readback);
+        graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
+        Ok(readback.rgba8())
+    }
+}

@@ -1,0 +1,129 @@
+//! The opaque pass: every object of a scene drawn through one view, into a colour image (a
+//! layer of it, for cube faces) and a depth-stencil image, with the view's winding, stencil
+//! test and viewport as dynamic state, so every view shares the scene's pipelines.
+
+use super::super::frame_data::{FrameData, FrameNodes};
+use super::super::layouts::DrawIndices;
+use super::super::scene_gpu::{MeshShaders, SceneGpu, SceneNodes};
+use super::super::view::View;
+use crate::gpu::{Access, ClearValue, ShaderStage, Subresources};
+use crate::graph::{FrameGraph, ImageNode, QueueType};
+
+/// What an opaque pass draws into; each node moves to the version the pass writes.
+#[derive(Debug, Clone, Copy)]
+pub struct OpaqueTargets {
+    /// An [`HDR_FORMAT`](super::post::HDR_FORMAT) colour image.
+    pub colour: ImageNode,
+    /// The layer of `colour` drawn into (a cube face; 0 for a plain image).
+    pub layer: u32,
+    /// A depth-stencil image of the same size.
+    pub depth: ImageNode,
+}
+
+/// What the pass does with its targets' earlier contents.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TargetLoad {
+    /// Clear colour to this linear RGBA, depth to 1 and stencil to 0.
+    Clear([f32; 4]),
+    /// Keep them (a second view drawing beside or over the first).
+    Keep,
+}
+
+/// The scene, its frame data and their nodes in the graph, as an opaque pass reads them.
+#[derive(Clone, Copy)]
+pub struct SceneInputs<'a, 'n> {
+    /// The scene on the GPU.
+    pub scene: &'a SceneGpu,
+    /// This frame's views, objects and lights.
+    pub frame: &'a FrameData,
+    /// The scene's nodes in the graph.
+    pub scene_nodes: &'n SceneNodes,
+    /// The frame data's nodes.
+    pub frame_nodes: &'n FrameNodes,
+}
+
+/// Adds a pass drawing every object through view `view_index` of the frame data (`view` is
+/// the same view, for its state) into `targets`.
+pub fn add_opaque_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    inputs: SceneInputs<'a, '_>,
+    view_index: u32,
+    view: &View,
+    targets: &mut OpaqueTargets,
+    load: TargetLoad,
+) {
+    let SceneInputs {
+        scene,
+        frame,
+        scene_nodes,
+        frame_nodes,
+    } = inputs;
+    let layer = Subresources {
+        base_level: 0,
+        level_count: 1,
+        base_layer: targets.layer,
+        layer_count: 1,
+    };
+    let mut pass = graph.pass(&format!("opaque view {view_index}"), QueueType::Graphics);
+    pass = match load {
+        TargetLoad::Clear(background) => pass
+            .clear_range(
+                &mut targets.colour,
+                Access::ColourAttachment,
+                layer,
+                ClearValue::Colour(background),
+            )
+            .clear(
+                &mut targets.depth,
+                Access::DepthStencilWrite,
+                ClearValue::DepthStencil(1.0, 0),
+            ),
+        TargetLoad::Keep => pass
+            .write_range(&mut targets.colour, Access::ColourAttachment, layer)
+            .write(&mut targets.depth, Access::DepthStencilWrite),
+    };
+    let vertex_reads = Access::StorageRead(ShaderStage::Vertex);
+    let fragment_reads = Access::StorageRead(ShaderStage::Fragment);
+    pass = pass
+        .read_all([frame_nodes.views, frame_nodes.objects], vertex_reads)
+        .read_all([frame_nodes.views, frame_nodes.lights], fragment_reads)
+        .read(frame_nodes.lights, vertex_reads)
+        .read(scene_nodes.materials, vertex_reads)
+        .read(scene_nodes.materials, fragment_reads)
+        .read_all(
+            scene_nodes.textures.iter().copied(),
+            Access::SampledRead(ShaderStage::Fragment),
+        )
+        .read_all(scene_nodes.meshes.iter().map(|m| m.0), Access::VertexBuffer)
+        .read_all(scene_nodes.meshes.iter().map(|m| m.1), Access::IndexBuffer);
+    let raster = view.raster_state();
+    let viewport = view.viewport;
+    pass.record(move |pass| {
+        let rec = pass.recorder();
+        if let Some(v) = viewport {
+            rec.set_viewport(v.x, v.y, v.width, v.height);
+        }
+        rec.set_raster_state(&raster);
+        let mut bound: Option<MeshShaders> = None;
+        for draw in &scene.draws {
+            let pipeline = &scene.pipelines[&draw.shaders];
+            if bound != Some(draw.shaders) {
+                rec.bind_pipeline(pipeline);
+                rec.bind_descriptor_set(pipeline, 0, frame.set());
+                bound = Some(draw.shaders);
+            }
+            rec.bind_descriptor_set(pipeline, 1, &scene.material_sets[draw.material as usize]);
+            let indices = DrawIndices {
+                object: draw.object,
+                material: draw.material,
+                view: view_index,
+            };
+            rec.push_constants(pipeline, &indices.to_bytes());
+            let mesh = scene.mesh(draw.mesh);
+            rec.bind_vertex_buffer(&mesh.vertices);
+            rec.bind_index_buffer(&mesh.indices);
+            rec.draw_indexed(mesh.index_count, 0);
+        }
+        Ok(())
+    });
+}

@@ -1,0 +1,64 @@
+//! The display transform, the frame's one output pass: linear HDR light, tone mapped by the
+//! scene's operator, clamped and sRGB-encoded into the 8-bit target. Twin:
+//! [`crate::reference::tonemap::display`].
+
+use super::post::{fullscreen_pipeline, fullscreen_sampler};
+use crate::error::Result;
+use crate::gpu::shaders;
+use crate::gpu::{Access, Descriptor, Format, GpuContext, GraphicsPipeline, Sampler, ShaderStage};
+use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::scene::Tonemap;
+
+/// The output pipeline and the sampler it reads the HDR image through.
+pub struct OutputPipeline {
+    pipeline: GraphicsPipeline,
+    sampler: Sampler,
+}
+
+impl OutputPipeline {
+    /// Creates the pipeline (writing [`Format::Rgba8Unorm`]).
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        Ok(Self {
+            pipeline: fullscreen_pipeline(ctx, "output", &shaders::OUTPUT_FRAG, Format::Rgba8Unorm, 4)?,
+            sampler: fullscreen_sampler(ctx)?,
+        })
+    }
+}
+
+/// The shader's code for an operator (`glsl/include/tonemap.glsl`).
+fn tonemap_code(tonemap: Tonemap) -> u32 {
+    match tonemap {
+        Tonemap::None => 0,
+        Tonemap::KhronosNeutral => 1,
+        Tonemap::Aces => 2,
+    }
+}
+
+/// Adds the pass writing all of `target` (RGBA8 UNORM, its contents discarded) from the HDR
+/// image `hdr` through `tonemap` and sRGB encoding; `target` becomes the written version.
+pub fn add_output_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    output: &'a OutputPipeline,
+    tonemap: Tonemap,
+    hdr: ImageNode,
+    target: &mut ImageNode,
+) {
+    let push = tonemap_code(tonemap).to_ne_bytes();
+    graph
+        .pass("output", QueueType::Graphics)
+        .read(hdr, Access::SampledRead(ShaderStage::Fragment))
+        .write(target, Access::ColourAttachment)
+        .record(move |pass| {
+            let set = pass.descriptor_set(
+                &output.pipeline,
+                0,
+                &[Descriptor::Texture(pass.image(hdr), &output.sampler)],
+            )?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(&output.pipeline);
+            rec.bind_descriptor_set(&output.pipeline, 0, &set);
+            rec.push_constants(&output.pipeline, &push);
+            rec.draw_range(3, 0);
+            Ok(())
+        });
+}

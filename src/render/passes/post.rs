@@ -1,0 +1,124 @@
+//! Full-screen post effects as frame-graph passes on linear HDR light: each samples the
+//! previous image texel for texel and writes a new one, before the output transform.
+
+use crate::error::Result;
+use crate::gpu::shaders::{self, ShaderBinary};
+use crate::gpu::{
+    Access, BindingKind, Descriptor, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Sampler,
+    ShaderStage,
+};
+use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::sampling::{AddressMode, SamplerDesc};
+
+/// The format of the HDR images shading and post effects write (linear light).
+pub const HDR_FORMAT: Format = Format::Rgba16Float;
+
+/// A post effect. Each has a CPU twin in [`crate::reference::post`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PostEffect {
+    /// The chapter's intensity, 0.299 R + 0.587 G + 0.114 B, of linear light.
+    Grayscale,
+    /// 1 − rgb.
+    Invert,
+}
+
+impl PostEffect {
+    /// Applies the CPU twin to linear RGBA.
+    pub fn reference(self, colour: glam::Vec4) -> glam::Vec4 {
+        match self {
+            Self::Grayscale => crate::reference::post::grayscale(colour),
+            Self::Invert => crate::reference::post::invert(colour),
+        }
+    }
+
+    fn shader(self) -> &'static ShaderBinary {
+        match self {
+            Self::Grayscale => &shaders::POST_FRAG_GRAYSCALE,
+            Self::Invert => &shaders::POST_FRAG_INVERT,
+        }
+    }
+}
+
+/// A full-screen pipeline reading one texture (`fragment`) and writing `format`.
+pub(crate) fn fullscreen_pipeline(
+    ctx: &GpuContext,
+    name: &str,
+    fragment: &'static ShaderBinary,
+    format: Format,
+    push_constant_size: u32,
+) -> Result<GraphicsPipeline> {
+    GraphicsPipeline::new(
+        ctx,
+        &GraphicsPipelineDesc {
+            name,
+            vertex: &shaders::FULLSCREEN_VERT,
+            fragment,
+            vertex_stride: 0,
+            attributes: &[],
+            sets: &[&[BindingKind::SampledTexture]],
+            push_constant_size,
+            colour_format: format,
+            depth_stencil: false,
+        },
+    )
+}
+
+/// The sampler full-screen passes read their source through (texel fetches; the sampler is
+/// only there for the combined image-sampler binding).
+pub(crate) fn fullscreen_sampler(ctx: &GpuContext) -> Result<Sampler> {
+    Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))
+}
+
+/// Pipelines for every post effect, and the sampler they read through.
+pub struct PostPipelines {
+    grayscale: GraphicsPipeline,
+    invert: GraphicsPipeline,
+    sampler: Sampler,
+}
+
+impl PostPipelines {
+    /// Creates the pipelines.
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        let pipeline = |effect: PostEffect| {
+            fullscreen_pipeline(ctx, &format!("post {effect:?}"), effect.shader(), HDR_FORMAT, 0)
+        };
+        Ok(Self {
+            grayscale: pipeline(PostEffect::Grayscale)?,
+            invert: pipeline(PostEffect::Invert)?,
+            sampler: fullscreen_sampler(ctx)?,
+        })
+    }
+
+    fn pipeline(&self, effect: PostEffect) -> &GraphicsPipeline {
+        match effect {
+            PostEffect::Grayscale => &self.grayscale,
+            PostEffect::Invert => &self.invert,
+        }
+    }
+}
+
+/// Adds a pass that applies `effect` to `source` and writes all of `destination` (an
+/// [`HDR_FORMAT`] image, discarding its contents); `destination` becomes the written version.
+pub fn add_post_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    pipelines: &'a PostPipelines,
+    effect: PostEffect,
+    source: ImageNode,
+    destination: &mut ImageNode,
+) {
+    let pipeline = pipelines.pipeline(effect);
+    let sampler = &pipelines.sampler;
+    graph
+        .pass(&format!("post {effect:?}"), QueueType::Graphics)
+        .read(source, Access::SampledRead(ShaderStage::Fragment))
+        .write(destination, Access::ColourAttachment)
+        .record(move |pass| {
+            let set =
+                pass.descriptor_set(pipeline, 0, &[Descriptor::Texture(pass.image(source), sampler)])?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(pipeline);
+            rec.bind_descriptor_set(pipeline, 0, &set);
+            rec.draw_range(3, 0);
+            Ok(())
+        });
+}

@@ -1,0 +1,166 @@
+//! [`SceneRenderer`]: a scene uploaded once ([`SceneGpu`]), its per-frame data, the output
+//! pipeline, and the graph cache its frames run through.
+
+use std::cell::OnceCell;
+
+use super::frame::FramePlan;
+use super::frame_data::FrameData;
+use super::passes::mips::MipSource;
+use super::passes::output::OutputPipeline;
+use super::passes::post::{PostEffect, PostPipelines};
+use super::scene_gpu::SceneGpu;
+use super::target::OffscreenTarget;
+use super::view::View;
+use crate::error::Result;
+use crate::gpu::GpuContext;
+use crate::graph::{FrameGraph, FrameReport, GraphCache};
+use crate::scene::Scene;
+
+/// Renders one scene, frame after frame.
+pub struct SceneRenderer {
+    scene: SceneGpu,
+    frame: FrameData,
+    output: OutputPipeline,
+    /// Created on first use of a post effect.
+    post: OnceCell<PostPipelines>,
+    cache: GraphCache,
+}
+
+impl SceneRenderer {
+    /// Uploads `scene` (see [`SceneGpu::new`]) with textures filtered at up to 16×
+    /// anisotropy. Fails with [`crate::Error::Scene`] on an invalid scene.
+    pub fn new(ctx: &GpuContext, scene: &Scene) -> Result<Self> {
+        Self::with_anisotropy(ctx, scene, 16.0)
+    }
+
+    /// [`new`](Self::new) with every texture's anisotropy capped at `max_anisotropy` (1:
+    /// isotropic). On CPU drivers anisotropic filtering is expensive: lavapipe's 1080p
+    /// forward pass of the showcase takes about three times longer at 16 than at 1.
+    pub fn with_anisotropy(ctx: &GpuContext, scene: &Scene, max_anisotropy: f32) -> Result<Self> {
+        let gpu = SceneGpu::new(ctx, scene, max_anisotropy)?;
+        let frame = FrameData::new(ctx, &gpu, scene.objects.len())?;
+        Ok(Self {
+            scene: gpu,
+            frame,
+            output: OutputPipeline::new(ctx)?,
+            post: OnceCell::new(),
+            cache: GraphCache::default(),
+        })
+    }
+
+    /// The scene's GPU data.
+    pub fn scene_gpu(&self) -> &SceneGpu {
+        &self.scene
+    }
+
+    /// This frame's views, objects and lights.
+    pub fn frame_data(&self) -> &FrameData {
+        &self.frame
+    }
+
+    /// How each texture's mip chain was made.
+    pub fn mip_sources(&self) -> &[MipSource] {
+        self.scene.mip_sources()
+    }
+
+    /// Graphics pipelines made so far: the scene's mesh pipelines, the output pass, and the
+    /// post effects' once one was used.
+    pub fn pipeline_count(&self) -> usize {
+        self.scene.pipeline_count() + 1 + self.post.get().map_or(0, |_| 2)
+    }
+
+    /// The output transform's pipeline (for frames built from the pass functions).
+    pub fn output_pipeline(&self) -> &OutputPipeline {
+        &self.output
+    }
+
+    /// The post effects' pipelines, made on first use.
+    pub fn post_pipelines(&self, ctx: &GpuContext) -> Result<&PostPipelines> {
+        if self.post.get().is_none() {
+            let _ = self.post.set(PostPipelines::new(ctx)?);
+        }
+        Ok(self.post.get().expect("set above"))
+    }
+
+    /// Draws `scene` (the one this renderer was built from, possibly with a moved camera,
+    /// lights or transforms) through its camera into `target` and reads the colour back.
+    pub fn render(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+    ) -> Result<(image::RgbaImage, FrameReport)> {
+        let mut cache = std::mem::take(&mut self.cache);
+        let result = self.render_plan(ctx, scene, target, &FramePlan::camera(), &mut cache);
+        self.cache = cache;
+        result
+    }
+
+    /// Like [`render`](Self::render), then applies `post` effects in order, each a pass
+    /// sampling the previous one's output, through `cache`.
+    pub fn render_with(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        post: &[PostEffect],
+        cache: &mut GraphCache,
+    ) -> Result<(image::RgbaImage, FrameReport)> {
+        self.render_plan(ctx, scene, target, &FramePlan::camera().with_post(post), cache)
+    }
+
+    /// Draws `views` of `scene` in one frame (see [`FramePlan`]).
+    pub fn render_views(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        views: &[View],
+        cache: &mut GraphCache,
+    ) -> Result<(image::RgbaImage, FrameReport)> {
+        self.render_plan(ctx, scene, target, &FramePlan::views(views.to_vec()), cache)
+    }
+
+    /// Renders one frame as `plan` says, through `cache`.
+    pub fn render_plan(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        plan: &FramePlan,
+        cache: &mut GraphCache,
+    ) -> Result<(image::RgbaImage, FrameReport)> {
+        let views = self.prepare(scene, target, plan)?;
+        let graph = plan.build(self, ctx, scene, target, &views)?;
+        let report = graph.execute(ctx, cache)?;
+        Ok((target.readback.rgba8(), report))
+    }
+
+    /// Checks `scene` and `plan`, and writes the frame data for them; returns the views.
+    pub fn prepare(
+        &mut self,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        plan: &FramePlan,
+    ) -> Result<Vec<View>> {
+        self.scene.check_scene(scene)?;
+        let views = plan.resolved_views(scene, target);
+        plan.check(&views, self, target)?;
+        self.frame.write(scene, &views)?;
+        Ok(views)
+    }
+
+    /// The graph of one frame of `plan`, without running it (for `lightshow graph --dot`).
+    /// Call [`prepare`](Self::prepare) first when the frame is to run.
+    pub fn build_frame<'a>(
+        &'a self,
+        ctx: &GpuContext,
+        scene: &'a Scene,
+        target: &'a OffscreenTarget,
+        plan: &FramePlan,
+    ) -> Result<FrameGraph<'a>> {
+        let views = plan.resolved_views(scene, target);
+        plan.check(&views, self, target)?;
+        plan.build(self, ctx, scene, target, &views)
+    }
+}

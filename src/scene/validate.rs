@@ -1,0 +1,295 @@
+//! Scene validation, with no GPU: every index in range, every number usable, every light
+//! sane. Renderers call it before uploading anything; importers call it on what they made.
+
+use glam::Vec4;
+
+use super::{MAX_LIGHTS, MAX_STAGES, Scene};
+
+/// What is wrong with a scene, naming the object.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SceneError {
+    /// More lights than one light buffer holds.
+    #[error("{count} lights, more than the {max} a scene may have: merge or drop some")]
+    TooManyLights {
+        /// Lights in the scene.
+        count: usize,
+        /// [`MAX_LIGHTS`].
+        max: usize,
+    },
+    /// A light's parameters cannot be used.
+    #[error("light `{light}`: {problem}")]
+    Light {
+        /// The light's name.
+        light: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A material names something the scene lacks or holds an unusable value.
+    #[error("{material}: {problem}")]
+    Material {
+        /// `material `name`` or `material i`.
+        material: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// An object names a mesh or material the scene lacks, or has an unusable transform.
+    #[error("object {object}: {problem}")]
+    Object {
+        /// Index into [`Scene::objects`].
+        object: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A mesh's indices or vertices cannot be drawn.
+    #[error("mesh {mesh}: {problem}")]
+    Mesh {
+        /// Index into [`Scene::meshes`].
+        mesh: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The camera cannot make a projection.
+    #[error("camera: {0}")]
+    Camera(String),
+}
+
+impl Scene {
+    /// Checks everything a renderer relies on.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if self.lights.len() > MAX_LIGHTS {
+            return Err(SceneError::TooManyLights {
+                count: self.lights.len(),
+                max: MAX_LIGHTS,
+            });
+        }
+        for light in &self.lights {
+            light.validate()?;
+        }
+        self.validate_materials()?;
+        for (i, object) in self.objects.iter().enumerate() {
+            let problem = if object.mesh >= self.meshes.len() {
+                Some(format!(
+                    "uses mesh {}, but there are {}",
+                    object.mesh,
+                    self.meshes.len()
+                ))
+            } else if object.material >= self.materials.len() {
+                Some(format!(
+                    "uses material {}, but there are {}",
+                    object.material,
+                    self.materials.len()
+                ))
+            } else if !object.transform.is_finite() {
+                Some("its transform is not finite".into())
+            } else {
+                None
+            };
+            if let Some(problem) = problem {
+                return Err(SceneError::Object { object: i, problem });
+            }
+        }
+        for (i, mesh) in self.meshes.iter().enumerate() {
+            let problem = if let Some(&bad) = mesh
+                .indices
+                .iter()
+                .find(|&&index| index as usize >= mesh.vertices.len())
+            {
+                Some(format!(
+                    "index {bad} is past its {} vertices",
+                    mesh.vertices.len()
+                ))
+            } else if mesh.indices.len() % 3 != 0 {
+                Some(format!("{} indices, not a multiple of 3", mesh.indices.len()))
+            } else if mesh
+                .tangents
+                .as_ref()
+                .is_some_and(|t| t.len() != mesh.vertices.len())
+            {
+                Some("it has a tangent list of another length than its vertices".into())
+            } else if mesh.vertices.iter().any(|v| {
+                !(v.position.is_finite() && v.normal.is_finite() && v.uv.is_finite() && v.uv1.is_finite())
+            }) {
+                Some("a vertex holds a number that is not finite".into())
+            } else {
+                None
+            };
+            if let Some(problem) = problem {
+                return Err(SceneError::Mesh { mesh: i, problem });
+            }
+        }
+        let c = &self.camera;
+        if !(c.near > 0.0 && c.far > c.near && c.fov_y > 0.0 && c.fov_y < std::f32::consts::PI)
+            || !(c.eye.is_finite() && c.target.is_finite() && c.up.is_finite())
+        {
+            return Err(SceneError::Camera(format!(
+                "needs finite positions, 0 < near < far and 0 < fov_y < π; got near {}, far {}, fov_y {}",
+                c.near, c.far, c.fov_y
+            )));
+        }
+        Ok(())
+    }
+
+    fn validate_materials(&self) -> Result<(), SceneError> {
+        for (i, material) in self.materials.iter().enumerate() {
+            let name = if material.name.is_empty() {
+                format!("material {i}")
+            } else {
+                format!("material `{}`", material.name)
+            };
+            let bad = |problem: String| {
+                Err(SceneError::Material {
+                    material: name.clone(),
+                    problem,
+                })
+            };
+            let maps = [
+                ("base texture", material.base_texture),
+                ("gloss map", material.gloss_map),
+                ("emission map", material.emission_map),
+                ("normal map", material.normal_map),
+            ]
+            .into_iter()
+            .chain(material.stages.iter().enumerate().map(|(k, st)| {
+                (
+                    ["stage 0", "stage 1", "stage 2", "stage 3+"][k.min(3)],
+                    Some(st.texture),
+                )
+            }));
+            for (map, index) in maps {
+                if let Some(t) = index.filter(|&t| t >= self.textures.len()) {
+                    return bad(format!(
+                        "its {map} is texture {t}, but the scene has {} textures",
+                        self.textures.len()
+                    ));
+                }
+            }
+            if material.stages.len() > MAX_STAGES {
+                return bad(format!(
+                    "{} texture stages; at most {MAX_STAGES}",
+                    material.stages.len()
+                ));
+            }
+            if material.stages.iter().any(|st| st.uv_set > 1) {
+                return bad("a stage names a UV set other than 0 or 1".into());
+            }
+            if !material.emission.is_finite() {
+                return bad("a non-finite emission".into());
+            }
+            if !material.specular.is_finite() || !material.shininess.is_finite() || material.shininess < 0.0 {
+                return bad(
+                    "a non-finite specular colour, or a specular exponent that is not finite and ≥ 0".into(),
+                );
+            }
+            if material.base_colour.cmplt(Vec4::ZERO).any() || !material.base_colour.is_finite() {
+                return bad("a negative or non-finite base colour".into());
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Mat4, Vec3};
+
+    use super::*;
+    use crate::scene::{Attenuation, Camera, Light, LightKind, Material, Mesh, Object};
+
+    fn scene() -> Scene {
+        Scene {
+            meshes: vec![Mesh::cube(1.0)],
+            textures: vec![],
+            materials: vec![Material::coloured(Vec4::ONE), Material::coloured(Vec4::ONE)],
+            objects: vec![Object {
+                mesh: 0,
+                material: 1,
+                transform: Mat4::IDENTITY,
+            }],
+            camera: Camera {
+                eye: Vec3::new(0.0, 1.0, 5.0),
+                target: Vec3::ZERO,
+                up: Vec3::Y,
+                fov_y: 1.0,
+                near: 0.1,
+                far: 100.0,
+            },
+            lights: vec![],
+            background: [0.0, 0.0, 0.0, 1.0],
+            tonemap: crate::scene::Tonemap::None,
+        }
+    }
+
+    #[test]
+    fn a_valid_scene_passes() {
+        assert_eq!(scene().validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_missing_map_names_the_material_and_the_map() {
+        let mut s = scene();
+        s.materials[1].name = "blue".into();
+        s.materials[1].gloss_map = Some(99);
+        let e = s.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("material `blue`") && e.contains("gloss map") && e.contains("texture 99"),
+            "{e}"
+        );
+        let mut s = scene();
+        s.materials[0].emission_map = Some(98);
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("material 0") && e.contains("emission map"), "{e}");
+    }
+
+    #[test]
+    fn bad_lights_objects_meshes_and_cameras_are_named() {
+        let mut s = scene();
+        s.lights.push(Light {
+            name: "broken bulb".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Point {
+                position: Vec3::ZERO,
+                attenuation: Attenuation {
+                    constant: 0.0,
+                    linear: 0.0,
+                    quadratic: 0.0,
+                },
+            },
+        });
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("broken bulb") && e.contains("a = b = c = 0"), "{e}");
+
+        let mut s = scene();
+        s.objects[0].material = 7;
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("object 0: uses material 7")
+        );
+        let mut s = scene();
+        s.objects[0].transform.x_axis.x = f32::NAN;
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("transform is not finite")
+        );
+        let mut s = scene();
+        s.meshes[0].indices.push(1000);
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("mesh 0") && e.contains("index 1000"), "{e}");
+        let mut s = scene();
+        s.camera.near = 0.0;
+        assert!(s.validate().unwrap_err().to_string().contains("camera"));
+        let mut s = scene();
+        s.lights = vec![
+            Light {
+                name: "sky".into(),
+                colour: Vec3::ONE,
+                kind: LightKind::Ambient,
+            };
+            MAX_LIGHTS + 1
+        ];
+        assert!(matches!(s.validate(), Err(SceneError::TooManyLights { .. })));
+    }
+}
