@@ -8,7 +8,7 @@
 //!
 //! `cargo run --example custom_pass -- out.png`
 
-use lightshow::gpu::{Access, ContextOptions, Format, GpuContext, Readback, SyncState, Validation};
+use lightshow::gpu::{Access, ContextOptions, GpuContext, Readback, SyncState, Validation};
 use lightshow::graph::{DeviceFormats, FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
 use lightshow::output::write_png_atomic;
 use lightshow::render::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
@@ -48,21 +48,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut graph = FrameGraph::new(width, height);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = renderer.frame_data().import(&mut graph);
-        let inputs = SceneInputs {
-            scene: renderer.scene_gpu(),
-            frame: renderer.frame_data(),
-            scene_nodes: &scene_nodes,
-            frame_nodes: &frame_nodes,
-        };
-        let hdr = TransientImageDesc::new(ImageSize::Output, HDR_FORMAT);
-        let mut targets = OpaqueTargets {
-            colour: graph.create_image("scene colour", hdr),
-            layer: 0,
-            depth: graph.create_image(
-                "depth",
-                TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
-            ),
-        };
+        let inputs = SceneInputs::of(&renderer, &scene_nodes, &frame_nodes);
+        let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         add_opaque_pass(
             &mut graph,
             inputs,
@@ -71,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &mut targets,
             TargetLoad::Clear(scene.background),
         );
-        let mut grey = graph.create_image("grey", hdr);
+        let mut grey = graph.create_image("grey", TransientImageDesc::new(ImageSize::Output, HDR_FORMAT));
         let post = renderer.post_pipelines(&ctx)?;
         add_post_pass(&mut graph, post, PostEffect::Grayscale, targets.colour, &mut grey);
 

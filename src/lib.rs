@@ -28,7 +28,7 @@
 //!
 //! # fn main() -> lightshow::Result<()> {
 //! let ctx = GpuContext::new(&ContextOptions::default())?;
-//! let scene = lightshow::scene::default_scene();
+//! let scene = lightshow::showcase::default_scene();
 //! let target = OffscreenTarget::new(&ctx, 160, 120)?;
 //! let mut renderer = SceneRenderer::new(&ctx, &scene)?;
 //! let (image, report) = renderer.render(&ctx, &scene, &target)?;

@@ -49,6 +49,10 @@ fn main() {
         texture_over_limit,
     ));
     trials.push(Trial::test(
+        "default_mip_chains_follow_the_device_type",
+        default_mip_preference,
+    ));
+    trials.push(Trial::test(
         "known_defect_with_a_wrong_signature_fails",
         wrong_signature_fails,
     ));
@@ -306,4 +310,37 @@ fn texture_over_limit() -> Result<(), Failed> {
     } else {
         Err(format!("unclear message: {message}").into())
     }
+}
+
+/// The default uploader makes a power-of-two chain by blits on a GPU and by the compute pass
+/// on a CPU device (where each blit format costs a shader compile per process).
+fn default_mip_preference() -> Result<(), Failed> {
+    use lightshow::render::{MipMethod, MipPreference, upload_texture};
+    use lightshow::scene::{Texture, TextureEncoding};
+
+    let ctx = GpuContext::new(&ContextOptions::validated())?;
+    let canary = ctx.canary();
+    let texture = Texture::rgba8("64x64", image::RgbaImage::new(64, 64), TextureEncoding::Srgb);
+    let (_, methods) = upload_texture(&ctx, &texture)?;
+    let (preference, wanted) = if ctx.device_info().is_cpu() {
+        (MipPreference::Compute, MipMethod::Compute)
+    } else {
+        (MipPreference::Blits, MipMethod::Blit)
+    };
+    let result = if MipPreference::for_device(&ctx) != preference {
+        Err(format!(
+            "{} prefers {:?}",
+            ctx.device_info().name,
+            MipPreference::for_device(&ctx)
+        ))
+    } else if methods.len() != 6 || methods.iter().any(|&m| m != wanted) {
+        Err(format!("levels made by {methods:?}, not all by {wanted:?}"))
+    } else {
+        Ok(())
+    };
+    drop(ctx);
+    if canary.count() > 0 {
+        return Err(format!("validation: {:#?}", canary.messages()).into());
+    }
+    result.map_err(Failed::from)
 }

@@ -89,7 +89,7 @@ enum Command {
         /// Graphviz dot output (the only format so far).
         #[arg(long)]
         dot: bool,
-        /// Add post effects after the forward pass (grayscale, invert), to see transients.
+        /// Add post effects after the opaque pass (grayscale, invert), to see transients.
         #[arg(long, value_delimiter = ',')]
         post: Vec<PostArg>,
     },

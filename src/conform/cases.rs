@@ -69,6 +69,14 @@ static CASES: &[Case] = &[
         run: super::graph_cases::mip_chain_blit,
     },
     Case {
+        name: "mip_chain_compute",
+        summary: "a 64x32 sRGB mip chain made entirely by the compute downsample, as CPU devices prefer: each level \
+                  the box filter, in linear light, of the level above",
+        tolerance_reason: "1 code per level: float accumulation order and the final rounding differ from the CPU",
+        measured: Measured::codes(1),
+        run: super::graph_cases::mip_chain_compute,
+    },
+    Case {
         name: "mip_chain_npot",
         summary: "a 37x23 mip chain: odd levels by the compute downsample (every covered texel, partial ones \
                   weighted), even ones by blits, each level checked against the CPU box filter of the level above",
@@ -241,7 +249,7 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "material_texture_mapping",
-        summary: "a scene material's mapping (perspective-correct, affine) in the forward pass, against the same \
+        summary: "a scene material's mapping (perspective-correct, affine) in the opaque pass, against the same \
                   lookup bounds as the textured quad",
         tolerance_reason: "2 codes beyond the lookup bounds (measured 1), as the other lookups; the bounds are \
                            made in linear light and encoded as the output pass encodes",
@@ -330,6 +338,56 @@ static CASES: &[Case] = &[
                            silhouette pixels are skipped",
         measured: Measured::codes(1),
         run: super::lighting_cases::sphere_lights,
+    },
+    Case {
+        name: "views_side_by_side",
+        summary: "two views of the showcase in one frame, each in its half of the target (two opaque passes, \
+                  the second keeping the first's pixels), against each view rendered alone",
+        tolerance_reason: "2 codes, and up to 1% of pixels beyond (measured: 81 of 13824 pixels off, by at most 2, \
+                           none beyond): the viewport moves vertices by whole pixels, but x0 + (x+1)w/2 rounds in \
+                           float differently from (x+1)w/2, and the last bits of interpolated texture coordinates \
+                           reach the distant checker's anisotropic, minified lookups; a missing, misplaced or \
+                           wrongly cleared view differs on thousands of pixels",
+        measured: Measured::codes(2),
+        run: super::view_cases::two_views,
+    },
+    Case {
+        name: "cube_face_views",
+        summary: "one frame draws the six cube-face views into the layers of a cube-compatible HDR transient; each \
+                  layer equals the same view rendered alone into a 2D target, and shows the cube on its axis",
+        tolerance_reason: "exact, in half floats: the same pipeline, state and inputs give the same fragments \
+                           whichever layer they land in",
+        measured: Measured::EXACT,
+        run: super::view_cases::cube_face_views,
+    },
+    Case {
+        name: "stencil_flipped_view",
+        summary: "view 0 writes stencil 1 where a square lands; view 1 sees its back (front face flipped) through \
+                  stencil EQUAL 1 after a depth clear, with the same pipeline: only pixels holding 1 change",
+        tolerance_reason: "exact in the HDR image (a selection between two renders of the same pipeline); 1 code \
+                           in the 8-bit image, which the GPU's output transform encodes and the CPU twin's is \
+                           compared with",
+        measured: Measured::EXACT,
+        run: super::view_cases::stencil_flipped_view,
+    },
+    Case {
+        name: "output_transform",
+        summary: "known linear values (ramps to 4, fine steps, negatives, alpha outside 0..1) in an RGBA16F image \
+                  through the output pass with each tone mapping operator, against the twin",
+        tolerance_reason: "1 code: the shader's pow and the operators' arithmetic round in float32 with the \
+                           device's precision (GLSL allows pow a few ULP), which can move a value on a code \
+                           boundary",
+        measured: Measured::codes(1),
+        run: super::view_cases::output_transform,
+    },
+    Case {
+        name: "unlit_texel_round_trip",
+        summary: "an sRGB texture holding every code, drawn unlit with nearest filtering: decoded by the sampler, \
+                  held in linear HDR, encoded by the output transform, each texel comes back as its code",
+        tolerance_reason: "1 code: the sampler's sRGB decode is allowed some error by the spec, and the half-float \
+                           target rounds the linear value by up to 2^-11 relative",
+        measured: Measured::EXACT,
+        run: super::view_cases::unlit_texel_round_trip,
     },
 ];
 

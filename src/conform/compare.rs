@@ -23,6 +23,14 @@ impl Tolerance {
         max_channel_error: 0,
         max_outliers: 0,
     };
+
+    /// Every compared pixel within `max_channel_error` codes per channel, no outliers.
+    pub const fn within(max_channel_error: u8) -> Self {
+        Self {
+            max_channel_error,
+            max_outliers: 0,
+        }
+    }
 }
 
 /// The result of comparing two images.

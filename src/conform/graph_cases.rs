@@ -14,8 +14,8 @@ use crate::reference::mip::{
 };
 use crate::reference::tonemap::display;
 use crate::render::{
-    MipMethod, OffscreenTarget, PostEffect, SceneRenderer, blit_mips_unsupported, compute_mips_unsupported,
-    texture_format, upload_texture, upload_volume,
+    MipMethod, MipPreference, OffscreenTarget, PostEffect, SceneRenderer, TextureUploader,
+    blit_mips_unsupported, compute_mips_unsupported, texture_format,
 };
 use crate::scene::{Texture, TextureEncoding};
 use crate::showcase::default_scene;
@@ -54,14 +54,7 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
         let linear = glam::Vec4::from_array(hdr[(y * SIZE.0 + x) as usize]);
         image::Rgba(display(scene.tonemap, PostEffect::Grayscale.reference(linear)))
     });
-    let mut out = CaseOutput::images(
-        expected,
-        actual,
-        Tolerance {
-            max_channel_error: 1,
-            max_outliers: 0,
-        },
-    );
+    let mut out = CaseOutput::images(expected, actual, Tolerance::within(1));
     out.notes
         .push(format!("{} barriers in the frame", report.barriers));
     Ok(out)
@@ -101,16 +94,21 @@ enum Claim {
     Blits,
     /// Some by the compute downsample, the rest by blits; none by the CPU.
     ComputeAndBlits,
+    /// Every level by the compute downsample, blits not wanted.
+    Compute,
 }
 
 impl Claim {
     /// Fails as unsupported when the device cannot do what the case claims, so a claim is
     /// never checked against levels the CPU had to make.
     fn require(self, ctx: &GpuContext, format: Format, volume: bool) -> Result<()> {
-        let missing = blit_mips_unsupported(ctx, format).or_else(|| match self {
-            Self::Blits => None,
-            Self::ComputeAndBlits => compute_mips_unsupported(ctx, format, volume),
-        });
+        let missing = match self {
+            Self::Blits => blit_mips_unsupported(ctx, format),
+            Self::ComputeAndBlits => {
+                blit_mips_unsupported(ctx, format).or_else(|| compute_mips_unsupported(ctx, format, volume))
+            }
+            Self::Compute => compute_mips_unsupported(ctx, format, volume),
+        };
         match missing {
             Some(what) => Err(Error::Unsupported {
                 device: ctx.device_info().name.clone(),
@@ -140,13 +138,31 @@ impl Claim {
                 count(MipMethod::Compute),
                 1.0,
             )),
+            Self::Compute => checks.push(Check::equals(
+                "levels_made_by_compute",
+                count(MipMethod::Compute),
+                methods.len() as f64,
+            )),
         }
         checks
+    }
+
+    /// An uploader whose plan makes the claimed chain: blits preferred, except for a claim
+    /// of compute only.
+    fn uploader(self) -> TextureUploader {
+        TextureUploader::preferring(match self {
+            Self::Blits | Self::ComputeAndBlits => MipPreference::Blits,
+            Self::Compute => MipPreference::Compute,
+        })
     }
 }
 
 pub(super) fn mip_chain_blit(ctx: &GpuContext) -> Result<CaseOutput> {
     check_mip_chain(ctx, &test_texture(64, 64, TextureEncoding::Linear), Claim::Blits)
+}
+
+pub(super) fn mip_chain_compute(ctx: &GpuContext) -> Result<CaseOutput> {
+    check_mip_chain(ctx, &test_texture(64, 32, TextureEncoding::Srgb), Claim::Compute)
 }
 
 pub(super) fn mip_chain_npot(ctx: &GpuContext) -> Result<CaseOutput> {
@@ -170,7 +186,7 @@ pub(super) fn mip_chain_srgb_npot(ctx: &GpuContext) -> Result<CaseOutput> {
 /// device made above it.
 fn check_mip_chain(ctx: &GpuContext, texture: &Texture, claim: Claim) -> Result<CaseOutput> {
     claim.require(ctx, texture_format(texture), false)?;
-    let (image, methods) = upload_texture(ctx, texture)?;
+    let (image, methods) = claim.uploader().texture(ctx, texture)?;
     let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
         .map(|l| ((image.width() >> l).max(1), (image.height() >> l).max(1)))
         .collect();
@@ -205,10 +221,7 @@ fn chain_output(stepwise: &[RgbaImage], actual: &[RgbaImage], note: String) -> C
         actual: mosaic(actual),
         certain: None,
         bounds: None,
-        tolerance: Tolerance {
-            max_channel_error: 1,
-            max_outliers: 0,
-        },
+        tolerance: Tolerance::within(1),
         checks: Vec::new(),
         notes: vec![note],
     }
@@ -242,7 +255,8 @@ fn check_volume_chain(ctx: &GpuContext, (w, h, d): (u32, u32, u32)) -> Result<Ca
         depth: d,
         texels,
     };
-    let (image, methods) = upload_volume(ctx, "mip test volume", &level0)?;
+    let uploader = Claim::ComputeAndBlits.uploader();
+    let (image, methods) = uploader.volume(ctx, "mip test volume", &level0)?;
     let sizes: Vec<(u32, u32, u32)> = (0..image.mip_levels())
         .map(|l| ((w >> l).max(1), (h >> l).max(1), (d >> l).max(1)))
         .collect();
@@ -339,7 +353,7 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
         },
     ] {
         Claim::ComputeAndBlits.require(ctx, texture_format(&texture), false)?;
-        let (image, methods) = upload_texture(ctx, &texture)?;
+        let (image, methods) = Claim::ComputeAndBlits.uploader().texture(ctx, &texture)?;
         checks.extend(Claim::ComputeAndBlits.checks(&methods));
         let texel_bytes = image.format().texel_bytes();
         let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
@@ -444,10 +458,7 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
         certain: None,
         bounds: None,
         // The verdict is the per-value check above; the previews round to 8 bits.
-        tolerance: Tolerance {
-            max_channel_error: 1,
-            max_outliers: 0,
-        },
+        tolerance: Tolerance::within(1),
         checks,
         notes,
     })

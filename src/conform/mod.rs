@@ -15,6 +15,7 @@ mod shading_cases;
 pub mod shape_cases;
 pub mod texture_cases;
 pub mod texture_verify;
+mod view_cases;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};

@@ -689,7 +689,7 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
 
 pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
     use crate::scene::TextureMapping;
-    // The forward pass with a material's mapping set, against the same lookup bounds as the
+    // The opaque pass with a material's mapping set, against the same lookup bounds as the
     // textured quad: perspective-correct on the left, affine on the right.
     let levels: Vec<TextureLevel> = test_chain().iter().map(TextureLevel::from_rgba8).collect();
     let caps = ctx.capabilities();
@@ -740,6 +740,6 @@ pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
         bounds: Some((lo, hi)),
         tolerance: tolerance(),
         checks: Vec::new(),
-        notes: vec!["a scene material with each mapping, drawn by the forward pass".into()],
+        notes: vec!["a scene material with each mapping, drawn by the opaque pass".into()],
     })
 }

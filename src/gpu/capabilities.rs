@@ -180,6 +180,11 @@ impl DeviceInfo {
         )
     }
 
+    /// Whether the device is a CPU implementation (lavapipe, SwiftShader).
+    pub fn is_cpu(&self) -> bool {
+        self.device_type == vk::PhysicalDeviceType::CPU
+    }
+
     /// Human-readable device type.
     pub fn device_type_name(&self) -> &'static str {
         match self.device_type {

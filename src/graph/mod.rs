@@ -3,9 +3,11 @@
 //! attachment load and store ops, and the memory of transient resources (aliased where their
 //! lifetimes don't overlap). It knows resources and passes, not scenes.
 //!
-//! Handles are versioned, as in the Frostbite FrameGraph: [`FrameGraph::write`] returns a new
-//! version of the resource, and later readers name that version, which is how the graph
-//! learns the data flow. Accesses may name a [`Subresources`] range, so a mip-chain pass can
+//! Nodes are typed ([`ImageNode`], [`BufferNode`]) and versioned, as in the Frostbite
+//! FrameGraph: a pass's [`PassBuilder::write`] moves the node to a new version of the
+//! resource, and later readers name that version, which is how the graph learns the data
+//! flow. A pass is declared and recorded in one chain ([`FrameGraph::pass`] …
+//! [`PassBuilder::record`]), so none exists without its commands. Accesses may name a [`Subresources`] range, so a mip-chain pass can
 //! read level i−1 and write level i of one image.
 //!
 //! # Adding a pass to a frame

@@ -10,7 +10,7 @@ use super::renderer::SceneRenderer;
 use super::target::OffscreenTarget;
 use super::view::View;
 use crate::error::{Error, Result};
-use crate::gpu::{Format, GpuContext};
+use crate::gpu::GpuContext;
 use crate::graph::{FrameGraph, ImageSize, TransientImageDesc};
 use crate::scene::Scene;
 
@@ -122,23 +122,8 @@ impl FramePlan {
         let mut output = target.import_colour(&mut graph);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = renderer.frame_data().import(&mut graph);
-        let mut targets = OpaqueTargets {
-            colour: graph.create_image(
-                "scene colour",
-                TransientImageDesc::new(ImageSize::Output, HDR_FORMAT),
-            ),
-            layer: 0,
-            depth: graph.create_image(
-                "depth",
-                TransientImageDesc::new(ImageSize::Output, Format::DepthStencil),
-            ),
-        };
-        let inputs = SceneInputs {
-            scene: renderer.scene_gpu(),
-            frame: renderer.frame_data(),
-            scene_nodes: &scene_nodes,
-            frame_nodes: &frame_nodes,
-        };
+        let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
+        let inputs = SceneInputs::of(renderer, &scene_nodes, &frame_nodes);
         for (i, view) in views.iter().enumerate() {
             let load = if i == 0 {
                 TargetLoad::Clear(scene.background)

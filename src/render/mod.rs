@@ -4,7 +4,7 @@
 //! [`FramePlan`] composes them into a frame, and [`SceneRenderer`] runs it.
 //!
 //! Colour: shading runs in linear light into an RGBA16F target
-//! ([`HDR_FORMAT`](passes::post::HDR_FORMAT)); post effects work there too; one output pass
+//! ([`HDR_FORMAT`]); post effects work there too; one output pass
 //! applies the display transform, the scene's tone mapping then sRGB encoding, into the
 //! 8-bit target. sRGB textures are decoded by the sampler.
 
@@ -23,7 +23,7 @@ pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
 pub use passes::mips::{
-    ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_chain_passes, add_mip_passes,
+    ComputeMips, MipGenerator, MipMethod, MipPreference, MipSource, add_mip_chain_passes, add_mip_passes,
     blit_mips_unsupported, compute_mips_unsupported, plan_mips,
 };
 pub use passes::normal_map::NormalMapBuilder;
@@ -35,4 +35,4 @@ pub use textures::{
     TextureUploader, check_cube_faces, full_mip_levels, single_texel, texture_format, upload_cube,
     upload_image, upload_levels, upload_texture, upload_volume,
 };
-pub use view::{View, Viewport};
+pub use view::{CubeFace, View, Viewport};

@@ -35,7 +35,7 @@ impl SceneRenderer {
 
     /// [`new`](Self::new) with every texture's anisotropy capped at `max_anisotropy` (1:
     /// isotropic). On CPU drivers anisotropic filtering is expensive: lavapipe's 1080p
-    /// forward pass of the showcase takes about three times longer at 16 than at 1.
+    /// opaque pass of the showcase takes about three times longer at 16 than at 1.
     pub fn with_anisotropy(ctx: &GpuContext, scene: &Scene, max_anisotropy: f32) -> Result<Self> {
         let gpu = SceneGpu::new(ctx, scene, max_anisotropy)?;
         let frame = FrameData::new(ctx, &gpu, scene.objects.len())?;

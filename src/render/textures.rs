@@ -4,7 +4,9 @@
 
 use std::cell::OnceCell;
 
-use super::passes::mips::{ComputeMips, MipGenerator, MipMethod, MipSource, add_mip_passes, plan_mips};
+use super::passes::mips::{
+    ComputeMips, MipGenerator, MipMethod, MipPreference, MipSource, add_mip_passes, plan_mips,
+};
 use crate::error::{Error, Result};
 use crate::gpu::{
     Access, Buffer, BufferUsage, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage,
@@ -31,13 +33,23 @@ pub fn upload_texture(ctx: &GpuContext, texture: &Texture) -> Result<(Image, Mip
 }
 
 /// Uploads textures with GPU mip chains, sharing one set of downsample pipelines (made when a
-/// level first needs them).
+/// level first needs them). The default prefers what suits the device
+/// ([`MipPreference::for_device`]).
 #[derive(Default)]
 pub struct TextureUploader {
     generator: OnceCell<MipGenerator>,
+    preference: Option<MipPreference>,
 }
 
 impl TextureUploader {
+    /// An uploader making levels by `preference` wherever the format allows both paths.
+    pub fn preferring(preference: MipPreference) -> Self {
+        Self {
+            generator: OnceCell::new(),
+            preference: Some(preference),
+        }
+    }
+
     /// [`upload_texture`], with this uploader's pipelines.
     pub fn texture(&self, ctx: &GpuContext, texture: &Texture) -> Result<(Image, MipSource)> {
         self.texture_inner(ctx, texture)
@@ -251,7 +263,9 @@ impl TextureUploader {
         let levels = full_mip_levels(width.max(depth), height);
         let level_size = |l: u32| ((width >> l).max(1), (height >> l).max(1), (depth >> l).max(1));
         let given = uploaded.len();
-        let mut methods = plan_mips(ctx, format, size, dimension == ImageDimension::D3, levels);
+        let preference = self.preference.unwrap_or_else(|| MipPreference::for_device(ctx));
+        let volume = dimension == ImageDimension::D3;
+        let mut methods = plan_mips(ctx, format, size, volume, levels, preference);
         for m in methods.iter_mut().take(given - 1) {
             *m = MipMethod::Cpu;
         }

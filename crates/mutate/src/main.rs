@@ -269,11 +269,7 @@ fn run_tests(tree: &Path, target: &Path, args: &[String], timeout: Duration) -> 
         std::thread::sleep(Duration::from_millis(200));
     };
     let text = std::fs::read_to_string(&log).unwrap_or_default();
-    let failed: Vec<String> = text
-        .lines()
-        .filter_map(|l| l.strip_prefix("test ")?.strip_suffix(" ... FAILED"))
-        .map(|t| t.trim().to_string())
-        .collect();
+    let failed = failed_tests(&text);
     Ok(match status {
         None => Outcome::Caught(vec![format!("the suite hung past {} s", timeout.as_secs())]),
         Some(s) if s.success() => Outcome::Survived,
@@ -287,4 +283,43 @@ fn run_tests(tree: &Path, target: &Path, args: &[String], timeout: Duration) -> 
             Outcome::Invalid(reason)
         }
     })
+}
+
+/// The tests a cargo test log says failed: from each `test NAME ... FAILED` line and from
+/// the `failures:` list at the end (parallel tests' output can interleave with the first).
+fn failed_tests(log: &str) -> Vec<String> {
+    let mut failed: Vec<String> = log
+        .lines()
+        .filter_map(|l| l.strip_prefix("test ")?.strip_suffix(" ... FAILED"))
+        .map(|t| t.trim().to_string())
+        .collect();
+    let mut in_list = false;
+    for line in log.lines() {
+        if line == "failures:" {
+            in_list = true;
+        } else if in_list {
+            match line.strip_prefix("    ") {
+                Some(name) if !name.trim().is_empty() && !name.contains(' ') => {
+                    failed.push(name.trim().to_string())
+                }
+                _ => in_list = false,
+            }
+        }
+    }
+    failed.sort();
+    failed.dedup();
+    failed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::failed_tests;
+
+    #[test]
+    fn failed_tests_survive_interleaved_output() {
+        let log = "test a::one ... ok\ntest a::two validation_canary_fires: noise ... FAILED-ish\n\
+                   \nfailures:\n\n---- a::two ----\ndetail\n\nfailures:\n    a::two\n    a::three\n\n\
+                   test result: FAILED. 1 passed; 2 failed\ntest b::four ... FAILED\n";
+        assert_eq!(failed_tests(log), ["a::three", "a::two", "b::four"]);
+    }
 }

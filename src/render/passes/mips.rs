@@ -1,8 +1,9 @@
 //! Mip chains as frame-graph passes: one pass per level, each reading level i−1 and writing
-//! level i of the same image. A level is blitted (linear filter) where the format supports it
-//! and the level above has even sides, so the blit's 2×2 average is exact; otherwise the
-//! downsample compute pass takes the coverage-weighted mean, which handles odd sizes. Both
-//! average sRGB in linear space.
+//! level i of the same image. Preferring blits ([`MipPreference::Blits`]), a level is
+//! blitted (linear filter) where the format supports it and the level above has even sides,
+//! so the blit's 2×2 average is exact; otherwise the downsample compute pass takes the
+//! coverage-weighted mean, which handles odd sizes. Preferring compute, the compute pass
+//! makes every level it can. Both average sRGB in linear space.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -26,6 +27,31 @@ pub enum MipMethod {
     /// The CPU box filter ([`crate::reference::mip`]), uploaded with the image: the fallback
     /// where the format supports neither linear blits nor storage.
     Cpu,
+}
+
+/// Which GPU path makes a level that both could make.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MipPreference {
+    /// Linear blits wherever the level above has even sides (fixed-function hardware on a
+    /// GPU), the compute pass for the rest.
+    Blits,
+    /// The compute pass for every level of a format it supports; blits only for the others.
+    Compute,
+}
+
+impl MipPreference {
+    /// Blits on GPUs; compute on CPU implementations (lavapipe, SwiftShader). There a blit
+    /// runs a driver-internal shader compiled for each format in every process, which the
+    /// driver's shader cache does not keep (45-77 ms per format measured on lavapipe 22.3,
+    /// a third of the showcase's upload), while the compute pipeline is lightshow's own and
+    /// comes from that cache after the first run.
+    pub fn for_device(ctx: &GpuContext) -> Self {
+        if ctx.device_info().is_cpu() {
+            Self::Compute
+        } else {
+            Self::Blits
+        }
+    }
 }
 
 /// Why the device cannot make mip levels of `format` with linear blits, or `None` when it
@@ -72,9 +98,11 @@ pub fn plan_mips(
     size: (u32, u32, u32),
     volume: bool,
     levels: u32,
+    preference: MipPreference,
 ) -> Vec<MipMethod> {
-    let can_blit = blit_mips_unsupported(ctx, format).is_none();
     let can_compute = compute_mips_unsupported(ctx, format, volume).is_none();
+    let can_blit = blit_mips_unsupported(ctx, format).is_none()
+        && !(preference == MipPreference::Compute && can_compute);
     (1..levels)
         .map(|level| {
             let side = |s: u32| (s >> (level - 1)).max(1);

@@ -4,20 +4,34 @@
 
 use super::super::frame_data::{FrameData, FrameNodes};
 use super::super::layouts::DrawIndices;
+use super::super::renderer::SceneRenderer;
 use super::super::scene_gpu::{MeshShaders, SceneGpu, SceneNodes};
 use super::super::view::View;
-use crate::gpu::{Access, ClearValue, ShaderStage, Subresources};
-use crate::graph::{FrameGraph, ImageNode, QueueType};
+use super::post::HDR_FORMAT;
+use crate::gpu::{Access, ClearValue, Format, ShaderStage, Subresources};
+use crate::graph::{FrameGraph, ImageNode, ImageSize, QueueType, TransientImageDesc};
 
 /// What an opaque pass draws into; each node moves to the version the pass writes.
 #[derive(Debug, Clone, Copy)]
 pub struct OpaqueTargets {
-    /// An [`HDR_FORMAT`](super::post::HDR_FORMAT) colour image.
+    /// An [`HDR_FORMAT`] colour image.
     pub colour: ImageNode,
     /// The layer of `colour` drawn into (a cube face; 0 for a plain image).
     pub layer: u32,
     /// A depth-stencil image of the same size.
     pub depth: ImageNode,
+}
+
+impl OpaqueTargets {
+    /// A new HDR colour transient and depth-stencil transient of `size` in `graph`, drawn
+    /// into at layer 0.
+    pub fn transient(graph: &mut FrameGraph<'_>, size: ImageSize) -> Self {
+        Self {
+            colour: graph.create_image("scene colour", TransientImageDesc::new(size, HDR_FORMAT)),
+            layer: 0,
+            depth: graph.create_image("depth", TransientImageDesc::new(size, Format::DepthStencil)),
+        }
+    }
 }
 
 /// What the pass does with its targets' earlier contents.
@@ -27,6 +41,9 @@ pub enum TargetLoad {
     Clear([f32; 4]),
     /// Keep them (a second view drawing beside or over the first).
     Keep,
+    /// Keep colour and stencil, clear depth to 1: a view drawn through a stencil mask over
+    /// what is there, whose own geometry lies behind what the mask's pass drew.
+    ClearDepth,
 }
 
 /// The scene, its frame data and their nodes in the graph, as an opaque pass reads them.
@@ -40,6 +57,19 @@ pub struct SceneInputs<'a, 'n> {
     pub scene_nodes: &'n SceneNodes,
     /// The frame data's nodes.
     pub frame_nodes: &'n FrameNodes,
+}
+
+impl<'a, 'n> SceneInputs<'a, 'n> {
+    /// What an opaque pass reads of `renderer`'s scene and frame data, whose nodes in the
+    /// graph are `scene_nodes` and `frame_nodes`.
+    pub fn of(renderer: &'a SceneRenderer, scene_nodes: &'n SceneNodes, frame_nodes: &'n FrameNodes) -> Self {
+        Self {
+            scene: renderer.scene_gpu(),
+            frame: renderer.frame_data(),
+            scene_nodes,
+            frame_nodes,
+        }
+    }
 }
 
 /// Adds a pass drawing every object through view `view_index` of the frame data (`view` is
@@ -81,6 +111,13 @@ pub fn add_opaque_pass<'a>(
         TargetLoad::Keep => pass
             .write_range(&mut targets.colour, Access::ColourAttachment, layer)
             .write(&mut targets.depth, Access::DepthStencilWrite),
+        TargetLoad::ClearDepth => pass
+            .write_range(&mut targets.colour, Access::ColourAttachment, layer)
+            .clear(
+                &mut targets.depth,
+                Access::DepthStencilWrite,
+                ClearValue::Depth(1.0),
+            ),
     };
     let vertex_reads = Access::StorageRead(ShaderStage::Vertex);
     let fragment_reads = Access::StorageRead(ShaderStage::Fragment);
