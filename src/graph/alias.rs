@@ -218,4 +218,42 @@ mod tests {
         assert_eq!(plan.block_sizes, vec![1000, 1000]);
         assert_eq!(plan.saved(), 0);
     }
+
+    #[test]
+    fn predecessors_overlap_in_memory_and_end_before() {
+        // Block 0: 0 [0, 100) and 1 [100, 200) touch without overlapping; 2 [50, 200)
+        // overlaps both and starts after both end; 5 [60, 70) ends in the pass 2 starts;
+        // 6 [200, 210) starts where 2 ends. Block 1: 3, overlapping 2's offsets only.
+        let placed = [
+            (0, (0, 0), 0, 0, 100),
+            (1, (1, 1), 0, 100, 100),
+            (2, (2, 2), 0, 50, 150),
+            (3, (0, 0), 1, 60, 10),
+            (5, (1, 2), 0, 60, 10),
+            (6, (0, 0), 0, 200, 10),
+        ];
+        let plan = AliasPlan {
+            placements: placed.iter().map(|&(r, _, b, o, _)| (r, b, o)).collect(),
+            block_sizes: vec![210, 70],
+            requested: placed.iter().map(|p| p.4).sum(),
+            requests: placed
+                .iter()
+                .map(|&(resource, lifetime, _, _, size)| AliasRequest {
+                    resource,
+                    lifetime,
+                    size,
+                    alignment: 1,
+                })
+                .collect(),
+        };
+        assert_eq!(plan.predecessors(2), vec![0, 1]);
+        assert_eq!(
+            plan.predecessors(1),
+            Vec::<usize>::new(),
+            "0 ends where 1 begins in memory"
+        );
+        assert_eq!(plan.predecessors(5), vec![0]);
+        assert!(plan.predecessors(6).is_empty());
+        assert!(plan.predecessors(4).is_empty(), "not placed");
+    }
 }

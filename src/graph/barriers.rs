@@ -245,4 +245,48 @@ mod tests {
         assert_eq!(again[0].1.stage_names(), src.stage_names());
         assert_eq!(again[0].1.access_names(), "NONE");
     }
+
+    fn range(levels: (u32, u32), layers: (u32, u32)) -> Subresources {
+        Subresources {
+            base_level: levels.0,
+            level_count: levels.1,
+            base_layer: layers.0,
+            layer_count: layers.1,
+        }
+    }
+
+    #[test]
+    fn barriers_merge_over_layers_whose_runs_match() {
+        let mut t = SubresourceTracker::new(3, 6, SyncState::UNDEFINED);
+        let colour = Access::ColourAttachment.state();
+        let dst = Access::TransferDst.state();
+        let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+        assert_eq!(
+            t.access(range((0, 3), (0, 6)), colour, true),
+            vec![(range((0, 3), (0, 6)), SyncState::UNDEFINED, colour)],
+            "one barrier for every level of every layer"
+        );
+        assert_eq!(
+            t.access(range((0, 3), (2, 1)), dst, true),
+            vec![(range((0, 3), (2, 1)), colour.write_part(), dst)]
+        );
+        // Level 1 of every layer: layer 2 comes from another state, so three ranges.
+        assert_eq!(
+            t.access(range((1, 1), (0, 6)), sampled, false),
+            vec![
+                (range((1, 1), (0, 2)), colour.write_part(), sampled),
+                (range((1, 1), (2, 1)), dst.write_part(), sampled),
+                (range((1, 1), (3, 3)), colour.write_part(), sampled),
+            ]
+        );
+        // Every level of layers 0 and 1: level 1 needs nothing now, so each layer has two
+        // runs (levels 0 and 2), and the layers merge run by run.
+        assert_eq!(
+            t.access(range((0, 3), (0, 2)), sampled, false),
+            vec![
+                (range((0, 1), (0, 2)), colour.write_part(), sampled),
+                (range((2, 1), (0, 2)), colour.write_part(), sampled),
+            ]
+        );
+    }
 }

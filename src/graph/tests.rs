@@ -175,6 +175,11 @@ fn barriers_write_then_sample_then_sample() {
         compiled.passes[2].barriers.is_empty(),
         "sample -> sample needs no barrier"
     );
+    assert!(
+        compiled.final_barriers.is_empty(),
+        "a transient has no final state"
+    );
+    assert_eq!(compiled.barrier_count(), 2);
     // The masks are the narrow ones.
     let b = compiled.passes[1].barriers[0];
     assert_eq!(b.src.stage_names(), "COLOR_ATTACHMENT_OUTPUT");
@@ -767,4 +772,30 @@ fn dot_shows_passes_versions_culling_and_barriers() {
     assert!(dot.contains("unused (culled)") && dot.contains("style=\"rounded,dashed\""));
     assert!(dot.contains("scene v1"));
     assert!(dot.contains("barrier: scene: COLOR_ATTACHMENT_OPTIMAL -> SHADER_READ_ONLY_OPTIMAL"));
+}
+
+#[test]
+fn nodes_name_their_resource_and_version() {
+    let mut g = FrameGraph::new(8, 8);
+    let mut a = g.create_image("first", colour_desc());
+    let b = g.create_image("second", colour_desc());
+    assert_eq!((a.handle().resource(), a.handle().version()), (0, 0));
+    assert_eq!((b.handle().resource(), b.handle().version()), (1, 0));
+    let pass = g
+        .pass("draw", QueueType::Graphics)
+        .read(b, SAMPLED)
+        .write(&mut a, Access::ColourAttachment)
+        .record(nothing);
+    assert_eq!(
+        (a.handle().resource(), a.handle().version()),
+        (0, 1),
+        "a write moves the node on"
+    );
+    assert_eq!((g.resource_name(a), g.resource_name(b)), ("first", "second"));
+    assert_eq!(g.pass_name(pass), "draw");
+    let debug = format!("{g:?}");
+    assert!(
+        debug.contains("first") && debug.contains("second") && debug.contains("draw"),
+        "{debug}"
+    );
 }
