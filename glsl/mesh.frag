@@ -7,6 +7,7 @@
 #include "frame.glsl"
 #include "lighting.glsl"
 #include "combine.glsl"
+#include "fog.glsl"
 
 layout(location = 0) in vec3 in_world_normal;
 layout(location = 1) in vec2 in_uv;
@@ -100,5 +101,13 @@ void main() {
     if (material.emission_mapped != 0u) {
         emitted *= textureGrad(emission_map, uv, uv_dx, uv_dy).rgb;
     }
-    out_colour = vec4(albedo.rgb * diffuse + material.specular * specular * gloss + emitted, albedo.a);
+    vec3 colour = albedo.rgb * diffuse + material.specular * specular * gloss + emitted;
+    // Fog last, from the view's eye (a mirrored view's eye is the reflected one, so the
+    // whole path counts); a uniform branch, so a fogless frame skips it.
+    if (fog.any != 0u && material.fogged != 0u) {
+        View view = views[draw.view];
+        float view_depth = -(view.view * vec4(in_world_position, 1.0)).z;
+        colour = fog_apply(colour, fog_factor(view.eye, in_world_position, view_depth));
+    }
+    out_colour = vec4(colour, albedo.a);
 }

@@ -6,15 +6,59 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 
 use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 use crate::scene::{
-    Attenuation, Camera, CombineOp, Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture,
-    TextureEncoding, TextureStage, Tonemap, checker_texture,
+    Attenuation, Camera, CombineOp, Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog,
+    Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture, TextureEncoding, TextureStage,
+    Tonemap, checker_texture,
 };
+
+/// The sky, and the colour the fog tends to: distant floor fades into it.
+const HAZE: [f32; 4] = [0.34, 0.38, 0.45, 1.0];
+
+/// Thin distance haze, ground fog that hugs the floor, a bank of fog in the corner by the
+/// wall's left end, and a blob drifting to the right of the cubes (with `--time`).
+fn showcase_fog() -> Fog {
+    Fog {
+        colour: Vec3::new(HAZE[0], HAZE[1], HAZE[2]),
+        mode: FogMode::Exp { density: 0.012 },
+        distance: FogDistance::Radial,
+        height: Some(HeightFog {
+            density: 0.7,
+            falloff: 2.5,
+            base: 0.0,
+            top: Some(1.2),
+        }),
+        volumes: vec![
+            FogVolume {
+                name: "corner bank".into(),
+                shape: FogShape::between(Vec3::new(-6.0, 0.0, -2.6), Vec3::new(-3.0, 2.4, 0.2)),
+                density: 0.4,
+                drift: None,
+            },
+            FogVolume {
+                name: "drifting blob".into(),
+                shape: FogShape::Ellipsoid {
+                    centre: Vec3::new(2.6, 1.3, -1.2),
+                    radii: Vec3::new(1.0, 0.55, 0.8),
+                },
+                density: 0.6,
+                drift: Some(FogDrift {
+                    amplitude: Vec3::new(1.4, 0.25, 0.7),
+                    angular_frequency: Vec3::new(0.6, 1.1, 0.8),
+                    phase: Vec3::new(0.0, 0.5, 1.0),
+                    size_amplitude: 0.25,
+                    size_frequency: 0.9,
+                }),
+            },
+        ],
+    }
+}
 
 /// The built-in scene: a large checker-textured floor that recedes to the horizon (mipmapped,
 /// filtered anisotropically where the device can), a textured cube warmed by a point light,
 /// a glossy blue cube under a spot light, and behind them a brick wall bump-mapped from a
 /// height map built at load time, with a wet glossy patch and a neon sign, under a sun and a
-/// sky, seen in perspective from above and to the side.
+/// hazy sky, in ground fog with a fog bank in one corner and a blob of fog that drifts with
+/// time, seen in perspective from above and to the side.
 pub fn default_scene() -> Scene {
     let floor_texture = checker_texture("floor checker", 256, 8, [235, 235, 225, 255], [60, 70, 90, 255]);
     let cube_texture = checker_texture("cube checker", 64, 4, [255, 210, 120, 255], [200, 70, 40, 255]);
@@ -169,8 +213,9 @@ pub fn default_scene() -> Scene {
                 },
             },
         ],
-        background: srgb(0.1, 0.12, 0.16).to_array(),
+        background: HAZE,
         tonemap: Tonemap::None,
+        fog: showcase_fog(),
     }
 }
 

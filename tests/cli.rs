@@ -149,8 +149,12 @@ fn normalmap_of_a_bump_points_away_from_it_on_every_side() {
 
 /// `lightshow --validate render` of the showcase at `width`×`height` into `path`, read back.
 fn render_with_validation(path: &Path, width: u32, height: u32) -> image::RgbaImage {
+    render_with_validation_and(path, width, height, &[])
+}
+
+fn render_with_validation_and(path: &Path, width: u32, height: u32, extra: &[&str]) -> image::RgbaImage {
     let (w, h) = (width.to_string(), height.to_string());
-    let args = [
+    let mut args = vec![
         "--validate",
         "render",
         "-o",
@@ -160,6 +164,7 @@ fn render_with_validation(path: &Path, width: u32, height: u32) -> image::RgbaIm
         "--height",
         &h,
     ];
+    args.extend_from_slice(extra);
     let output = lightshow(&args, &[]);
     assert!(output.status.success(), "render failed: {}", stderr(&output));
     image::open(path).unwrap().to_rgba8()
@@ -426,4 +431,29 @@ fn render_grayscale_is_grey() {
         "not one flat colour"
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn render_time_moves_only_the_drifting_fog() {
+    let dir = scratch("render-time");
+    let at = |t: &str| render_with_validation_and(&dir.join(format!("t{t}.png")), 160, 90, &["--time", t]);
+    let (early, late) = (at("0"), at("2.5"));
+    let moved = early.pixels().zip(late.pixels()).filter(|(a, b)| a != b).count();
+    let total = (160 * 90) as usize;
+    assert!(
+        moved > 100 && moved < total / 4,
+        "{moved} of {total} pixels changed between t = 0 and 2.5: the blob should move, nothing else"
+    );
+    let clear = render_with_validation_and(&dir.join("clear.png"), 160, 90, &["--no-fog"]);
+    let fogged = early.pixels().zip(clear.pixels()).filter(|(a, b)| a != b).count();
+    assert!(fogged > total / 2, "fog changed only {fogged} of {total} pixels");
+}
+
+#[test]
+fn render_time_must_be_finite() {
+    let dir = scratch("render-time-nan");
+    let out = dir.join("x.png");
+    let output = lightshow(&["render", "-o", out.to_str().unwrap(), "--time", "NaN"], &[]);
+    assert_fails_with(&output, "--time");
+    assert_empty(&dir);
 }

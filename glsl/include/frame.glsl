@@ -20,7 +20,7 @@ struct Object {
 };
 
 // One material, named fields only. Twin: render::layouts::GpuMaterial. The last group is
-// reserved, with defaults, for what later issues fill in (fog, glTF alpha and PBR,
+// reserved, with defaults, for what later issues fill in (glTF alpha and PBR,
 // refraction, mirrors).
 struct Material {
     vec4 base_colour;       // linear RGBA
@@ -33,7 +33,7 @@ struct Material {
     uint gloss_mapped;      // 1: the gloss map scales the highlight
     uint emission_mapped;   // 1: the emission map scales the emission
     uint normal_mapped;     // 1: the normal map perturbs the normal
-    uint fogged;            // 1: fog applies (reserved: fog)
+    uint fogged;            // 1: fog applies
     uint alpha_mode;        // 0 opaque, 1 mask, 2 blend (reserved: glTF)
     float alpha_cutoff;     // (reserved: glTF)
     float metallic;         // (reserved: glTF PBR)

@@ -9,6 +9,7 @@ use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
 use lightshow::graph::{DeviceFormats, GraphCache};
 use lightshow::output::write_png_atomic;
 use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
+use lightshow::scene::Fog;
 use lightshow::showcase::default_scene;
 
 #[derive(Parser)]
@@ -53,6 +54,12 @@ struct RenderArgs {
     /// Add the grayscale post pass (the chapter's intensity, 0.299 R + 0.587 G + 0.114 B).
     #[arg(long)]
     grayscale: bool,
+    /// The frame's time in seconds: where the showcase's drifting fog blob is.
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    /// Render without the showcase's fog.
+    #[arg(long)]
+    no_fog: bool,
 }
 
 #[derive(clap::Args)]
@@ -132,6 +139,8 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         timings,
         anisotropy,
         grayscale,
+        time,
+        no_fog,
     } = *args;
     let output = output.as_path();
     if anisotropy.is_nan() || anisotropy < 1.0 {
@@ -139,6 +148,9 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     }
     if width == 0 || height == 0 {
         bail!("invalid size {width}x{height}: width and height must be at least 1");
+    }
+    if !time.is_finite() {
+        bail!("--time must be a finite number of seconds, got {time}");
     }
     check_output_dir(output)?;
     let process_start = Instant::now();
@@ -150,19 +162,23 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     phase("device creation", started);
     ctx.check_image_size(width, height)?;
 
-    let scene = default_scene();
+    let mut scene = default_scene();
+    if no_fog {
+        scene.fog = Fog::none();
+    }
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, anisotropy)?;
     phase("upload + pipelines", started);
 
     let post: &[PostEffect] = if grayscale { &[PostEffect::Grayscale] } else { &[] };
+    let plan = FramePlan::camera().with_post(post).at_time(time);
     let mut cache = GraphCache::default();
-    let (image, first) = renderer.render_with(&ctx, &scene, &target, post, &mut cache)?;
+    let (image, first) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
     phases.push(("first frame (CPU wall)", first.cpu));
     let mut gpu_lines = Vec::new();
     if timings {
-        let (_, steady) = renderer.render_with(&ctx, &scene, &target, post, &mut cache)?;
+        let (_, steady) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
         phases.push(("steady frame (CPU wall)", steady.cpu));
         for (label, report) in [("first", &first), ("steady", &steady)] {
             for pass in &report.passes {

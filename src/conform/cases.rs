@@ -389,6 +389,62 @@ static CASES: &[Case] = &[
         measured: Measured::EXACT,
         run: super::view_cases::unlit_texel_round_trip,
     },
+    Case {
+        name: "fog_linear",
+        summary: "linear fog f = (end − z)/(end − start) over radial distance, on a ground plane and boxes at 3 to 20 units (the nearest opting out), against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::linear,
+    },
+    Case {
+        name: "fog_exp",
+        summary: "exponential fog f = exp(−density·z) over radial distance, against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::exp,
+    },
+    Case {
+        name: "fog_exp2",
+        summary: "exponential-squared fog f = exp(−(density·z)²) over radial distance, against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::exp2,
+    },
+    Case {
+        name: "fog_exp_view_depth",
+        summary: "exponential fog over view-space depth instead of radial distance, against the twin (and unlike the radial twin off the view axis)",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::exp_view_depth,
+    },
+    Case {
+        name: "fog_height_from_above",
+        summary: "ground fog ρ0·exp(−k·(h − h0)) topped at 1.2, seen from above the layer, integrated in closed form, against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::height_from_above,
+    },
+    Case {
+        name: "fog_height_inside",
+        summary: "ground fog seen from inside the layer, with rays along the ground nearly parallel to it, against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::height_inside,
+    },
+    Case {
+        name: "fog_volumes",
+        summary: "fog volumes: a box, an overlapping sphere (their depths add) and an ellipsoid, by ray-segment overlap, against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::volumes,
+    },
+    Case {
+        name: "fog_blob",
+        summary: "a drifting fog blob at t = 0 and t = 1.5 s: each against the twin, and the two images differ",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::blob,
+    },
 ];
 
 /// Every case, in a stable order.

@@ -74,6 +74,7 @@ pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
         lights,
         background: linear_of_display(BACKGROUND),
         tonemap: Tonemap::None,
+        fog: crate::scene::Fog::none(),
     }
 }
 
@@ -559,6 +560,7 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
             ],
             background: linear_of_display(BACKGROUND),
             tonemap: Tonemap::None,
+            fog: crate::scene::Fog::none(),
         };
         let actual = render_tile(ctx, &scene)?;
         let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));

@@ -173,6 +173,7 @@ fn cube_room() -> Scene {
         }],
         background: [0.02, 0.02, 0.03, 1.0],
         tonemap: Tonemap::None,
+        fog: crate::scene::Fog::none(),
     }
 }
 
@@ -290,6 +291,7 @@ fn facing_square() -> Scene {
         }],
         background: [0.0, 0.0, 0.0, 1.0],
         tonemap: Tonemap::None,
+        fog: crate::scene::Fog::none(),
     }
 }
 
@@ -562,6 +564,7 @@ pub(super) fn unlit_texel_round_trip(ctx: &GpuContext) -> Result<CaseOutput> {
         lights: Vec::new(),
         background: [1.0, 0.0, 1.0, 1.0],
         tonemap: Tonemap::None,
+        fog: crate::scene::Fog::none(),
     };
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::new(ctx, side, side)?;

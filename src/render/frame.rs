@@ -22,6 +22,8 @@ pub struct FramePlan {
     pub views: Vec<View>,
     /// Post effects on the HDR image, in order, before the output transform.
     pub post: Vec<PostEffect>,
+    /// The frame's time in seconds (drifting fog volumes move with it).
+    pub time: f32,
 }
 
 impl FramePlan {
@@ -34,8 +36,13 @@ impl FramePlan {
     pub fn views(views: Vec<View>) -> Self {
         Self {
             views,
-            post: Vec::new(),
+            ..Self::default()
         }
+    }
+
+    /// The same plan at `time` seconds.
+    pub fn at_time(self, time: f32) -> Self {
+        Self { time, ..self }
     }
 
     /// The same plan with `post` effects after the views.

@@ -1,7 +1,8 @@
 //! Per-frame data of the mesh shaders (descriptor set 0): the frame's views, the objects'
-//! transforms and the lights, in host-visible buffers written before each frame, plus the
-//! material buffer of the scene.
+//! transforms, the lights and the fog, in host-visible buffers written before each frame,
+//! plus the material buffer of the scene.
 
+use super::fog::GpuFog;
 use super::layouts::{GpuLight, GpuLights, GpuObject, GpuView};
 use super::scene_gpu::SceneGpu;
 use super::view::View;
@@ -18,6 +19,7 @@ pub struct FrameData {
     views: Buffer,
     objects: Buffer,
     lights: Buffer,
+    fog: Buffer,
     view_count: usize,
     set: DescriptorSet,
 }
@@ -31,6 +33,8 @@ pub struct FrameNodes {
     pub objects: BufferNode,
     /// The light buffer.
     pub lights: BufferNode,
+    /// The fog buffer.
+    pub fog: BufferNode,
 }
 
 impl FrameData {
@@ -42,6 +46,7 @@ impl FrameData {
         let views = upload("views", MAX_VIEWS as u64 * GpuView::SIZE)?;
         let objects_buffer = upload("objects", objects.max(1) as u64 * GpuObject::SIZE)?;
         let lights = upload("lights", GpuLights::HEADER + MAX_LIGHTS as u64 * GpuLight::SIZE)?;
+        let fog = upload("fog", GpuFog::CAPACITY)?;
         let pipeline = scene
             .pipelines
             .values()
@@ -59,19 +64,22 @@ impl FrameData {
                 Descriptor::Storage(&objects_buffer),
                 Descriptor::Storage(&scene.materials),
                 Descriptor::Storage(&lights),
+                Descriptor::Storage(&fog),
             ],
         )?;
         Ok(Self {
             views,
             objects: objects_buffer,
             lights,
+            fog,
             view_count: 0,
             set,
         })
     }
 
-    /// Writes this frame's views, the objects' transforms and the lights of `scene`.
-    pub fn write(&mut self, scene: &Scene, views: &[View]) -> Result<()> {
+    /// Writes this frame's views, and the objects' transforms, the lights and the fog of
+    /// `scene` at `time` seconds.
+    pub fn write(&mut self, scene: &Scene, views: &[View], time: f32) -> Result<()> {
         if views.len() > MAX_VIEWS {
             return Err(Error::InvalidInput {
                 what: "frame".into(),
@@ -91,6 +99,7 @@ impl FrameData {
             .collect();
         self.objects.write(0, &object_bytes);
         self.lights.write(0, &GpuLights::bytes(&scene.lights));
+        self.fog.write(0, &GpuFog::bytes(&scene.fog, time));
         Ok(())
     }
 
@@ -110,6 +119,7 @@ impl FrameData {
             views: graph.import_buffer("views", &self.views, SyncState::UNDEFINED, None),
             objects: graph.import_buffer("objects", &self.objects, SyncState::UNDEFINED, None),
             lights: graph.import_buffer("lights", &self.lights, SyncState::UNDEFINED, None),
+            fog: graph.import_buffer("fog", &self.fog, SyncState::UNDEFINED, None),
         }
     }
 }

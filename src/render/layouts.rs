@@ -7,39 +7,39 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 use crate::scene::{CombineOp, Light, LightKind, Material, SpotFalloff};
 
 /// Little helper that appends std430 fields and checks offsets as it goes.
-struct Std430 {
+pub(super) struct Std430 {
     bytes: Vec<u8>,
 }
 
 impl Std430 {
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self { bytes: Vec::new() }
     }
 
-    fn at(&mut self, offset: usize) -> &mut Self {
+    pub(super) fn at(&mut self, offset: usize) -> &mut Self {
         assert_eq!(self.bytes.len(), offset, "std430 field offset");
         self
     }
 
-    fn f32s(&mut self, values: impl IntoIterator<Item = f32>) -> &mut Self {
+    pub(super) fn f32s(&mut self, values: impl IntoIterator<Item = f32>) -> &mut Self {
         for v in values {
             self.bytes.extend(v.to_ne_bytes());
         }
         self
     }
 
-    fn u32s(&mut self, values: impl IntoIterator<Item = u32>) -> &mut Self {
+    pub(super) fn u32s(&mut self, values: impl IntoIterator<Item = u32>) -> &mut Self {
         for v in values {
             self.bytes.extend(v.to_ne_bytes());
         }
         self
     }
 
-    fn mat4(&mut self, m: Mat4) -> &mut Self {
+    pub(super) fn mat4(&mut self, m: Mat4) -> &mut Self {
         self.f32s(m.to_cols_array())
     }
 
-    fn finish(&mut self, size: usize) -> Vec<u8> {
+    pub(super) fn finish(&mut self, size: usize) -> Vec<u8> {
         assert_eq!(self.bytes.len(), size, "std430 block size");
         std::mem::take(&mut self.bytes)
     }
@@ -136,6 +136,8 @@ pub struct GpuMaterial {
     pub emission_mapped: bool,
     /// Whether a normal map perturbs the normal.
     pub normal_mapped: bool,
+    /// Whether fog applies to it.
+    pub fogged: bool,
 }
 
 impl GpuMaterial {
@@ -161,11 +163,12 @@ impl GpuMaterial {
             gloss_mapped: material.gloss_map.is_some(),
             emission_mapped: material.emission_map.is_some(),
             normal_mapped: material.normal_map.is_some(),
+            fogged: material.fogged,
         }
     }
 
     /// The block's bytes. The reserved fields get the defaults their features will need:
-    /// fogged, opaque with a 0.5 cutoff, dielectric, rough, an index of refraction of 1,
+    /// opaque with a 0.5 cutoff, dielectric, rough, an index of refraction of 1,
     /// no absorption, a white tint.
     pub fn to_bytes(&self) -> Vec<u8> {
         Std430::new()
@@ -190,8 +193,9 @@ impl GpuMaterial {
                 u32::from(self.normal_mapped),
             ])
             .at(84)
-            // fogged, alpha_mode, alpha_cutoff (reserved).
-            .u32s([1, 0])
+            .u32s([u32::from(self.fogged)])
+            // alpha_mode, alpha_cutoff (reserved).
+            .u32s([0])
             .f32s([0.5])
             .at(96)
             // metallic, roughness, ior, absorption (reserved).

@@ -8,6 +8,7 @@
 //! applies the display transform, the scene's tone mapping then sRGB encoding, into the
 //! 8-bit target. sRGB textures are decoded by the sampler.
 
+mod fog;
 mod frame;
 mod frame_data;
 mod layouts;
@@ -18,6 +19,7 @@ mod target;
 mod textures;
 mod view;
 
+pub use fog::GpuFog;
 pub use frame::FramePlan;
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView};

@@ -146,7 +146,7 @@ impl SceneRenderer {
         self.scene.check_scene(scene)?;
         let views = plan.resolved_views(scene, target);
         plan.check(&views, self, target)?;
-        self.frame.write(scene, &views)?;
+        self.frame.write(scene, &views, plan.time)?;
         Ok(views)
     }
 

@@ -49,8 +49,8 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 5] = [
     },
 ];
 
-/// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights.
-pub(crate) const FRAME_BINDINGS: [BindingKind; 4] = [BindingKind::StorageBuffer; 4];
+/// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog.
+pub(crate) const FRAME_BINDINGS: [BindingKind; 5] = [BindingKind::StorageBuffer; 5];
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
 /// normal maps.
 pub(crate) const MATERIAL_BINDINGS: [BindingKind; 7] = [BindingKind::SampledTexture; 7];

@@ -3,6 +3,7 @@
 //! work, and importers make it.
 
 mod camera;
+mod fog;
 mod light;
 mod mesh;
 mod tangents;
@@ -10,6 +11,7 @@ mod texture;
 mod validate;
 
 pub use camera::Camera;
+pub use fog::{Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog, MAX_FOG_VOLUMES};
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{Mesh, Vertex};
 pub use tangents::{chapter_tangents, mikktspace_tangents};
@@ -49,7 +51,7 @@ pub const MAX_STAGES: usize = 3;
 
 /// A surface's appearance: a base colour times an optional base texture, then up to
 /// [`MAX_STAGES`] texture stages applied in order, then lighting (with an optional gloss map
-/// scaling the highlight), then emission added.
+/// scaling the highlight), then emission added, then the scene's fog.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     /// Name, for error messages (may be empty).
@@ -77,6 +79,8 @@ pub struct Material {
     /// A tangent-space normal map (green up), for dot3 bump mapping with Phong and
     /// Blinn-Phong shading.
     pub normal_map: Option<usize>,
+    /// Whether the scene's fog applies to it (true by default; a sky or a backdrop opts out).
+    pub fogged: bool,
 }
 
 impl Material {
@@ -95,6 +99,7 @@ impl Material {
             emission: Vec3::ZERO,
             emission_map: None,
             normal_map: None,
+            fogged: true,
         }
     }
 
@@ -183,4 +188,6 @@ pub struct Scene {
     pub background: [f32; 4],
     /// The display transform's tone mapping.
     pub tonemap: Tonemap,
+    /// Fog (none: [`Fog::none`]).
+    pub fog: Fog,
 }

@@ -51,6 +51,14 @@ pub enum SceneError {
     /// The camera cannot make a projection.
     #[error("camera: {0}")]
     Camera(String),
+    /// A fog parameter cannot be used.
+    #[error("fog {parameter}: {problem}")]
+    Fog {
+        /// The parameter, e.g. `exp density` or `volume `blob``.
+        parameter: String,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 impl Scene {
@@ -66,6 +74,7 @@ impl Scene {
             light.validate()?;
         }
         self.validate_materials()?;
+        self.fog.validate()?;
         for (i, object) in self.objects.iter().enumerate() {
             let problem = if object.mesh >= self.meshes.len() {
                 Some(format!(
@@ -216,6 +225,7 @@ mod tests {
             lights: vec![],
             background: [0.0, 0.0, 0.0, 1.0],
             tonemap: crate::scene::Tonemap::None,
+            fog: crate::scene::Fog::none(),
         }
     }
 

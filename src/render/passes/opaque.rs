@@ -123,7 +123,10 @@ pub fn add_opaque_pass<'a>(
     let fragment_reads = Access::StorageRead(ShaderStage::Fragment);
     pass = pass
         .read_all([frame_nodes.views, frame_nodes.objects], vertex_reads)
-        .read_all([frame_nodes.views, frame_nodes.lights], fragment_reads)
+        .read_all(
+            [frame_nodes.views, frame_nodes.lights, frame_nodes.fog],
+            fragment_reads,
+        )
         .read(frame_nodes.lights, vertex_reads)
         .read(scene_nodes.materials, vertex_reads)
         .read(scene_nodes.materials, fragment_reads)
