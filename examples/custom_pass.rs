@@ -43,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for frame in 0..2 {
         // The renderer writes this frame's views, transforms and lights.
         let view = View::of_camera(&scene.camera, width, height);
-        renderer.prepare(&scene, &target, &FramePlan::views(vec![view]))?;
+        renderer.prepare(&ctx, &scene, &target, &FramePlan::views(vec![view]))?;
 
         let mut graph = FrameGraph::new(width, height);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);

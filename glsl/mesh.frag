@@ -23,6 +23,9 @@ layout(location = 4) LIGHT_INTERPOLATION in vec3 in_specular;
 layout(location = 5) in vec2 in_uv1;
 layout(location = 6) in vec4 in_world_tangent;
 
+// Whether this pipeline fogs (render::scene_gpu::FOG_CONSTANT_ID).
+layout(constant_id = 0) const bool FOG = false;
+
 layout(set = 1, binding = 0) uniform sampler2D base_texture;
 layout(set = 1, binding = 1) uniform sampler2D stage0;
 layout(set = 1, binding = 2) uniform sampler2D stage1;
@@ -103,8 +106,9 @@ void main() {
     }
     vec3 colour = albedo.rgb * diffuse + material.specular * specular * gloss + emitted;
     // Fog last, from the view's eye (a mirrored view's eye is the reflected one, so the
-    // whole path counts); a uniform branch, so a fogless frame skips it.
-    if (fog.any != 0u && material.fogged != 0u) {
+    // whole path counts). FOG is a specialization constant: a fogless pipeline compiles none
+    // of this (CPU drivers would otherwise run it under a mask).
+    if (FOG && fog.any != 0u && material.fogged != 0u) {
         View view = views[draw.view];
         float view_depth = -(view.view * vec4(in_world_position, 1.0)).z;
         colour = fog_apply(colour, fog_factor(view.eye, in_world_position, view_depth));

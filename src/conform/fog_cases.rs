@@ -2,7 +2,7 @@
 //! the twin (`reference::fog`) at the point a ray from the eye through the pixel's centre
 //! hits. The surfaces are unlit, so a pixel's expected colour is its material's colour
 //! fogged. Each case renders the same scene without fog through the same renderer too: fog
-//! must change the image, and cost no pass and no pipeline.
+//! must change the image and add no pass; switching the mode must add no pipeline.
 
 use glam::{Mat4, Vec3, Vec4};
 use image::RgbaImage;
@@ -237,15 +237,32 @@ fn fog_case(ctx: &GpuContext, eye: Vec3, fog: Fog, times: &[f32], min_changed: u
             certain[(y * width + x) as usize] = m;
         }
     }
+    // Another mode and other volumes, in a frame of their own: data only, so no pipeline.
+    let fogged_pipelines = renderer.pipeline_count();
+    let switched = Scene {
+        fog: Fog {
+            mode: FogMode::Exp2 { density: 0.05 },
+            volumes: Vec::new(),
+            ..scene.fog.clone()
+        },
+        ..scene.clone()
+    };
+    render(ctx, &mut renderer, &switched, 0.0)?;
     let mut out = CaseOutput::images(expected, actual, Tolerance::within(1));
     out.certain = Some(certain);
     out.checks.extend([
         Check::at_least("pixels_fog_changes", fogged_pixels as f64, f64::from(min_changed)),
         Check::equals("passes_as_without_fog", f64::from(u8::from(same_passes)), 1.0),
         Check::equals(
-            "pipelines_made_for_fog",
-            (renderer.pipeline_count() - pipelines) as f64,
+            "pipelines_made_by_a_mode_switch",
+            (renderer.pipeline_count() - fogged_pipelines) as f64,
             0.0,
+        ),
+        // Fog is compiled in or out per pipeline (a specialization constant), never per mode.
+        Check::at_most(
+            "fogged_pipelines_per_fogless_one",
+            (fogged_pipelines - pipelines) as f64 / (pipelines - 1) as f64,
+            1.0,
         ),
     ]);
     Ok(out)

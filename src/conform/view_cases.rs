@@ -197,7 +197,7 @@ pub(super) fn cube_face_views(ctx: &GpuContext) -> Result<CaseOutput> {
     }
 
     let readback = Readback::of_format(ctx, side, side * 6, HDR_FORMAT)?;
-    renderer.prepare(&scene, &target, &FramePlan::views(views.clone()))?;
+    renderer.prepare(ctx, &scene, &target, &FramePlan::views(views.clone()))?;
     {
         let mut graph = FrameGraph::new(side, side);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
@@ -324,7 +324,7 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
         front.with_stencil(StencilState::write(1)),
         behind.with_stencil(StencilState::equal(1)),
     ];
-    renderer.prepare(&scene, &target, &FramePlan::views(views.to_vec()))?;
+    renderer.prepare(ctx, &scene, &target, &FramePlan::views(views.to_vec()))?;
     {
         let mut graph = FrameGraph::new(w, h);
         let mut output = target.import_colour(&mut graph);

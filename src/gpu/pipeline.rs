@@ -56,6 +56,9 @@ pub struct GraphicsPipelineDesc<'a> {
     pub colour_format: Format,
     /// Whether it renders with a [`Format::DepthStencil`] attachment.
     pub depth_stencil: bool,
+    /// Specialization constants of the fragment stage: `(constant_id, 32-bit value)`
+    /// (booleans as 0 or 1).
+    pub fragment_constants: &'a [(u32, u32)],
 }
 
 /// The dynamic states every graphics pipeline takes from the command buffer.
@@ -148,15 +151,38 @@ fn build_pipeline(
     vertex_module: vk::ShaderModule,
     fragment_module: vk::ShaderModule,
 ) -> Result<vk::Pipeline> {
+    let entries: Vec<vk::SpecializationMapEntry> = desc
+        .fragment_constants
+        .iter()
+        .enumerate()
+        .map(|(i, &(id, _))| vk::SpecializationMapEntry {
+            constant_id: id,
+            offset: 4 * i as u32,
+            size: 4,
+        })
+        .collect();
+    let data: Vec<u8> = desc
+        .fragment_constants
+        .iter()
+        .flat_map(|&(_, value)| value.to_ne_bytes())
+        .collect();
+    let specialization = vk::SpecializationInfo::default()
+        .map_entries(&entries)
+        .data(&data);
+    let fragment_stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::FRAGMENT)
+        .module(fragment_module)
+        .name(c"main");
     let stages = [
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
             .module(vertex_module)
             .name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(fragment_module)
-            .name(c"main"),
+        if entries.is_empty() {
+            fragment_stage
+        } else {
+            fragment_stage.specialization_info(&specialization)
+        },
     ];
     let vertex_bindings = [vk::VertexInputBindingDescription {
         binding: 0,

@@ -20,6 +20,7 @@ pub struct FrameData {
     objects: Buffer,
     lights: Buffer,
     fog: Buffer,
+    fogged: bool,
     view_count: usize,
     set: DescriptorSet,
 }
@@ -72,6 +73,7 @@ impl FrameData {
             objects: objects_buffer,
             lights,
             fog,
+            fogged: false,
             view_count: 0,
             set,
         })
@@ -100,7 +102,13 @@ impl FrameData {
         self.objects.write(0, &object_bytes);
         self.lights.write(0, &GpuLights::bytes(&scene.lights));
         self.fog.write(0, &GpuFog::bytes(&scene.fog, time));
+        self.fogged = !scene.fog.is_none();
         Ok(())
+    }
+
+    /// Whether the current frame has fog.
+    pub fn fogged(&self) -> bool {
+        self.fogged
     }
 
     /// Views written for the current frame.

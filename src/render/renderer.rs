@@ -130,15 +130,18 @@ impl SceneRenderer {
         plan: &FramePlan,
         cache: &mut GraphCache,
     ) -> Result<(image::RgbaImage, FrameReport)> {
-        let views = self.prepare(scene, target, plan)?;
+        let views = self.prepare(ctx, scene, target, plan)?;
         let graph = plan.build(self, ctx, scene, target, &views)?;
         let report = graph.execute(ctx, cache)?;
         Ok((target.readback.rgba8(), report))
     }
 
-    /// Checks `scene` and `plan`, and writes the frame data for them; returns the views.
+    /// Checks `scene` and `plan`, writes the frame data for them and makes any pipeline the
+    /// frame needs that does not exist yet (the fogged ones, the first time a frame has
+    /// fog); returns the views.
     pub fn prepare(
         &mut self,
+        ctx: &GpuContext,
         scene: &Scene,
         target: &OffscreenTarget,
         plan: &FramePlan,
@@ -147,6 +150,7 @@ impl SceneRenderer {
         let views = plan.resolved_views(scene, target);
         plan.check(&views, self, target)?;
         self.frame.write(scene, &views, plan.time)?;
+        self.scene.prepare_pipelines(ctx, self.frame.fogged())?;
         Ok(views)
     }
 

@@ -39,6 +39,7 @@ impl FlatRenderer {
                     push_constant_size: 16,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: depth,
+                    fragment_constants: &[],
                 },
             )
         };

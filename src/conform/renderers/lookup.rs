@@ -50,6 +50,7 @@ impl LookupRenderer {
                     push_constant_size: 64,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
+                    fragment_constants: &[],
                 };
                 Ok((shape, GraphicsPipeline::new(ctx, &desc)?))
             })

@@ -145,12 +145,14 @@ pub fn add_opaque_pass<'a>(
         }
         rec.set_raster_state(&raster);
         let mut bound: Option<MeshShaders> = None;
+        let fogged = frame.fogged();
         for draw in &scene.draws {
-            let pipeline = &scene.pipelines[&draw.shaders];
-            if bound != Some(draw.shaders) {
+            let shaders = draw.shaders_in(fogged);
+            let pipeline = scene.pipeline(shaders)?;
+            if bound != Some(shaders) {
                 rec.bind_pipeline(pipeline);
                 rec.bind_descriptor_set(pipeline, 0, frame.set());
-                bound = Some(draw.shaders);
+                bound = Some(shaders);
             }
             rec.bind_descriptor_set(pipeline, 1, &scene.material_sets[draw.material as usize]);
             let indices = DrawIndices {
