@@ -353,8 +353,8 @@ impl SceneGpu {
     pub fn prepare_pipelines(&mut self, ctx: &GpuContext, fogged: bool) -> Result<()> {
         for draw in &self.draws {
             let shaders = draw.shaders_in(fogged);
-            if !self.pipelines.contains_key(&shaders) {
-                self.pipelines.insert(shaders, mesh_pipeline(ctx, shaders)?);
+            if let std::collections::hash_map::Entry::Vacant(slot) = self.pipelines.entry(shaders) {
+                slot.insert(mesh_pipeline(ctx, shaders)?);
             }
         }
         Ok(())
