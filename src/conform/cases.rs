@@ -432,6 +432,14 @@ static CASES: &[Case] = &[
         run: super::fog_cases::height_inside,
     },
     Case {
+        name: "fog_height_uniform",
+        summary: "a uniform ground layer (falloff 0) topped at 1.5, where the closed form's x is 0 on every ray and \
+                  only its series is defined, against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::fog_cases::height_uniform,
+    },
+    Case {
         name: "fog_volumes",
         summary: "fog volumes: a box, an overlapping sphere (their depths add) and an ellipsoid, by ray-segment overlap, against the twin",
         tolerance_reason: super::fog_cases::FOG_TOLERANCE,

@@ -373,6 +373,22 @@ pub(super) fn height_inside(ctx: &GpuContext) -> Result<CaseOutput> {
     fog_case(ctx, Vec3::new(0.0, 0.4, 4.0), ground_layer(None), &[0.0], MOST)
 }
 
+pub(super) fn height_uniform(ctx: &GpuContext) -> Result<CaseOutput> {
+    // A uniform layer (falloff 0) up to 1.5: the closed form's x = k·dy·ℓ is 0 on every ray,
+    // where (1 − e^(−x))/x is 0/0 and only its series is defined.
+    let fog = Fog {
+        colour: FOG_COLOUR,
+        height: Some(HeightFog {
+            density: 0.25,
+            falloff: 0.0,
+            base: 0.0,
+            top: Some(1.5),
+        }),
+        ..Fog::none()
+    };
+    fog_case(ctx, EYE, fog, &[0.0], MOST)
+}
+
 pub(super) fn volumes(ctx: &GpuContext) -> Result<CaseOutput> {
     // A box of fog around the second box and a sphere overlapping it (their depths add),
     // a flat ellipsoid over the ground further on; rays above them miss them all.

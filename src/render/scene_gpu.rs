@@ -181,14 +181,13 @@ pub(crate) struct DrawItem {
     pub(crate) mesh: MeshRef,
     /// Its shaders, unfogged.
     pub(crate) shaders: MeshShaders,
-    /// Whether its material takes the scene's fog.
-    pub(crate) fogged: bool,
 }
 
 impl DrawItem {
-    /// The shaders it is drawn with in a frame with fog or without.
+    /// The shaders it is drawn with in a frame with fog or without (a material that opts
+    /// out is told so by its `fogged` field, not by another pipeline).
     pub(crate) fn shaders_in(&self, frame_fogged: bool) -> MeshShaders {
-        self.shaders.with_fog(frame_fogged && self.fogged)
+        self.shaders.with_fog(frame_fogged)
     }
 }
 
@@ -327,7 +326,6 @@ impl SceneGpu {
                         MeshRef::Plain(object.mesh)
                     },
                     shaders: MeshShaders::of(material, clip_planes),
-                    fogged: material.fogged,
                 }
             })
             .collect();
