@@ -5,6 +5,7 @@
 // buffer, and its textures in descriptor set 1 with 1x1 stand-ins where it has none), so the
 // only variants are the shading model and the mapping.
 #include "frame.glsl"
+#include "draw.glsl"
 #include "lighting.glsl"
 #include "combine.glsl"
 #include "fog.glsl"

@@ -8,6 +8,7 @@
 // here; per pixel, in mesh.frag. `clip: plane` writes the view's clip plane as a clip
 // distance (devices without shaderClipDistance get `none`).
 #include "frame.glsl"
+#include "draw.glsl"
 #include "lighting.glsl"
 
 layout(location = 0) in vec3 in_position;

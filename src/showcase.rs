@@ -7,9 +7,51 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 use crate::scene::{
     Attenuation, Camera, CombineOp, Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog,
-    Light, LightKind, Material, Mesh, Object, Scene, SpotFalloff, Texture, TextureEncoding, TextureStage,
-    Tonemap, checker_texture,
+    Light, LightKind, Material, Mesh, Mirror, Object, Reflections, Scene, SpotFalloff, Texture,
+    TextureEncoding, TextureStage, Tonemap, checker_texture,
 };
+
+/// A mirror of half-size `half` facing `normal` (horizontal) from `centre`.
+fn facing_mirror(name: &str, centre: Vec3, normal: Vec3, half: (f32, f32)) -> Mirror {
+    let n = normal.normalize();
+    Mirror::rectangle(name, centre, Vec3::Y.cross(n) * half.0, Vec3::Y * half.1)
+}
+
+/// The mirror the camera looks into, beside the wall, turned towards the cubes.
+fn north_mirror() -> Mirror {
+    facing_mirror(
+        "north mirror",
+        Vec3::new(4.4, 1.45, -1.6),
+        Vec3::new(-0.45, 0.0, 1.0),
+        (1.5, 1.3),
+    )
+}
+
+/// The mirror facing it, behind and left of the camera: the two reflect each other.
+fn south_mirror() -> Mirror {
+    facing_mirror(
+        "south mirror",
+        Vec3::new(0.2, 1.45, 7.8),
+        Vec3::new(0.45, 0.0, -1.0),
+        (1.9, 1.3),
+    )
+}
+
+/// A slab of green glass `margin` wider than `mirror`, just behind it: its edge.
+fn mirror_edge(mirror: &Mirror, margin: f32) -> Object {
+    let n = mirror.normal();
+    let width = (mirror.outline[1] - mirror.outline[0]).length() + 2.0 * margin;
+    let height = (mirror.outline[3] - mirror.outline[0]).length() + 2.0 * margin;
+    Object {
+        mesh: 1,
+        material: 6,
+        transform: Mat4::from_scale_rotation_translation(
+            Vec3::new(width, height, 0.04) / 1.6,
+            Quat::from_rotation_y(n.x.atan2(n.z)),
+            mirror.centre() - n * 0.03,
+        ),
+    }
+}
 
 /// The sky, and the colour the fog tends to: distant floor fades into it.
 const HAZE: [f32; 4] = [0.34, 0.38, 0.45, 1.0];
@@ -30,7 +72,7 @@ fn showcase_fog() -> Fog {
         volumes: vec![
             FogVolume {
                 name: "corner bank".into(),
-                shape: FogShape::between(Vec3::new(-6.0, 0.0, -2.6), Vec3::new(-3.0, 2.4, 0.2)),
+                shape: FogShape::between(Vec3::new(-6.5, 0.0, 0.5), Vec3::new(-3.5, 2.2, 3.5)),
                 density: 0.4,
                 drift: None,
             },
@@ -109,6 +151,13 @@ pub fn default_scene() -> Scene {
                 }],
                 ..Material::textured(6)
             },
+            // Green glass: the edges of the mirrors.
+            Material {
+                name: "mirror glass edge".into(),
+                specular: Vec3::splat(0.8),
+                shininess: 60.0,
+                ..Material::coloured(srgb(0.35, 0.6, 0.45))
+            },
         ],
         objects: vec![
             Object {
@@ -161,10 +210,13 @@ pub fn default_scene() -> Scene {
                     Vec3::new(1.4, 1.75, -2.55),
                 ),
             },
+            // The mirrors' green glass edges, a little behind them.
+            mirror_edge(&north_mirror(), 0.15),
+            mirror_edge(&south_mirror(), 0.15),
         ],
         camera: Camera {
-            eye: Vec3::new(4.5, 3.5, 6.0),
-            target: Vec3::new(0.0, 0.4, 0.0),
+            eye: Vec3::new(3.2, 3.3, 7.4),
+            target: Vec3::new(0.9, 0.7, 0.0),
             up: Vec3::Y,
             fov_y: 45f32.to_radians(),
             near: 0.1,
@@ -216,6 +268,11 @@ pub fn default_scene() -> Scene {
         background: HAZE,
         tonemap: Tonemap::None,
         fog: showcase_fog(),
+        mirrors: vec![north_mirror(), south_mirror()],
+        reflections: Reflections {
+            depth: 3,
+            ..Reflections::default()
+        },
     }
 }
 

@@ -53,11 +53,4 @@ layout(set = 0, binding = 2, std430) readonly buffer Materials {
     Material materials[];
 };
 
-// Which object, material and view a draw uses. Twin: render::layouts::DrawIndices.
-layout(push_constant, std430) uniform Draw {
-    uint object;
-    uint material;
-    uint view;
-} draw;
-
 #endif

@@ -453,6 +453,74 @@ static CASES: &[Case] = &[
         measured: Measured::codes(1),
         run: super::fog_cases::blob,
     },
+    Case {
+        name: "mirror_equivalent_to_the_mirrored_scene",
+        summary: "a stencil mirror's image (marked, depth reset, the scene through the reflected view with the winding flipped and a clip plane, the tint multiplied in) against a direct render of the scene moved by the chapter's mirror matrix, lights included; the scene without the mirror outside it",
+        tolerance_reason: "2 codes, and up to 1% of the mirror's pixels beyond: the reflected view computes \
+                           (P·V·M)·(T·p) where the direct render computes (P·V)·(M·T·p), so positions and \
+                           interpolants differ in their last bits (a silhouette pixel may go either way); the \
+                           tint is multiplied in half floats by the blend unit; the mirror's outline is skipped",
+        measured: Measured::codes(1),
+        run: super::mirror_cases::equivalent_to_the_mirrored_scene,
+    },
+    Case {
+        name: "mirror_clip_behind",
+        summary: "a box behind the mirror, in front of the reflected camera, is clipped away by the clip distance: the mirror shows the mirrored scene without it",
+        tolerance_reason: "2 codes, and up to 1% of the mirror's pixels beyond: the reflected view computes \
+                           (P·V·M)·(T·p) where the direct render computes (P·V)·(M·T·p), so positions and \
+                           interpolants differ in their last bits (a silhouette pixel may go either way); the \
+                           tint is multiplied in half floats by the blend unit; the mirror's outline is skipped",
+        measured: Measured::codes(1),
+        run: super::mirror_cases::clip_behind_by_clip_distance,
+    },
+    Case {
+        name: "mirror_clip_behind_oblique",
+        summary: "the same with Lengyel's oblique near plane (Vulkan's 0..1 depth) instead of a clip distance",
+        tolerance_reason: "2 codes, and up to 1% of the mirror's pixels beyond: the reflected view computes \
+                           (P·V·M)·(T·p) where the direct render computes (P·V)·(M·T·p), so positions and \
+                           interpolants differ in their last bits (a silhouette pixel may go either way); the \
+                           tint is multiplied in half floats by the blend unit; the mirror's outline is skipped",
+        measured: Measured::codes(1),
+        run: super::mirror_cases::clip_behind_by_oblique_near_plane,
+    },
+    Case {
+        name: "mirror_fogged_by_the_whole_path",
+        summary: "radial exp fog and a ground layer seen in a mirror match the direct render of the mirrored scene with the same fog: the reflected eye measures eye to mirror to object",
+        tolerance_reason: "2 codes, and up to 1% of the mirror's pixels beyond: the reflected view computes \
+                           (P·V·M)·(T·p) where the direct render computes (P·V)·(M·T·p), so positions and \
+                           interpolants differ in their last bits (a silhouette pixel may go either way); the \
+                           tint is multiplied in half floats by the blend unit; the mirror's outline is skipped",
+        measured: Measured::codes(1),
+        run: super::mirror_cases::fogged_by_the_whole_path,
+    },
+    Case {
+        name: "mirror_recursion_depth_0",
+        summary: "two facing mirrors at recursion depth 0 show no reflection: the mirror's own frame, then its opaque tint",
+        tolerance_reason: "exact counts: frames of marker colours along the middle row, one per level plus the mirror's own, alternating, ending in the last level's opaque tint; two passes per level",
+        measured: Measured::EXACT,
+        run: super::mirror_cases::recursion_depth_0,
+    },
+    Case {
+        name: "mirror_recursion_depth_1",
+        summary: "two facing mirrors at recursion depth 1 show exactly 1 nested images: 2 alternating frames, then the last level's tint",
+        tolerance_reason: "exact counts: frames of marker colours along the middle row, one per level plus the mirror's own, alternating, ending in the last level's opaque tint; two passes per level",
+        measured: Measured::EXACT,
+        run: super::mirror_cases::recursion_depth_1,
+    },
+    Case {
+        name: "mirror_recursion_depth_2",
+        summary: "two facing mirrors at recursion depth 2 show exactly 2 nested images: 3 alternating frames, then the last level's tint",
+        tolerance_reason: "exact counts: frames of marker colours along the middle row, one per level plus the mirror's own, alternating, ending in the last level's opaque tint; two passes per level",
+        measured: Measured::EXACT,
+        run: super::mirror_cases::recursion_depth_2,
+    },
+    Case {
+        name: "mirror_recursion_depth_3",
+        summary: "two facing mirrors at recursion depth 3 show exactly 3 nested images: 4 alternating frames, then the last level's tint",
+        tolerance_reason: "exact counts: frames of marker colours along the middle row, one per level plus the mirror's own, alternating, ending in the last level's opaque tint; two passes per level",
+        measured: Measured::EXACT,
+        run: super::mirror_cases::recursion_depth_3,
+    },
 ];
 
 /// Every case, in a stable order.

@@ -110,6 +110,8 @@ fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
         background: BACKGROUND,
         tonemap: Tonemap::None,
         fog,
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     }
 }
 

@@ -75,6 +75,8 @@ pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
         background: linear_of_display(BACKGROUND),
         tonemap: Tonemap::None,
         fog: crate::scene::Fog::none(),
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     }
 }
 
@@ -561,6 +563,8 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
             background: linear_of_display(BACKGROUND),
             tonemap: Tonemap::None,
             fog: crate::scene::Fog::none(),
+            mirrors: Vec::new(),
+            reflections: crate::scene::Reflections::default(),
         };
         let actual = render_tile(ctx, &scene)?;
         let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));

@@ -10,6 +10,7 @@ mod fog_cases;
 mod graph_cases;
 mod lighting_cases;
 mod material_cases;
+mod mirror_cases;
 mod pass_cases;
 pub mod renderers;
 mod shading_cases;

@@ -121,6 +121,8 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
         background: crate::reference::colour::linear_of_display(BACKGROUND),
         tonemap: crate::scene::Tonemap::None,
         fog: crate::scene::Fog::none(),
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     };
     // Right: a 4x4 grid floor under a close point light, where lighting each fragment at its
     // own position (or a triangle at another vertex) shows.

@@ -685,6 +685,8 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
         background: crate::reference::colour::linear_of_display(CLEAR),
         tonemap: crate::scene::Tonemap::None,
         fog: crate::scene::Fog::none(),
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     }
 }
 

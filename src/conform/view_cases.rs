@@ -174,6 +174,8 @@ fn cube_room() -> Scene {
         background: [0.02, 0.02, 0.03, 1.0],
         tonemap: Tonemap::None,
         fog: crate::scene::Fog::none(),
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     }
 }
 
@@ -292,6 +294,8 @@ fn facing_square() -> Scene {
         background: [0.0, 0.0, 0.0, 1.0],
         tonemap: Tonemap::None,
         fog: crate::scene::Fog::none(),
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     }
 }
 
@@ -565,6 +569,8 @@ pub(super) fn unlit_texel_round_trip(ctx: &GpuContext) -> Result<CaseOutput> {
         background: [1.0, 0.0, 1.0, 1.0],
         tonemap: Tonemap::None,
         fog: crate::scene::Fog::none(),
+        mirrors: Vec::new(),
+        reflections: crate::scene::Reflections::default(),
     };
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::new(ctx, side, side)?;

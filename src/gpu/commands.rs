@@ -475,6 +475,19 @@ impl<'a> Recorder<'a> {
         }
     }
 
+    /// Restricts the draws that follow to a rectangle of the target (the viewport stays).
+    pub fn set_scissor(&mut self, x: u32, y: u32, width: u32, height: u32) {
+        let scissor = [vk::Rect2D {
+            offset: vk::Offset2D {
+                x: x as i32,
+                y: y as i32,
+            },
+            extent: vk::Extent2D { width, height },
+        }];
+        // SAFETY: recording command buffer inside a rendering scope.
+        unsafe { self.device().cmd_set_scissor(self.cmd, 0, &scissor) };
+    }
+
     /// Sets culling, front face, depth test and stencil test for the draws that follow
     /// (dynamic state every graphics pipeline takes).
     pub fn set_raster_state(&mut self, state: &RasterState) {

@@ -59,6 +59,20 @@ pub struct GraphicsPipelineDesc<'a> {
     /// Specialization constants of the fragment stage: `(constant_id, 32-bit value)`
     /// (booleans as 0 or 1).
     pub fragment_constants: &'a [(u32, u32)],
+    /// What the fragment shader's colour does to the attachment.
+    pub colour_output: ColourOutput,
+}
+
+/// What a pipeline's fragment colour does to its colour attachment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ColourOutput {
+    /// Replaces it.
+    #[default]
+    Write,
+    /// Nothing: colour writes are off (stencil and depth passes).
+    Off,
+    /// Multiplies it, per channel (`dst · src`): a tint over what is there.
+    Multiply,
 }
 
 /// The dynamic states every graphics pipeline takes from the command buffer.
@@ -224,8 +238,22 @@ fn build_pipeline(
     let multisample =
         vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth_stencil = vk::PipelineDepthStencilStateCreateInfo::default();
-    let blend_attachments =
-        [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let attachment = vk::PipelineColorBlendAttachmentState::default();
+    let blend_attachments = [match desc.colour_output {
+        ColourOutput::Write => attachment.color_write_mask(vk::ColorComponentFlags::RGBA),
+        ColourOutput::Off => attachment.color_write_mask(vk::ColorComponentFlags::empty()),
+        ColourOutput::Multiply => attachment
+            .color_write_mask(
+                vk::ColorComponentFlags::R | vk::ColorComponentFlags::G | vk::ColorComponentFlags::B,
+            )
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::ZERO)
+            .dst_color_blend_factor(vk::BlendFactor::SRC_COLOR)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+            .alpha_blend_op(vk::BlendOp::ADD),
+    }];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&DYNAMIC_STATES);
     assert!(

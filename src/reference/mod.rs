@@ -8,6 +8,7 @@ pub mod combine;
 pub mod fog;
 pub mod lighting;
 pub mod mip;
+pub mod mirror;
 pub mod normal_map;
 pub mod post;
 pub mod raster;

@@ -2,6 +2,10 @@
 //! turned into a frame graph from the pass functions of [`super::passes`].
 
 use super::frame_data::MAX_VIEWS;
+use super::mirrors::{MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, plan_mirrors};
+use super::passes::mirror::{
+    MirrorInputs, add_mirror_enter_passes, add_mirror_leave_pass, add_mirror_opaque_pass,
+};
 use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
 use super::passes::output::add_output_pass;
 use super::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
@@ -24,6 +28,20 @@ pub struct FramePlan {
     pub post: Vec<PostEffect>,
     /// The frame's time in seconds (drifting fog volumes move with it).
     pub time: f32,
+    /// How reflected views clip what lies behind their mirrors.
+    pub mirror_clipping: MirrorClipping,
+}
+
+/// Every view of one frame: the camera views, then the reflected views their mirrors make,
+/// with the mirror plan of each camera view.
+#[derive(Debug, Clone, Default)]
+pub struct FrameViews {
+    /// All views, in the order of the frame's view buffer.
+    pub all: Vec<View>,
+    /// How many of them (the first) are camera views.
+    pub cameras: usize,
+    /// The mirror plan of each camera view.
+    pub mirrors: Vec<MirrorPlan>,
 }
 
 impl FramePlan {
@@ -53,7 +71,7 @@ impl FramePlan {
         }
     }
 
-    /// The views drawn for `scene` into `target`: the plan's, or the scene's camera.
+    /// The camera views drawn for `scene` into `target`: the plan's, or the scene's camera.
     pub fn resolved_views(&self, scene: &Scene, target: &OffscreenTarget) -> Vec<View> {
         if self.views.is_empty() {
             vec![View::of_camera(&scene.camera, target.width(), target.height())]
@@ -62,13 +80,42 @@ impl FramePlan {
         }
     }
 
+    /// The camera views and the reflected views of `scene`'s mirrors; `clip_distance` when
+    /// the device writes clip distances.
+    pub fn frame_views(&self, scene: &Scene, target: &OffscreenTarget, clip_distance: bool) -> FrameViews {
+        let cameras = self.resolved_views(scene, target);
+        let cx = MirrorContext {
+            mirrors: &scene.mirrors,
+            reflections: scene.reflections,
+            target: (target.width(), target.height()),
+            clip_distance: clip_distance && self.mirror_clipping == MirrorClipping::Auto,
+        };
+        let mut all = cameras.clone();
+        let mut mirrors = Vec::new();
+        for (i, camera) in cameras.iter().enumerate() {
+            let plan = if scene.mirrors.is_empty() {
+                MirrorPlan::default()
+            } else {
+                plan_mirrors(&cx, camera, i as u32, all.len() as u32)
+            };
+            all.extend_from_slice(&plan.views);
+            mirrors.push(plan);
+        }
+        FrameViews {
+            all,
+            cameras: cameras.len(),
+            mirrors,
+        }
+    }
+
     /// Checks the views against the device and the target.
     pub(crate) fn check(
         &self,
-        views: &[View],
+        views: &FrameViews,
         renderer: &SceneRenderer,
         target: &OffscreenTarget,
     ) -> Result<()> {
+        let views = &views.all;
         let bad = |message: String| {
             Err(Error::InvalidInput {
                 what: "frame plan".into(),
@@ -109,17 +156,24 @@ impl FramePlan {
         Ok(())
     }
 
-    /// The frame's graph: an opaque pass per view into an HDR transient (with a transient
-    /// depth-stencil image), the post passes, the output transform into `target`, and the
-    /// readback. The renderer's frame data must hold `views` already.
+    /// The frame's graph: an opaque pass per camera view into an HDR transient (with a
+    /// transient depth-stencil image), each followed by its mirror passes, the post passes,
+    /// the output transform into `target`, and the readback. The renderer's frame data must
+    /// hold `views` already.
     pub fn build<'a>(
         &self,
         renderer: &'a SceneRenderer,
         ctx: &GpuContext,
         scene: &'a Scene,
         target: &'a OffscreenTarget,
-        views: &[View],
+        views: &FrameViews,
     ) -> Result<FrameGraph<'a>> {
+        let mirror_pipelines =
+            if views.all.len() > views.cameras || views.mirrors.iter().any(|m| !m.steps.is_empty()) {
+                Some(renderer.mirror_pipelines(ctx)?)
+            } else {
+                None
+            };
         let post_pipelines = if self.post.is_empty() {
             None
         } else {
@@ -131,13 +185,56 @@ impl FramePlan {
         let frame_nodes = renderer.frame_data().import(&mut graph);
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         let inputs = SceneInputs::of(renderer, &scene_nodes, &frame_nodes);
-        for (i, view) in views.iter().enumerate() {
+        for (i, view) in views.all[..views.cameras].iter().enumerate() {
             let load = if i == 0 {
                 TargetLoad::Clear(scene.background)
             } else {
                 TargetLoad::Keep
             };
             add_opaque_pass(&mut graph, inputs, i as u32, view, &mut targets, load);
+            let Some(pipelines) = mirror_pipelines else {
+                continue;
+            };
+            let mirror_inputs = MirrorInputs {
+                scene: inputs,
+                mirrors: &scene.mirrors,
+                pipelines,
+                background: glam::Vec4::from(scene.background),
+            };
+            for step in &views.mirrors[i].steps {
+                match step {
+                    MirrorStep::Enter(node) => add_mirror_enter_passes(
+                        &mut graph,
+                        mirror_inputs,
+                        *node,
+                        &views.all[node.parent as usize],
+                        &views.all[node.view as usize],
+                        &mut targets,
+                    ),
+                    MirrorStep::Leave(node) => add_mirror_leave_pass(
+                        &mut graph,
+                        mirror_inputs,
+                        *node,
+                        &views.all[node.parent as usize],
+                        &mut targets,
+                    ),
+                    MirrorStep::Opaque {
+                        view,
+                        level,
+                        mirrors,
+                        scissor,
+                    } => add_mirror_opaque_pass(
+                        &mut graph,
+                        mirror_inputs,
+                        *view,
+                        &views.all[*view as usize],
+                        *level,
+                        mirrors,
+                        *scissor,
+                        &mut targets,
+                    ),
+                }
+            }
         }
         let mut colour = targets.colour;
         for (i, &effect) in self.post.iter().enumerate() {

@@ -14,6 +14,9 @@ use crate::scene::{MAX_LIGHTS, Scene};
 /// The most views one frame may draw (mirror levels and cube faces are views too).
 pub const MAX_VIEWS: usize = 64;
 
+/// Room in the mirror vertex buffer: 16 mirrors of up to 16 outline vertices, as triangles.
+pub const MAX_MIRROR_VERTICES: usize = 16 * 14 * 3;
+
 /// The per-frame buffers and the descriptor set that binds them.
 pub struct FrameData {
     views: Buffer,
@@ -21,6 +24,8 @@ pub struct FrameData {
     lights: Buffer,
     fog: Buffer,
     fogged: bool,
+    mirror_vertices: Buffer,
+    mirror_ranges: Vec<(u32, u32)>,
     view_count: usize,
     set: DescriptorSet,
 }
@@ -36,6 +41,8 @@ pub struct FrameNodes {
     pub lights: BufferNode,
     /// The fog buffer.
     pub fog: BufferNode,
+    /// The mirrors' outlines, as triangles.
+    pub mirror_vertices: BufferNode,
 }
 
 impl FrameData {
@@ -48,6 +55,13 @@ impl FrameData {
         let objects_buffer = upload("objects", objects.max(1) as u64 * GpuObject::SIZE)?;
         let lights = upload("lights", GpuLights::HEADER + MAX_LIGHTS as u64 * GpuLight::SIZE)?;
         let fog = upload("fog", GpuFog::CAPACITY)?;
+        let mirror_vertices = Buffer::new(
+            ctx,
+            "mirror vertices",
+            MAX_MIRROR_VERTICES as u64 * 12,
+            BufferUsage::VERTEX,
+            BufferMemory::Upload,
+        )?;
         let pipeline = scene
             .pipelines
             .values()
@@ -74,6 +88,8 @@ impl FrameData {
             lights,
             fog,
             fogged: false,
+            mirror_vertices,
+            mirror_ranges: Vec::new(),
             view_count: 0,
             set,
         })
@@ -103,7 +119,29 @@ impl FrameData {
         self.lights.write(0, &GpuLights::bytes(&scene.lights));
         self.fog.write(0, &GpuFog::bytes(&scene.fog, time));
         self.fogged = !scene.fog.is_none();
+        let triangles = super::passes::mirror::mirror_triangles(&scene.mirrors);
+        if triangles.len() / 3 > MAX_MIRROR_VERTICES {
+            return Err(Error::InvalidInput {
+                what: "scene".into(),
+                message: format!(
+                    "its mirrors' outlines make {} vertices; at most {MAX_MIRROR_VERTICES} (16 mirrors of 16 vertices)",
+                    triangles.len() / 3
+                ),
+            });
+        }
+        self.mirror_vertices.write(0, &super::f32_bytes(triangles));
+        self.mirror_ranges = super::passes::mirror::mirror_ranges(&scene.mirrors);
         Ok(())
+    }
+
+    /// The mirror vertex buffer.
+    pub(crate) fn mirror_vertices(&self) -> &Buffer {
+        &self.mirror_vertices
+    }
+
+    /// Where mirror `index`'s triangles lie in the mirror vertex buffer: (first, count).
+    pub(crate) fn mirror_range(&self, index: usize) -> (u32, u32) {
+        self.mirror_ranges[index]
     }
 
     /// Whether the current frame has fog.
@@ -128,6 +166,12 @@ impl FrameData {
             objects: graph.import_buffer("objects", &self.objects, SyncState::UNDEFINED, None),
             lights: graph.import_buffer("lights", &self.lights, SyncState::UNDEFINED, None),
             fog: graph.import_buffer("fog", &self.fog, SyncState::UNDEFINED, None),
+            mirror_vertices: graph.import_buffer(
+                "mirror vertices",
+                &self.mirror_vertices,
+                SyncState::UNDEFINED,
+                None,
+            ),
         }
     }
 }

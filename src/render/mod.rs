@@ -12,6 +12,7 @@ mod fog;
 mod frame;
 mod frame_data;
 mod layouts;
+mod mirrors;
 pub mod passes;
 mod renderer;
 mod scene_gpu;
@@ -20,10 +21,14 @@ mod textures;
 mod view;
 
 pub use fog::GpuFog;
-pub use frame::FramePlan;
+pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
+pub use mirrors::{
+    MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, ReflectedView, mirror_matrix_of, plan_mirrors,
+    reflected_view, screen_bounds,
+};
 pub use passes::mips::{
     ComputeMips, MipGenerator, MipMethod, MipPreference, MipSource, add_mip_chain_passes, add_mip_passes,
     blit_mips_unsupported, compute_mips_unsupported, plan_mips,

@@ -3,9 +3,10 @@
 
 use std::cell::OnceCell;
 
-use super::frame::FramePlan;
+use super::frame::{FramePlan, FrameViews};
 use super::frame_data::FrameData;
 use super::passes::mips::MipSource;
+use super::passes::mirror::MirrorPipelines;
 use super::passes::output::OutputPipeline;
 use super::passes::post::{PostEffect, PostPipelines};
 use super::scene_gpu::SceneGpu;
@@ -23,6 +24,8 @@ pub struct SceneRenderer {
     output: OutputPipeline,
     /// Created on first use of a post effect.
     post: OnceCell<PostPipelines>,
+    /// Created the first time a frame has mirrors.
+    mirror: OnceCell<MirrorPipelines>,
     cache: GraphCache,
 }
 
@@ -44,6 +47,7 @@ impl SceneRenderer {
             frame,
             output: OutputPipeline::new(ctx)?,
             post: OnceCell::new(),
+            mirror: OnceCell::new(),
             cache: GraphCache::default(),
         })
     }
@@ -63,10 +67,23 @@ impl SceneRenderer {
         self.scene.mip_sources()
     }
 
-    /// Graphics pipelines made so far: the scene's mesh pipelines, the output pass, and the
-    /// post effects' once one was used.
+    /// Graphics pipelines made so far: the scene's mesh pipelines, the output pass, the
+    /// post effects' once one was used, and the mirrors' once a frame had mirrors.
     pub fn pipeline_count(&self) -> usize {
-        self.scene.pipeline_count() + 1 + self.post.get().map_or(0, |_| 2)
+        self.scene.pipeline_count()
+            + 1
+            + self.post.get().map_or(0, |_| 2)
+            + self.mirror.get().map_or(0, |_| 3)
+    }
+
+    /// The mirror pipelines, made on first use.
+    pub fn mirror_pipelines(&self, ctx: &GpuContext) -> Result<&MirrorPipelines> {
+        if self.mirror.get().is_none() {
+            let _ = self
+                .mirror
+                .set(MirrorPipelines::new(ctx, self.scene.clip_planes())?);
+        }
+        Ok(self.mirror.get().expect("set above"))
     }
 
     /// The output transform's pipeline (for frames built from the pass functions).
@@ -145,12 +162,23 @@ impl SceneRenderer {
         scene: &Scene,
         target: &OffscreenTarget,
         plan: &FramePlan,
-    ) -> Result<Vec<View>> {
+    ) -> Result<FrameViews> {
         self.scene.check_scene(scene)?;
-        let views = plan.resolved_views(scene, target);
+        let views = plan.frame_views(scene, target, self.scene.clip_planes());
+        if views.mirrors.iter().any(|m| m.depth_clamped) {
+            log::warn!(
+                "reflection depth {} is over the maximum {}: clamped",
+                scene.reflections.depth,
+                crate::scene::MAX_MIRROR_DEPTH
+            );
+        }
         plan.check(&views, self, target)?;
-        self.frame.write(scene, &views, plan.time)?;
-        self.scene.prepare_pipelines(ctx, self.frame.fogged())?;
+        self.frame.write(scene, &views.all, plan.time)?;
+        let cheap = views.all.iter().any(|v| v.cheap_shading);
+        self.scene.prepare_pipelines(ctx, self.frame.fogged(), cheap)?;
+        if !scene.mirrors.is_empty() {
+            self.mirror_pipelines(ctx)?;
+        }
         Ok(views)
     }
 
@@ -163,7 +191,7 @@ impl SceneRenderer {
         target: &'a OffscreenTarget,
         plan: &FramePlan,
     ) -> Result<FrameGraph<'a>> {
-        let views = plan.resolved_views(scene, target);
+        let views = plan.frame_views(scene, target, self.scene.clip_planes());
         plan.check(&views, self, target)?;
         plan.build(self, ctx, scene, target, &views)
     }

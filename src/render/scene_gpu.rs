@@ -11,7 +11,7 @@ use super::passes::post::HDR_FORMAT;
 use super::textures::{TextureUploader, single_texel, upload_image};
 use crate::error::{Error, Result};
 use crate::gpu::shaders::{mesh_frag, mesh_vert};
-use crate::gpu::{Access, ShaderStage, SyncState};
+use crate::gpu::{Access, ColourOutput, ShaderStage, SyncState};
 use crate::gpu::{
     BindingKind, Buffer, BufferUsage, Descriptor, DescriptorSet, Format, GpuContext, GraphicsPipeline,
     GraphicsPipelineDesc, Image, Sampler, SamplerCache, VertexAttribute, VertexFormat,
@@ -78,6 +78,26 @@ impl MeshShaders {
     /// The same shaders, fogged or not.
     pub fn with_fog(self, fog: bool) -> Self {
         Self { fog, ..self }
+    }
+
+    /// Cheaper shaders for the same material: per-pixel shading (Phong, Blinn-Phong) becomes
+    /// per-vertex (Gouraud); the rest stay.
+    pub fn cheaper(self) -> Self {
+        use mesh_frag::Shading;
+        match self.fragment.shading {
+            Shading::Phong | Shading::Blinn => Self {
+                vertex: mesh_vert::Key {
+                    lighting: mesh_vert::Lighting::PerVertex,
+                    ..self.vertex
+                },
+                fragment: mesh_frag::Key {
+                    shading: Shading::Gouraud,
+                    ..self.fragment
+                },
+                ..self
+            },
+            _ => self,
+        }
     }
 
     /// The variants for `material` (unfogged); `clip_planes` when the device writes clip
@@ -347,12 +367,19 @@ impl SceneGpu {
     }
 
     /// Makes the pipelines a frame with fog (`fogged`) or without needs that do not exist
-    /// yet.
-    pub fn prepare_pipelines(&mut self, ctx: &GpuContext, fogged: bool) -> Result<()> {
+    /// yet, and their [cheaper](MeshShaders::cheaper) versions when some view is `cheap`.
+    pub fn prepare_pipelines(&mut self, ctx: &GpuContext, fogged: bool, cheap: bool) -> Result<()> {
         for draw in &self.draws {
             let shaders = draw.shaders_in(fogged);
-            if let std::collections::hash_map::Entry::Vacant(slot) = self.pipelines.entry(shaders) {
-                slot.insert(mesh_pipeline(ctx, shaders)?);
+            let needed = if cheap {
+                vec![shaders, shaders.cheaper()]
+            } else {
+                vec![shaders]
+            };
+            for shaders in needed {
+                if let std::collections::hash_map::Entry::Vacant(slot) = self.pipelines.entry(shaders) {
+                    slot.insert(mesh_pipeline(ctx, shaders)?);
+                }
             }
         }
         Ok(())
@@ -470,6 +497,7 @@ fn mesh_pipeline(ctx: &GpuContext, shaders: MeshShaders) -> Result<GraphicsPipel
             colour_format: HDR_FORMAT,
             depth_stencil: true,
             fragment_constants: &[(FOG_CONSTANT_ID, u32::from(shaders.fog))],
+            colour_output: ColourOutput::Write,
         },
     )
 }

@@ -89,6 +89,11 @@ pub struct View {
     pub stencil: Option<StencilState>,
     /// The part of the target drawn into; `None`: all of it.
     pub viewport: Option<Viewport>,
+    /// Draws are further limited to this rectangle (a mirror's bounds on screen); `None`:
+    /// the viewport.
+    pub scissor: Option<Viewport>,
+    /// Shade per vertex instead of per pixel (cheaper; for reflections).
+    pub cheap_shading: bool,
 }
 
 impl View {
@@ -102,6 +107,8 @@ impl View {
             front_face: FrontFace::CounterClockwise,
             stencil: None,
             viewport: None,
+            scissor: None,
+            cheap_shading: false,
         }
     }
 
@@ -133,6 +140,8 @@ impl View {
             front_face: FrontFace::Clockwise,
             stencil: None,
             viewport: None,
+            scissor: None,
+            cheap_shading: false,
         }
     }
 

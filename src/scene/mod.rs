@@ -6,6 +6,7 @@ mod camera;
 mod fog;
 mod light;
 mod mesh;
+mod mirror;
 mod tangents;
 mod texture;
 mod validate;
@@ -14,6 +15,7 @@ pub use camera::Camera;
 pub use fog::{Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog, MAX_FOG_VOLUMES};
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{Mesh, Vertex};
+pub use mirror::{MAX_MIRROR_DEPTH, Mirror, Reflections};
 pub use tangents::{chapter_tangents, mikktspace_tangents};
 pub use texture::{
     DEFAULT_SAMPLER, Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture,
@@ -190,4 +192,8 @@ pub struct Scene {
     pub tonemap: Tonemap,
     /// Fog (none: [`Fog::none`]).
     pub fog: Fog,
+    /// Planar mirrors.
+    pub mirrors: Vec<Mirror>,
+    /// How deep mirrors reflect each other.
+    pub reflections: Reflections,
 }

@@ -51,6 +51,14 @@ pub enum SceneError {
     /// The camera cannot make a projection.
     #[error("camera: {0}")]
     Camera(String),
+    /// A mirror cannot be drawn.
+    #[error("mirror `{mirror}`: {problem}")]
+    Mirror {
+        /// The mirror's name.
+        mirror: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A fog parameter cannot be used.
     #[error("fog {parameter}: {problem}")]
     Fog {
@@ -75,6 +83,9 @@ impl Scene {
         }
         self.validate_materials()?;
         self.fog.validate()?;
+        for mirror in &self.mirrors {
+            mirror.validate()?;
+        }
         for (i, object) in self.objects.iter().enumerate() {
             let problem = if object.mesh >= self.meshes.len() {
                 Some(format!(
@@ -226,6 +237,8 @@ mod tests {
             background: [0.0, 0.0, 0.0, 1.0],
             tonemap: crate::scene::Tonemap::None,
             fog: crate::scene::Fog::none(),
+            mirrors: Vec::new(),
+            reflections: crate::scene::Reflections::default(),
         }
     }
 

@@ -4,7 +4,7 @@
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, Buffer, BufferUsage, ClearValue, DepthState, Format, GpuContext, GraphicsPipeline,
+    Access, Buffer, BufferUsage, ClearValue, ColourOutput, DepthState, Format, GpuContext, GraphicsPipeline,
     GraphicsPipelineDesc, LoadOp, RasterState, Recorder, SyncState, VertexAttribute, VertexFormat,
 };
 use crate::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
@@ -40,6 +40,7 @@ impl FlatRenderer {
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: depth,
                     fragment_constants: &[],
+                    colour_output: ColourOutput::Write,
                 },
             )
         };

@@ -3,8 +3,8 @@
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, ClearValue, Descriptor, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
-    Image, Sampler, ShaderStage,
+    Access, BindingKind, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, Image, Sampler, ShaderStage,
 };
 use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::render::OffscreenTarget;
@@ -51,6 +51,7 @@ impl LookupRenderer {
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
                     fragment_constants: &[],
+                    colour_output: ColourOutput::Write,
                 };
                 Ok((shape, GraphicsPipeline::new(ctx, &desc)?))
             })

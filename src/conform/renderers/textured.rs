@@ -4,8 +4,9 @@
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, Buffer, BufferUsage, ClearValue, Descriptor, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute, VertexFormat,
+    Access, BindingKind, Buffer, BufferUsage, ClearValue, ColourOutput, Descriptor, Format, GpuContext,
+    GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute,
+    VertexFormat,
 };
 use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::raster::TexturedQuad;
@@ -85,6 +86,7 @@ impl TexturedQuadRenderer {
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
                     fragment_constants: &[],
+                    colour_output: ColourOutput::Write,
                 },
             )
         };

@@ -3,6 +3,7 @@
 //! pass is a new file here.
 
 pub mod mips;
+pub mod mirror;
 pub mod normal_map;
 pub mod opaque;
 pub mod output;

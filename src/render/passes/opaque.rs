@@ -138,16 +138,25 @@ pub fn add_opaque_pass<'a>(
         .read_all(scene_nodes.meshes.iter().map(|m| m.1), Access::IndexBuffer);
     let raster = view.raster_state();
     let viewport = view.viewport;
+    let scissor = view.scissor;
+    let cheap = view.cheap_shading;
     pass.record(move |pass| {
         let rec = pass.recorder();
         if let Some(v) = viewport {
             rec.set_viewport(v.x, v.y, v.width, v.height);
         }
+        if let Some(s) = scissor {
+            rec.set_scissor(s.x, s.y, s.width, s.height);
+        }
         rec.set_raster_state(&raster);
         let mut bound: Option<MeshShaders> = None;
         let fogged = frame.fogged();
         for draw in &scene.draws {
-            let shaders = draw.shaders_in(fogged);
+            let shaders = if cheap {
+                draw.shaders_in(fogged).cheaper()
+            } else {
+                draw.shaders_in(fogged)
+            };
             let pipeline = scene.pipeline(shaders)?;
             if bound != Some(shaders) {
                 rec.bind_pipeline(pipeline);

@@ -4,8 +4,8 @@
 use crate::error::Result;
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
-    Access, BindingKind, Descriptor, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Sampler,
-    ShaderStage,
+    Access, BindingKind, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, Sampler, ShaderStage,
 };
 use crate::graph::{FrameGraph, ImageNode, QueueType};
 use crate::sampling::{AddressMode, SamplerDesc};
@@ -60,6 +60,7 @@ pub(crate) fn fullscreen_pipeline(
             colour_format: format,
             depth_stencil: false,
             fragment_constants: &[],
+            colour_output: ColourOutput::Write,
         },
     )
 }
