@@ -348,14 +348,24 @@ fn graph_dot_describes_the_frame() {
         dot.starts_with("digraph frame {") && dot.trim_end().ends_with('}'),
         "{dot}"
     );
+    // Passes in execution order: the camera's opaque pass, the mirrors' passes (the
+    // showcase's mirrors recurse), the post effect, the output transform, the readback.
+    let mut at = 0;
     for needle in [
         "1. opaque view 0 (Graphics)",
-        "2. post Grayscale (Graphics)",
-        "3. output (Graphics)",
-        "4. readback (Transfer)",
-        "barrier:",
-        "depth v1",
+        ". mirror north mirror L1 mark (Graphics)",
+        ". opaque view 1 (Graphics)",
+        ". mirror north mirror L1 surface (Graphics)",
+        ". post Grayscale (Graphics)",
+        ". output (Graphics)",
+        ". readback (Transfer)",
     ] {
+        let found = dot[at..]
+            .find(needle)
+            .unwrap_or_else(|| panic!("dot lacks `{needle}` after byte {at}:\n{dot}"));
+        at += found + needle.len();
+    }
+    for needle in ["barrier:", "depth v1", "stencil"] {
         assert!(dot.contains(needle), "dot lacks `{needle}`:\n{dot}");
     }
 }

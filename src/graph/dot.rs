@@ -46,13 +46,20 @@ impl FrameGraph<'_> {
                 let _ = write!(label, "barrier: {}\\l", escape(&self.barrier_line(b)));
             }
             for a in &plan.attachments {
-                let _ = write!(
-                    label,
-                    "attachment {}: load {:?}, store {:?}\\l",
-                    escape(&self.resources[a.resource].name),
-                    a.load,
-                    a.store
-                );
+                let name = escape(&self.resources[a.resource].name);
+                let _ = if a.depth {
+                    write!(
+                        label,
+                        "attachment {name}: depth load {:?}, store {:?}; stencil load {:?}, store {:?}\\l",
+                        a.load, a.store, a.stencil_load, a.stencil_store
+                    )
+                } else {
+                    write!(
+                        label,
+                        "attachment {name}: load {:?}, store {:?}\\l",
+                        a.load, a.store
+                    )
+                };
             }
             let _ = writeln!(
                 out,
