@@ -38,15 +38,15 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
         &[PostEffect::Grayscale],
         &mut GraphCache::default(),
     )?;
+    // The scene's passes (the camera's opaque pass, then its mirrors'), then the post pass
+    // sampling their image, then the output transform.
     let passes: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
-    if passes
-        != [
-            "opaque view 0",
-            "post Grayscale",
-            "readback hdr",
-            "output",
-            "readback",
-        ]
+    let scene_passes = passes
+        .iter()
+        .take_while(|p| p.starts_with("opaque") || p.starts_with("mirror"))
+        .count();
+    if passes.first() != Some(&"opaque view 0")
+        || passes[scene_passes..] != ["post Grayscale", "readback hdr", "output", "readback"]
     {
         return Err(Error::CheckFailed(format!("unexpected passes {passes:?}")));
     }

@@ -63,7 +63,11 @@ pub(super) fn two_views(ctx: &GpuContext) -> Result<CaseOutput> {
     // one frame (two opaque passes, the second keeping the first's pixels), against each
     // drawn alone into a target of one view's size. The offset is whole pixels, but the
     // viewport transform adds it in float, so attributes may differ in their last bits.
-    let scene = default_scene();
+    // Without its mirrors: this case is about camera views.
+    let scene = Scene {
+        mirrors: Vec::new(),
+        ..default_scene()
+    };
     let other = Camera {
         eye: Vec3::new(-scene.camera.eye.x, scene.camera.eye.y * 0.8, scene.camera.eye.z),
         ..scene.camera
