@@ -13,7 +13,10 @@ use crate::gpu::GpuContext;
 use crate::graph::GraphCache;
 use crate::reference::raster::{FlatTriangle, rasterize};
 use crate::reference::tonemap::display;
-use crate::render::{FramePlan, MirrorClipping, OffscreenTarget, SceneRenderer, View, mirror_matrix_of};
+use crate::render::{
+    FramePlan, MirrorClipping, OffscreenTarget, SceneRenderer, View, Viewport, mirror_matrix_of,
+    screen_bounds,
+};
 use crate::scene::{
     Attenuation, Camera, Fog, FogDistance, FogMode, HeightFog, Light, LightKind, Material, Mesh, Mirror,
     Object, Reflections, Scene, ShadingModel, Tonemap, checker_texture,
@@ -257,13 +260,35 @@ fn equivalence(
     Ok(out)
 }
 
-pub(super) fn equivalent_to_the_mirrored_scene(ctx: &GpuContext) -> Result<CaseOutput> {
-    equivalence(
-        ctx,
-        &room(vec![wall_mirror()], Fog::none()),
-        &FramePlan::camera(),
-        &[],
+/// A mirror on screen with its back to the camera: it must show nothing (the scene behind
+/// it stays as it is).
+fn back_turned_mirror() -> Mirror {
+    Mirror::rectangle(
+        "back turned",
+        Vec3::new(1.6, 1.0, -1.6),
+        -Vec3::Z * 0.5,
+        Vec3::Y * 0.5,
     )
+}
+
+pub(super) fn equivalent_to_the_mirrored_scene(ctx: &GpuContext) -> Result<CaseOutput> {
+    let scene = room(vec![wall_mirror(), back_turned_mirror()], Fog::none());
+    let mut out = equivalence(ctx, &scene, &FramePlan::camera(), &[])?;
+    let view = View::of_camera(&scene.camera, SIZE.0, SIZE.1);
+    let full = Viewport {
+        x: 0,
+        y: 0,
+        width: SIZE.0,
+        height: SIZE.1,
+    };
+    let on_screen = screen_bounds(&scene.mirrors[1], &view, full, full).is_some();
+    let from_behind = scene.mirrors[1].plane().dot(scene.camera.eye.extend(1.0)) < 0.0;
+    out.checks.push(Check::equals(
+        "back_turned_mirror_on_screen_from_behind",
+        f64::from(u8::from(on_screen && from_behind)),
+        1.0,
+    ));
+    Ok(out)
 }
 
 /// The room with a magenta box behind the mirror, in front of the reflected camera.
