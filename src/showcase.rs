@@ -273,6 +273,7 @@ pub fn default_scene() -> Scene {
             depth: 3,
             ..Reflections::default()
         },
+        environment: None,
     }
 }
 

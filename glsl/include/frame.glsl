@@ -19,9 +19,9 @@ struct Object {
     mat4 normal_matrix; // inverse transpose of the model matrix's upper 3x3
 };
 
-// One material, named fields only. Twin: render::layouts::GpuMaterial. The last group is
-// reserved, with defaults, for what later issues fill in (glTF alpha and PBR,
-// refraction, mirrors).
+// One material, named fields only. Twin: render::layouts::GpuMaterial. Alpha and the PBR
+// factors are reserved, with defaults, for glTF. (Mirrors carry their tint and absorption
+// themselves: they are not materials.)
 struct Material {
     vec4 base_colour;       // linear RGBA
     vec3 specular;          // specular colour
@@ -38,9 +38,12 @@ struct Material {
     float alpha_cutoff;     // (reserved: glTF)
     float metallic;         // (reserved: glTF PBR)
     float roughness;        // (reserved: glTF PBR)
-    float ior;              // index of refraction (reserved: refraction)
-    float absorption;       // (reserved: mirrors)
-    vec3 mirror_tint;       // (reserved: mirrors)
+    float ior;              // index of refraction; 0: it does not refract
+    float reflectivity;     // how much of the environment it reflects, 0..1
+    uint environment_lookup; // ENVIRONMENT_NONE, _CUBE, _SPHERE
+    float environment_blur; // mip level bias of environment lookups
+    uint pad0;
+    uint pad1;
 };
 
 layout(set = 0, binding = 0, std430) readonly buffer Views {

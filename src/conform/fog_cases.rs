@@ -112,6 +112,7 @@ fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
         fog,
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     }
 }
 

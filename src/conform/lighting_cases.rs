@@ -77,6 +77,7 @@ pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
         fog: crate::scene::Fog::none(),
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     }
 }
 
@@ -565,6 +566,7 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
             fog: crate::scene::Fog::none(),
             mirrors: Vec::new(),
             reflections: crate::scene::Reflections::default(),
+            environment: None,
         };
         let actual = render_tile(ctx, &scene)?;
         let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));

@@ -120,6 +120,7 @@ fn room(mirrors: Vec<Mirror>, fog: Fog) -> Scene {
         fog,
         mirrors,
         reflections: Reflections::default(),
+        environment: None,
     }
 }
 
@@ -407,6 +408,7 @@ fn corridor(depth: u32) -> Scene {
             depth,
             ..Reflections::default()
         },
+        environment: None,
     }
 }
 

@@ -123,6 +123,7 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
         fog: crate::scene::Fog::none(),
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     };
     // Right: a 4x4 grid floor under a close point light, where lighting each fragment at its
     // own position (or a triangle at another vertex) shows.

@@ -687,6 +687,7 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
         fog: crate::scene::Fog::none(),
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     }
 }
 

@@ -180,6 +180,7 @@ fn cube_room() -> Scene {
         fog: crate::scene::Fog::none(),
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     }
 }
 
@@ -300,6 +301,7 @@ fn facing_square() -> Scene {
         fog: crate::scene::Fog::none(),
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     }
 }
 
@@ -575,6 +577,7 @@ pub(super) fn unlit_texel_round_trip(ctx: &GpuContext) -> Result<CaseOutput> {
         fog: crate::scene::Fog::none(),
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
+        environment: None,
     };
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::new(ctx, side, side)?;

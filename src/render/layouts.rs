@@ -138,6 +138,14 @@ pub struct GpuMaterial {
     pub normal_mapped: bool,
     /// Whether fog applies to it.
     pub fogged: bool,
+    /// How much of the environment it reflects, 0..1.
+    pub reflectivity: f32,
+    /// Its index of refraction; 0 when it does not refract.
+    pub ior: f32,
+    /// 0: no environment; 1: the cube map; 2: the sphere map.
+    pub environment_lookup: u32,
+    /// Mip level bias of environment lookups (blurrier reflections).
+    pub environment_blur: f32,
 }
 
 impl GpuMaterial {
@@ -164,12 +172,22 @@ impl GpuMaterial {
             emission_mapped: material.emission_map.is_some(),
             normal_mapped: material.normal_map.is_some(),
             fogged: material.fogged,
+            reflectivity: material.reflectivity,
+            ior: material.ior.unwrap_or(0.0),
+            environment_lookup: if material.reflectivity > 0.0 || material.ior.is_some() {
+                match material.environment_lookup {
+                    crate::scene::EnvironmentLookup::Cube => 1,
+                    crate::scene::EnvironmentLookup::Sphere => 2,
+                }
+            } else {
+                0
+            },
+            environment_blur: material.environment_blur,
         }
     }
 
-    /// The block's bytes. The reserved fields get the defaults their features will need:
-    /// opaque with a 0.5 cutoff, dielectric, rough, an index of refraction of 1,
-    /// no absorption, a white tint.
+    /// The block's bytes. The reserved fields get the defaults glTF will need: opaque with a
+    /// 0.5 cutoff, dielectric, rough.
     pub fn to_bytes(&self) -> Vec<u8> {
         Std430::new()
             .at(0)
@@ -198,11 +216,14 @@ impl GpuMaterial {
             .u32s([0])
             .f32s([0.5])
             .at(96)
-            // metallic, roughness, ior, absorption (reserved).
-            .f32s([0.0, 1.0, 1.0, 0.0])
+            // metallic, roughness (reserved).
+            .f32s([0.0, 1.0])
+            .f32s([self.ior, self.reflectivity])
             .at(112)
-            // mirror_tint (reserved), and the struct's padding to 16.
-            .f32s([1.0, 1.0, 1.0, 0.0])
+            .u32s([self.environment_lookup])
+            .f32s([self.environment_blur])
+            // The struct's padding to 16.
+            .u32s([0, 0])
             .finish(Self::SIZE as usize)
     }
 }

@@ -3,6 +3,7 @@
 //! work, and importers make it.
 
 mod camera;
+mod environment;
 mod fog;
 mod light;
 mod mesh;
@@ -12,6 +13,7 @@ mod texture;
 mod validate;
 
 pub use camera::Camera;
+pub use environment::{Environment, EnvironmentLookup, EnvironmentSource, SphereMap};
 pub use fog::{Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog, MAX_FOG_VOLUMES};
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{Mesh, Vertex};
@@ -83,6 +85,17 @@ pub struct Material {
     pub normal_map: Option<usize>,
     /// Whether the scene's fog applies to it (true by default; a sky or a backdrop opts out).
     pub fogged: bool,
+    /// How much of the scene's environment it reflects, 0 (none) to 1 (chrome): the colour
+    /// becomes `mix(lit colour, environment along the reflected view, reflectivity)`.
+    pub reflectivity: f32,
+    /// An index of refraction (water 4/3, glass 1.5) makes it refract the environment:
+    /// Schlick's Fresnel mixes the refracted and reflected lookups, and total internal
+    /// reflection falls back to reflection. `None`: opaque.
+    pub ior: Option<f32>,
+    /// How environment lookups are made.
+    pub environment_lookup: EnvironmentLookup,
+    /// Mip levels added to environment lookups (0: sharp; more: a rougher reflection).
+    pub environment_blur: f32,
 }
 
 impl Material {
@@ -102,6 +115,10 @@ impl Material {
             emission_map: None,
             normal_map: None,
             fogged: true,
+            reflectivity: 0.0,
+            ior: None,
+            environment_lookup: EnvironmentLookup::Cube,
+            environment_blur: 0.0,
         }
     }
 
@@ -196,4 +213,6 @@ pub struct Scene {
     pub mirrors: Vec<Mirror>,
     /// How deep mirrors reflect each other.
     pub reflections: Reflections,
+    /// What reflective and refractive materials see.
+    pub environment: Option<Environment>,
 }

@@ -59,6 +59,9 @@ pub enum SceneError {
         /// What is wrong.
         problem: String,
     },
+    /// The environment map cannot be made.
+    #[error("environment: {0}")]
+    Environment(String),
     /// A fog parameter cannot be used.
     #[error("fog {parameter}: {problem}")]
     Fog {
@@ -85,6 +88,9 @@ impl Scene {
         self.fog.validate()?;
         for mirror in &self.mirrors {
             mirror.validate()?;
+        }
+        if let Some(environment) = &self.environment {
+            environment.validate(self)?;
         }
         for (i, object) in self.objects.iter().enumerate() {
             let problem = if object.mesh >= self.meshes.len() {
@@ -203,6 +209,31 @@ impl Scene {
             if material.base_colour.cmplt(Vec4::ZERO).any() || !material.base_colour.is_finite() {
                 return bad("a negative or non-finite base colour".into());
             }
+            if !(0.0..=1.0).contains(&material.reflectivity) {
+                return bad(format!(
+                    "reflectivity {} must be in [0, 1]",
+                    material.reflectivity
+                ));
+            }
+            if let Some(ior) = material.ior.filter(|i| !i.is_finite() || *i <= 0.0) {
+                return bad(format!("index of refraction {ior} must be finite and > 0"));
+            }
+            if !material.environment_blur.is_finite() || material.environment_blur < 0.0 {
+                return bad(format!(
+                    "environment blur {} must be finite and ≥ 0",
+                    material.environment_blur
+                ));
+            }
+            let uses_environment = material.reflectivity > 0.0 || material.ior.is_some();
+            if uses_environment && self.environment.is_none() {
+                return bad("it reflects or refracts, but the scene has no environment map".into());
+            }
+            if uses_environment
+                && material.environment_lookup == super::EnvironmentLookup::Sphere
+                && self.environment.as_ref().is_some_and(|e| e.sphere_map.is_none())
+            {
+                return bad("it looks up the sphere map, but the scene's environment makes none".into());
+            }
         }
         Ok(())
     }
@@ -239,6 +270,7 @@ mod tests {
             fog: crate::scene::Fog::none(),
             mirrors: Vec::new(),
             reflections: crate::scene::Reflections::default(),
+            environment: None,
         }
     }
 
