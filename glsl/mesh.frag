@@ -9,6 +9,7 @@
 #include "lighting.glsl"
 #include "combine.glsl"
 #include "fog.glsl"
+#include "environment.glsl"
 
 layout(location = 0) in vec3 in_world_normal;
 layout(location = 1) in vec2 in_uv;
@@ -23,6 +24,9 @@ layout(location = 3) LIGHT_INTERPOLATION in vec3 in_diffuse;
 layout(location = 4) LIGHT_INTERPOLATION in vec3 in_specular;
 layout(location = 5) in vec2 in_uv1;
 layout(location = 6) in vec4 in_world_tangent;
+layout(location = 7) in vec3 in_view_vector;
+layout(location = 8) flat in float in_eta;
+layout(location = 9) flat in mat3 in_view_rotation;
 
 // Whether this pipeline fogs (render::scene_gpu::FOG_CONSTANT_ID).
 layout(constant_id = 0) const bool FOG = false;
@@ -76,6 +80,7 @@ void main() {
     }
     vec3 diffuse;
     vec3 specular;
+    vec3 surface_normal = normalize(in_world_normal);
 #if defined(SHADING_UNLIT)
     diffuse = vec3(1.0);
     specular = vec3(0.0);
@@ -97,6 +102,7 @@ void main() {
         vec3 m = textureGrad(normal_map, uv, uv_dx, uv_dy).xyz * 2.0 - 1.0;
         n = normalize(t * m.x + b * m.y + n * m.z);
     }
+    surface_normal = n;
     light_surface(views[draw.view].eye, in_world_position, n, material.shininess, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
     // Maps a material lacks are not sampled at all.
@@ -105,7 +111,41 @@ void main() {
     if (material.emission_mapped != 0u) {
         emitted *= textureGrad(emission_map, uv, uv_dx, uv_dy).rgb;
     }
-    vec3 colour = albedo.rgb * diffuse + material.specular * specular * gloss + emitted;
+    vec3 highlight = material.specular * specular * gloss;
+    vec3 colour = albedo.rgb * diffuse + highlight + emitted;
+    // The environment, reflected and refracted. Directions and their derivatives come from
+    // varyings in uniform control flow; the lookups take explicit gradients (scaled by the
+    // material's blur, 2^blur, for rougher reflections).
+    vec3 incident = normalize(in_view_vector);
+    vec3 reflected = reflect(incident, surface_normal);
+    vec3 refracted = in_eta > 0.0 ? refract(incident, surface_normal, in_eta) : vec3(0.0);
+    vec3 reflected_dx = dFdx(reflected);
+    vec3 reflected_dy = dFdy(reflected);
+    vec3 refracted_dx = dFdx(refracted);
+    vec3 refracted_dy = dFdy(refracted);
+    vec2 sphere_uv = sphere_map_uv(in_view_rotation * reflected);
+    vec2 sphere_dx = dFdx(sphere_uv);
+    vec2 sphere_dy = dFdy(sphere_uv);
+    if (material.environment_lookup != ENVIRONMENT_NONE) {
+        float blur = exp2(material.environment_blur);
+        vec3 mirrored = material.environment_lookup == ENVIRONMENT_SPHERE
+            ? textureGrad(sphere_map, sphere_uv, sphere_dx * blur, sphere_dy * blur).rgb
+            : textureGrad(environment, reflected, reflected_dx * blur, reflected_dy * blur).rgb;
+        if (material.ior > 0.0) {
+            // Twin: reference::environment::refraction_split. Total internal reflection
+            // (refract returns 0) falls back to the reflection.
+            vec3 through = vec3(0.0);
+            float fresnel = 1.0;
+            if (refracted != vec3(0.0)) {
+                float cos_theta = material.ior >= 1.0 ? -dot(surface_normal, incident) : -dot(surface_normal, refracted);
+                fresnel = schlick(cos_theta, 1.0, material.ior);
+                through = textureGrad(environment, refracted, refracted_dx * blur, refracted_dy * blur).rgb * albedo.rgb;
+            }
+            colour = mix(through, mirrored, fresnel) + highlight + emitted;
+        } else {
+            colour = mix(colour, mirrored, material.reflectivity);
+        }
+    }
     // Fog last, from the view's eye (a mirrored view's eye is the reflected one, so the
     // whole path counts). FOG is a specialization constant: a fogless pipeline compiles none
     // of this (CPU drivers would otherwise run it under a mask).

@@ -29,6 +29,14 @@ layout(location = 3) LIGHT_INTERPOLATION out vec3 out_diffuse;
 layout(location = 4) LIGHT_INTERPOLATION out vec3 out_specular;
 layout(location = 5) out vec2 out_uv1;
 layout(location = 6) out vec4 out_world_tangent;
+// From the eye to the vertex (world), for environment lookups: a varying, so the fragment's
+// derivatives of the directions made from it are exact in every invocation of a quad.
+layout(location = 7) out vec3 out_view_vector;
+// η1/η2 entering the material from air (0: it does not refract), and the view's rotation
+// (world to view, for sphere-map lookups), flat: from the vertex stage, where storage
+// reads are never masked.
+layout(location = 8) flat out float out_eta;
+layout(location = 9) flat out mat3 out_view_rotation;
 
 #ifdef CLIP_PLANE
 out gl_PerVertex {
@@ -45,6 +53,10 @@ void main() {
     out_world_normal = mat3(object.normal_matrix) * in_normal;
     out_world_tangent = vec4(mat3(object.model) * in_tangent.xyz, in_tangent.w);
     gl_Position = view.view_proj * world;
+    out_view_vector = world.xyz - view.eye;
+    float ior = materials[draw.material].ior;
+    out_eta = ior > 0.0 ? 1.0 / ior : 0.0;
+    out_view_rotation = mat3(view.view);
 #ifdef CLIP_PLANE
     gl_ClipDistance[0] = view.clip_enabled != 0u ? dot(view.clip_plane.xyz, world.xyz) + view.clip_plane.w : 1.0;
 #endif

@@ -6,9 +6,9 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 
 use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 use crate::scene::{
-    Attenuation, Camera, CombineOp, Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog,
-    Light, LightKind, Material, Mesh, Mirror, Object, Reflections, Scene, SpotFalloff, Texture,
-    TextureEncoding, TextureStage, Tonemap, checker_texture,
+    Attenuation, Camera, CombineOp, Environment, EnvironmentSource, Fog, FogDistance, FogDrift, FogMode,
+    FogShape, FogVolume, HeightFog, Light, LightKind, Material, Mesh, Mirror, Object, Reflections, Scene,
+    SpotFalloff, Texture, TextureEncoding, TextureStage, Tonemap, checker_texture,
 };
 
 /// A mirror of half-size `half` facing `normal` (horizontal) from `centre`.
@@ -52,6 +52,9 @@ fn mirror_edge(mirror: &Mirror, margin: f32) -> Object {
         ),
     }
 }
+
+/// Where the chrome ball sits, and where the environment is captured from.
+const CHROME_CENTRE: Vec3 = Vec3::new(2.3, 0.66, 2.6);
 
 /// The sky, and the colour the fog tends to: distant floor fades into it.
 const HAZE: [f32; 4] = [0.34, 0.38, 0.45, 1.0];
@@ -105,7 +108,12 @@ pub fn default_scene() -> Scene {
     let floor_texture = checker_texture("floor checker", 256, 8, [235, 235, 225, 255], [60, 70, 90, 255]);
     let cube_texture = checker_texture("cube checker", 64, 4, [255, 210, 120, 255], [200, 70, 40, 255]);
     Scene {
-        meshes: vec![Mesh::plane(400.0, 200.0), Mesh::cube(1.6), Mesh::plane(1.0, 1.0)],
+        meshes: vec![
+            Mesh::plane(400.0, 200.0),
+            Mesh::cube(1.6),
+            Mesh::plane(1.0, 1.0),
+            Mesh::sphere(1.0, 64, 32),
+        ],
         textures: vec![
             floor_texture,
             cube_texture,
@@ -157,6 +165,22 @@ pub fn default_scene() -> Scene {
                 specular: Vec3::splat(0.8),
                 shininess: 60.0,
                 ..Material::coloured(srgb(0.35, 0.6, 0.45))
+            },
+            // Chrome, reflecting the environment captured from its centre.
+            Material {
+                name: "chrome".into(),
+                reflectivity: 0.9,
+                specular: Vec3::splat(0.9),
+                shininess: 90.0,
+                ..Material::coloured(srgb(0.2, 0.2, 0.22))
+            },
+            // Glass, refracting it (Fresnel reflection at grazing angles).
+            Material {
+                name: "glass".into(),
+                ior: Some(1.5),
+                specular: Vec3::splat(0.9),
+                shininess: 120.0,
+                ..Material::coloured(Vec4::new(0.92, 1.0, 0.95, 1.0))
             },
         ],
         objects: vec![
@@ -212,6 +236,24 @@ pub fn default_scene() -> Scene {
             },
             // The mirrors' green glass edges, a little behind them.
             mirror_edge(&north_mirror(), 0.15),
+            Object {
+                mesh: 3,
+                material: 7,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::splat(0.65),
+                    Quat::IDENTITY,
+                    CHROME_CENTRE,
+                ),
+            },
+            Object {
+                mesh: 3,
+                material: 8,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::splat(0.55),
+                    Quat::IDENTITY,
+                    Vec3::new(-2.6, 0.56, 1.9),
+                ),
+            },
             mirror_edge(&south_mirror(), 0.15),
         ],
         camera: Camera {
@@ -273,7 +315,14 @@ pub fn default_scene() -> Scene {
             depth: 3,
             ..Reflections::default()
         },
-        environment: None,
+        environment: Some(Environment {
+            source: EnvironmentSource::Captured {
+                centre: CHROME_CENTRE,
+                every_frame: false,
+            },
+            size: 128,
+            sphere_map: None,
+        }),
     }
 }
 

@@ -348,11 +348,14 @@ fn graph_dot_describes_the_frame() {
         dot.starts_with("digraph frame {") && dot.trim_end().ends_with('}'),
         "{dot}"
     );
-    // Passes in execution order: the camera's opaque pass, the mirrors' passes (the
-    // showcase's mirrors recurse), the post effect, the output transform, the readback.
+    // Passes in execution order: the first frame captures the environment (six faces),
+    // then the camera's opaque pass, the mirrors' passes (the showcase's mirrors recurse),
+    // the post effect, the output transform, the readback.
     let mut at = 0;
     for needle in [
-        "1. opaque view 0 (Graphics)",
+        "1. environment capture +X (Graphics)",
+        ". environment capture -Z (Graphics)",
+        ". opaque view 0 (Graphics)",
         ". mirror north mirror L1 mark (Graphics)",
         ". opaque view 1 (Graphics)",
         ". mirror north mirror L1 surface (Graphics)",

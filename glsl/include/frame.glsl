@@ -55,5 +55,9 @@ layout(set = 0, binding = 1, std430) readonly buffer Objects {
 layout(set = 0, binding = 2, std430) readonly buffer Materials {
     Material materials[];
 };
+// Bindings 3 (lights) and 4 (fog) are declared by lighting.glsl and fog.glsl.
+// The environment: an HDR cube, and the classic sphere map made from it.
+layout(set = 0, binding = 5) uniform samplerCube environment;
+layout(set = 0, binding = 6) uniform sampler2D sphere_map;
 
 #endif

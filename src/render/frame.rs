@@ -6,15 +6,15 @@ use super::mirrors::{MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, plan
 use super::passes::mirror::{
     MirrorInputs, add_mirror_enter_passes, add_mirror_leave_pass, add_mirror_opaque_pass,
 };
-use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
+use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_named_opaque_pass, add_opaque_pass};
 use super::passes::output::add_output_pass;
 use super::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
 use super::passes::readback::add_readback_pass;
 use super::renderer::SceneRenderer;
 use super::target::OffscreenTarget;
-use super::view::View;
+use super::view::{CubeFace, View};
 use crate::error::{Error, Result};
-use crate::gpu::GpuContext;
+use crate::gpu::{Format, GpuContext};
 use crate::graph::{FrameGraph, ImageSize, TransientImageDesc};
 use crate::scene::Scene;
 
@@ -42,6 +42,9 @@ pub struct FrameViews {
     pub cameras: usize,
     /// The mirror plan of each camera view.
     pub mirrors: Vec<MirrorPlan>,
+    /// The six views (indices into `all`) that capture the environment this frame, in
+    /// face order; empty when it is not captured this frame.
+    pub captures: Vec<u32>,
 }
 
 impl FramePlan {
@@ -80,9 +83,16 @@ impl FramePlan {
         }
     }
 
-    /// The camera views and the reflected views of `scene`'s mirrors; `clip_distance` when
-    /// the device writes clip distances.
-    pub fn frame_views(&self, scene: &Scene, target: &OffscreenTarget, clip_distance: bool) -> FrameViews {
+    /// The camera views, the reflected views of `scene`'s mirrors, and the six views that
+    /// capture the environment from `capture` when it is given; `clip_distance` when the
+    /// device writes clip distances.
+    pub fn frame_views(
+        &self,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        clip_distance: bool,
+        capture: Option<glam::Vec3>,
+    ) -> FrameViews {
         let cameras = self.resolved_views(scene, target);
         let cx = MirrorContext {
             mirrors: &scene.mirrors,
@@ -101,10 +111,19 @@ impl FramePlan {
             all.extend_from_slice(&plan.views);
             mirrors.push(plan);
         }
+        let mut captures = Vec::new();
+        if let Some(centre) = capture {
+            let far = scene.camera.far;
+            for face in CubeFace::ALL {
+                captures.push(all.len() as u32);
+                all.push(View::cube_face(centre, face, 0.05, far).capturing_environment());
+            }
+        }
         FrameViews {
             all,
             cameras: cameras.len(),
             mirrors,
+            captures,
         }
     }
 
@@ -181,8 +200,63 @@ impl FramePlan {
         };
         let mut graph = FrameGraph::new(target.width(), target.height());
         let mut output = target.import_colour(&mut graph);
-        let scene_nodes = renderer.scene_gpu().import(&mut graph);
+        let mut scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = renderer.frame_data().import(&mut graph);
+        if !views.captures.is_empty() {
+            // The environment first: six views into its faces, then its mips and sphere map.
+            let environment = &renderer.scene_gpu().environment;
+            let side = environment.side();
+            let mut capture = OpaqueTargets {
+                colour: scene_nodes.environment,
+                layer: 0,
+                depth: graph.create_image(
+                    "capture depth",
+                    TransientImageDesc::new(ImageSize::Absolute(side, side), Format::DepthStencil),
+                ),
+            };
+            let inputs = SceneInputs::of(renderer, &scene_nodes, &frame_nodes);
+            // Mirrors facing the capture point show as their opaque tint (a capture has no
+            // stencil levels to spare).
+            let centre = views.all[views.captures[0] as usize].eye;
+            let facing: Vec<usize> = (0..scene.mirrors.len())
+                .filter(|&m| scene.mirrors[m].plane().dot(centre.extend(1.0)) > 0.0)
+                .collect();
+            for (face, &index) in views.captures.iter().enumerate() {
+                capture.layer = face as u32;
+                let view = &views.all[index as usize];
+                let load = TargetLoad::Clear(scene.background);
+                let name = format!("environment capture {}", CubeFace::ALL[face].label());
+                add_named_opaque_pass(&mut graph, &name, inputs, index, view, &mut capture, load);
+                if let (Some(pipelines), false) = (mirror_pipelines, facing.is_empty()) {
+                    let mirror_inputs = MirrorInputs {
+                        scene: inputs,
+                        mirrors: &scene.mirrors,
+                        pipelines,
+                        background: glam::Vec4::from(scene.background),
+                    };
+                    let whole = super::view::Viewport {
+                        x: 0,
+                        y: 0,
+                        width: side,
+                        height: side,
+                    };
+                    add_mirror_opaque_pass(
+                        &mut graph,
+                        mirror_inputs,
+                        index,
+                        view,
+                        0,
+                        &facing,
+                        whole,
+                        &mut capture,
+                    );
+                }
+            }
+            let mut sphere = scene_nodes.sphere_map;
+            environment.add_maintenance_passes(&mut graph, &mut capture.colour, &mut sphere);
+            scene_nodes.environment = capture.colour;
+            scene_nodes.sphere_map = sphere;
+        }
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         let inputs = SceneInputs::of(renderer, &scene_nodes, &frame_nodes);
         for (i, view) in views.all[..views.cameras].iter().enumerate() {

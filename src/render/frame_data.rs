@@ -28,6 +28,8 @@ pub struct FrameData {
     mirror_ranges: Vec<(u32, u32)>,
     view_count: usize,
     set: DescriptorSet,
+    /// Set 0 with black stand-ins for the environment, for passes that write it.
+    capture_set: DescriptorSet,
 }
 
 /// The per-frame buffers as nodes of one frame graph.
@@ -70,18 +72,24 @@ impl FrameData {
                 what: "scene".into(),
                 message: "it has no materials, so nothing can be drawn".into(),
             })?;
-        let set = DescriptorSet::new(
-            ctx,
-            pipeline,
-            0,
-            &[
-                Descriptor::Storage(&views),
-                Descriptor::Storage(&objects_buffer),
-                Descriptor::Storage(&scene.materials),
-                Descriptor::Storage(&lights),
-                Descriptor::Storage(&fog),
-            ],
-        )?;
+        let frame_set = |environment: &super::environment::EnvironmentGpu| {
+            DescriptorSet::new(
+                ctx,
+                pipeline,
+                0,
+                &[
+                    Descriptor::Storage(&views),
+                    Descriptor::Storage(&objects_buffer),
+                    Descriptor::Storage(&scene.materials),
+                    Descriptor::Storage(&lights),
+                    Descriptor::Storage(&fog),
+                    Descriptor::Texture(&environment.cube, &environment.sampler),
+                    Descriptor::Texture(&environment.sphere, &environment.sampler),
+                ],
+            )
+        };
+        let set = frame_set(&scene.environment)?;
+        let capture_set = frame_set(&scene.no_environment)?;
         Ok(Self {
             views,
             objects: objects_buffer,
@@ -92,6 +100,7 @@ impl FrameData {
             mirror_ranges: Vec::new(),
             view_count: 0,
             set,
+            capture_set,
         })
     }
 
@@ -157,6 +166,12 @@ impl FrameData {
     /// Descriptor set 0 of the mesh pipelines.
     pub(crate) fn set(&self) -> &DescriptorSet {
         &self.set
+    }
+
+    /// Descriptor set 0 with the environment's stand-ins, for passes that write the
+    /// environment.
+    pub(crate) fn capture_set(&self) -> &DescriptorSet {
+        &self.capture_set
     }
 
     /// Imports the buffers into `graph` (written by the host before the frame).

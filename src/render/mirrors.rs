@@ -281,6 +281,7 @@ pub fn reflected_view(
         viewport: parent.viewport,
         scissor: Some(scissor),
         cheap_shading: cx.reflections.cheap_shading,
+        skip_environment_users: parent.skip_environment_users,
     })
 }
 

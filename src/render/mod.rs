@@ -8,6 +8,7 @@
 //! applies the display transform, the scene's tone mapping then sRGB encoding, into the
 //! 8-bit target. sRGB textures are decoded by the sampler.
 
+mod environment;
 mod fog;
 mod frame;
 mod frame_data;
@@ -20,6 +21,7 @@ mod target;
 mod textures;
 mod view;
 
+pub use environment::EnvironmentGpu;
 pub use fog::GpuFog;
 pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};

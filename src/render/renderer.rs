@@ -150,6 +150,9 @@ impl SceneRenderer {
         let views = self.prepare(ctx, scene, target, plan)?;
         let graph = plan.build(self, ctx, scene, target, &views)?;
         let report = graph.execute(ctx, cache)?;
+        if !views.captures.is_empty() {
+            self.scene.environment.mark_captured();
+        }
         Ok((target.readback.rgba8(), report))
     }
 
@@ -164,7 +167,8 @@ impl SceneRenderer {
         plan: &FramePlan,
     ) -> Result<FrameViews> {
         self.scene.check_scene(scene)?;
-        let views = plan.frame_views(scene, target, self.scene.clip_planes());
+        let capture = self.scene.environment.capture_point();
+        let views = plan.frame_views(scene, target, self.scene.clip_planes(), capture);
         if views.mirrors.iter().any(|m| m.depth_clamped) {
             log::warn!(
                 "reflection depth {} is over the maximum {}: clamped",
@@ -191,7 +195,8 @@ impl SceneRenderer {
         target: &'a OffscreenTarget,
         plan: &FramePlan,
     ) -> Result<FrameGraph<'a>> {
-        let views = plan.frame_views(scene, target, self.scene.clip_planes());
+        let capture = self.scene.environment.capture_point();
+        let views = plan.frame_views(scene, target, self.scene.clip_planes(), capture);
         plan.check(&views, self, target)?;
         plan.build(self, ctx, scene, target, &views)
     }

@@ -5,6 +5,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
+use super::environment::EnvironmentGpu;
 use super::layouts::{GpuMaterial, f32_bytes, u32_bytes};
 use super::passes::mips::MipSource;
 use super::passes::post::HDR_FORMAT;
@@ -49,8 +50,17 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 5] = [
     },
 ];
 
-/// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog.
-pub(crate) const FRAME_BINDINGS: [BindingKind; 5] = [BindingKind::StorageBuffer; 5];
+/// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog,
+/// then the environment cube and the sphere map.
+pub(crate) const FRAME_BINDINGS: [BindingKind; 7] = [
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+];
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
 /// normal maps.
 pub(crate) const MATERIAL_BINDINGS: [BindingKind; 7] = [BindingKind::SampledTexture; 7];
@@ -201,6 +211,8 @@ pub(crate) struct DrawItem {
     pub(crate) mesh: MeshRef,
     /// Its shaders, unfogged.
     pub(crate) shaders: MeshShaders,
+    /// Whether its material reflects or refracts the environment (capture views skip it).
+    pub(crate) uses_environment: bool,
 }
 
 impl DrawItem {
@@ -231,6 +243,10 @@ pub struct SceneGpu {
     /// Every object's draw, grouped by pipeline.
     pub(crate) draws: Vec<DrawItem>,
     clip_planes: bool,
+    /// The environment map (1×1 black stand-ins without one).
+    pub(crate) environment: EnvironmentGpu,
+    /// Black stand-ins bound where a pass writes the environment (its capture views).
+    pub(crate) no_environment: EnvironmentGpu,
 }
 
 impl SceneGpu {
@@ -272,6 +288,8 @@ impl SceneGpu {
                 cache.get(ctx, &t.sampler.with_anisotropy(cap))
             })
             .collect::<Result<Vec<_>>>()?;
+        let environment = EnvironmentGpu::new(ctx, scene, &textures)?;
+        let no_environment = EnvironmentGpu::none(ctx)?;
         let white = upload_image(ctx, &single_texel("white", Format::Rgba8Unorm), &[255; 4])?;
         let flat_normal = upload_image(
             ctx,
@@ -346,6 +364,7 @@ impl SceneGpu {
                         MeshRef::Plain(object.mesh)
                     },
                     shaders: MeshShaders::of(material, clip_planes),
+                    uses_environment: material.reflectivity > 0.0 || material.ior.is_some(),
                 }
             })
             .collect();
@@ -363,6 +382,8 @@ impl SceneGpu {
             pipelines,
             draws,
             clip_planes,
+            environment,
+            no_environment,
         })
     }
 
@@ -455,6 +476,8 @@ impl SceneGpu {
             })
             .collect();
         SceneNodes {
+            environment: self.environment.import_cube(graph, self.environment.cube_state()),
+            sphere_map: self.environment.import_sphere(graph),
             meshes: buffers,
             textures: self
                 .textures
@@ -469,6 +492,10 @@ impl SceneGpu {
 
 /// A scene's resources as nodes of one frame graph.
 pub struct SceneNodes {
+    /// The environment cube (a capture writes it before the passes that read it).
+    pub environment: ImageNode,
+    /// The sphere map.
+    pub sphere_map: ImageNode,
     /// Vertex and index buffers of every mesh (then the faceted copies).
     pub meshes: Vec<(BufferNode, BufferNode)>,
     /// Every texture.

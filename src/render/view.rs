@@ -48,6 +48,11 @@ impl CubeFace {
         Self::NegativeZ,
     ];
 
+    /// `+X` … `-Z`.
+    pub fn label(self) -> &'static str {
+        ["+X", "-X", "+Y", "-Y", "+Z", "-Z"][self as usize]
+    }
+
     /// The array layer holding this face.
     pub fn layer(self) -> u32 {
         self as u32
@@ -94,6 +99,8 @@ pub struct View {
     pub scissor: Option<Viewport>,
     /// Shade per vertex instead of per pixel (cheaper; for reflections).
     pub cheap_shading: bool,
+    /// Skip the materials that show the environment (the views that capture it).
+    pub skip_environment_users: bool,
 }
 
 impl View {
@@ -109,6 +116,7 @@ impl View {
             viewport: None,
             scissor: None,
             cheap_shading: false,
+            skip_environment_users: false,
         }
     }
 
@@ -142,6 +150,15 @@ impl View {
             viewport: None,
             scissor: None,
             cheap_shading: false,
+            skip_environment_users: false,
+        }
+    }
+
+    /// The same view, capturing the environment: the materials that show it are skipped.
+    pub fn capturing_environment(self) -> Self {
+        Self {
+            skip_environment_users: true,
+            ..self
         }
     }
 

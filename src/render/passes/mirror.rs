@@ -193,6 +193,7 @@ pub fn add_mirror_enter_passes<'a>(
     targets: &mut OpaqueTargets,
 ) {
     let name = &inputs.mirrors[node.mirror].name;
+    let colour_range = targets.colour_range();
     let vertices = inputs.scene.frame_nodes.mirror_vertices;
     let views = inputs.scene.frame_nodes.views;
     let parent = *parent;
@@ -204,7 +205,7 @@ pub fn add_mirror_enter_passes<'a>(
             &format!("mirror {name} L{} mark", node.level),
             QueueType::Graphics,
         )
-        .write(&mut targets.colour, Access::ColourAttachment)
+        .write_range(&mut targets.colour, Access::ColourAttachment, colour_range)
         .write(&mut targets.depth, Access::DepthStencilWrite)
         .read(vertices, Access::VertexBuffer)
         .read(views, Access::StorageRead(ShaderStage::Vertex))
@@ -264,6 +265,7 @@ pub fn add_mirror_leave_pass<'a>(
 ) {
     let mirror = &inputs.mirrors[node.mirror];
     let colour = mirror.reflectance().extend(1.0);
+    let colour_range = targets.colour_range();
     let vertices = inputs.scene.frame_nodes.mirror_vertices;
     let views = inputs.scene.frame_nodes.views;
     let parent = *parent;
@@ -274,7 +276,7 @@ pub fn add_mirror_leave_pass<'a>(
             &format!("mirror {} L{} surface", mirror.name, node.level),
             QueueType::Graphics,
         )
-        .write(&mut targets.colour, Access::ColourAttachment)
+        .write_range(&mut targets.colour, Access::ColourAttachment, colour_range)
         .write(&mut targets.depth, Access::DepthStencilWrite)
         .read(vertices, Access::VertexBuffer)
         .read(views, Access::StorageRead(ShaderStage::Vertex))
@@ -316,6 +318,7 @@ pub fn add_mirror_opaque_pass<'a>(
     scissor: Viewport,
     targets: &mut OpaqueTargets,
 ) {
+    let colour_range = targets.colour_range();
     let vertices = inputs.scene.frame_nodes.mirror_vertices;
     let views = inputs.scene.frame_nodes.views;
     let view = *view;
@@ -327,7 +330,7 @@ pub fn add_mirror_opaque_pass<'a>(
         .collect();
     graph
         .pass(&format!("mirrors L{level} opaque"), QueueType::Graphics)
-        .write(&mut targets.colour, Access::ColourAttachment)
+        .write_range(&mut targets.colour, Access::ColourAttachment, colour_range)
         .write(&mut targets.depth, Access::DepthStencilWrite)
         .read(vertices, Access::VertexBuffer)
         .read(views, Access::StorageRead(ShaderStage::Vertex))

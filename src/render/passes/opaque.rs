@@ -23,6 +23,16 @@ pub struct OpaqueTargets {
 }
 
 impl OpaqueTargets {
+    /// The part of `colour` drawn into: level 0 of `layer`.
+    pub fn colour_range(&self) -> Subresources {
+        Subresources {
+            base_level: 0,
+            level_count: 1,
+            base_layer: self.layer,
+            layer_count: 1,
+        }
+    }
+
     /// A new HDR colour transient and depth-stencil transient of `size` in `graph`, drawn
     /// into at layer 0.
     pub fn transient(graph: &mut FrameGraph<'_>, size: ImageSize) -> Self {
@@ -82,19 +92,28 @@ pub fn add_opaque_pass<'a>(
     targets: &mut OpaqueTargets,
     load: TargetLoad,
 ) {
+    let name = format!("opaque view {view_index}");
+    add_named_opaque_pass(graph, &name, inputs, view_index, view, targets, load);
+}
+
+/// [`add_opaque_pass`] under another name (an environment capture's faces, say).
+pub fn add_named_opaque_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    name: &str,
+    inputs: SceneInputs<'a, '_>,
+    view_index: u32,
+    view: &View,
+    targets: &mut OpaqueTargets,
+    load: TargetLoad,
+) {
     let SceneInputs {
         scene,
         frame,
         scene_nodes,
         frame_nodes,
     } = inputs;
-    let layer = Subresources {
-        base_level: 0,
-        level_count: 1,
-        base_layer: targets.layer,
-        layer_count: 1,
-    };
-    let mut pass = graph.pass(&format!("opaque view {view_index}"), QueueType::Graphics);
+    let layer = targets.colour_range();
+    let mut pass = graph.pass(name, QueueType::Graphics);
     pass = match load {
         TargetLoad::Clear(background) => pass
             .clear_range(
@@ -136,6 +155,13 @@ pub fn add_opaque_pass<'a>(
         )
         .read_all(scene_nodes.meshes.iter().map(|m| m.0), Access::VertexBuffer)
         .read_all(scene_nodes.meshes.iter().map(|m| m.1), Access::IndexBuffer);
+    let capturing = view.skip_environment_users;
+    if !capturing {
+        pass = pass.read_all(
+            [scene_nodes.environment, scene_nodes.sphere_map],
+            Access::SampledRead(ShaderStage::Fragment),
+        );
+    }
     let raster = view.raster_state();
     let viewport = view.viewport;
     let scissor = view.scissor;
@@ -151,7 +177,12 @@ pub fn add_opaque_pass<'a>(
         rec.set_raster_state(&raster);
         let mut bound: Option<MeshShaders> = None;
         let fogged = frame.fogged();
-        for draw in &scene.draws {
+        let frame_set = if capturing {
+            frame.capture_set()
+        } else {
+            frame.set()
+        };
+        for draw in scene.draws.iter().filter(|d| !(capturing && d.uses_environment)) {
             let shaders = if cheap {
                 draw.shaders_in(fogged).cheaper()
             } else {
@@ -160,7 +191,7 @@ pub fn add_opaque_pass<'a>(
             let pipeline = scene.pipeline(shaders)?;
             if bound != Some(shaders) {
                 rec.bind_pipeline(pipeline);
-                rec.bind_descriptor_set(pipeline, 0, frame.set());
+                rec.bind_descriptor_set(pipeline, 0, frame_set);
                 bound = Some(shaders);
             }
             rec.bind_descriptor_set(pipeline, 1, &scene.material_sets[draw.material as usize]);

@@ -1,0 +1,169 @@
+//! Environment passes: an equirectangular image resampled into a cube (compute), a cube's
+//! mip chain (blits of all six faces per level), and a classic sphere map made from a cube
+//! (a full-screen pass). The capture of a cube from a point is six opaque passes, one per
+//! face (see [`crate::render::FramePlan`]).
+
+use glam::Vec3;
+
+use super::post::HDR_FORMAT;
+use crate::error::Result;
+use crate::gpu::shaders;
+use crate::gpu::{
+    Access, BindingKind, ColourOutput, ComputePipeline, Descriptor, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, Sampler, ShaderStage, Subresources,
+};
+use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::scene::SphereMap;
+
+/// The pipelines that make environment maps.
+pub struct EnvironmentPipelines {
+    equirect: ComputePipeline,
+    sphere: GraphicsPipeline,
+}
+
+impl EnvironmentPipelines {
+    /// Creates them.
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        Ok(Self {
+            equirect: ComputePipeline::new(
+                ctx,
+                "equirect to cube",
+                &shaders::EQUIRECT_TO_CUBE_COMP,
+                &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
+                4,
+            )?,
+            sphere: GraphicsPipeline::new(
+                ctx,
+                &GraphicsPipelineDesc {
+                    name: "sphere map",
+                    vertex: &shaders::FULLSCREEN_VERT,
+                    fragment: &shaders::SPHERE_MAP_FRAG,
+                    vertex_stride: 0,
+                    attributes: &[],
+                    sets: &[&[BindingKind::SampledTexture]],
+                    push_constant_size: 36,
+                    colour_format: HDR_FORMAT,
+                    depth_stencil: false,
+                    fragment_constants: &[],
+                    colour_output: ColourOutput::Write,
+                },
+            )?,
+        })
+    }
+}
+
+/// Adds the pass resampling the equirectangular `source` (sampled through `sampler`) into
+/// level 0 of every face of `cube` (`side` texels square).
+pub fn add_equirect_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    pipelines: &'a EnvironmentPipelines,
+    source: ImageNode,
+    sampler: &'a Sampler,
+    cube: &mut ImageNode,
+    side: u32,
+) {
+    let target = *cube;
+    graph
+        .pass("equirect to cube", QueueType::Compute)
+        .read(source, Access::SampledRead(ShaderStage::Compute))
+        .write_range(
+            cube,
+            Access::StorageWrite(ShaderStage::Compute),
+            Subresources {
+                base_level: 0,
+                level_count: 1,
+                base_layer: 0,
+                layer_count: 6,
+            },
+        )
+        .record(move |pass| {
+            let set = pass.descriptor_set(
+                &pipelines.equirect,
+                0,
+                &[
+                    Descriptor::Texture(pass.image(source), sampler),
+                    Descriptor::StorageLevel(pass.image(target), 0),
+                ],
+            )?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(&pipelines.equirect);
+            rec.bind_descriptor_set(&pipelines.equirect, 0, &set);
+            rec.push_constants(&pipelines.equirect, &side.to_ne_bytes());
+            rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
+            Ok(())
+        });
+}
+
+/// Adds a blit pass per level making `cube`'s mip chain (all six faces at once) from level 0.
+pub fn add_cube_mip_passes(graph: &mut FrameGraph<'_>, cube: &mut ImageNode, levels: u32) {
+    let faces = |level| Subresources {
+        base_level: level,
+        level_count: 1,
+        base_layer: 0,
+        layer_count: 6,
+    };
+    let image = *cube;
+    for level in 1..levels {
+        graph
+            .pass(&format!("environment mip {level}"), QueueType::Transfer)
+            .read_range(*cube, Access::TransferSrc, faces(level - 1))
+            .write_range(cube, Access::TransferDst, faces(level))
+            .record(move |pass| {
+                let img = pass.image(image);
+                pass.recorder().blit_mip(img, level);
+                Ok(())
+            });
+    }
+}
+
+/// The sphere map pass's push constant.
+fn sphere_push(map: &SphereMap) -> Vec<u8> {
+    let (direction, colour, exponent, on) = match map.highlight {
+        Some((d, c, m)) => (d, c, m, 1.0),
+        None => (Vec3::Z, Vec3::ZERO, 1.0, 0.0),
+    };
+    [
+        direction.x,
+        direction.y,
+        direction.z,
+        exponent,
+        colour.x,
+        colour.y,
+        colour.z,
+        on,
+        map.size as f32,
+    ]
+    .iter()
+    .flat_map(|v| v.to_ne_bytes())
+    .collect()
+}
+
+/// Adds the pass making the classic sphere map `target` (a `map.size`² HDR image) from
+/// `cube` (sampled through `sampler`), with the map's highlight baked in.
+pub fn add_sphere_map_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    pipelines: &'a EnvironmentPipelines,
+    cube: ImageNode,
+    sampler: &'a Sampler,
+    map: SphereMap,
+    target: &mut ImageNode,
+) {
+    let push = sphere_push(&map);
+    graph
+        .pass("sphere map", QueueType::Graphics)
+        .read(cube, Access::SampledRead(ShaderStage::Fragment))
+        .write(target, Access::ColourAttachment)
+        .record(move |pass| {
+            let set = pass.descriptor_set(
+                &pipelines.sphere,
+                0,
+                &[Descriptor::Texture(pass.image(cube), sampler)],
+            )?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(&pipelines.sphere);
+            rec.bind_descriptor_set(&pipelines.sphere, 0, &set);
+            rec.push_constants(&pipelines.sphere, &push);
+            rec.draw_range(3, 0);
+            Ok(())
+        });
+}
