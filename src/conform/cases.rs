@@ -521,6 +521,55 @@ static CASES: &[Case] = &[
         measured: Measured::EXACT,
         run: super::mirror_cases::recursion_depth_3,
     },
+    Case {
+        name: "environment_cube_orientation",
+        summary: "a chrome sphere in a cube map of six solid colours: every pixel shows the face its reflected direction (r = d − 2n(d·n)) selects by the spec's table, so each face is hit along its own axis",
+        tolerance_reason: "1 code after the sRGB encoding; directions within 1.5 texels of a face edge (seamless filtering blends faces there, and the tessellated normal may cross it) and silhouettes are skipped",
+        measured: Measured::codes(1),
+        run: super::environment_cases::cube_orientation,
+    },
+    Case {
+        name: "environment_blurred_reflection",
+        summary: "the chrome sphere with its lookups 3 mip levels blurrier: the environment gets a full mip chain and the bands where faces blend widen at least threefold, the centre staying pure",
+        tolerance_reason: "checks only: counts of blended pixels against the sharp render",
+        measured: Measured::EXACT,
+        run: super::environment_cases::blurred_reflection,
+    },
+    Case {
+        name: "environment_equirect_to_cube",
+        summary: "an equirectangular image holding each texel's direction as colour, resampled into a cube by the compute pass: every cube texel against the bilinear lookup at its direction's equirect coordinates (repeating in longitude)",
+        tolerance_reason: "1 code, and the largest linear error within 0.1·2^-subTexelPrecisionBits + 1e-3: filter weights are exact to 2^-subTexelPrecisionBits of neighbouring texels' difference (at most 0.1), and the cube holds half floats",
+        measured: Measured::codes(1),
+        run: super::environment_cases::equirect_to_cube,
+    },
+    Case {
+        name: "environment_dynamic_capture",
+        summary: "the first frame captures the environment from a point into the cube's six faces (the chrome ball there left out); each face equals a direct render of the same view, and the second frame captures nothing",
+        tolerance_reason: "exact in half floats: the same pipelines and state draw the same fragments into a cube layer or a 2D target",
+        measured: Measured::EXACT,
+        run: super::environment_cases::dynamic_capture,
+    },
+    Case {
+        name: "environment_refraction_slabs",
+        summary: "refraction through two tilted slabs (index 1.5, and 0.75 with total internal reflection past 48.6°) in an environment holding each direction as colour: Snell's refracted and the reflected lookups mixed by Schlick's Fresnel, against the twin",
+        tolerance_reason: "2 codes: the environment's texels are its exact values only at their centres, and bilinear filtering between them is exact to 2^-subTexelPrecisionBits; slab edges are skipped",
+        measured: Measured::codes(1),
+        run: super::environment_cases::refraction_slabs,
+    },
+    Case {
+        name: "environment_sphere_map",
+        summary: "the classic sphere map made from a six-colour cube, texel by texel against the twin: the direction a mirrored ball seen from +Z reflects at each texel, with the chapter's baked specular highlight",
+        tolerance_reason: "1 code after the sRGB encoding; texels within 1.5 cube texels of a face edge, and at the disc's rim, are skipped",
+        measured: Measured::codes(1),
+        run: super::environment_cases::sphere_map,
+    },
+    Case {
+        name: "environment_sphere_lookup",
+        summary: "a chrome ball looking up the sphere map the classic way, by its view-space reflection: against a bilinear lookup of the map the device made at the coordinates the twin gives",
+        tolerance_reason: "2 codes: the tessellated ball's interpolated normals lie within 1e-3 of the analytic sphere's; the silhouette and texels where two faces meet in the map are skipped",
+        measured: Measured::codes(1),
+        run: super::environment_cases::sphere_lookup,
+    },
 ];
 
 /// Every case, in a stable order.

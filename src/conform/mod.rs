@@ -6,6 +6,7 @@
 mod cases;
 pub mod compare;
 pub mod defects;
+mod environment_cases;
 mod fog_cases;
 mod graph_cases;
 mod lighting_cases;

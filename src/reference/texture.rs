@@ -32,6 +32,16 @@ impl TextureLevel {
         }
     }
 
+    /// A level of float texels, row-major.
+    pub fn from_texels(width: u32, height: u32, texels: Vec<Rgba>) -> Self {
+        assert_eq!(texels.len(), (width * height) as usize, "texel count");
+        Self {
+            width,
+            height,
+            texels,
+        }
+    }
+
     fn at(&self, i: u32, j: u32) -> Rgba {
         self.texels[(j * self.width + i) as usize]
     }

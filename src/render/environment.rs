@@ -28,6 +28,8 @@ pub struct EnvironmentGpu {
     pub(crate) cube: Image,
     pub(crate) sphere: Image,
     pub(crate) sampler: Sampler,
+    /// Bilinear, repeating in longitude and clamped in latitude: how the equirect is read.
+    equirect_sampler: Option<Sampler>,
     /// What the scene asked for (`None`: the stand-ins).
     environment: Option<Environment>,
     /// Whether the cube holds its contents (false for a capture not yet run).
@@ -145,7 +147,7 @@ impl EnvironmentGpu {
                 width: sphere_size,
                 height: sphere_size,
                 format: HDR_FORMAT,
-                usage: ImageUsage::SAMPLED | ImageUsage::COLOUR_ATTACHMENT,
+                usage: ImageUsage::SAMPLED | ImageUsage::COLOUR_ATTACHMENT | ImageUsage::TRANSFER_SRC,
                 mip_levels: 1,
                 layers: 1,
                 dimension: ImageDimension::D2,
@@ -153,10 +155,25 @@ impl EnvironmentGpu {
             },
         )?;
         let pipelines = Some(EnvironmentPipelines::new(ctx)?);
+        let equirect_sampler = match environment.source {
+            EnvironmentSource::Equirect(_) => Some(Sampler::new(
+                ctx,
+                &SamplerDesc {
+                    address: [
+                        AddressMode::Repeat,
+                        AddressMode::ClampToEdge,
+                        AddressMode::ClampToEdge,
+                    ],
+                    ..SamplerDesc::BILINEAR
+                },
+            )?),
+            _ => None,
+        };
         let gpu = Self {
             cube,
             sphere,
             sampler,
+            equirect_sampler,
             environment: Some(environment.clone()),
             ready: Cell::new(false),
             pipelines,
@@ -174,7 +191,11 @@ impl EnvironmentGpu {
             let mut cube = gpu.import_cube(&mut graph, SyncState::UNDEFINED);
             if let Some(source) = source {
                 let pipelines = gpu.pipelines.as_ref().expect("made above");
-                add_equirect_pass(&mut graph, pipelines, source, &gpu.sampler, &mut cube, side);
+                let sampler = gpu
+                    .equirect_sampler
+                    .as_ref()
+                    .expect("made for an equirect source");
+                add_equirect_pass(&mut graph, pipelines, source, sampler, &mut cube, side);
             }
             if let Some(staging) = &staging {
                 let staged = graph.import_buffer("environment faces", staging, SyncState::UNDEFINED, None);
@@ -239,10 +260,21 @@ impl EnvironmentGpu {
             cube,
             sphere,
             sampler,
+            equirect_sampler: None,
             environment: None,
             ready: Cell::new(true),
             pipelines: None,
         })
+    }
+
+    /// The cube (RGBA16F, six layers).
+    pub fn cube(&self) -> &Image {
+        &self.cube
+    }
+
+    /// The sphere map (RGBA16F; 1×1 when none was asked for).
+    pub fn sphere(&self) -> &Image {
+        &self.sphere
     }
 
     /// Texels per cube face side.

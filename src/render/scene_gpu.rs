@@ -416,6 +416,11 @@ impl SceneGpu {
         })
     }
 
+    /// The environment map.
+    pub fn environment(&self) -> &EnvironmentGpu {
+        &self.environment
+    }
+
     /// How each texture's mip chain was made.
     pub fn mip_sources(&self) -> &[MipSource] {
         &self.mip_sources
