@@ -464,6 +464,16 @@ static CASES: &[Case] = &[
         run: super::mirror_cases::equivalent_to_the_mirrored_scene,
     },
     Case {
+        name: "mirror_cheap_shading",
+        summary: "reflections shaded per vertex (the option for cheaper mirrors): the mirror shows the mirrored scene with its Phong materials drawn Gouraud, the camera's view stays Phong",
+        tolerance_reason: "2 codes, and up to 1% of the mirror's pixels beyond: the reflected view computes \
+                           (P·V·M)·(T·p) where the direct render computes (P·V)·(M·T·p), so positions and \
+                           interpolants differ in their last bits (a silhouette pixel may go either way); the \
+                           tint is multiplied in half floats by the blend unit; the mirror's outline is skipped",
+        measured: Measured::codes(1),
+        run: super::mirror_cases::cheap_shading,
+    },
+    Case {
         name: "mirror_clip_behind",
         summary: "a box behind the mirror, in front of the reflected camera, is clipped away by the clip distance: the mirror shows the mirrored scene without it",
         tolerance_reason: "2 codes, and up to 1% of the mirror's pixels beyond: the reflected view computes \

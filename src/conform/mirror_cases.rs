@@ -214,12 +214,23 @@ fn equivalence(
         direct_scene.objects[o].transform = Mat4::from_translation(Vec3::splat(1e4));
     }
     let flipped = View::of_camera(&scene.camera, SIZE.0, SIZE.1).with_front_face_flipped();
-    let (direct_hdr, _) = render(
-        ctx,
-        &mut renderer,
-        &direct_scene,
-        &FramePlan::views(vec![flipped]),
-    )?;
+    let (direct_hdr, _) = if scene.reflections.cheap_shading {
+        // Reflections shaded per vertex: the direct render's materials are Gouraud too.
+        for material in &mut direct_scene.materials {
+            if matches!(material.shading, ShadingModel::Phong | ShadingModel::BlinnPhong) {
+                material.shading = ShadingModel::Gouraud;
+            }
+        }
+        let mut gouraud = SceneRenderer::with_anisotropy(ctx, &direct_scene, 1.0)?;
+        render(ctx, &mut gouraud, &direct_scene, &FramePlan::views(vec![flipped]))?
+    } else {
+        render(
+            ctx,
+            &mut renderer,
+            &direct_scene,
+            &FramePlan::views(vec![flipped]),
+        )?
+    };
     let (inside, certain) = mirror_mask(ctx, scene, mirror);
     let reflectance = mirror.reflectance();
     let expected_hdr: Hdr = (0..actual_hdr.len())
@@ -290,6 +301,14 @@ pub(super) fn equivalent_to_the_mirrored_scene(ctx: &GpuContext) -> Result<CaseO
         1.0,
     ));
     Ok(out)
+}
+
+pub(super) fn cheap_shading(ctx: &GpuContext) -> Result<CaseOutput> {
+    // Reflections shaded per vertex: the mirror shows the mirrored scene with its Phong
+    // materials drawn Gouraud, and the camera's view keeps Phong.
+    let mut scene = room(vec![wall_mirror()], Fog::none());
+    scene.reflections.cheap_shading = true;
+    equivalence(ctx, &scene, &FramePlan::camera(), &[])
 }
 
 /// The room with a magenta box behind the mirror, in front of the reflected camera.

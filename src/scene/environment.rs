@@ -126,3 +126,99 @@ impl Environment {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::{Mat4, Vec4};
+
+    use super::*;
+    use crate::scene::{Camera, Fog, Material, Mesh, Object, Reflections, TextureEncoding, Tonemap};
+
+    fn scene_with(textures: Vec<(u32, u32)>, source: EnvironmentSource) -> Scene {
+        Scene {
+            meshes: vec![Mesh::cube(1.0)],
+            textures: textures
+                .iter()
+                .enumerate()
+                .map(|(i, &(w, h))| {
+                    crate::scene::Texture::rgba8(
+                        &format!("t{i}"),
+                        image::RgbaImage::new(w, h),
+                        TextureEncoding::Srgb,
+                    )
+                })
+                .collect(),
+            materials: vec![Material {
+                reflectivity: 0.5,
+                ..Material::coloured(Vec4::ONE)
+            }],
+            objects: vec![Object {
+                mesh: 0,
+                material: 0,
+                transform: Mat4::IDENTITY,
+            }],
+            camera: Camera {
+                eye: Vec3::new(0.0, 0.0, 4.0),
+                target: Vec3::ZERO,
+                up: Vec3::Y,
+                fov_y: 1.0,
+                near: 0.1,
+                far: 10.0,
+            },
+            lights: Vec::new(),
+            background: [0.0; 4],
+            tonemap: Tonemap::None,
+            fog: Fog::none(),
+            mirrors: Vec::new(),
+            reflections: Reflections::default(),
+            environment: Some(Environment {
+                source,
+                size: 32,
+                sphere_map: None,
+            }),
+        }
+    }
+
+    fn problem(scene: &Scene) -> String {
+        scene.validate().expect_err("refused").to_string()
+    }
+
+    #[test]
+    fn environment_images_must_fit_their_layout() {
+        let square = vec![(8, 8); 6];
+        assert!(
+            scene_with(square.clone(), EnvironmentSource::Faces([0, 1, 2, 3, 4, 5]))
+                .validate()
+                .is_ok()
+        );
+        let mut uneven = square.clone();
+        uneven[3] = (8, 4);
+        let message = problem(&scene_with(uneven, EnvironmentSource::Faces([0, 1, 2, 3, 4, 5])));
+        assert!(
+            message.contains("cube face 3") && message.contains("8x4"),
+            "{message}"
+        );
+        let message = problem(&scene_with(vec![(64, 64)], EnvironmentSource::Equirect(0)));
+        assert!(
+            message.contains("equirectangular") && message.contains("twice"),
+            "{message}"
+        );
+        assert!(
+            scene_with(vec![(64, 32)], EnvironmentSource::Equirect(0))
+                .validate()
+                .is_ok()
+        );
+        let message = problem(&scene_with(vec![(64, 32)], EnvironmentSource::Equirect(3)));
+        assert!(message.contains("texture 3"), "{message}");
+    }
+
+    #[test]
+    fn reflective_materials_need_an_environment() {
+        let mut scene = scene_with(vec![(64, 32)], EnvironmentSource::Equirect(0));
+        scene.environment = None;
+        assert!(problem(&scene).contains("no environment"));
+        let mut scene = scene_with(vec![(64, 32)], EnvironmentSource::Equirect(0));
+        scene.materials[0].ior = Some(-1.0);
+        assert!(problem(&scene).contains("index of refraction"));
+    }
+}
