@@ -239,10 +239,16 @@ pub(super) fn blurred_reflection(ctx: &GpuContext) -> Result<CaseOutput> {
         material: 0,
         transform: Mat4::IDENTITY,
     }];
+    // Both scenes hold a blurring material, so both cubes have the same mip chain: only the
+    // lookups' bias differs.
+    let unused_blur = Material {
+        environment_blur: 3.0,
+        ..chrome(EnvironmentLookup::Cube)
+    };
     let sharp = env_scene(
         solid_faces(),
         faces_environment(),
-        vec![chrome(EnvironmentLookup::Cube)],
+        vec![chrome(EnvironmentLookup::Cube), unused_blur],
         sphere.clone(),
     );
     let blurred_material = Material {
