@@ -1,5 +1,5 @@
 #version 460
-// @axis shading: unlit flat gouraud phong blinn
+// @axis shading: unlit flat gouraud phong blinn pbr
 // @axis mapping: perspective affine
 // Mesh fragments in linear light, into the HDR target. The material is data (the material
 // buffer, and its textures in descriptor set 1 with 1x1 stand-ins where it has none), so the
@@ -10,6 +10,7 @@
 #include "combine.glsl"
 #include "fog.glsl"
 #include "environment.glsl"
+#include "pbr.glsl"
 
 layout(location = 0) in vec3 in_world_normal;
 layout(location = 1) in vec2 in_uv;
@@ -27,6 +28,10 @@ layout(location = 6) in vec4 in_world_tangent;
 layout(location = 7) in vec3 in_view_vector;
 layout(location = 8) flat in float in_eta;
 layout(location = 9) flat in mat3 in_view_rotation;
+layout(location = 12) in vec4 in_map_uv0;
+layout(location = 13) in vec4 in_map_uv1;
+layout(location = 14) in vec2 in_map_uv2;
+layout(location = 15) in vec4 in_colour;
 
 // Whether this pipeline fogs (render::scene_gpu::FOG_CONSTANT_ID).
 layout(constant_id = 0) const bool FOG = false;
@@ -38,6 +43,8 @@ layout(set = 1, binding = 3) uniform sampler2D stage2;
 layout(set = 1, binding = 4) uniform sampler2D gloss_map;
 layout(set = 1, binding = 5) uniform sampler2D emission_map;
 layout(set = 1, binding = 6) uniform sampler2D normal_map;
+layout(set = 1, binding = 7) uniform sampler2D metallic_roughness_map;
+layout(set = 1, binding = 8) uniform sampler2D occlusion_map;
 
 layout(location = 0) out vec4 out_colour;
 
@@ -62,25 +69,106 @@ vec4 stage_texel(uint index, vec2 uv, vec2 dx, vec2 dy) {
 void main() {
     Material material = materials[draw.material];
 #ifdef MAPPING_AFFINE
-    vec2 uv = in_uv * gl_FragCoord.w;
-    vec2 uv1 = in_uv1 * gl_FragCoord.w;
+    float w = gl_FragCoord.w;
 #else
-    vec2 uv = in_uv;
-    vec2 uv1 = in_uv1;
+    float w = 1.0;
 #endif
+    vec2 uv = in_uv * w;
+    vec2 uv1 = in_uv1 * w;
+    vec2 base_uv = in_map_uv0.xy * w;
+    vec2 mr_uv = in_map_uv0.zw * w;
+    vec2 normal_uv = in_map_uv1.xy * w;
+    vec2 occlusion_uv = in_map_uv1.zw * w;
+    vec2 emission_uv = in_map_uv2 * w;
+    // Derivatives in uniform control flow, from varyings only.
     vec2 uv_dx = dFdx(uv);
     vec2 uv_dy = dFdy(uv);
     vec2 uv1_dx = dFdx(uv1);
     vec2 uv1_dy = dFdy(uv1);
-    vec4 albedo = material.base_colour * texture(base_texture, uv);
+    vec2 mr_dx = dFdx(mr_uv);
+    vec2 mr_dy = dFdy(mr_uv);
+    vec2 normal_dx = dFdx(normal_uv);
+    vec2 normal_dy = dFdy(normal_uv);
+    vec2 occlusion_dx = dFdx(occlusion_uv);
+    vec2 occlusion_dy = dFdy(occlusion_uv);
+    vec2 emission_dx = dFdx(emission_uv);
+    vec2 emission_dy = dFdy(emission_uv);
+
+    vec4 albedo = material.base_colour * in_colour * texture(base_texture, base_uv);
     for (uint i = 0u; i < material.stage_count; ++i) {
         bool second = material.stage_uv_set[i] == 1u;
         vec4 texel = second ? stage_texel(i, uv1, uv1_dx, uv1_dy) : stage_texel(i, uv, uv_dx, uv_dy);
         albedo = combine(int(material.stage_op[i]), albedo, texel);
     }
+    if (material.alpha_mode == ALPHA_MASK && albedo.a < material.alpha_cutoff) {
+        discard;
+    }
+    float alpha = material.alpha_mode == ALPHA_OPAQUE ? 1.0 : albedo.a;
+
+    // A double-sided surface seen from behind is lit from its back.
+    float facing = (material.double_sided != 0u && !gl_FrontFacing) ? -1.0 : 1.0;
+    vec3 surface_normal = normalize(in_world_normal) * facing;
+#if defined(SHADING_PHONG) || defined(SHADING_BLINN) || defined(SHADING_PBR)
+    if (material.normal_mapped != 0u) {
+        // Dot3 bump mapping: the map's normal, from tangent space (t, n x t * w, n) to world.
+        // Twin: the analytic normals of conform::material_cases::normal_mapped_bump.
+        vec3 n = surface_normal;
+        vec3 t = normalize(in_world_tangent.xyz - n * dot(n, in_world_tangent.xyz));
+        vec3 b = cross(n, t) * in_world_tangent.w * facing;
+        vec3 m = textureGrad(normal_map, normal_uv, normal_dx, normal_dy).xyz * 2.0 - 1.0;
+        m.xy *= material.normal_scale;
+        surface_normal = normalize(t * m.x + b * m.y + n * m.z);
+    }
+#endif
+    vec3 incident = normalize(in_view_vector);
+    vec3 emitted = material.emission;
+    if (material.emission_mapped != 0u) {
+        emitted *= textureGrad(emission_map, emission_uv, emission_dx, emission_dy).rgb;
+    }
+    vec3 colour;
+    vec3 highlight = vec3(0.0);
+#if defined(SHADING_PBR)
+    // glTF metallic-roughness: the punctual lights, then image-based lighting.
+    float metallic = material.metallic;
+    float roughness = material.roughness;
+    if (material.metallic_roughness_mapped != 0u) {
+        vec4 mr = textureGrad(metallic_roughness_map, mr_uv, mr_dx, mr_dy);
+        roughness *= mr.g;
+        metallic *= mr.b;
+    }
+    roughness = clamp(roughness, 0.03, 1.0);
+    metallic = clamp(metallic, 0.0, 1.0);
+    float occlusion = 1.0;
+    if (material.occlusion_mapped != 0u) {
+        float ao = textureGrad(occlusion_map, occlusion_uv, occlusion_dx, occlusion_dy).r;
+        occlusion = 1.0 + material.occlusion_strength * (ao - 1.0);
+    }
+    vec3 v = -incident;
+    vec3 n = surface_normal;
+    colour = vec3(0.0);
+    for (uint i = 0u; i < light_count; ++i) {
+        vec3 l;
+        vec3 radiance;
+        if (light_arriving(lights[i], in_world_position, l, radiance)) {
+            colour += pbr_direct(n, v, l, radiance, albedo.rgb, metallic, roughness);
+        } else {
+            // An ambient light: uniform irradiance on the diffuse lobe.
+            colour += radiance * mix(albedo.rgb, vec3(0.0), metallic) * occlusion;
+        }
+    }
+    float n_dot_v = clamp(dot(n, v), 0.0, 1.0);
+    vec2 ab = textureLod(brdf_table, vec2(n_dot_v, roughness), 0.0).rg;
+    vec3 specular_weight;
+    vec3 diffuse_weight;
+    pbr_ibl_weights(n_dot_v, ab, albedo.rgb, metallic, roughness, specular_weight, diffuse_weight);
+    float levels = float(textureQueryLevels(prefiltered_map));
+    vec3 prefiltered = textureLod(prefiltered_map, reflect(incident, n), roughness * (levels - 1.0)).rgb;
+    vec3 irradiance = textureLod(irradiance_map, n, 0.0).rgb;
+    colour += (prefiltered * specular_weight + irradiance * diffuse_weight) * occlusion;
+    colour += emitted;
+#else
     vec3 diffuse;
     vec3 specular;
-    vec3 surface_normal = normalize(in_world_normal);
 #if defined(SHADING_UNLIT)
     diffuse = vec3(1.0);
     specular = vec3(0.0);
@@ -93,30 +181,16 @@ void main() {
     diffuse = in_diffuse;
     specular = in_specular;
 #else
-    vec3 n = normalize(in_world_normal);
-    if (material.normal_mapped != 0u) {
-        // Dot3 bump mapping: the map's normal, from tangent space (t, n x t * w, n) to world.
-        // Twin: the analytic normals of conform::material_cases::normal_mapped_bump.
-        vec3 t = normalize(in_world_tangent.xyz - n * dot(n, in_world_tangent.xyz));
-        vec3 b = cross(n, t) * in_world_tangent.w;
-        vec3 m = textureGrad(normal_map, uv, uv_dx, uv_dy).xyz * 2.0 - 1.0;
-        n = normalize(t * m.x + b * m.y + n * m.z);
-    }
-    surface_normal = n;
-    light_surface(views[draw.view].eye, in_world_position, n, material.shininess, BLINN_HIGHLIGHT, diffuse, specular);
+    light_surface(views[draw.view].eye, in_world_position, surface_normal, material.shininess, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
     // Maps a material lacks are not sampled at all.
     float gloss = material.gloss_mapped != 0u ? textureGrad(gloss_map, uv, uv_dx, uv_dy).r : 1.0;
-    vec3 emitted = material.emission;
-    if (material.emission_mapped != 0u) {
-        emitted *= textureGrad(emission_map, uv, uv_dx, uv_dy).rgb;
-    }
-    vec3 highlight = material.specular * specular * gloss;
-    vec3 colour = albedo.rgb * diffuse + highlight + emitted;
+    highlight = material.specular * specular * gloss;
+    colour = albedo.rgb * diffuse + highlight + emitted;
+#endif
     // The environment, reflected and refracted. Directions and their derivatives come from
     // varyings in uniform control flow; the lookups take explicit gradients (scaled by the
     // material's blur, 2^blur, for rougher reflections).
-    vec3 incident = normalize(in_view_vector);
     vec3 reflected = reflect(incident, surface_normal);
     vec3 refracted = in_eta > 0.0 ? refract(incident, surface_normal, in_eta) : vec3(0.0);
     vec3 reflected_dx = dFdx(reflected);
@@ -154,5 +228,5 @@ void main() {
         float view_depth = -(view.view * vec4(in_world_position, 1.0)).z;
         colour = fog_apply(colour, fog_factor(view.eye, in_world_position, view_depth));
     }
-    out_colour = vec4(colour, albedo.a);
+    out_colour = vec4(colour, alpha);
 }

@@ -2,10 +2,13 @@
 // @axis lighting: per_pixel per_vertex per_face
 // @axis mapping: perspective affine
 // @axis clip: plane none
-// Mesh vertices: world position and normal from the object, clip position from the view.
-// Lighting per vertex (Gouraud) or per face (flat: only the provoking vertex's counts, and
-// the renderer draws flat materials from a faceted mesh, so its normal is the face's) happens
-// here; per pixel, in mesh.frag. `clip: plane` writes the view's clip plane as a clip
+// Mesh vertices: morphed (the frame's weights times the mesh's deltas) and skinned (the
+// frame's joint matrices, up to eight weighted joints) in object space, then world position
+// and normal from the object and clip position from the view. Lighting per vertex (Gouraud)
+// or per face (flat: only the provoking vertex's counts, and the renderer draws flat
+// materials from a faceted mesh, so its normal is the face's) happens here; per pixel, in
+// mesh.frag. The material's texture transforms are applied here too: they are affine, so
+// interpolating their results is exact. `clip: plane` writes the view's clip plane as a clip
 // distance (devices without shaderClipDistance get `none`).
 #include "frame.glsl"
 #include "draw.glsl"
@@ -16,6 +19,7 @@ layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in vec2 in_uv1;
 layout(location = 4) in vec4 in_tangent;
+layout(location = 5) in vec4 in_colour;
 
 #ifdef LIGHTING_PER_FACE
 #define LIGHT_INTERPOLATION flat
@@ -37,41 +41,90 @@ layout(location = 7) out vec3 out_view_vector;
 // reads are never masked.
 layout(location = 8) flat out float out_eta;
 layout(location = 9) flat out mat3 out_view_rotation;
+// The transformed coordinates of the base, metallic-roughness, normal, occlusion and
+// emission maps, two to a slot.
+layout(location = 12) out vec4 out_map_uv0;
+layout(location = 13) out vec4 out_map_uv1;
+layout(location = 14) out vec2 out_map_uv2;
+layout(location = 15) out vec4 out_colour;
 
 #ifdef CLIP_PLANE
 out gl_PerVertex {
     vec4 gl_Position;
+    float gl_PointSize;
     float gl_ClipDistance[1];
 };
 #endif
 
+// A texture transform applied to the UV set it names.
+vec2 transformed(UvTransform t) {
+    vec2 uv = uint(t.row0.w) == 1u ? in_uv1 : in_uv;
+    return vec2(dot(t.row0.xy, uv) + t.row0.z, dot(t.row1.xy, uv) + t.row1.z);
+}
+
 void main() {
     View view = views[draw.view];
     Object object = objects[draw.object];
-    vec4 world = object.model * vec4(in_position, 1.0);
+    Material material = materials[draw.material];
+
+    vec3 position = in_position;
+    vec3 normal = in_normal;
+    vec3 tangent = in_tangent.xyz;
+    for (uint t = 0u; t < object.morph_count; ++t) {
+        float w = morph_weights[object.weight_first + t];
+        MorphDelta d = morph_deltas[object.morph_first + t * object.morph_vertices + uint(gl_VertexIndex)];
+        position += w * d.position.xyz;
+        normal += w * d.normal.xyz;
+        tangent += w * d.tangent.xyz;
+    }
+    mat4 skin = mat4(1.0);
+    if (object.joint_count > 0u) {
+        SkinVertex s = skin_vertices[object.skin_first + uint(gl_VertexIndex)];
+        skin = mat4(0.0);
+        for (int k = 0; k < 8; ++k) {
+            float w = k < 4 ? s.weights0[k] : s.weights1[k - 4];
+            if (w > 0.0) {
+                uint joint = (s.joints[k / 2] >> (16u * uint(k % 2))) & 0xffffu;
+                skin += w * joint_matrices[object.joint_first + min(joint, object.joint_count - 1u)];
+            }
+        }
+    }
+
+    vec4 world = object.model * (skin * vec4(position, 1.0));
     out_world_position = world.xyz;
-    out_world_normal = mat3(object.normal_matrix) * in_normal;
-    out_world_tangent = vec4(mat3(object.model) * in_tangent.xyz, in_tangent.w);
+    out_world_normal = mat3(object.normal_matrix) * (mat3(skin) * normal);
+    out_world_tangent = vec4(mat3(object.model) * (mat3(skin) * tangent), in_tangent.w);
     gl_Position = view.view_proj * world;
+    // Read only when the mesh is points (glTF's POINTS: one pixel each).
+    gl_PointSize = 1.0;
     out_view_vector = world.xyz - view.eye;
-    float ior = materials[draw.material].ior;
-    out_eta = ior > 0.0 ? 1.0 / ior : 0.0;
+    out_eta = material.ior > 0.0 ? 1.0 / material.ior : 0.0;
     out_view_rotation = mat3(view.view);
+    out_colour = in_colour;
 #ifdef CLIP_PLANE
     gl_ClipDistance[0] = view.clip_enabled != 0u ? dot(view.clip_plane.xyz, world.xyz) + view.clip_plane.w : 1.0;
 #endif
+    vec4 maps0 = vec4(transformed(material.base_uv), transformed(material.metallic_roughness_uv));
+    vec4 maps1 = vec4(transformed(material.normal_uv), transformed(material.occlusion_uv));
+    vec2 maps2 = transformed(material.emission_uv);
 #ifdef MAPPING_AFFINE
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).
-    out_uv = in_uv * gl_Position.w;
-    out_uv1 = in_uv1 * gl_Position.w;
+    float w = gl_Position.w;
+    out_uv = in_uv * w;
+    out_uv1 = in_uv1 * w;
+    out_map_uv0 = maps0 * w;
+    out_map_uv1 = maps1 * w;
+    out_map_uv2 = maps2 * w;
 #else
     out_uv = in_uv;
     out_uv1 = in_uv1;
+    out_map_uv0 = maps0;
+    out_map_uv1 = maps1;
+    out_map_uv2 = maps2;
 #endif
 #if defined(LIGHTING_PER_VERTEX) || defined(LIGHTING_PER_FACE)
-    float m = materials[draw.material].shininess;
-    light_surface(view.eye, world.xyz, normalize(out_world_normal), m, false, out_diffuse, out_specular);
+    light_surface(view.eye, world.xyz, normalize(out_world_normal), material.shininess, false, out_diffuse, out_specular);
 #else
     out_diffuse = vec3(0.0);
     out_specular = vec3(0.0);

@@ -77,6 +77,10 @@ pub enum Error {
     #[error("invalid scene: {0}")]
     Scene(#[from] crate::scene::SceneError),
 
+    /// A glTF file cannot be imported.
+    #[error(transparent)]
+    Gltf(#[from] crate::scene::gltf::GltfError),
+
     /// A file or value given to lightshow cannot be used as it is.
     #[error("{what}: {message}")]
     InvalidInput {

@@ -263,12 +263,14 @@ pub fn default_scene() -> Scene {
             fov_y: 45f32.to_radians(),
             near: 0.1,
             far: 1000.0,
+            orthographic: None,
         },
         lights: vec![
             Light {
                 name: "sky".into(),
                 colour: Vec3::splat(0.05),
                 kind: LightKind::Ambient,
+                range: None,
             },
             Light {
                 name: "sun".into(),
@@ -276,6 +278,7 @@ pub fn default_scene() -> Scene {
                 kind: LightKind::Directional {
                     direction: Vec3::new(0.35, 1.0, 0.55).normalize(),
                 },
+                range: None,
             },
             Light {
                 name: "warm bulb".into(),
@@ -288,6 +291,7 @@ pub fn default_scene() -> Scene {
                         quadratic: 0.25,
                     },
                 },
+                range: None,
             },
             Light {
                 name: "spot".into(),
@@ -305,6 +309,7 @@ pub fn default_scene() -> Scene {
                         quadratic: 0.02,
                     },
                 },
+                range: None,
             },
         ],
         background: HAZE,
@@ -323,6 +328,7 @@ pub fn default_scene() -> Scene {
             size: 128,
             sphere_map: None,
         }),
+        deformations: Vec::new(),
     }
 }
 

@@ -13,15 +13,29 @@ struct View {
     vec4 clip_plane;
 };
 
-// One placed object. Twin: render::layouts::GpuObject.
+// One placed object, and where its deformation lies. Twin: render::layouts::GpuObject.
 struct Object {
     mat4 model;
-    mat4 normal_matrix; // inverse transpose of the model matrix's upper 3x3
+    mat4 normal_matrix;   // inverse transpose of the model matrix's upper 3x3
+    uint joint_first;     // first of its joint matrices in the frame's joint buffer
+    uint joint_count;     // 0: not skinned
+    uint skin_first;      // its mesh's first vertex in the scene's skin buffer
+    uint morph_count;     // morph targets (0: none)
+    uint morph_first;     // its mesh's first delta in the scene's morph buffer
+    uint morph_vertices;  // vertices per target: deltas lie [target][vertex]
+    uint weight_first;    // first of its morph weights in the frame's weight buffer
+    uint pad;
 };
 
-// One material, named fields only. Twin: render::layouts::GpuMaterial. Alpha and the PBR
-// factors are reserved, with defaults, for glTF. (Mirrors carry their tint and absorption
-// themselves: they are not materials.)
+// A texture transform (KHR_texture_transform): uv' = (dot(row0.xy, uv) + row0.z,
+// dot(row1.xy, uv) + row1.z) on the UV set uint(row0.w).
+struct UvTransform {
+    vec4 row0;
+    vec4 row1;
+};
+
+// One material, named fields only. Twin: render::layouts::GpuMaterial. (Mirrors carry their
+// tint and absorption themselves: they are not materials.)
 struct Material {
     vec4 base_colour;       // linear RGBA
     vec3 specular;          // specular colour
@@ -34,17 +48,30 @@ struct Material {
     uint emission_mapped;   // 1: the emission map scales the emission
     uint normal_mapped;     // 1: the normal map perturbs the normal
     uint fogged;            // 1: fog applies
-    uint alpha_mode;        // 0 opaque, 1 mask, 2 blend (reserved: glTF)
-    float alpha_cutoff;     // (reserved: glTF)
-    float metallic;         // (reserved: glTF PBR)
-    float roughness;        // (reserved: glTF PBR)
+    uint alpha_mode;        // ALPHA_OPAQUE, _MASK, _BLEND
+    float alpha_cutoff;     // MASK: fragments below it are discarded
+    float metallic;         // PBR metalness (times the map's blue)
+    float roughness;        // PBR perceptual roughness (times the map's green)
     float ior;              // index of refraction; 0: it does not refract
     float reflectivity;     // how much of the environment it reflects, 0..1
     uint environment_lookup; // ENVIRONMENT_NONE, _CUBE, _SPHERE
     float environment_blur; // mip level bias of environment lookups
+    uint metallic_roughness_mapped; // 1: the metallic-roughness map applies
+    uint occlusion_mapped;  // 1: the occlusion map applies
+    float occlusion_strength;
+    float normal_scale;     // scales the normal map's x and y
+    uint double_sided;      // 1: back faces are drawn, lit from their side
     uint pad0;
-    uint pad1;
+    UvTransform base_uv;
+    UvTransform metallic_roughness_uv;
+    UvTransform normal_uv;
+    UvTransform occlusion_uv;
+    UvTransform emission_uv;
 };
+
+const uint ALPHA_OPAQUE = 0u;
+const uint ALPHA_MASK = 1u;
+const uint ALPHA_BLEND = 2u;
 
 layout(set = 0, binding = 0, std430) readonly buffer Views {
     View views[];
@@ -59,5 +86,36 @@ layout(set = 0, binding = 2, std430) readonly buffer Materials {
 // The environment: an HDR cube, and the classic sphere map made from it.
 layout(set = 0, binding = 5) uniform samplerCube environment;
 layout(set = 0, binding = 6) uniform sampler2D sphere_map;
+
+// Skinning and morphing: per-vertex joints and weights and per-target deltas of the scene's
+// meshes, and this frame's joint matrices and morph weights.
+struct SkinVertex {
+    uvec4 joints;   // eight u16 joint indices, two per word, low half first
+    vec4 weights0;
+    vec4 weights1;
+};
+struct MorphDelta {
+    vec4 position;
+    vec4 normal;
+    vec4 tangent;
+};
+layout(set = 0, binding = 7, std430) readonly buffer Skins {
+    SkinVertex skin_vertices[];
+};
+layout(set = 0, binding = 8, std430) readonly buffer Morphs {
+    MorphDelta morph_deltas[];
+};
+layout(set = 0, binding = 9, std430) readonly buffer Joints {
+    mat4 joint_matrices[];
+};
+layout(set = 0, binding = 10, std430) readonly buffer Weights {
+    float morph_weights[];
+};
+
+// Image-based lighting: the irradiance cube, the prefiltered specular cube (roughness
+// level / (levels - 1) in each mip) and the BRDF table (n.v across, roughness down).
+layout(set = 0, binding = 11) uniform samplerCube irradiance_map;
+layout(set = 0, binding = 12) uniform samplerCube prefiltered_map;
+layout(set = 0, binding = 13) uniform sampler2D brdf_table;
 
 #endif

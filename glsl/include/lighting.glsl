@@ -15,7 +15,7 @@ struct Light {
     vec4 direction;     // xyz: towards the light (directional) or the spot axis; w: spot exponent
     vec4 colour;        // rgb
     vec4 attenuation;   // xyz: a, b, c of 1 / (a + b d + c d^2)
-    vec4 cone;          // x: cos(inner), y: cos(outer)
+    vec4 cone;          // x: cos(inner), y: cos(outer), z: glTF range (0: none)
 };
 
 // The scene's lights (descriptor set 0). Twin: render::layouts::GpuLight.
@@ -49,6 +49,45 @@ float spot_cone(vec3 axis, vec3 light_to_point, float cos_inner, float cos_outer
     return t * t;
 }
 
+// glTF's range window: clamp(1 - (d/range)^4, 0, 1)^2, and 1 without a range.
+// Twin: reference::lighting::range_window.
+float range_window(float d, float range) {
+    if (range <= 0.0) {
+        return 1.0;
+    }
+    float r = d / range;
+    float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+    return w * w;
+}
+
+// The light `light` brings to point p: the unit direction l towards it and its colour times
+// the attenuation, spot and range falloffs. False for an ambient light (whose colour is in
+// `radiance`: it has no direction). Twin: reference::lighting::light_arriving.
+bool light_arriving(Light light, vec3 p, out vec3 l, out vec3 radiance) {
+    uint kind = uint(light.position_kind.w);
+    if (kind == LIGHT_AMBIENT) {
+        l = vec3(0.0);
+        radiance = light.colour.rgb;
+        return false;
+    }
+    float intensity = 1.0;
+    if (kind == LIGHT_DIRECTIONAL) {
+        l = normalize(light.direction.xyz);
+    } else {
+        vec3 to_light = light.position_kind.xyz - p;
+        float d = length(to_light);
+        l = to_light / d;
+        intensity = attenuation(light.attenuation.xyz, d) * range_window(d, light.cone.z);
+        if (kind == LIGHT_SPOT_EXPONENT) {
+            intensity *= spot_exponent(normalize(light.direction.xyz), -l, light.direction.w);
+        } else if (kind == LIGHT_SPOT_CONE) {
+            intensity *= spot_cone(normalize(light.direction.xyz), -l, light.cone.x, light.cone.y);
+        }
+    }
+    radiance = light.colour.rgb * intensity;
+    return true;
+}
+
 // Diffuse and specular light reaching point p with unit normal n, seen from `eye`; Lambert
 // diffuse, specular from the reflection vector (or Blinn's half vector) with exponent m.
 // Twin: reference::lighting::light_surface.
@@ -57,32 +96,16 @@ void light_surface(vec3 eye, vec3 p, vec3 n, float m, bool blinn, out vec3 diffu
     specular = vec3(0.0);
     vec3 v = normalize(eye - p);
     for (uint i = 0u; i < light_count; ++i) {
-        Light light = lights[i];
-        uint kind = uint(light.position_kind.w);
-        if (kind == LIGHT_AMBIENT) {
-            diffuse += light.colour.rgb;
-            continue;
-        }
         vec3 l;
-        float intensity = 1.0;
-        if (kind == LIGHT_DIRECTIONAL) {
-            l = normalize(light.direction.xyz);
-        } else {
-            vec3 to_light = light.position_kind.xyz - p;
-            float d = length(to_light);
-            l = to_light / d;
-            intensity = attenuation(light.attenuation.xyz, d);
-            if (kind == LIGHT_SPOT_EXPONENT) {
-                intensity *= spot_exponent(normalize(light.direction.xyz), -l, light.direction.w);
-            } else if (kind == LIGHT_SPOT_CONE) {
-                intensity *= spot_cone(normalize(light.direction.xyz), -l, light.cone.x, light.cone.y);
-            }
+        vec3 c;
+        if (!light_arriving(lights[i], p, l, c)) {
+            diffuse += c;
+            continue;
         }
         float n_dot_l = dot(n, l);
         if (n_dot_l <= 0.0) {
             continue;
         }
-        vec3 c = light.colour.rgb * intensity;
         diffuse += c * n_dot_l;
         float s = blinn ? dot(n, normalize(l + v)) : dot(reflect(-l, n), v);
         specular += c * highlight(s, m);

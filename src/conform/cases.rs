@@ -41,12 +41,13 @@ static CASES: &[Case] = &[
     Case {
         name: "default_scene",
         summary: "the built-in scene (textured, mipmapped, lit, depth-tested) matches its stored golden",
-        tolerance_reason: "on the golden's driver (lavapipe, Mesa 22.3.x) 1 code and no outliers (measured 0): a \
-                           point release built on another LLVM may round a code differently. On other drivers up to 16 \
+        tolerance_reason: "on the golden's driver (lavapipe, Mesa 22.3.x) 1 code and no outliers (measured 1, one \
+                           pixel, since the mesh shaders grew PBR: LLVM rounds the same formulas a little \
+                           differently in a longer shader); a point release built on another LLVM may too. On other drivers up to 16 \
                            codes on up to 1% of pixels, a smoke test only: they may differ in LOD selection \
                            (mipmapPrecisionBits is only 4), anisotropic footprints and silhouette pixels, and the \
                            technique cases are the real checks there",
-        measured: Measured::EXACT,
+        measured: Measured::codes(1),
         run: default_scene_golden,
     },
     Case {

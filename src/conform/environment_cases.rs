@@ -100,11 +100,13 @@ fn env_scene(
             fov_y: 45f32.to_radians(),
             near: 0.1,
             far: 50.0,
+            orthographic: None,
         },
         lights: vec![Light {
             name: "sun".into(),
             colour: Vec3::splat(0.5),
             kind: LightKind::Directional { direction: Vec3::Y },
+            range: None,
         }],
         background: [0.0, 0.0, 0.0, 1.0],
         tonemap: Tonemap::None,
@@ -112,6 +114,7 @@ fn env_scene(
         mirrors: Vec::new(),
         reflections: Reflections::default(),
         environment: Some(environment),
+        deformations: Vec::new(),
     }
 }
 
@@ -343,14 +346,10 @@ pub(super) fn equirect_to_cube(ctx: &GpuContext) -> Result<CaseOutput> {
     // longitude) of the image at its direction's coordinates.
     let (w, h) = (64, 32);
     let texel_direction = |x: u32, y: u32| {
-        let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-        let longitude = (u - 0.5) * std::f32::consts::TAU;
-        let latitude = (0.5 - v) * std::f32::consts::PI;
-        Vec3::new(
-            latitude.cos() * longitude.sin(),
-            latitude.sin(),
-            -latitude.cos() * longitude.cos(),
-        )
+        crate::reference::environment::equirect_direction(glam::Vec2::new(
+            (x as f32 + 0.5) / w as f32,
+            (y as f32 + 0.5) / h as f32,
+        ))
     };
     let equirect = float_texture("equirect", w, h, |x, y| {
         direction_colour(texel_direction(x, y)).to_array()
@@ -472,12 +471,14 @@ fn capture_scene(centre: Vec3) -> Scene {
             fov_y: 50f32.to_radians(),
             near: 0.1,
             far: 40.0,
+            orthographic: None,
         },
         lights: vec![
             Light {
                 name: "ambient".into(),
                 colour: Vec3::splat(0.1),
                 kind: LightKind::Ambient,
+                range: None,
             },
             Light {
                 name: "lamp".into(),
@@ -490,6 +491,7 @@ fn capture_scene(centre: Vec3) -> Scene {
                         quadratic: 0.05,
                     },
                 },
+                range: None,
             },
         ],
         background: [0.05, 0.07, 0.1, 1.0],
@@ -505,6 +507,7 @@ fn capture_scene(centre: Vec3) -> Scene {
             size: 32,
             sphere_map: None,
         }),
+        deformations: Vec::new(),
     }
 }
 

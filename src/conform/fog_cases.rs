@@ -105,6 +105,7 @@ fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
             fov_y: 60f32.to_radians(),
             near: 0.1,
             far: 100.0,
+            orthographic: None,
         },
         lights: Vec::new(),
         background: BACKGROUND,
@@ -113,6 +114,7 @@ fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     }
 }
 

@@ -35,6 +35,7 @@ pub(super) fn camera() -> Camera {
         fov_y: 50f32.to_radians(),
         near: 0.1,
         far: 100.0,
+        orthographic: None,
     }
 }
 
@@ -57,6 +58,7 @@ fn floor_mesh() -> Mesh {
             .collect(),
         indices: vec![0, 1, 2, 0, 2, 3],
         tangents: None,
+        ..Default::default()
     }
 }
 
@@ -78,6 +80,7 @@ pub(super) fn floor_scene(lights: Vec<Light>, material: Material) -> Scene {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     }
 }
 
@@ -338,6 +341,7 @@ pub(super) fn point_attenuation(ctx: &GpuContext) -> Result<CaseOutput> {
                 position: Vec3::new(0.5, 2.0, -0.5),
                 attenuation,
             },
+            range: None,
         };
         let scene = floor_scene(vec![light], grey());
         let (expected, certain) = floor_reference(&scene);
@@ -362,6 +366,7 @@ pub(super) fn spot_falloff(ctx: &GpuContext) -> Result<CaseOutput> {
             falloff,
             attenuation: Attenuation::NONE,
         },
+        range: None,
     };
     let falloffs = [
         SpotFalloff::Exponent(1.0),
@@ -420,11 +425,13 @@ pub(super) fn phong_against_gouraud(ctx: &GpuContext) -> Result<CaseOutput> {
         kind: LightKind::Directional {
             direction: Vec3::new(0.0, 1.0, -0.9).normalize(),
         },
+        range: None,
     };
     let ambient = Light {
         name: "sky".into(),
         colour: Vec3::splat(0.1),
         kind: LightKind::Ambient,
+        range: None,
     };
     let material = |shading| Material {
         shading,
@@ -542,6 +549,7 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
             name: "light".into(),
             colour: Vec3::new(1.0, 0.95, 0.9),
             kind,
+            range: None,
         };
         let scene = Scene {
             meshes: vec![Mesh::sphere(RADIUS, 96, 48)],
@@ -558,6 +566,7 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
                     name: "sky".into(),
                     colour: Vec3::splat(0.08),
                     kind: LightKind::Ambient,
+                    range: None,
                 },
                 light,
             ],
@@ -567,6 +576,7 @@ pub(super) fn sphere_lights(ctx: &GpuContext) -> Result<CaseOutput> {
             mirrors: Vec::new(),
             reflections: crate::scene::Reflections::default(),
             environment: None,
+            deformations: Vec::new(),
         };
         let actual = render_tile(ctx, &scene)?;
         let mut expected = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));

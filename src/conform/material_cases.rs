@@ -60,7 +60,11 @@ pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
             texture_from("stage", 4, |_, _| stage),
         ];
         let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
-        let expected_colour = display(Tonemap::None, combine(op, colour(base), colour(stage)));
+        // The material is opaque, so the combined alpha is not written: coverage is 1.
+        let expected_colour = display(
+            Tonemap::None,
+            combine(op, colour(base), colour(stage)).truncate().extend(1.0),
+        );
         let (expected, certain) = floor_image(|_, _, _| Some(expected_colour));
         tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
     }
@@ -103,11 +107,13 @@ pub(super) fn maps(ctx: &GpuContext) -> Result<CaseOutput> {
         kind: LightKind::Directional {
             direction: Vec3::new(0.0, 1.0, -0.9).normalize(),
         },
+        range: None,
     };
     let sky = Light {
         name: "sky".into(),
         colour: Vec3::splat(0.3),
         kind: LightKind::Ambient,
+        range: None,
     };
     let bilinear = SamplerDesc::BILINEAR;
     let level = |t: &crate::scene::Texture| TextureLevel::from_rgba8(&t.pixels.to_rgba8());
@@ -219,11 +225,13 @@ pub(super) fn normal_mapped_bump(ctx: &GpuContext) -> Result<CaseOutput> {
         kind: LightKind::Directional {
             direction: Vec3::new(-0.6, 0.7, 0.4).normalize(),
         },
+        range: None,
     };
     let sky = Light {
         name: "sky".into(),
         colour: Vec3::splat(0.1),
         kind: LightKind::Ambient,
+        range: None,
     };
     let material = Material {
         normal_map: Some(0),

@@ -88,12 +88,14 @@ fn room(mirrors: Vec<Mirror>, fog: Fog) -> Scene {
             fov_y: 55f32.to_radians(),
             near: 0.1,
             far: 60.0,
+            orthographic: None,
         },
         lights: vec![
             Light {
                 name: "ambient".into(),
                 colour: Vec3::splat(0.08),
                 kind: LightKind::Ambient,
+                range: None,
             },
             Light {
                 name: "sun".into(),
@@ -101,6 +103,7 @@ fn room(mirrors: Vec<Mirror>, fog: Fog) -> Scene {
                 kind: LightKind::Directional {
                     direction: Vec3::new(0.4, 1.0, 0.7),
                 },
+                range: None,
             },
             Light {
                 name: "bulb".into(),
@@ -113,6 +116,7 @@ fn room(mirrors: Vec<Mirror>, fog: Fog) -> Scene {
                         quadratic: 0.1,
                     },
                 },
+                range: None,
             },
         ],
         background: [0.1, 0.12, 0.15, 1.0],
@@ -121,6 +125,7 @@ fn room(mirrors: Vec<Mirror>, fog: Fog) -> Scene {
         mirrors,
         reflections: Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     }
 }
 
@@ -417,6 +422,7 @@ fn corridor(depth: u32) -> Scene {
             fov_y: 70f32.to_radians(),
             near: 0.05,
             far: 200.0,
+            orthographic: None,
         },
         lights: Vec::new(),
         background: [0.15, 0.15, 0.15, 1.0],
@@ -428,6 +434,7 @@ fn corridor(depth: u32) -> Scene {
             ..Reflections::default()
         },
         environment: None,
+        deformations: Vec::new(),
     }
 }
 

@@ -98,6 +98,7 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
         name: "sky".into(),
         colour: Vec3::splat(0.15),
         kind: LightKind::Ambient,
+        range: None,
     };
     // Left: a cube under a sun, so each face is one Lambert colour.
     let sun = Light {
@@ -106,6 +107,7 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
         kind: LightKind::Directional {
             direction: Vec3::new(0.4, 1.0, 0.7).normalize(),
         },
+        range: None,
     };
     let cube = Scene {
         meshes: vec![Mesh::cube(1.0)],
@@ -124,6 +126,7 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     };
     // Right: a 4x4 grid floor under a close point light, where lighting each fragment at its
     // own position (or a triangle at another vertex) shows.
@@ -138,6 +141,7 @@ pub(super) fn flat_shading(ctx: &GpuContext) -> Result<CaseOutput> {
                 quadratic: 0.15,
             },
         },
+        range: None,
     };
     let mut grid = floor_scene(vec![sky, bulb], flat(Vec4::new(0.8, 0.8, 0.9, 1.0)));
     grid.meshes = vec![grid_floor(4)];
@@ -194,6 +198,7 @@ pub(super) fn exponent_zero(ctx: &GpuContext) -> Result<CaseOutput> {
                 quadratic: 0.0,
             },
         },
+        range: None,
     };
     let spot_scene = floor_scene(vec![spot], super::lighting_cases::grey());
     let sun_direction = Vec3::new(0.0, 1.0, 1.0).normalize();
@@ -203,6 +208,7 @@ pub(super) fn exponent_zero(ctx: &GpuContext) -> Result<CaseOutput> {
         kind: LightKind::Directional {
             direction: sun_direction,
         },
+        range: None,
     };
     let glossy = Material {
         specular: Vec3::splat(0.5),

@@ -652,6 +652,7 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
             .collect(),
         indices: vec![0, 1, 2, 0, 2, 3],
         tangents: None,
+        ..Default::default()
     };
     Scene {
         meshes: vec![mesh],
@@ -676,11 +677,13 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
             fov_y: 60f32.to_radians(),
             near: 0.1,
             far: 100.0,
+            orthographic: None,
         },
         lights: vec![Light {
             name: "overhead".into(),
             colour: Vec3::ONE,
             kind: LightKind::Directional { direction: Vec3::Y },
+            range: None,
         }],
         background: crate::reference::colour::linear_of_display(CLEAR),
         tonemap: crate::scene::Tonemap::None,
@@ -688,6 +691,7 @@ fn plane_scene(mapping: crate::scene::TextureMapping) -> crate::scene::Scene {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     }
 }
 

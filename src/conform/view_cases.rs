@@ -162,6 +162,7 @@ fn cube_room() -> Scene {
             fov_y: std::f32::consts::FRAC_PI_2,
             near: 0.1,
             far: 20.0,
+            orthographic: None,
         },
         lights: vec![Light {
             name: "centre".into(),
@@ -174,6 +175,7 @@ fn cube_room() -> Scene {
                     quadratic: 0.02,
                 },
             },
+            range: None,
         }],
         background: [0.02, 0.02, 0.03, 1.0],
         tonemap: Tonemap::None,
@@ -181,6 +183,7 @@ fn cube_room() -> Scene {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     }
 }
 
@@ -288,6 +291,7 @@ fn facing_square() -> Scene {
             fov_y: 60f32.to_radians(),
             near: 0.1,
             far: 20.0,
+            orthographic: None,
         },
         lights: vec![Light {
             name: "front".into(),
@@ -295,6 +299,7 @@ fn facing_square() -> Scene {
             kind: LightKind::Directional {
                 direction: Vec3::new(0.3, 0.4, 1.0),
             },
+            range: None,
         }],
         background: [0.0, 0.0, 0.0, 1.0],
         tonemap: Tonemap::None,
@@ -302,6 +307,7 @@ fn facing_square() -> Scene {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     }
 }
 
@@ -570,6 +576,7 @@ pub(super) fn unlit_texel_round_trip(ctx: &GpuContext) -> Result<CaseOutput> {
             fov_y: std::f32::consts::FRAC_PI_2,
             near: 0.1,
             far: 10.0,
+            orthographic: None,
         },
         lights: Vec::new(),
         background: [1.0, 0.0, 1.0, 1.0],
@@ -578,6 +585,7 @@ pub(super) fn unlit_texel_round_trip(ctx: &GpuContext) -> Result<CaseOutput> {
         mirrors: Vec::new(),
         reflections: crate::scene::Reflections::default(),
         environment: None,
+        deformations: Vec::new(),
     };
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::new(ctx, side, side)?;

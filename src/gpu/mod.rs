@@ -33,7 +33,9 @@ pub use image::{Image, ImageDesc, ImageDimension, ImageUsage};
 pub use instance::list_devices;
 pub use layout::{BindingKind, Pipeline, PipelineLayout};
 pub use memory::{MemoryBlock, MemoryRequirements};
-pub use pipeline::{ColourOutput, GraphicsPipeline, GraphicsPipelineDesc, VertexAttribute, VertexFormat};
+pub use pipeline::{
+    ColourOutput, GraphicsPipeline, GraphicsPipelineDesc, PrimitiveTopology, VertexAttribute, VertexFormat,
+};
 pub use query::TimestampQueries;
 pub use raster_state::{CompareOp, CullMode, DepthState, FrontFace, RasterState, StencilOp, StencilState};
 pub use sampler::{Sampler, SamplerCache};

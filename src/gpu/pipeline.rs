@@ -61,6 +61,20 @@ pub struct GraphicsPipelineDesc<'a> {
     pub fragment_constants: &'a [(u32, u32)],
     /// What the fragment shader's colour does to the attachment.
     pub colour_output: ColourOutput,
+    /// What the vertices make.
+    pub topology: PrimitiveTopology,
+}
+
+/// What a pipeline's vertices make.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum PrimitiveTopology {
+    /// Triangle lists.
+    #[default]
+    Triangles,
+    /// Line lists.
+    Lines,
+    /// Point lists.
+    Points,
 }
 
 /// What a pipeline's fragment colour does to its colour attachment.
@@ -73,6 +87,8 @@ pub enum ColourOutput {
     Off,
     /// Multiplies it, per channel (`dst · src`): a tint over what is there.
     Multiply,
+    /// Blends over it by the fragment's alpha: `src·a + dst·(1 − a)`.
+    AlphaBlend,
 }
 
 /// The dynamic states every graphics pipeline takes from the command buffer.
@@ -226,8 +242,11 @@ fn build_pipeline(
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(used_bindings)
         .vertex_attribute_descriptions(&attributes);
-    let input_assembly =
-        vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(match desc.topology {
+        PrimitiveTopology::Triangles => vk::PrimitiveTopology::TRIANGLE_LIST,
+        PrimitiveTopology::Lines => vk::PrimitiveTopology::LINE_LIST,
+        PrimitiveTopology::Points => vk::PrimitiveTopology::POINT_LIST,
+    });
     let viewport = vk::PipelineViewportStateCreateInfo::default()
         .viewport_count(1)
         .scissor_count(1);
@@ -252,6 +271,15 @@ fn build_pipeline(
             .color_blend_op(vk::BlendOp::ADD)
             .src_alpha_blend_factor(vk::BlendFactor::ZERO)
             .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+            .alpha_blend_op(vk::BlendOp::ADD),
+        ColourOutput::AlphaBlend => attachment
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+            .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ONE)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
             .alpha_blend_op(vk::BlendOp::ADD),
     }];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);

@@ -82,6 +82,17 @@ pub fn equirect_uv(d: Vec3) -> Vec2 {
     )
 }
 
+/// The unit direction at equirectangular coordinates `uv`: the inverse of [`equirect_uv`].
+pub fn equirect_direction(uv: Vec2) -> Vec3 {
+    let longitude = (uv.x - 0.5) * std::f32::consts::TAU;
+    let latitude = (0.5 - uv.y) * std::f32::consts::PI;
+    Vec3::new(
+        latitude.cos() * longitude.sin(),
+        latitude.sin(),
+        -latitude.cos() * longitude.cos(),
+    )
+}
+
 /// The direction of cube-map face `face` (Vulkan's layer order) at texture coordinates
 /// `(s, t)` in [0, 1]: the inverse of the spec's face selection.
 pub fn cube_direction(face: usize, s: f32, t: f32) -> Vec3 {
@@ -100,6 +111,16 @@ pub fn cube_direction(face: usize, s: f32, t: f32) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn equirect_direction_inverts_equirect_uv() {
+        for (x, y) in [(0.1, 0.2), (0.5, 0.5), (0.75, 0.9), (0.3, 0.05)] {
+            let uv = Vec2::new(x, y);
+            let d = equirect_direction(uv);
+            assert!((d.length() - 1.0).abs() < 1e-5);
+            assert!((equirect_uv(d) - uv).length() < 1e-5, "{uv} -> {d}");
+        }
+    }
     use crate::reference::texture::cube_face;
 
     fn directions() -> impl Iterator<Item = Vec3> {

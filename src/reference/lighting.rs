@@ -39,40 +39,14 @@ pub fn light_surface(lights: &[Light], p: Vec3, n: Vec3, eye: Vec3, m: f32, blin
     let v = (eye - p).normalize();
     let mut out = SurfaceLight::default();
     for light in lights {
-        let (l, intensity) = match light.kind {
-            LightKind::Ambient => {
-                out.diffuse += light.colour;
-                continue;
-            }
-            LightKind::Directional { direction } => (direction.normalize(), 1.0),
-            LightKind::Point {
-                position,
-                attenuation,
-            } => {
-                let to_light = position - p;
-                (to_light.normalize(), attenuation.at(to_light.length()))
-            }
-            LightKind::Spot {
-                position,
-                direction,
-                falloff,
-                attenuation,
-            } => {
-                let to_light = position - p;
-                let l = to_light.normalize();
-                let axis = direction.normalize();
-                let spot = match falloff {
-                    SpotFalloff::Exponent(e) => spot_exponent(axis, -l, e),
-                    SpotFalloff::Cone { inner, outer } => spot_cone(axis, -l, inner.cos(), outer.cos()),
-                };
-                (l, attenuation.at(to_light.length()) * spot)
-            }
+        let Some((l, c)) = light_arriving(light, p) else {
+            out.diffuse += light.colour;
+            continue;
         };
         let n_dot_l = n.dot(l);
         if n_dot_l <= 0.0 {
             continue;
         }
-        let c = light.colour * intensity;
         out.diffuse += c * n_dot_l;
         let s = if blinn {
             n.dot((l + v).normalize())
@@ -82,6 +56,51 @@ pub fn light_surface(lights: &[Light], p: Vec3, n: Vec3, eye: Vec3, m: f32, blin
         out.specular += c * highlight(s, m);
     }
     out
+}
+
+/// glTF's range window `clamp(1 − (d/range)⁴, 0, 1)²`; 1 without a range.
+pub fn range_window(d: f32, range: Option<f32>) -> f32 {
+    match range {
+        Some(r) if r > 0.0 => {
+            let x = d / r;
+            (1.0 - x.powi(4)).clamp(0.0, 1.0).powi(2)
+        }
+        _ => 1.0,
+    }
+}
+
+/// What `light` brings to point `p`: the unit direction towards it and its colour times the
+/// attenuation, spot and range falloffs; `None` for an ambient light (no direction).
+pub fn light_arriving(light: &Light, p: Vec3) -> Option<(Vec3, Vec3)> {
+    let (l, intensity) = match light.kind {
+        LightKind::Ambient => return None,
+        LightKind::Directional { direction } => (direction.normalize(), 1.0),
+        LightKind::Point {
+            position,
+            attenuation,
+        } => {
+            let to_light = position - p;
+            let d = to_light.length();
+            (to_light / d, attenuation.at(d) * range_window(d, light.range))
+        }
+        LightKind::Spot {
+            position,
+            direction,
+            falloff,
+            attenuation,
+        } => {
+            let to_light = position - p;
+            let d = to_light.length();
+            let l = to_light / d;
+            let axis = direction.normalize();
+            let spot = match falloff {
+                SpotFalloff::Exponent(e) => spot_exponent(axis, -l, e),
+                SpotFalloff::Cone { inner, outer } => spot_cone(axis, -l, inner.cos(), outer.cos()),
+            };
+            (l, attenuation.at(d) * spot * range_window(d, light.range))
+        }
+    };
+    Some((l, light.colour * intensity))
 }
 
 /// GLSL's `reflect`: `i − 2 (n·i) n`.
@@ -99,6 +118,7 @@ mod tests {
             name: "sun".into(),
             colour: Vec3::ONE,
             kind: LightKind::Directional { direction },
+            range: None,
         }
     }
 
@@ -119,6 +139,7 @@ mod tests {
             name: "sky".into(),
             colour: Vec3::splat(0.2),
             kind: LightKind::Ambient,
+            range: None,
         };
         let with_sky = light_surface(&[ambient, sun(-Vec3::Y)], Vec3::ZERO, Vec3::Y, eye, 1.0, false);
         assert_eq!(
@@ -146,6 +167,7 @@ mod tests {
             name: "l".into(),
             colour: Vec3::ONE,
             kind,
+            range: None,
         };
         let att = Attenuation {
             constant: 1.0,
@@ -224,6 +246,7 @@ mod tests {
             kind: LightKind::Directional {
                 direction: Vec3::new(1.0, 1.0, 0.0).normalize(),
             },
+            range: None,
         };
         let mirror_eye = Vec3::new(-10.0, 10.0, 0.0);
         let peak = light_surface(

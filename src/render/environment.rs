@@ -2,10 +2,12 @@
 //! blurs its reflections) and, when asked for, a classic sphere map made from it. Six images
 //! are uploaded as they are, an equirectangular image is resampled on the GPU, and a captured
 //! environment is rendered by the frame (six views into the cube's faces) on its first frame
-//! or every frame. A scene without one binds 1×1 black stand-ins.
+//! or every frame. A scene without one binds 1×1 black stand-ins. With metallic-roughness
+//! materials the cube also feeds image-based lighting ([`IblImages`]), remade with it.
 
 use std::cell::Cell;
 
+use super::ibl::IblImages;
 use super::passes::environment::{
     EnvironmentPipelines, add_cube_mip_passes, add_equirect_pass, add_sphere_map_pass,
 };
@@ -20,7 +22,7 @@ use crate::graph::{FrameGraph, GraphCache, ImageNode, QueueType};
 use crate::reference::colour::srgb_to_linear;
 use crate::sampling::{AddressMode, SamplerDesc};
 use crate::scene::{
-    Environment, EnvironmentSource, Scene, SphereMap, Texture, TextureEncoding, TexturePixels,
+    Environment, EnvironmentSource, Scene, ShadingModel, SphereMap, Texture, TextureEncoding, TexturePixels,
 };
 
 /// The environment's images and how they are kept up to date.
@@ -35,6 +37,8 @@ pub struct EnvironmentGpu {
     /// Whether the cube holds its contents (false for a capture not yet run).
     ready: Cell<bool>,
     pipelines: Option<EnvironmentPipelines>,
+    /// Image-based lighting made from the cube (stand-ins without PBR materials).
+    pub(crate) ibl: IblImages,
 }
 
 /// Every face of one mip level.
@@ -47,9 +51,15 @@ fn faces_of_level(level: u32) -> Subresources {
     }
 }
 
-/// The cube's mip levels: a full chain when some material blurs its lookups, else one.
+/// Whether some material is lit by the metallic-roughness model (and so by the IBL images).
+fn uses_pbr(scene: &Scene) -> bool {
+    scene.materials.iter().any(|m| m.shading == ShadingModel::Pbr)
+}
+
+/// The cube's mip levels: a full chain when some material blurs its lookups or the IBL
+/// passes filter it, else one.
 fn cube_levels(scene: &Scene, side: u32) -> u32 {
-    if scene.materials.iter().any(|m| m.environment_blur > 0.0) {
+    if uses_pbr(scene) || scene.materials.iter().any(|m| m.environment_blur > 0.0) {
         32 - side.leading_zeros()
     } else {
         1
@@ -177,6 +187,11 @@ impl EnvironmentGpu {
             environment: Some(environment.clone()),
             ready: Cell::new(false),
             pipelines,
+            ibl: if uses_pbr(scene) {
+                IblImages::new(ctx)?
+            } else {
+                IblImages::stand_ins(ctx)?
+            },
         };
         if !matches!(environment.source, EnvironmentSource::Captured { .. }) {
             // Made once: resample (equirect), mips, sphere map.
@@ -264,6 +279,7 @@ impl EnvironmentGpu {
             environment: None,
             ready: Cell::new(true),
             pipelines: None,
+            ibl: IblImages::stand_ins(ctx)?,
         })
     }
 
@@ -328,16 +344,19 @@ impl EnvironmentGpu {
         graph.import_image("sphere map", &self.sphere, initial, Some(sampled))
     }
 
-    /// After level 0 of `cube` changed: its mips, and the sphere map (`sphere`) from it.
+    /// After level 0 of `cube` changed: its mips, the sphere map (`sphere`) and the IBL
+    /// images from it. Returns the IBL images' nodes for the passes that shade with them.
     pub(crate) fn add_maintenance_passes<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
         cube: &mut ImageNode,
         sphere: &mut ImageNode,
-    ) {
+    ) -> Vec<ImageNode> {
         add_cube_mip_passes(graph, cube, self.cube.mip_levels());
         if let (Some(map), Some(pipelines)) = (self.sphere_map(), &self.pipelines) {
             add_sphere_map_pass(graph, pipelines, *cube, &self.sampler, map, sphere);
         }
+        self.ibl
+            .add_passes(graph, *cube, &self.sampler, !self.ready.get())
     }
 }

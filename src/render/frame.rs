@@ -253,7 +253,8 @@ impl FramePlan {
                 }
             }
             let mut sphere = scene_nodes.sphere_map;
-            environment.add_maintenance_passes(&mut graph, &mut capture.colour, &mut sphere);
+            scene_nodes.ibl =
+                environment.add_maintenance_passes(&mut graph, &mut capture.colour, &mut sphere);
             scene_nodes.environment = capture.colour;
             scene_nodes.sphere_map = sphere;
         }

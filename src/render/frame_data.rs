@@ -2,6 +2,7 @@
 //! transforms, the lights and the fog, in host-visible buffers written before each frame,
 //! plus the material buffer of the scene.
 
+use super::deform::FrameDeform;
 use super::fog::GpuFog;
 use super::layouts::{GpuLight, GpuLights, GpuObject, GpuView};
 use super::scene_gpu::SceneGpu;
@@ -26,7 +27,10 @@ pub struct FrameData {
     fogged: bool,
     mirror_vertices: Buffer,
     mirror_ranges: Vec<(u32, u32)>,
+    deform: FrameDeform,
     view_count: usize,
+    /// Each object's bounds centre in the world this frame: blended draws are sorted by it.
+    centres: Vec<glam::Vec3>,
     set: DescriptorSet,
     /// Set 0 with black stand-ins for the environment, for passes that write it.
     capture_set: DescriptorSet,
@@ -72,6 +76,7 @@ impl FrameData {
                 what: "scene".into(),
                 message: "it has no materials, so nothing can be drawn".into(),
             })?;
+        let deform = FrameDeform::new(ctx)?;
         let frame_set = |environment: &super::environment::EnvironmentGpu| {
             DescriptorSet::new(
                 ctx,
@@ -85,6 +90,13 @@ impl FrameData {
                     Descriptor::Storage(&fog),
                     Descriptor::Texture(&environment.cube, &environment.sampler),
                     Descriptor::Texture(&environment.sphere, &environment.sampler),
+                    Descriptor::Storage(&scene.deform.skins),
+                    Descriptor::Storage(&scene.deform.morphs),
+                    Descriptor::Storage(&deform.joints),
+                    Descriptor::Storage(&deform.weights),
+                    Descriptor::Texture(&environment.ibl.irradiance, &environment.sampler),
+                    Descriptor::Texture(&environment.ibl.prefiltered, &environment.sampler),
+                    Descriptor::Texture(&environment.ibl.brdf_table, &environment.ibl.table_sampler),
                 ],
             )
         };
@@ -98,15 +110,17 @@ impl FrameData {
             fogged: false,
             mirror_vertices,
             mirror_ranges: Vec::new(),
+            deform,
             view_count: 0,
+            centres: Vec::new(),
             set,
             capture_set,
         })
     }
 
-    /// Writes this frame's views, and the objects' transforms, the lights and the fog of
-    /// `scene` at `time` seconds.
-    pub fn write(&mut self, scene: &Scene, views: &[View], time: f32) -> Result<()> {
+    /// Writes this frame's views, and the objects' transforms and deformations, the lights
+    /// and the fog of `scene` at `time` seconds (`gpu` is the scene on the GPU).
+    pub fn write(&mut self, scene: &Scene, gpu: &SceneGpu, views: &[View], time: f32) -> Result<()> {
         if views.len() > MAX_VIEWS {
             return Err(Error::InvalidInput {
                 what: "frame".into(),
@@ -119,12 +133,25 @@ impl FrameData {
         let view_bytes: Vec<u8> = views.iter().flat_map(|v| v.gpu().to_bytes()).collect();
         self.views.write(0, &view_bytes);
         self.view_count = views.len();
+        let deforms = self.deform.write(scene, &gpu.deform, |o| gpu.deformed_mesh(o))?;
         let object_bytes: Vec<u8> = scene
             .objects
             .iter()
-            .flat_map(|o| GpuObject { model: o.transform }.to_bytes())
+            .zip(deforms)
+            .flat_map(|(o, deform)| {
+                GpuObject {
+                    model: o.transform,
+                    deform,
+                }
+                .to_bytes()
+            })
             .collect();
         self.objects.write(0, &object_bytes);
+        self.centres = scene
+            .objects
+            .iter()
+            .map(|o| o.transform.transform_point3(gpu.mesh_centres[o.mesh]))
+            .collect();
         self.lights.write(0, &GpuLights::bytes(&scene.lights));
         self.fog.write(0, &GpuFog::bytes(&scene.fog, time));
         self.fogged = !scene.fog.is_none();
@@ -151,6 +178,11 @@ impl FrameData {
     /// Where mirror `index`'s triangles lie in the mirror vertex buffer: (first, count).
     pub(crate) fn mirror_range(&self, index: usize) -> (u32, u32) {
         self.mirror_ranges[index]
+    }
+
+    /// Object `index`'s bounds centre in the world this frame.
+    pub(crate) fn centre(&self, index: u32) -> glam::Vec3 {
+        self.centres[index as usize]
     }
 
     /// Whether the current frame has fog.

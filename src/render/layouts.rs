@@ -4,7 +4,9 @@
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
-use crate::scene::{CombineOp, Light, LightKind, Material, SpotFalloff};
+use crate::scene::{
+    AlphaMode, CombineOp, EnvironmentLookup, Light, LightKind, Material, SpotFalloff, UvTransform,
+};
 
 /// Little helper that appends std430 fields and checks offsets as it goes.
 pub(super) struct Std430 {
@@ -79,26 +81,60 @@ impl GpuView {
     }
 }
 
-/// One placed object (`Object` in frame.glsl): 128 bytes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One placed object (`Object` in frame.glsl): 160 bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct GpuObject {
     /// Model to world.
     pub model: Mat4,
+    /// Where its deformation lies.
+    pub deform: ObjectDeform,
+}
+
+/// Where an object's skin and morph data lie in the scene's and the frame's buffers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ObjectDeform {
+    /// First of its joint matrices in the frame's joint buffer.
+    pub joint_first: u32,
+    /// Its joints (0: not skinned).
+    pub joint_count: u32,
+    /// Its mesh's first vertex in the scene's skin buffer.
+    pub skin_first: u32,
+    /// Its mesh's morph targets (0: none).
+    pub morph_count: u32,
+    /// Its mesh's first delta in the scene's morph buffer.
+    pub morph_first: u32,
+    /// Vertices per target.
+    pub morph_vertices: u32,
+    /// First of its weights in the frame's weight buffer.
+    pub weight_first: u32,
 }
 
 impl GpuObject {
     /// Bytes of one object.
-    pub const SIZE: u64 = 128;
+    pub const SIZE: u64 = 160;
 
-    /// The block's bytes: the model matrix and the inverse transpose of its upper 3×3
-    /// (normals stay perpendicular under non-uniform scale; made once here, not per vertex).
+    /// The block's bytes: the model matrix, the inverse transpose of its upper 3×3
+    /// (normals stay perpendicular under non-uniform scale; made once here, not per vertex),
+    /// and the deformation's offsets.
     pub fn to_bytes(&self) -> Vec<u8> {
         let normal = Mat4::from_mat3(Mat3::from_mat4(self.model).inverse().transpose());
+        let d = self.deform;
         Std430::new()
             .at(0)
             .mat4(self.model)
             .at(64)
             .mat4(normal)
+            .at(128)
+            .u32s([
+                d.joint_first,
+                d.joint_count,
+                d.skin_first,
+                d.morph_count,
+                d.morph_first,
+                d.morph_vertices,
+                d.weight_first,
+                0,
+            ])
             .finish(Self::SIZE as usize)
     }
 }
@@ -113,118 +149,106 @@ fn op_code(op: CombineOp) -> u32 {
     }
 }
 
-/// One material (`Material` in frame.glsl): 128 bytes of named fields.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GpuMaterial {
-    /// Linear RGBA multiplier.
-    pub base_colour: Vec4,
-    /// Specular colour.
-    pub specular: Vec3,
-    /// Specular exponent m.
-    pub shininess: f32,
-    /// Emitted colour.
-    pub emission: Vec3,
-    /// Texture stages after the base texture (at most [`crate::scene::MAX_STAGES`]).
-    pub stage_count: u32,
-    /// Combine op of each stage.
-    pub stage_op: [u32; 3],
-    /// UV set of each stage.
-    pub stage_uv_set: [u32; 3],
-    /// Whether a gloss map scales the highlight.
-    pub gloss_mapped: bool,
-    /// Whether an emission map scales the emission.
-    pub emission_mapped: bool,
-    /// Whether a normal map perturbs the normal.
-    pub normal_mapped: bool,
-    /// Whether fog applies to it.
-    pub fogged: bool,
-    /// How much of the environment it reflects, 0..1.
-    pub reflectivity: f32,
-    /// Its index of refraction; 0 when it does not refract.
-    pub ior: f32,
-    /// 0: no environment; 1: the cube map; 2: the sphere map.
-    pub environment_lookup: u32,
-    /// Mip level bias of environment lookups (blurrier reflections).
-    pub environment_blur: f32,
+/// One material as the shaders read it (`Material` in frame.glsl, std430): 304 bytes of
+/// named fields.
+pub struct GpuMaterial;
+
+/// A texture transform as two rows of `uv' = M·uv + t`, the UV set in the first row's w.
+fn uv_rows(t: &UvTransform) -> [f32; 8] {
+    let (s, c) = t.rotation.sin_cos();
+    [
+        c * t.scale.x,
+        s * t.scale.y,
+        t.offset.x,
+        f32::from(t.uv_set),
+        -s * t.scale.x,
+        c * t.scale.y,
+        t.offset.y,
+        0.0,
+    ]
 }
 
 impl GpuMaterial {
     /// Bytes of one material.
-    pub const SIZE: u64 = 128;
+    pub const SIZE: u64 = 304;
 
-    /// The material's GPU fields.
-    pub fn new(material: &Material) -> Self {
+    /// The shader's code for an alpha mode (`ALPHA_*` in frame.glsl) and its cutoff.
+    fn alpha(mode: AlphaMode) -> (u32, f32) {
+        match mode {
+            AlphaMode::Opaque => (0, 0.5),
+            AlphaMode::Mask(cutoff) => (1, cutoff),
+            AlphaMode::Blend => (2, 0.5),
+        }
+    }
+
+    /// `material`'s block.
+    pub fn bytes(material: &Material) -> Vec<u8> {
         let mut stage_op = [0; 3];
         let mut stage_uv_set = [0; 3];
         for (k, stage) in material.stages.iter().take(3).enumerate() {
             stage_op[k] = op_code(stage.op);
             stage_uv_set[k] = u32::from(stage.uv_set);
         }
-        Self {
-            base_colour: material.base_colour,
-            specular: material.specular,
-            shininess: material.shininess,
-            emission: material.emission,
-            stage_count: material.stages.len().min(3) as u32,
-            stage_op,
-            stage_uv_set,
-            gloss_mapped: material.gloss_map.is_some(),
-            emission_mapped: material.emission_map.is_some(),
-            normal_mapped: material.normal_map.is_some(),
-            fogged: material.fogged,
-            reflectivity: material.reflectivity,
-            ior: material.ior.unwrap_or(0.0),
-            environment_lookup: if material.reflectivity > 0.0 || material.ior.is_some() {
-                match material.environment_lookup {
-                    crate::scene::EnvironmentLookup::Cube => 1,
-                    crate::scene::EnvironmentLookup::Sphere => 2,
-                }
-            } else {
-                0
-            },
-            environment_blur: material.environment_blur,
-        }
-    }
-
-    /// The block's bytes. The reserved fields get the defaults glTF will need: opaque with a
-    /// 0.5 cutoff, dielectric, rough.
-    pub fn to_bytes(&self) -> Vec<u8> {
-        Std430::new()
+        let environment_lookup = if material.reflectivity > 0.0 || material.ior.is_some() {
+            match material.environment_lookup {
+                EnvironmentLookup::Cube => 1,
+                EnvironmentLookup::Sphere => 2,
+            }
+        } else {
+            0
+        };
+        let (alpha_mode, alpha_cutoff) = Self::alpha(material.alpha);
+        let t = &material.uv_transforms;
+        let mut block = Std430::new();
+        block
             .at(0)
-            .f32s(self.base_colour.to_array())
+            .f32s(material.base_colour.to_array())
             .at(16)
-            .f32s(self.specular.to_array())
-            .at(28)
-            .f32s([self.shininess])
+            .f32s(material.specular.to_array())
+            .f32s([material.shininess])
             .at(32)
-            .f32s(self.emission.to_array())
-            .at(44)
-            .u32s([self.stage_count])
+            .f32s(material.emission.to_array())
+            .u32s([material.stages.len().min(3) as u32])
             .at(48)
-            .u32s(self.stage_op)
+            .u32s(stage_op)
             .at(60)
-            .u32s(self.stage_uv_set)
+            .u32s(stage_uv_set)
             .at(72)
             .u32s([
-                u32::from(self.gloss_mapped),
-                u32::from(self.emission_mapped),
-                u32::from(self.normal_mapped),
+                u32::from(material.gloss_map.is_some()),
+                u32::from(material.emission_map.is_some()),
+                u32::from(material.normal_map.is_some()),
+                u32::from(material.fogged),
+                alpha_mode,
             ])
-            .at(84)
-            .u32s([u32::from(self.fogged)])
-            // alpha_mode, alpha_cutoff (reserved).
-            .u32s([0])
-            .f32s([0.5])
-            .at(96)
-            // metallic, roughness (reserved).
-            .f32s([0.0, 1.0])
-            .f32s([self.ior, self.reflectivity])
+            .f32s([
+                alpha_cutoff,
+                material.metallic,
+                material.roughness,
+                material.ior.unwrap_or(0.0),
+                material.reflectivity,
+            ])
             .at(112)
-            .u32s([self.environment_lookup])
-            .f32s([self.environment_blur])
-            // The struct's padding to 16.
-            .u32s([0, 0])
-            .finish(Self::SIZE as usize)
+            .u32s([environment_lookup])
+            .f32s([material.environment_blur])
+            .u32s([
+                u32::from(material.metallic_roughness_map.is_some()),
+                u32::from(material.occlusion_map.is_some()),
+            ])
+            .at(128)
+            .f32s([material.occlusion_strength, material.normal_scale])
+            .u32s([u32::from(material.double_sided), 0])
+            .at(144);
+        for uv in [
+            &t.base,
+            &t.metallic_roughness,
+            &t.normal,
+            &t.occlusion,
+            &t.emission,
+        ] {
+            block.f32s(uv_rows(uv));
+        }
+        block.finish(Self::SIZE as usize)
     }
 }
 
@@ -299,7 +323,7 @@ impl GpuLight {
                 0.0,
             ])
             .at(64)
-            .f32s([cone[0], cone[1], 0.0, 0.0])
+            .f32s([cone[0], cone[1], light.range.unwrap_or(0.0), 0.0])
             .finish(Self::SIZE as usize)
     }
 }
@@ -360,18 +384,20 @@ mod tests {
         assert_eq!(view.to_bytes().len() as u64, GpuView::SIZE);
         let object = GpuObject {
             model: Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0)),
+            deform: ObjectDeform::default(),
         };
         let bytes = object.to_bytes();
         assert_eq!(bytes.len() as u64, GpuObject::SIZE);
         // The normal matrix of a stretch by 2 along x halves x.
         let normal_xx = f32::from_ne_bytes(bytes[64..68].try_into().unwrap());
         assert!((normal_xx - 0.5).abs() < 1e-6);
-        let material = GpuMaterial::new(&Material::coloured(Vec4::ONE));
-        assert_eq!(material.to_bytes().len() as u64, GpuMaterial::SIZE);
+        let material = GpuMaterial::bytes(&Material::coloured(Vec4::ONE));
+        assert_eq!(material.len() as u64, GpuMaterial::SIZE);
         let light = Light {
             name: "l".into(),
             colour: Vec3::ONE,
             kind: LightKind::Ambient,
+            range: None,
         };
         assert_eq!(GpuLight::bytes(&light).len() as u64, GpuLight::SIZE);
         assert_eq!(

@@ -307,6 +307,7 @@ mod tests {
             fov_y: 1.0,
             near: 0.05,
             far: 100.0,
+            orthographic: None,
         };
         let reflections = Reflections {
             depth,

@@ -8,10 +8,12 @@
 //! applies the display transform, the scene's tone mapping then sRGB encoding, into the
 //! 8-bit target. sRGB textures are decoded by the sampler.
 
+mod deform;
 mod environment;
 mod fog;
 mod frame;
 mod frame_data;
+mod ibl;
 mod layouts;
 mod mirrors;
 pub mod passes;
@@ -21,11 +23,12 @@ mod target;
 mod textures;
 mod view;
 
+pub use deform::{FrameDeform, MAX_FRAME_JOINTS, MAX_FRAME_WEIGHTS, SceneDeform};
 pub use environment::EnvironmentGpu;
 pub use fog::GpuFog;
 pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
-pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView};
+pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
 pub use mirrors::{
     MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, ReflectedView, mirror_matrix_of, plan_mirrors,

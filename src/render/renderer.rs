@@ -177,7 +177,7 @@ impl SceneRenderer {
             );
         }
         plan.check(&views, self, target)?;
-        self.frame.write(scene, &views.all, plan.time)?;
+        self.frame.write(scene, &self.scene, &views.all, plan.time)?;
         let cheap = views.all.iter().any(|v| v.cheap_shading);
         self.scene.prepare_pipelines(ctx, self.frame.fogged(), cheap)?;
         if !scene.mirrors.is_empty() {

@@ -5,6 +5,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
+use super::deform::SceneDeform;
 use super::environment::EnvironmentGpu;
 use super::layouts::{GpuMaterial, f32_bytes, u32_bytes};
 use super::passes::mips::MipSource;
@@ -15,14 +16,17 @@ use crate::gpu::shaders::{mesh_frag, mesh_vert};
 use crate::gpu::{Access, ColourOutput, ShaderStage, SyncState};
 use crate::gpu::{
     BindingKind, Buffer, BufferUsage, Descriptor, DescriptorSet, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Image, Sampler, SamplerCache, VertexAttribute, VertexFormat,
+    GraphicsPipelineDesc, Image, PrimitiveTopology, Sampler, SamplerCache, VertexAttribute, VertexFormat,
 };
 use crate::graph::{BufferNode, FrameGraph, ImageNode};
-use crate::scene::{Material, Mesh, Scene, ShadingModel, TextureMapping, chapter_tangents};
+use crate::scene::{
+    AlphaMode, Material, Mesh, Scene, ShadingModel, TextureMapping, Topology, chapter_tangents,
+};
 
-/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2), tangent (vec4).
-const VERTEX_STRIDE: u32 = 56;
-const VERTEX_ATTRIBUTES: [VertexAttribute; 5] = [
+/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2), tangent (vec4),
+/// colour (vec4).
+const VERTEX_STRIDE: u32 = 72;
+const VERTEX_ATTRIBUTES: [VertexAttribute; 6] = [
     VertexAttribute {
         location: 0,
         format: VertexFormat::Float3,
@@ -48,22 +52,35 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 5] = [
         format: VertexFormat::Float4,
         offset: 40,
     },
+    VertexAttribute {
+        location: 5,
+        format: VertexFormat::Float4,
+        offset: 56,
+    },
 ];
 
 /// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog,
-/// then the environment cube and the sphere map.
-pub(crate) const FRAME_BINDINGS: [BindingKind; 7] = [
+/// the environment cube and the sphere map, skin vertices, morph deltas, joint matrices,
+/// morph weights, then the irradiance cube, the prefiltered cube and the BRDF table.
+pub(crate) const FRAME_BINDINGS: [BindingKind; 14] = [
     BindingKind::StorageBuffer,
     BindingKind::StorageBuffer,
     BindingKind::StorageBuffer,
     BindingKind::StorageBuffer,
     BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
     BindingKind::SampledTexture,
     BindingKind::SampledTexture,
 ];
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
-/// normal maps.
-pub(crate) const MATERIAL_BINDINGS: [BindingKind; 7] = [BindingKind::SampledTexture; 7];
+/// normal maps, the metallic-roughness and occlusion maps.
+pub(crate) const MATERIAL_BINDINGS: [BindingKind; 9] = [BindingKind::SampledTexture; 9];
 const MESH_SETS: [&[BindingKind]; 2] = [&FRAME_BINDINGS, &MATERIAL_BINDINGS];
 
 /// `constant_id` of `FOG` in `glsl/mesh.frag`.
@@ -77,6 +94,10 @@ pub struct MeshShaders {
     pub vertex: mesh_vert::Key,
     /// The fragment shader's variant.
     pub fragment: mesh_frag::Key,
+    /// What its mesh's indices make.
+    pub topology: PrimitiveTopology,
+    /// Blended over what lies behind (glTF's BLEND): drawn after the opaque surfaces.
+    pub blend: bool,
     /// The fragment shader's `FOG` specialization constant. Fog's modes, parameters and
     /// volumes are frame data; only whether a draw is fogged at all is compiled in, because
     /// CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a fogless
@@ -110,9 +131,9 @@ impl MeshShaders {
         }
     }
 
-    /// The variants for `material` (unfogged); `clip_planes` when the device writes clip
-    /// distances.
-    pub fn of(material: &Material, clip_planes: bool) -> Self {
+    /// The variants for `material` drawing `topology` (unfogged); `clip_planes` when the
+    /// device writes clip distances.
+    pub fn of(material: &Material, topology: Topology, clip_planes: bool) -> Self {
         use mesh_frag::Shading;
         use mesh_vert::Lighting;
         let (lighting, shading) = match material.shading {
@@ -121,6 +142,7 @@ impl MeshShaders {
             ShadingModel::Gouraud => (Lighting::PerVertex, Shading::Gouraud),
             ShadingModel::Phong => (Lighting::PerPixel, Shading::Phong),
             ShadingModel::BlinnPhong => (Lighting::PerPixel, Shading::Blinn),
+            ShadingModel::Pbr => (Lighting::PerPixel, Shading::Pbr),
         };
         let affine = material.mapping == TextureMapping::Affine;
         Self {
@@ -145,6 +167,12 @@ impl MeshShaders {
                     mesh_frag::Mapping::Perspective
                 },
             },
+            topology: match topology {
+                Topology::Triangles => PrimitiveTopology::Triangles,
+                Topology::Lines => PrimitiveTopology::Lines,
+                Topology::Points => PrimitiveTopology::Points,
+            },
+            blend: material.alpha == AlphaMode::Blend,
             fog: false,
         }
     }
@@ -160,16 +188,25 @@ pub(crate) struct GpuMesh {
 impl GpuMesh {
     /// Uploads `mesh` with its tangents (made by the chapter's solve when it has none).
     fn upload(ctx: &GpuContext, name: &str, mesh: &Mesh) -> Result<Self> {
-        let tangents = mesh.tangents.clone().unwrap_or_else(|| chapter_tangents(mesh));
-        let vertex_bytes = f32_bytes(mesh.vertices.iter().zip(&tangents).flat_map(|(v, t)| {
-            v.position
-                .to_array()
-                .into_iter()
-                .chain(v.normal.to_array())
-                .chain(v.uv.to_array())
-                .chain(v.uv1.to_array())
-                .chain(t.to_array())
-        }));
+        let tangents = match (&mesh.tangents, mesh.topology) {
+            (Some(t), _) => t.clone(),
+            (None, Topology::Triangles) => chapter_tangents(mesh),
+            (None, _) => vec![glam::Vec4::X; mesh.vertices.len()],
+        };
+        let white = vec![glam::Vec4::ONE; mesh.vertices.len()];
+        let colours = mesh.colours.as_ref().unwrap_or(&white);
+        let vertex_bytes = f32_bytes(mesh.vertices.iter().zip(&tangents).zip(colours).flat_map(
+            |((v, t), c)| {
+                v.position
+                    .to_array()
+                    .into_iter()
+                    .chain(v.normal.to_array())
+                    .chain(v.uv.to_array())
+                    .chain(v.uv1.to_array())
+                    .chain(t.to_array())
+                    .chain(c.to_array())
+            },
+        ));
         // Vulkan has no empty buffers.
         let vertex_bytes = if vertex_bytes.is_empty() {
             vec![0; 4]
@@ -213,6 +250,8 @@ pub(crate) struct DrawItem {
     pub(crate) shaders: MeshShaders,
     /// Whether its material reflects or refracts the environment (capture views skip it).
     pub(crate) uses_environment: bool,
+    /// Whether back faces are drawn too.
+    pub(crate) double_sided: bool,
 }
 
 impl DrawItem {
@@ -242,11 +281,15 @@ pub struct SceneGpu {
     pub(crate) pipelines: HashMap<MeshShaders, GraphicsPipeline>,
     /// Every object's draw, grouped by pipeline.
     pub(crate) draws: Vec<DrawItem>,
+    /// Each mesh's bounds centre in its own space.
+    pub(crate) mesh_centres: Vec<glam::Vec3>,
     clip_planes: bool,
     /// The environment map (1×1 black stand-ins without one).
     pub(crate) environment: EnvironmentGpu,
     /// Black stand-ins bound where a pass writes the environment (its capture views).
     pub(crate) no_environment: EnvironmentGpu,
+    /// Skin vertices and morph deltas.
+    pub(crate) deform: SceneDeform,
 }
 
 impl SceneGpu {
@@ -302,17 +345,24 @@ impl SceneGpu {
         let mut pipelines = HashMap::new();
         // Set layouts are the same in every mesh pipeline: the unfogged one of the first
         // material allocates the sets below.
-        for material in &scene.materials {
-            let shaders = MeshShaders::of(material, clip_planes);
+        let object_shaders = |o: &crate::scene::Object| {
+            MeshShaders::of(
+                &scene.materials[o.material],
+                scene.meshes[o.mesh].topology,
+                clip_planes,
+            )
+        };
+        let mut wanted: Vec<MeshShaders> = scene.objects.iter().map(object_shaders).collect();
+        if let Some(first) = scene.materials.first() {
+            // One pipeline at least: every set below is allocated through one.
+            wanted.push(MeshShaders::of(first, Topology::Triangles, clip_planes));
+        }
+        for shaders in wanted {
             if let std::collections::hash_map::Entry::Vacant(slot) = pipelines.entry(shaders) {
                 slot.insert(mesh_pipeline(ctx, shaders)?);
             }
         }
-        let material_bytes: Vec<u8> = scene
-            .materials
-            .iter()
-            .flat_map(|m| GpuMaterial::new(m).to_bytes())
-            .collect();
+        let material_bytes: Vec<u8> = scene.materials.iter().flat_map(GpuMaterial::bytes).collect();
         let material_bytes = if material_bytes.is_empty() {
             vec![0; GpuMaterial::SIZE as usize]
         } else {
@@ -339,14 +389,15 @@ impl SceneGpu {
                         Some(t) => Descriptor::Texture(&textures[t], &samplers[t]),
                         None => Descriptor::Texture(&flat_normal, &stand_in_sampler),
                     },
+                    texture(material.metallic_roughness_map),
+                    texture(material.occlusion_map),
                 ];
                 // Every mesh pipeline has the same set layouts, so any of them allocates it.
-                DescriptorSet::new(
-                    ctx,
-                    &pipelines[&MeshShaders::of(material, clip_planes)],
-                    1,
-                    &descriptors,
-                )
+                let any = pipelines
+                    .values()
+                    .next()
+                    .expect("one pipeline at least, made above");
+                DescriptorSet::new(ctx, any, 1, &descriptors)
             })
             .collect::<Result<Vec<_>>>()?;
         let mut draws: Vec<DrawItem> = scene
@@ -363,13 +414,15 @@ impl SceneGpu {
                     } else {
                         MeshRef::Plain(object.mesh)
                     },
-                    shaders: MeshShaders::of(material, clip_planes),
+                    shaders: object_shaders(object),
                     uses_environment: material.reflectivity > 0.0 || material.ior.is_some(),
+                    double_sided: material.double_sided,
                 }
             })
             .collect();
-        // Fewer pipeline binds; within a pipeline, the scene's order (stable).
-        draws.sort_by_key(|d| d.shaders);
+        // Opaque surfaces first, blended ones after (sorted back to front per view when
+        // drawn); fewer pipeline binds; within a pipeline, the scene's order (stable).
+        draws.sort_by_key(|d| (d.shaders.blend, d.shaders));
         Ok(Self {
             meshes,
             faceted,
@@ -381,9 +434,21 @@ impl SceneGpu {
             material_sets,
             pipelines,
             draws,
+            mesh_centres: scene
+                .meshes
+                .iter()
+                .map(|m| {
+                    let (min, max) = m.vertices.iter().fold(
+                        (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN)),
+                        |(lo, hi), v| (lo.min(v.position), hi.max(v.position)),
+                    );
+                    (min + max) * 0.5
+                })
+                .collect(),
             clip_planes,
             environment,
             no_environment,
+            deform: SceneDeform::new(ctx, scene)?,
         })
     }
 
@@ -414,6 +479,18 @@ impl SceneGpu {
                 "no mesh pipeline for {shaders:?}: prepare the frame (SceneRenderer::prepare) before building its graph"
             ),
         })
+    }
+
+    /// Which of the scene's meshes object `object` draws with its deformation data (`None`
+    /// when it draws a faceted copy, which has none).
+    pub(crate) fn deformed_mesh(&self, object: usize) -> Option<usize> {
+        self.draws
+            .iter()
+            .find(|d| d.object as usize == object)
+            .and_then(|d| match d.mesh {
+                MeshRef::Plain(m) => Some(m),
+                MeshRef::Faceted(_) => None,
+            })
     }
 
     /// The environment map.
@@ -483,6 +560,7 @@ impl SceneGpu {
         SceneNodes {
             environment: self.environment.import_cube(graph, self.environment.cube_state()),
             sphere_map: self.environment.import_sphere(graph),
+            ibl: Vec::new(),
             meshes: buffers,
             textures: self
                 .textures
@@ -501,6 +579,8 @@ pub struct SceneNodes {
     pub environment: ImageNode,
     /// The sphere map.
     pub sphere_map: ImageNode,
+    /// The image-based lighting images remade this frame (with a captured environment).
+    pub ibl: Vec<ImageNode>,
     /// Vertex and index buffers of every mesh (then the faceted copies).
     pub meshes: Vec<(BufferNode, BufferNode)>,
     /// Every texture.
@@ -515,9 +595,11 @@ fn mesh_pipeline(ctx: &GpuContext, shaders: MeshShaders) -> Result<GraphicsPipel
         ctx,
         &GraphicsPipelineDesc {
             name: &format!(
-                "mesh {:?} {:?}{}",
+                "mesh {:?} {:?} {:?}{}{}",
                 shaders.vertex,
                 shaders.fragment,
+                shaders.topology,
+                if shaders.blend { " blended" } else { "" },
                 if shaders.fog { " fogged" } else { "" }
             ),
             vertex: shaders.vertex.shader(),
@@ -529,7 +611,12 @@ fn mesh_pipeline(ctx: &GpuContext, shaders: MeshShaders) -> Result<GraphicsPipel
             colour_format: HDR_FORMAT,
             depth_stencil: true,
             fragment_constants: &[(FOG_CONSTANT_ID, u32::from(shaders.fog))],
-            colour_output: ColourOutput::Write,
+            colour_output: if shaders.blend {
+                ColourOutput::AlphaBlend
+            } else {
+                ColourOutput::Write
+            },
+            topology: shaders.topology,
         },
     )
 }

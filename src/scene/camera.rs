@@ -15,6 +15,9 @@ pub struct Camera {
     pub near: f32,
     /// Far plane distance.
     pub far: f32,
+    /// An orthographic camera's half height (glTF's `ymag`); `None`: perspective with
+    /// `fov_y`.
+    pub orthographic: Option<f32>,
 }
 
 impl Camera {
@@ -25,7 +28,20 @@ impl Camera {
 
     /// View-to-clip for Vulkan: Y down, depth 0 (near) to 1 (far).
     pub fn projection(&self, aspect: f32) -> Mat4 {
-        glam::camera::rh::proj::vulkan::perspective(self.fov_y, aspect, self.near, self.far)
+        match self.orthographic {
+            None => glam::camera::rh::proj::vulkan::perspective(self.fov_y, aspect, self.near, self.far),
+            Some(half_height) => {
+                let half_width = half_height * aspect;
+                glam::camera::rh::proj::vulkan::orthographic(
+                    -half_width,
+                    half_width,
+                    -half_height,
+                    half_height,
+                    self.near,
+                    self.far,
+                )
+            }
+        }
     }
 
     /// World-to-clip.

@@ -164,6 +164,7 @@ mod tests {
                 fov_y: 1.0,
                 near: 0.1,
                 far: 10.0,
+                orthographic: None,
             },
             lights: Vec::new(),
             background: [0.0; 4],
@@ -176,6 +177,7 @@ mod tests {
                 size: 32,
                 sphere_map: None,
             }),
+            deformations: Vec::new(),
         }
     }
 

@@ -82,6 +82,10 @@ pub struct Light {
     pub colour: Vec3,
     /// Kind and geometry.
     pub kind: LightKind,
+    /// glTF's range: past it the light has no effect, and towards it its falloff is
+    /// windowed smoothly to 0, `clamp(1 − (d/range)⁴, 0, 1)²`. `None`: no window (the
+    /// chapter's lights).
+    pub range: Option<f32>,
 }
 
 impl Light {
@@ -179,6 +183,7 @@ mod tests {
                 position: Vec3::Y,
                 attenuation,
             },
+            range: None,
         }
     }
 
@@ -230,6 +235,7 @@ mod tests {
                 },
                 attenuation: Attenuation::NONE,
             },
+            range: None,
         };
         assert!(cone.validate().unwrap_err().to_string().contains("inner < outer"));
         assert!(point(Attenuation::NONE).validate().is_ok());

@@ -13,16 +13,61 @@ pub struct Vertex {
     pub uv1: Vec2,
 }
 
-/// An indexed triangle list with counter-clockwise front faces.
+/// What a mesh's indices make.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum Topology {
+    /// Triangles, three indices each, counter-clockwise in front.
+    #[default]
+    Triangles,
+    /// Line segments, two indices each.
+    Lines,
+    /// Points, one index each.
+    Points,
+}
+
+/// The most joints one skin may have.
+pub const MAX_JOINTS: usize = 256;
+
+/// Per-vertex skinning: up to eight joints (indices into the object's joint matrices) and
+/// their weights (glTF's JOINTS_0/WEIGHTS_0, then _1).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeshSkin {
+    /// Joint indices per vertex.
+    pub joints: Vec<[u16; 8]>,
+    /// Weights per vertex (summing to 1).
+    pub weights: Vec<[f32; 8]>,
+}
+
+/// A morph target: offsets added to each vertex, times the target's weight.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MorphTarget {
+    /// Position offsets (one per vertex, or none).
+    pub positions: Vec<Vec3>,
+    /// Normal offsets (one per vertex, or none).
+    pub normals: Vec<Vec3>,
+    /// Tangent offsets (one per vertex, or none).
+    pub tangents: Vec<Vec3>,
+}
+
+/// An indexed mesh: a triangle list with counter-clockwise front faces (or lines or
+/// points), with optional per-vertex colours, skinning and morph targets.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {
     /// Vertices.
     pub vertices: Vec<Vertex>,
-    /// Three indices per triangle.
+    /// Indices (three per triangle, two per line, one per point).
     pub indices: Vec<u32>,
     /// Per-vertex tangents (xyz, handedness in w) for normal mapping; when `None` the
     /// renderer makes them with [`super::chapter_tangents`].
     pub tangents: Option<Vec<glam::Vec4>>,
+    /// Per-vertex linear RGBA multiplying the base colour (glTF's COLOR_0); `None`: white.
+    pub colours: Option<Vec<glam::Vec4>>,
+    /// Skinning data.
+    pub skin: Option<MeshSkin>,
+    /// Morph targets.
+    pub morph_targets: Vec<MorphTarget>,
+    /// What the indices make.
+    pub topology: Topology,
 }
 
 impl Mesh {
@@ -48,7 +93,7 @@ impl Mesh {
         Self {
             vertices,
             indices: vec![0, 1, 2, 0, 2, 3],
-            tangents: None,
+            ..Self::default()
         }
     }
 
@@ -138,6 +183,7 @@ impl Mesh {
             indices: (0..vertices.len() as u32).collect(),
             vertices,
             tangents,
+            ..Default::default()
         }
     }
 }

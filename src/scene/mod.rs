@@ -5,9 +5,11 @@
 mod camera;
 mod environment;
 mod fog;
+pub mod gltf;
 mod light;
 mod mesh;
 mod mirror;
+mod sky;
 mod tangents;
 mod texture;
 mod validate;
@@ -16,15 +18,16 @@ pub use camera::Camera;
 pub use environment::{Environment, EnvironmentLookup, EnvironmentSource, SphereMap};
 pub use fog::{Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog, MAX_FOG_VOLUMES};
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
-pub use mesh::{Mesh, Vertex};
+pub use mesh::{MAX_JOINTS, Mesh, MeshSkin, MorphTarget, Topology, Vertex};
 pub use mirror::{MAX_MIRROR_DEPTH, Mirror, Reflections};
+pub use sky::{preetham, preetham_sky};
 pub use tangents::{chapter_tangents, mikktspace_tangents};
 pub use texture::{
     DEFAULT_SAMPLER, Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture,
 };
 pub use validate::SceneError;
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 /// How a texture stage combines with the colour so far (the chapter's multitexturing).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -96,6 +99,90 @@ pub struct Material {
     pub environment_lookup: EnvironmentLookup,
     /// Mip levels added to environment lookups (0: sharp; more: a rougher reflection).
     pub environment_blur: f32,
+    /// Metalness for [`ShadingModel::Pbr`], 0 (dielectric) to 1 (metal); times the blue
+    /// channel of `metallic_roughness_map`.
+    pub metallic: f32,
+    /// Perceptual roughness for PBR, 0 (mirror-smooth) to 1; times the map's green channel.
+    pub roughness: f32,
+    /// glTF's metallic-roughness texture (roughness in green, metalness in blue; linear).
+    pub metallic_roughness_map: Option<usize>,
+    /// Ambient occlusion in the red channel of this texture (linear), for PBR.
+    pub occlusion_map: Option<usize>,
+    /// How much the occlusion map darkens: `1 + strength·(occlusion − 1)`.
+    pub occlusion_strength: f32,
+    /// Scales the normal map's x and y (glTF's `normalTexture.scale`).
+    pub normal_scale: f32,
+    /// How alpha is used.
+    pub alpha: AlphaMode,
+    /// Draw both faces (lit from whichever side faces the viewer); `false`: back faces are
+    /// culled.
+    pub double_sided: bool,
+    /// A texture transform (KHR_texture_transform) and UV set per map.
+    pub uv_transforms: MapTransforms,
+}
+
+/// How a material's alpha is used (glTF's `alphaMode`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum AlphaMode {
+    /// Alpha is ignored: the surface is opaque.
+    #[default]
+    Opaque,
+    /// Fragments with alpha below the cutoff are discarded; the rest are opaque.
+    Mask(f32),
+    /// Blended over what lies behind, drawn after the opaque surfaces, back to front.
+    Blend,
+}
+
+/// Where a texture is looked up: `uv' = offset + R(rotation)·(scale ⊙ uv)` on a UV set
+/// (KHR_texture_transform).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvTransform {
+    /// Added last.
+    pub offset: Vec2,
+    /// Radians, counter-clockwise in UV space.
+    pub rotation: f32,
+    /// Applied first.
+    pub scale: Vec2,
+    /// 0: `uv`; 1: `uv1`.
+    pub uv_set: u8,
+}
+
+impl UvTransform {
+    /// No transform, on `uv`.
+    pub const IDENTITY: Self = Self {
+        offset: Vec2::ZERO,
+        rotation: 0.0,
+        scale: Vec2::ONE,
+        uv_set: 0,
+    };
+
+    /// The transformed coordinate (glTF: translation × rotation × scale).
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let (s, c) = self.rotation.sin_cos();
+        let v = uv * self.scale;
+        self.offset + Vec2::new(c * v.x + s * v.y, -s * v.x + c * v.y)
+    }
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+/// The UV transform of each map a PBR material reads.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MapTransforms {
+    /// The base texture.
+    pub base: UvTransform,
+    /// The metallic-roughness map.
+    pub metallic_roughness: UvTransform,
+    /// The normal map.
+    pub normal: UvTransform,
+    /// The occlusion map.
+    pub occlusion: UvTransform,
+    /// The emission map.
+    pub emission: UvTransform,
 }
 
 impl Material {
@@ -119,6 +206,15 @@ impl Material {
             ior: None,
             environment_lookup: EnvironmentLookup::Cube,
             environment_blur: 0.0,
+            metallic: 0.0,
+            roughness: 1.0,
+            metallic_roughness_map: None,
+            occlusion_map: None,
+            occlusion_strength: 1.0,
+            normal_scale: 1.0,
+            alpha: AlphaMode::Opaque,
+            double_sided: false,
+            uv_transforms: MapTransforms::default(),
         }
     }
 
@@ -145,6 +241,10 @@ pub enum ShadingModel {
     Phong,
     /// As Phong, with Blinn's half-vector highlight.
     BlinnPhong,
+    /// glTF's metallic-roughness model (the specification's appendix B: GGX, Smith
+    /// height-correlated visibility, Schlick's Fresnel), lit by the punctual lights and the
+    /// scene's environment (image-based lighting).
+    Pbr,
 }
 
 /// How texture coordinates are interpolated across a triangle.
@@ -215,4 +315,19 @@ pub struct Scene {
     pub reflections: Reflections,
     /// What reflective and refractive materials see.
     pub environment: Option<Environment>,
+    /// This frame's skin poses and morph weights, per deformed object.
+    pub deformations: Vec<Deformation>,
+}
+
+/// One object's deformation for a frame: its skin's joint matrices (in the object's space:
+/// the inverse of its transform × the joint's world transform × the inverse bind matrix)
+/// and its mesh's morph weights.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Deformation {
+    /// Index into [`Scene::objects`].
+    pub object: usize,
+    /// One per joint the mesh's skin names (empty: not skinned).
+    pub joint_matrices: Vec<Mat4>,
+    /// One per morph target of the mesh (empty: the targets' rest weights of 0).
+    pub morph_weights: Vec<f32>,
 }

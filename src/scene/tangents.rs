@@ -138,6 +138,7 @@ mod tests {
             vertices,
             indices: vec![0, 1, 2, 0, 2, 3],
             tangents: None,
+            ..Default::default()
         }
     }
 

@@ -263,6 +263,7 @@ mod tests {
                 fov_y: 1.0,
                 near: 0.1,
                 far: 100.0,
+                orthographic: None,
             },
             lights: vec![],
             background: [0.0, 0.0, 0.0, 1.0],
@@ -271,6 +272,7 @@ mod tests {
             mirrors: Vec::new(),
             reflections: crate::scene::Reflections::default(),
             environment: None,
+            deformations: Vec::new(),
         }
     }
 
@@ -309,6 +311,7 @@ mod tests {
                     quadratic: 0.0,
                 },
             },
+            range: None,
         });
         let e = s.validate().unwrap_err().to_string();
         assert!(e.contains("broken bulb") && e.contains("a = b = c = 0"), "{e}");
@@ -342,6 +345,7 @@ mod tests {
                 name: "sky".into(),
                 colour: Vec3::ONE,
                 kind: LightKind::Ambient,
+                range: None,
             };
             MAX_LIGHTS + 1
         ];

@@ -41,6 +41,7 @@ impl FlatRenderer {
                     depth_stencil: depth,
                     fragment_constants: &[],
                     colour_output: ColourOutput::Write,
+                    topology: crate::gpu::PrimitiveTopology::Triangles,
                 },
             )
         };

@@ -52,6 +52,7 @@ impl LookupRenderer {
                     depth_stencil: false,
                     fragment_constants: &[],
                     colour_output: ColourOutput::Write,
+                    topology: crate::gpu::PrimitiveTopology::Triangles,
                 };
                 Ok((shape, GraphicsPipeline::new(ctx, &desc)?))
             })

@@ -87,6 +87,7 @@ impl TexturedQuadRenderer {
                     depth_stencil: false,
                     fragment_constants: &[],
                     colour_output: ColourOutput::Write,
+                    topology: crate::gpu::PrimitiveTopology::Triangles,
                 },
             )
         };

@@ -46,6 +46,7 @@ impl EnvironmentPipelines {
                     depth_stencil: false,
                     fragment_constants: &[],
                     colour_output: ColourOutput::Write,
+                    topology: crate::gpu::PrimitiveTopology::Triangles,
                 },
             )?,
         })

@@ -87,6 +87,7 @@ impl MirrorPipelines {
                     depth_stencil: true,
                     fragment_constants: &[],
                     colour_output,
+                    topology: crate::gpu::PrimitiveTopology::Triangles,
                 },
             )
         };

@@ -3,6 +3,7 @@
 //! pass is a new file here.
 
 pub mod environment;
+pub mod ibl;
 pub mod mips;
 pub mod mirror;
 pub mod normal_map;

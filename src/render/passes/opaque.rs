@@ -5,10 +5,10 @@
 use super::super::frame_data::{FrameData, FrameNodes};
 use super::super::layouts::DrawIndices;
 use super::super::renderer::SceneRenderer;
-use super::super::scene_gpu::{MeshShaders, SceneGpu, SceneNodes};
+use super::super::scene_gpu::{DrawItem, MeshShaders, SceneGpu, SceneNodes};
 use super::super::view::View;
 use super::post::HDR_FORMAT;
-use crate::gpu::{Access, ClearValue, Format, ShaderStage, Subresources};
+use crate::gpu::{Access, ClearValue, CullMode, DepthState, Format, RasterState, ShaderStage, Subresources};
 use crate::graph::{FrameGraph, ImageNode, ImageSize, QueueType, TransientImageDesc};
 
 /// What an opaque pass draws into; each node moves to the version the pass writes.
@@ -158,7 +158,9 @@ pub fn add_named_opaque_pass<'a>(
     let capturing = view.skip_environment_users;
     if !capturing {
         pass = pass.read_all(
-            [scene_nodes.environment, scene_nodes.sphere_map],
+            [scene_nodes.environment, scene_nodes.sphere_map]
+                .into_iter()
+                .chain(scene_nodes.ibl.iter().copied()),
             Access::SampledRead(ShaderStage::Fragment),
         );
     }
@@ -166,6 +168,7 @@ pub fn add_named_opaque_pass<'a>(
     let viewport = view.viewport;
     let scissor = view.scissor;
     let cheap = view.cheap_shading;
+    let eye = view.eye;
     pass.record(move |pass| {
         let rec = pass.recorder();
         if let Some(v) = viewport {
@@ -182,7 +185,36 @@ pub fn add_named_opaque_pass<'a>(
         } else {
             frame.set()
         };
-        for draw in scene.draws.iter().filter(|d| !(capturing && d.uses_environment)) {
+        // Opaque draws in the scene's order, then blended ones back to front from this
+        // view's eye (by their bounds' centres), which must not hide what lies behind them.
+        let (opaque, blended): (Vec<&DrawItem>, Vec<&DrawItem>) = scene
+            .draws
+            .iter()
+            .filter(|d| !(capturing && d.uses_environment))
+            .partition(|d| !d.shaders.blend);
+        let mut blended: Vec<(f32, &DrawItem)> = blended
+            .into_iter()
+            .map(|d| (frame.centre(d.object).distance_squared(eye), d))
+            .collect();
+        blended.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut state = raster;
+        for draw in opaque.into_iter().chain(blended.into_iter().map(|(_, d)| d)) {
+            let wanted = RasterState {
+                cull: if draw.double_sided {
+                    CullMode::None
+                } else {
+                    raster.cull
+                },
+                depth: DepthState {
+                    write: raster.depth.write && !draw.shaders.blend,
+                    ..raster.depth
+                },
+                ..raster
+            };
+            if wanted != state {
+                rec.set_raster_state(&wanted);
+                state = wanted;
+            }
             let shaders = if cheap {
                 draw.shaders_in(fogged).cheaper()
             } else {

@@ -61,6 +61,7 @@ pub(crate) fn fullscreen_pipeline(
             depth_stencil: false,
             fragment_constants: &[],
             colour_output: ColourOutput::Write,
+            topology: crate::gpu::PrimitiveTopology::Triangles,
         },
     )
 }

@@ -1,0 +1,66 @@
+// glTF's metallic-roughness BRDF (the specification's appendix B): GGX distribution, Smith
+// height-correlated visibility, Schlick's Fresnel, Lambert diffuse; and image-based
+// lighting by the split sum (a prefiltered specular cube with one roughness per mip, an
+// irradiance cube, a BRDF lookup table) with Fdez-Aguera's multiple-scattering energy
+// compensation. Twins in src/reference/pbr.rs.
+#ifndef LIGHTSHOW_PBR_GLSL
+#define LIGHTSHOW_PBR_GLSL
+
+const float PI = 3.14159265358979;
+
+// Trowbridge-Reitz (GGX) with alpha = roughness^2. Twin: reference::pbr::distribution_ggx.
+float distribution_ggx(float n_dot_h, float alpha) {
+    float a2 = alpha * alpha;
+    float d = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    return a2 / (PI * d * d);
+}
+
+// Smith's height-correlated visibility V = G / (4 |n.l| |n.v|). Twin: reference::pbr::visibility.
+float visibility_smith(float n_dot_l, float n_dot_v, float alpha) {
+    float a2 = alpha * alpha;
+    float ggx_v = n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2);
+    float ggx_l = n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2);
+    float sum = ggx_v + ggx_l;
+    return sum > 0.0 ? 0.5 / sum : 0.0;
+}
+
+// Twin: reference::pbr::fresnel.
+vec3 fresnel_schlick(vec3 f0, float v_dot_h) {
+    return f0 + (1.0 - f0) * pow(clamp(1.0 - v_dot_h, 0.0, 1.0), 5.0);
+}
+
+// Radiance leaving towards v from light of `radiance` arriving along l, at a surface of
+// base colour `base`, metalness and perceptual roughness. Twin: reference::pbr::direct.
+vec3 pbr_direct(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 base, float metallic, float roughness) {
+    float n_dot_l = clamp(dot(n, l), 0.0, 1.0);
+    if (n_dot_l <= 0.0) {
+        return vec3(0.0);
+    }
+    float alpha = roughness * roughness;
+    vec3 h = normalize(l + v);
+    float n_dot_v = clamp(dot(n, v), 0.0, 1.0);
+    vec3 f0 = mix(vec3(0.04), base, metallic);
+    vec3 c_diff = mix(base, vec3(0.0), metallic);
+    vec3 f = fresnel_schlick(f0, clamp(dot(v, h), 0.0, 1.0));
+    vec3 diffuse = (1.0 - f) * c_diff / PI;
+    vec3 specular = f * visibility_smith(n_dot_l, n_dot_v, alpha) * distribution_ggx(clamp(dot(n, h), 0.0, 1.0), alpha);
+    return (diffuse + specular) * radiance * n_dot_l;
+}
+
+// The split-sum terms of image-based lighting: with `ab` the BRDF table at (n.v, roughness),
+// the specular weight applied to the prefiltered radiance and the diffuse weight applied to
+// the irradiance. Twin: reference::pbr::ibl_weights.
+void pbr_ibl_weights(float n_dot_v, vec2 ab, vec3 base, float metallic, float roughness, out vec3 specular, out vec3 diffuse) {
+    vec3 f0 = mix(vec3(0.04), base, metallic);
+    vec3 c_diff = mix(base, vec3(0.0), metallic);
+    vec3 fr = max(vec3(1.0 - roughness), f0) - f0;
+    vec3 k_s = f0 + fr * pow(1.0 - n_dot_v, 5.0);
+    vec3 fss_ess = k_s * ab.x + ab.y;
+    float ems = 1.0 - (ab.x + ab.y);
+    vec3 f_avg = f0 + (1.0 - f0) / 21.0;
+    vec3 fms_ems = ems * fss_ess * f_avg / (1.0 - f_avg * ems);
+    specular = fss_ess;
+    diffuse = fms_ems + c_diff * (1.0 - (fss_ess + fms_ems));
+}
+
+#endif

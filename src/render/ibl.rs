@@ -1,0 +1,155 @@
+//! Image-based lighting's images for metallic-roughness materials: the irradiance cube, the
+//! prefiltered specular cube (one roughness per mip) and the split sum's BRDF table. They are
+//! made from the environment cube by compute passes ([`super::passes::ibl`]) whenever the
+//! cube changes; a scene without an environment, or without PBR materials, binds 1×1 black
+//! stand-ins (no image-based light).
+
+use super::passes::ibl::{
+    BRDF_TABLE_SIZE, IRRADIANCE_SIDE, IblPipelines, PREFILTERED_MIPS, PREFILTERED_SIDE, add_brdf_table_pass,
+    add_ibl_cube_passes,
+};
+use super::passes::post::HDR_FORMAT;
+use super::textures::upload_image;
+use crate::error::Result;
+use crate::gpu::{
+    Access, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage, Sampler, ShaderStage, SyncState,
+};
+use crate::graph::{FrameGraph, ImageNode};
+use crate::sampling::{AddressMode, SamplerDesc};
+
+/// The IBL images and, when they are made on the GPU, the pipelines making them.
+pub struct IblImages {
+    pub(crate) irradiance: Image,
+    pub(crate) prefiltered: Image,
+    pub(crate) brdf_table: Image,
+    /// Bilinear and clamped: how the BRDF table is read.
+    pub(crate) table_sampler: Sampler,
+    pipelines: Option<IblPipelines>,
+}
+
+fn cube_desc(name: &str, side: u32, mip_levels: u32, usage: ImageUsage) -> ImageDesc<'_> {
+    ImageDesc {
+        name,
+        width: side,
+        height: side,
+        format: HDR_FORMAT,
+        usage,
+        mip_levels,
+        layers: 6,
+        dimension: ImageDimension::Cube,
+        depth: 1,
+    }
+}
+
+fn table_desc(name: &str, side: u32, usage: ImageUsage) -> ImageDesc<'_> {
+    ImageDesc {
+        layers: 1,
+        dimension: ImageDimension::D2,
+        ..cube_desc(name, side, 1, usage)
+    }
+}
+
+impl IblImages {
+    /// Black stand-ins: no image-based light.
+    pub fn stand_ins(ctx: &GpuContext) -> Result<Self> {
+        let black: Vec<u8> = [0u16, 0, 0, 0x3c00]
+            .repeat(6)
+            .into_iter()
+            .flat_map(u16::to_ne_bytes)
+            .collect();
+        let irradiance = upload_image(
+            ctx,
+            &cube_desc("no irradiance", 1, 1, ImageUsage::SAMPLED),
+            &black,
+        )?;
+        let prefiltered = upload_image(
+            ctx,
+            &cube_desc("no prefiltered", 1, 1, ImageUsage::SAMPLED),
+            &black,
+        )?;
+        let brdf_table = upload_image(
+            ctx,
+            &table_desc("no brdf table", 1, ImageUsage::SAMPLED),
+            &black[..8],
+        )?;
+        Ok(Self {
+            irradiance,
+            prefiltered,
+            brdf_table,
+            table_sampler: Self::table_sampler(ctx)?,
+            pipelines: None,
+        })
+    }
+
+    /// Images to be made on the GPU by [`Self::add_passes`].
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        let usage = ImageUsage::SAMPLED | ImageUsage::STORAGE;
+        let irradiance = Image::new(ctx, &cube_desc("irradiance", IRRADIANCE_SIDE, 1, usage))?;
+        let prefiltered = Image::new(
+            ctx,
+            &cube_desc("prefiltered", PREFILTERED_SIDE, PREFILTERED_MIPS, usage),
+        )?;
+        let brdf_table = Image::new(ctx, &table_desc("brdf table", BRDF_TABLE_SIZE, usage))?;
+        Ok(Self {
+            irradiance,
+            prefiltered,
+            brdf_table,
+            table_sampler: Self::table_sampler(ctx)?,
+            pipelines: Some(IblPipelines::new(ctx)?),
+        })
+    }
+
+    fn table_sampler(ctx: &GpuContext) -> Result<Sampler> {
+        Sampler::new(ctx, &SamplerDesc::BILINEAR.with_address(AddressMode::ClampToEdge))
+    }
+
+    /// Adds the passes remaking the images from `environment` (sampled through `sampler`;
+    /// `first` when the images hold nothing yet, so the BRDF table is made too). Returns the
+    /// nodes of what was made, which the passes shading with them read.
+    pub(crate) fn add_passes<'a>(
+        &'a self,
+        graph: &mut FrameGraph<'a>,
+        environment: ImageNode,
+        sampler: &'a Sampler,
+        first: bool,
+    ) -> Vec<ImageNode> {
+        let Some(pipelines) = self.pipelines.as_ref() else {
+            return Vec::new();
+        };
+        let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+        let mut made = Vec::new();
+        if first {
+            let mut table = graph.import_image(
+                "brdf table",
+                &self.brdf_table,
+                SyncState::UNDEFINED,
+                Some(sampled),
+            );
+            add_brdf_table_pass(graph, pipelines, &mut table);
+            made.push(table);
+        }
+        // Every texel of both cubes is rewritten, so their old contents are discarded.
+        let mut irradiance = graph.import_image(
+            "irradiance",
+            &self.irradiance,
+            SyncState::UNDEFINED,
+            Some(sampled),
+        );
+        let mut prefiltered = graph.import_image(
+            "prefiltered",
+            &self.prefiltered,
+            SyncState::UNDEFINED,
+            Some(sampled),
+        );
+        add_ibl_cube_passes(
+            graph,
+            pipelines,
+            environment,
+            sampler,
+            &mut irradiance,
+            &mut prefiltered,
+        );
+        made.extend([irradiance, prefiltered]);
+        made
+    }
+}

@@ -1,0 +1,168 @@
+//! Image-based lighting as compute passes: the BRDF table of the split sum, the irradiance
+//! cube and the prefiltered specular cube (one roughness per mip), made from an environment
+//! cube. Twins in [`crate::reference::pbr`].
+
+use crate::error::Result;
+use crate::gpu::shaders;
+use crate::gpu::{
+    Access, BindingKind, ComputePipeline, Descriptor, GpuContext, Sampler, ShaderStage, Subresources,
+};
+use crate::graph::{FrameGraph, ImageNode, QueueType};
+
+/// Texels per side of the BRDF table.
+pub const BRDF_TABLE_SIZE: u32 = 64;
+/// Samples per BRDF table entry.
+pub const BRDF_TABLE_SAMPLES: u32 = 256;
+/// Texels per face side of the irradiance cube.
+pub const IRRADIANCE_SIDE: u32 = 32;
+/// The irradiance integral's grid over the hemisphere: θ steps, φ steps.
+pub const IRRADIANCE_GRID: (u32, u32) = (16, 64);
+/// Texels per face side of the prefiltered cube's first mip.
+pub const PREFILTERED_SIDE: u32 = 64;
+/// Mips of the prefiltered cube (roughness 0, 0.25, 0.5, 0.75, 1).
+pub const PREFILTERED_MIPS: u32 = 5;
+/// Importance samples per prefiltered texel.
+pub const PREFILTER_SAMPLES: u32 = 256;
+
+/// The three IBL compute pipelines.
+pub struct IblPipelines {
+    brdf: ComputePipeline,
+    irradiance: ComputePipeline,
+    prefilter: ComputePipeline,
+}
+
+impl IblPipelines {
+    /// Creates them.
+    pub fn new(ctx: &GpuContext) -> Result<Self> {
+        let sampled_to_storage = [BindingKind::SampledTexture, BindingKind::StorageImage];
+        Ok(Self {
+            brdf: ComputePipeline::new(
+                ctx,
+                "ibl brdf table",
+                &shaders::IBL_BRDF_COMP,
+                &[&[BindingKind::StorageImage]],
+                8,
+            )?,
+            irradiance: ComputePipeline::new(
+                ctx,
+                "ibl irradiance",
+                &shaders::IBL_IRRADIANCE_COMP,
+                &[&sampled_to_storage],
+                12,
+            )?,
+            prefilter: ComputePipeline::new(
+                ctx,
+                "ibl prefilter",
+                &shaders::IBL_PREFILTER_COMP,
+                &[&sampled_to_storage],
+                12,
+            )?,
+        })
+    }
+}
+
+fn words(values: &[u32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_ne_bytes()).collect()
+}
+
+/// Adds the pass writing the BRDF table into `table` (a [`BRDF_TABLE_SIZE`]² RGBA16F image).
+pub fn add_brdf_table_pass<'a>(
+    graph: &mut FrameGraph<'a>,
+    pipelines: &'a IblPipelines,
+    table: &mut ImageNode,
+) {
+    let target = *table;
+    graph
+        .pass("ibl brdf table", QueueType::Compute)
+        .write(table, Access::StorageWrite(ShaderStage::Compute))
+        .record(move |pass| {
+            let set = pass.descriptor_set(
+                &pipelines.brdf,
+                0,
+                &[Descriptor::StorageLevel(pass.image(target), 0)],
+            )?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(&pipelines.brdf);
+            rec.bind_descriptor_set(&pipelines.brdf, 0, &set);
+            rec.push_constants(&pipelines.brdf, &words(&[BRDF_TABLE_SIZE, BRDF_TABLE_SAMPLES]));
+            rec.dispatch(BRDF_TABLE_SIZE.div_ceil(8), BRDF_TABLE_SIZE.div_ceil(8), 1);
+            Ok(())
+        });
+}
+
+fn faces(level: u32) -> Subresources {
+    Subresources {
+        base_level: level,
+        level_count: 1,
+        base_layer: 0,
+        layer_count: 6,
+    }
+}
+
+/// Adds the passes making the irradiance cube and every mip of the prefiltered cube from
+/// `environment` (sampled through `sampler`).
+pub fn add_ibl_cube_passes<'a>(
+    graph: &mut FrameGraph<'a>,
+    pipelines: &'a IblPipelines,
+    environment: ImageNode,
+    sampler: &'a Sampler,
+    irradiance: &mut ImageNode,
+    prefiltered: &mut ImageNode,
+) {
+    let target = *irradiance;
+    graph
+        .pass("ibl irradiance", QueueType::Compute)
+        .read(environment, Access::SampledRead(ShaderStage::Compute))
+        .write(irradiance, Access::StorageWrite(ShaderStage::Compute))
+        .record(move |pass| {
+            let set = pass.descriptor_set(
+                &pipelines.irradiance,
+                0,
+                &[
+                    Descriptor::Texture(pass.image(environment), sampler),
+                    Descriptor::StorageLevel(pass.image(target), 0),
+                ],
+            )?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(&pipelines.irradiance);
+            rec.bind_descriptor_set(&pipelines.irradiance, 0, &set);
+            let (theta, phi) = IRRADIANCE_GRID;
+            rec.push_constants(&pipelines.irradiance, &words(&[IRRADIANCE_SIDE, theta, phi]));
+            rec.dispatch(IRRADIANCE_SIDE.div_ceil(8), IRRADIANCE_SIDE.div_ceil(8), 6);
+            Ok(())
+        });
+    let cube = *prefiltered;
+    for mip in 0..PREFILTERED_MIPS {
+        let side = (PREFILTERED_SIDE >> mip).max(1);
+        let roughness = mip as f32 / (PREFILTERED_MIPS - 1) as f32;
+        graph
+            .pass(
+                &format!("ibl prefilter roughness {roughness}"),
+                QueueType::Compute,
+            )
+            .read(environment, Access::SampledRead(ShaderStage::Compute))
+            .write_range(
+                prefiltered,
+                Access::StorageWrite(ShaderStage::Compute),
+                faces(mip),
+            )
+            .record(move |pass| {
+                let set = pass.descriptor_set(
+                    &pipelines.prefilter,
+                    0,
+                    &[
+                        Descriptor::Texture(pass.image(environment), sampler),
+                        Descriptor::StorageLevel(pass.image(cube), mip),
+                    ],
+                )?;
+                let rec = pass.recorder();
+                rec.bind_pipeline(&pipelines.prefilter);
+                rec.bind_descriptor_set(&pipelines.prefilter, 0, &set);
+                let mut push = words(&[side, PREFILTER_SAMPLES]);
+                push.extend(roughness.to_ne_bytes());
+                rec.push_constants(&pipelines.prefilter, &push);
+                rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
+                Ok(())
+            });
+    }
+}

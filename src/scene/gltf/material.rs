@@ -1,0 +1,297 @@
+//! glTF materials, textures and samplers: metallic-roughness factors and maps (base colour
+//! and emissive sRGB, the rest linear), alpha modes, double sidedness, KHR_texture_transform,
+//! KHR_materials_emissive_strength and KHR_materials_unlit; each (image, encoding, sampler)
+//! combination becomes one texture with its sampler.
+
+use std::collections::HashMap;
+
+use glam::{Vec2, Vec3, Vec4};
+use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+
+use super::GltfError;
+use crate::sampling::{AddressMode, Filter, MipMode, SamplerDesc};
+use crate::scene::{
+    AlphaMode, MapTransforms, Material, ShadingModel, Texture, TextureEncoding, TexturePixels, UvTransform,
+};
+
+/// Makes the scene's textures from glTF images on demand, once per use.
+pub(super) struct TextureMaker<'a> {
+    pub(super) images: &'a [gltf::image::Data],
+    pub(super) file: &'a str,
+    pub(super) textures: Vec<Texture>,
+    made: HashMap<(usize, bool, Option<usize>), usize>,
+}
+
+impl<'a> TextureMaker<'a> {
+    pub(super) fn new(images: &'a [gltf::image::Data], file: &'a str) -> Self {
+        Self {
+            images,
+            file,
+            textures: Vec::new(),
+            made: HashMap::new(),
+        }
+    }
+
+    /// The scene texture for `info`'s texture in `encoding`, and its UV transform.
+    fn texture(
+        &mut self,
+        texture: gltf::Texture<'_>,
+        srgb: bool,
+        tex_coord: u32,
+        transform: Option<gltf::texture::TextureTransform<'_>>,
+    ) -> Result<(usize, UvTransform), GltfError> {
+        let image = texture.source().index();
+        let sampler = texture.sampler();
+        let key = (image, srgb, sampler.index());
+        let index = match self.made.get(&key) {
+            Some(&i) => i,
+            None => {
+                let data = self.images.get(image).ok_or_else(|| GltfError::Image {
+                    file: self.file.to_string(),
+                    image,
+                    problem: "it names an image the file does not hold".into(),
+                })?;
+                let pixels = pixels_of(data).ok_or_else(|| GltfError::Image {
+                    file: self.file.to_string(),
+                    image,
+                    problem: format!("its pixel format {:?} is not supported", data.format),
+                })?;
+                let name = texture
+                    .source()
+                    .name()
+                    .map_or_else(|| format!("image {image}"), str::to_string);
+                self.textures.push(Texture {
+                    name,
+                    pixels,
+                    encoding: if srgb {
+                        TextureEncoding::Srgb
+                    } else {
+                        TextureEncoding::Linear
+                    },
+                    sampler: sampler_desc(&sampler),
+                });
+                let i = self.textures.len() - 1;
+                self.made.insert(key, i);
+                i
+            }
+        };
+        let uv = match transform {
+            Some(t) => UvTransform {
+                offset: Vec2::from(t.offset()),
+                rotation: t.rotation(),
+                scale: Vec2::from(t.scale()),
+                uv_set: t.tex_coord().unwrap_or(tex_coord).min(1) as u8,
+            },
+            None => UvTransform {
+                uv_set: tex_coord.min(1) as u8,
+                ..UvTransform::IDENTITY
+            },
+        };
+        Ok((index, uv))
+    }
+}
+
+/// glTF image data as RGBA texels at their precision.
+fn pixels_of(data: &gltf::image::Data) -> Option<TexturePixels> {
+    use gltf::image::Format as F;
+    let (w, h) = (data.width, data.height);
+    let n = (w * h) as usize;
+    let p = &data.pixels;
+    let expand8 = |channels: usize| -> Vec<u8> {
+        (0..n)
+            .flat_map(|i| {
+                let t = &p[i * channels..i * channels + channels];
+                match channels {
+                    1 => [t[0], t[0], t[0], 255],
+                    2 => [t[0], t[0], t[0], t[1]],
+                    3 => [t[0], t[1], t[2], 255],
+                    _ => [t[0], t[1], t[2], t[3]],
+                }
+            })
+            .collect()
+    };
+    let expand16 = |channels: usize| -> Vec<u16> {
+        let at = |i: usize| u16::from_ne_bytes([p[2 * i], p[2 * i + 1]]);
+        (0..n)
+            .flat_map(|i| {
+                let t: Vec<u16> = (0..channels).map(|c| at(i * channels + c)).collect();
+                match channels {
+                    1 => [t[0], t[0], t[0], 65535],
+                    2 => [t[0], t[0], t[0], t[1]],
+                    3 => [t[0], t[1], t[2], 65535],
+                    _ => [t[0], t[1], t[2], t[3]],
+                }
+            })
+            .collect()
+    };
+    let expand32 = |channels: usize| -> Vec<f32> {
+        let at = |i: usize| f32::from_ne_bytes([p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3]]);
+        (0..n)
+            .flat_map(|i| {
+                let t: Vec<f32> = (0..channels).map(|c| at(i * channels + c)).collect();
+                if channels == 3 {
+                    [t[0], t[1], t[2], 1.0]
+                } else {
+                    [t[0], t[1], t[2], t[3]]
+                }
+            })
+            .collect()
+    };
+    let channels8 = match data.format {
+        F::R8 => Some(1),
+        F::R8G8 => Some(2),
+        F::R8G8B8 => Some(3),
+        F::R8G8B8A8 => Some(4),
+        _ => None,
+    };
+    if let Some(c) = channels8 {
+        return image::RgbaImage::from_raw(w, h, expand8(c)).map(TexturePixels::Rgba8);
+    }
+    let channels16 = match data.format {
+        F::R16 => Some(1),
+        F::R16G16 => Some(2),
+        F::R16G16B16 => Some(3),
+        F::R16G16B16A16 => Some(4),
+        _ => None,
+    };
+    if let Some(c) = channels16 {
+        return image::ImageBuffer::from_raw(w, h, expand16(c)).map(TexturePixels::Rgba16);
+    }
+    match data.format {
+        F::R32G32B32FLOAT => image::Rgba32FImage::from_raw(w, h, expand32(3)).map(TexturePixels::Rgba32F),
+        F::R32G32B32A32FLOAT => image::Rgba32FImage::from_raw(w, h, expand32(4)).map(TexturePixels::Rgba32F),
+        _ => None,
+    }
+}
+
+/// A glTF sampler as a sampler description (defaults: repeat, trilinear).
+pub(super) fn sampler_desc(sampler: &gltf::texture::Sampler<'_>) -> SamplerDesc {
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::Repeat => AddressMode::Repeat,
+        WrappingMode::MirroredRepeat => AddressMode::MirroredRepeat,
+        WrappingMode::ClampToEdge => AddressMode::ClampToEdge,
+    };
+    let mag = match sampler.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        _ => Filter::Linear,
+    };
+    let (min, mip) = match sampler.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, MipMode::None),
+        Some(MinFilter::Linear) => (Filter::Linear, MipMode::None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, MipMode::Nearest),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, MipMode::Nearest),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, MipMode::Linear),
+        Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, MipMode::Linear),
+    };
+    SamplerDesc {
+        mag_filter: mag,
+        min_filter: min,
+        mip_mode: mip,
+        address: [
+            wrap(sampler.wrap_s()),
+            wrap(sampler.wrap_t()),
+            AddressMode::Repeat,
+        ],
+        ..crate::scene::DEFAULT_SAMPLER
+    }
+}
+
+/// sRGB to linear, for factors glTF gives in linear already: identity. (Kept as a name for
+/// the reader: every factor in glTF is linear; only textures are encoded.)
+fn linear(v: [f32; 3]) -> Vec3 {
+    Vec3::from(v)
+}
+
+/// One glTF material.
+pub(super) fn material(
+    m: &gltf::Material<'_>,
+    textures: &mut TextureMaker<'_>,
+) -> Result<Material, GltfError> {
+    let pbr = m.pbr_metallic_roughness();
+    let mut transforms = MapTransforms::default();
+    let base_texture = match pbr.base_color_texture() {
+        Some(info) => {
+            let (t, uv) =
+                textures.texture(info.texture(), true, info.tex_coord(), info.texture_transform())?;
+            transforms.base = uv;
+            Some(t)
+        }
+        None => None,
+    };
+    let metallic_roughness_map = match pbr.metallic_roughness_texture() {
+        Some(info) => {
+            let (t, uv) =
+                textures.texture(info.texture(), false, info.tex_coord(), info.texture_transform())?;
+            transforms.metallic_roughness = uv;
+            Some(t)
+        }
+        None => None,
+    };
+    let (normal_map, normal_scale) = match m.normal_texture() {
+        Some(n) => {
+            let (t, uv) = textures.texture(n.texture(), false, n.tex_coord(), None)?;
+            transforms.normal = uv;
+            (Some(t), n.scale())
+        }
+        None => (None, 1.0),
+    };
+    let (occlusion_map, occlusion_strength) = match m.occlusion_texture() {
+        Some(o) => {
+            let (t, uv) = textures.texture(o.texture(), false, o.tex_coord(), None)?;
+            transforms.occlusion = uv;
+            (Some(t), o.strength())
+        }
+        None => (None, 1.0),
+    };
+    let emission_map = match m.emissive_texture() {
+        Some(info) => {
+            let (t, uv) =
+                textures.texture(info.texture(), true, info.tex_coord(), info.texture_transform())?;
+            transforms.emission = uv;
+            Some(t)
+        }
+        None => None,
+    };
+    let alpha = match m.alpha_mode() {
+        gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+        gltf::material::AlphaMode::Mask => AlphaMode::Mask(m.alpha_cutoff().unwrap_or(0.5)),
+        gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+    };
+    let emission = linear(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    Ok(Material {
+        name: m.name().unwrap_or_default().to_string(),
+        base_colour: Vec4::from(pbr.base_color_factor()),
+        base_texture,
+        shading: if m.unlit() {
+            ShadingModel::Unlit
+        } else {
+            ShadingModel::Pbr
+        },
+        specular: Vec3::ZERO,
+        emission,
+        emission_map,
+        normal_map,
+        normal_scale,
+        metallic: pbr.metallic_factor(),
+        roughness: pbr.roughness_factor(),
+        metallic_roughness_map,
+        occlusion_map,
+        occlusion_strength,
+        alpha,
+        double_sided: m.double_sided(),
+        uv_transforms: transforms,
+        ..Material::coloured(Vec4::ONE)
+    })
+}
+
+/// The material glTF gives primitives without one: white, metallic 1, roughness 1 (the
+/// specification's defaults).
+pub(super) fn default_material() -> Material {
+    Material {
+        name: "glTF default".into(),
+        shading: ShadingModel::Pbr,
+        metallic: 1.0,
+        roughness: 1.0,
+        ..Material::coloured(Vec4::ONE)
+    }
+}
