@@ -10,6 +10,7 @@ use lightshow::graph::{DeviceFormats, GraphCache};
 use lightshow::output::write_png_atomic;
 use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
 use lightshow::scene::Fog;
+use lightshow::scene::gltf::GltfModel;
 use lightshow::showcase::default_scene;
 
 #[derive(Parser)]
@@ -36,6 +37,17 @@ struct Cli {
 
 #[derive(clap::Args)]
 struct RenderArgs {
+    /// A glTF 2.0 file (`.gltf` or `.glb`) to render instead of the built-in showcase.
+    model: Option<PathBuf>,
+    /// Which of the model's animations poses it at `--time` (an index; the first by default,
+    /// when it has any).
+    #[arg(long)]
+    animation: Option<usize>,
+    /// Look at the model from YAW,PITCH degrees (yaw about +Y from the front, +Z; pitch
+    /// above), framed on its bounds, instead of from the file's camera. A model without a
+    /// camera is framed from 0,0.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    orbit: Option<Vec<f32>>,
     /// Output PNG path (written atomically).
     #[arg(short, long)]
     output: PathBuf,
@@ -54,7 +66,8 @@ struct RenderArgs {
     /// Add the grayscale post pass (the chapter's intensity, 0.299 R + 0.587 G + 0.114 B).
     #[arg(long)]
     grayscale: bool,
-    /// The frame's time in seconds: where the showcase's drifting fog blob is.
+    /// The frame's time in seconds: where a model's animation is, or the showcase's drifting
+    /// fog blob.
     #[arg(long, default_value_t = 0.0)]
     time: f32,
     /// Render without the showcase's fog.
@@ -85,7 +98,7 @@ struct NormalmapArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render the built-in scene to a PNG, offscreen.
+    /// Render the built-in scene, or a glTF model, to a PNG, offscreen.
     Render(RenderArgs),
     /// Build a normal map from a height map (its intensity is the height): central
     /// differences h(x+1) - h(x-1), n = (-dh/dx*S, -dh/dy*S, 1) normalised, packed as n/2 + 1/2.
@@ -133,6 +146,9 @@ fn run(cli: Cli) -> Result<()> {
 
 fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     let RenderArgs {
+        ref model,
+        animation,
+        ref orbit,
         ref output,
         width,
         height,
@@ -162,7 +178,38 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     phase("device creation", started);
     ctx.check_image_size(width, height)?;
 
-    let mut scene = default_scene();
+    let mut scene = match model {
+        Some(path) => {
+            let started = Instant::now();
+            let mut model = GltfModel::load(path)?;
+            match orbit.as_deref() {
+                Some(&[yaw, pitch]) if yaw.is_finite() && pitch.is_finite() => {
+                    model.frame(width as f32 / height as f32, yaw, pitch)
+                }
+                Some(_) => bail!("--orbit takes two finite angles in degrees, YAW,PITCH"),
+                None if !model.has_camera() => model.frame(width as f32 / height as f32, 0.0, 0.0),
+                None => {}
+            }
+            let animation = match animation {
+                Some(i) if i >= model.animations.len() => bail!(
+                    "--animation {i}: {} has {} animation(s)",
+                    path.display(),
+                    model.animations.len()
+                ),
+                Some(i) => Some(i),
+                None => (!model.animations.is_empty()).then_some(0),
+            };
+            let scene = model.pose(animation, time);
+            phase("glTF import", started);
+            scene
+        }
+        None => {
+            if animation.is_some() || orbit.is_some() {
+                bail!("--animation and --orbit need a glTF model");
+            }
+            default_scene()
+        }
+    };
     if no_fog {
         scene.fog = Fog::none();
     }

@@ -11,6 +11,7 @@ pub mod lighting;
 pub mod mip;
 pub mod mirror;
 pub mod normal_map;
+pub mod pbr;
 pub mod post;
 pub mod raster;
 pub mod texture;

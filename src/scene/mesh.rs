@@ -25,6 +25,17 @@ pub enum Topology {
     Points,
 }
 
+impl Topology {
+    /// Indices per primitive: 3, 2 or 1.
+    pub fn indices_per_primitive(self) -> usize {
+        match self {
+            Topology::Triangles => 3,
+            Topology::Lines => 2,
+            Topology::Points => 1,
+        }
+    }
+}
+
 /// The most joints one skin may have.
 pub const MAX_JOINTS: usize = 256;
 

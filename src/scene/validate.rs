@@ -124,8 +124,13 @@ impl Scene {
                     "index {bad} is past its {} vertices",
                     mesh.vertices.len()
                 ))
-            } else if mesh.indices.len() % 3 != 0 {
-                Some(format!("{} indices, not a multiple of 3", mesh.indices.len()))
+            } else if mesh.indices.len() % mesh.topology.indices_per_primitive() != 0 {
+                Some(format!(
+                    "{} indices, not a multiple of {} ({:?})",
+                    mesh.indices.len(),
+                    mesh.topology.indices_per_primitive(),
+                    mesh.topology
+                ))
             } else if mesh
                 .tangents
                 .as_ref()

@@ -1,5 +1,5 @@
 //! glTF 2.0 import (`.gltf` with external, embedded or base64 buffers, and `.glb`) into a
-//! [`GltfModel`]: a [`Scene`] of the file's default scene at rest, plus what animates it
+//! [`GltfModel`]: a [`Scene`](crate::scene::Scene) of the file's default scene at rest, plus what animates it
 //! (the node hierarchy, skins and animations), so [`GltfModel::pose`] gives the scene at any
 //! time. Everything is checked without a GPU: accessor ranges, indices, transforms, skin
 //! sizes and required extensions, with errors naming the file and the object.
@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 
 pub use accessor::MAX_ELEMENTS;
 pub use animation::{Animation, Channel, Interpolation, Property, Trs};
-pub use model::{GltfModel, Node};
+pub use model::{GltfModel, Node, framing_camera};
 
 use super::MAX_JOINTS;
 
@@ -47,12 +47,12 @@ pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
 #[derive(Debug, thiserror::Error)]
 pub enum GltfError {
     /// The file cannot be read.
-    #[error("{}: {source}", path.display())]
+    #[error("cannot read {}: {cause}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The JSON or the GLB container is malformed (truncated, invalid, inconsistent).
     #[error("{file}: not a valid glTF file: {message}")]
@@ -128,9 +128,9 @@ pub enum GltfError {
 impl GltfModel {
     /// Imports `path` (`.gltf` or `.glb`).
     pub fn load(path: &Path) -> Result<Self, GltfError> {
-        let bytes = std::fs::read(path).map_err(|source| GltfError::Io {
+        let bytes = std::fs::read(path).map_err(|cause| GltfError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::from_bytes(&bytes, path.parent(), &path.display().to_string())
     }

@@ -346,7 +346,7 @@ pub(super) fn build(
 
     let camera_view = match &camera {
         Some((slot, projection)) => placed_camera(&world[*slot], projection),
-        None => framing_camera(lo, hi),
+        None => framing_camera(lo, hi, 16.0 / 9.0, 0.0, 0.0),
     };
     let mut environment = None;
     let mut headlight = None;
@@ -438,14 +438,35 @@ fn placed_camera(world: &Mat4, projection: &Camera) -> Camera {
     }
 }
 
-/// A camera looking down −Z at the bounds, far enough to see all of them.
-pub fn framing_camera(lo: Vec3, hi: Vec3) -> Camera {
+/// A camera looking at the bounds `lo`..`hi` from `yaw` degrees about +Y (0: from +Z,
+/// looking down −Z; 90: from +X) and `pitch` degrees above them, as close as it can be
+/// while every corner stays in a 45° vertical field of view at `aspect` (width / height),
+/// with a 5% margin.
+pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32) -> Camera {
     let centre = (lo + hi) / 2.0;
-    let radius = ((hi - lo).length() / 2.0).max(1e-3);
     let fov_y = 45f32.to_radians();
-    let distance = radius / (fov_y / 2.0).sin() * 1.05;
+    let (tan_y, tan_x) = ((fov_y / 2.0).tan(), (fov_y / 2.0).tan() * aspect.max(1e-3));
+    let (yaw, pitch) = (yaw.to_radians(), pitch.to_radians().clamp(-1.55, 1.55));
+    let back = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+    let right = Vec3::Y.cross(back).normalize();
+    let up = back.cross(right);
+    // Each corner, in the camera's axes about the centre, must fit at distance d:
+    // |x| ≤ tan_x (d − z) and |y| ≤ tan_y (d − z), z towards the camera.
+    let mut distance: f32 = 1e-3;
+    let mut radius: f32 = 1e-3;
+    for i in 0..8 {
+        let corner = Vec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        ) - centre;
+        let (x, y, z) = (corner.dot(right), corner.dot(up), corner.dot(back));
+        distance = distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y);
+        radius = radius.max(corner.length());
+    }
+    let distance = distance * 1.05;
     Camera {
-        eye: centre + Vec3::Z * distance,
+        eye: centre + back * distance,
         target: centre,
         up: Vec3::Y,
         fov_y,
@@ -580,6 +601,19 @@ impl GltfModel {
             };
         }
         scene
+    }
+
+    /// Whether the file places a camera (the first one is used).
+    pub fn has_camera(&self) -> bool {
+        self.camera.is_some()
+    }
+
+    /// Replaces the camera by [`framing_camera`] on the rest bounds, for an image of
+    /// `aspect` (width / height), from `yaw` and `pitch` degrees.
+    pub fn frame(&mut self, aspect: f32, yaw: f32, pitch: f32) {
+        let (lo, hi) = self.bounds;
+        self.camera = None;
+        self.scene.camera = framing_camera(lo, hi, aspect, yaw, pitch);
     }
 
     /// The duration of animation `index` in seconds (0 when there is none).
