@@ -58,7 +58,9 @@ void pbr_ibl_weights(float n_dot_v, vec2 ab, vec3 base, float metallic, float ro
     vec3 fss_ess = k_s * ab.x + ab.y;
     float ems = 1.0 - (ab.x + ab.y);
     vec3 f_avg = f0 + (1.0 - f0) / 21.0;
-    vec3 fms_ems = ems * fss_ess * f_avg / (1.0 - f_avg * ems);
+    // A white metal channel (f_avg = 1) where the table holds no energy (ems = 1, e.g. the
+    // black stand-in when there is no environment) would divide 0 by 0.
+    vec3 fms_ems = ems * fss_ess * f_avg / max(1.0 - f_avg * ems, vec3(1e-4));
     specular = fss_ess;
     diffuse = fms_ems + c_diff * (1.0 - (fss_ess + fms_ems));
 }

@@ -568,6 +568,27 @@ static CASES: &[Case] = &[
         run: super::environment_cases::refraction_slabs,
     },
     Case {
+        name: "pbr_direct_lights",
+        summary: "glTF metallic-roughness spheres (a smooth and a rough dielectric, gold, copper) under a directional and an attenuated point light, pixel by pixel against the twin of the BRDF (GGX, Smith height-correlated visibility, Schlick)",
+        tolerance_reason: "3 codes and 3% of HDR radiance: the tessellated sphere's interpolated normals lie within 5e-4 rad of the analytic sphere's, and on the flank of the tightest highlight (roughness 0.3, GGX falls by 20× per rad there) that moves radiance by 1-2.3%; the silhouette is skipped",
+        measured: Measured::codes(3),
+        run: super::pbr_cases::direct_lights,
+    },
+    Case {
+        name: "pbr_white_furnace",
+        summary: "white metals and dielectrics at roughness 0.1, 0.5 and 1 in a uniform environment of radiance 1 and no lights return 1 (image-based light by the split sum with multiple-scattering compensation), against the twin's table and within 1% of energy conservation",
+        tolerance_reason: "2 codes and 2% of radiance: the device's BRDF table (16-bit floats, 256 samples) and the twin's (f32) round differently; the furnace bound allows the split sum's known 1-3% loss at grazing angles",
+        measured: Measured::codes(1),
+        run: super::pbr_cases::white_furnace,
+    },
+    Case {
+        name: "pbr_smooth_environment",
+        summary: "image-based light on three PBR spheres in an environment holding each direction as colour: the device's irradiance and GGX-prefiltered cubes against the twin's integrals of the exact function",
+        tolerance_reason: "6 codes and 3% of radiance above 0.25 (0.0075 below): filtered importance sampling reads box-filtered source mips, which lift the environment's minima (a channel near 0 along an axis) by up to 0.005, 5 codes after sRGB encoding at that level; the cubes hold the integrals at texel centres and are filtered between them; the silhouette is skipped",
+        measured: Measured::codes(6),
+        run: super::pbr_cases::smooth_environment,
+    },
+    Case {
         name: "environment_sphere_map",
         summary: "the classic sphere map made from a six-colour cube, texel by texel against the twin: the direction a mirrored ball seen from +Z reflects at each texel, with the chapter's baked specular highlight",
         tolerance_reason: "1 code after the sRGB encoding; texels within 1.5 cube texels of a face edge, and at the disc's rim, are skipped",

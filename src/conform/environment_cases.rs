@@ -36,7 +36,12 @@ const FACE_COLOURS: [Vec3; 6] = [
 
 const FACE_SIDE: u32 = 64;
 
-fn float_texture(name: &str, width: u32, height: u32, texel: impl Fn(u32, u32) -> [f32; 4]) -> Texture {
+pub(super) fn float_texture(
+    name: &str,
+    width: u32,
+    height: u32,
+    texel: impl Fn(u32, u32) -> [f32; 4],
+) -> Texture {
     Texture {
         name: name.into(),
         pixels: TexturePixels::Rgba32F(image::Rgba32FImage::from_fn(width, height, |x, y| {
@@ -62,7 +67,7 @@ fn solid_faces() -> Vec<Texture> {
 
 /// Six faces holding their direction as colour, (d + 1)/2, at each texel's centre: a smooth
 /// environment whose exact value along any direction is known.
-fn direction_faces() -> Vec<Texture> {
+pub(super) fn direction_faces() -> Vec<Texture> {
     (0..6)
         .map(|face| {
             float_texture(&format!("face {face}"), FACE_SIDE, FACE_SIDE, |x, y| {
@@ -76,13 +81,13 @@ fn direction_faces() -> Vec<Texture> {
         .collect()
 }
 
-fn direction_colour(d: Vec3) -> Vec4 {
+pub(super) fn direction_colour(d: Vec3) -> Vec4 {
     ((d.normalize() + Vec3::ONE) / 2.0).extend(1.0)
 }
 
 /// A scene of `objects` (meshes: 0 a sphere, 1 a unit square facing +Z) under a camera on
 /// +Z, in `environment` made from `textures`.
-fn env_scene(
+pub(super) fn env_scene(
     textures: Vec<Texture>,
     environment: Environment,
     materials: Vec<Material>,
@@ -136,11 +141,11 @@ fn chrome(lookup: EnvironmentLookup) -> Material {
     }
 }
 
-const SIZE: u32 = 96;
+pub(super) const SIZE: u32 = 96;
 
 /// Where the ray through pixel (x, y) of `scene`'s camera hits the unit sphere at the origin:
 /// the point and the ray's direction.
-fn sphere_hit(scene: &Scene, x: f32, y: f32) -> Option<(Vec3, Vec3)> {
+pub(super) fn sphere_hit(scene: &Scene, x: f32, y: f32) -> Option<(Vec3, Vec3)> {
     let camera = &scene.camera;
     let inverse = (camera.projection(1.0) * camera.view()).inverse();
     let far = inverse.project_point3(Vec3::new(
@@ -162,7 +167,7 @@ fn reflection_at(scene: &Scene, x: f32, y: f32) -> Option<Vec3> {
 }
 
 /// Renders `scene` at SIZE² and returns the displayed image and the HDR one.
-fn render(ctx: &GpuContext, scene: &Scene) -> Result<(RgbaImage, Vec<[f32; 4]>, SceneRenderer)> {
+pub(super) fn render(ctx: &GpuContext, scene: &Scene) -> Result<(RgbaImage, Vec<[f32; 4]>, SceneRenderer)> {
     let mut renderer = SceneRenderer::with_anisotropy(ctx, scene, 1.0)?;
     let target = OffscreenTarget::with_hdr_readback(ctx, SIZE, SIZE)?;
     let (image, _) = renderer.render(ctx, scene, &target)?;

@@ -13,6 +13,7 @@ mod lighting_cases;
 mod material_cases;
 mod mirror_cases;
 mod pass_cases;
+mod pbr_cases;
 pub mod renderers;
 mod shading_cases;
 pub mod shape_cases;

@@ -92,7 +92,8 @@ pub fn ibl_weights(n_dot_v: f32, ab: Vec2, surface: Surface) -> (Vec3, Vec3) {
     let fss_ess = k_s * ab.x + Vec3::splat(ab.y);
     let ems = 1.0 - (ab.x + ab.y);
     let f_avg = f0 + (Vec3::ONE - f0) / 21.0;
-    let fms_ems = ems * fss_ess * f_avg / (Vec3::ONE - f_avg * ems);
+    // Guarded as the shader is: a white metal channel with no energy in the table is 0/0.
+    let fms_ems = ems * fss_ess * f_avg / (Vec3::ONE - f_avg * ems).max(Vec3::splat(1e-4));
     let diffuse = fms_ems + s.c_diff() * (Vec3::ONE - (fss_ess + fms_ems));
     (fss_ess, diffuse)
 }
@@ -343,5 +344,19 @@ mod tests {
         assert_eq!(brdf_lookup(&table, 2, 0.25, 0.25), Vec2::ZERO);
         assert_eq!(brdf_lookup(&table, 2, 0.5, 0.5), Vec2::splat(0.5));
         assert_eq!(brdf_lookup(&table, 2, 1.0, 0.0), Vec2::ONE, "clamped");
+    }
+
+    #[test]
+    fn white_metal_with_an_empty_table_stays_finite() {
+        let s = Surface {
+            base: Vec3::new(1.0, 0.78, 0.34),
+            metallic: 1.0,
+            roughness: 0.3,
+        };
+        let (specular, diffuse) = ibl_weights(0.5, Vec2::ZERO, s);
+        assert!(
+            specular.is_finite() && diffuse.is_finite(),
+            "{specular} {diffuse}"
+        );
     }
 }

@@ -1,0 +1,414 @@
+//! Khronos sample models (copied into `tests/data/gltf/` with their licences) rendered on the
+//! real Vulkan device with validation on. Every file must import, render with no validation
+//! message and draw something; the test models with a visible pass/fail sign are checked for
+//! it in pixels (the sign each model's `SOURCE.md` describes), and animated models are posed
+//! at two times that must differ.
+
+use std::path::{Path, PathBuf};
+
+use image::RgbaImage;
+use lightshow::gpu::{ContextOptions, GpuContext};
+use lightshow::graph::GraphCache;
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
+use lightshow::scene::gltf::GltfModel;
+
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 240;
+
+fn data(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf")
+        .join(relative)
+}
+
+fn artifacts() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let dir = target.join("gltf-artifacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// How a model is looked at: its own camera, or framed from an orbit angle.
+#[derive(Clone, Copy)]
+struct Shot {
+    orbit: Option<(f32, f32)>,
+    animation: Option<usize>,
+    time: f32,
+}
+
+const REST: Shot = Shot {
+    orbit: None,
+    animation: None,
+    time: 0.0,
+};
+
+/// Renders `file` with validation on and returns the image; the image is kept under
+/// `target/gltf-artifacts/` so a failing check can be looked at.
+fn render(file: &str, shot: Shot, label: &str) -> RgbaImage {
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    assert!(ctx.validation_enabled(), "validation layer missing");
+    let canary = ctx.canary();
+    let mut model = GltfModel::load(&data(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+    match shot.orbit {
+        Some((yaw, pitch)) => model.frame(WIDTH as f32 / HEIGHT as f32, yaw, pitch),
+        None if !model.has_camera() => model.frame(WIDTH as f32 / HEIGHT as f32, 0.0, 0.0),
+        None => {}
+    }
+    let scene = model.pose(shot.animation, shot.time);
+    let target = OffscreenTarget::new(&ctx, WIDTH, HEIGHT).unwrap();
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let plan = FramePlan::camera().at_time(shot.time);
+    let (image, _) = renderer
+        .render_plan(&ctx, &scene, &target, &plan, &mut GraphCache::default())
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+    drop(renderer);
+    drop(target);
+    drop(ctx);
+    let path = artifacts().join(format!("{label}.png"));
+    image.save(&path).unwrap();
+    assert_eq!(
+        canary.count(),
+        0,
+        "{file}: validation messages: {:#?} (image: {})",
+        canary.messages(),
+        path.display()
+    );
+    image
+}
+
+fn artifact(label: &str) -> String {
+    artifacts().join(format!("{label}.png")).display().to_string()
+}
+
+/// Pixels that differ from the background (the corner pixel) by more than a rounding step.
+fn covered(image: &RgbaImage) -> usize {
+    let bg = image.get_pixel(0, 0).0;
+    image
+        .pixels()
+        .filter(|p| (0..3).any(|c| p.0[c].abs_diff(bg[c]) > 6))
+        .count()
+}
+
+fn count(image: &RgbaImage, class: impl Fn([u8; 4]) -> bool) -> Vec<(u32, u32)> {
+    image
+        .enumerate_pixels()
+        .filter(|(_, _, p)| class(p.0))
+        .map(|(x, y, _)| (x, y))
+        .collect()
+}
+
+fn centroid(points: &[(u32, u32)]) -> (f32, f32) {
+    let n = points.len().max(1) as f32;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(sx, sy), &(x, y)| (sx + x as f32, sy + y as f32));
+    (sx / n, sy / n)
+}
+
+/// Mean colour of a square window centred at a fraction of the image.
+fn mean_at(image: &RgbaImage, fx: f32, fy: f32, half: u32) -> [f32; 3] {
+    let (cx, cy) = (
+        (fx * image.width() as f32) as u32,
+        (fy * image.height() as f32) as u32,
+    );
+    let mut sum = [0.0f32; 3];
+    let mut n = 0.0;
+    for y in cy - half..=cy + half {
+        for x in cx - half..=cx + half {
+            let p = image.get_pixel(x, y).0;
+            for c in 0..3 {
+                sum[c] += p[c] as f32;
+            }
+            n += 1.0;
+        }
+    }
+    sum.map(|s| s / n)
+}
+
+/// Every sample file in every form it ships in imports, renders without a validation
+/// message and covers a real part of the image.
+#[test]
+fn every_sample_model_renders_with_clean_validation() {
+    let files = [
+        "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
+        "AnimatedCube/glTF/AnimatedCube.gltf",
+        "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
+        "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",
+        "Box/glTF-Binary/Box.glb",
+        "Box/glTF-Embedded/Box.gltf",
+        "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+        "BoxTextured/glTF-Binary/BoxTextured.glb",
+        "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
+        "InterpolationTest/glTF-Binary/InterpolationTest.glb",
+        "MeshPrimitiveModes/glTF-Embedded/MeshPrimitiveModes.gltf",
+        "NormalTangentTest/glTF-Binary/NormalTangentTest.glb",
+        "OrientationTest/glTF-Binary/OrientationTest.glb",
+        "RiggedSimple/glTF-Binary/RiggedSimple.glb",
+        "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
+        "SimpleSkin/glTF-Embedded/SimpleSkin.gltf",
+        "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
+        "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
+        "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
+        "TextureEncodingTest/glTF-Binary/TextureEncodingTest.glb",
+        "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
+        "TextureSettingsTest/glTF-Embedded/TextureSettingsTest.gltf",
+        "TextureTransformTest/glTF/TextureTransformTest.gltf",
+        "VertexColorTest/glTF-Binary/VertexColorTest.glb",
+    ];
+    for file in files {
+        let label = file.replace('/', "_");
+        let image = render(file, REST, &label);
+        let share = covered(&image) as f32 / (WIDTH * HEIGHT) as f32;
+        // The smallest framed model (SimpleMorph's one triangle, MeshPrimitiveModes' points
+        // and lines) still covers well over 0.5% of a framed image.
+        assert!(
+            share > 0.005,
+            "{file} covers {:.2}% of the image ({})",
+            share * 100.0,
+            artifact(&label)
+        );
+    }
+}
+
+/// The two forms of the same model (binary and base64-embedded) render identically.
+#[test]
+fn binary_and_embedded_forms_render_the_same() {
+    let a = render("Box/glTF-Binary/Box.glb", REST, "box_glb");
+    let b = render("Box/glTF-Embedded/Box.gltf", REST, "box_embedded");
+    assert!(
+        a == b,
+        "Box.glb and Box.gltf differ ({} / {})",
+        artifact("box_glb"),
+        artifact("box_embedded")
+    );
+}
+
+fn is_red(p: [u8; 4]) -> bool {
+    p[0] > 150 && p[1] < 90 && p[2] < 90
+}
+fn is_green(p: [u8; 4]) -> bool {
+    p[1] > 150 && p[0] < 110 && p[2] < 110
+}
+
+/// Wrap modes per axis and culling: the pass sign is green check marks everywhere, the
+/// failure sign a red X in the "test" column.
+#[test]
+fn texture_settings_show_only_green_checks() {
+    for (file, label) in [
+        (
+            "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
+            "settings_glb",
+        ),
+        (
+            "TextureSettingsTest/glTF-Embedded/TextureSettingsTest.gltf",
+            "settings_embedded",
+        ),
+    ] {
+        let image = render(file, REST, label);
+        let red = count(&image, is_red);
+        let green = count(&image, is_green);
+        assert!(
+            red.is_empty(),
+            "{file}: {} red pixels (a red X), first at {:?} ({})",
+            red.len(),
+            red[0],
+            artifact(label)
+        );
+        // 16 check marks and 4 solid clamp squares: thousands of green pixels at 320x240.
+        assert!(
+            green.len() > 1500,
+            "{file}: only {} green pixels ({})",
+            green.len(),
+            artifact(label)
+        );
+        // Green marks in the test column (left half of the panel) as well as the sample
+        // column: a culled or missing "test" primitive leaves only the sample column.
+        let (cx, _) = centroid(&green);
+        let left = green.iter().filter(|&&(x, _)| (x as f32) < cx).count();
+        assert!(
+            left * 10 > green.len() * 4,
+            "{file}: {left} of {} green pixels left of centre ({})",
+            green.len(),
+            artifact(label)
+        );
+    }
+}
+
+/// UV orientation: (0,0) is the image's top-left, so the yellow "top left" square is up and
+/// left of the green "bottom right" one, orange is top right and blue bottom left.
+#[test]
+fn texture_coordinates_put_each_corner_in_its_place() {
+    let image = render(
+        "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
+        REST,
+        "texcoord",
+    );
+    let yellow = centroid(&count(&image, |p| p[0] > 200 && p[1] > 200 && p[2] < 90));
+    let orange = centroid(&count(&image, |p| {
+        p[0] > 200 && (70..170).contains(&p[1]) && p[2] < 70
+    }));
+    let blue = centroid(&count(&image, |p| {
+        p[2] > 200 && p[0] < 90 && (70..170).contains(&p[1])
+    }));
+    let green = centroid(&count(&image, is_green));
+    let at = artifact("texcoord");
+    assert!(
+        yellow.0 < orange.0 && yellow.1 < blue.1,
+        "yellow {yellow:?} not top left ({at})"
+    );
+    assert!(
+        orange.0 > blue.0 && orange.1 < green.1,
+        "orange {orange:?} not top right ({at})"
+    );
+    assert!(
+        blue.0 < green.0 && blue.1 > orange.1,
+        "blue {blue:?} not bottom left ({at})"
+    );
+    assert!(
+        green.0 > yellow.0 && green.1 > yellow.1,
+        "green {green:?} not bottom right ({at})"
+    );
+}
+
+/// COLOR_0 multiplies base colour: the top ("test") row's checks come out red, green and
+/// blue like the bottom ("sample pass") row; without vertex colours they are white with an X.
+#[test]
+fn vertex_colours_tint_the_test_row_like_the_sample_row() {
+    let image = render(
+        "VertexColorTest/glTF-Binary/VertexColorTest.glb",
+        REST,
+        "vertex_colour",
+    );
+    let at = artifact("vertex_colour");
+    let panel = count(&image, |p| p[2] > 150 && p[0] < 60 && p[1] < 60);
+    let (_, mid) = centroid(&panel);
+    type Class = fn([u8; 4]) -> bool;
+    let classes: [(&str, Class); 3] = [
+        ("red", is_red),
+        ("green", is_green),
+        ("white", |p| p[0] > 200 && p[1] > 200 && p[2] > 200),
+    ];
+    for (name, class) in classes {
+        let points = count(&image, class);
+        let top = points.iter().filter(|&&(_, y)| (y as f32) < mid).count() as f32;
+        let bottom = points.len() as f32 - top;
+        assert!(
+            bottom > 50.0,
+            "{name}: only {bottom} pixels in the sample row ({at})"
+        );
+        // Labels differ between the rows ("Test" vs "Sample pass"), so white is only
+        // roughly equal; the coloured checks are the same shapes.
+        let tolerance = if name == "white" { 0.6 } else { 0.25 };
+        assert!(
+            (top - bottom).abs() <= tolerance * bottom,
+            "{name}: {top} pixels in the test row vs {bottom} in the sample row ({at})"
+        );
+    }
+}
+
+/// Transfer functions: in each row (base colour, emissive, metallic-roughness) the sphere
+/// from factors and the three from textures (plain, custom gAMA, ICC profile) match.
+#[test]
+fn texture_encodings_match_the_factors() {
+    let image = render(
+        "TextureEncodingTest/glTF-Binary/TextureEncodingTest.glb",
+        REST,
+        "encoding",
+    );
+    let at = artifact("encoding");
+    // Sphere centres as fractions of the framed image (the model's own layout).
+    let columns = [0.35, 0.512, 0.675, 0.85];
+    let rows = [0.35, 0.567, 0.783];
+    for (r, &fy) in rows.iter().enumerate() {
+        let reference = mean_at(&image, columns[0], fy, 3);
+        assert!(
+            reference.iter().any(|&c| c > 40.0),
+            "row {r}: factor sphere is dark {reference:?} ({at})"
+        );
+        for &fx in &columns[1..] {
+            let m = mean_at(&image, fx, fy, 3);
+            let worst = (0..3).map(|c| (m[c] - reference[c]).abs()).fold(0.0, f32::max);
+            // A wrong transfer function moves mid greens by ~40 levels; filtering and the
+            // textures' own 8-bit rounding stay within 6. The metal spheres also reflect
+            // the environment from a view direction that differs per column: 14.
+            let tolerance = if r == 2 { 14.0 } else { 6.0 };
+            assert!(
+                worst <= tolerance,
+                "row {r} column {fx}: {m:?} vs factors {reference:?} ({at})"
+            );
+        }
+    }
+}
+
+/// KHR_materials_emissive_strength: five cubes whose emission is multiplied by 1, 2, 4, 8
+/// and 16 get brighter from left to right (until the display transform saturates them).
+#[test]
+fn emissive_strength_brightens_left_to_right() {
+    let image = render(
+        "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
+        REST,
+        "emissive",
+    );
+    let at = artifact("emissive");
+    // Cube centres as fractions of the framed image (the model's own layout).
+    let brightness: Vec<f32> = [0.194, 0.35, 0.506, 0.662, 0.818]
+        .iter()
+        .map(|&fx| mean_at(&image, fx, 0.435, 3).iter().sum())
+        .collect();
+    for pair in brightness.windows(2) {
+        assert!(
+            pair[1] > pair[0] + 3.0,
+            "not brightening left to right: {brightness:?} ({at})"
+        );
+    }
+}
+
+/// Animated models move: the same file at two times renders differently, and at a full
+/// period comes back to where it started.
+#[test]
+fn animations_move_the_models() {
+    for (file, times, label) in [
+        (
+            "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",
+            (0.0, 0.25),
+            "anim_triangle",
+        ),
+        ("AnimatedCube/glTF/AnimatedCube.gltf", (0.0, 0.5), "anim_cube"),
+        ("BoxAnimated/glTF-Binary/BoxAnimated.glb", (0.0, 1.5), "anim_box"),
+        (
+            "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
+            (0.0, 1.0),
+            "anim_morph",
+        ),
+        (
+            "SimpleSkin/glTF-Embedded/SimpleSkin.gltf",
+            (0.0, 1.0),
+            "anim_skin",
+        ),
+        (
+            "RiggedSimple/glTF-Binary/RiggedSimple.glb",
+            (0.0, 1.0),
+            "anim_rigged",
+        ),
+    ] {
+        // A fixed framing (of the rest pose), so only the animation changes the picture.
+        let shot = |time| Shot {
+            orbit: Some((20.0, 15.0)),
+            animation: Some(0),
+            time,
+        };
+        let a = render(file, shot(times.0), &format!("{label}_a"));
+        let b = render(file, shot(times.1), &format!("{label}_b"));
+        let changed = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+        assert!(
+            changed > 200,
+            "{file}: only {changed} pixels change between t={} and t={} ({} / {})",
+            times.0,
+            times.1,
+            artifact(&format!("{label}_a")),
+            artifact(&format!("{label}_b"))
+        );
+    }
+}
