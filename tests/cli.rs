@@ -470,3 +470,61 @@ fn render_time_must_be_finite() {
     assert_fails_with(&output, "--time");
     assert_empty(&dir);
 }
+
+fn sample(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf")
+        .join(relative)
+}
+
+#[test]
+fn render_of_a_gltf_model_frames_it_and_writes_a_png() {
+    let dir = scratch("gltf");
+    let out = dir.join("box.png");
+    let model = sample("BoxTextured/glTF-Binary/BoxTextured.glb");
+    let image = render_with_validation_and(&out, 160, 120, &[model.to_str().unwrap(), "--orbit", "30,-20"]);
+    let background = *image.get_pixel(0, 0);
+    let covered = image.pixels().filter(|&&p| p != background).count();
+    assert!(
+        covered > 160 * 120 / 10,
+        "the framed box covers only {covered} pixels"
+    );
+}
+
+#[test]
+fn broken_gltf_files_fail_cleanly_with_no_output() {
+    let dir = scratch("badgltf");
+    let glb = std::fs::read(sample("Box/glTF-Binary/Box.glb")).unwrap();
+    let truncated = dir.join("truncated.glb");
+    std::fs::write(&truncated, &glb[..glb.len() / 2]).unwrap();
+    let out = dir.join("out.png");
+    let output = lightshow(
+        &["render", truncated.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        &[],
+    );
+    assert_fails_with(&output, "truncated.glb");
+    std::fs::remove_file(&truncated).unwrap();
+    assert_empty(&dir);
+
+    let missing = dir.join("missing.gltf");
+    let output = lightshow(
+        &["render", missing.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        &[],
+    );
+    assert_fails_with(&output, "missing.gltf");
+    assert_empty(&dir);
+
+    let output = lightshow(
+        &[
+            "render",
+            sample("Box/glTF-Binary/Box.glb").to_str().unwrap(),
+            "--animation",
+            "3",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_fails_with(&output, "has 0 animation");
+    assert_empty(&dir);
+}

@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 use image::RgbaImage;
 use lightshow::gpu::{ContextOptions, GpuContext};
 use lightshow::graph::GraphCache;
+use lightshow::reference::deform::deform;
 use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
+use lightshow::scene::Scene;
 use lightshow::scene::gltf::GltfModel;
 
 const WIDTH: u32 = 320;
@@ -44,24 +46,32 @@ const REST: Shot = Shot {
     time: 0.0,
 };
 
-/// Renders `file` with validation on and returns the image; the image is kept under
-/// `target/gltf-artifacts/` so a failing check can be looked at.
-fn render(file: &str, shot: Shot, label: &str) -> RgbaImage {
-    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
-    assert!(ctx.validation_enabled(), "validation layer missing");
-    let canary = ctx.canary();
+/// `file`'s scene posed for `shot`.
+fn posed(file: &str, shot: Shot) -> Scene {
     let mut model = GltfModel::load(&data(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
     match shot.orbit {
         Some((yaw, pitch)) => model.frame(WIDTH as f32 / HEIGHT as f32, yaw, pitch),
         None if !model.has_camera() => model.frame(WIDTH as f32 / HEIGHT as f32, 0.0, 0.0),
         None => {}
     }
-    let scene = model.pose(shot.animation, shot.time);
+    model.pose(shot.animation, shot.time)
+}
+
+/// Renders `file` with validation on and returns the image; the image is kept under
+/// `target/gltf-artifacts/` so a failing check can be looked at.
+fn render(file: &str, shot: Shot, label: &str) -> RgbaImage {
+    render_scene(file, &posed(file, shot), shot.time, label)
+}
+
+fn render_scene(file: &str, scene: &Scene, time: f32, label: &str) -> RgbaImage {
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    assert!(ctx.validation_enabled(), "validation layer missing");
+    let canary = ctx.canary();
     let target = OffscreenTarget::new(&ctx, WIDTH, HEIGHT).unwrap();
-    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap_or_else(|e| panic!("{file}: {e}"));
-    let plan = FramePlan::camera().at_time(shot.time);
+    let mut renderer = SceneRenderer::new(&ctx, scene).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let plan = FramePlan::camera().at_time(time);
     let (image, _) = renderer
-        .render_plan(&ctx, &scene, &target, &plan, &mut GraphCache::default())
+        .render_plan(&ctx, scene, &target, &plan, &mut GraphCache::default())
         .unwrap_or_else(|e| panic!("{file}: {e}"));
     drop(renderer);
     drop(target);
@@ -409,6 +419,66 @@ fn animations_move_the_models() {
             times.1,
             artifact(&format!("{label}_a")),
             artifact(&format!("{label}_b"))
+        );
+    }
+}
+
+/// The vertex shader's skinning and morphing against the twin: each model posed mid-animation
+/// renders as the same pose deformed on the CPU and drawn as static meshes.
+#[test]
+fn deformations_match_the_cpu_twin() {
+    for (file, time, label) in [
+        ("SimpleSkin/glTF-Embedded/SimpleSkin.gltf", 1.5, "deform_skin"),
+        ("RiggedSimple/glTF-Binary/RiggedSimple.glb", 1.2, "deform_rigged"),
+        (
+            "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
+            1.0,
+            "deform_morph",
+        ),
+        (
+            "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
+            0.0,
+            "deform_simple_morph",
+        ),
+    ] {
+        let shot = Shot {
+            orbit: Some((20.0, 15.0)),
+            animation: Some(0),
+            time,
+        };
+        let scene = posed(file, shot);
+        assert!(
+            !scene.deformations.is_empty(),
+            "{file}: no deformation at t={time}"
+        );
+        let mut twin = scene.clone();
+        for d in std::mem::take(&mut twin.deformations) {
+            let mesh = deform(&scene.meshes[scene.objects[d.object].mesh], &d);
+            twin.meshes.push(mesh);
+            twin.objects[d.object].mesh = twin.meshes.len() - 1;
+        }
+        let gpu = render_scene(file, &scene, time, label);
+        let cpu = render_scene(file, &twin, time, &format!("{label}_twin"));
+        // Both draw the same triangles, transformed in a different order (joint blend then
+        // model on the GPU, pre-blended positions on the CPU): float rounding can move an edge
+        // across a pixel centre, so a handful of edge pixels may differ; interiors must not.
+        let diff: Vec<u8> = gpu
+            .pixels()
+            .zip(cpu.pixels())
+            .map(|(a, b)| (0..3).map(|c| a.0[c].abs_diff(b.0[c])).max().unwrap())
+            .collect();
+        let outliers = diff.iter().filter(|&&d| d > 2).count();
+        assert!(
+            outliers <= 12,
+            "{file}: {outliers} pixels differ by more than 2 codes from the CPU-deformed pose ({} / {})",
+            artifact(label),
+            artifact(&format!("{label}_twin"))
+        );
+        let moved = render(file, Shot { time: 0.0, ..shot }, &format!("{label}_rest"));
+        let changed = moved.pixels().zip(gpu.pixels()).filter(|(p, q)| p != q).count();
+        assert!(
+            changed > 100 || time == 0.0,
+            "{file}: the pose at t={time} looks like the rest pose"
         );
     }
 }

@@ -569,9 +569,9 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "pbr_direct_lights",
-        summary: "glTF metallic-roughness spheres (a smooth and a rough dielectric, gold, copper) under a directional and an attenuated point light, pixel by pixel against the twin of the BRDF (GGX, Smith height-correlated visibility, Schlick)",
-        tolerance_reason: "3 codes and 3% of HDR radiance: the tessellated sphere's interpolated normals lie within 5e-4 rad of the analytic sphere's, and on the flank of the tightest highlight (roughness 0.3, GGX falls by 20× per rad there) that moves radiance by 1-2.3%; the silhouette is skipped",
-        measured: Measured::codes(3),
+        summary: "glTF metallic-roughness spheres (a smooth and a rough dielectric, gold, copper) under two directional lights (one a rim light from behind, where Fresnel dominates) and an attenuated point light, pixel by pixel against the twin of the BRDF (GGX, Smith height-correlated visibility, Schlick)",
+        tolerance_reason: "2 codes and 2% of HDR radiance: the tessellated sphere's (192×96) interpolated normals lie within 1.5e-4 rad of the analytic sphere's, and on the flank of the tightest highlight (roughness 0.3, GGX falls by 20× per rad there) that moves radiance by up to 0.8% (measured); the silhouette and grazing views (n·v < 0.2) are skipped",
+        measured: Measured::codes(1),
         run: super::pbr_cases::direct_lights,
     },
     Case {

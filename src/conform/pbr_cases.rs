@@ -58,12 +58,15 @@ fn sphere_scene(material: Material, textures: Vec<Texture>, environment: Option<
         }],
     );
     scene.environment = environment;
+    // Finer than the environment cases' sphere: a tight GGX lobe falls by 20× per radian of
+    // normal, so the interpolated normals' error must stay well under 1e-3 rad.
+    scene.meshes[0] = crate::scene::Mesh::sphere(1.0, 192, 96);
     scene
 }
 
 /// Expected and actual HDR colours of one sphere render, with the pixels both sides agree
-/// are certain: on the sphere with all four neighbours on it too, or off it with all four
-/// off (the silhouette is skipped).
+/// are certain: on the sphere with all four neighbours on it too and not seen at a grazing
+/// angle, or off it with all four off (the silhouette is skipped).
 struct Tile {
     expected: Vec<Vec3>,
     actual: Vec<Vec3>,
@@ -83,7 +86,11 @@ fn tile(ctx: &GpuContext, scene: &Scene, shade: impl Fn(Vec3, Vec3) -> Vec3) -> 
         for x in 0..SIZE as i32 {
             let centre = hit(x, y);
             let neighbours = [(1, 0), (-1, 0), (0, 1), (0, -1)].map(|(dx, dy)| hit(x + dx, y + dy).is_some());
-            t.certain.push(neighbours.iter().all(|&n| n == centre.is_some()));
+            // Grazing views (n·v < 0.2) are skipped too: there the tessellated sphere's
+            // normals, off by up to 5e-4 rad, move the visibility term by several percent.
+            let grazing = centre.is_some_and(|(p, d)| -d.dot(p.normalize()) < 0.2);
+            t.certain
+                .push(!grazing && neighbours.iter().all(|&n| n == centre.is_some()));
             t.expected.push(match centre {
                 Some((p, d)) => shade(p.normalize(), -d),
                 None => background,
@@ -139,8 +146,8 @@ fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
 
 pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
     // Four materials spanning the model (a rough and a smooth dielectric, two metals) lit
-    // only by punctual lights: a directional light from the upper right and a point light
-    // with 1/(a+bd+cd²) to the left. No environment, so image-based light is black.
+    // only by punctual lights: a directional light from the upper right, a rim light from
+    // behind, and a point light with 1/(a+bd+cd²) to the left. No environment, so image-based light is black.
     let materials = [
         pbr(Vec3::new(0.8, 0.1, 0.1), 0.0, 0.35),
         pbr(Vec3::new(1.0, 0.78, 0.34), 1.0, 0.3),
@@ -153,6 +160,15 @@ pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
             colour: Vec3::splat(1.2),
             kind: LightKind::Directional {
                 direction: Vec3::new(0.5, 0.6, 0.8).normalize(),
+            },
+            range: None,
+        },
+        // From behind and above: at the rim, v·h is small and Schlick's Fresnel dominates.
+        Light {
+            name: "rim".into(),
+            colour: Vec3::splat(1.5),
+            kind: LightKind::Directional {
+                direction: Vec3::new(0.0, 0.9, -0.45).normalize(),
             },
             range: None,
         },
@@ -186,10 +202,10 @@ pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
     }
     let (worst, at) = worst_relative(&tiles, 0.05);
     let (expected, actual, certain) = join(&tiles);
-    let mut out = CaseOutput::images(expected, actual, Tolerance::within(3));
+    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
     out.certain = Some(certain);
     out.checks
-        .push(Check::at_most("worst_relative_hdr_error", worst, 0.03));
+        .push(Check::at_most("worst_relative_hdr_error", worst, 0.02));
     out.notes.push(at);
     Ok(out)
 }

@@ -5,6 +5,7 @@
 pub mod anisotropy;
 pub mod colour;
 pub mod combine;
+pub mod deform;
 pub mod environment;
 pub mod fog;
 pub mod lighting;

@@ -123,6 +123,22 @@ pub(super) fn primitive_mesh(
             problem: format!("index {bad} is past its {n} vertices"),
         });
     }
+    let whole = match primitive.mode() {
+        Mode::Lines => 2,
+        Mode::Triangles => 3,
+        _ => 1,
+    };
+    if indices.len() % whole != 0 {
+        return Err(GltfError::Primitive {
+            file: buffers.file.to_string(),
+            primitive: primitive.index(),
+            problem: format!(
+                "{} indices do not make whole {}: the count must be a multiple of {whole}",
+                indices.len(),
+                if whole == 2 { "lines" } else { "triangles" }
+            ),
+        });
+    }
     let (topology, indices) = list_indices(primitive.mode(), &indices);
     let vertices: Vec<Vertex> = (0..n)
         .map(|i| Vertex {

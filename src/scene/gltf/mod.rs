@@ -142,7 +142,23 @@ impl GltfModel {
             file: file.to_string(),
             message: e.to_string(),
         };
-        let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(bytes).map_err(parse)?;
+        // The gltf crate subtracts the header's size from the GLB's declared length
+        // unchecked: refuse a declared length shorter than the header first.
+        if bytes.starts_with(b"glTF") {
+            let declared = bytes
+                .get(8..12)
+                .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+            if declared.is_none_or(|length| length < 12) {
+                return Err(GltfError::Parse {
+                    file: file.to_string(),
+                    message: "the GLB header is truncated or declares a length under its own 12 bytes".into(),
+                });
+            }
+        }
+        let gltf::Gltf { document, blob } =
+            gltf::Gltf::from_slice_without_validation(bytes).map_err(parse)?;
+        // Unsupported required extensions first: the crate's validation would call them
+        // invalid, where the truth is that lightshow does not implement them.
         for required in document.extensions_required() {
             if !SUPPORTED_EXTENSIONS.contains(&required) {
                 return Err(GltfError::UnsupportedExtension {
@@ -151,6 +167,7 @@ impl GltfModel {
                 });
             }
         }
+        validate_json(&document).map_err(parse)?;
         for used in document.extensions_used() {
             if !SUPPORTED_EXTENSIONS.contains(&used) {
                 log::warn!(
@@ -170,8 +187,85 @@ impl GltfModel {
             }
         };
         let buffers = gltf::import_buffers(&document, base, blob).map_err(resource("a buffer".into()))?;
+        check_images(&document, &buffers, file)?;
         let images = gltf::import_images(&document, base, &buffers).map_err(resource("an image".into()))?;
         model::build(&document, &buffers, &images, file)
+    }
+}
+
+/// What `gltf::import_images` unwraps or slices unchecked: an image needs a URI or a buffer
+/// view, a buffer view needs a MIME type, and the view must lie inside its buffer.
+fn check_images(
+    document: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    file: &str,
+) -> Result<(), GltfError> {
+    let root = document.as_json();
+    for (i, image) in root.images.iter().enumerate() {
+        let problem = match (&image.buffer_view, &image.uri) {
+            (Some(view), _) => match root.buffer_views.get(view.value()) {
+                None => Some(format!("its bufferView {} does not exist", view.value())),
+                Some(_) if image.mime_type.is_none() => {
+                    Some("it is stored in a bufferView but has no mimeType (image/png or image/jpeg)".into())
+                }
+                Some(v) => {
+                    let length = buffers.get(v.buffer.value()).map_or(0, |b| b.0.len());
+                    let end = v.byte_offset.map_or(0, |o| o.0).checked_add(v.byte_length.0);
+                    (end.is_none_or(|end| end > length as u64)).then(|| {
+                        format!(
+                            "its bufferView {} runs past the end of buffer {} ({length} bytes)",
+                            view.value(),
+                            v.buffer.value()
+                        )
+                    })
+                }
+            },
+            (None, None) => Some("it has neither a uri nor a bufferView".into()),
+            (None, Some(_)) => None,
+        };
+        if let Some(problem) = problem {
+            return Err(GltfError::Image {
+                file: file.to_string(),
+                image: i,
+                problem,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The gltf crate's own checks (indices in range, required fields), as `Gltf::from_slice`
+/// runs them.
+fn validate_json(document: &gltf::Document) -> Result<(), gltf::Error> {
+    use gltf::json::validation::{Checked, Error, Validate};
+    let root = document.as_json();
+    // gltf-json 1.4's primitive hook indexes the accessors by POSITION before the bounds
+    // check: check every primitive's POSITION index first.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = primitive
+                .attributes
+                .get(&Checked::Valid(gltf::json::mesh::Semantic::Positions));
+            if position.is_some_and(|a| a.value() >= root.accessors.len()) {
+                let path = gltf::json::Path::new()
+                    .field("meshes")
+                    .index(m)
+                    .field("primitives")
+                    .index(p)
+                    .field("attributes")
+                    .key("POSITION");
+                return Err(gltf::Error::Validation(vec![(path, Error::IndexOutOfBounds)]));
+            }
+        }
+    }
+    let mut errors = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |path, error| {
+        errors.push((path(), error))
+    });
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(gltf::Error::Validation(errors))
     }
 }
 

@@ -289,15 +289,28 @@ pub(super) fn build(
             nodes[slot].objects.push(objects.len() - 1);
         }
     }
-    if objects.is_empty() {
-        lo = Vec3::splat(-1.0);
-        hi = Vec3::splat(1.0);
-    }
-
     let mut animations = Vec::new();
     for a in document.animations() {
         let mut channels = Vec::new();
         for c in a.channels() {
+            let what = format!("animation {} channel {}", a.index(), c.index());
+            // The gltf crate's accessors unwrap these, and its validation skips them.
+            let json = &document.as_json().animations[a.index()];
+            let raw = &json.channels[c.index()];
+            let sampler_ok = json
+                .samplers
+                .get(raw.sampler.value())
+                .is_some_and(|s| matches!(s.interpolation, gltf::json::validation::Checked::Valid(_)));
+            if raw.target.node.value() >= document.nodes().len()
+                || !sampler_ok
+                || !matches!(raw.target.path, gltf::json::validation::Checked::Valid(_))
+            {
+                return Err(invalid(
+                    what,
+                    "its target node or sampler does not exist, or its path or interpolation is unknown"
+                        .into(),
+                ));
+            }
             let target = c.target();
             let Some(&node) = slot_of.get(&target.node().index()) else {
                 continue;
@@ -314,7 +327,6 @@ pub(super) fn build(
                 gltf::animation::Interpolation::Linear => Interpolation::Linear,
                 gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
             };
-            let what = format!("animation {} channel {}", a.index(), c.index());
             let times = read_floats(&sampler.input(), &buffers, &format!("{what} input"))?;
             let values = read_floats(&sampler.output(), &buffers, &format!("{what} output"))?;
             let keys = times.len();
@@ -344,6 +356,12 @@ pub(super) fn build(
         });
     }
 
+    if objects.is_empty() {
+        return Err(invalid(
+            "the default scene".into(),
+            "has nothing to draw: none of its nodes holds a mesh".into(),
+        ));
+    }
     let camera_view = match &camera {
         Some((slot, projection)) => placed_camera(&world[*slot], projection),
         None => framing_camera(lo, hi, 16.0 / 9.0, 0.0, 0.0),

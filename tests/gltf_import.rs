@@ -1,0 +1,390 @@
+//! The glTF importer without a GPU: real files pose as their animations say, and broken or
+//! hostile files are refused with an error naming the file and the object — never a panic,
+//! never an allocation sized by an untrusted count.
+
+use std::path::{Path, PathBuf};
+
+use glam::{Quat, Vec3};
+use lightshow::scene::gltf::{GltfError, GltfModel};
+
+fn data(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf")
+        .join(relative)
+}
+
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::new();
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(ALPHABET[(n >> (18 - 6 * i) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// One triangle: three f32 positions then three u16 indices, as a data URI.
+fn triangle_buffer() -> (String, usize) {
+    let mut bytes = Vec::new();
+    for v in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+        for c in v {
+            bytes.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    for i in [0u16, 1, 2] {
+        bytes.extend_from_slice(&i.to_le_bytes());
+    }
+    bytes.extend_from_slice(&[0, 0]);
+    (
+        format!("data:application/octet-stream;base64,{}", base64(&bytes)),
+        bytes.len(),
+    )
+}
+
+/// A valid one-triangle file, with `edit` applied to its JSON before serialising.
+fn triangle(edit: impl FnOnce(&mut serde_json::Value)) -> Vec<u8> {
+    let (uri, length) = triangle_buffer();
+    let mut json = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 }, "indices": 1 }] }],
+        "buffers": [{ "uri": uri, "byteLength": length }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": 36, "byteLength": 6 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR" }
+        ]
+    });
+    edit(&mut json);
+    serde_json::to_vec(&json).unwrap()
+}
+
+fn import(bytes: &[u8]) -> Result<GltfModel, GltfError> {
+    GltfModel::from_bytes(bytes, None, "test.gltf")
+}
+
+/// `bytes` must be refused with a message holding every one of `needles`.
+fn refused(bytes: &[u8], needles: &[&str]) {
+    match import(bytes) {
+        Ok(_) => panic!("imported a file that should be refused (wanted {needles:?})"),
+        Err(e) => {
+            let message = e.to_string();
+            assert!(
+                message.starts_with("test.gltf"),
+                "error does not name the file: {message}"
+            );
+            for needle in needles {
+                assert!(
+                    message.contains(needle),
+                    "error {message:?} does not mention {needle:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_valid_triangle_imports() {
+    let model = import(&triangle(|_| {})).expect("valid file");
+    assert_eq!(model.scene.meshes.len(), 1);
+    assert_eq!(model.scene.meshes[0].indices, vec![0, 1, 2]);
+}
+
+#[test]
+fn a_missing_file_is_an_io_error_naming_it() {
+    let e = GltfModel::load(Path::new("/nonexistent/model.glb")).unwrap_err();
+    assert!(matches!(e, GltfError::Io { .. }), "{e:?}");
+    assert!(e.to_string().contains("/nonexistent/model.glb"), "{e}");
+}
+
+#[test]
+fn invalid_json_is_a_parse_error() {
+    refused(b"{ \"asset\": { \"version\": ", &["not a valid glTF file"]);
+    refused(b"\x00\x01\x02 garbage", &["not a valid glTF file"]);
+}
+
+#[test]
+fn a_truncated_glb_is_a_parse_error() {
+    let glb = std::fs::read(data("Box/glTF-Binary/Box.glb")).unwrap();
+    for cut in [4, 12, 20, glb.len() / 2, glb.len() - 1] {
+        let e = GltfModel::from_bytes(&glb[..cut], None, "test.gltf");
+        assert!(e.is_err(), "accepted Box.glb cut at {cut} of {} bytes", glb.len());
+    }
+}
+
+#[test]
+fn a_bad_data_uri_is_a_resource_error() {
+    refused(
+        &triangle(|j| j["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@@".into()),
+        &["buffer"],
+    );
+}
+
+#[test]
+fn a_missing_external_buffer_says_where_it_looked() {
+    let bytes = triangle(|j| j["buffers"][0]["uri"] = "missing.bin".into());
+    let e = GltfModel::from_bytes(&bytes, Some(Path::new("/tmp")), "test.gltf").unwrap_err();
+    assert!(e.to_string().contains("next to the model"), "{e}");
+}
+
+#[test]
+fn an_accessor_past_its_buffer_view_is_refused() {
+    refused(
+        &triangle(|j| j["accessors"][0]["count"] = 30.into()),
+        &["accessor 0"],
+    );
+    refused(
+        &triangle(|j| j["accessors"][0]["byteOffset"] = 32.into()),
+        &["accessor 0"],
+    );
+}
+
+#[test]
+fn a_buffer_view_past_its_buffer_is_refused() {
+    refused(
+        &triangle(|j| j["bufferViews"][0]["byteLength"] = 4000.into()),
+        &[],
+    );
+}
+
+#[test]
+fn indices_out_of_range_are_refused() {
+    // The index accessor read as if it held vertex 7 of 3: point the indices at the
+    // positions' bytes, whose u16 halves are large.
+    refused(
+        &triangle(|j| {
+            j["accessors"][1]["bufferView"] = 0.into();
+            j["accessors"][1]["byteOffset"] = 12.into();
+        }),
+        &["primitive 0", "index"],
+    );
+}
+
+#[test]
+fn an_index_count_that_is_not_whole_triangles_is_refused() {
+    refused(
+        &triangle(|j| j["accessors"][1]["count"] = 2.into()),
+        &["primitive 0"],
+    );
+}
+
+#[test]
+fn absurd_counts_are_refused_before_allocation() {
+    refused(
+        &triangle(|j| j["accessors"][0]["count"] = 4_000_000_000u64.into()),
+        &["accessor 0", "more than"],
+    );
+}
+
+#[test]
+fn non_finite_transforms_are_refused() {
+    // JSON has no NaN; a value past f32's range parses to infinity.
+    refused(
+        &triangle(|j| j["nodes"][0]["translation"] = serde_json::json!([1e39, 0.0, 0.0])),
+        &["node 0"],
+    );
+}
+
+#[test]
+fn a_zero_scale_is_legal_and_hides_the_node() {
+    // Animations scale nodes to zero to hide them; the file is valid.
+    let model = import(&triangle(|j| {
+        j["nodes"][0]["scale"] = serde_json::json!([0.0, 0.0, 0.0])
+    }))
+    .expect("zero scale");
+    model
+        .scene
+        .validate()
+        .expect("a scene with a hidden node is valid");
+}
+
+#[test]
+fn an_unsupported_required_extension_is_refused_by_name() {
+    refused(
+        &triangle(|j| {
+            j["extensionsUsed"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+            j["extensionsRequired"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+        }),
+        &["KHR_draco_mesh_compression", "does not support"],
+    );
+}
+
+#[test]
+fn an_optional_unsupported_extension_is_ignored() {
+    import(&triangle(|j| {
+        j["extensionsUsed"] = serde_json::json!(["EXT_unknown_thing"])
+    }))
+    .expect("optional extension");
+}
+
+#[test]
+fn a_node_cycle_is_refused() {
+    refused(
+        &triangle(|j| {
+            j["nodes"] = serde_json::json!([{ "mesh": 0, "children": [1] }, { "children": [0] }]);
+        }),
+        &[],
+    );
+}
+
+#[test]
+fn a_skin_with_too_many_joints_is_refused() {
+    refused(
+        &triangle(|j| {
+            let joints: Vec<usize> = vec![0; 100_000];
+            j["skins"] = serde_json::json!([{ "joints": joints }]);
+        }),
+        &["skin 0", "joints"],
+    );
+}
+
+#[test]
+fn every_sample_file_imports() {
+    for file in [
+        "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
+        "AnimatedCube/glTF/AnimatedCube.gltf",
+        "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
+        "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",
+        "Box/glTF-Binary/Box.glb",
+        "Box/glTF-Embedded/Box.gltf",
+        "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+        "BoxTextured/glTF-Binary/BoxTextured.glb",
+        "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
+        "InterpolationTest/glTF-Binary/InterpolationTest.glb",
+        "MeshPrimitiveModes/glTF-Embedded/MeshPrimitiveModes.gltf",
+        "NormalTangentTest/glTF-Binary/NormalTangentTest.glb",
+        "OrientationTest/glTF-Binary/OrientationTest.glb",
+        "RiggedSimple/glTF-Binary/RiggedSimple.glb",
+        "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
+        "SimpleSkin/glTF-Embedded/SimpleSkin.gltf",
+        "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
+        "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
+        "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
+        "TextureEncodingTest/glTF-Binary/TextureEncodingTest.glb",
+        "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
+        "TextureSettingsTest/glTF-Embedded/TextureSettingsTest.gltf",
+        "TextureTransformTest/glTF/TextureTransformTest.gltf",
+        "VertexColorTest/glTF-Binary/VertexColorTest.glb",
+    ] {
+        let model = GltfModel::load(&data(file)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!model.scene.objects.is_empty(), "{file}: no objects");
+        model.scene.validate().unwrap_or_else(|e| panic!("{file}: {e}"));
+    }
+}
+
+/// AnimatedTriangle turns about +Z by 90° per quarter second (LINEAR keys at 0, 90, 180,
+/// 270, 360°): between keys the rotation is the slerp, 45° at 0.125 s.
+#[test]
+fn the_animated_triangle_turns_as_its_keys_say() {
+    let model = GltfModel::load(&data("AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf")).unwrap();
+    for (time, degrees) in [
+        (0.0f32, 0.0f32),
+        (0.125, 45.0),
+        (0.25, 90.0),
+        (0.5, 180.0),
+        (0.875, 315.0),
+    ] {
+        let scene = model.pose(Some(0), time);
+        let turned = scene.objects[0].transform.transform_vector3(Vec3::X);
+        let expected = Quat::from_rotation_z(degrees.to_radians()) * Vec3::X;
+        assert!(
+            (turned - expected).length() < 1e-4,
+            "t={time}: X goes to {turned}, expected {expected}"
+        );
+    }
+}
+
+/// SimpleSparseAccessor's sparse values raise part of the plane: the imported positions are
+/// not all at the base accessor's height.
+#[test]
+fn sparse_accessors_replace_their_values() {
+    for file in [
+        "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
+        "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
+    ] {
+        let model = GltfModel::load(&data(file)).unwrap();
+        let ys: Vec<f32> = model.scene.meshes[0]
+            .vertices
+            .iter()
+            .map(|v| v.position.y)
+            .collect();
+        let raised = ys.iter().filter(|&&y| y > 0.5).count();
+        assert!(
+            raised > 0 && raised < ys.len(),
+            "{file}: {raised} of {} vertices raised",
+            ys.len()
+        );
+    }
+}
+
+/// InterpolationTest: STEP holds each key's value until the next key; at every key time
+/// every channel's node shows its key value (the middle of a CUBICSPLINE triple).
+#[test]
+fn interpolation_test_hits_every_key() {
+    let model = GltfModel::load(&data("InterpolationTest/glTF-Binary/InterpolationTest.glb")).unwrap();
+    for (a, animation) in model.animations.iter().enumerate() {
+        for channel in &animation.channels {
+            for (k, &time) in channel.times.iter().enumerate() {
+                let value = channel.sample(time);
+                let key = match channel.interpolation {
+                    lightshow::scene::gltf::Interpolation::CubicSpline => {
+                        &channel.values[(3 * k + 1) * channel.width..(3 * k + 2) * channel.width]
+                    }
+                    _ => &channel.values[k * channel.width..(k + 1) * channel.width],
+                };
+                for (v, e) in value.iter().zip(key) {
+                    assert!(
+                        (v - e).abs() < 1e-4,
+                        "animation {a}, key {k}: {value:?} vs {key:?}"
+                    );
+                }
+                if channel.interpolation == lightshow::scene::gltf::Interpolation::Step
+                    && let Some(&next) = channel.times.get(k + 1)
+                {
+                    let held = channel.sample(time + 0.9 * (next - time));
+                    assert_eq!(&held[..], key, "animation {a}: STEP does not hold key {k}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_scene_with_nothing_to_draw_says_so() {
+    refused(
+        &triangle(|j| j["nodes"] = serde_json::json!([{ "name": "empty" }])),
+        &["nothing to draw"],
+    );
+}
+
+/// Inputs the fuzzer (`examples/fuzz_gltf.rs`) found panicking the importer (or the gltf
+/// crate under it) are refused with an error now.
+#[test]
+fn fuzzer_finds_are_refused_without_panicking() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf-fuzz");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if !matches!(path.extension().and_then(|e| e.to_str()), Some("glb" | "gltf")) {
+            continue;
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        let outcome = GltfModel::from_bytes(&bytes, None, &path.display().to_string());
+        assert!(outcome.is_err(), "{} imported", path.display());
+        seen += 1;
+    }
+    assert!(seen >= 10, "only {seen} fuzzer finds in {}", dir.display());
+}
