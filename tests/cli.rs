@@ -528,3 +528,23 @@ fn broken_gltf_files_fail_cleanly_with_no_output() {
     assert_fails_with(&output, "has 0 animation");
     assert_empty(&dir);
 }
+
+#[test]
+fn tonemap_option_changes_the_display_transform() {
+    let dir = scratch("tonemap");
+    let model = sample("EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb");
+    let model = model.to_str().unwrap();
+    let neutral = render_with_validation_and(&dir.join("n.png"), 160, 120, &[model]);
+    let explicit = render_with_validation_and(&dir.join("e.png"), 160, 120, &[model, "--tonemap", "neutral"]);
+    let aces = render_with_validation_and(&dir.join("a.png"), 160, 120, &[model, "--tonemap", "aces"]);
+    let none = render_with_validation_and(&dir.join("c.png"), 160, 120, &[model, "--tonemap", "none"]);
+    assert!(
+        neutral == explicit,
+        "Khronos PBR Neutral is not the default for glTF"
+    );
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
+    };
+    assert!(differ(&neutral, &aces) > 500, "ACES looks like Neutral");
+    assert!(differ(&neutral, &none) > 500, "clamping looks like Neutral");
+}

@@ -4,8 +4,11 @@
 //! it in pixels (the sign each model's `SOURCE.md` describes), and animated models are posed
 //! at two times that must differ.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
+use common::{SAMPLE_FILES, data};
 use image::RgbaImage;
 use lightshow::gpu::{ContextOptions, GpuContext};
 use lightshow::graph::GraphCache;
@@ -16,12 +19,6 @@ use lightshow::scene::gltf::GltfModel;
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 240;
-
-fn data(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/gltf")
-        .join(relative)
-}
 
 fn artifacts() -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
@@ -141,32 +138,7 @@ fn mean_at(image: &RgbaImage, fx: f32, fy: f32, half: u32) -> [f32; 3] {
 /// message and covers a real part of the image.
 #[test]
 fn every_sample_model_renders_with_clean_validation() {
-    let files = [
-        "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
-        "AnimatedCube/glTF/AnimatedCube.gltf",
-        "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
-        "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",
-        "Box/glTF-Binary/Box.glb",
-        "Box/glTF-Embedded/Box.gltf",
-        "BoxAnimated/glTF-Binary/BoxAnimated.glb",
-        "BoxTextured/glTF-Binary/BoxTextured.glb",
-        "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
-        "InterpolationTest/glTF-Binary/InterpolationTest.glb",
-        "MeshPrimitiveModes/glTF-Embedded/MeshPrimitiveModes.gltf",
-        "NormalTangentTest/glTF-Binary/NormalTangentTest.glb",
-        "OrientationTest/glTF-Binary/OrientationTest.glb",
-        "RiggedSimple/glTF-Binary/RiggedSimple.glb",
-        "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
-        "SimpleSkin/glTF-Embedded/SimpleSkin.gltf",
-        "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
-        "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
-        "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
-        "TextureEncodingTest/glTF-Binary/TextureEncodingTest.glb",
-        "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
-        "TextureSettingsTest/glTF-Embedded/TextureSettingsTest.gltf",
-        "TextureTransformTest/glTF/TextureTransformTest.gltf",
-        "VertexColorTest/glTF-Binary/VertexColorTest.glb",
-    ];
+    let files = SAMPLE_FILES;
     for file in files {
         let label = file.replace('/', "_");
         let image = render(file, REST, &label);
@@ -481,4 +453,194 @@ fn deformations_match_the_cpu_twin() {
             "{file}: the pose at t={time} looks like the rest pose"
         );
     }
+}
+
+/// Runs of consecutive indices where `filled` holds, as (first, last).
+fn runs(filled: impl Iterator<Item = bool>) -> Vec<(u32, u32)> {
+    let mut out: Vec<(u32, u32)> = Vec::new();
+    let mut start = None;
+    for (i, f) in filled.chain(std::iter::once(false)).enumerate() {
+        match (f, start) {
+            (true, None) => start = Some(i as u32),
+            (false, Some(s)) => {
+                out.push((s, i as u32 - 1));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// NormalTangentTest: in each pair the left sphere's shading comes from a normal map on
+/// geometry without tangents (MikkTSpace generated), the right one's from geometry; they
+/// match when the tangents and the map's +Y-green convention are right.
+#[test]
+fn normal_mapped_spheres_match_their_geometric_twins() {
+    // Orthographic, so both spheres of a pair are seen along the same direction (in
+    // perspective their reflections differ by the angle between them).
+    let file = "NormalTangentTest/glTF-Binary/NormalTangentTest.glb";
+    let mut scene = posed(file, REST);
+    let camera = &mut scene.camera;
+    let distance = (camera.eye - camera.target).length();
+    camera.orthographic = Some(distance * (camera.fov_y / 2.0).tan());
+    let image = render_scene(file, &scene, 0.0, "normal_tangent");
+    let at = artifact("normal_tangent");
+    let bg = image.get_pixel(0, 0).0;
+    let lit = |x: u32, y: u32| (0..3).any(|c| image.get_pixel(x, y).0[c].abs_diff(bg[c]) > 6);
+    // Tiles: 6 columns (three pairs) by 5 rows (the "Front" label under them is smaller).
+    let columns = runs((0..WIDTH).map(|x| (0..HEIGHT).filter(|&y| lit(x, y)).count() > 30));
+    let rows = runs((0..HEIGHT).map(|y| (0..WIDTH).filter(|&x| lit(x, y)).count() > 60));
+    assert_eq!(
+        columns.len(),
+        6,
+        "expected 6 tile columns, found {columns:?} ({at})"
+    );
+    assert!(rows.len() >= 5, "expected 5 tile rows, found {rows:?} ({at})");
+    for pair in 0..3 {
+        let (left, right) = (columns[2 * pair], columns[2 * pair + 1]);
+        let width = (left.1 - left.0).min(right.1 - right.0);
+        for &(top, bottom) in &rows[..5] {
+            // Mean absolute difference over the tile's inner half (the sphere), per channel.
+            let (mut sum, mut n) = (0.0f32, 0.0f32);
+            for y in top + (bottom - top) / 4..bottom - (bottom - top) / 4 {
+                for dx in width / 4..width - width / 4 {
+                    let (a, b) = (
+                        image.get_pixel(left.0 + dx, y).0,
+                        image.get_pixel(right.0 + dx, y).0,
+                    );
+                    sum += (0..3).map(|c| a[c].abs_diff(b[c]) as f32).sum::<f32>() / 3.0;
+                    n += 1.0;
+                }
+            }
+            // Measured: 2.3-3.0 codes for the two dielectric pairs, 6.6-7.5 for the chrome pair
+            // (a sharp reflection magnifies the map's 8-bit texels). With the green channel
+            // read the wrong way: 7.7-22.5 and 31-62.
+            let allowed = if pair == 2 { 12.0 } else { 5.0 };
+            let difference = sum / n;
+            assert!(
+                difference < allowed,
+                "pair {pair}, row at y={top}: the normal-mapped sphere differs from its twin by {difference:.1} codes on average ({at})"
+            );
+        }
+    }
+}
+
+/// The models without a built-in pass/fail sign against goldens reviewed by eye (rendered on
+/// lavapipe, each checked against the model's reference screenshot: see the issue note).
+/// `LIGHTSHOW_BLESS=1` rewrites them after a deliberate change; look at them before
+/// committing.
+#[test]
+fn models_without_a_sign_match_their_goldens() {
+    let goldens = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/gltf");
+    let bless = std::env::var("LIGHTSHOW_BLESS").is_ok_and(|v| v == "1");
+    let mut failures = Vec::new();
+    for (file, shot, name) in [
+        (
+            "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
+            REST,
+            "AlphaBlendModeTest",
+        ),
+        (
+            "AnimatedCube/glTF/AnimatedCube.gltf",
+            Shot {
+                orbit: Some((30.0, 20.0)),
+                animation: Some(0),
+                time: 0.4,
+            },
+            "AnimatedCube",
+        ),
+        (
+            "Box/glTF-Binary/Box.glb",
+            Shot {
+                orbit: Some((30.0, 20.0)),
+                ..REST
+            },
+            "Box",
+        ),
+        (
+            "BoxTextured/glTF-Binary/BoxTextured.glb",
+            Shot {
+                orbit: Some((30.0, 20.0)),
+                ..REST
+            },
+            "BoxTextured",
+        ),
+        (
+            "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+            Shot {
+                orbit: Some((20.0, 10.0)),
+                animation: Some(0),
+                time: 1.5,
+            },
+            "BoxAnimated",
+        ),
+        (
+            "InterpolationTest/glTF-Binary/InterpolationTest.glb",
+            Shot {
+                animation: Some(0),
+                time: 0.6,
+                ..REST
+            },
+            "InterpolationTest",
+        ),
+        (
+            "MeshPrimitiveModes/glTF-Embedded/MeshPrimitiveModes.gltf",
+            REST,
+            "MeshPrimitiveModes",
+        ),
+        (
+            "OrientationTest/glTF-Binary/OrientationTest.glb",
+            Shot {
+                orbit: Some((35.0, 25.0)),
+                ..REST
+            },
+            "OrientationTest",
+        ),
+        (
+            "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
+            REST,
+            "SimpleSparseAccessor",
+        ),
+        (
+            "TextureTransformTest/glTF/TextureTransformTest.gltf",
+            REST,
+            "TextureTransformTest",
+        ),
+    ] {
+        let actual = render(file, shot, &format!("golden_{name}"));
+        let path = goldens.join(format!("{name}.png"));
+        if bless {
+            std::fs::create_dir_all(&goldens).unwrap();
+            actual.save(&path).unwrap();
+            continue;
+        }
+        let expected = image::open(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+            .to_rgba8();
+        // 2 codes, and up to 0.5% of pixels beyond: lavapipe is deterministic for one Mesa
+        // and LLVM build; the margin admits other builds' float rounding and the odd edge
+        // pixel whose coverage flips. A wrong texture, transform or material moves far more.
+        let outliers = actual
+            .pixels()
+            .zip(expected.pixels())
+            .filter(|(a, b)| (0..3).any(|c| a.0[c].abs_diff(b.0[c]) > 2))
+            .count();
+        if outliers > (WIDTH * HEIGHT / 200) as usize {
+            let diff = RgbaImage::from_fn(WIDTH, HEIGHT, |x, y| {
+                let (a, b) = (actual.get_pixel(x, y).0, expected.get_pixel(x, y).0);
+                let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
+                image::Rgba([d.saturating_mul(8), 0, 0, 255])
+            });
+            let diff_path = artifacts().join(format!("golden_{name}_difference.png"));
+            diff.save(&diff_path).unwrap();
+            failures.push(format!(
+                "{name}: {outliers} pixels over 2 codes (expected {}, actual {}, difference {})",
+                path.display(),
+                artifact(&format!("golden_{name}")),
+                diff_path.display()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "goldens differ:\n{}", failures.join("\n"));
 }

@@ -2,16 +2,13 @@
 //! hostile files are refused with an error naming the file and the object — never a panic,
 //! never an allocation sized by an untrusted count.
 
-use std::path::{Path, PathBuf};
+mod common;
 
+use std::path::Path;
+
+use common::{SAMPLE_FILES, data};
 use glam::{Quat, Vec3};
 use lightshow::scene::gltf::{GltfError, GltfModel};
-
-fn data(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/gltf")
-        .join(relative)
-}
 
 fn base64(bytes: &[u8]) -> String {
     const ALPHABET: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -253,32 +250,7 @@ fn a_skin_with_too_many_joints_is_refused() {
 
 #[test]
 fn every_sample_file_imports() {
-    for file in [
-        "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
-        "AnimatedCube/glTF/AnimatedCube.gltf",
-        "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
-        "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",
-        "Box/glTF-Binary/Box.glb",
-        "Box/glTF-Embedded/Box.gltf",
-        "BoxAnimated/glTF-Binary/BoxAnimated.glb",
-        "BoxTextured/glTF-Binary/BoxTextured.glb",
-        "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
-        "InterpolationTest/glTF-Binary/InterpolationTest.glb",
-        "MeshPrimitiveModes/glTF-Embedded/MeshPrimitiveModes.gltf",
-        "NormalTangentTest/glTF-Binary/NormalTangentTest.glb",
-        "OrientationTest/glTF-Binary/OrientationTest.glb",
-        "RiggedSimple/glTF-Binary/RiggedSimple.glb",
-        "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
-        "SimpleSkin/glTF-Embedded/SimpleSkin.gltf",
-        "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
-        "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
-        "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
-        "TextureEncodingTest/glTF-Binary/TextureEncodingTest.glb",
-        "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
-        "TextureSettingsTest/glTF-Embedded/TextureSettingsTest.gltf",
-        "TextureTransformTest/glTF/TextureTransformTest.gltf",
-        "VertexColorTest/glTF-Binary/VertexColorTest.glb",
-    ] {
+    for file in SAMPLE_FILES {
         let model = GltfModel::load(&data(file)).unwrap_or_else(|e| panic!("{e}"));
         assert!(!model.scene.objects.is_empty(), "{file}: no objects");
         model.scene.validate().unwrap_or_else(|e| panic!("{file}: {e}"));
@@ -387,4 +359,37 @@ fn fuzzer_finds_are_refused_without_panicking() {
         seen += 1;
     }
     assert!(seen >= 10, "only {seen} fuzzer finds in {}", dir.display());
+}
+
+/// OrientationTest: every arrow (rotated by a quaternion, or by a matrix) points at the
+/// target of its colour. The arrow's axis runs from its node's origin to its vertices' mean;
+/// a transposed rotation turns it away by twice its angle (20° or more for every arrow: the
+/// nodes turn by 10° to 70°).
+#[test]
+fn orientation_test_arrows_point_at_their_targets() {
+    let model = GltfModel::load(&data("OrientationTest/glTF-Binary/OrientationTest.glb")).unwrap();
+    let centre = |node: &str| {
+        let n = model.nodes.iter().find(|n| n.name == node).unwrap();
+        let object = &model.scene.objects[n.objects[0]];
+        let mesh = &model.scene.meshes[object.mesh];
+        let points: Vec<Vec3> = mesh
+            .vertices
+            .iter()
+            .map(|v| object.transform.transform_point3(v.position))
+            .collect();
+        (object.transform.transform_point3(Vec3::ZERO), points)
+    };
+    for axis in ["X1", "X2", "Y1", "Y2", "Z1", "Z2"] {
+        let (origin, arrow) = centre(&format!("Arrow{axis}"));
+        let tip = arrow.iter().sum::<Vec3>() / arrow.len() as f32;
+        let (_, target) = centre(&format!("Target{axis}"));
+        let target_centre = target.iter().sum::<Vec3>() / target.len() as f32;
+        let angle = (tip - origin).angle_between(target_centre - origin).to_degrees();
+        // The arrows' mean vertex sits 5-7° off their pointing line (measured; the heads are
+        // not symmetric): 10° passes those and fails a rotation turned 20° or more.
+        assert!(
+            angle < 10.0,
+            "Arrow{axis} points {angle:.1}° away from Target{axis}"
+        );
+    }
 }

@@ -9,8 +9,8 @@ use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
 use lightshow::graph::{DeviceFormats, GraphCache};
 use lightshow::output::write_png_atomic;
 use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
-use lightshow::scene::Fog;
 use lightshow::scene::gltf::GltfModel;
+use lightshow::scene::{Fog, Tonemap};
 use lightshow::showcase::default_scene;
 
 #[derive(Parser)]
@@ -73,6 +73,17 @@ struct RenderArgs {
     /// Render without the showcase's fog.
     #[arg(long)]
     no_fog: bool,
+    /// The display transform after the linear HDR shading: `neutral` (Khronos PBR Neutral,
+    /// the default for glTF models), `aces`, or `none` (clamp). Default: the scene's own.
+    #[arg(long, value_enum)]
+    tonemap: Option<TonemapArg>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum TonemapArg {
+    None,
+    Neutral,
+    Aces,
 }
 
 #[derive(clap::Args)]
@@ -157,6 +168,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         grayscale,
         time,
         no_fog,
+        tonemap,
     } = *args;
     let output = output.as_path();
     if anisotropy.is_nan() || anisotropy < 1.0 {
@@ -212,6 +224,13 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     };
     if no_fog {
         scene.fog = Fog::none();
+    }
+    if let Some(t) = tonemap {
+        scene.tonemap = match t {
+            TonemapArg::None => Tonemap::None,
+            TonemapArg::Neutral => Tonemap::KhronosNeutral,
+            TonemapArg::Aces => Tonemap::Aces,
+        };
     }
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
