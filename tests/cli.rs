@@ -548,3 +548,125 @@ fn tonemap_option_changes_the_display_transform() {
     assert!(differ(&neutral, &aces) > 500, "ACES looks like Neutral");
     assert!(differ(&neutral, &none) > 500, "clamping looks like Neutral");
 }
+
+#[test]
+fn conform_writes_every_report_form() {
+    let dir = scratch("conform");
+    let report = dir.join("report");
+    let output = lightshow(
+        &[
+            "conform",
+            "--filter",
+            "fog_*",
+            "--report",
+            report.to_str().unwrap(),
+            "--jobs",
+            "2",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "conform failed: {}", stderr(&output));
+    for file in [
+        "report.html",
+        "results.json",
+        "junit.xml",
+        "results.csv",
+        "failures.csv",
+    ] {
+        assert!(report.join(file).is_file(), "{file} missing");
+    }
+    let results = std::fs::read_to_string(report.join("results.csv")).unwrap();
+    let lines: Vec<&str> = results.lines().collect();
+    assert!(
+        lines.len() >= 5
+            && lines
+                .iter()
+                .all(|l| l.starts_with("fog_") && l.ends_with(",Pass")),
+        "{results}"
+    );
+    let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    for line in &lines {
+        let name = line.split(',').next().unwrap();
+        for image in ["expected.png", "actual.png", "difference.png"] {
+            assert!(
+                html.contains(&format!("images/{name}/{image}")),
+                "{name}: no {image} in the report"
+            );
+            assert!(
+                report.join("images").join(name).join(image).is_file(),
+                "{name}/{image} missing"
+            );
+        }
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap()).unwrap();
+    assert_eq!(json["cases"].as_array().unwrap().len(), lines.len());
+    assert!(json["device"]["name"].is_string());
+}
+
+#[test]
+fn conform_lists_at_least_sixty_cases_with_tags() {
+    let output = lightshow(&["conform", "--list"], &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let listing = String::from_utf8_lossy(&output.stdout);
+    assert!(listing.lines().count() >= 60, "{listing}");
+    let pbr = lightshow(&["conform", "--list", "--filter", "pbr"], &[]);
+    assert_eq!(String::from_utf8_lossy(&pbr.stdout).lines().count(), 3);
+}
+
+#[test]
+fn conform_bad_input_is_an_error() {
+    let dir = scratch("conform-bad");
+    assert_fails_with(
+        &lightshow(&["conform", "--filter", "no_such_case*", "--list"], &[]),
+        "matches no case",
+    );
+    let baseline = dir.join("fails.txt");
+    std::fs::write(&baseline, "fog_linear Fail\n").unwrap();
+    let output = lightshow(
+        &[
+            "conform",
+            "--filter",
+            "clear*",
+            "--baseline",
+            baseline.to_str().unwrap(),
+            "--report",
+            dir.join("r").to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_fails_with(&output, "fails.txt:1");
+}
+
+#[test]
+fn conform_baseline_and_skips_follow_deqp_runner() {
+    let dir = scratch("conform-baseline");
+    let (baseline, skips) = (dir.join("fails.txt"), dir.join("skips.txt"));
+    // A passing case listed as failing is an unexpected pass (reported, exit 0); a skipped
+    // case is not run.
+    std::fs::write(&baseline, "clear_colour,Fail\n").unwrap();
+    std::fs::write(&skips, "flat_.*\n").unwrap();
+    let report = dir.join("r");
+    let output = lightshow(
+        &[
+            "conform",
+            "--filter",
+            "clear_colour,flat_triangles",
+            "--baseline",
+            baseline.to_str().unwrap(),
+            "--skips",
+            skips.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let results = std::fs::read_to_string(report.join("results.csv")).unwrap();
+    assert!(
+        results.contains("clear_colour,UnexpectedPass") && results.contains("flat_triangles,Skip"),
+        "{results}"
+    );
+    let failures = std::fs::read_to_string(report.join("failures.csv")).unwrap();
+    assert_eq!(failures.trim(), "clear_colour,UnexpectedPass");
+}

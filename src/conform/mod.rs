@@ -15,6 +15,7 @@ mod mirror_cases;
 mod pass_cases;
 mod pbr_cases;
 pub mod renderers;
+pub mod report;
 mod shading_cases;
 pub mod shape_cases;
 pub mod texture_cases;
@@ -179,6 +180,27 @@ pub struct Case {
     pub measured: Measured,
     /// Renders and builds the expected image.
     pub run: fn(&GpuContext) -> Result<CaseOutput>,
+}
+
+impl Case {
+    /// Its tags for `--filter`: the technique (the name's first word: `fog`, `mirror`,
+    /// `pbr`, `texture`, …) and the optional device features it needs.
+    pub fn tags(&self) -> Vec<&'static str> {
+        let technique = self.name.split('_').next().unwrap_or(self.name);
+        let mut tags = vec![technique];
+        if self.name.contains("aniso") {
+            tags.push("samplerAnisotropy");
+        }
+        if self.name.contains("mirror") || self.name.contains("clip") {
+            tags.push("shaderClipDistance");
+        }
+        tags
+    }
+
+    /// Whether `pattern` (a glob: `fog_*`, `*mirror*`) matches its name or one of its tags.
+    pub fn matches(&self, pattern: &glob::Pattern) -> bool {
+        pattern.matches(self.name) || self.tags().iter().any(|t| pattern.matches(t))
+    }
 }
 
 /// The driver [`Measured`] figures come from: `driverID` and versions.

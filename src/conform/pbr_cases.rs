@@ -174,11 +174,11 @@ pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
         },
         Light {
             name: "lamp".into(),
-            colour: Vec3::new(0.6, 0.7, 1.0),
+            colour: Vec3::new(1.2, 1.4, 2.0),
             kind: LightKind::Point {
                 position: Vec3::new(-2.0, -0.5, 2.0),
                 attenuation: Attenuation {
-                    constant: 0.5,
+                    constant: 1.0,
                     linear: 0.1,
                     quadratic: 0.05,
                 },

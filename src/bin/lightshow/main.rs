@@ -1,5 +1,7 @@
 //! The `lightshow` command-line tool.
 
+mod conform;
+
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -109,6 +111,8 @@ struct NormalmapArgs {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the conformance cases on a device and write a report (HTML, JSON, JUnit, CSV).
+    Conform(conform::ConformArgs),
     /// Render the built-in scene, or a glTF model, to a PNG, offscreen.
     Render(RenderArgs),
     /// Build a normal map from a height map (its intensity is the height): central
@@ -151,6 +155,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => render(&options, &args),
         Command::Normalmap(args) => normalmap(&args),
         Command::Info => info(),
+        Command::Conform(args) => conform::conform(&options, &args),
         Command::Graph { dot, post } => graph(&options, dot, &post),
     }
 }

@@ -1,0 +1,164 @@
+//! `lightshow conform`: every conformance case on the chosen device with validation on, in
+//! parallel jobs, with a progress bar; the report (HTML, JSON, JUnit, deqp-runner CSVs) in
+//! the report directory.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use anyhow::{Context, Result, bail};
+use lightshow::conform::report::{Expectations, Row, Status};
+use lightshow::conform::{Case, RunOptions, registry, run_case};
+use lightshow::gpu::{ContextOptions, GpuContext, Validation};
+
+#[derive(clap::Args)]
+pub struct ConformArgs {
+    /// Run only the cases whose name or a tag matches one of these globs (`fog_*`, `pbr`,
+    /// `*mirror*`; several separated by commas).
+    #[arg(long, value_delimiter = ',')]
+    filter: Vec<String>,
+    /// Where the report goes (created; images under `images/`).
+    #[arg(long, default_value = "conform-report")]
+    report: PathBuf,
+    /// Cases run at once (each on its own device context).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// List the cases (name and tags) and exit.
+    #[arg(long)]
+    list: bool,
+    /// Expected failures, lines of `case,Fail` (deqp-runner's `*-fails.txt`).
+    #[arg(long)]
+    baseline: Option<PathBuf>,
+    /// Cases that may fail intermittently: regular expressions, one a line.
+    #[arg(long)]
+    flakes: Option<PathBuf>,
+    /// Cases not to run: regular expressions, one a line.
+    #[arg(long)]
+    skips: Option<PathBuf>,
+}
+
+pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
+    let patterns = args
+        .filter
+        .iter()
+        .map(|f| glob::Pattern::new(f).with_context(|| format!("--filter {f} is not a glob")))
+        .collect::<Result<Vec<_>>>()?;
+    let cases: Vec<&'static Case> = registry()
+        .iter()
+        .filter(|c| patterns.is_empty() || patterns.iter().any(|p| c.matches(p)))
+        .collect();
+    if cases.is_empty() {
+        bail!(
+            "--filter {} matches no case (`lightshow conform --list` names them)",
+            args.filter.join(",")
+        );
+    }
+    if args.list {
+        for case in &cases {
+            println!("{} [{}]", case.name, case.tags().join(", "));
+        }
+        return Ok(());
+    }
+    if args.jobs == 0 {
+        bail!("--jobs must be at least 1");
+    }
+    let expectations = Expectations::load(
+        args.baseline.as_deref(),
+        args.flakes.as_deref(),
+        args.skips.as_deref(),
+    )?;
+    // Validation is what makes a verdict count: required unless explicitly turned off.
+    let mut context = options.clone();
+    if context.validation != Validation::Off {
+        context.validation = Validation::Required;
+    }
+    let device = GpuContext::new(&context)?.device_info().clone();
+    std::fs::create_dir_all(&args.report)
+        .with_context(|| format!("cannot create {}", args.report.display()))?;
+    let report_dir = args.report.canonicalize()?;
+    let run_options = RunOptions {
+        context,
+        always_write_artifacts: true,
+        ..RunOptions::new(report_dir.join("images"))
+    };
+
+    let bar = indicatif::ProgressBar::new(cases.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+            .expect("a valid template"),
+    );
+    let next = AtomicUsize::new(0);
+    let rows: Mutex<Vec<Option<Row<'static>>>> = Mutex::new((0..cases.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..args.jobs.min(cases.len()) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&case) = cases.get(i) else { break };
+                    let row = if expectations.skipped(case.name) {
+                        Row {
+                            case,
+                            report: None,
+                            status: Status::Skip,
+                        }
+                    } else {
+                        bar.set_message(case.name);
+                        let report = run_case(case, &run_options);
+                        let status = expectations.status(&report);
+                        if status.is_failure() {
+                            bar.println(format!("FAIL {}: {}", case.name, report.problems.join("; ")));
+                        }
+                        Row {
+                            case,
+                            report: Some(report),
+                            status,
+                        }
+                    };
+                    rows.lock().unwrap()[i] = Some(row);
+                    bar.inc(1);
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let rows: Vec<Row<'static>> = rows
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(|r| r.expect("every case ran"))
+        .collect();
+    lightshow::conform::report::write(&report_dir, &device, &rows)
+        .with_context(|| format!("writing the report in {}", report_dir.display()))?;
+
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    println!(
+        "{} cases on {}: {} pass, {} fail, {} expected-fail, {} unexpected-pass, {} flake, {} skip",
+        rows.len(),
+        device.name,
+        count(Status::Pass),
+        count(Status::Fail),
+        count(Status::ExpectedFail),
+        count(Status::UnexpectedPass),
+        count(Status::Flake),
+        count(Status::Skip)
+    );
+    for row in rows.iter().filter(|r| r.status == Status::UnexpectedPass) {
+        println!(
+            "unexpected pass: {} (update the baseline or the known-defect list)",
+            row.case.name
+        );
+    }
+    for row in rows
+        .iter()
+        .filter(|r| matches!(r.status, Status::Skip) && r.report.is_some())
+    {
+        if let Some(r) = &row.report {
+            println!("unsupported: {}: {}", row.case.name, r.problems.join("; "));
+        }
+    }
+    println!("report: {}", report_dir.join("report.html").display());
+    if count(Status::Fail) > 0 {
+        bail!("{} case(s) failed", count(Status::Fail));
+    }
+    Ok(())
+}
