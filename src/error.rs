@@ -28,6 +28,18 @@ pub enum Error {
         available: String,
     },
 
+    /// An engine's device handed to [`crate::gpu::GpuContext::from_raw`] lacks what lightshow
+    /// needs.
+    #[error(
+        "the adopted Vulkan device cannot be used: {}; enable these when creating the instance and device \
+         (features in VkPhysicalDeviceVulkan13Features, API version in VkApplicationInfo)",
+        missing.join(", ")
+    )]
+    AdoptedDeviceUnsuitable {
+        /// Each missing feature, extension or version, named as Vulkan names it.
+        missing: Vec<String>,
+    },
+
     /// Validation was requested but the Khronos layer is not installed.
     #[error(
         "validation was requested but VK_LAYER_KHRONOS_validation is not installed; \

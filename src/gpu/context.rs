@@ -71,6 +71,9 @@ pub(crate) struct DeviceShared {
     pub(crate) queue_family: u32,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
     pub(crate) info: DeviceInfo,
+    /// Whether dropping this destroys the device (not when an engine's was adopted; its
+    /// allocator, lightshow's own, is freed either way).
+    pub(crate) owned: bool,
 }
 
 impl DeviceShared {
@@ -98,7 +101,9 @@ impl Drop for DeviceShared {
         unsafe {
             let _ = self.device.device_wait_idle();
             ManuallyDrop::drop(&mut self.allocator);
-            self.device.destroy_device(None);
+            if self.owned {
+                self.device.destroy_device(None);
+            }
         }
     }
 }
@@ -139,7 +144,11 @@ impl GpuContext {
             info.driver
         );
         let shared = create_device(instance, physical, info)?;
+        Self::with_device(shared)
+    }
 
+    /// The command pool and the context around a device, created or adopted.
+    pub(crate) fn with_device(shared: Arc<DeviceShared>) -> Result<Self> {
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(shared.queue_family)
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
@@ -383,5 +392,6 @@ fn create_device(
         queue_family,
         debug_utils,
         info,
+        owned: true,
     }))
 }

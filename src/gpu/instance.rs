@@ -21,6 +21,8 @@ pub(crate) struct InstanceShared {
     messenger: vk::DebugUtilsMessengerEXT,
     pub(crate) canary: ValidationCanary,
     pub(crate) validation: bool,
+    /// Whether dropping this destroys the instance (not when an engine's was adopted).
+    pub(crate) owned: bool,
 }
 
 impl InstanceShared {
@@ -123,6 +125,44 @@ impl InstanceShared {
             messenger,
             canary,
             validation,
+            owned: true,
+        }))
+    }
+
+    /// Wraps an instance an engine created. With `debug_utils` enabled on it, lightshow adds
+    /// its own messenger (destroyed on drop) so validation messages reach its canary;
+    /// `owned` says whether the instance is destroyed on drop.
+    pub(crate) fn adopt(
+        entry: ash::Entry,
+        instance: ash::Instance,
+        debug_utils: bool,
+        validation: bool,
+        owned: bool,
+    ) -> Result<Arc<Self>> {
+        let canary = ValidationCanary::default();
+        // Without debug utils the layer's messages cannot be heard: validation counts as off.
+        let listening = validation && debug_utils;
+        let (debug_utils, messenger) = if debug_utils {
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            let messenger = if validation {
+                // SAFETY: as in `new`: the canary outlives the messenger.
+                unsafe { loader.create_debug_utils_messenger(&messenger_info(&canary), None) }
+                    .map_err(vk_error("vkCreateDebugUtilsMessengerEXT"))?
+            } else {
+                vk::DebugUtilsMessengerEXT::null()
+            };
+            (Some(loader), messenger)
+        } else {
+            (None, vk::DebugUtilsMessengerEXT::null())
+        };
+        Ok(Arc::new(Self {
+            _entry: entry,
+            instance,
+            debug_utils,
+            messenger,
+            canary,
+            validation: listening,
+            owned,
         }))
     }
 
@@ -149,7 +189,9 @@ impl Drop for InstanceShared {
                     loader.destroy_debug_utils_messenger(self.messenger, None);
                 }
             }
-            self.instance.destroy_instance(None);
+            if self.owned {
+                self.instance.destroy_instance(None);
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 //! and its canary, memory, images, pipelines, samplers, command recording and submission,
 //! uploads and readback. The rest of lightshow uses the typed wrappers here.
 
+mod adopt;
 mod buffer;
 mod capabilities;
 mod commands;
@@ -22,6 +23,7 @@ mod sync;
 mod transfer;
 mod validation;
 
+pub use adopt::{EnabledFeatures, Ownership, RawDevice};
 pub use buffer::{Buffer, BufferMemory, BufferUsage};
 pub use capabilities::{Capabilities, DeviceInfo};
 pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, LoadOp, Recorder, StoreOp};
