@@ -103,6 +103,41 @@ impl InstanceShared {
             },
         })?;
 
+        let owned = true;
+        Self::around(entry, instance, debug_utils, validation, owned, canary)
+    }
+
+    /// Wraps an instance an engine created. With `debug_utils` enabled on it, lightshow adds
+    /// its own messenger (destroyed on drop) so validation messages reach its canary;
+    /// `owned` says whether the instance is destroyed on drop.
+    pub(crate) fn adopt(
+        entry: ash::Entry,
+        instance: ash::Instance,
+        debug_utils: bool,
+        validation: bool,
+        owned: bool,
+    ) -> Result<Arc<Self>> {
+        Self::around(
+            entry,
+            instance,
+            debug_utils,
+            validation,
+            owned,
+            ValidationCanary::default(),
+        )
+    }
+
+    /// The wrapper around a created or adopted instance: the debug-utils loader when the
+    /// extension is enabled, and a messenger feeding `canary` when validation is on
+    /// (without debug utils the layer cannot be heard, so validation counts as off).
+    fn around(
+        entry: ash::Entry,
+        instance: ash::Instance,
+        debug_utils: bool,
+        validation: bool,
+        owned: bool,
+        canary: ValidationCanary,
+    ) -> Result<Arc<Self>> {
         let (debug_utils, messenger) = if debug_utils {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
             let messenger = if validation {
@@ -117,7 +152,7 @@ impl InstanceShared {
         } else {
             (None, vk::DebugUtilsMessengerEXT::null())
         };
-
+        let validation = validation && debug_utils.is_some();
         Ok(Arc::new(Self {
             _entry: entry,
             instance,
@@ -125,43 +160,6 @@ impl InstanceShared {
             messenger,
             canary,
             validation,
-            owned: true,
-        }))
-    }
-
-    /// Wraps an instance an engine created. With `debug_utils` enabled on it, lightshow adds
-    /// its own messenger (destroyed on drop) so validation messages reach its canary;
-    /// `owned` says whether the instance is destroyed on drop.
-    pub(crate) fn adopt(
-        entry: ash::Entry,
-        instance: ash::Instance,
-        debug_utils: bool,
-        validation: bool,
-        owned: bool,
-    ) -> Result<Arc<Self>> {
-        let canary = ValidationCanary::default();
-        // Without debug utils the layer's messages cannot be heard: validation counts as off.
-        let listening = validation && debug_utils;
-        let (debug_utils, messenger) = if debug_utils {
-            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
-            let messenger = if validation {
-                // SAFETY: as in `new`: the canary outlives the messenger.
-                unsafe { loader.create_debug_utils_messenger(&messenger_info(&canary), None) }
-                    .map_err(vk_error("vkCreateDebugUtilsMessengerEXT"))?
-            } else {
-                vk::DebugUtilsMessengerEXT::null()
-            };
-            (Some(loader), messenger)
-        } else {
-            (None, vk::DebugUtilsMessengerEXT::null())
-        };
-        Ok(Arc::new(Self {
-            _entry: entry,
-            instance,
-            debug_utils,
-            messenger,
-            canary,
-            validation: listening,
             owned,
         }))
     }
