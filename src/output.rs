@@ -11,6 +11,26 @@ use crate::error::{Error, Result};
 
 /// Encodes `image` as PNG into a temporary file beside `path`, then renames it over `path`.
 pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<()> {
+    write_atomic(path, image::ImageFormat::Png, |writer, format| {
+        image.write_to(writer, format)
+    })
+}
+
+/// Writes linear RGBA as OpenEXR (32-bit float channels, uncompressed scanlines as the image
+/// crate's encoder writes them) atomically, as [`write_png_atomic`] does.
+pub fn write_exr_atomic(path: &Path, image: &image::Rgba32FImage) -> Result<()> {
+    write_atomic(path, image::ImageFormat::OpenExr, |writer, format| {
+        image.write_to(writer, format)
+    })
+}
+
+/// Encodes into a temporary file beside `path` (a hidden name with the process id), syncs it
+/// and renames it over `path`; on any failure the temporary is removed.
+fn write_atomic(
+    path: &Path,
+    format: image::ImageFormat,
+    encode: impl FnOnce(&mut BufWriter<File>, image::ImageFormat) -> image::ImageResult<()>,
+) -> Result<()> {
     let io_error = |source| Error::Io {
         path: path.to_path_buf(),
         source,
@@ -33,12 +53,10 @@ pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<()> {
     let result = (|| {
         let file = File::create(&temp).map_err(io_error)?;
         let mut writer = BufWriter::new(file);
-        image
-            .write_to(&mut writer, image::ImageFormat::Png)
-            .map_err(|source| Error::Image {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        encode(&mut writer, format).map_err(|source| Error::Image {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let file = writer.into_inner().map_err(|e| io_error(e.into_error()))?;
         file.sync_all().map_err(io_error)?;
         std::fs::rename(&temp, path).map_err(io_error)

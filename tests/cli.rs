@@ -670,3 +670,141 @@ fn conform_baseline_and_skips_follow_deqp_runner() {
     let failures = std::fs::read_to_string(report.join("failures.csv")).unwrap();
     assert_eq!(failures.trim(), "clear_colour,UnexpectedPass");
 }
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn render_sequence_frames_match_single_renders() {
+    let dir = scratch("sequence");
+    let model = sample("AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf");
+    let template = dir.join("tri_{frame:03}.png");
+    let output = lightshow(
+        &[
+            "--validate",
+            "render",
+            model.to_str().unwrap(),
+            "-o",
+            template.to_str().unwrap(),
+            "--frames",
+            "0..2",
+            "--fps",
+            "8",
+            "--width",
+            "96",
+            "--height",
+            "72",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(names(&dir), ["tri_000.png", "tri_001.png", "tri_002.png"]);
+    for frame in 0..3 {
+        let single = dir.join(format!("single_{frame}.png"));
+        let time = format!("{}", frame as f32 / 8.0);
+        let image = render_with_validation_and(&single, 96, 72, &[model.to_str().unwrap(), "--time", &time]);
+        let sequenced = image::open(dir.join(format!("tri_{frame:03}.png")))
+            .unwrap()
+            .to_rgba8();
+        assert!(
+            image == sequenced,
+            "frame {frame} of the sequence differs from a single render at t={time}"
+        );
+    }
+    let first = image::open(dir.join("tri_000.png")).unwrap().to_rgba8();
+    let second = image::open(dir.join("tri_001.png")).unwrap().to_rgba8();
+    assert!(first != second, "the animation does not move between frames");
+}
+
+#[test]
+fn render_exr_holds_the_linear_image_the_png_encodes() {
+    let dir = scratch("exr");
+    let (exr, png) = (dir.join("show.exr"), dir.join("show.png"));
+    let output = lightshow(
+        &[
+            "--validate",
+            "render",
+            "-o",
+            exr.to_str().unwrap(),
+            "--width",
+            "96",
+            "--height",
+            "64",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let png = render_with_validation_and(&png, 96, 64, &[]);
+    let hdr = image::open(&exr).expect("a readable EXR").to_rgba32f();
+    assert_eq!(hdr.dimensions(), (96, 64));
+    // The showcase's display transform is a clamp then sRGB: encoding the EXR gives the PNG
+    // within a code (the PNG is encoded from the same half floats on the GPU).
+    let mut worst = 0;
+    for (h, p) in hdr.pixels().zip(png.pixels()) {
+        for c in 0..3 {
+            let code =
+                (lightshow::reference::colour::linear_to_srgb(h.0[c].clamp(0.0, 1.0)) * 255.0).round() as u8;
+            worst = worst.max(code.abs_diff(p.0[c]));
+        }
+    }
+    assert!(worst <= 1, "the EXR, encoded, is {worst} codes from the PNG");
+}
+
+#[test]
+fn render_shards_split_a_sequence_and_skip_existing_resumes() {
+    let dir = scratch("shards");
+    let template = dir.join("f{frame}.png");
+    let t = template.to_str().unwrap();
+    let base = [
+        "render", "-o", t, "--frames", "0..3", "--width", "32", "--height", "24",
+    ];
+    let run = |extra: &[&str], env: &[(&str, &str)]| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        let output = lightshow(&args, env);
+        assert!(output.status.success(), "{}", stderr(&output));
+    };
+    run(&["--shard", "1/2"], &[]);
+    assert_eq!(names(&dir), ["f1.png", "f3.png"]);
+    run(
+        &[],
+        &[("JOB_COMPLETION_INDEX", "0"), ("LIGHTSHOW_SHARD_COUNT", "2")],
+    );
+    assert_eq!(names(&dir), ["f0.png", "f1.png", "f2.png", "f3.png"]);
+    std::fs::remove_file(dir.join("f2.png")).unwrap();
+    let before = std::fs::metadata(dir.join("f1.png")).unwrap().modified().unwrap();
+    run(
+        &["--skip-existing"],
+        &[
+            ("SLURM_ARRAY_TASK_ID", "7"),
+            ("SLURM_ARRAY_TASK_MIN", "7"),
+            ("SLURM_ARRAY_TASK_COUNT", "1"),
+        ],
+    );
+    assert_eq!(names(&dir), ["f0.png", "f1.png", "f2.png", "f3.png"]);
+    assert_eq!(
+        std::fs::metadata(dir.join("f1.png")).unwrap().modified().unwrap(),
+        before,
+        "--skip-existing rewrote f1"
+    );
+}
+
+#[test]
+fn render_sequence_needs_distinct_names() {
+    let dir = scratch("seq-names");
+    let out = dir.join("same.png");
+    let output = lightshow(&["render", "-o", out.to_str().unwrap(), "--frames", "0..3"], &[]);
+    assert_fails_with(&output, "{frame:04}");
+    assert_empty(&dir);
+    assert_fails_with(
+        &lightshow(&["render", "-o", out.to_str().unwrap(), "--shard", "2/2"], &[]),
+        "I must be below N",
+    );
+    assert_empty(&dir);
+}

@@ -1,6 +1,7 @@
 //! The `lightshow` command-line tool.
 
 mod conform;
+mod sequence;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -79,6 +80,38 @@ struct RenderArgs {
     /// the default for glTF models), `aces`, or `none` (clamp). Default: the scene's own.
     #[arg(long, value_enum)]
     tonemap: Option<TonemapArg>,
+    /// Render the frames A to B (both included) at `--fps`, each at `--time` + frame/fps;
+    /// name the outputs with `{frame:04}` in `-o`.
+    #[arg(long)]
+    frames: Option<String>,
+    /// Frames per second for `--frames`.
+    #[arg(long, default_value_t = 24.0)]
+    fps: f32,
+    /// Render N views of a model around its up axis (from the `--orbit` yaw and pitch, or 0°
+    /// and 15°); name the outputs with `{view}` in `-o`.
+    #[arg(long)]
+    turntable: Option<usize>,
+    /// Output format; by default from `-o`'s extension (`.exr`: linear HDR, 32-bit float
+    /// RGBA, before tone mapping).
+    #[arg(long, value_enum)]
+    format: Option<FormatArg>,
+    /// Render only every N-th image from the I-th (0-based), `I/N`, for a farm; without it
+    /// a Kubernetes Indexed Job's or a Slurm array's variables choose the shard.
+    #[arg(long)]
+    shard: Option<String>,
+    /// The number of shards when a Kubernetes Indexed Job gives only the index (its
+    /// `spec.completions`; or set LIGHTSHOW_SHARD_COUNT).
+    #[arg(long)]
+    shard_count: Option<usize>,
+    /// Leave images that exist already (a rerun of a killed job finishes the rest).
+    #[arg(long)]
+    skip_existing: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum FormatArg {
+    Png,
+    Exr,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -160,7 +193,107 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// Whether the options ask for more than one plain PNG.
+fn is_sequence(args: &RenderArgs) -> bool {
+    let output = args.output.to_string_lossy();
+    args.frames.is_some()
+        || args.turntable.is_some()
+        || args.format == Some(FormatArg::Exr)
+        || output.ends_with(".exr")
+        || args.shard.is_some()
+        || args.shard_count.is_some()
+        || args.skip_existing
+        || output.contains('{')
+        || std::env::var_os("JOB_COMPLETION_INDEX").is_some()
+        || std::env::var_os("SLURM_ARRAY_TASK_ID").is_some()
+}
+
+fn render_sequence(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
+    if args.timings {
+        bail!("--timings measures single images; leave it out of sequences");
+    }
+    if args.width == 0 || args.height == 0 {
+        bail!(
+            "invalid size {}x{}: width and height must be at least 1",
+            args.width,
+            args.height
+        );
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.time.is_finite()) {
+        bail!("--fps must be positive and --time finite");
+    }
+    let orbit = match args.orbit.as_deref() {
+        Some(&[yaw, pitch]) if yaw.is_finite() && pitch.is_finite() => Some((yaw, pitch)),
+        Some(_) => bail!("--orbit takes two finite angles in degrees, YAW,PITCH"),
+        None => None,
+    };
+    if args.model.is_none() && (orbit.is_some() || args.turntable.is_some() || args.animation.is_some()) {
+        bail!("--orbit, --turntable and --animation need a glTF model");
+    }
+    let shard = match &args.shard {
+        Some(text) => sequence::Shard::parse(text)?,
+        None => sequence::Shard::from_environment(|k| std::env::var(k).ok(), args.shard_count)?,
+    };
+    let output = args.output.to_string_lossy().into_owned();
+    let exr = match args.format {
+        Some(f) => f == FormatArg::Exr,
+        None => output.ends_with(".exr"),
+    };
+    let post: &[PostEffect] = if args.grayscale {
+        &[PostEffect::Grayscale]
+    } else {
+        &[]
+    };
+    let plan = sequence::Plan {
+        model: args.model.as_deref(),
+        animation: args.animation,
+        orbit,
+        turntable: args.turntable,
+        frames: args.frames.as_deref().map(sequence::parse_frames).transpose()?,
+        fps: args.fps,
+        time: args.time,
+        output: &output,
+        exr,
+        shard,
+        skip_existing: args.skip_existing,
+        width: args.width,
+        height: args.height,
+        post,
+    };
+    let (no_fog, tonemap) = (args.no_fog, args.tonemap);
+    let (written, skipped) = sequence::run(options, &plan, |scene| {
+        if no_fog {
+            scene.fog = Fog::none();
+        }
+        if let Some(t) = tonemap {
+            scene.tonemap = tonemap_of(t);
+        }
+    })?;
+    eprintln!(
+        "shard {}/{}: wrote {written} image(s){}",
+        shard.index,
+        shard.count,
+        if skipped > 0 {
+            format!(", {skipped} existed already")
+        } else {
+            String::new()
+        }
+    );
+    Ok(())
+}
+
+fn tonemap_of(t: TonemapArg) -> Tonemap {
+    match t {
+        TonemapArg::None => Tonemap::None,
+        TonemapArg::Neutral => Tonemap::KhronosNeutral,
+        TonemapArg::Aces => Tonemap::Aces,
+    }
+}
+
 fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
+    if is_sequence(args) {
+        return render_sequence(options, args);
+    }
     let RenderArgs {
         ref model,
         animation,
@@ -174,6 +307,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         time,
         no_fog,
         tonemap,
+        ..
     } = *args;
     let output = output.as_path();
     if anisotropy.is_nan() || anisotropy < 1.0 {
@@ -231,11 +365,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         scene.fog = Fog::none();
     }
     if let Some(t) = tonemap {
-        scene.tonemap = match t {
-            TonemapArg::None => Tonemap::None,
-            TonemapArg::Neutral => Tonemap::KhronosNeutral,
-            TonemapArg::Aces => Tonemap::Aces,
-        };
+        scene.tonemap = tonemap_of(t);
     }
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
@@ -302,7 +432,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
 }
 
 /// Fails before any GPU work when the output cannot possibly be written.
-fn check_output_dir(output: &Path) -> Result<()> {
+pub(crate) fn check_output_dir(output: &Path) -> Result<()> {
     let dir = match output.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),

@@ -1,0 +1,369 @@
+//! Many images in one run: frame ranges (`--frames A..B --fps F`), turntables
+//! (`--turntable N`), output names from templates (`{model}`, `{view}`, `{frame:04}`), PNG or
+//! EXR, farm shards (`--shard I/N`, or a Kubernetes Indexed Job's or a Slurm array's
+//! variables) and `--skip-existing`. One device and one upload serve every image; PNG/EXR
+//! encoding runs on a worker thread while the next image renders.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+use anyhow::{Context, Result, bail};
+use lightshow::gpu::{ContextOptions, GpuContext};
+use lightshow::graph::GraphCache;
+use lightshow::output::{write_exr_atomic, write_png_atomic};
+use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
+use lightshow::scene::Scene;
+use lightshow::scene::gltf::GltfModel;
+
+/// Which share of the images this process renders: every `count`-th, from `index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const ALL: Self = Self { index: 0, count: 1 };
+
+    /// `I/N`, with I < N.
+    pub fn parse(text: &str) -> Result<Self> {
+        let (i, n) = text
+            .split_once('/')
+            .with_context(|| format!("--shard {text}: expected I/N, e.g. 0/4"))?;
+        let (index, count): (usize, usize) = (
+            i.trim()
+                .parse()
+                .with_context(|| format!("--shard {text}: {i} is not a number"))?,
+            n.trim()
+                .parse()
+                .with_context(|| format!("--shard {text}: {n} is not a number"))?,
+        );
+        if count == 0 || index >= count {
+            bail!("--shard {text}: I must be below N, and N at least 1");
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The shard the scheduler gave this process: a Kubernetes Indexed Job's
+    /// `JOB_COMPLETION_INDEX` (the count from `--shard-count` or `LIGHTSHOW_SHARD_COUNT`), or
+    /// a Slurm array's `SLURM_ARRAY_TASK_ID` − `SLURM_ARRAY_TASK_MIN` of
+    /// `SLURM_ARRAY_TASK_COUNT`; all images when neither is set.
+    pub fn from_environment(var: impl Fn(&str) -> Option<String>, count: Option<usize>) -> Result<Self> {
+        let number = |name: &str| -> Result<Option<usize>> {
+            var(name)
+                .map(|v| {
+                    v.trim()
+                        .parse()
+                        .with_context(|| format!("{name}={v} is not a number"))
+                })
+                .transpose()
+        };
+        if let Some(index) = number("JOB_COMPLETION_INDEX")? {
+            let count = match count {
+                Some(c) => c,
+                None => number("LIGHTSHOW_SHARD_COUNT")?.context(
+                    "JOB_COMPLETION_INDEX is set but not the job's completions: pass --shard-count N \
+                     or set LIGHTSHOW_SHARD_COUNT (the Job's spec.completions)",
+                )?,
+            };
+            return Self::parse(&format!("{index}/{count}"));
+        }
+        if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+            let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let count = number("SLURM_ARRAY_TASK_COUNT")?
+                .context("SLURM_ARRAY_TASK_ID is set without SLURM_ARRAY_TASK_COUNT")?;
+            if id < min {
+                bail!("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}");
+            }
+            return Self::parse(&format!("{}/{count}", id - min));
+        }
+        Ok(Self::ALL)
+    }
+}
+
+/// `A..B`: the frames A to B, both included.
+pub fn parse_frames(text: &str) -> Result<(i64, i64)> {
+    let (a, b) = text
+        .split_once("..")
+        .with_context(|| format!("--frames {text}: expected A..B, e.g. 0..47"))?;
+    let (a, b): (i64, i64) = (
+        a.parse()
+            .with_context(|| format!("--frames {text}: {a} is not a frame number"))?,
+        b.parse()
+            .with_context(|| format!("--frames {text}: {b} is not a frame number"))?,
+    );
+    if b < a {
+        bail!("--frames {text}: the last frame comes before the first");
+    }
+    Ok((a, b))
+}
+
+/// Fills `{model}`, `{view}` and `{frame}` / `{frame:0N}` in an output template.
+pub fn expand(template: &str, model: &str, view: usize, frame: i64) -> String {
+    let mut out = template
+        .replace("{model}", model)
+        .replace("{view}", &view.to_string());
+    while let Some(start) = out.find("{frame") {
+        let Some(len) = out[start..].find('}') else { break };
+        let spec = &out[start + 6..start + len];
+        let width = spec
+            .strip_prefix(":0")
+            .and_then(|w| w.parse::<usize>().ok())
+            .unwrap_or(0);
+        out.replace_range(start..=start + len, &format!("{frame:0width$}"));
+    }
+    out
+}
+
+/// One image to make.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    pub view: usize,
+    pub frame: i64,
+    pub time: f32,
+    /// (yaw, pitch) in degrees, when the view orbits the model.
+    pub orbit: Option<(f32, f32)>,
+    pub output: PathBuf,
+}
+
+/// What the sequence options ask for.
+pub struct Plan<'a> {
+    pub model: Option<&'a Path>,
+    pub animation: Option<usize>,
+    pub orbit: Option<(f32, f32)>,
+    pub turntable: Option<usize>,
+    pub frames: Option<(i64, i64)>,
+    pub fps: f32,
+    pub time: f32,
+    pub output: &'a str,
+    pub exr: bool,
+    pub shard: Shard,
+    pub skip_existing: bool,
+    pub width: u32,
+    pub height: u32,
+    pub post: &'a [PostEffect],
+}
+
+/// Every image of the plan, in order (views, then frames within a view), with this shard's
+/// share marked by `Some`.
+pub fn jobs(plan: &Plan<'_>) -> Result<Vec<Job>> {
+    let model = plan
+        .model
+        .and_then(|m| m.file_stem())
+        .map_or("showcase".to_string(), |s| s.to_string_lossy().into_owned());
+    let views: Vec<Option<(f32, f32)>> = match plan.turntable {
+        Some(0) => bail!("--turntable needs at least 1 view"),
+        Some(n) => {
+            let pitch = plan.orbit.map_or(15.0, |(_, p)| p);
+            let yaw0 = plan.orbit.map_or(0.0, |(y, _)| y);
+            (0..n)
+                .map(|k| Some((yaw0 + 360.0 * k as f32 / n as f32, pitch)))
+                .collect()
+        }
+        None => vec![plan.orbit],
+    };
+    let frames: Vec<(i64, f32)> = match plan.frames {
+        Some((a, b)) => (a..=b).map(|f| (f, plan.time + f as f32 / plan.fps)).collect(),
+        None => vec![(0, plan.time)],
+    };
+    let many = views.len() * frames.len() > 1;
+    let distinct = plan.output.contains("{view}") || plan.output.contains("{frame");
+    if many && !distinct {
+        bail!(
+            "-o {} would be overwritten by each of {} images: put {{frame:04}} and/or {{view}} in it",
+            plan.output,
+            views.len() * frames.len()
+        );
+    }
+    let mut out = Vec::new();
+    for (view, orbit) in views.iter().enumerate() {
+        for &(frame, time) in &frames {
+            out.push(Job {
+                view,
+                frame,
+                time,
+                orbit: *orbit,
+                output: PathBuf::from(expand(plan.output, &model, view, frame)),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Renders this shard's images; returns how many were written and skipped.
+pub fn run(
+    options: &ContextOptions,
+    plan: &Plan<'_>,
+    mut prepare: impl FnMut(&mut Scene),
+) -> Result<(usize, usize)> {
+    let all = jobs(plan)?;
+    let mine: Vec<&Job> = all
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % plan.shard.count == plan.shard.index)
+        .map(|(_, j)| j)
+        .collect();
+    for job in &mine {
+        super::check_output_dir(&job.output)?;
+    }
+    let todo: Vec<&Job> = mine
+        .iter()
+        .copied()
+        .filter(|j| !(plan.skip_existing && j.output.exists()))
+        .collect();
+    let skipped = mine.len() - todo.len();
+    if todo.is_empty() {
+        eprintln!("nothing to render: {skipped} image(s) of this shard exist already");
+        return Ok((0, skipped));
+    }
+    let ctx = GpuContext::new(options)?;
+    ctx.check_image_size(plan.width, plan.height)?;
+    let aspect = plan.width as f32 / plan.height as f32;
+    let mut model = plan.model.map(GltfModel::load).transpose()?;
+    if let Some(m) = &model
+        && let Some(a) = plan.animation
+        && a >= m.animations.len()
+    {
+        bail!(
+            "--animation {a}: the model has {} animation(s)",
+            m.animations.len()
+        );
+    }
+    let animation = plan.animation.or_else(|| {
+        model
+            .as_ref()
+            .and_then(|m| (!m.animations.is_empty()).then_some(0))
+    });
+    let mut scene_for = |model: &mut Option<GltfModel>, job: &Job| -> Scene {
+        let mut scene = match model {
+            Some(m) => {
+                match job.orbit {
+                    Some((yaw, pitch)) => m.frame(aspect, yaw, pitch),
+                    None if !m.has_camera() => m.frame(aspect, 0.0, 0.0),
+                    None => {}
+                }
+                m.pose(animation, job.time)
+            }
+            None => lightshow::showcase::default_scene(),
+        };
+        prepare(&mut scene);
+        scene
+    };
+    let target = if plan.exr {
+        OffscreenTarget::with_hdr_readback(&ctx, plan.width, plan.height)?
+    } else {
+        OffscreenTarget::new(&ctx, plan.width, plan.height)?
+    };
+    let first = scene_for(&mut model, todo[0]);
+    let mut renderer = SceneRenderer::new(&ctx, &first)?;
+    let mut cache = GraphCache::default();
+
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(todo.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let piped = bar.is_hidden();
+    // Encoding and writing on a worker, one image behind the renderer.
+    let (send, receive) = mpsc::sync_channel::<(PathBuf, Encoded)>(1);
+    let writer = std::thread::spawn(move || -> Result<()> {
+        for (path, image) in receive {
+            match image {
+                Encoded::Png(i) => write_png_atomic(&path, &i),
+                Encoded::Exr(i) => write_exr_atomic(&path, &i),
+            }
+            .with_context(|| format!("frame {} failed", path.display()))?;
+        }
+        Ok(())
+    });
+    for job in &todo {
+        let scene = scene_for(&mut model, job);
+        let plan_frame = FramePlan::camera().with_post(plan.post).at_time(job.time);
+        let (image, _) = renderer
+            .render_plan(&ctx, &scene, &target, &plan_frame, &mut cache)
+            .with_context(|| format!("rendering {} failed", job.output.display()))?;
+        let encoded = if plan.exr {
+            let hdr = target.hdr_pixels().expect("an HDR readback target");
+            let image = image::Rgba32FImage::from_fn(plan.width, plan.height, |x, y| {
+                image::Rgba(hdr[(y * plan.width + x) as usize])
+            });
+            Encoded::Exr(image)
+        } else {
+            Encoded::Png(image)
+        };
+        if send.send((job.output.clone(), encoded)).is_err() {
+            break; // the writer failed; its error is reported below
+        }
+        if piped {
+            println!("wrote {}", job.output.display());
+        }
+        bar.inc(1);
+    }
+    drop(send);
+    bar.finish_and_clear();
+    writer.join().expect("the writer thread does not panic")?;
+    let canary = ctx.canary();
+    drop(renderer);
+    drop(target);
+    drop(ctx);
+    if canary.count() > 0 {
+        bail!(
+            "validation reported {} message(s) during the sequence",
+            canary.count()
+        );
+    }
+    Ok((todo.len(), skipped))
+}
+
+enum Encoded {
+    Png(image::RgbaImage),
+    Exr(image::Rgba32FImage),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn templates_fill_model_view_and_padded_frames() {
+        assert_eq!(
+            expand("out/{model}_{view}_{frame:04}.png", "Box", 2, 7),
+            "out/Box_2_0007.png"
+        );
+        assert_eq!(expand("{frame}.exr", "m", 0, 12), "12.exr");
+    }
+
+    #[test]
+    fn shards_come_from_flags_or_the_scheduler() {
+        assert_eq!(Shard::parse("1/4").unwrap(), Shard { index: 1, count: 4 });
+        assert!(Shard::parse("4/4").is_err() && Shard::parse("x").is_err());
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |k: &str| pairs.iter().find(|(n, _)| *n == k).map(|(_, v)| v.to_string())
+        };
+        assert_eq!(Shard::from_environment(env(&[]), None).unwrap(), Shard::ALL);
+        assert_eq!(
+            Shard::from_environment(env(&[("JOB_COMPLETION_INDEX", "2")]), Some(3)).unwrap(),
+            Shard { index: 2, count: 3 }
+        );
+        assert!(Shard::from_environment(env(&[("JOB_COMPLETION_INDEX", "2")]), None).is_err());
+        assert_eq!(
+            Shard::from_environment(
+                env(&[
+                    ("SLURM_ARRAY_TASK_ID", "5"),
+                    ("SLURM_ARRAY_TASK_MIN", "4"),
+                    ("SLURM_ARRAY_TASK_COUNT", "3")
+                ]),
+                None
+            )
+            .unwrap(),
+            Shard { index: 1, count: 3 }
+        );
+    }
+
+    #[test]
+    fn frames_are_inclusive_ranges() {
+        assert_eq!(parse_frames("0..47").unwrap(), (0, 47));
+        assert!(parse_frames("5..2").is_err() && parse_frames("5").is_err());
+    }
+}
