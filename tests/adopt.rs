@@ -90,6 +90,8 @@ impl Engine {
             dynamic_rendering: true,
             synchronization2,
             maintenance4: true,
+            // Not enabled here, so 8-bit indices take the widened path on the adopted device.
+            index_type_uint8: false,
         };
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
@@ -220,4 +222,49 @@ fn adopt_names_a_missing_feature() {
     let error = unsafe { GpuContext::from_raw(engine.raw()) }.unwrap_err();
     assert!(error.to_string().contains("synchronization2"), "{error}");
     engine.still_alive();
+}
+
+/// glTF's 8-bit indices: kept 8-bit on lightshow's own device (lavapipe has
+/// VK_EXT_index_type_uint8), widened on the engine's device that did not enable it; both
+/// draw the same pixels.
+#[test]
+fn adopt_without_uint8_indices_widens_them_and_draws_the_same() {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf/TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb");
+    let mut model = lightshow::scene::gltf::GltfModel::load(&file).unwrap();
+    model.frame(4.0 / 3.0, 0.0, 0.0);
+    let scene = model.scene.clone();
+    let draw = |ctx: &GpuContext| {
+        let target = OffscreenTarget::new(ctx, 160, 120).unwrap();
+        let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let image = renderer.render(ctx, &scene, &target).unwrap().0;
+        (image, renderer.scene_gpu().index_widths())
+    };
+    let (own, own_widths) = {
+        let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
+        assert!(
+            ctx.capabilities().index_type_uint8,
+            "lavapipe offers indexTypeUint8"
+        );
+        draw(&ctx)
+    };
+    assert!(
+        own_widths.contains(&lightshow::gpu::IndexWidth::U8),
+        "no mesh kept 8-bit indices: {own_widths:?}"
+    );
+    let engine = Engine::new(true);
+    let (adopted, adopted_widths) = {
+        // SAFETY: as above.
+        let ctx = unsafe { GpuContext::from_raw(engine.raw()) }.unwrap();
+        let canary = ctx.canary();
+        let out = draw(&ctx);
+        drop(ctx);
+        assert_eq!(canary.count(), 0, "{:#?}", canary.messages());
+        out
+    };
+    assert!(
+        !adopted_widths.contains(&lightshow::gpu::IndexWidth::U8),
+        "8-bit indices without the feature"
+    );
+    assert!(own == adopted, "8-bit and widened indices draw different pixels");
 }

@@ -37,6 +37,9 @@ pub struct EnabledFeatures {
     pub synchronization2: bool,
     /// `maintenance4` (optional).
     pub maintenance4: bool,
+    /// `indexTypeUint8`, with VK_EXT_index_type_uint8 enabled (optional: 8-bit indices are
+    /// widened without it).
+    pub index_type_uint8: bool,
 }
 
 /// An engine's Vulkan objects, for [`GpuContext::from_raw`].
@@ -123,6 +126,7 @@ impl GpuContext {
         caps.storage_image_extended_formats &=
             enabled(raw.features.core.shader_storage_image_extended_formats);
         caps.maintenance4 &= raw.features.maintenance4;
+        caps.index_type_uint8 &= raw.features.index_type_uint8;
         caps.graphics_queue_family = Some(raw.queue_family_index);
 
         let owned = raw.ownership == Ownership::Owned;

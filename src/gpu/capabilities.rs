@@ -45,6 +45,9 @@ pub struct Capabilities {
     pub graphics_queue_family: Option<u32>,
     /// `timestampValidBits` of that family (0: no timestamps).
     pub timestamp_valid_bits: u32,
+    /// `indexTypeUint8` of VK_EXT_index_type_uint8 (optional: without it 8-bit indices are
+    /// widened to 16 bits).
+    pub index_type_uint8: bool,
     /// `timestampPeriod` in nanoseconds per tick.
     pub timestamp_period: f32,
 }
@@ -89,7 +92,19 @@ impl DeviceInfo {
         let mut v12 = vk::PhysicalDeviceVulkan12Properties::default();
         let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut v12);
         let mut v13_features = vk::PhysicalDeviceVulkan13Features::default();
+        let mut uint8 = vk::PhysicalDeviceIndexTypeUint8FeaturesEXT::default();
+        // SAFETY: `pd` came from this instance.
+        let has_uint8 = unsafe { instance.enumerate_device_extension_properties(pd) }
+            .unwrap_or_default()
+            .iter()
+            .any(|e| {
+                e.extension_name_as_c_str()
+                    .is_ok_and(|n| n == ash::ext::index_type_uint8::NAME)
+            });
         let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13_features);
+        if has_uint8 {
+            features2 = features2.push_next(&mut uint8);
+        }
         // SAFETY: `pd` came from this instance; the out-structs are valid chains.
         let families = unsafe {
             instance.get_physical_device_properties2(pd, &mut props2);
@@ -146,6 +161,7 @@ impl DeviceInfo {
             graphics_queue_family: graphics,
             timestamp_valid_bits: graphics.map_or(0, |g| families[g as usize].timestamp_valid_bits),
             timestamp_period: limits.timestamp_period,
+            index_type_uint8: has_uint8 && uint8.index_type_uint8 == vk::TRUE,
         };
         Self {
             index,

@@ -566,12 +566,18 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Binds a `u32` index buffer.
-    pub fn bind_index_buffer(&mut self, buffer: &Buffer) {
+    /// Binds an index buffer of `width` indices (8-bit ones only where the device enabled
+    /// `indexTypeUint8`).
+    pub fn bind_index_buffer(&mut self, buffer: &Buffer, width: IndexWidth) {
+        let index_type = match width {
+            IndexWidth::U8 => vk::IndexType::UINT8_EXT,
+            IndexWidth::U16 => vk::IndexType::UINT16,
+            IndexWidth::U32 => vk::IndexType::UINT32,
+        };
         // SAFETY: recording command buffer; buffer of this device with INDEX usage.
         unsafe {
             self.device()
-                .cmd_bind_index_buffer(self.cmd, buffer.raw, 0, vk::IndexType::UINT32)
+                .cmd_bind_index_buffer(self.cmd, buffer.raw, 0, index_type)
         };
     }
 
@@ -605,4 +611,36 @@ fn level_region(image: &Image, level: u32) -> vk::BufferImageCopy {
             height: (image.height() >> level).max(1),
             depth: (image.depth() >> level).max(1),
         })
+}
+
+/// How wide a mesh's indices are stored on the GPU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IndexWidth {
+    /// 8 bits (VK_EXT_index_type_uint8), for meshes of at most 256 vertices.
+    U8,
+    /// 16 bits, for meshes of at most 65,536 vertices.
+    U16,
+    /// 32 bits.
+    U32,
+}
+
+impl IndexWidth {
+    /// The narrowest width that addresses `vertices` vertices: 8 bits only when `uint8`
+    /// (the device's `indexTypeUint8`) is enabled.
+    pub fn for_vertices(vertices: usize, uint8: bool) -> Self {
+        match vertices {
+            0..=256 if uint8 => Self::U8,
+            0..=65536 => Self::U16,
+            _ => Self::U32,
+        }
+    }
+
+    /// `indices` packed at this width.
+    pub fn pack(self, indices: &[u32]) -> Vec<u8> {
+        match self {
+            Self::U8 => indices.iter().map(|&i| i as u8).collect(),
+            Self::U16 => indices.iter().flat_map(|&i| (i as u16).to_ne_bytes()).collect(),
+            Self::U32 => indices.iter().flat_map(|i| i.to_ne_bytes()).collect(),
+        }
+    }
 }

@@ -348,11 +348,18 @@ fn create_device(
         .dynamic_rendering(true)
         .synchronization2(true)
         .maintenance4(caps.maintenance4);
+    let mut uint8 = vk::PhysicalDeviceIndexTypeUint8FeaturesEXT::default().index_type_uint8(true);
     let mut features = vk::PhysicalDeviceFeatures2::default()
         .features(core)
         .push_next(&mut v13);
+    let mut extensions = Vec::new();
+    if caps.index_type_uint8 {
+        features = features.push_next(&mut uint8);
+        extensions.push(ash::ext::index_type_uint8::NAME.as_ptr());
+    }
     let device_info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queues)
+        .enabled_extension_names(&extensions)
         .push_next(&mut features);
     let vk_instance = &instance.instance;
     // SAFETY: `physical` belongs to the instance; the create info points at live locals.

@@ -26,7 +26,7 @@ mod validation;
 pub use adopt::{EnabledFeatures, Ownership, RawDevice};
 pub use buffer::{Buffer, BufferMemory, BufferUsage};
 pub use capabilities::{Capabilities, DeviceInfo};
-pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, LoadOp, Recorder, StoreOp};
+pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, IndexWidth, LoadOp, Recorder, StoreOp};
 pub use compute::ComputePipeline;
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use descriptors::{BindableSet, Descriptor, DescriptorArena, DescriptorSet, FrameSet};

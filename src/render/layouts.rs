@@ -364,10 +364,6 @@ pub(crate) fn vec3_bytes(points: impl IntoIterator<Item = Vec3>) -> Vec<u8> {
 }
 
 /// `u32` indices as bytes.
-pub(crate) fn u32_bytes(values: &[u32]) -> Vec<u8> {
-    values.iter().flat_map(|v| v.to_ne_bytes()).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,11 +7,12 @@ use std::sync::Arc;
 
 use super::deform::SceneDeform;
 use super::environment::EnvironmentGpu;
-use super::layouts::{GpuMaterial, f32_bytes, u32_bytes};
+use super::layouts::{GpuMaterial, f32_bytes};
 use super::passes::mips::MipSource;
 use super::passes::post::HDR_FORMAT;
 use super::textures::{TextureUploader, single_texel, upload_image};
 use crate::error::{Error, Result};
+use crate::gpu::IndexWidth;
 use crate::gpu::shaders::{mesh_frag, mesh_vert};
 use crate::gpu::{Access, ColourOutput, ShaderStage, SyncState};
 use crate::gpu::{
@@ -183,6 +184,7 @@ pub(crate) struct GpuMesh {
     pub(crate) vertices: Buffer,
     pub(crate) indices: Buffer,
     pub(crate) index_count: u32,
+    pub(crate) index_width: IndexWidth,
 }
 
 impl GpuMesh {
@@ -213,10 +215,13 @@ impl GpuMesh {
         } else {
             vertex_bytes
         };
+        // The narrowest indices the device takes: a glTF file's u8 indices stay 8-bit where
+        // VK_EXT_index_type_uint8 is enabled, and are widened (to 16 bits) elsewhere.
+        let index_width = IndexWidth::for_vertices(mesh.vertices.len(), ctx.capabilities().index_type_uint8);
         let index_bytes = if mesh.indices.is_empty() {
             vec![0; 4]
         } else {
-            u32_bytes(&mesh.indices)
+            index_width.pack(&mesh.indices)
         };
         Ok(Self {
             vertices: Buffer::with_data(
@@ -227,6 +232,7 @@ impl GpuMesh {
             )?,
             indices: Buffer::with_data(ctx, &format!("{name} indices"), &index_bytes, BufferUsage::INDEX)?,
             index_count: mesh.indices.len() as u32,
+            index_width,
         })
     }
 }
@@ -491,6 +497,11 @@ impl SceneGpu {
                 MeshRef::Plain(m) => Some(m),
                 MeshRef::Faceted(_) => None,
             })
+    }
+
+    /// How wide each mesh's indices are stored, in the scene's mesh order.
+    pub fn index_widths(&self) -> Vec<IndexWidth> {
+        self.meshes.iter().map(|m| m.index_width).collect()
     }
 
     /// The environment map.

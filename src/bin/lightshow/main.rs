@@ -539,6 +539,7 @@ fn info() -> Result<()> {
             c.max_clip_distances
         );
         println!("  fillModeNonSolid:       {}", yes_no(c.fill_mode_non_solid));
+        println!("  indexTypeUint8:         {}", yes_no(c.index_type_uint8));
         println!(
             "  depth-stencil format:   {}",
             c.depth_stencil_format

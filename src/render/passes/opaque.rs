@@ -235,7 +235,7 @@ pub fn add_named_opaque_pass<'a>(
             rec.push_constants(pipeline, &indices.to_bytes());
             let mesh = scene.mesh(draw.mesh);
             rec.bind_vertex_buffer(&mesh.vertices);
-            rec.bind_index_buffer(&mesh.indices);
+            rec.bind_index_buffer(&mesh.indices, mesh.index_width);
             rec.draw_indexed(mesh.index_count, 0);
         }
         Ok(())
