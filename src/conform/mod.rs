@@ -8,6 +8,7 @@ pub mod compare;
 pub mod defects;
 mod environment_cases;
 mod fog_cases;
+mod gltf_cases;
 mod graph_cases;
 mod lighting_cases;
 mod material_cases;
