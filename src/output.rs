@@ -50,6 +50,7 @@ fn write_atomic(
         file_name.to_string_lossy(),
         std::process::id()
     ));
+    remove_stale_temporaries(&dir, &file_name.to_string_lossy());
     let result = (|| {
         let file = File::create(&temp).map_err(io_error)?;
         let mut writer = BufWriter::new(file);
@@ -65,6 +66,37 @@ fn write_atomic(
         let _ = std::fs::remove_file(&temp);
     }
     result
+}
+
+/// Removes temporaries a killed writer of `name` left in `dir` (`.NAME.PID.tmp` whose
+/// process no longer runs; where `/proc` is missing, liveness cannot be told and nothing is
+/// removed).
+fn remove_stale_temporaries(dir: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.is_dir() {
+        return;
+    }
+    let prefix = format!(".{name}.");
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let file = file.to_string_lossy();
+        let Some(pid) = file
+            .strip_prefix(&prefix)
+            .and_then(|rest| rest.strip_suffix(".tmp"))
+        else {
+            continue;
+        };
+        if pid.parse::<u32>().is_ok() && pid != std::process::id().to_string() && !proc.join(pid).exists() {
+            log::info!(
+                "removing {}, left by a writer that was killed",
+                entry.path().display()
+            );
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 /// Reads a PNG (or any format `image` decodes) as RGBA8.
@@ -100,6 +132,19 @@ mod tests {
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("out.png")]);
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn a_killed_writers_temporary_is_removed_by_the_next_write() {
+        let dir = scratch("stale");
+        // No process has this id (above Linux's pid_max).
+        let stale = dir.join(".out.png.4294967295.tmp");
+        std::fs::write(&stale, b"half a PNG").unwrap();
+        let other = dir.join(".other.png.4294967295.tmp");
+        std::fs::write(&other, b"someone else's").unwrap();
+        write_png_atomic(&dir.join("out.png"), &RgbaImage::new(2, 2)).unwrap();
+        assert!(!stale.exists(), "the stale temporary is still there");
+        assert!(other.exists(), "another file's temporary was removed");
     }
 
     #[test]

@@ -808,3 +808,145 @@ fn render_sequence_needs_distinct_names() {
     );
     assert_empty(&dir);
 }
+
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    names(dir)
+        .into_iter()
+        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).unwrap()))
+        .collect()
+}
+
+/// A sequence split three ways, by flag and by each scheduler's variables, gives exactly the
+/// files of one unsharded run: none missing, none twice, the same bytes.
+#[test]
+fn render_three_shards_give_the_unsharded_sequence() {
+    let model = sample("AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf");
+    let run = |dir: &Path, extra: &[&str], env: &[(&str, &str)]| {
+        let template = dir.join("t{frame:02}.png");
+        let mut args = vec![
+            "render",
+            model.to_str().unwrap(),
+            "-o",
+            template.to_str().unwrap(),
+            "--frames",
+            "0..7",
+            "--fps",
+            "8",
+            "--width",
+            "48",
+            "--height",
+            "36",
+        ];
+        args.extend_from_slice(extra);
+        let output = lightshow(&args, env);
+        assert!(output.status.success(), "{}", stderr(&output));
+    };
+    let whole = scratch("shards-whole");
+    run(&whole, &[], &[]);
+    assert_eq!(names(&whole).len(), 8);
+    let expected = contents(&whole);
+    let by_flag = scratch("shards-flag");
+    for i in 0..3 {
+        run(&by_flag, &["--shard", &format!("{i}/3")], &[]);
+    }
+    assert!(
+        contents(&by_flag) == expected,
+        "--shard I/3 runs differ from the whole run"
+    );
+    let by_k8s = scratch("shards-k8s");
+    for i in 0..3 {
+        run(
+            &by_k8s,
+            &["--shard-count", "3"],
+            &[("JOB_COMPLETION_INDEX", &i.to_string())],
+        );
+    }
+    assert!(
+        contents(&by_k8s) == expected,
+        "Indexed Job shards differ from the whole run"
+    );
+    let by_slurm = scratch("shards-slurm");
+    for id in 10..13 {
+        run(
+            &by_slurm,
+            &[],
+            &[
+                ("SLURM_ARRAY_TASK_ID", &id.to_string()),
+                ("SLURM_ARRAY_TASK_MIN", "10"),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ],
+        );
+    }
+    assert!(
+        contents(&by_slurm) == expected,
+        "Slurm array shards differ from the whole run"
+    );
+}
+
+/// SIGKILL mid-sequence leaves only whole files (and at most the temporary being written);
+/// `--skip-existing` then completes it as an uninterrupted run would, temporaries gone.
+#[test]
+fn render_killed_mid_sequence_resumes_with_skip_existing() {
+    let model = sample("AnimatedCube/glTF/AnimatedCube.gltf");
+    let args = |dir: &Path| -> Vec<String> {
+        [
+            "render",
+            model.to_str().unwrap(),
+            "-o",
+            dir.join("c{frame:03}.png").to_str().unwrap(),
+            "--frames",
+            "0..39",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--skip-existing",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let whole = scratch("killed-whole");
+    let output = Command::new(env!("CARGO_BIN_EXE_lightshow"))
+        .args(args(&whole))
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    let killed = scratch("killed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lightshow"))
+        .args(args(&killed))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while names(&killed).iter().filter(|n| n.ends_with(".png")).count() < 3
+        && started.elapsed().as_secs() < 60
+    {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    for name in names(&killed) {
+        if name.ends_with(".png") && !name.starts_with('.') {
+            assert!(
+                image::open(killed.join(&name)).is_ok(),
+                "{name} is not a whole PNG after the kill"
+            );
+        }
+    }
+    let output = Command::new(env!("CARGO_BIN_EXE_lightshow"))
+        .args(args(&killed))
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        names(&killed).iter().all(|n| !n.ends_with(".tmp")),
+        "temporaries left: {:?}",
+        names(&killed)
+    );
+    assert!(
+        contents(&killed) == contents(&whole),
+        "the resumed sequence differs from an uninterrupted one"
+    );
+}
