@@ -950,3 +950,75 @@ fn render_killed_mid_sequence_resumes_with_skip_existing() {
         "the resumed sequence differs from an uninterrupted one"
     );
 }
+
+#[test]
+fn render_to_stdout_writes_the_png_bytes() {
+    let dir = scratch("stdout");
+    let file = render_with_validation_and(&dir.join("file.png"), 64, 48, &[]);
+    let output = lightshow(
+        &[
+            "--validate",
+            "render",
+            "-o",
+            "-",
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let piped = image::load_from_memory(&output.stdout)
+        .expect("a PNG on stdout")
+        .to_rgba8();
+    assert!(piped == file, "the PNG on stdout differs from the file");
+    assert_fails_with(
+        &lightshow(&["render", "-o", "-", "--frames", "0..1"], &[]),
+        "stdout",
+    );
+}
+
+#[test]
+fn render_camera_flags_place_the_camera() {
+    let dir = scratch("camera");
+    let default = render_with_validation_and(&dir.join("a.png"), 64, 48, &[]);
+    // The showcase's own camera, given explicitly, renders the same image.
+    let same = render_with_validation_and(
+        &dir.join("b.png"),
+        64,
+        48,
+        &["--look-at", "3.2,3.3,7.4,0.9,0.7,0,0,1,0"],
+    );
+    assert!(
+        default == same,
+        "--look-at with the scene's own camera changes the image"
+    );
+    let narrow = render_with_validation_and(&dir.join("c.png"), 64, 48, &["--fov", "20"]);
+    assert!(default != narrow, "--fov changes nothing");
+    assert_fails_with(
+        &lightshow(&["render", "-o", "x.png", "--look-at", "1,2"], &[]),
+        "6 or 9",
+    );
+    assert_fails_with(
+        &lightshow(&["render", "-o", "x.png", "--fov", "200"], &[]),
+        "--fov",
+    );
+    let model = sample("Box/glTF-Binary/Box.glb");
+    assert_fails_with(
+        &lightshow(
+            &[
+                "render",
+                model.to_str().unwrap(),
+                "-o",
+                "x.png",
+                "--look-at",
+                "0,0,5,0,0,0",
+                "--orbit",
+                "1,2",
+            ],
+            &[],
+        ),
+        "cannot be used with",
+    );
+}

@@ -106,6 +106,68 @@ struct RenderArgs {
     /// Leave images that exist already (a rerun of a killed job finishes the rest).
     #[arg(long)]
     skip_existing: bool,
+    /// Place the camera: EYE,TARGET[,UP] as 6 or 9 numbers (world space), instead of the
+    /// file's camera or the framing.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["orbit", "turntable"])]
+    look_at: Option<Vec<f32>>,
+    /// The vertical field of view in degrees (a perspective camera).
+    #[arg(long)]
+    fov: Option<f32>,
+}
+
+/// The camera flags that replace or adjust whatever camera the scene has.
+#[derive(Clone, Copy)]
+struct CameraOverride {
+    look_at: Option<(glam::Vec3, glam::Vec3, glam::Vec3)>,
+    fov_degrees: Option<f32>,
+}
+
+impl CameraOverride {
+    fn from_args(args: &RenderArgs) -> Result<Self> {
+        let look_at = match args.look_at.as_deref() {
+            None => None,
+            Some(v) if (v.len() == 6 || v.len() == 9) && v.iter().all(|x| x.is_finite()) => {
+                let eye = glam::Vec3::new(v[0], v[1], v[2]);
+                let target = glam::Vec3::new(v[3], v[4], v[5]);
+                let up = if v.len() == 9 {
+                    glam::Vec3::new(v[6], v[7], v[8])
+                } else {
+                    glam::Vec3::Y
+                };
+                if (target - eye).length() < 1e-6 || up.cross(target - eye).length() < 1e-6 {
+                    bail!(
+                        "--look-at: the eye must differ from the target, and up must not be along the view"
+                    );
+                }
+                Some((eye, target, up))
+            }
+            Some(_) => bail!("--look-at takes EYE,TARGET or EYE,TARGET,UP: 6 or 9 finite numbers"),
+        };
+        if let Some(f) = args.fov
+            && !(f.is_finite() && f > 0.0 && f < 180.0)
+        {
+            bail!("--fov must be between 0 and 180 degrees, got {f}");
+        }
+        Ok(Self {
+            look_at,
+            fov_degrees: args.fov,
+        })
+    }
+
+    fn apply(&self, scene: &mut lightshow::scene::Scene) {
+        if let Some((eye, target, up)) = self.look_at {
+            let camera = &mut scene.camera;
+            camera.eye = eye;
+            camera.target = target;
+            camera.up = up;
+            // Keep what is around the target inside the far plane from the new eye.
+            camera.far = camera.far.max(4.0 * (eye - target).length());
+        }
+        if let Some(f) = self.fov_degrees {
+            scene.camera.fov_y = f.to_radians();
+            scene.camera.orthographic = None;
+        }
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -261,7 +323,12 @@ fn render_sequence(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         post,
     };
     let (no_fog, tonemap) = (args.no_fog, args.tonemap);
+    let camera = CameraOverride::from_args(args)?;
+    if output == "-" {
+        bail!("-o - writes one PNG to stdout; sequences and EXR need file names");
+    }
     let (written, skipped) = sequence::run(options, &plan, |scene| {
+        camera.apply(scene);
         if no_fog {
             scene.fog = Fog::none();
         }
@@ -319,7 +386,11 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     if !time.is_finite() {
         bail!("--time must be a finite number of seconds, got {time}");
     }
-    check_output_dir(output)?;
+    let to_stdout = output == Path::new("-");
+    if !to_stdout {
+        check_output_dir(output)?;
+    }
+    let camera = CameraOverride::from_args(args)?;
     let process_start = Instant::now();
     let mut phases: Vec<(&str, Duration)> = Vec::new();
     let mut phase = |name, started: Instant| phases.push((name, started.elapsed()));
@@ -367,6 +438,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     if let Some(t) = tonemap {
         scene.tonemap = tonemap_of(t);
     }
+    camera.apply(&mut scene);
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, anisotropy)?;
@@ -395,7 +467,15 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     }
 
     let started = Instant::now();
-    write_png_atomic(output, &image)?;
+    if to_stdout {
+        // `-o -`: the PNG on stdout, for pipes (nothing else is printed there).
+        let mut bytes = Vec::new();
+        image.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+        std::io::Write::write_all(&mut std::io::stdout().lock(), &bytes)
+            .context("writing the PNG to stdout")?;
+    } else {
+        write_png_atomic(output, &image)?;
+    }
     phases.push(("PNG encode + write", started.elapsed()));
     let canary = ctx.canary();
     let validated = ctx.validation_enabled();
@@ -427,7 +507,9 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
             eprintln!("  GPU: {line}");
         }
     }
-    println!("wrote {}", output.display());
+    if !to_stdout {
+        println!("wrote {}", output.display());
+    }
     Ok(())
 }
 
