@@ -1022,3 +1022,59 @@ fn render_camera_flags_place_the_camera() {
         "cannot be used with",
     );
 }
+
+/// `--views FILE` renders every view with one device and one upload, each equal to a single
+/// run with that `--orbit`.
+#[test]
+fn render_views_match_single_runs() {
+    let dir = scratch("views");
+    let model = sample("BoxTextured/glTF-Binary/BoxTextured.glb");
+    let list = dir.join("views.txt");
+    std::fs::write(&list, "# yaw, pitch\n0,0\n45,20\n\n-120,-30\n").unwrap();
+    let out = dir.join("v{view}.png");
+    let output = lightshow(
+        &[
+            "--validate",
+            "render",
+            model.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--views",
+            list.to_str().unwrap(),
+            "--width",
+            "80",
+            "--height",
+            "60",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    for (view, orbit) in ["0,0", "45,20", "-120,-30"].iter().enumerate() {
+        let single = render_with_validation_and(
+            &dir.join(format!("s{view}.png")),
+            80,
+            60,
+            &[model.to_str().unwrap(), "--orbit", orbit],
+        );
+        let from_list = image::open(dir.join(format!("v{view}.png"))).unwrap().to_rgba8();
+        assert!(
+            single == from_list,
+            "view {view} ({orbit}) differs from a single run"
+        );
+    }
+    std::fs::write(&list, "10,20,30\n").unwrap();
+    assert_fails_with(
+        &lightshow(
+            &[
+                "render",
+                model.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--views",
+                list.to_str().unwrap(),
+            ],
+            &[],
+        ),
+        "views.txt:1",
+    );
+}

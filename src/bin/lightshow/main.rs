@@ -113,6 +113,10 @@ struct RenderArgs {
     /// The vertical field of view in degrees (a perspective camera).
     #[arg(long)]
     fov: Option<f32>,
+    /// Render every view listed in FILE (lines of YAW,PITCH in degrees) with one device and
+    /// one upload; name the outputs with `{view}` in `-o`.
+    #[arg(long, conflicts_with_all = ["orbit", "turntable", "look_at"])]
+    views: Option<PathBuf>,
 }
 
 /// The camera flags that replace or adjust whatever camera the scene has.
@@ -260,6 +264,7 @@ fn is_sequence(args: &RenderArgs) -> bool {
     let output = args.output.to_string_lossy();
     args.frames.is_some()
         || args.turntable.is_some()
+        || args.views.is_some()
         || args.format == Some(FormatArg::Exr)
         || output.ends_with(".exr")
         || args.shard.is_some()
@@ -289,8 +294,10 @@ fn render_sequence(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         Some(_) => bail!("--orbit takes two finite angles in degrees, YAW,PITCH"),
         None => None,
     };
-    if args.model.is_none() && (orbit.is_some() || args.turntable.is_some() || args.animation.is_some()) {
-        bail!("--orbit, --turntable and --animation need a glTF model");
+    if args.model.is_none()
+        && (orbit.is_some() || args.turntable.is_some() || args.views.is_some() || args.animation.is_some())
+    {
+        bail!("--orbit, --turntable, --views and --animation need a glTF model");
     }
     let shard = match &args.shard {
         Some(text) => sequence::Shard::parse(text)?,
@@ -311,6 +318,7 @@ fn render_sequence(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         animation: args.animation,
         orbit,
         turntable: args.turntable,
+        views: args.views.as_deref().map(sequence::parse_views).transpose()?,
         frames: args.frames.as_deref().map(sequence::parse_frames).transpose()?,
         fps: args.fps,
         time: args.time,

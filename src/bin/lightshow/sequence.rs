@@ -82,6 +82,38 @@ impl Shard {
     }
 }
 
+/// A `--views` file: one view a line, `YAW,PITCH` in degrees (the `--orbit` convention);
+/// blank lines and `#` comments are skipped.
+pub fn parse_views(path: &Path) -> Result<Vec<(f32, f32)>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read --views {}", path.display()))?;
+    let mut views = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let numbers: Vec<f32> = line
+            .split(',')
+            .map(|v| v.trim().parse::<f32>())
+            .collect::<Result<_, _>>()
+            .ok()
+            .filter(|n: &Vec<f32>| n.len() == 2 && n.iter().all(|x| x.is_finite()))
+            .with_context(|| {
+                format!(
+                    "{}:{}: `{line}` is not YAW,PITCH in degrees",
+                    path.display(),
+                    i + 1
+                )
+            })?;
+        views.push((numbers[0], numbers[1]));
+    }
+    if views.is_empty() {
+        bail!("{} names no view (lines of YAW,PITCH)", path.display());
+    }
+    Ok(views)
+}
+
 /// `A..B`: the frames A to B, both included.
 pub fn parse_frames(text: &str) -> Result<(i64, i64)> {
     let (a, b) = text
@@ -133,6 +165,8 @@ pub struct Plan<'a> {
     pub animation: Option<usize>,
     pub orbit: Option<(f32, f32)>,
     pub turntable: Option<usize>,
+    /// Views from a `--views` file, as orbit angles.
+    pub views: Option<Vec<(f32, f32)>>,
     pub frames: Option<(i64, i64)>,
     pub fps: f32,
     pub time: f32,
@@ -152,16 +186,18 @@ pub fn jobs(plan: &Plan<'_>) -> Result<Vec<Job>> {
         .model
         .and_then(|m| m.file_stem())
         .map_or("showcase".to_string(), |s| s.to_string_lossy().into_owned());
-    let views: Vec<Option<(f32, f32)>> = match plan.turntable {
-        Some(0) => bail!("--turntable needs at least 1 view"),
-        Some(n) => {
+    let views: Vec<Option<(f32, f32)>> = match (plan.turntable, &plan.views) {
+        (Some(_), Some(_)) => bail!("--turntable and --views both name the views: give one"),
+        (None, Some(list)) => list.iter().map(|&v| Some(v)).collect(),
+        (Some(0), None) => bail!("--turntable needs at least 1 view"),
+        (Some(n), None) => {
             let pitch = plan.orbit.map_or(15.0, |(_, p)| p);
             let yaw0 = plan.orbit.map_or(0.0, |(y, _)| y);
             (0..n)
                 .map(|k| Some((yaw0 + 360.0 * k as f32 / n as f32, pitch)))
                 .collect()
         }
-        None => vec![plan.orbit],
+        (None, None) => vec![plan.orbit],
     };
     let frames: Vec<(i64, f32)> = match plan.frames {
         Some((a, b)) => (a..=b).map(|f| (f, plan.time + f as f32 / plan.fps)).collect(),
