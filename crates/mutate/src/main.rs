@@ -306,6 +306,23 @@ fn failed_tests(log: &str) -> Vec<String> {
             }
         }
     }
+    // A test binary killed by a signal (a mutation that makes it crash) failed as a whole.
+    for line in log.lines() {
+        if let Some(rest) = line.split("process didn't exit successfully: `").nth(1)
+            && let Some((binary, status)) = rest.split_once('`')
+            && status.contains("signal:")
+        {
+            let name = binary.rsplit('/').next().unwrap_or(binary);
+            let name = name.rsplit_once('-').map_or(name, |(stem, _hash)| stem);
+            let signal = status
+                .trim()
+                .trim_start_matches('(')
+                .split(',')
+                .next()
+                .unwrap_or("");
+            failed.push(format!("{name} (crashed, {signal})"));
+        }
+    }
     failed.sort();
     failed.dedup();
     failed
@@ -321,5 +338,15 @@ mod tests {
                    \nfailures:\n\n---- a::two ----\ndetail\n\nfailures:\n    a::two\n    a::three\n\n\
                    test result: FAILED. 1 passed; 2 failed\ntest b::four ... FAILED\n";
         assert_eq!(failed_tests(log), ["a::three", "a::two", "b::four"]);
+    }
+
+    #[test]
+    fn a_crashed_test_binary_counts_as_failed() {
+        let log = "test adopt_names_a_missing_feature ... ok
+error: test failed, to rerun pass `--test adopt`
+                   Caused by:
+  process didn't exit successfully: `/t/debug/deps/adopt-f11c0685bb445b8b`                    (signal: 11, SIGSEGV: invalid memory reference)
+";
+        assert_eq!(failed_tests(log), ["adopt (crashed, signal: 11)"]);
     }
 }
