@@ -7,7 +7,7 @@ use image::RgbaImage;
 use super::CaseOutput;
 use super::compare::Tolerance;
 use super::lighting_cases::{
-    LinearMargin, TILE, floor_bounds, floor_image, floor_scene, grey, shade, side_by_side,
+    BACKGROUND, LinearMargin, TILE, floor_bounds, floor_image, floor_scene, grey, shade, side_by_side,
     side_by_side_bounded,
 };
 use crate::error::Result;
@@ -16,7 +16,7 @@ use crate::reference::colour::{unorm8, unorm8_to_f32};
 use crate::reference::lighting::{SurfaceLight, light_surface};
 use crate::reference::tonemap::display;
 use crate::render::{OffscreenTarget, SceneRenderer};
-use crate::scene::{Light, LightKind, Material, Scene, ShadingModel, Tonemap};
+use crate::scene::{AlphaMode, Light, LightKind, Material, Scene, ShadingModel, Tonemap};
 
 /// A `size`×`size` texture from a function of the texel.
 fn texture_from(name: &str, size: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> crate::scene::Texture {
@@ -39,34 +39,40 @@ pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
     let base = [200u8, 120, 60, 255];
     let stage = [90u8, 180, 240, 160];
     let mut tiles = Vec::new();
-    for op in [
-        CombineOp::Modulate,
-        CombineOp::Decal,
-        CombineOp::Add,
-        CombineOp::Replace,
-    ] {
-        let material = Material {
-            shading: ShadingModel::Unlit,
-            stages: vec![TextureStage {
-                texture: 1,
-                uv_set: 0,
-                op,
-            }],
-            ..Material::textured(0)
-        };
-        let mut scene = floor_scene(vec![], material);
-        scene.textures = vec![
-            texture_from("base", 4, |_, _| base),
-            texture_from("stage", 4, |_, _| stage),
-        ];
-        let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
-        // The material is opaque, so the combined alpha is not written: coverage is 1.
-        let expected_colour = display(
-            Tonemap::None,
-            combine(op, colour(base), colour(stage)).truncate().extend(1.0),
-        );
-        let (expected, certain) = floor_image(|_, _, _| Some(expected_colour));
-        tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
+    // Twice: opaque (the combined alpha is not written: coverage is 1), and masked at 0.8,
+    // where the combined alpha decides coverage (modulate and replace give 0.63 and are
+    // cut; decal and add keep the base's 1).
+    for alpha in [AlphaMode::Opaque, AlphaMode::Mask(0.8)] {
+        for op in [
+            CombineOp::Modulate,
+            CombineOp::Decal,
+            CombineOp::Add,
+            CombineOp::Replace,
+        ] {
+            let material = Material {
+                shading: ShadingModel::Unlit,
+                stages: vec![TextureStage {
+                    texture: 1,
+                    uv_set: 0,
+                    op,
+                }],
+                alpha,
+                ..Material::textured(0)
+            };
+            let mut scene = floor_scene(vec![], material);
+            scene.textures = vec![
+                texture_from("base", 4, |_, _| base),
+                texture_from("stage", 4, |_, _| stage),
+            ];
+            let colour = |c: [u8; 4]| Vec4::from_array(c.map(unorm8_to_f32));
+            let combined = combine(op, colour(base), colour(stage));
+            let expected_colour = match alpha {
+                AlphaMode::Mask(cutoff) if combined.w < cutoff => BACKGROUND,
+                _ => display(Tonemap::None, combined.truncate().extend(1.0)),
+            };
+            let (expected, certain) = floor_image(|_, _, _| Some(expected_colour));
+            tiles.push((expected, render_tile_isotropic(ctx, &scene)?, certain));
+        }
     }
     let mut out = side_by_side(&tiles);
     out.tolerance = Tolerance {
@@ -74,7 +80,7 @@ pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {
         max_outliers: 0,
     };
     out.notes
-        .push("modulate, decal, add, replace of (200,120,60,255) with (90,180,240,160)".into());
+        .push("modulate, decal, add, replace of (200,120,60,255) with (90,180,240,160); opaque, then masked at alpha 0.8".into());
     Ok(out)
 }
 
