@@ -159,6 +159,15 @@ pub(super) fn sphere_hit(scene: &Scene, x: f32, y: f32) -> Option<(Vec3, Vec3)> 
     (disc > 0.0).then(|| (o + d * (-b - disc.sqrt()), d))
 }
 
+/// Mesh 0 (the unit sphere) with material 0 at the origin, the only object of most cases.
+pub(super) fn unit_sphere() -> Vec<Object> {
+    vec![Object {
+        mesh: 0,
+        material: 0,
+        transform: Mat4::IDENTITY,
+    }]
+}
+
 /// The chrome sphere's reflection direction at pixel (x, y), if the ray hits it.
 fn reflection_at(scene: &Scene, x: f32, y: f32) -> Option<Vec3> {
     let (p, d) = sphere_hit(scene, x, y)?;
@@ -186,11 +195,7 @@ pub(super) fn cube_orientation(ctx: &GpuContext) -> Result<CaseOutput> {
         solid_faces(),
         faces_environment(),
         vec![chrome(EnvironmentLookup::Cube)],
-        vec![Object {
-            mesh: 0,
-            material: 0,
-            transform: Mat4::IDENTITY,
-        }],
+        unit_sphere(),
     );
     let (actual, _, _) = render(ctx, &scene)?;
     let margin = 1.0 - 3.0 / FACE_SIDE as f32;
@@ -242,11 +247,7 @@ pub(super) fn blurred_reflection(ctx: &GpuContext) -> Result<CaseOutput> {
     // mip chain, and the bands where faces blend widen. Against the sharp render: the faces'
     // pure colours must give way to blends on many more pixels, and each face must still
     // show its own colour at its centre.
-    let sphere = vec![Object {
-        mesh: 0,
-        material: 0,
-        transform: Mat4::IDENTITY,
-    }];
+    let sphere = unit_sphere();
     // Both scenes hold a blurring material, so both cubes have the same mip chain: only the
     // lookups' bias differs.
     let unused_blur = Material {
@@ -755,11 +756,7 @@ pub(super) fn sphere_lookup(ctx: &GpuContext) -> Result<CaseOutput> {
         solid_faces(),
         sphere_environment(),
         vec![chrome(EnvironmentLookup::Sphere)],
-        vec![Object {
-            mesh: 0,
-            material: 0,
-            transform: Mat4::IDENTITY,
-        }],
+        unit_sphere(),
     );
     let (actual, _, renderer) = render(ctx, &scene)?;
     let map = read_layers(ctx, renderer.scene_gpu().environment().sphere())?;

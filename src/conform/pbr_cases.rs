@@ -4,12 +4,12 @@
 //! the split sum only manages with its multiple-scattering compensation); and image-based
 //! light from a smooth environment against the twin's irradiance and prefiltered integrals.
 
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::environment_cases::{
-    SIZE, direction_colour, direction_faces, env_scene, float_texture, render, sphere_hit,
+    SIZE, direction_colour, direction_faces, env_scene, float_texture, render, sphere_hit, unit_sphere,
 };
 use super::{CaseOutput, Check};
 use crate::error::Result;
@@ -19,8 +19,8 @@ use crate::reference::pbr::{Surface, brdf_lookup, brdf_table, direct, ibl_weight
 use crate::reference::tonemap::display;
 use crate::render::passes::ibl::{BRDF_TABLE_SAMPLES, BRDF_TABLE_SIZE, IRRADIANCE_GRID, PREFILTER_SAMPLES};
 use crate::scene::{
-    Attenuation, Environment, EnvironmentSource, Light, LightKind, Material, Object, Scene, ShadingModel,
-    Texture, Tonemap,
+    Attenuation, Environment, EnvironmentSource, Light, LightKind, Material, Scene, ShadingModel, Texture,
+    Tonemap,
 };
 
 /// A PBR material of `base` colour, metalness and roughness.
@@ -51,11 +51,7 @@ fn sphere_scene(material: Material, textures: Vec<Texture>, environment: Option<
             sphere_map: None,
         }),
         vec![material],
-        vec![Object {
-            mesh: 0,
-            material: 0,
-            transform: Mat4::IDENTITY,
-        }],
+        unit_sphere(),
     );
     scene.environment = environment;
     // Finer than the environment cases' sphere: a tight GGX lobe falls by 20× per radian of
