@@ -9,28 +9,13 @@
 //! cargo run --example fuzz_gltf -- --replay FILE   # one saved input, with a backtrace
 //! ```
 
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+mod fuzz_common;
 
+use std::path::{Path, PathBuf};
+
+use fuzz_common::{Campaign, Rng, seconds_and_seed};
 use lightshow::scene::gltf::GltfModel;
 use serde_json::Value;
-
-static LAST_PANIC: std::sync::Mutex<String> = std::sync::Mutex::new(String::new());
-
-/// xorshift64*: reproducible from the seed printed at the start.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
 
 /// Values that break importers: zero, negatives, off-by-one sizes, overflow bait.
 const HOSTILE: [f64; 14] = [
@@ -209,36 +194,16 @@ fn main() {
         println!("{:?}", outcome.map(|_| "imported"));
         return;
     }
-    let seconds: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(60);
-    let seed = std::env::args()
-        .nth(2)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| {
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .unwrap()
-                .as_nanos() as u64
-                | 1
-        });
+    let (seconds, seed) = seconds_and_seed();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf");
-    let crashes = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-gltf");
-    std::fs::create_dir_all(&crashes).unwrap();
     let corpus = seeds(&root);
     println!(
         "fuzzing the glTF importer for {seconds} s from {} seed files, seed {seed}",
         corpus.len()
     );
-    // Panics are what is being looked for: keep where each happened, print no backtrace.
-    std::panic::set_hook(Box::new(|info| {
-        if let Some(l) = info.location() {
-            *LAST_PANIC.lock().unwrap() = format!("{}:{}", l.file(), l.line());
-        }
-    }));
+    let mut campaign = Campaign::start(&Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-gltf"));
     let mut rng = Rng(seed);
-    let (start, limit) = (Instant::now(), Duration::from_secs(seconds));
-    let (mut execs, mut accepted, mut refused, mut found, mut slowest) =
-        (0u64, 0u64, 0u64, 0u64, Duration::ZERO);
-    while start.elapsed() < limit {
+    while campaign.elapsed().as_secs() < seconds {
         let s = &corpus[rng.below(corpus.len())];
         let mut json = s.json.clone();
         for _ in 0..1 + rng.below(3) {
@@ -253,50 +218,9 @@ fn main() {
         if rng.below(3) == 0 {
             mutate_bytes(&mut bytes, &mut rng);
         }
-        let began = Instant::now();
-        let outcome =
-            std::panic::catch_unwind(|| GltfModel::from_bytes(&bytes, Some(&s.base), &s.name).map(|_| ()));
-        let took = began.elapsed();
-        slowest = slowest.max(took);
-        execs += 1;
-        match outcome {
-            Ok(Ok(())) => accepted += 1,
-            Ok(Err(_)) => refused += 1,
-            Err(panic) => {
-                found += 1;
-                let message = panic
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
-                let path = crashes.join(format!("crash-{found}-{}", s.name.replace('/', "_")));
-                std::fs::write(&path, &bytes).unwrap();
-                let location = LAST_PANIC.lock().unwrap().clone();
-                println!(
-                    "PANIC at {location} on a mutant of {}: {message} (saved {})",
-                    s.name,
-                    path.display()
-                );
-            }
-        }
-        if took > Duration::from_secs(5) {
-            let path = crashes.join(format!("slow-{execs}-{}", s.name.replace('/', "_")));
-            std::fs::write(&path, &bytes).unwrap();
-            println!(
-                "SLOW: {:.1} s on a mutant of {} (saved {})",
-                took.as_secs_f64(),
-                s.name,
-                path.display()
-            );
-        }
+        campaign.run(&s.name, &bytes, || {
+            GltfModel::from_bytes(&bytes, Some(&s.base), &s.name).map(|_| ())
+        });
     }
-    println!(
-        "{execs} executions in {:.0} s ({:.0}/s): {accepted} imported, {refused} refused with an error, {found} panics; slowest {:.0} ms",
-        start.elapsed().as_secs_f64(),
-        execs as f64 / start.elapsed().as_secs_f64(),
-        slowest.as_secs_f64() * 1e3
-    );
-    if found > 0 {
-        std::process::exit(1);
-    }
+    campaign.finish("imported");
 }

@@ -55,6 +55,7 @@ pub mod reference;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod show;
 pub mod showcase;
 
 pub use error::{Error, Result};

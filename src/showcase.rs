@@ -360,9 +360,9 @@ fn wall_colour() -> Texture {
     Texture::rgba8("brick colour", image, TextureEncoding::Srgb)
 }
 
-/// The bricks' normal map, built from their height map (mortar recessed) when the scene loads.
-fn wall_normals() -> Texture {
-    let heights = image::RgbaImage::from_fn(128, 64, |x, y| {
+/// The bricks' height map: mortar recessed, bricks slightly uneven.
+pub fn brick_heights() -> image::RgbaImage {
+    image::RgbaImage::from_fn(128, 64, |x, y| {
         let (mortar, _) = brick_layout(x, y);
         let v = if mortar {
             40
@@ -370,14 +370,18 @@ fn wall_normals() -> Texture {
             200 + ((x * 7 + y * 13) % 9) as u8 * 3
         };
         image::Rgba([v, v, v, 255])
-    });
+    })
+}
+
+/// The bricks' normal map, built from their height map when the scene loads.
+fn wall_normals() -> Texture {
     let params = NormalMapParams {
         strength: 1.5,
         ..NormalMapParams::default()
     };
     Texture::rgba8(
         "brick normals",
-        build_normal_map(&heights, &params),
+        build_normal_map(&brick_heights(), &params),
         TextureEncoding::Linear,
     )
 }

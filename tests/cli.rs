@@ -1,50 +1,12 @@
 //! The `lightshow` binary end to end: a real render, `info`, and each kind of bad input
 //! exiting non-zero with a clear message and no output file.
 
+mod bin_support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn lightshow(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_lightshow"));
-    command.args(args).env_remove("LIGHTSHOW_DEVICE");
-    for (k, v) in env {
-        command.env(k, v);
-    }
-    command.output().expect("the lightshow binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lightshow-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-/// The directory holds nothing at all: no output, no temporary.
-fn assert_empty(dir: &Path) {
-    let left: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    assert!(left.is_empty(), "files left behind: {left:?}");
-}
-
-fn assert_fails_with(output: &Output, needle: &str) {
-    assert!(
-        !output.status.success(),
-        "expected failure, got success; stderr: {}",
-        stderr(output)
-    );
-    assert!(
-        stderr(output).contains(needle),
-        "stderr lacks `{needle}`:\n{}",
-        stderr(output)
-    );
-}
+use bin_support::{assert_empty, assert_fails_with, lightshow, scratch, stderr};
 
 /// Runs `lightshow normalmap` on `heights` (written as a grey PNG) with `args`, and reads the
 /// result.
@@ -1062,7 +1024,7 @@ fn render_views_match_single_runs() {
             "view {view} ({orbit}) differs from a single run"
         );
     }
-    std::fs::write(&list, "10,20,30\n").unwrap();
+    std::fs::write(&list, "10,20,-1\n").unwrap();
     assert_fails_with(
         &lightshow(
             &[

@@ -75,6 +75,19 @@ pub fn display(op: Tonemap, colour: Vec4) -> [u8; 4] {
     ]
 }
 
+/// What the output pass stores for premultiplied RGBA `colour` when it keeps alpha
+/// ([`crate::render::FramePlan::transparent`]): colour divided by the clamped alpha (black
+/// where alpha is 0), then as [`display`].
+pub fn display_straight(op: Tonemap, colour: Vec4) -> [u8; 4] {
+    let alpha = colour.w.clamp(0.0, 1.0);
+    let straight = if alpha > 0.0 {
+        colour.truncate() / alpha
+    } else {
+        glam::Vec3::ZERO
+    };
+    display(op, straight.extend(alpha))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@ use super::passes::mirror::{
     MirrorInputs, add_mirror_enter_passes, add_mirror_leave_pass, add_mirror_opaque_pass,
 };
 use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_named_opaque_pass, add_opaque_pass};
-use super::passes::output::add_output_pass;
+use super::passes::output::{OutputTransform, add_output_pass};
 use super::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
 use super::passes::readback::add_readback_pass;
 use super::renderer::SceneRenderer;
@@ -30,6 +30,10 @@ pub struct FramePlan {
     pub time: f32,
     /// How reflected views clip what lies behind their mirrors.
     pub mirror_clipping: MirrorClipping,
+    /// The output keeps alpha: the HDR image's premultiplied colour is divided by its alpha
+    /// before the display transform, so the 8-bit image holds straight alpha (what PNG
+    /// means). Set it with a background of alpha 0 for a transparent image.
+    pub transparent: bool,
 }
 
 /// Every view of one frame: the camera views, then the reflected views their mirrors make,
@@ -64,6 +68,11 @@ impl FramePlan {
     /// The same plan at `time` seconds.
     pub fn at_time(self, time: f32) -> Self {
         Self { time, ..self }
+    }
+
+    /// The same plan, keeping alpha in the output or not (see [`FramePlan::transparent`]).
+    pub fn with_transparency(self, transparent: bool) -> Self {
+        Self { transparent, ..self }
     }
 
     /// The same plan with `post` effects after the views.
@@ -327,7 +336,10 @@ impl FramePlan {
         add_output_pass(
             &mut graph,
             renderer.output_pipeline(),
-            scene.tonemap,
+            OutputTransform {
+                tonemap: scene.tonemap,
+                straight_alpha: self.transparent,
+            },
             colour,
             &mut output,
         );

@@ -2,6 +2,7 @@
 
 mod conform;
 mod sequence;
+mod source;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -12,9 +13,10 @@ use lightshow::gpu::{ContextOptions, GpuContext, Validation, list_devices};
 use lightshow::graph::{DeviceFormats, GraphCache};
 use lightshow::output::write_png_atomic;
 use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
-use lightshow::scene::gltf::GltfModel;
-use lightshow::scene::{Fog, Tonemap};
+use lightshow::scene::{Fog, Scene, Tonemap};
+use lightshow::show::ShowView;
 use lightshow::showcase::default_scene;
+use source::{Pose, Source};
 
 #[derive(Parser)]
 #[command(
@@ -40,39 +42,50 @@ struct Cli {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// A glTF 2.0 file (`.gltf` or `.glb`) to render instead of the built-in showcase.
+    /// A glTF 2.0 file (`.gltf` or `.glb`) or a show file (`.toml`, see docs/show-file.md)
+    /// to render instead of the built-in showcase.
     model: Option<PathBuf>,
     /// Which of the model's animations poses it at `--time` (an index; the first by default,
     /// when it has any).
     #[arg(long)]
     animation: Option<usize>,
-    /// Look at the model from YAW,PITCH degrees (yaw about +Y from the front, +Z; pitch
-    /// above), framed on its bounds, instead of from the file's camera. A model without a
-    /// camera is framed from 0,0.
+    /// Look at the scene from YAW,PITCH degrees (yaw about +Y from the front, +Z; pitch
+    /// above), framed on its bounds, or YAW,PITCH,DIST at DIST bounding radii from their
+    /// centre (the Khronos render-fidelity convention), instead of from the file's camera.
+    /// A model without a camera is framed from 0,0.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     orbit: Option<Vec<f32>>,
+    /// Look through a camera by name or index: the model's cameras (in node order), then
+    /// the show file's.
+    #[arg(long, conflicts_with_all = ["orbit", "turntable", "look_at", "views"])]
+    camera: Option<String>,
+    /// Keep alpha: the background is transparent (PNG: straight alpha; EXR: premultiplied,
+    /// as OpenEXR defines it).
+    #[arg(long)]
+    transparent: bool,
     /// Output PNG path (written atomically).
     #[arg(short, long)]
     output: PathBuf,
-    /// Width in pixels.
-    #[arg(long, default_value_t = 1280)]
-    width: u32,
-    /// Height in pixels.
-    #[arg(long, default_value_t = 720)]
-    height: u32,
+    /// Width in pixels (default: the show's, or 1280).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Height in pixels (default: the show's, or 720).
+    #[arg(long)]
+    height: Option<u32>,
     /// Print where the time went (device creation, upload, draws, readback, encode).
     #[arg(long)]
     timings: bool,
-    /// Maximum anisotropic filtering (1 for none); clamped to what the device offers.
-    #[arg(long, default_value_t = 16.0)]
-    anisotropy: f32,
+    /// Maximum anisotropic filtering (1 for none; default: the show's, or 16); clamped to
+    /// what the device offers.
+    #[arg(long)]
+    anisotropy: Option<f32>,
     /// Add the grayscale post pass (the chapter's intensity, 0.299 R + 0.587 G + 0.114 B).
     #[arg(long)]
     grayscale: bool,
     /// The frame's time in seconds: where a model's animation is, or the showcase's drifting
-    /// fog blob.
-    #[arg(long, default_value_t = 0.0)]
-    time: f32,
+    /// fog blob (default: the show's, or 0).
+    #[arg(long, allow_hyphen_values = true)]
+    time: Option<f32>,
     /// Render without the showcase's fog.
     #[arg(long)]
     no_fog: bool,
@@ -113,8 +126,9 @@ struct RenderArgs {
     /// The vertical field of view in degrees (a perspective camera).
     #[arg(long)]
     fov: Option<f32>,
-    /// Render every view listed in FILE (lines of YAW,PITCH in degrees) with one device and
-    /// one upload; name the outputs with `{view}` in `-o`.
+    /// Render every view listed in FILE (lines of YAW,PITCH in degrees, framed, or
+    /// YAW,PITCH,DIST in bounding radii) with one device and one upload; name the outputs
+    /// with `{view}` in `-o`.
     #[arg(long, conflicts_with_all = ["orbit", "turntable", "look_at"])]
     views: Option<PathBuf>,
 }
@@ -259,12 +273,123 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// The render settings once the source's own (a show's `[output]`) and the flags are
+/// combined: flags win.
+struct Settings {
+    width: u32,
+    height: u32,
+    time: f32,
+    anisotropy: f32,
+    tonemap: Option<Tonemap>,
+    transparent: bool,
+    poses: Vec<Pose>,
+}
+
+impl Settings {
+    fn resolve(args: &RenderArgs, source: &Source) -> Result<Self> {
+        let show = &source.show.output;
+        let width = args.width.or(show.width).unwrap_or(1280);
+        let height = args.height.or(show.height).unwrap_or(720);
+        if width == 0 || height == 0 {
+            bail!("invalid size {width}x{height}: width and height must be at least 1");
+        }
+        let time = args.time.or(show.time).unwrap_or(0.0);
+        if !time.is_finite() {
+            bail!("--time must be a finite number of seconds, got {time}");
+        }
+        let anisotropy = args.anisotropy.or(show.anisotropy).unwrap_or(16.0);
+        if anisotropy.is_nan() || anisotropy < 1.0 {
+            bail!("--anisotropy must be at least 1, got {anisotropy}");
+        }
+        Ok(Self {
+            width,
+            height,
+            time,
+            anisotropy,
+            tonemap: args.tonemap.map(tonemap_of).or(show.tonemap),
+            transparent: args.transparent || show.transparent.unwrap_or(false),
+            poses: poses(args, source)?,
+        })
+    }
+
+    /// Applies the flags that adjust every scene: fog off, tone mapping, camera overrides,
+    /// a transparent background.
+    fn prepare(&self, args: &RenderArgs, camera: &CameraOverride, source: &Source, scene: &mut Scene) {
+        camera.apply(scene);
+        if camera.look_at.is_some() {
+            source.show.aim_headlight(scene);
+        }
+        if args.no_fog {
+            scene.fog = Fog::none();
+        }
+        if let Some(t) = self.tonemap {
+            scene.tonemap = t;
+        }
+        if self.transparent {
+            scene.background = [0.0; 4];
+        }
+    }
+}
+
+/// `--orbit YAW,PITCH` (framed) or `YAW,PITCH,DIST` (bounding radii).
+fn orbit_pose(values: &[f32]) -> Result<Pose> {
+    if !values.iter().all(|v| v.is_finite()) {
+        bail!("--orbit takes finite numbers: YAW,PITCH or YAW,PITCH,DIST");
+    }
+    match *values {
+        [yaw, pitch] => Ok(Pose::Framed { yaw, pitch }),
+        [yaw, pitch, distance] if distance > 0.0 => Ok(Pose::View(ShowView::Orbit { yaw, pitch, distance })),
+        _ => bail!("--orbit takes YAW,PITCH in degrees, or YAW,PITCH,DIST with DIST > 0 bounding radii"),
+    }
+}
+
+/// The images' viewpoints, from the flags or else the source.
+fn poses(args: &RenderArgs, source: &Source) -> Result<Vec<Pose>> {
+    let orbit = args.orbit.as_deref().map(orbit_pose).transpose()?;
+    if let Some(file) = &args.views {
+        return sequence::parse_views(file);
+    }
+    if let Some(n) = args.turntable {
+        if n == 0 {
+            bail!("--turntable needs at least 1 view");
+        }
+        let turn = |k: usize| 360.0 * k as f32 / n as f32;
+        return Ok((0..n)
+            .map(|k| match orbit {
+                Some(Pose::View(ShowView::Orbit { yaw, pitch, distance })) => Pose::View(ShowView::Orbit {
+                    yaw: yaw + turn(k),
+                    pitch,
+                    distance,
+                }),
+                Some(Pose::Framed { yaw, pitch }) => Pose::Framed {
+                    yaw: yaw + turn(k),
+                    pitch,
+                },
+                _ => Pose::Framed {
+                    yaw: turn(k),
+                    pitch: 15.0,
+                },
+            })
+            .collect());
+    }
+    if let Some(pose) = orbit {
+        return Ok(vec![pose]);
+    }
+    if let Some(name) = &args.camera {
+        let view = source
+            .show
+            .find_camera(name)
+            .map_err(|e| anyhow::anyhow!("--camera {name}: {e}"))?;
+        return Ok(vec![Pose::View(view)]);
+    }
+    Ok(source.default_poses())
+}
+
 /// Whether the options ask for more than one plain PNG.
-fn is_sequence(args: &RenderArgs) -> bool {
+fn is_sequence(args: &RenderArgs, settings: &Settings) -> bool {
     let output = args.output.to_string_lossy();
     args.frames.is_some()
-        || args.turntable.is_some()
-        || args.views.is_some()
+        || settings.poses.len() > 1
         || args.format == Some(FormatArg::Exr)
         || output.ends_with(".exr")
         || args.shard.is_some()
@@ -275,29 +400,17 @@ fn is_sequence(args: &RenderArgs) -> bool {
         || std::env::var_os("SLURM_ARRAY_TASK_ID").is_some()
 }
 
-fn render_sequence(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
+fn render_sequence(
+    options: &ContextOptions,
+    args: &RenderArgs,
+    source: &Source,
+    settings: &Settings,
+) -> Result<()> {
     if args.timings {
         bail!("--timings measures single images; leave it out of sequences");
     }
-    if args.width == 0 || args.height == 0 {
-        bail!(
-            "invalid size {}x{}: width and height must be at least 1",
-            args.width,
-            args.height
-        );
-    }
-    if !(args.fps.is_finite() && args.fps > 0.0 && args.time.is_finite()) {
-        bail!("--fps must be positive and --time finite");
-    }
-    let orbit = match args.orbit.as_deref() {
-        Some(&[yaw, pitch]) if yaw.is_finite() && pitch.is_finite() => Some((yaw, pitch)),
-        Some(_) => bail!("--orbit takes two finite angles in degrees, YAW,PITCH"),
-        None => None,
-    };
-    if args.model.is_none()
-        && (orbit.is_some() || args.turntable.is_some() || args.views.is_some() || args.animation.is_some())
-    {
-        bail!("--orbit, --turntable, --views and --animation need a glTF model");
+    if !(args.fps.is_finite() && args.fps > 0.0) {
+        bail!("--fps must be positive, got {}", args.fps);
     }
     let shard = match &args.shard {
         Some(text) => sequence::Shard::parse(text)?,
@@ -314,35 +427,27 @@ fn render_sequence(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         &[]
     };
     let plan = sequence::Plan {
-        model: args.model.as_deref(),
-        animation: args.animation,
-        orbit,
-        turntable: args.turntable,
-        views: args.views.as_deref().map(sequence::parse_views).transpose()?,
+        source,
+        poses: &settings.poses,
         frames: args.frames.as_deref().map(sequence::parse_frames).transpose()?,
         fps: args.fps,
-        time: args.time,
+        time: settings.time,
         output: &output,
         exr,
         shard,
         skip_existing: args.skip_existing,
-        width: args.width,
-        height: args.height,
+        width: settings.width,
+        height: settings.height,
+        anisotropy: settings.anisotropy,
+        transparent: settings.transparent,
         post,
     };
-    let (no_fog, tonemap) = (args.no_fog, args.tonemap);
     let camera = CameraOverride::from_args(args)?;
     if output == "-" {
         bail!("-o - writes one PNG to stdout; sequences and EXR need file names");
     }
     let (written, skipped) = sequence::run(options, &plan, |scene| {
-        camera.apply(scene);
-        if no_fog {
-            scene.fog = Fog::none();
-        }
-        if let Some(t) = tonemap {
-            scene.tonemap = tonemap_of(t);
-        }
+        settings.prepare(args, &camera, source, scene)
     })?;
     eprintln!(
         "shard {}/{}: wrote {written} image(s){}",
@@ -366,99 +471,52 @@ fn tonemap_of(t: TonemapArg) -> Tonemap {
 }
 
 fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
-    if is_sequence(args) {
-        return render_sequence(options, args);
+    let process_start = Instant::now();
+    let mut phases: Vec<(&str, Duration)> = Vec::new();
+    let mut phase = |name, started: Instant| phases.push((name, started.elapsed()));
+    let camera = CameraOverride::from_args(args)?;
+    let started = Instant::now();
+    let source = Source::load(args.model.as_deref(), args.animation)?;
+    let settings = Settings::resolve(args, &source)?;
+    phase("scene load", started);
+    if is_sequence(args, &settings) {
+        return render_sequence(options, args, &source, &settings);
     }
-    let RenderArgs {
-        ref model,
-        animation,
-        ref orbit,
-        ref output,
-        width,
-        height,
-        timings,
-        anisotropy,
-        grayscale,
-        time,
-        no_fog,
-        tonemap,
-        ..
-    } = *args;
-    let output = output.as_path();
-    if anisotropy.is_nan() || anisotropy < 1.0 {
-        bail!("--anisotropy must be at least 1, got {anisotropy}");
-    }
-    if width == 0 || height == 0 {
-        bail!("invalid size {width}x{height}: width and height must be at least 1");
-    }
-    if !time.is_finite() {
-        bail!("--time must be a finite number of seconds, got {time}");
-    }
+    let Settings {
+        width, height, time, ..
+    } = settings;
+    let output = args.output.as_path();
     let to_stdout = output == Path::new("-");
     if !to_stdout {
         check_output_dir(output)?;
     }
-    let camera = CameraOverride::from_args(args)?;
-    let process_start = Instant::now();
-    let mut phases: Vec<(&str, Duration)> = Vec::new();
-    let mut phase = |name, started: Instant| phases.push((name, started.elapsed()));
 
     let started = Instant::now();
     let ctx = GpuContext::new(options)?;
     phase("device creation", started);
     ctx.check_image_size(width, height)?;
 
-    let mut scene = match model {
-        Some(path) => {
-            let started = Instant::now();
-            let mut model = GltfModel::load(path)?;
-            match orbit.as_deref() {
-                Some(&[yaw, pitch]) if yaw.is_finite() && pitch.is_finite() => {
-                    model.frame(width as f32 / height as f32, yaw, pitch)
-                }
-                Some(_) => bail!("--orbit takes two finite angles in degrees, YAW,PITCH"),
-                None if !model.has_camera() => model.frame(width as f32 / height as f32, 0.0, 0.0),
-                None => {}
-            }
-            let animation = match animation {
-                Some(i) if i >= model.animations.len() => bail!(
-                    "--animation {i}: {} has {} animation(s)",
-                    path.display(),
-                    model.animations.len()
-                ),
-                Some(i) => Some(i),
-                None => (!model.animations.is_empty()).then_some(0),
-            };
-            let scene = model.pose(animation, time);
-            phase("glTF import", started);
-            scene
-        }
-        None => {
-            if animation.is_some() || orbit.is_some() {
-                bail!("--animation and --orbit need a glTF model");
-            }
-            default_scene()
-        }
-    };
-    if no_fog {
-        scene.fog = Fog::none();
-    }
-    if let Some(t) = tonemap {
-        scene.tonemap = tonemap_of(t);
-    }
-    camera.apply(&mut scene);
+    let mut scene = source.scene(settings.poses[0], time, width as f32 / height as f32);
+    settings.prepare(args, &camera, &source, &mut scene);
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
-    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, anisotropy)?;
+    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, settings.anisotropy)?;
     phase("upload + pipelines", started);
 
-    let post: &[PostEffect] = if grayscale { &[PostEffect::Grayscale] } else { &[] };
-    let plan = FramePlan::camera().with_post(post).at_time(time);
+    let post: &[PostEffect] = if args.grayscale {
+        &[PostEffect::Grayscale]
+    } else {
+        &[]
+    };
+    let plan = FramePlan::camera()
+        .with_post(post)
+        .at_time(time)
+        .with_transparency(settings.transparent);
     let mut cache = GraphCache::default();
     let (image, first) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
     phases.push(("first frame (CPU wall)", first.cpu));
     let mut gpu_lines = Vec::new();
-    if timings {
+    if args.timings {
         let (_, steady) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
         phases.push(("steady frame (CPU wall)", steady.cpu));
         for (label, report) in [("first", &first), ("steady", &steady)] {
@@ -498,7 +556,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
             canary.count()
         );
     }
-    if timings {
+    if args.timings {
         eprintln!(
             "{width}x{height} on {device} (validation {}):",
             if validated { "on" } else { "off" }

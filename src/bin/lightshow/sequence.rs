@@ -14,7 +14,8 @@ use lightshow::graph::GraphCache;
 use lightshow::output::{write_exr_atomic, write_png_atomic};
 use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
 use lightshow::scene::Scene;
-use lightshow::scene::gltf::GltfModel;
+
+use super::source::{Pose, Source};
 
 /// Which share of the images this process renders: every `count`-th, from `index`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,9 +83,10 @@ impl Shard {
     }
 }
 
-/// A `--views` file: one view a line, `YAW,PITCH` in degrees (the `--orbit` convention);
-/// blank lines and `#` comments are skipped.
-pub fn parse_views(path: &Path) -> Result<Vec<(f32, f32)>> {
+/// A `--views` file: one view a line, `YAW,PITCH` in degrees (framed, as `--orbit`) or
+/// `YAW,PITCH,DIST` (DIST bounding radii from the centre); blank lines and `#` comments are
+/// skipped.
+pub fn parse_views(path: &Path) -> Result<Vec<Pose>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read --views {}", path.display()))?;
     let mut views = Vec::new();
@@ -93,20 +95,20 @@ pub fn parse_views(path: &Path) -> Result<Vec<(f32, f32)>> {
         if line.is_empty() {
             continue;
         }
-        let numbers: Vec<f32> = line
+        let pose = line
             .split(',')
             .map(|v| v.trim().parse::<f32>())
-            .collect::<Result<_, _>>()
+            .collect::<Result<Vec<f32>, _>>()
             .ok()
-            .filter(|n: &Vec<f32>| n.len() == 2 && n.iter().all(|x| x.is_finite()))
+            .and_then(|n| super::orbit_pose(&n).ok())
             .with_context(|| {
                 format!(
-                    "{}:{}: `{line}` is not YAW,PITCH in degrees",
+                    "{}:{}: `{line}` is not YAW,PITCH or YAW,PITCH,DIST (degrees, bounding radii > 0)",
                     path.display(),
                     i + 1
                 )
             })?;
-        views.push((numbers[0], numbers[1]));
+        views.push(pose);
     }
     if views.is_empty() {
         bail!("{} names no view (lines of YAW,PITCH)", path.display());
@@ -154,19 +156,16 @@ pub struct Job {
     pub view: usize,
     pub frame: i64,
     pub time: f32,
-    /// (yaw, pitch) in degrees, when the view orbits the model.
-    pub orbit: Option<(f32, f32)>,
+    /// Where it looks from.
+    pub pose: Pose,
     pub output: PathBuf,
 }
 
 /// What the sequence options ask for.
 pub struct Plan<'a> {
-    pub model: Option<&'a Path>,
-    pub animation: Option<usize>,
-    pub orbit: Option<(f32, f32)>,
-    pub turntable: Option<usize>,
-    /// Views from a `--views` file, as orbit angles.
-    pub views: Option<Vec<(f32, f32)>>,
+    pub source: &'a Source,
+    /// The views, in order (`{view}` is the index).
+    pub poses: &'a [Pose],
     pub frames: Option<(i64, i64)>,
     pub fps: f32,
     pub time: f32,
@@ -176,29 +175,16 @@ pub struct Plan<'a> {
     pub skip_existing: bool,
     pub width: u32,
     pub height: u32,
+    pub anisotropy: f32,
+    pub transparent: bool,
     pub post: &'a [PostEffect],
 }
 
 /// Every image of the plan, in order (views, then frames within a view), with this shard's
 /// share marked by `Some`.
 pub fn jobs(plan: &Plan<'_>) -> Result<Vec<Job>> {
-    let model = plan
-        .model
-        .and_then(|m| m.file_stem())
-        .map_or("showcase".to_string(), |s| s.to_string_lossy().into_owned());
-    let views: Vec<Option<(f32, f32)>> = match (plan.turntable, &plan.views) {
-        (Some(_), Some(_)) => bail!("--turntable and --views both name the views: give one"),
-        (None, Some(list)) => list.iter().map(|&v| Some(v)).collect(),
-        (Some(0), None) => bail!("--turntable needs at least 1 view"),
-        (Some(n), None) => {
-            let pitch = plan.orbit.map_or(15.0, |(_, p)| p);
-            let yaw0 = plan.orbit.map_or(0.0, |(y, _)| y);
-            (0..n)
-                .map(|k| Some((yaw0 + 360.0 * k as f32 / n as f32, pitch)))
-                .collect()
-        }
-        (None, None) => vec![plan.orbit],
-    };
+    let model = plan.source.name.as_str();
+    let views = plan.poses;
     let frames: Vec<(i64, f32)> = match plan.frames {
         Some((a, b)) => (a..=b).map(|f| (f, plan.time + f as f32 / plan.fps)).collect(),
         None => vec![(0, plan.time)],
@@ -213,14 +199,14 @@ pub fn jobs(plan: &Plan<'_>) -> Result<Vec<Job>> {
         );
     }
     let mut out = Vec::new();
-    for (view, orbit) in views.iter().enumerate() {
+    for (view, &pose) in views.iter().enumerate() {
         for &(frame, time) in &frames {
             out.push(Job {
                 view,
                 frame,
                 time,
-                orbit: *orbit,
-                output: PathBuf::from(expand(plan.output, &model, view, frame)),
+                pose,
+                output: PathBuf::from(expand(plan.output, model, view, frame)),
             });
         }
     }
@@ -256,33 +242,8 @@ pub fn run(
     let ctx = GpuContext::new(options)?;
     ctx.check_image_size(plan.width, plan.height)?;
     let aspect = plan.width as f32 / plan.height as f32;
-    let mut model = plan.model.map(GltfModel::load).transpose()?;
-    if let Some(m) = &model
-        && let Some(a) = plan.animation
-        && a >= m.animations.len()
-    {
-        bail!(
-            "--animation {a}: the model has {} animation(s)",
-            m.animations.len()
-        );
-    }
-    let animation = plan.animation.or_else(|| {
-        model
-            .as_ref()
-            .and_then(|m| (!m.animations.is_empty()).then_some(0))
-    });
-    let mut scene_for = |model: &mut Option<GltfModel>, job: &Job| -> Scene {
-        let mut scene = match model {
-            Some(m) => {
-                match job.orbit {
-                    Some((yaw, pitch)) => m.frame(aspect, yaw, pitch),
-                    None if !m.has_camera() => m.frame(aspect, 0.0, 0.0),
-                    None => {}
-                }
-                m.pose(animation, job.time)
-            }
-            None => lightshow::showcase::default_scene(),
-        };
+    let mut scene_for = |job: &Job| -> Scene {
+        let mut scene = plan.source.scene(job.pose, job.time, aspect);
         prepare(&mut scene);
         scene
     };
@@ -291,8 +252,8 @@ pub fn run(
     } else {
         OffscreenTarget::new(&ctx, plan.width, plan.height)?
     };
-    let first = scene_for(&mut model, todo[0]);
-    let mut renderer = SceneRenderer::new(&ctx, &first)?;
+    let first = scene_for(todo[0]);
+    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &first, plan.anisotropy)?;
     let mut cache = GraphCache::default();
 
     let bar = if std::io::stderr().is_terminal() {
@@ -314,8 +275,11 @@ pub fn run(
         Ok(())
     });
     for job in &todo {
-        let scene = scene_for(&mut model, job);
-        let plan_frame = FramePlan::camera().with_post(plan.post).at_time(job.time);
+        let scene = scene_for(job);
+        let plan_frame = FramePlan::camera()
+            .with_post(plan.post)
+            .at_time(job.time)
+            .with_transparency(plan.transparent);
         let (image, _) = renderer
             .render_plan(&ctx, &scene, &target, &plan_frame, &mut cache)
             .with_context(|| format!("rendering {} failed", job.output.display()))?;

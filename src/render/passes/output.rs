@@ -19,7 +19,7 @@ impl OutputPipeline {
     /// Creates the pipeline (writing [`Format::Rgba8Unorm`]).
     pub fn new(ctx: &GpuContext) -> Result<Self> {
         Ok(Self {
-            pipeline: fullscreen_pipeline(ctx, "output", &shaders::OUTPUT_FRAG, Format::Rgba8Unorm, 4)?,
+            pipeline: fullscreen_pipeline(ctx, "output", &shaders::OUTPUT_FRAG, Format::Rgba8Unorm, 8)?,
             sampler: fullscreen_sampler(ctx)?,
         })
     }
@@ -34,16 +34,40 @@ fn tonemap_code(tonemap: Tonemap) -> u32 {
     }
 }
 
+/// What the output pass does to the HDR image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OutputTransform {
+    /// The tone mapping.
+    pub tonemap: Tonemap,
+    /// Divide colour by alpha first (the HDR image is premultiplied; 8-bit outputs with alpha
+    /// hold straight alpha). `false`: colour as it is, which for opaque images is the same.
+    pub straight_alpha: bool,
+}
+
+impl From<Tonemap> for OutputTransform {
+    fn from(tonemap: Tonemap) -> Self {
+        Self {
+            tonemap,
+            straight_alpha: false,
+        }
+    }
+}
+
 /// Adds the pass writing all of `target` (RGBA8 UNORM, its contents discarded) from the HDR
-/// image `hdr` through `tonemap` and sRGB encoding; `target` becomes the written version.
+/// image `hdr` through the tone mapping and sRGB encoding; `target` becomes the written
+/// version.
 pub fn add_output_pass<'a>(
     graph: &mut FrameGraph<'a>,
     output: &'a OutputPipeline,
-    tonemap: Tonemap,
+    transform: impl Into<OutputTransform>,
     hdr: ImageNode,
     target: &mut ImageNode,
 ) {
-    let push = tonemap_code(tonemap).to_ne_bytes();
+    let transform = transform.into();
+    // std430 `Output`: tonemap, straight_alpha.
+    let mut push = [0u8; 8];
+    push[..4].copy_from_slice(&tonemap_code(transform.tonemap).to_ne_bytes());
+    push[4..].copy_from_slice(&u32::from(transform.straight_alpha).to_ne_bytes());
     graph
         .pass("output", QueueType::Graphics)
         .read(hdr, Access::SampledRead(ShaderStage::Fragment))

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 
 pub use accessor::MAX_ELEMENTS;
 pub use animation::{Animation, Channel, Interpolation, Property, Trs};
-pub use model::{GltfModel, Node, framing_camera};
+pub use model::{GltfModel, Node, framing_camera, orbit_camera};
 
 use super::MAX_JOINTS;
 

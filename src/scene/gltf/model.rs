@@ -53,8 +53,11 @@ pub struct GltfModel {
     /// The file's animations.
     pub animations: Vec<Animation>,
     skins: Vec<Skin>,
-    /// The node holding the first camera, with its projection.
-    camera: Option<(usize, Camera)>,
+    /// Every camera of the default scene: its node, projection and name, in node order.
+    cameras: Vec<(usize, Camera, String)>,
+    /// The camera [`GltfModel::pose`] places (an index into `cameras`); `None`: the scene's
+    /// camera as it is (framed, or set by the caller).
+    camera: Option<usize>,
     /// The headlight's index in the scene's lights, when the default lighting applies.
     headlight: Option<usize>,
     /// The model's bounds at rest (world space).
@@ -179,13 +182,15 @@ pub(super) fn build(
     let mut skins = Vec::new();
     let mut skin_slot: HashMap<usize, usize> = HashMap::new();
     let mut lights = Vec::new();
-    let mut camera = None;
+    let mut cameras = Vec::new();
     let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
     for (slot, (node, _)) in order.iter().enumerate() {
         if let Some(c) = node.camera() {
-            if camera.is_none() {
-                camera = Some((slot, camera_of(&c)));
-            }
+            let name = c
+                .name()
+                .or(node.name())
+                .map_or_else(|| format!("camera {}", cameras.len()), str::to_string);
+            cameras.push((slot, camera_of(&c), name));
         }
         if let Some(light) = node.light() {
             lights.push(light_of(&light));
@@ -362,8 +367,8 @@ pub(super) fn build(
             "has nothing to draw: none of its nodes holds a mesh".into(),
         ));
     }
-    let camera_view = match &camera {
-        Some((slot, projection)) => placed_camera(&world[*slot], projection),
+    let camera_view = match cameras.first() {
+        Some((slot, projection, _)) => placed_camera(&world[*slot], projection),
         None => framing_camera(lo, hi, 16.0 / 9.0, 0.0, 0.0),
     };
     let mut environment = None;
@@ -408,7 +413,8 @@ pub(super) fn build(
         nodes,
         animations,
         skins,
-        camera,
+        camera: (!cameras.is_empty()).then_some(0),
+        cameras,
         headlight,
         bounds: (lo, hi),
     };
@@ -494,6 +500,26 @@ pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32) -> 
     }
 }
 
+/// A camera looking at the centre of the bounds `lo`..`hi` from `yaw` and `pitch` degrees
+/// (as [`framing_camera`]) at `distance` bounding radii (half the bounds' diagonal) from it,
+/// with a 45° vertical field of view: the Khronos render-fidelity convention.
+pub fn orbit_camera(lo: Vec3, hi: Vec3, yaw: f32, pitch: f32, distance: f32) -> Camera {
+    let centre = (lo + hi) / 2.0;
+    let radius = ((hi - lo).length() / 2.0).max(1e-3);
+    let (yaw, pitch) = (yaw.to_radians(), pitch.to_radians().clamp(-1.55, 1.55));
+    let back = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+    let d = distance * radius;
+    Camera {
+        eye: centre + back * d,
+        target: centre,
+        up: Vec3::Y,
+        fov_y: 45f32.to_radians(),
+        near: (d - radius * 1.5).max(d * 1e-3),
+        far: d + radius * 4.0,
+        orthographic: None,
+    }
+}
+
 fn light_of(light: &gltf::khr_lights_punctual::Light<'_>) -> Light {
     let colour = Vec3::from(light.color()) * light.intensity();
     let inverse_square = Attenuation {
@@ -533,6 +559,12 @@ impl GltfModel {
     /// The scene at `time` seconds of animation `animation` (`None`: the rest pose): node
     /// transforms, skins' joint matrices, morph weights, lights and the camera.
     pub fn pose(&self, animation: Option<usize>, time: f32) -> Scene {
+        self.pose_from(animation, time, self.camera)
+    }
+
+    /// As [`GltfModel::pose`], seen from the file's camera `camera` (an index into
+    /// [`GltfModel::camera_names`]; `None` or out of range: the scene's camera as it is).
+    pub fn pose_from(&self, animation: Option<usize>, time: f32, camera: Option<usize>) -> Scene {
         let mut locals: Vec<Trs> = self.nodes.iter().map(|n| n.rest).collect();
         let mut weights: Vec<Vec<f32>> = self.nodes.iter().map(|n| n.weights.clone()).collect();
         let mut animated = vec![false; self.nodes.len()];
@@ -610,7 +642,7 @@ impl GltfModel {
                 };
             }
         }
-        if let Some((slot, projection)) = &self.camera {
+        if let Some((slot, projection, _)) = camera.and_then(|c| self.cameras.get(c)) {
             scene.camera = placed_camera(&world[*slot], projection);
         }
         if let Some(h) = self.headlight {
@@ -621,9 +653,33 @@ impl GltfModel {
         scene
     }
 
-    /// Whether the file places a camera (the first one is used).
+    /// Whether the file places a camera (the first one is used unless
+    /// [`GltfModel::use_camera`] picks another).
     pub fn has_camera(&self) -> bool {
         self.camera.is_some()
+    }
+
+    /// The names of the file's cameras, in node order (unnamed ones are `camera N`).
+    pub fn camera_names(&self) -> Vec<&str> {
+        self.cameras.iter().map(|(_, _, name)| name.as_str()).collect()
+    }
+
+    /// Poses from the file's camera `index` (see [`GltfModel::camera_names`]); false when
+    /// there is no such camera.
+    pub fn use_camera(&mut self, index: usize) -> bool {
+        if index < self.cameras.len() {
+            self.camera = Some(index);
+            self.scene.camera = self.pose(None, 0.0).camera;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// The index of the default headlight in the scene's lights, when the file has no
+    /// lights and the documented default lighting (headlight and sky) applies.
+    pub fn headlight(&self) -> Option<usize> {
+        self.headlight
     }
 
     /// Replaces the camera by [`framing_camera`] on the rest bounds, for an image of

@@ -1,0 +1,286 @@
+//! Show files through the binary: every example show renders (with validation, and not to
+//! a flat image), the showcase written as a show renders as the built-in one does, and the
+//! flags that go with shows: `--camera`, `--transparent`, the show's own output settings.
+
+mod bin_support;
+
+use std::path::{Path, PathBuf};
+
+use bin_support::{assert_empty, assert_fails_with, lightshow, scratch, stderr};
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/shows")
+        .join(name)
+}
+
+/// Renders with validation and reads the PNG back.
+fn render(args: &[&str], output: &Path) -> image::RgbaImage {
+    let mut all = vec!["--validate", "render", "-o", output.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let run = lightshow(&all, &[]);
+    assert!(run.status.success(), "lightshow {all:?} failed: {}", stderr(&run));
+    image::open(output).expect("a PNG").to_rgba8()
+}
+
+/// The standard deviation of the image's luma, in codes: a flat image is near 0.
+fn contrast(image: &image::RgbaImage) -> f64 {
+    let luma: Vec<f64> = image
+        .pixels()
+        .map(|p| 0.299 * p.0[0] as f64 + 0.587 * p.0[1] as f64 + 0.114 * p.0[2] as f64)
+        .collect();
+    let mean = luma.iter().sum::<f64>() / luma.len() as f64;
+    (luma.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / luma.len() as f64).sqrt()
+}
+
+#[test]
+fn every_example_show_renders() {
+    let dir = scratch("show-examples");
+    let mut shows: Vec<PathBuf> = std::fs::read_dir(example(""))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    shows.sort();
+    assert!(shows.len() >= 12, "examples/shows holds {} shows", shows.len());
+    for show in &shows {
+        let name = show.file_stem().unwrap().to_string_lossy().into_owned();
+        let template = dir.join(format!("{name}_{{view}}.png"));
+        let run = lightshow(
+            &[
+                "--validate",
+                "render",
+                show.to_str().unwrap(),
+                "-o",
+                template.to_str().unwrap(),
+                "--width",
+                "96",
+                "--height",
+                "54",
+            ],
+            &[],
+        );
+        assert!(run.status.success(), "{name}: {}", stderr(&run));
+        let first = image::open(dir.join(format!("{name}_0.png"))).unwrap().to_rgba8();
+        assert_eq!(first.dimensions(), (96, 54));
+        let c = contrast(&first);
+        assert!(
+            c > 8.0,
+            "{name} renders almost flat (luma deviation {c:.1} codes)"
+        );
+    }
+}
+
+#[test]
+fn the_showcase_show_renders_as_the_builtin_showcase() {
+    let dir = scratch("show-showcase");
+    let size = ["--width", "160", "--height", "90"];
+    let builtin = render(&size, &dir.join("builtin.png"));
+    let mut args = vec![example("showcase.toml").to_str().unwrap().to_string()];
+    args.extend(size.iter().map(|s| s.to_string()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let show = render(&args, &dir.join("show.png"));
+    let differing = builtin
+        .pixels()
+        .zip(show.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(
+        differing, 0,
+        "{differing} pixels differ from the built-in showcase"
+    );
+}
+
+#[test]
+fn the_shows_output_settings_apply_and_flags_override_them() {
+    let dir = scratch("show-output");
+    let show = dir.join("small.toml");
+    std::fs::write(
+        &show,
+        "[scene]\nbuiltin = \"showcase\"\n[output]\nwidth = 40\nheight = 30\ntime = 2.0\n",
+    )
+    .unwrap();
+    let own = render(&[show.to_str().unwrap()], &dir.join("own.png"));
+    assert_eq!(own.dimensions(), (40, 30));
+    let flagged = render(&[show.to_str().unwrap(), "--width", "50"], &dir.join("flag.png"));
+    assert_eq!(flagged.dimensions(), (50, 30));
+    // The show's time moves the drifting fog; --time 2 on the built-in gives the same image.
+    let builtin = render(
+        &["--width", "40", "--height", "30", "--time", "2"],
+        &dir.join("b.png"),
+    );
+    assert!(own == builtin, "the show's time is not the frame's time");
+}
+
+#[test]
+fn camera_flag_picks_a_camera_by_name_or_index() {
+    let dir = scratch("show-camera");
+    let show = example("gltf-effects.toml");
+    let s = show.to_str().unwrap();
+    let views = dir.join("v{view}.png");
+    let run = lightshow(
+        &[
+            "--validate",
+            "render",
+            s,
+            "-o",
+            views.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ],
+        &[],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    let view0 = image::open(dir.join("v0.png")).unwrap().to_rgba8();
+    let view1 = image::open(dir.join("v1.png")).unwrap().to_rgba8();
+    assert!(view0 != view1, "the show's views are all alike");
+    let size = ["--width", "64", "--height", "48"];
+    let by_name = render(
+        &[s, "--camera", "above", size[0], size[1], size[2], size[3]],
+        &dir.join("n.png"),
+    );
+    assert!(
+        by_name == view0,
+        "--camera above differs from the show's view of that camera"
+    );
+    let by_index = render(
+        &[s, "--camera", "0", size[0], size[1], size[2], size[3]],
+        &dir.join("i.png"),
+    );
+    assert!(
+        by_index == view0,
+        "--camera 0 (the model has no cameras) is not `above`"
+    );
+    assert_fails_with(
+        &lightshow(&["render", s, "-o", "x.png", "--camera", "abve"], &[]),
+        "did you mean `above`?",
+    );
+    assert_fails_with(
+        &lightshow(&["render", s, "-o", "x.png", "--camera", "7"], &[]),
+        "1 camera(s)",
+    );
+    assert_fails_with(
+        &lightshow(
+            &["render", s, "-o", "x.png", "--camera", "above", "--orbit", "0,0"],
+            &[],
+        ),
+        "cannot be used with",
+    );
+}
+
+#[test]
+fn transparent_keeps_alpha_as_the_twin_says() {
+    let dir = scratch("show-transparent");
+    let model = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf/AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb");
+    let m = model.to_str().unwrap();
+    let size = ["--width", "96", "--height", "64"];
+    let opaque = render(&[m, size[0], size[1], size[2], size[3]], &dir.join("opaque.png"));
+    let clear = render(
+        &[m, "--transparent", size[0], size[1], size[2], size[3]],
+        &dir.join("clear.png"),
+    );
+    let exr = dir.join("clear.exr");
+    let run = lightshow(
+        &[
+            "--validate",
+            "render",
+            m,
+            "--transparent",
+            "-o",
+            exr.to_str().unwrap(),
+            size[0],
+            size[1],
+            size[2],
+            size[3],
+        ],
+        &[],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    let hdr = image::open(&exr).unwrap().to_rgba32f();
+    let (mut background, mut solid, mut partial, mut worst) = (0, 0, 0, 0u8);
+    for ((o, c), h) in opaque.pixels().zip(clear.pixels()).zip(hdr.pixels()) {
+        match c.0[3] {
+            0 => background += 1,
+            255 => {
+                solid += 1;
+                // Opaque surfaces are the same with or without a background.
+                assert_eq!(o.0[..3], c.0[..3], "an opaque pixel changed colour");
+            }
+            _ => partial += 1,
+        }
+        // The PNG is the twin's straight-alpha display of the premultiplied EXR.
+        let twin = lightshow::reference::tonemap::display_straight(
+            lightshow::scene::Tonemap::KhronosNeutral,
+            glam::Vec4::from(h.0),
+        );
+        for (k, (t, p)) in twin.iter().zip(c.0).enumerate() {
+            if c.0[3] > 8 || k == 3 {
+                worst = worst.max(t.abs_diff(p));
+            }
+        }
+    }
+    assert!(
+        background > 500 && solid > 500 && partial > 100,
+        "{background} clear, {solid} solid, {partial} partial pixels"
+    );
+    // Half-float storage of the premultiplied colour, divided by a small alpha, moves a code
+    // or two: 2 codes allowed where alpha > 8/255.
+    assert!(worst <= 2, "the PNG is {worst} codes from the twin of the EXR");
+    let corner = opaque.get_pixel(0, 0).0;
+    assert_eq!(corner[3], 255, "without --transparent the background is opaque");
+}
+
+#[test]
+fn bad_shows_fail_with_the_place_and_write_nothing() {
+    let dir = scratch("show-bad");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let cases: [(&str, &str, &str); 6] = [
+        (
+            "misspelt.toml",
+            "[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\ncolor = [1, 1, 1]\n",
+            "misspelt.toml:4:1: unknown field `color`",
+        ),
+        (
+            "type.toml",
+            "[output]\nwidth = \"wide\"\n",
+            "type.toml:2:9: invalid type",
+        ),
+        (
+            "missing.toml",
+            "[[material]]\nname = \"chrome\"\ntexture = \"no-such.png\"\n",
+            "missing.toml:2:8: texture no-such.png",
+        ),
+        (
+            "model.toml",
+            "[scene]\nmodel = \"nowhere.glb\"\n",
+            "model.toml:2:9",
+        ),
+        (
+            "name.toml",
+            "[[mesh]]\nshape = \"box\"\nmaterial = \"chrme\"\n",
+            "did you mean `chrome`?",
+        ),
+        (
+            "value.toml",
+            "[fog]\nmode = \"linear\"\nstart = 10\nend = 2\n",
+            "value.toml:1:1",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let show = dir.join(name);
+        std::fs::write(&show, text).unwrap();
+        let target = out.join("x.png");
+        assert_fails_with(
+            &lightshow(
+                &["render", show.to_str().unwrap(), "-o", target.to_str().unwrap()],
+                &[],
+            ),
+            needle,
+        );
+    }
+    assert_empty(&out);
+}
