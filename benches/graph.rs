@@ -132,7 +132,11 @@ fn bench_execute(runs: usize) {
                 ImageState::ColourAttachment,
                 ImageState::TransferSrc,
             );
-            target.readback.record(rec, &target.colour);
+            target
+                .readback
+                .as_ref()
+                .expect("an owned target")
+                .record(rec, &target.colour);
             Ok(())
         })
         .expect("submit");

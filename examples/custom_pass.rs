@@ -14,7 +14,6 @@ use lightshow::output::write_png_atomic;
 use lightshow::render::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
 use lightshow::render::passes::output::add_output_pass;
 use lightshow::render::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
-use lightshow::render::passes::readback::add_readback_pass;
 use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer, View};
 use lightshow::showcase::default_scene;
 
@@ -89,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             grey,
             &mut output,
         );
-        add_readback_pass(&mut graph, output, &target.readback);
+        target.add_readback_pass(&mut graph, output);
 
         if frame == 0 {
             // Look at the frame before running it: the graph compiles without recording.
@@ -114,7 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mean = texels.iter().map(|t| t[0]).sum::<f32>() / texels.len() as f32;
         println!("  our pass saw a mean linear intensity of {mean:.3}");
         if frame == 1 {
-            write_png_atomic(path.as_ref(), &target.readback.rgba8())?;
+            write_png_atomic(path.as_ref(), &target.rgba8())?;
         }
     }
     let canary = ctx.canary();

@@ -16,3 +16,10 @@ cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 cargo test --all-targets
 cargo test --doc
+# The window feature: the viewer presents 30 frames under Xvfb with validation on, the
+# swapchain recreated once by a resize, and no validation message.
+cargo clippy --features window --lib --example viewer -- -D warnings
+cargo build --features window --example viewer
+xvfb-run -a -s "-screen 0 1280x1024x24" target/debug/examples/viewer --frames 30 --resize-at 10 --validate \
+  | tee target/viewer.log
+grep -q "present: 30 frames, swapchain recreated 1 time(s), last 720x405, 0 validation message(s)" target/viewer.log

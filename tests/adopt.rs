@@ -268,3 +268,292 @@ fn adopt_without_uint8_indices_widens_them_and_draws_the_same() {
     );
     assert!(own == adopted, "8-bit and widened indices draw different pixels");
 }
+
+/// An image and a readback buffer the engine made with its own memory.
+struct EngineTarget {
+    image: vk::Image,
+    image_memory: vk::DeviceMemory,
+    buffer: vk::Buffer,
+    buffer_memory: vk::DeviceMemory,
+}
+
+impl Engine {
+    fn memory_type(&self, bits: u32, wanted: vk::MemoryPropertyFlags) -> u32 {
+        // SAFETY: a plain query.
+        let props = unsafe { self.instance.get_physical_device_memory_properties(self.physical) };
+        (0..props.memory_type_count)
+            .find(|&i| bits & (1 << i) != 0 && props.memory_types[i as usize].property_flags.contains(wanted))
+            .expect("a suitable memory type")
+    }
+
+    /// An RGBA8 colour target (copyable) and a host-visible buffer to copy it into.
+    fn target(&self, width: u32, height: u32) -> EngineTarget {
+        let d = &self.device;
+        // SAFETY: create infos point at locals; memory is bound before use.
+        unsafe {
+            let image = d
+                .create_image(
+                    &vk::ImageCreateInfo::default()
+                        .image_type(vk::ImageType::TYPE_2D)
+                        .format(vk::Format::R8G8B8A8_UNORM)
+                        .extent(vk::Extent3D {
+                            width,
+                            height,
+                            depth: 1,
+                        })
+                        .mip_levels(1)
+                        .array_layers(1)
+                        .samples(vk::SampleCountFlags::TYPE_1)
+                        .usage(vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC),
+                    None,
+                )
+                .unwrap();
+            let req = d.get_image_memory_requirements(image);
+            let image_memory = d
+                .allocate_memory(
+                    &vk::MemoryAllocateInfo::default()
+                        .allocation_size(req.size)
+                        .memory_type_index(
+                            self.memory_type(req.memory_type_bits, vk::MemoryPropertyFlags::DEVICE_LOCAL),
+                        ),
+                    None,
+                )
+                .unwrap();
+            d.bind_image_memory(image, image_memory, 0).unwrap();
+            let buffer = d
+                .create_buffer(
+                    &vk::BufferCreateInfo::default()
+                        .size(width as u64 * height as u64 * 4)
+                        .usage(vk::BufferUsageFlags::TRANSFER_DST),
+                    None,
+                )
+                .unwrap();
+            let req = d.get_buffer_memory_requirements(buffer);
+            let buffer_memory = d
+                .allocate_memory(
+                    &vk::MemoryAllocateInfo::default()
+                        .allocation_size(req.size)
+                        .memory_type_index(self.memory_type(
+                            req.memory_type_bits,
+                            vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
+                        )),
+                    None,
+                )
+                .unwrap();
+            d.bind_buffer_memory(buffer, buffer_memory, 0).unwrap();
+            EngineTarget {
+                image,
+                image_memory,
+                buffer,
+                buffer_memory,
+            }
+        }
+    }
+
+    fn read(&self, target: &EngineTarget, width: u32, height: u32) -> image::RgbaImage {
+        let size = width as usize * height as usize * 4;
+        // SAFETY: the copy into the buffer has finished (its fence was waited on).
+        let bytes = unsafe {
+            let p = self
+                .device
+                .map_memory(target.buffer_memory, 0, size as u64, vk::MemoryMapFlags::empty())
+                .unwrap();
+            let bytes = std::slice::from_raw_parts(p as *const u8, size).to_vec();
+            self.device.unmap_memory(target.buffer_memory);
+            bytes
+        };
+        image::RgbaImage::from_raw(width, height, bytes).unwrap()
+    }
+
+    fn destroy(&self, target: EngineTarget) {
+        // SAFETY: the GPU is done with them (fences waited on) and lightshow's wrapper of the
+        // image was dropped first.
+        unsafe {
+            self.device.destroy_image(target.image, None);
+            self.device.free_memory(target.image_memory, None);
+            self.device.destroy_buffer(target.buffer, None);
+            self.device.free_memory(target.buffer_memory, None);
+        }
+    }
+}
+
+/// The engine imports its own images into lightshow's frame graph and has lightshow record
+/// two frames — each into an engine-owned command buffer, between the engine's own commands,
+/// through its own frame slot — then submits both with its own fences before waiting for
+/// either, and copies the results out itself. They match two ordinary renders at the same
+/// times, and validation (synchronization included) reports nothing.
+#[test]
+fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
+    use lightshow::gpu::{Image, ImageDesc, ImageDimension, ImageUsage, SyncState};
+    use lightshow::graph::GraphCache;
+    use lightshow::render::FramePlan;
+    let (width, height) = (160u32, 90u32);
+    let times = [0.0f32, 1.5];
+    let scene = lightshow::showcase::default_scene();
+    let ordinary: Vec<image::RgbaImage> = {
+        let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
+        let target = OffscreenTarget::new(&ctx, width, height).unwrap();
+        let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+        let mut cache = GraphCache::default();
+        times
+            .iter()
+            .map(|&t| {
+                let plan = FramePlan::camera().at_time(t);
+                renderer
+                    .render_plan(&ctx, &scene, &target, &plan, &mut cache)
+                    .unwrap()
+                    .0
+            })
+            .collect()
+    };
+    assert!(
+        ordinary[0] != ordinary[1],
+        "the fog blob does not drift between the frames"
+    );
+
+    let engine = Engine::new(true);
+    let before = ENGINE_MESSAGES.load(Ordering::SeqCst);
+    let d = &engine.device;
+    let targets = [engine.target(width, height), engine.target(width, height)];
+    // SAFETY: the engine's own pool, buffers and fences, used from this thread only.
+    let (pool, cmds, fences) = unsafe {
+        let pool = d
+            .create_command_pool(
+                &vk::CommandPoolCreateInfo::default().queue_family_index(engine.family),
+                None,
+            )
+            .unwrap();
+        let cmds = d
+            .allocate_command_buffers(
+                &vk::CommandBufferAllocateInfo::default()
+                    .command_pool(pool)
+                    .level(vk::CommandBufferLevel::PRIMARY)
+                    .command_buffer_count(2),
+            )
+            .unwrap();
+        let fences: Vec<vk::Fence> = (0..2)
+            .map(|_| d.create_fence(&vk::FenceCreateInfo::default(), None).unwrap())
+            .collect();
+        (pool, cmds, fences)
+    };
+    {
+        // SAFETY: the engine's handles outlive the context.
+        let ctx = unsafe { GpuContext::from_raw(engine.raw()) }.unwrap();
+        let canary = ctx.canary();
+        let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+        let mut caches = [GraphCache::default(), GraphCache::default()];
+        let copy_source = SyncState::from_raw(
+            vk::PipelineStageFlags2::COPY,
+            vk::AccessFlags2::TRANSFER_READ,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        );
+        let adopted: Vec<OffscreenTarget> = targets
+            .iter()
+            .map(|t| {
+                let desc = ImageDesc {
+                    name: "engine colour target",
+                    width,
+                    height,
+                    format: lightshow::gpu::Format::Rgba8Unorm,
+                    usage: ImageUsage::COLOUR_ATTACHMENT | ImageUsage::TRANSFER_SRC,
+                    mip_levels: 1,
+                    layers: 1,
+                    dimension: ImageDimension::D2,
+                    depth: 1,
+                };
+                // SAFETY: the engine's live image, made with exactly this description.
+                let image = unsafe { Image::from_raw(&ctx, t.image, &desc) }.unwrap();
+                OffscreenTarget::adopt(image, SyncState::UNDEFINED, copy_source).unwrap()
+            })
+            .collect();
+        for (k, &t) in times.iter().enumerate() {
+            let cmd = cmds[k];
+            // SAFETY: the engine records its buffer: begin, lightshow's frame, its own copy.
+            unsafe {
+                d.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default())
+                    .unwrap();
+                let mut rec = ctx.recorder_for(cmd);
+                let report = renderer
+                    .record_plan(
+                        &ctx,
+                        &scene,
+                        &adopted[k],
+                        &FramePlan::camera().at_time(t),
+                        &mut caches[k],
+                        k,
+                        &mut rec,
+                    )
+                    .unwrap();
+                assert!(
+                    report.passes.iter().all(|p| p.gpu.is_none()),
+                    "no timestamps when recording"
+                );
+                let region = vk::BufferImageCopy::default()
+                    .image_subresource(vk::ImageSubresourceLayers {
+                        aspect_mask: vk::ImageAspectFlags::COLOR,
+                        mip_level: 0,
+                        base_array_layer: 0,
+                        layer_count: 1,
+                    })
+                    .image_extent(vk::Extent3D {
+                        width,
+                        height,
+                        depth: 1,
+                    });
+                d.cmd_copy_image_to_buffer(
+                    cmd,
+                    targets[k].image,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    targets[k].buffer,
+                    &[region],
+                );
+                d.end_command_buffer(cmd).unwrap();
+                let queue = d.get_device_queue(engine.family, 0);
+                let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+                d.queue_submit2(
+                    queue,
+                    &[vk::SubmitInfo2::default().command_buffer_infos(&buffers)],
+                    fences[k],
+                )
+                .unwrap();
+            }
+        }
+        // Both frames are in flight; the engine waits with its own fences.
+        // SAFETY: the fences were submitted above.
+        unsafe { d.wait_for_fences(&fences, true, u64::MAX) }.unwrap();
+        for (k, expected) in ordinary.iter().enumerate() {
+            let got = engine.read(&targets[k], width, height);
+            let differing = got
+                .pixels()
+                .zip(expected.pixels())
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(
+                differing, 0,
+                "frame {k} recorded into the engine's buffer differs on {differing} pixels"
+            );
+        }
+        drop(adopted);
+        drop(renderer);
+        drop(caches);
+        drop(ctx);
+        assert_eq!(canary.count(), 0, "{:#?}", canary.messages());
+    }
+    // SAFETY: the GPU is idle (fences waited on); the engine frees what it made.
+    unsafe {
+        for f in fences {
+            d.destroy_fence(f, None);
+        }
+        d.destroy_command_pool(pool, None);
+    }
+    for t in targets {
+        engine.destroy(t);
+    }
+    engine.still_alive();
+    drop(engine);
+    assert_eq!(
+        ENGINE_MESSAGES.load(Ordering::SeqCst),
+        before,
+        "the engine's messenger saw messages"
+    );
+}

@@ -165,7 +165,11 @@ fn canary_fires() -> Result<(), Failed> {
         rec.begin_rendering(&target.colour, ColourLoad::Clear([1.0, 0.0, 0.0, 1.0]), None);
         rec.end_rendering();
         // Deliberately no ColourAttachment -> TransferSrc transition here.
-        target.readback.record(rec, &target.colour);
+        target
+            .readback
+            .as_ref()
+            .expect("an owned target")
+            .record(rec, &target.colour);
         Ok(())
     })?;
     drop(target);

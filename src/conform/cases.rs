@@ -653,7 +653,7 @@ fn clear_colour(ctx: &GpuContext) -> Result<CaseOutput> {
     graph.execute(ctx, &mut GraphCache::default())?;
     Ok(CaseOutput {
         expected: image::RgbaImage::from_pixel(WIDTH, HEIGHT, image::Rgba(rgba8(colour))),
-        actual: target.readback.rgba8(),
+        actual: target.rgba8(),
         certain: None,
         bounds: None,
         tolerance: Tolerance::EXACT,

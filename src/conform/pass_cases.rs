@@ -157,11 +157,7 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
                 .count()
         })
     });
-    let mut out = CaseOutput::images(
-        expected_pattern(SIZE.0, SIZE.1),
-        target.readback.rgba8(),
-        Tolerance::EXACT,
-    );
+    let mut out = CaseOutput::images(expected_pattern(SIZE.0, SIZE.1), target.rgba8(), Tolerance::EXACT);
     out.checks.push(Check::equals(
         "barriers_on_a_before_accumulate",
         accumulate_barriers as f64,

@@ -407,7 +407,7 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
     let drawn_unflipped = b_unflipped.iter().filter(|&&p| p != background).count();
     let mut out = CaseOutput::images(
         displayed(&expected_hdr, w, h),
-        target.readback.rgba8(),
+        target.rgba8(),
         Tolerance::within(1),
     );
     let min_region = f64::from(w * h) / 20.0;
@@ -510,7 +510,7 @@ pub(super) fn output_transform(ctx: &GpuContext) -> Result<CaseOutput> {
         add_output_pass(&mut graph, &pipeline, op, hdr, &mut output);
         target.add_readback_pass(&mut graph, output);
         graph.execute(ctx, &mut GraphCache::default())?;
-        let rendered = target.readback.rgba8();
+        let rendered = target.rgba8();
         let y0 = i64::from(band as u32 * h);
         image::imageops::replace(&mut actual, &rendered, 0, y0);
         let twin = RgbaImage::from_fn(w, h, |x, y| {

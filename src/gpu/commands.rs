@@ -233,6 +233,37 @@ impl<'a> Recorder<'a> {
         self.barriers(&[], &[(buffer, barrier)]);
     }
 
+    /// Copies all of `src` (level 0, layer 0, in `TRANSFER_SRC_OPTIMAL`) into all of `dst`
+    /// (in `TRANSFER_DST_OPTIMAL`), scaled with a linear filter and converted between their
+    /// formats (RGBA into a BGRA swapchain image, say).
+    pub fn blit_image(&mut self, src: &Image, dst: &Image) {
+        let layers = |image: &Image| vk::ImageSubresourceLayers {
+            aspect_mask: image.aspect,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        };
+        let corner = |image: &Image| vk::Offset3D {
+            x: image.width() as i32,
+            y: image.height() as i32,
+            z: 1,
+        };
+        let region = [vk::ImageBlit2::default()
+            .src_subresource(layers(src))
+            .src_offsets([vk::Offset3D::default(), corner(src)])
+            .dst_subresource(layers(dst))
+            .dst_offsets([vk::Offset3D::default(), corner(dst)])];
+        let info = vk::BlitImageInfo2::default()
+            .src_image(src.raw)
+            .src_image_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+            .dst_image(dst.raw)
+            .dst_image_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)
+            .regions(&region)
+            .filter(vk::Filter::LINEAR);
+        // SAFETY: recording command buffer; the caller put the images in the named layouts.
+        unsafe { self.shared.device.cmd_blit_image2(self.cmd, &info) };
+    }
+
     /// Blits mip `level - 1` (in TRANSFER_SRC_OPTIMAL) to `level` (in TRANSFER_DST_OPTIMAL)
     /// of a colour image, halving it with linear filtering.
     pub fn blit_mip(&mut self, image: &Image, level: u32) {

@@ -7,7 +7,6 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use super::capabilities::{Capabilities, DeviceInfo};
-use super::commands::Recorder;
 use super::instance::InstanceShared;
 use super::validation::ValidationCanary;
 use crate::error::{Error, Result, vk_error};
@@ -32,6 +31,9 @@ pub struct ContextOptions {
     /// the `LIGHTSHOW_DEVICE` environment variable, else the best device (discrete GPU, then
     /// integrated, then virtual, then CPU).
     pub device: Option<String>,
+    /// Instance extensions to enable besides lightshow's own (a window's surface
+    /// extensions); with any, the device also gets `VK_KHR_swapchain`. Default: none.
+    pub instance_extensions: Vec<&'static std::ffi::CStr>,
 }
 
 impl Default for ContextOptions {
@@ -45,6 +47,7 @@ impl Default for ContextOptions {
             device: std::env::var("LIGHTSHOW_DEVICE")
                 .ok()
                 .filter(|s| !s.trim().is_empty()),
+            instance_extensions: Vec::new(),
         }
     }
 }
@@ -112,7 +115,7 @@ impl Drop for DeviceShared {
 /// memory allocator and a command pool. Create one with [`GpuContext::new`].
 pub struct GpuContext {
     pub(crate) shared: Arc<DeviceShared>,
-    command_pool: Mutex<vk::CommandPool>,
+    pub(super) command_pool: Mutex<vk::CommandPool>,
 }
 
 impl GpuContext {
@@ -123,12 +126,13 @@ impl GpuContext {
             Validation::Required => true,
             Validation::IfAvailable => true,
         };
-        let instance = match InstanceShared::new(validation) {
+        let extra = &options.instance_extensions;
+        let instance = match InstanceShared::new(validation, extra) {
             Err(Error::ValidationLayerMissing) if options.validation == Validation::IfAvailable => {
                 log::warn!(
                     "validation layer not installed (sudo apt-get install vulkan-validationlayers); running without it"
                 );
-                InstanceShared::new(false)?
+                InstanceShared::new(false, extra)?
             }
             other => other?,
         };
@@ -143,7 +147,7 @@ impl GpuContext {
             info.name,
             info.driver
         );
-        let shared = create_device(instance, physical, info)?;
+        let shared = create_device(instance, physical, info, !extra.is_empty())?;
         Self::with_device(shared)
     }
 
@@ -204,76 +208,6 @@ impl GpuContext {
             None => Ok(()),
         }
     }
-
-    /// Records commands with `record`, submits them to the graphics queue and waits for them
-    /// to finish.
-    pub fn submit_and_wait<R>(
-        &self,
-        label: &str,
-        record: impl FnOnce(&mut Recorder<'_>) -> Result<R>,
-    ) -> Result<R> {
-        let device = &self.shared.device;
-        let pool = self.command_pool.lock().expect("command pool lock poisoned");
-        let alloc_info = vk::CommandBufferAllocateInfo::default()
-            .command_pool(*pool)
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool is externally synchronised by the mutex held for this whole call.
-        let cmd = unsafe { device.allocate_command_buffers(&alloc_info) }
-            .map_err(vk_error("vkAllocateCommandBuffers"))?[0];
-        let free = |cmd| {
-            // SAFETY: the buffer is not pending (never submitted, or waited on).
-            unsafe { device.free_command_buffers(*pool, &[cmd]) }
-        };
-        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: freshly allocated buffer in the initial state.
-        if let Err(e) = unsafe { device.begin_command_buffer(cmd, &begin) } {
-            free(cmd);
-            return Err(vk_error("vkBeginCommandBuffer")(e));
-        }
-        let mut recorder = Recorder::new(&self.shared, cmd);
-        recorder.begin_label(label);
-        let recorded = record(&mut recorder);
-        recorder.end_label();
-        let output = match recorded {
-            Ok(output) => output,
-            Err(e) => {
-                // SAFETY: ending a recording buffer; its result no longer matters.
-                let _ = unsafe { device.end_command_buffer(cmd) };
-                free(cmd);
-                return Err(e);
-            }
-        };
-        let result = self.finish_and_wait(cmd);
-        free(cmd);
-        result.map(|()| output)
-    }
-
-    fn finish_and_wait(&self, cmd: vk::CommandBuffer) -> Result<()> {
-        let device = &self.shared.device;
-        // SAFETY: `cmd` is recording; the fence is created, waited on and destroyed here.
-        unsafe {
-            device
-                .end_command_buffer(cmd)
-                .map_err(vk_error("vkEndCommandBuffer"))?;
-            let fence = device
-                .create_fence(&vk::FenceCreateInfo::default(), None)
-                .map_err(vk_error("vkCreateFence"))?;
-            let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
-            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
-            let submitted = {
-                let queue = self.shared.queue.lock().expect("queue lock poisoned");
-                device.queue_submit2(*queue, &[submit], fence)
-            };
-            let waited = submitted.map_err(vk_error("vkQueueSubmit2")).and_then(|()| {
-                device
-                    .wait_for_fences(&[fence], true, u64::MAX)
-                    .map_err(vk_error("vkWaitForFences"))
-            });
-            device.destroy_fence(fence, None);
-            waited
-        }
-    }
 }
 
 impl Drop for GpuContext {
@@ -329,6 +263,7 @@ fn create_device(
     instance: Arc<InstanceShared>,
     physical: vk::PhysicalDevice,
     info: DeviceInfo,
+    swapchain: bool,
 ) -> Result<Arc<DeviceShared>> {
     let caps = &info.capabilities;
     let queue_family = caps
@@ -353,6 +288,21 @@ fn create_device(
         .features(core)
         .push_next(&mut v13);
     let mut extensions = Vec::new();
+    if swapchain {
+        // SAFETY: a plain query of a device of this instance.
+        let available = unsafe { instance.instance.enumerate_device_extension_properties(physical) }
+            .map_err(vk_error("vkEnumerateDeviceExtensionProperties"))?;
+        if !available.iter().any(|e| {
+            e.extension_name_as_c_str()
+                .is_ok_and(|n| n == ash::khr::swapchain::NAME)
+        }) {
+            return Err(Error::Unsupported {
+                device: info.name.clone(),
+                what: "VK_KHR_swapchain, to present to a window".into(),
+            });
+        }
+        extensions.push(ash::khr::swapchain::NAME.as_ptr());
+    }
     if caps.index_type_uint8 {
         features = features.push_next(&mut uint8);
         extensions.push(ash::ext::index_type_uint8::NAME.as_ptr());

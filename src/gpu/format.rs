@@ -20,9 +20,25 @@ pub enum Format {
     Rgba32Float,
     /// The device's depth-stencil format (D24S8 or D32S8; see `Capabilities`).
     DepthStencil,
+    /// 8-bit BGRA, as swapchains commonly are.
+    Bgra8Unorm,
+    /// 8-bit BGRA with sRGB encoding, as swapchains commonly are.
+    Bgra8Srgb,
 }
 
 impl Format {
+    /// Every format, in declaration order.
+    pub const ALL: [Self; 8] = [
+        Self::Rgba8Unorm,
+        Self::Rgba8Srgb,
+        Self::Rgba16Unorm,
+        Self::Rgba16Float,
+        Self::Rgba32Float,
+        Self::DepthStencil,
+        Self::Bgra8Unorm,
+        Self::Bgra8Srgb,
+    ];
+
     /// Whether this is the depth-stencil format.
     pub fn is_depth_stencil(self) -> bool {
         self == Self::DepthStencil
@@ -37,7 +53,14 @@ impl Format {
             Self::Rgba16Float => Some(vk::Format::R16G16B16A16_SFLOAT),
             Self::Rgba32Float => Some(vk::Format::R32G32B32A32_SFLOAT),
             Self::DepthStencil => None,
+            Self::Bgra8Unorm => Some(vk::Format::B8G8R8A8_UNORM),
+            Self::Bgra8Srgb => Some(vk::Format::B8G8R8A8_SRGB),
         }
+    }
+
+    /// The lightshow format of a Vulkan colour format, when it is one of them.
+    pub fn from_vk(format: vk::Format) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.vk_colour() == Some(format))
     }
 
     /// The Vulkan format on `ctx`'s device.
@@ -76,7 +99,7 @@ impl Format {
     /// Bytes per texel (for size estimates; the depth-stencil format counts as 4).
     pub fn texel_bytes(self) -> u64 {
         match self {
-            Self::Rgba8Unorm | Self::Rgba8Srgb | Self::DepthStencil => 4,
+            Self::Rgba8Unorm | Self::Rgba8Srgb | Self::DepthStencil | Self::Bgra8Unorm | Self::Bgra8Srgb => 4,
             Self::Rgba16Unorm | Self::Rgba16Float => 8,
             Self::Rgba32Float => 16,
         }

@@ -93,6 +93,9 @@ pub enum ImageDimension {
 
 enum ImageMemory {
     None,
+    /// An image someone else created and owns (an engine's, a swapchain's): lightshow made
+    /// only its views, and destroys only those.
+    Borrowed,
     Own(Allocation),
     /// Bound into a shared block, kept alive while the image is.
     Shared {
@@ -180,6 +183,43 @@ impl Image {
         Ok(image)
     }
 
+    /// Wraps an image someone else created, bound and owns — an engine's render target, a
+    /// swapchain image — so that the frame graph can import it. lightshow creates views of
+    /// it and destroys only those; the image itself is never destroyed here.
+    ///
+    /// # Safety
+    ///
+    /// `raw` must be a live image of `ctx`'s device, with memory bound, created with exactly
+    /// `desc`'s format, size, levels, layers, dimension and (at least) usage, and it must
+    /// outlive the returned value and every frame that uses it.
+    pub unsafe fn from_raw(ctx: &GpuContext, raw: vk::Image, desc: &ImageDesc<'_>) -> Result<Self> {
+        ctx.check_image_size(desc.width, desc.height)?;
+        desc.format.vk(ctx)?;
+        // SAFETY: as the caller promises.
+        unsafe { Self::from_raw_shared(&ctx.shared, raw, desc) }
+    }
+
+    /// [`Image::from_raw`] on the device itself (for swapchain images).
+    ///
+    /// # Safety
+    ///
+    /// As [`Image::from_raw`].
+    pub(crate) unsafe fn from_raw_shared(
+        shared: &Arc<DeviceShared>,
+        raw: vk::Image,
+        desc: &ImageDesc<'_>,
+    ) -> Result<Self> {
+        shared.set_name(raw, desc.name);
+        let mut image = Self::described(shared, raw, desc, ImageMemory::Borrowed, desc.depth);
+        image.create_views()?;
+        Ok(image)
+    }
+
+    /// Whether the image belongs to someone else ([`Image::from_raw`]).
+    pub fn is_borrowed(&self) -> bool {
+        matches!(self.memory, ImageMemory::Borrowed)
+    }
+
     /// The memory an image of `desc` needs, without keeping it (for planning aliasing).
     pub fn requirements_for(ctx: &GpuContext, desc: &ImageDesc<'_>) -> Result<MemoryRequirements> {
         Ok(Self::new_unbound(ctx, desc)?.requirements())
@@ -243,15 +283,26 @@ impl Image {
         let raw =
             unsafe { ctx.shared.device.create_image(&info, None) }.map_err(vk_error("vkCreateImage"))?;
         ctx.shared.set_name(raw, desc.name);
-        Ok(Self {
-            shared: ctx.shared.clone(),
+        Ok(Self::described(&ctx.shared, raw, desc, ImageMemory::None, depth))
+    }
+
+    /// The wrapper of `raw`, described by `desc`, with no views yet.
+    fn described(
+        shared: &Arc<DeviceShared>,
+        raw: vk::Image,
+        desc: &ImageDesc<'_>,
+        memory: ImageMemory,
+        depth: u32,
+    ) -> Self {
+        Self {
+            shared: shared.clone(),
             raw,
             view: vk::ImageView::null(),
             level_views: Vec::new(),
             storage_views: Vec::new(),
             layer_views: Vec::new(),
             usage: desc.usage,
-            memory: ImageMemory::None,
+            memory,
             aspect: desc.format.aspect(),
             format: desc.format,
             width: desc.width,
@@ -260,7 +311,7 @@ impl Image {
             layers: desc.layers.max(1),
             dimension: desc.dimension,
             depth: depth.max(1),
-        })
+        }
     }
 
     fn vk_requirements(&self) -> vk::MemoryRequirements {
@@ -420,7 +471,12 @@ impl Image {
         self.layers
     }
 
-    /// Format.
+    /// The usage it was created with.
+    pub fn usage(&self) -> ImageUsage {
+        self.usage
+    }
+
+    /// Its format.
     pub fn format(&self) -> Format {
         self.format
     }
@@ -451,7 +507,9 @@ impl Drop for Image {
                     self.shared.device.destroy_image_view(view, None);
                 }
             }
-            self.shared.device.destroy_image(self.raw, None);
+            if !matches!(self.memory, ImageMemory::Borrowed) {
+                self.shared.device.destroy_image(self.raw, None);
+            }
         }
         if let ImageMemory::Own(allocation) = std::mem::replace(&mut self.memory, ImageMemory::None) {
             free(&self.shared, Some(allocation));

@@ -14,8 +14,10 @@ const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 /// Owns the loader, the instance and the validation messenger. Shared (behind an `Arc`) by
 /// the device, so it is destroyed last.
 pub(crate) struct InstanceShared {
-    /// Keeps the loader library loaded while the instance lives.
-    _entry: ash::Entry,
+    /// Keeps the loader library loaded while the instance lives (and makes window surfaces,
+    /// with the `window` feature).
+    #[cfg_attr(not(feature = "window"), allow(dead_code))]
+    pub(crate) entry: ash::Entry,
     pub(crate) instance: ash::Instance,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Instance>,
     messenger: vk::DebugUtilsMessengerEXT,
@@ -27,8 +29,9 @@ pub(crate) struct InstanceShared {
 
 impl InstanceShared {
     /// Loads Vulkan and creates a 1.3 instance, with validation (and synchronization
-    /// validation) when `validation` is set.
-    pub(crate) fn new(validation: bool) -> Result<Arc<Self>> {
+    /// validation) when `validation` is set, and the instance extensions `extra` (a
+    /// window's surface extensions).
+    pub(crate) fn new(validation: bool, extra: &[&'static CStr]) -> Result<Arc<Self>> {
         // SAFETY: loading the system loader runs its initialisers; nothing else is in flight.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::LoaderMissing(e.to_string()))?;
 
@@ -56,6 +59,18 @@ impl InstanceShared {
         let debug_utils = has_extension(ash::ext::debug_utils::NAME) || validation;
         if debug_utils {
             extension_names.push(ash::ext::debug_utils::NAME.as_ptr());
+        }
+        for &name in extra {
+            if !has_extension(name) {
+                return Err(Error::Unsupported {
+                    device: "the Vulkan loader".into(),
+                    what: format!(
+                        "instance extension {} (needed to present to a window; is the driver's WSI support installed?)",
+                        name.to_string_lossy()
+                    ),
+                });
+            }
+            extension_names.push(name.as_ptr());
         }
         let mut validation_features_available = false;
         if validation {
@@ -154,7 +169,7 @@ impl InstanceShared {
         };
         let validation = validation && debug_utils.is_some();
         Ok(Arc::new(Self {
-            _entry: entry,
+            entry,
             instance,
             debug_utils,
             messenger,
@@ -196,6 +211,6 @@ impl Drop for InstanceShared {
 
 /// Lists the Vulkan devices the loader sees, without creating a logical device.
 pub fn list_devices() -> Result<Vec<DeviceInfo>> {
-    let instance = InstanceShared::new(false)?;
+    let instance = InstanceShared::new(false, &[])?;
     Ok(instance.devices()?.into_iter().map(|(_, info)| info).collect())
 }

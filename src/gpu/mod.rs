@@ -19,6 +19,9 @@ mod query;
 mod raster_state;
 mod sampler;
 pub mod shaders;
+mod submission;
+#[cfg(feature = "window")]
+pub mod swapchain;
 mod sync;
 mod transfer;
 mod validation;
@@ -42,6 +45,7 @@ pub use query::TimestampQueries;
 pub use raster_state::{CompareOp, CullMode, DepthState, FrontFace, RasterState, StencilOp, StencilState};
 pub use sampler::{Sampler, SamplerCache};
 pub use shaders::ShaderStage;
+pub use submission::Submission;
 pub use sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 pub use transfer::Readback;
 pub use validation::ValidationCanary;

@@ -148,6 +148,29 @@ impl SyncState {
         layout: vk::ImageLayout::UNDEFINED,
     };
 
+    /// Handed to the presentation engine: `PRESENT_SRC_KHR`, no later stage or access (the
+    /// present waits on a semaphore, not a barrier).
+    pub const PRESENT: Self = Self {
+        stage: vk::PipelineStageFlags2::NONE,
+        access: vk::AccessFlags2::NONE,
+        layout: vk::ImageLayout::PRESENT_SRC_KHR,
+    };
+
+    /// A state in Vulkan's own terms, for images and buffers an engine hands over: the
+    /// stages and accesses that last touched it (or will touch it next), and its layout
+    /// (`UNDEFINED` for buffers).
+    pub fn from_raw(
+        stage: vk::PipelineStageFlags2,
+        access: vk::AccessFlags2,
+        layout: vk::ImageLayout,
+    ) -> Self {
+        Self {
+            stage,
+            access,
+            layout,
+        }
+    }
+
     /// Stages of both.
     pub fn union(self, other: Self) -> Self {
         Self {

@@ -20,15 +20,7 @@ pub struct DeviceFormats {
 impl DeviceFormats {
     /// What `ctx`'s device supports, for every [`Format`].
     pub fn query(ctx: &GpuContext) -> Self {
-        let all = [
-            Format::Rgba8Unorm,
-            Format::Rgba8Srgb,
-            Format::Rgba16Unorm,
-            Format::Rgba16Float,
-            Format::Rgba32Float,
-            Format::DepthStencil,
-        ];
-        Self::from_table(all.into_iter().map(|f| (f, ctx.format_features(f))))
+        Self::from_table(Format::ALL.into_iter().map(|f| (f, ctx.format_features(f))))
     }
 
     /// A given table (formats not listed support nothing).

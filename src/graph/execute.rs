@@ -77,7 +77,8 @@ pub struct FrameReport {
     pub transient_bytes_requested: u64,
     /// Transient image memory allocated, in bytes.
     pub transient_bytes_allocated: u64,
-    /// CPU time to compile (when recompiled), record, submit and wait.
+    /// CPU time to compile (when recompiled), record, submit and wait (from the start of
+    /// [`FrameGraph::submit`] to the end of [`PendingFrame::wait`]).
     pub cpu: Duration,
 }
 
@@ -98,6 +99,8 @@ pub struct GraphCache {
     /// previous one has finished by then: execution waits).
     descriptors: Option<DescriptorArena>,
     compiles: usize,
+    /// Tells caches apart, so a pending frame is finished with the cache it ran through.
+    id: u64,
 }
 
 impl Default for GraphCache {
@@ -121,6 +124,10 @@ impl GraphCache {
             timestamps: None,
             descriptors: None,
             compiles: 0,
+            id: {
+                static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+                NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+            },
         }
     }
 
@@ -317,7 +324,53 @@ impl FrameGraph<'_> {
     /// Compiles the graph (or takes the compiled form from `cache` when the shape is
     /// unchanged), records every pass into one command buffer, submits it and waits.
     pub fn execute(self, ctx: &GpuContext, cache: &mut GraphCache) -> Result<FrameReport> {
+        self.submit(ctx, cache)?.wait(cache)
+    }
+
+    /// As [`FrameGraph::execute`], without waiting: the frame runs while the caller goes on.
+    /// Until [`PendingFrame::wait`] returns, nothing this frame uses may change: `cache`
+    /// (its transients, descriptor sets and timestamps) and the resources the graph imports.
+    /// Frames in flight each go through a cache of their own.
+    pub fn submit<'c>(self, ctx: &'c GpuContext, cache: &mut GraphCache) -> Result<PendingFrame<'c>> {
         let started = Instant::now();
+        let id = cache.id;
+        let (report, submission) =
+            ctx.submit("frame graph", |rec| self.record_frame(ctx, cache, rec, true))?;
+        Ok(PendingFrame {
+            submission,
+            report,
+            started,
+            cache: id,
+        })
+    }
+
+    /// Records the frame into a command buffer someone else owns and submits — an engine's
+    /// (see [`GpuContext::recorder_for`]) — so that lightshow's passes sit inside the
+    /// engine's frame, between its own commands, synchronised by its semaphores and fences.
+    /// Nothing here waits. The engine must not record through `cache` again until the GPU
+    /// has finished this frame (its fence): keep one cache per frame in flight. No GPU
+    /// times are taken in this mode.
+    pub fn record(
+        self,
+        ctx: &GpuContext,
+        cache: &mut GraphCache,
+        rec: &mut Recorder<'_>,
+    ) -> Result<FrameReport> {
+        let started = Instant::now();
+        let mut report = self.record_frame(ctx, cache, rec, false)?;
+        report.cpu = started.elapsed();
+        Ok(report)
+    }
+
+    /// Compiles (or takes the cached form), then records every pass with its barriers and,
+    /// when `timed` and the cache keeps timestamps, their GPU timestamps.
+    fn record_frame(
+        self,
+        ctx: &GpuContext,
+        cache: &mut GraphCache,
+        rec: &mut Recorder<'_>,
+        timed: bool,
+    ) -> Result<FrameReport> {
         let key = self.shape_key();
         let recompiled = cache.key != Some(key) || cache.compiled.is_none();
         if recompiled {
@@ -360,77 +413,63 @@ impl FrameGraph<'_> {
             slot @ None => slot.insert(DescriptorArena::new(ctx)),
         };
         let descriptors = &*descriptors;
-        let timestamps = cache.timestamps.as_ref();
+        let timestamps = cache.timestamps.as_ref().filter(|_| timed);
 
-        ctx.submit_and_wait("frame graph", |rec| {
+        if let Some(pool) = timestamps {
+            rec.reset_timestamps(pool, 0, pool.count());
+        }
+        for (position, plan) in compiled.passes.iter().enumerate() {
+            rec.begin_label(&names[plan.pass]);
             if let Some(pool) = timestamps {
-                rec.reset_timestamps(pool, 0, pool.count());
+                rec.write_timestamp(pool, 2 * position as u32, false);
             }
-            for (position, plan) in compiled.passes.iter().enumerate() {
-                rec.begin_label(&names[plan.pass]);
-                if let Some(pool) = timestamps {
-                    rec.write_timestamp(pool, 2 * position as u32, false);
-                }
-                record_barriers(rec, &plan.barriers, &images, &buffers);
-                let rendering = !plan.attachments.is_empty();
-                if rendering {
-                    let attachment = |a: &super::compile::AttachmentPlan| Attachment {
-                        image: images[a.resource].expect("attachments are images"),
-                        level: a.level,
-                        layer: a.layer,
-                        load: a.load,
-                        store: a.store,
-                        stencil_load: a.stencil_load,
-                        stencil_store: a.stencil_store,
-                        read_only: a.read_only,
-                    };
-                    let colour: Vec<_> = plan
-                        .attachments
-                        .iter()
-                        .filter(|a| !a.depth)
-                        .map(attachment)
-                        .collect();
-                    let depth = plan.attachments.iter().find(|a| a.depth).map(attachment);
-                    rec.begin_rendering_with(&colour, depth);
-                }
-                if let Some(record) = records[plan.pass].take() {
-                    let mut pass = PassContext {
-                        rec: &mut *rec,
-                        images: &images,
-                        buffers: &buffers,
-                        descriptors,
-                    };
-                    record(&mut pass)?;
-                }
-                if rendering {
-                    rec.end_rendering();
-                }
-                if let Some(pool) = timestamps {
-                    rec.write_timestamp(pool, 2 * position as u32 + 1, true);
-                }
-                rec.end_label();
+            record_barriers(rec, &plan.barriers, &images, &buffers);
+            let rendering = !plan.attachments.is_empty();
+            if rendering {
+                let attachment = |a: &super::compile::AttachmentPlan| Attachment {
+                    image: images[a.resource].expect("attachments are images"),
+                    level: a.level,
+                    layer: a.layer,
+                    load: a.load,
+                    store: a.store,
+                    stencil_load: a.stencil_load,
+                    stencil_store: a.stencil_store,
+                    read_only: a.read_only,
+                };
+                let colour: Vec<_> = plan
+                    .attachments
+                    .iter()
+                    .filter(|a| !a.depth)
+                    .map(attachment)
+                    .collect();
+                let depth = plan.attachments.iter().find(|a| a.depth).map(attachment);
+                rec.begin_rendering_with(&colour, depth);
             }
-            record_barriers(rec, &compiled.final_barriers, &images, &buffers);
-            Ok(())
-        })?;
-
-        let gpu_times = match timestamps {
-            Some(pool) => {
-                let ns = pool.read_ns(2 * compiled.passes.len() as u32)?;
-                ns.chunks(2)
-                    .map(|t| Some(Duration::from_nanos((t[1] - t[0]).max(0.0) as u64)))
-                    .collect()
+            if let Some(record) = records[plan.pass].take() {
+                let mut pass = PassContext {
+                    rec: &mut *rec,
+                    images: &images,
+                    buffers: &buffers,
+                    descriptors,
+                };
+                record(&mut pass)?;
             }
-            None => vec![None; compiled.passes.len()],
-        };
+            if rendering {
+                rec.end_rendering();
+            }
+            if let Some(pool) = timestamps {
+                rec.write_timestamp(pool, 2 * position as u32 + 1, true);
+            }
+            rec.end_label();
+        }
+        record_barriers(rec, &compiled.final_barriers, &images, &buffers);
         Ok(FrameReport {
             passes: compiled
                 .passes
                 .iter()
-                .zip(gpu_times)
-                .map(|(plan, gpu)| PassTiming {
+                .map(|plan| PassTiming {
                     name: names[plan.pass].clone(),
-                    gpu,
+                    gpu: None,
                 })
                 .collect(),
             culled: compiled.culled.iter().map(|&p| names[p].clone()).collect(),
@@ -438,8 +477,41 @@ impl FrameGraph<'_> {
             barriers: compiled.barrier_count(),
             transient_bytes_requested: cache.alias_plan.requested,
             transient_bytes_allocated: cache.alias_plan.allocated(),
-            cpu: started.elapsed(),
+            cpu: Duration::ZERO,
         })
+    }
+}
+
+/// A frame graph submitted and still running (see [`FrameGraph::submit`]). Dropping it waits
+/// for the GPU.
+#[must_use = "wait for the frame to read its report; dropping it waits without one"]
+pub struct PendingFrame<'c> {
+    submission: crate::gpu::Submission<'c>,
+    report: FrameReport,
+    started: Instant,
+    cache: u64,
+}
+
+impl PendingFrame<'_> {
+    /// Waits for the frame and reports it, with the GPU times from `cache` (the cache it was
+    /// submitted through).
+    pub fn wait(self, cache: &GraphCache) -> Result<FrameReport> {
+        if cache.id != self.cache {
+            return Err(crate::Error::InvalidInput {
+                what: "PendingFrame::wait".into(),
+                message: "finish a frame with the GraphCache it was submitted through".into(),
+            });
+        }
+        self.submission.wait()?;
+        let mut report = self.report;
+        if let Some(pool) = &cache.timestamps {
+            let ns = pool.read_ns(2 * report.passes.len() as u32)?;
+            for (pass, t) in report.passes.iter_mut().zip(ns.chunks(2)) {
+                pass.gpu = Some(Duration::from_nanos((t[1] - t[0]).max(0.0) as u64));
+            }
+        }
+        report.cpu = self.started.elapsed();
+        Ok(report)
     }
 }
 

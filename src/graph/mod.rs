@@ -63,7 +63,7 @@ use std::fmt;
 pub use alias::{AliasPlan, plan_aliasing};
 pub use compile::{CompiledGraph, DeviceFormats, PassPlan, PlannedBarrier};
 pub use error::GraphError;
-pub use execute::{FrameReport, GraphCache, PassContext, PassTiming};
+pub use execute::{FrameReport, GraphCache, PassContext, PassTiming, PendingFrame};
 
 use crate::error::Result;
 use crate::gpu::{Access, Buffer, ClearValue, Format, Image, Subresources, SyncState};

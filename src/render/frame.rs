@@ -343,7 +343,7 @@ impl FramePlan {
             colour,
             &mut output,
         );
-        add_readback_pass(&mut graph, output, &target.readback);
+        target.add_readback_pass(&mut graph, output);
         Ok(graph)
     }
 }

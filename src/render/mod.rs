@@ -14,6 +14,7 @@ mod fog;
 mod frame;
 mod frame_data;
 mod ibl;
+mod in_flight;
 mod layouts;
 mod mirrors;
 pub mod passes;
@@ -22,12 +23,15 @@ mod scene_gpu;
 mod target;
 mod textures;
 mod view;
+#[cfg(feature = "window")]
+mod window;
 
 pub use deform::{FrameDeform, MAX_FRAME_JOINTS, MAX_FRAME_WEIGHTS, SceneDeform};
 pub use environment::EnvironmentGpu;
 pub use fog::GpuFog;
 pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
+pub use in_flight::{FinishedFrame, FramesInFlight};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
 pub use mirrors::{
@@ -48,3 +52,5 @@ pub use textures::{
     upload_image, upload_levels, upload_texture, upload_volume,
 };
 pub use view::{CubeFace, View, Viewport};
+#[cfg(feature = "window")]
+pub use window::WindowRenderer;

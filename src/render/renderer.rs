@@ -13,14 +13,17 @@ use super::scene_gpu::SceneGpu;
 use super::target::OffscreenTarget;
 use super::view::View;
 use crate::error::Result;
-use crate::gpu::GpuContext;
-use crate::graph::{FrameGraph, FrameReport, GraphCache};
+use crate::gpu::{GpuContext, Recorder};
+use crate::graph::{FrameGraph, FrameReport, GraphCache, PendingFrame};
 use crate::scene::Scene;
 
 /// Renders one scene, frame after frame.
 pub struct SceneRenderer {
     scene: SceneGpu,
-    frame: FrameData,
+    /// One set of per-frame buffers for each frame in flight (see
+    /// [`super::FramesInFlight`]); `slot` is the one the frame being built uses.
+    frames: Vec<FrameData>,
+    slot: usize,
     output: OutputPipeline,
     /// Created on first use of a post effect.
     post: OnceCell<PostPipelines>,
@@ -44,7 +47,8 @@ impl SceneRenderer {
         let frame = FrameData::new(ctx, &gpu, scene.objects.len())?;
         Ok(Self {
             scene: gpu,
-            frame,
+            frames: vec![frame],
+            slot: 0,
             output: OutputPipeline::new(ctx)?,
             post: OnceCell::new(),
             mirror: OnceCell::new(),
@@ -59,7 +63,7 @@ impl SceneRenderer {
 
     /// This frame's views, objects and lights.
     pub fn frame_data(&self) -> &FrameData {
-        &self.frame
+        &self.frames[self.slot]
     }
 
     /// How each texture's mip chain was made.
@@ -147,13 +151,74 @@ impl SceneRenderer {
         plan: &FramePlan,
         cache: &mut GraphCache,
     ) -> Result<(image::RgbaImage, FrameReport)> {
+        let report = self
+            .submit_plan(ctx, scene, target, plan, cache, 0)?
+            .wait(cache)?;
+        Ok((target.rgba8(), report))
+    }
+
+    /// Builds and submits one frame of `plan` without waiting, through `cache` and the
+    /// per-frame buffers of frame slot `slot` (made on first use). The caller keeps each
+    /// slot, `cache` and `target` to one frame in flight at a time: wait for a slot's last
+    /// frame before submitting another into it. [`super::FramesInFlight`] does this.
+    pub fn submit_plan<'c>(
+        &mut self,
+        ctx: &'c GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        plan: &FramePlan,
+        cache: &mut GraphCache,
+        slot: usize,
+    ) -> Result<PendingFrame<'c>> {
+        self.run_frame(ctx, scene, target, plan, slot, |graph| graph.submit(ctx, cache))
+    }
+
+    /// Builds one frame of `plan` and records it into `rec`, a command buffer the caller owns
+    /// and submits (an engine's: see [`GpuContext::recorder_for`]), through `cache` and frame
+    /// slot `slot`'s per-frame buffers. Nothing waits: the caller must not reuse `slot` or
+    /// `cache` until the GPU has finished this frame (its fence). The target may be an
+    /// engine's image ([`OffscreenTarget::adopt`]), left in the state the engine asked for.
+    #[allow(clippy::too_many_arguments)] // each is a distinct thing the engine owns or picks
+    pub fn record_plan(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        plan: &FramePlan,
+        cache: &mut GraphCache,
+        slot: usize,
+        rec: &mut Recorder<'_>,
+    ) -> Result<FrameReport> {
+        self.run_frame(ctx, scene, target, plan, slot, |graph| {
+            graph.record(ctx, cache, rec)
+        })
+    }
+
+    /// Prepares slot `slot` for a frame of `plan`, builds its graph and hands it to `run`
+    /// (which submits or records it).
+    fn run_frame<T>(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        target: &OffscreenTarget,
+        plan: &FramePlan,
+        slot: usize,
+        run: impl FnOnce(FrameGraph<'_>) -> Result<T>,
+    ) -> Result<T> {
+        while self.frames.len() <= slot {
+            let frame = FrameData::new(ctx, &self.scene, self.scene.object_count())?;
+            self.frames.push(frame);
+        }
+        self.slot = slot;
         let views = self.prepare(ctx, scene, target, plan)?;
         let graph = plan.build(self, ctx, scene, target, &views)?;
-        let report = graph.execute(ctx, cache)?;
+        let out = run(graph)?;
         if !views.captures.is_empty() {
+            // Later frames see the capture: they run after this one on the queue, and their
+            // barriers order them after it.
             self.scene.environment.mark_captured();
         }
-        Ok((target.readback.rgba8(), report))
+        Ok(out)
     }
 
     /// Checks `scene` and `plan`, writes the frame data for them and makes any pipeline the
@@ -177,9 +242,11 @@ impl SceneRenderer {
             );
         }
         plan.check(&views, self, target)?;
-        self.frame.write(scene, &self.scene, &views.all, plan.time)?;
+        let frame = &mut self.frames[self.slot];
+        frame.write(scene, &self.scene, &views.all, plan.time)?;
+        let fogged = frame.fogged();
         let cheap = views.all.iter().any(|v| v.cheap_shading);
-        self.scene.prepare_pipelines(ctx, self.frame.fogged(), cheap)?;
+        self.scene.prepare_pipelines(ctx, fogged, cheap)?;
         if !scene.mirrors.is_empty() {
             self.mirror_pipelines(ctx)?;
         }

@@ -524,6 +524,11 @@ impl SceneGpu {
         self.clip_planes
     }
 
+    /// How many objects the scene has (one draw each).
+    pub(crate) fn object_count(&self) -> usize {
+        self.draws.len()
+    }
+
     /// Checks `scene` is the one uploaded (same meshes, materials and objects), possibly moved.
     pub(crate) fn check_scene(&self, scene: &Scene) -> Result<()> {
         scene.validate()?;

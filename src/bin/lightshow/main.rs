@@ -97,6 +97,10 @@ struct RenderArgs {
     /// name the outputs with `{frame:04}` in `-o`.
     #[arg(long)]
     frames: Option<String>,
+    /// How many frames of a sequence render ahead of the one being read back and encoded
+    /// (each holds its own transients, descriptor sets and target).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=8))]
+    frames_in_flight: u32,
     /// Frames per second for `--frames`.
     #[arg(long, default_value_t = 24.0)]
     fps: f32,
@@ -440,6 +444,7 @@ fn render_sequence(
         height: settings.height,
         anisotropy: settings.anisotropy,
         transparent: settings.transparent,
+        frames_in_flight: args.frames_in_flight as usize,
         post,
     };
     let camera = CameraOverride::from_args(args)?;

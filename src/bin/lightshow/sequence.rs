@@ -1,8 +1,9 @@
 //! Many images in one run: frame ranges (`--frames A..B --fps F`), turntables
 //! (`--turntable N`), output names from templates (`{model}`, `{view}`, `{frame:04}`), PNG or
 //! EXR, farm shards (`--shard I/N`, or a Kubernetes Indexed Job's or a Slurm array's
-//! variables) and `--skip-existing`. One device and one upload serve every image; PNG/EXR
-//! encoding runs on a worker thread while the next image renders.
+//! variables) and `--skip-existing`. One device and one upload serve every image; frames are
+//! rendered with several in flight (`--frames-in-flight`), and PNG/EXR encoding runs on a
+//! worker thread while the next frames render.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -10,9 +11,8 @@ use std::sync::mpsc;
 
 use anyhow::{Context, Result, bail};
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::graph::GraphCache;
 use lightshow::output::{write_exr_atomic, write_png_atomic};
-use lightshow::render::{FramePlan, OffscreenTarget, PostEffect, SceneRenderer};
+use lightshow::render::{FinishedFrame, FramePlan, FramesInFlight, PostEffect, SceneRenderer};
 use lightshow::scene::Scene;
 
 use super::source::{Pose, Source};
@@ -177,6 +177,8 @@ pub struct Plan<'a> {
     pub height: u32,
     pub anisotropy: f32,
     pub transparent: bool,
+    /// Frames rendered ahead of the one being read back (at least 1).
+    pub frames_in_flight: usize,
     pub post: &'a [PostEffect],
 }
 
@@ -247,14 +249,9 @@ pub fn run(
         prepare(&mut scene);
         scene
     };
-    let target = if plan.exr {
-        OffscreenTarget::with_hdr_readback(&ctx, plan.width, plan.height)?
-    } else {
-        OffscreenTarget::new(&ctx, plan.width, plan.height)?
-    };
     let first = scene_for(todo[0]);
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &first, plan.anisotropy)?;
-    let mut cache = GraphCache::default();
+    let mut ring = FramesInFlight::new(&ctx, plan.frames_in_flight, plan.width, plan.height, plan.exr)?;
 
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(todo.len() as u64)
@@ -262,8 +259,9 @@ pub fn run(
         indicatif::ProgressBar::hidden()
     };
     let piped = bar.is_hidden();
-    // Encoding and writing on a worker, one image behind the renderer.
-    let (send, receive) = mpsc::sync_channel::<(PathBuf, Encoded)>(1);
+    // Encoding and writing on a worker, behind the frames in flight.
+    let (send, receive) = mpsc::sync_channel::<(PathBuf, Encoded)>(plan.frames_in_flight.max(1));
+    let progress = bar.clone();
     let writer = std::thread::spawn(move || -> Result<()> {
         for (path, image) in receive {
             match image {
@@ -271,41 +269,56 @@ pub fn run(
                 Encoded::Exr(i) => write_exr_atomic(&path, &i),
             }
             .with_context(|| format!("frame {} failed", path.display()))?;
+            if piped {
+                println!("wrote {}", path.display());
+            }
+            progress.inc(1);
         }
         Ok(())
     });
-    for job in &todo {
+    let (width, height, exr) = (plan.width, plan.height, plan.exr);
+    let hand_on = |frame: FinishedFrame| -> bool {
+        let job = todo[frame.tag as usize];
+        let encoded = match frame.hdr {
+            Some(hdr) if exr => Encoded::Exr(image::Rgba32FImage::from_fn(width, height, |x, y| {
+                image::Rgba(hdr[(y * width + x) as usize])
+            })),
+            _ => Encoded::Png(frame.image),
+        };
+        // A closed channel: the writer failed, and its error is reported below.
+        send.send((job.output.clone(), encoded)).is_ok()
+    };
+    let mut writing = true;
+    for (k, job) in todo.iter().enumerate() {
         let scene = scene_for(job);
         let plan_frame = FramePlan::camera()
             .with_post(plan.post)
             .at_time(job.time)
             .with_transparency(plan.transparent);
-        let (image, _) = renderer
-            .render_plan(&ctx, &scene, &target, &plan_frame, &mut cache)
+        let earlier = ring
+            .submit(&ctx, &mut renderer, &scene, &plan_frame, k as u64)
             .with_context(|| format!("rendering {} failed", job.output.display()))?;
-        let encoded = if plan.exr {
-            let hdr = target.hdr_pixels().expect("an HDR readback target");
-            let image = image::Rgba32FImage::from_fn(plan.width, plan.height, |x, y| {
-                image::Rgba(hdr[(y * plan.width + x) as usize])
-            });
-            Encoded::Exr(image)
-        } else {
-            Encoded::Png(image)
-        };
-        if send.send((job.output.clone(), encoded)).is_err() {
-            break; // the writer failed; its error is reported below
+        if let Some(frame) = earlier
+            && !hand_on(frame)
+        {
+            writing = false;
+            break;
         }
-        if piped {
-            println!("wrote {}", job.output.display());
+    }
+    let rest = ring.finish().context("finishing the frames in flight")?;
+    if writing {
+        for frame in rest {
+            if !hand_on(frame) {
+                break;
+            }
         }
-        bar.inc(1);
     }
     drop(send);
-    bar.finish_and_clear();
     writer.join().expect("the writer thread does not panic")?;
+    bar.finish_and_clear();
     let canary = ctx.canary();
+    drop(ring);
     drop(renderer);
-    drop(target);
     drop(ctx);
     if canary.count() > 0 {
         bail!(

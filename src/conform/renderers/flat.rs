@@ -103,7 +103,7 @@ impl FlatRenderer {
                     .collect()
             })
             .unwrap_or_default();
-        Ok((target.readback.rgba8(), loads))
+        Ok((target.rgba8(), loads))
     }
 
     /// Clears `target` to `clear`, draws `triangles` in order (with a transient depth buffer
@@ -165,7 +165,7 @@ impl FlatRenderer {
         });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::default())?;
-        Ok(target.readback.rgba8())
+        Ok(target.rgba8())
     }
 }
 

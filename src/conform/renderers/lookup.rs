@@ -109,6 +109,6 @@ impl LookupRenderer {
             });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
-        Ok(target.readback.rgba8())
+        Ok(target.rgba8())
     }
 }

@@ -148,6 +148,6 @@ impl TexturedQuadRenderer {
             });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
-        Ok(target.readback.rgba8())
+        Ok(target.rgba8())
     }
 }

@@ -10,4 +10,5 @@ pub mod normal_map;
 pub mod opaque;
 pub mod output;
 pub mod post;
+pub mod present;
 pub mod readback;
