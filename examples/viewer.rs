@@ -27,13 +27,19 @@ use winit::keyboard::{Key, NamedKey};
 use winit::raw_window_handle::HasDisplayHandle;
 use winit::window::{Window, WindowId};
 
-struct Args {
-    scene: Option<PathBuf>,
-    frames: Option<u64>,
-    resize_at: Option<u64>,
-    validate: bool,
+/// The viewer's options.
+pub struct Args {
+    /// A glTF model or show file (none: the showcase).
+    pub scene: Option<PathBuf>,
+    /// Present this many frames, then exit.
+    pub frames: Option<u64>,
+    /// Ask for a smaller window after this many frames.
+    pub resize_at: Option<u64>,
+    /// Validation (with synchronization validation) required.
+    pub validate: bool,
 }
 
+#[allow(dead_code)] // not used by tests/present.rs
 fn parse_args() -> Result<Args, String> {
     let mut args = Args {
         scene: None,
@@ -200,6 +206,7 @@ impl ApplicationHandler for App {
     }
 }
 
+#[allow(dead_code)] // tests/present.rs runs `run` itself
 fn main() {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = match parse_args() {
@@ -209,15 +216,35 @@ fn main() {
             std::process::exit(2);
         }
     };
+    if let Err(e) = run(args) {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// What a run did.
+pub struct Outcome {
+    /// Frames presented.
+    pub frames: u64,
+    /// Swapchain recreations.
+    pub recreations: usize,
+    /// The swapchain's last size.
+    pub extent: (u32, u32),
+    /// Validation messages.
+    pub messages: usize,
+}
+
+/// Opens the window and presents until closed (or `args.frames`); an error for any failure
+/// or validation message.
+pub fn run(args: Args) -> Result<Outcome, String> {
     let show = match &args.scene {
         None => Show::of_scene(
             lightshow::showcase::default_scene(),
             std::path::Path::new("showcase"),
         ),
-        Some(p) if p.extension().is_some_and(|e| e == "toml") => Show::load(p).unwrap_or_else(|e| fail(&e)),
+        Some(p) if p.extension().is_some_and(|e| e == "toml") => Show::load(p).map_err(|e| e.to_string())?,
         Some(p) => {
-            let model = lightshow::scene::gltf::GltfModel::load(p).unwrap_or_else(|e| fail(&e));
-            let mut model = model;
+            let mut model = lightshow::scene::gltf::GltfModel::load(p).map_err(|e| e.to_string())?;
             if !model.has_camera() {
                 model.frame(16.0 / 9.0, 0.0, 15.0);
             }
@@ -225,7 +252,7 @@ fn main() {
             Show::of_model(model, first, p)
         }
     };
-    let event_loop = EventLoop::new().unwrap_or_else(|e| fail(&e));
+    let event_loop = EventLoop::new().map_err(|e| e.to_string())?;
     let mut app = App {
         args,
         show,
@@ -237,9 +264,7 @@ fn main() {
         cursor: (0.0, 0.0),
         error: None,
     };
-    if let Err(e) = event_loop.run_app(&mut app) {
-        fail(&e);
-    }
+    event_loop.run_app(&mut app).map_err(|e| e.to_string())?;
     let (mut messages, mut recreations, mut extent) = (0, 0, (0, 0));
     if let Some(r) = app.running.take() {
         if let Err(e) = r.windowed.wait_idle() {
@@ -256,14 +281,15 @@ fn main() {
         app.frames, extent.0, extent.1
     );
     if let Some(e) = app.error {
-        fail(&e);
+        return Err(e);
     }
     if messages > 0 {
-        std::process::exit(1);
+        return Err(format!("validation reported {messages} message(s)"));
     }
-}
-
-fn fail(error: &dyn std::fmt::Display) -> ! {
-    eprintln!("error: {error}");
-    std::process::exit(1);
+    Ok(Outcome {
+        frames: app.frames,
+        recreations,
+        extent,
+        messages,
+    })
 }

@@ -18,8 +18,6 @@ cargo test --all-targets
 cargo test --doc
 # The window feature: the viewer presents 30 frames under Xvfb with validation on, the
 # swapchain recreated once by a resize, and no validation message.
-cargo clippy --features window --lib --example viewer -- -D warnings
-cargo build --features window --example viewer
-xvfb-run -a -s "-screen 0 1280x1024x24" target/debug/examples/viewer --frames 30 --resize-at 10 --validate \
-  | tee target/viewer.log
-grep -q "present: 30 frames, swapchain recreated 1 time(s), last 720x405, 0 validation message(s)" target/viewer.log
+cargo clippy --features window --lib --example viewer --test present -- -D warnings
+xvfb-run -a -s "-screen 0 1280x1024x24" cargo test --features window --test present
+xvfb-run -a -s "-screen 0 1280x1024x24" cargo run --features window --example viewer -- --frames 30 --resize-at 10 --validate
