@@ -284,3 +284,204 @@ fn bad_shows_fail_with_the_place_and_write_nothing() {
     }
     assert_empty(&out);
 }
+
+/// Four like boxes at north, east, south and west under light from straight above.
+const FOUR_BOXES: &str = r##"
+[scene]
+builtin = "empty"
+[[material]]
+name = "white"
+base_colour = [0.8, 0.8, 0.8]
+[[material]]
+name = "marked"
+base_colour = [0.8, 0.8, 0.8]
+[[mesh]]
+shape = "box"
+position = [2, 0, 0]
+material = "marked"
+[[mesh]]
+shape = "box"
+position = [-2, 0, 0]
+material = "white"
+[[mesh]]
+shape = "box"
+position = [0, 0, 2]
+material = "white"
+[[mesh]]
+shape = "box"
+position = [0, 0, -2]
+material = "white"
+[[light]]
+type = "ambient"
+colour = [0.2, 0.2, 0.2]
+[[light]]
+type = "directional"
+direction = [0, 1, 0]
+"##;
+
+fn fraction_differing(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let far = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 8))
+        .count();
+    far as f64 / (a.width() * a.height()) as f64
+}
+
+/// `--turntable 4` renders yaw 0, 90, 180 and 270 (each equal to a single `--orbit` run), so
+/// a scene with four-fold symmetry looks the same from all four, and marking one box (in
+/// material only) makes the views tell the turn apart.
+#[test]
+fn turntable_of_a_symmetric_scene_turns_by_quarters() {
+    let dir = scratch("show-turntable");
+    let size = ["--width", "64", "--height", "48"];
+    let run = |show: &Path, template: &Path| {
+        let out = lightshow(
+            &[
+                "--validate",
+                "render",
+                show.to_str().unwrap(),
+                "-o",
+                template.to_str().unwrap(),
+                "--turntable",
+                "4",
+                size[0],
+                size[1],
+                size[2],
+                size[3],
+            ],
+            &[],
+        );
+        assert!(out.status.success(), "{}", stderr(&out));
+        (0..4)
+            .map(|k| {
+                image::open(template.to_str().unwrap().replace("{view}", &k.to_string()))
+                    .unwrap()
+                    .to_rgba8()
+            })
+            .collect::<Vec<_>>()
+    };
+    let symmetric = dir.join("symmetric.toml");
+    std::fs::write(
+        &symmetric,
+        FOUR_BOXES.replace(
+            "name = \"marked\"\nbase_colour = [0.8, 0.8, 0.8]",
+            "name = \"marked\"\nbase_colour = [0.8, 0.8, 0.8]\nshininess = 1",
+        ),
+    )
+    .unwrap();
+    let views = run(&symmetric, &dir.join("s_{view}.png"));
+    for k in 1..4 {
+        // Rasterising rotated geometry moves edges by a pixel here and there.
+        let f = fraction_differing(&views[0], &views[k]);
+        assert!(
+            f < 0.01,
+            "view {k} of the symmetric scene differs from view 0 on {:.1}% of pixels",
+            f * 100.0
+        );
+    }
+    for (k, yaw) in ["0", "90", "180", "270"].iter().enumerate() {
+        let single = render(
+            &[
+                symmetric.to_str().unwrap(),
+                "--orbit",
+                &format!("{yaw},15"),
+                size[0],
+                size[1],
+                size[2],
+                size[3],
+            ],
+            &dir.join(format!("o{k}.png")),
+        );
+        assert!(
+            single == views[k],
+            "turntable view {k} is not the --orbit {yaw},15 view"
+        );
+    }
+    let marked = dir.join("marked.toml");
+    std::fs::write(
+        &marked,
+        FOUR_BOXES.replace(
+            "name = \"marked\"\nbase_colour = [0.8, 0.8, 0.8]",
+            "name = \"marked\"\nbase_colour = [0.8, 0.1, 0.1]",
+        ),
+    )
+    .unwrap();
+    let views = run(&marked, &dir.join("m_{view}.png"));
+    for k in 1..4 {
+        let f = fraction_differing(&views[0], &views[k]);
+        assert!(
+            f > 0.01,
+            "view {k} of the marked scene looks like view 0: the turntable does not turn"
+        );
+    }
+}
+
+/// `--orbit YAW,PITCH,DIST` is the show's `orbit = [yaw, pitch, distance]` view, and
+/// sequences give the same bytes with 1 or 3 frames in flight.
+#[test]
+fn orbit_distance_and_frames_in_flight_flags() {
+    let dir = scratch("show-orbit");
+    let show = example("gltf-effects.toml");
+    let s = show.to_str().unwrap();
+    let size = ["--width", "64", "--height", "48"];
+    let views = dir.join("v{view}.png");
+    let run = lightshow(
+        &[
+            "render",
+            s,
+            "-o",
+            views.to_str().unwrap(),
+            size[0],
+            size[1],
+            size[2],
+            size[3],
+        ],
+        &[],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    let view1 = image::open(dir.join("v1.png")).unwrap().to_rgba8();
+    let orbit = render(
+        &[s, "--orbit", "60,10,2.2", size[0], size[1], size[2], size[3]],
+        &dir.join("o.png"),
+    );
+    assert!(
+        orbit == view1,
+        "--orbit 60,10,2.2 differs from the show's orbit = [60, 10, 2.2]"
+    );
+    let frames = |fif: &str, sub: &str| {
+        let d = dir.join(sub);
+        std::fs::create_dir_all(&d).unwrap();
+        let t = d.join("{frame:02}.png");
+        let run = lightshow(
+            &[
+                "--validate",
+                "render",
+                "-o",
+                t.to_str().unwrap(),
+                "--frames",
+                "0..4",
+                "--frames-in-flight",
+                fif,
+                size[0],
+                size[1],
+                size[2],
+                size[3],
+            ],
+            &[],
+        );
+        assert!(run.status.success(), "{}", stderr(&run));
+        (0..5)
+            .map(|k| std::fs::read(d.join(format!("{k:02}.png"))).unwrap())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        frames("1", "one"),
+        frames("3", "three"),
+        "frames in flight change the images"
+    );
+    assert_fails_with(
+        &lightshow(&["render", "-o", "x.png", "--frames-in-flight", "0"], &[]),
+        "--frames-in-flight",
+    );
+}
