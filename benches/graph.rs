@@ -8,75 +8,17 @@
 
 use std::time::{Duration, Instant};
 
-use lightshow::gpu::{
-    Access, ClearValue, ColourLoad, ContextOptions, Format, FormatFeatures, GpuContext, ImageState,
-    ShaderStage, Validation,
-};
-use lightshow::graph::{
-    DeviceFormats, FrameGraph, GraphCache, ImageNode, ImageSize, QueueType, TransientImageDesc,
-};
+use lightshow::gpu::{Access, ClearValue, ColourLoad, ContextOptions, GpuContext, ImageState, Validation};
+use lightshow::graph::{FrameGraph, GraphCache, QueueType};
 use lightshow::render::OffscreenTarget;
+
+mod harness;
+
+use harness::graphs::{formats, synthetic};
 
 fn median(mut samples: Vec<Duration>) -> Duration {
     samples.sort();
     samples[samples.len() / 2]
-}
-
-fn formats() -> DeviceFormats {
-    let all = FormatFeatures {
-        sampled: true,
-        linear_filter: true,
-        storage: true,
-        colour_attachment: true,
-        depth_stencil_attachment: false,
-        blit: true,
-        transfer: true,
-    };
-    DeviceFormats::from_table([(Format::Rgba8Unorm, all)])
-}
-
-/// A chain of `passes` passes: each samples the previous pass's image and renders a new one;
-/// every fourth pass also samples the image from three passes back, and every tenth writes
-/// an image nobody reads (so culling has work).
-fn synthetic(passes: usize) -> FrameGraph<'static> {
-    let mut graph = FrameGraph::new(256, 256);
-    let desc = TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm);
-    let sampled = Access::SampledRead(ShaderStage::Fragment);
-    let mut outputs: Vec<ImageNode> = Vec::with_capacity(passes);
-    for i in 0..passes {
-        if i % 10 == 9 {
-            let mut unused = graph.create_image(&format!("unused {i}"), desc);
-            graph
-                .pass(&format!("dead {i}"), QueueType::Graphics)
-                .clear(
-                    &mut unused,
-                    Access::ColourAttachment,
-                    ClearValue::Colour([0.0; 4]),
-                )
-                .record(|_| Ok(()));
-        }
-        let mut target = graph.create_image(&format!("image {i}"), desc);
-        let mut pass = graph.pass(&format!("pass {i}"), QueueType::Graphics);
-        if let Some(&previous) = outputs.last() {
-            pass = pass.read(previous, sampled);
-        }
-        if i >= 3 && i % 4 == 0 {
-            pass = pass.read(outputs[i - 3], sampled);
-        }
-        pass.clear(
-            &mut target,
-            Access::ColourAttachment,
-            ClearValue::Colour([0.0; 4]),
-        )
-        .record(|_| Ok(()));
-        outputs.push(target);
-    }
-    graph
-        .pass("present", QueueType::Graphics)
-        .read(*outputs.last().unwrap(), sampled)
-        .side_effect()
-        .record(|_| Ok(()));
-    graph
 }
 
 fn bench_compile(runs: usize) {

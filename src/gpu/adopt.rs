@@ -174,6 +174,6 @@ impl GpuContext {
             info,
             owned,
         });
-        Self::with_device(shared)
+        Self::with_device(shared, super::pipeline_cache::default_dir().as_deref())
     }
 }

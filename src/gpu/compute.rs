@@ -54,7 +54,7 @@ impl ComputePipeline {
         let created = unsafe {
             ctx.shared
                 .device
-                .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+                .create_compute_pipelines(ctx.pipeline_cache.handle, &[info], None)
         };
         // SAFETY: the module is not needed once the pipeline exists (or failed).
         unsafe { ctx.shared.device.destroy_shader_module(module, None) };

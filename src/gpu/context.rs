@@ -8,6 +8,7 @@ use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use super::capabilities::{Capabilities, DeviceInfo};
 use super::instance::InstanceShared;
+use super::pipeline_cache::PipelineCache;
 use super::validation::ValidationCanary;
 use crate::error::{Error, Result, vk_error};
 
@@ -34,6 +35,10 @@ pub struct ContextOptions {
     /// Instance extensions to enable besides lightshow's own (a window's surface
     /// extensions); with any, the device also gets `VK_KHR_swapchain`. Default: none.
     pub instance_extensions: Vec<&'static std::ffi::CStr>,
+    /// Where the pipeline cache file lives (see [`super::pipeline_cache`]); `None`: kept in
+    /// memory only. Default: from `LIGHTSHOW_PIPELINE_CACHE_DIR`, `XDG_CACHE_HOME` or
+    /// `~/.cache/lightshow`.
+    pub pipeline_cache_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for ContextOptions {
@@ -48,6 +53,7 @@ impl Default for ContextOptions {
                 .ok()
                 .filter(|s| !s.trim().is_empty()),
             instance_extensions: Vec::new(),
+            pipeline_cache_dir: super::pipeline_cache::default_dir(),
         }
     }
 }
@@ -116,6 +122,7 @@ impl Drop for DeviceShared {
 pub struct GpuContext {
     pub(crate) shared: Arc<DeviceShared>,
     pub(super) command_pool: Mutex<vk::CommandPool>,
+    pub(crate) pipeline_cache: PipelineCache,
 }
 
 impl GpuContext {
@@ -148,11 +155,16 @@ impl GpuContext {
             info.driver
         );
         let shared = create_device(instance, physical, info, !extra.is_empty())?;
-        Self::with_device(shared)
+        Self::with_device(shared, options.pipeline_cache_dir.as_deref())
     }
 
-    /// The command pool and the context around a device, created or adopted.
-    pub(crate) fn with_device(shared: Arc<DeviceShared>) -> Result<Self> {
+    /// The command pool, the pipeline cache (from `cache_dir`) and the context around a
+    /// device, created or adopted.
+    pub(crate) fn with_device(
+        shared: Arc<DeviceShared>,
+        cache_dir: Option<&std::path::Path>,
+    ) -> Result<Self> {
+        let pipeline_cache = PipelineCache::open(&shared, cache_dir)?;
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(shared.queue_family)
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
@@ -162,6 +174,7 @@ impl GpuContext {
         Ok(Self {
             shared,
             command_pool: Mutex::new(command_pool),
+            pipeline_cache,
         })
     }
 
@@ -212,6 +225,7 @@ impl GpuContext {
 
 impl Drop for GpuContext {
     fn drop(&mut self) {
+        self.pipeline_cache.close(&self.shared);
         let pool = *self.command_pool.get_mut().unwrap_or_else(|e| e.into_inner());
         // SAFETY: every submission was waited on, so no buffer from the pool is pending.
         unsafe {

@@ -39,6 +39,11 @@ impl Format {
         Self::Bgra8Srgb,
     ];
 
+    /// Its place in [`Format::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
     /// Whether this is the depth-stencil format.
     pub fn is_depth_stencil(self) -> bool {
         self == Self::DepthStencil
@@ -144,6 +149,21 @@ impl GpuContext {
             depth_stencil_attachment: f.contains(F::DEPTH_STENCIL_ATTACHMENT),
             blit: f.contains(F::BLIT_SRC | F::BLIT_DST),
             transfer: f.contains(F::TRANSFER_SRC | F::TRANSFER_DST),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Format;
+
+    #[test]
+    fn every_format_is_at_its_index_and_maps_back_from_vulkan() {
+        for (i, f) in Format::ALL.into_iter().enumerate() {
+            assert_eq!(f.index(), i, "{f:?}");
+            if let Some(vk) = f.vk_colour() {
+                assert_eq!(Format::from_vk(vk), Some(f));
+            }
         }
     }
 }

@@ -15,6 +15,7 @@ mod instance;
 mod layout;
 mod memory;
 mod pipeline;
+pub mod pipeline_cache;
 mod query;
 mod raster_state;
 mod sampler;

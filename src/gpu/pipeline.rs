@@ -314,7 +314,7 @@ fn build_pipeline(
     unsafe {
         shared
             .device
-            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+            .create_graphics_pipelines(ctx.pipeline_cache.handle, &[info], None)
     }
     .map(|pipelines| pipelines[0])
     .map_err(|(_, result)| Error::Vulkan {

@@ -1,7 +1,9 @@
 //! Compiling a graph: validate, cull, order, then derive barriers, load/store ops, lifetimes
 //! and usage. Pure CPU work: no device calls, so it is unit-tested without a GPU.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
+
+use rustc_hash::{FxHashMap, FxHashSet};
 
 use super::barriers::SubresourceTracker;
 use super::error::GraphError;
@@ -14,7 +16,8 @@ use crate::gpu::{
 /// The format support compile checks accesses against.
 #[derive(Debug, Clone, Default)]
 pub struct DeviceFormats {
-    features: HashMap<Format, FormatFeatures>,
+    /// Indexed by the format's place in [`Format::ALL`] (a lookup per access: no hashing).
+    features: [FormatFeatures; Format::ALL.len()],
 }
 
 impl DeviceFormats {
@@ -25,13 +28,15 @@ impl DeviceFormats {
 
     /// A given table (formats not listed support nothing).
     pub fn from_table(table: impl IntoIterator<Item = (Format, FormatFeatures)>) -> Self {
-        Self {
-            features: table.into_iter().collect(),
+        let mut features = [FormatFeatures::default(); Format::ALL.len()];
+        for (format, f) in table {
+            features[format.index()] = f;
         }
+        Self { features }
     }
 
     pub(crate) fn get(&self, format: Format) -> FormatFeatures {
-        self.features.get(&format).copied().unwrap_or_default()
+        self.features[format.index()]
     }
 }
 
@@ -134,7 +139,7 @@ impl FrameGraph<'_> {
     /// Validates, culls, orders and plans the graph against `formats`.
     pub fn compile(&self, formats: &DeviceFormats) -> Result<CompiledGraph, GraphError> {
         let writers = self.validate(formats)?;
-        let mut readers: HashMap<Handle, Vec<usize>> = HashMap::new();
+        let mut readers: FxHashMap<Handle, Vec<usize>> = FxHashMap::default();
         for (p, pass) in self.passes.iter().enumerate() {
             for decl in pass.accesses.iter().filter(|d| d.writes.is_none()) {
                 readers.entry(decl.handle).or_default().push(p);
@@ -143,26 +148,26 @@ impl FrameGraph<'_> {
 
         // Data edges (the consumer needs the producer's output) decide culling; ordering
         // edges (write-after-write, write-after-read) only constrain the order.
-        let mut data_edges: BTreeSet<(usize, usize)> = BTreeSet::new();
-        let mut order_edges: BTreeSet<(usize, usize)> = BTreeSet::new();
+        let mut data_edges: Vec<(usize, usize)> = Vec::new();
+        let mut order_edges: Vec<(usize, usize)> = Vec::new();
         for (p, pass) in self.passes.iter().enumerate() {
             for decl in &pass.accesses {
                 let producer = writers.get(&decl.handle).map(|&(w, _)| w);
                 match decl.writes {
                     None => {
                         if let Some(w) = producer {
-                            data_edges.insert((w, p));
+                            data_edges.push((w, p));
                         }
                     }
                     Some(_) => {
                         if let Some(w) = producer {
                             if !self.discards(decl) {
-                                data_edges.insert((w, p));
+                                data_edges.push((w, p));
                             }
-                            order_edges.insert((w, p));
+                            order_edges.push((w, p));
                         }
                         for &r in readers.get(&decl.handle).into_iter().flatten() {
-                            order_edges.insert((r, p));
+                            order_edges.push((r, p));
                         }
                     }
                 }
@@ -170,9 +175,16 @@ impl FrameGraph<'_> {
         }
         data_edges.retain(|&(a, b)| a != b);
         order_edges.retain(|&(a, b)| a != b);
+        // Sorted and unique, as the sets they replace were (the order's ties depend on it).
+        data_edges.sort_unstable();
+        data_edges.dedup();
 
         let live = self.live_passes(&data_edges);
-        let order = self.order(&live, data_edges.iter().chain(&order_edges).copied().collect())?;
+        let mut edges = data_edges;
+        edges.extend(order_edges);
+        edges.sort_unstable();
+        edges.dedup();
+        let order = self.order(&live, edges)?;
         let culled = (0..self.passes.len()).filter(|p| !live[*p]).collect();
 
         let lifetimes = self.lifetimes(&order);
@@ -193,7 +205,7 @@ impl FrameGraph<'_> {
 
     /// Passes reachable backwards over data edges from the roots: side-effect passes and
     /// passes that write imported resources.
-    fn live_passes(&self, data_edges: &BTreeSet<(usize, usize)>) -> Vec<bool> {
+    fn live_passes(&self, data_edges: &[(usize, usize)]) -> Vec<bool> {
         let mut producers: Vec<Vec<usize>> = vec![Vec::new(); self.passes.len()];
         for &(from, to) in data_edges {
             producers[to].push(from);
@@ -220,7 +232,7 @@ impl FrameGraph<'_> {
 
     /// A topological order of the live passes (Kahn's algorithm); ties go to declaration
     /// order.
-    fn order(&self, live: &[bool], edges: BTreeSet<(usize, usize)>) -> Result<Vec<usize>, GraphError> {
+    fn order(&self, live: &[bool], edges: Vec<(usize, usize)>) -> Result<Vec<usize>, GraphError> {
         let n = self.passes.len();
         let mut successors: Vec<Vec<usize>> = vec![Vec::new(); n];
         let mut predecessors: Vec<Vec<usize>> = vec![Vec::new(); n];
@@ -351,8 +363,8 @@ impl FrameGraph<'_> {
         &self,
         order: &[usize],
         live: &[bool],
-        writers: &HashMap<Handle, (usize, usize)>,
-        readers: &HashMap<Handle, Vec<usize>>,
+        writers: &FxHashMap<Handle, (usize, usize)>,
+        readers: &FxHashMap<Handle, Vec<usize>>,
     ) -> (Vec<PassPlan>, Vec<PlannedBarrier>, Vec<SyncState>) {
         let mut trackers: Vec<SubresourceTracker> = self
             .resources
@@ -370,7 +382,7 @@ impl FrameGraph<'_> {
             })
             .collect();
         // Versions that a live pass modifies (writes without discarding) need their contents.
-        let mut modified: BTreeSet<Handle> = BTreeSet::new();
+        let mut modified: FxHashSet<Handle> = FxHashSet::default();
         for pass in self.live(live) {
             modified.extend(
                 pass.accesses

@@ -2,7 +2,7 @@
 //! and the pass's queue type; conflicting accesses within a pass; stale writes; reads of
 //! versions nobody wrote.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use super::compile::DeviceFormats;
 use super::error::GraphError;
@@ -35,10 +35,12 @@ impl FrameGraph<'_> {
     pub(crate) fn validate(
         &self,
         formats: &DeviceFormats,
-    ) -> Result<HashMap<Handle, (usize, usize)>, GraphError> {
+    ) -> Result<FxHashMap<Handle, (usize, usize)>, GraphError> {
+        // Once, not per resource: building the list is itself linear in the resources.
+        let extents = self.extents();
         for (r, resource) in self.resources.iter().enumerate() {
             if let ResourceKind::TransientImage(desc) = &resource.kind {
-                let (w, h) = self.extents()[r].expect("transient images have extents");
+                let (w, h) = extents[r].expect("transient images have extents");
                 if desc.cube && (w != h || desc.layers != 6) {
                     return Err(GraphError::InvalidResource {
                         resource: resource.name.clone(),
@@ -50,7 +52,7 @@ impl FrameGraph<'_> {
                 }
             }
         }
-        let mut writers: HashMap<Handle, (usize, usize)> = HashMap::new();
+        let mut writers: FxHashMap<Handle, (usize, usize)> = FxHashMap::default();
         for (p, pass) in self.passes.iter().enumerate() {
             for (i, decl) in pass.accesses.iter().enumerate() {
                 self.check_access(p, decl, formats)?;
