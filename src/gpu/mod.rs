@@ -46,6 +46,7 @@ pub use query::TimestampQueries;
 pub use raster_state::{CompareOp, CullMode, DepthState, FrontFace, RasterState, StencilOp, StencilState};
 pub use sampler::{Sampler, SamplerCache};
 pub use shaders::ShaderStage;
+pub(crate) use submission::FenceGuard;
 pub use submission::Submission;
 pub use sync::{Access, BufferBarrier, ImageBarrier, Subresources, SyncState};
 pub use transfer::Readback;

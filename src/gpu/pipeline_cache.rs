@@ -130,6 +130,7 @@ impl PipelineCache {
                     .collect::<String>()
             ))
         });
+        let mut rejected = false;
         let initial = match &path {
             Some(p) => match std::fs::read(p) {
                 Ok(bytes) => match check_file(&bytes, &identity) {
@@ -139,6 +140,7 @@ impl PipelineCache {
                             "ignoring pipeline cache {}: {why}; it will be rewritten",
                             p.display()
                         );
+                        rejected = true;
                         Vec::new()
                     }
                 },
@@ -171,7 +173,8 @@ impl PipelineCache {
             handle,
             path,
             identity,
-            loaded: initial.len(),
+            // A rejected file is rewritten even when nothing new was compiled.
+            loaded: if rejected { usize::MAX } else { initial.len() },
         })
     }
 
@@ -199,10 +202,13 @@ impl PipelineCache {
 fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
+    // Unique per process and per write: two contexts in one process may save at once.
+    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let temp = dir.join(format!(
-        ".{}.{}.tmp",
+        ".{}.{}.{}.tmp",
         path.file_name().map_or("cache".into(), |n| n.to_string_lossy()),
-        std::process::id()
+        std::process::id(),
+        WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     ));
     std::fs::write(&temp, bytes)?;
     std::fs::rename(&temp, path).inspect_err(|_| {

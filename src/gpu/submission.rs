@@ -2,10 +2,12 @@
 //! with its own fence and returns a [`Submission`], which waits (and frees the buffer) when
 //! asked or when dropped. Frames in flight are made of these.
 
+use std::sync::Arc;
+
 use ash::vk;
 
 use super::commands::Recorder;
-use super::context::GpuContext;
+use super::context::{DeviceShared, GpuContext};
 use crate::error::{Result, vk_error};
 
 /// A submitted command buffer and the fence that signals when it has run.
@@ -13,8 +15,47 @@ use crate::error::{Result, vk_error};
 pub struct Submission<'c> {
     ctx: &'c GpuContext,
     cmd: vk::CommandBuffer,
-    fence: vk::Fence,
+    fence: FenceGuard,
     done: bool,
+}
+
+/// A submission's fence, shared with whatever must not be reused or destroyed before the
+/// GPU is done with it (a graph cache's transients); destroyed with its last holder.
+#[derive(Clone)]
+pub(crate) struct FenceGuard(Arc<OwnedFence>);
+
+struct OwnedFence {
+    shared: Arc<DeviceShared>,
+    fence: vk::Fence,
+}
+
+impl FenceGuard {
+    /// Waits until the work it fences has run.
+    pub(crate) fn wait(&self) -> Result<()> {
+        // SAFETY: the fence is alive while any guard is.
+        unsafe {
+            self.0
+                .shared
+                .device
+                .wait_for_fences(&[self.0.fence], true, u64::MAX)
+        }
+        .map_err(vk_error("vkWaitForFences"))
+    }
+}
+
+impl Drop for OwnedFence {
+    fn drop(&mut self) {
+        // SAFETY: a fence may be destroyed once no queue operation on it is pending: when it
+        // is signalled, or when the device is lost. Otherwise (a failed wait) it is leaked.
+        unsafe {
+            match self.shared.device.get_fence_status(self.fence) {
+                Ok(true) | Err(vk::Result::ERROR_DEVICE_LOST) => {
+                    self.shared.device.destroy_fence(self.fence, None)
+                }
+                _ => log::error!("a fence still pending at teardown is leaked"),
+            }
+        }
+    }
 }
 
 impl GpuContext {
@@ -27,7 +68,9 @@ impl GpuContext {
         record: impl FnOnce(&mut Recorder<'_>) -> Result<R>,
     ) -> Result<(R, Submission<'_>)> {
         let device = &self.shared.device;
-        let pool = self.command_pool.lock().expect("command pool lock poisoned");
+        // Recording happens under this lock (the pool must be externally synchronised), so
+        // submissions do not nest: a pass must not submit work of its own.
+        let pool = self.command_pool.lock().unwrap_or_else(|e| e.into_inner());
         let alloc_info = vk::CommandBufferAllocateInfo::default()
             .command_pool(*pool)
             .level(vk::CommandBufferLevel::PRIMARY)
@@ -88,7 +131,10 @@ impl GpuContext {
                 Submission {
                     ctx: self,
                     cmd,
-                    fence,
+                    fence: FenceGuard(Arc::new(OwnedFence {
+                        shared: self.shared.clone(),
+                        fence,
+                    })),
                     done: false,
                 },
             )),
@@ -133,8 +179,14 @@ impl Submission<'_> {
 
     /// Whether the GPU has run it (without waiting).
     pub fn is_done(&self) -> Result<bool> {
-        // SAFETY: the fence is alive until `finish`.
-        unsafe { self.ctx.shared.device.get_fence_status(self.fence) }.map_err(vk_error("vkGetFenceStatus"))
+        // SAFETY: the fence is alive while its guard is.
+        unsafe { self.ctx.shared.device.get_fence_status(self.fence.0.fence) }
+            .map_err(vk_error("vkGetFenceStatus"))
+    }
+
+    /// Its fence, for holders that must wait for it before reusing what it uses.
+    pub(crate) fn guard(&self) -> FenceGuard {
+        self.fence.clone()
     }
 
     fn finish(&mut self) -> Result<()> {
@@ -142,22 +194,17 @@ impl Submission<'_> {
             return Ok(());
         }
         self.done = true;
-        let device = &self.ctx.shared.device;
-        // SAFETY: the fence was submitted with the buffer; once it signals, the buffer is no
-        // longer pending and may be freed (under the pool's lock), and the fence destroyed.
-        unsafe {
-            let waited = device
-                .wait_for_fences(&[self.fence], true, u64::MAX)
-                .map_err(vk_error("vkWaitForFences"));
-            if waited.is_ok() {
-                let pool = self.ctx.command_pool.lock().expect("command pool lock poisoned");
-                device.free_command_buffers(*pool, &[self.cmd]);
-            }
-            // On a failed wait (device lost) the buffer stays with the pool, which the
-            // context destroys after waiting idle.
-            device.destroy_fence(self.fence, None);
-            waited
+        let waited = self.fence.wait();
+        if waited.is_ok() {
+            // A poisoned lock (a panic while recording elsewhere) still guards a valid pool.
+            let pool = self.ctx.command_pool.lock().unwrap_or_else(|e| e.into_inner());
+            // SAFETY: the fence signalled, so the buffer is no longer pending; the pool is
+            // locked.
+            unsafe { self.ctx.shared.device.free_command_buffers(*pool, &[self.cmd]) };
         }
+        // On a failed wait (device lost) the buffer stays with the pool, which the context
+        // destroys after waiting idle; the fence goes with its last guard.
+        waited
     }
 }
 

@@ -62,6 +62,9 @@ pub struct Swapchain {
     rendered: Vec<vk::Semaphore>,
     frame: usize,
     recreations: usize,
+    /// Make a new swapchain before the next frame (a resize, an out-of-date or suboptimal
+    /// present, a frame abandoned after its image was acquired).
+    stale: bool,
 }
 
 impl Swapchain {
@@ -108,47 +111,10 @@ impl Swapchain {
             });
         }
         let swapchain_fn = ash::khr::swapchain::Device::new(&instance.instance, &shared.device);
-        let device = &shared.device;
         let n = frames_in_flight.clamp(1, 4);
-        // SAFETY: plain object creation on a live device; everything is destroyed in Drop.
-        let (pool, commands, fences, acquired) = unsafe {
-            let pool = device
-                .create_command_pool(
-                    &vk::CommandPoolCreateInfo::default()
-                        .queue_family_index(shared.queue_family)
-                        .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER),
-                    None,
-                )
-                .map_err(vk_error("vkCreateCommandPool"))?;
-            let commands = device
-                .allocate_command_buffers(
-                    &vk::CommandBufferAllocateInfo::default()
-                        .command_pool(pool)
-                        .level(vk::CommandBufferLevel::PRIMARY)
-                        .command_buffer_count(n as u32),
-                )
-                .map_err(vk_error("vkAllocateCommandBuffers"))?;
-            let mut fences = Vec::new();
-            let mut acquired = Vec::new();
-            for _ in 0..n {
-                fences.push(
-                    device
-                        .create_fence(
-                            &vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED),
-                            None,
-                        )
-                        .map_err(vk_error("vkCreateFence"))?,
-                );
-                acquired.push(
-                    device
-                        .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
-                        .map_err(vk_error("vkCreateSemaphore"))?,
-                );
-            }
-            (pool, commands, fences, acquired)
-        };
+        // Built empty first, so that a failure below drops it and destroys what was made.
         let mut out = Self {
-            shared,
+            shared: shared.clone(),
             surface_fn,
             surface,
             swapchain_fn,
@@ -157,14 +123,50 @@ impl Swapchain {
             format: Format::Bgra8Unorm,
             extent: (0, 0),
             wanted: (width, height),
-            pool,
-            commands,
-            fences,
-            acquired,
+            pool: vk::CommandPool::null(),
+            commands: Vec::new(),
+            fences: Vec::new(),
+            acquired: Vec::new(),
             rendered: Vec::new(),
             frame: 0,
             recreations: 0,
+            stale: true,
         };
+        let device = &shared.device;
+        // SAFETY: plain object creation on a live device; Drop destroys whatever was made.
+        unsafe {
+            out.pool = device
+                .create_command_pool(
+                    &vk::CommandPoolCreateInfo::default()
+                        .queue_family_index(shared.queue_family)
+                        .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER),
+                    None,
+                )
+                .map_err(vk_error("vkCreateCommandPool"))?;
+            out.commands = device
+                .allocate_command_buffers(
+                    &vk::CommandBufferAllocateInfo::default()
+                        .command_pool(out.pool)
+                        .level(vk::CommandBufferLevel::PRIMARY)
+                        .command_buffer_count(n as u32),
+                )
+                .map_err(vk_error("vkAllocateCommandBuffers"))?;
+            for _ in 0..n {
+                out.fences.push(
+                    device
+                        .create_fence(
+                            &vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED),
+                            None,
+                        )
+                        .map_err(vk_error("vkCreateFence"))?,
+                );
+                out.acquired.push(
+                    device
+                        .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+                        .map_err(vk_error("vkCreateSemaphore"))?,
+                );
+            }
+        }
         out.recreate()?;
         out.recreations = 0;
         Ok(out)
@@ -192,7 +194,10 @@ impl Swapchain {
 
     /// The window's new size: the swapchain is recreated before the next frame.
     pub fn resize(&mut self, width: u32, height: u32) {
-        self.wanted = (width, height);
+        if self.wanted != (width, height) {
+            self.wanted = (width, height);
+            self.stale = true;
+        }
     }
 
     /// Draws one frame: waits until this frame slot's previous frame is done, acquires an
@@ -208,7 +213,7 @@ impl Swapchain {
         if self.wanted.0 == 0 || self.wanted.1 == 0 {
             return Ok(Presented::Skipped);
         }
-        if self.wanted != self.extent {
+        if self.stale {
             self.recreate()?;
         }
         let device = &self.shared.device;
@@ -237,40 +242,47 @@ impl Swapchain {
         let cmd = self.commands[slot];
         // SAFETY: the slot's previous submission finished (its fence), so its buffer may be
         // reset and recorded again; the pool is used from this thread only.
-        unsafe {
-            device.reset_fences(&[fence]).map_err(vk_error("vkResetFences"))?;
+        let begun = unsafe {
             device
                 .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
-                .map_err(vk_error("vkResetCommandBuffer"))?;
-            device
-                .begin_command_buffer(
-                    cmd,
-                    &vk::CommandBufferBeginInfo::default()
-                        .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-                )
-                .map_err(vk_error("vkBeginCommandBuffer"))?;
-        }
-        let mut recorder = Recorder::new(&self.shared, cmd);
-        recorder.begin_label("window frame");
-        let recorded = record(&mut recorder, slot, &self.images[index]);
-        recorder.end_label();
-        // SAFETY: ending the recording; on a failed record the buffer is simply reset later.
-        let ended = unsafe { device.end_command_buffer(cmd) }.map_err(vk_error("vkEndCommandBuffer"));
-        if let Err(e) = recorded.and(ended) {
-            // Leave the fence signalled so the slot is usable again.
-            // SAFETY: an empty submit signalling the fence waits for the acquire semaphore
-            // so that it is unsignalled again.
+                .and_then(|()| {
+                    device.begin_command_buffer(
+                        cmd,
+                        &vk::CommandBufferBeginInfo::default()
+                            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+                    )
+                })
+                .map_err(vk_error("vkBeginCommandBuffer"))
+        };
+        let recorded = begun.and_then(|()| {
+            let mut recorder = Recorder::new(&self.shared, cmd);
+            recorder.begin_label("window frame");
+            let recorded = record(&mut recorder, slot, &self.images[index]);
+            recorder.end_label();
+            // SAFETY: the buffer is recording.
+            let ended = unsafe { device.end_command_buffer(cmd) }.map_err(vk_error("vkEndCommandBuffer"));
+            recorded.and(ended)
+        });
+        // The fence is reset only now, just before a submit that signals it again.
+        // SAFETY: it is signalled (waited for above) and not in use.
+        unsafe { device.reset_fences(&[fence]) }.map_err(vk_error("vkResetFences"))?;
+        if let Err(e) = recorded {
+            // Abandon the frame: an empty batch consumes the acquire and signals the fence,
+            // and the next frame makes a new swapchain, which takes back the image.
+            self.stale = true;
             let wait = [vk::SemaphoreSubmitInfo::default()
                 .semaphore(self.acquired[slot])
                 .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
-            let queue = self.shared.queue.lock().expect("queue lock poisoned");
-            let _ = unsafe {
+            let queue = self.shared.queue.lock().unwrap_or_else(|e| e.into_inner());
+            // SAFETY: the semaphore was signalled by the acquire; the fence was just reset.
+            unsafe {
                 device.queue_submit2(
                     *queue,
                     &[vk::SubmitInfo2::default().wait_semaphore_infos(&wait)],
                     fence,
                 )
-            };
+            }
+            .map_err(vk_error("vkQueueSubmit2"))?;
             return Err(e);
         }
         let waits = [vk::SemaphoreSubmitInfo::default()
@@ -305,7 +317,7 @@ impl Swapchain {
         match presented {
             Ok(false) => {}
             // Suboptimal or out of date: make a new one before the next frame.
-            Ok(true) | Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.extent = (0, 0),
+            Ok(true) | Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.stale = true,
             Err(e) => return Err(vk_error("vkQueuePresentKHR")(e)),
         }
         Ok(Presented::Frame)
@@ -320,6 +332,14 @@ impl Swapchain {
 
     fn recreate(&mut self) -> Result<()> {
         self.wait_idle()?;
+        {
+            // Presents may still wait on the "rendered" semaphores about to be destroyed.
+            let queue = self.shared.queue.lock().unwrap_or_else(|e| e.into_inner());
+            // SAFETY: the queue is locked for the wait.
+            unsafe { self.shared.device.queue_wait_idle(*queue) }.map_err(vk_error("vkQueueWaitIdle"))?;
+        }
+        // Until this succeeds, the next frame tries again.
+        self.stale = true;
         let physical = self.shared.physical;
         // SAFETY: plain queries on a live surface.
         let (caps, formats) = unsafe {
@@ -432,6 +452,7 @@ impl Swapchain {
         }
         self.extent = (extent.width, extent.height);
         self.recreations += 1;
+        self.stale = false;
         Ok(())
     }
 }

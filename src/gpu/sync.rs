@@ -156,6 +156,14 @@ impl SyncState {
         layout: vk::ImageLayout::PRESENT_SRC_KHR,
     };
 
+    /// A swapchain image just acquired: contents undefined, and its first use ordered after
+    /// the acquire semaphore, which frame submissions wait on at all commands.
+    pub const ACQUIRED: Self = Self {
+        stage: vk::PipelineStageFlags2::ALL_COMMANDS,
+        access: vk::AccessFlags2::NONE,
+        layout: vk::ImageLayout::UNDEFINED,
+    };
+
     /// A state in Vulkan's own terms, for images and buffers an engine hands over: the
     /// stages and accesses that last touched it (or will touch it next), and its layout
     /// (`UNDEFINED` for buffers).

@@ -101,6 +101,19 @@ pub struct GraphCache {
     compiles: usize,
     /// Tells caches apart, so a pending frame is finished with the cache it ran through.
     id: u64,
+    /// The fence of the last frame submitted through this cache: waited for before its
+    /// transients and descriptor sets are reused or destroyed.
+    in_flight: Option<crate::gpu::FenceGuard>,
+}
+
+impl Drop for GraphCache {
+    fn drop(&mut self) {
+        if let Some(fence) = self.in_flight.take()
+            && let Err(e) = fence.wait()
+        {
+            log::error!("waiting for a frame before dropping its graph cache failed: {e}");
+        }
+    }
 }
 
 impl Default for GraphCache {
@@ -128,12 +141,14 @@ impl GraphCache {
                 static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
                 NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
             },
+            in_flight: None,
         }
     }
 
     /// The same cache with per-pass GPU timestamps on (the default) or off.
-    pub fn with_timing(self, timing: bool) -> Self {
-        Self { timing, ..self }
+    pub fn with_timing(mut self, timing: bool) -> Self {
+        self.timing = timing;
+        self
     }
 
     /// How many times a graph was compiled through this cache.
@@ -328,14 +343,16 @@ impl FrameGraph<'_> {
     }
 
     /// As [`FrameGraph::execute`], without waiting: the frame runs while the caller goes on.
-    /// Until [`PendingFrame::wait`] returns, nothing this frame uses may change: `cache`
-    /// (its transients, descriptor sets and timestamps) and the resources the graph imports.
-    /// Frames in flight each go through a cache of their own.
+    /// The resources the graph imports must stay alive and unchanged until
+    /// [`PendingFrame::wait`] returns. `cache` guards its own: reusing or dropping it waits
+    /// for this frame first, so frames meant to overlap each go through a cache of their
+    /// own.
     pub fn submit<'c>(self, ctx: &'c GpuContext, cache: &mut GraphCache) -> Result<PendingFrame<'c>> {
         let started = Instant::now();
         let id = cache.id;
         let (report, submission) =
             ctx.submit("frame graph", |rec| self.record_frame(ctx, cache, rec, true))?;
+        cache.in_flight = Some(submission.guard());
         Ok(PendingFrame {
             submission,
             report,
@@ -371,6 +388,10 @@ impl FrameGraph<'_> {
         rec: &mut Recorder<'_>,
         timed: bool,
     ) -> Result<FrameReport> {
+        // A frame still running through this cache uses its transients and descriptor sets.
+        if let Some(fence) = cache.in_flight.take() {
+            fence.wait()?;
+        }
         let key = self.shape_key();
         let recompiled = cache.key != Some(key) || cache.compiled.is_none();
         if recompiled {
@@ -452,7 +473,14 @@ impl FrameGraph<'_> {
                     buffers: &buffers,
                     descriptors,
                 };
-                record(&mut pass)?;
+                if let Err(e) = record(&mut pass) {
+                    // Leave the command buffer outside any rendering and label.
+                    if rendering {
+                        rec.end_rendering();
+                    }
+                    rec.end_label();
+                    return Err(e);
+                }
             }
             if rendering {
                 rec.end_rendering();

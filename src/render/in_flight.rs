@@ -24,10 +24,12 @@ pub struct FinishedFrame {
     pub report: FrameReport,
 }
 
+// Field order matters: a pending frame waits for the GPU when dropped, before the cache and
+// target it uses are destroyed.
 struct Slot<'c> {
+    pending: Option<(u64, PendingFrame<'c>)>,
     cache: GraphCache,
     target: OffscreenTarget,
-    pending: Option<(u64, PendingFrame<'c>)>,
 }
 
 /// Up to `count` frames of one renderer in flight at once.
@@ -43,13 +45,13 @@ impl<'c> FramesInFlight<'c> {
         let slots = (0..count.max(1))
             .map(|_| {
                 Ok(Slot {
+                    pending: None,
                     cache: GraphCache::default(),
                     target: if hdr {
                         OffscreenTarget::with_hdr_readback(ctx, width, height)?
                     } else {
                         OffscreenTarget::new(ctx, width, height)?
                     },
-                    pending: None,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -75,6 +77,7 @@ impl<'c> FramesInFlight<'c> {
         self.next = (self.next + 1) % self.slots.len();
         let earlier = Self::collect(&mut self.slots[index])?;
         let slot = &mut self.slots[index];
+        // On an error the frame collected above is lost with it: the caller stops anyway.
         let pending = renderer.submit_plan(ctx, scene, &slot.target, plan, &mut slot.cache, index)?;
         slot.pending = Some((tag, pending));
         Ok(earlier)

@@ -96,10 +96,11 @@ impl WindowRenderer {
                 Access::TransferSrc.state(),
                 None,
             );
+            // Its layout change follows the acquire semaphore's wait.
             let mut swapchain_image = graph.import_image(
                 "swapchain image",
                 image,
-                SyncState::UNDEFINED,
+                SyncState::ACQUIRED,
                 Some(SyncState::PRESENT),
             );
             add_present_pass(&mut graph, frame, &mut swapchain_image);

@@ -93,9 +93,19 @@ pub(super) fn build(text: &str, file: &Path) -> Result<Show, ShowError> {
         .map(|m| m.get_ref().material.get_ref().as_str())
         .collect();
     let mut new_material_index: HashMap<String, usize> = HashMap::new();
+    let mut overridden: Vec<String> = Vec::new();
     for spec in &parsed.material {
         let spec = spec.get_ref();
         let name = spec.name.get_ref();
+        if name.is_empty() {
+            return Err(src.at(spec.name.span(), "a material needs a name"));
+        }
+        if overridden.contains(name) {
+            return Err(src.at(
+                spec.name.span(),
+                format!("material `{name}` is overridden twice: merge the two"),
+            ));
+        }
         let matches: Vec<usize> = (0..rest.materials.len())
             .filter(|&i| rest.materials[i].name == *name)
             .collect();
@@ -123,6 +133,7 @@ pub(super) fn build(text: &str, file: &Path) -> Result<Show, ShowError> {
             new_material_index.insert(name.clone(), rest.materials.len() + overlay.materials.len());
             overlay.materials.push(m);
         } else {
+            overridden.push(name.clone());
             for i in matches {
                 let mut m = rest.materials[i].clone();
                 apply_material(&src, &mut textures, spec, &mut m)?;
@@ -277,8 +288,21 @@ pub(super) fn build(text: &str, file: &Path) -> Result<Show, ShowError> {
         let camera =
             camera(spec.get_ref(), show.bounds, &posed.camera).map_err(|m| src.at(spec.span(), m))?;
         let name = spec.get_ref().name.clone();
-        if show.cameras.iter().any(|c| c.name == name) {
-            return Err(src.at(spec.span(), format!("camera `{name}` is defined twice")));
+        let model_cameras = match &show.base {
+            ShowBase::Model(m) => m.camera_names().iter().map(|n| n.to_string()).collect(),
+            ShowBase::Scene(_) => Vec::new(),
+        };
+        if show.cameras.iter().any(|c| c.name == name) || model_cameras.contains(&name) {
+            return Err(src.at(
+                spec.span(),
+                format!("camera `{name}` is defined twice (the model's cameras count)"),
+            ));
+        }
+        if name.is_empty() || name.parse::<usize>().is_ok() {
+            return Err(src.at(
+                spec.span(),
+                format!("camera name `{name}`: use a name, not a number (numbers pick cameras by index)"),
+            ));
         }
         show.cameras.push(ShowCamera { name, camera });
     }
@@ -438,6 +462,9 @@ fn camera(spec: &CameraSpec, bounds: (Vec3, Vec3), base: &Camera) -> Result<Came
     };
     if let Some(up) = spec.up {
         camera.up = Vec3::from(up);
+        if !camera.up.is_finite() {
+            return Err(format!("camera `{}`: `up` must be finite", spec.name));
+        }
     }
     if let Some(fov) = spec.fov {
         if !(fov > 0.0 && fov < 180.0) {

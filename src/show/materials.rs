@@ -201,10 +201,6 @@ impl<'a> TextureLoader<'a> {
         height_strength: Option<f32>,
         span: Range<usize>,
     ) -> Result<usize, ShowError> {
-        let key = format!("{spec:?} {role:?} {height_strength:?}");
-        if let Some(&i) = self.by_key.get(&key) {
-            return Ok(i);
-        }
         let table = match spec {
             TextureSpec::File(f) => TextureTable {
                 file: Some(f.clone()),
@@ -217,6 +213,28 @@ impl<'a> TextureLoader<'a> {
             },
             TextureSpec::Table(t) => t.clone(),
         };
+        // One load per file and effective settings, however the show spells them.
+        let source = match &table.file {
+            Some(f) => {
+                let path = self.src.path(f);
+                format!("{:?}", std::fs::canonicalize(&path).unwrap_or(path))
+            }
+            None => format!("{:?}", table.checker),
+        };
+        let key = format!(
+            "{source} {:?} {:?} {:?} {:?} {:?} {role:?} {height_strength:?}",
+            table
+                .encoding
+                .map_or(role.encoding() == TextureEncoding::Srgb, |e| e
+                    == EncodingSpec::Srgb),
+            table.filter,
+            table.mipmaps,
+            table.wrap,
+            table.anisotropy.map(f32::to_bits),
+        );
+        if let Some(&i) = self.by_key.get(&key) {
+            return Ok(i);
+        }
         let mut texture = match (&table.file, &table.checker) {
             (Some(file), None) => {
                 let path = self.src.path(file);

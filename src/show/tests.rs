@@ -158,6 +158,18 @@ fn cameras_and_views() {
         1,
         &["give `eye` and `target`"],
     );
+    assert_error(
+        "[[camera]]\nname = \"2\"\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n",
+        1,
+        1,
+        &["not a number"],
+    );
+    assert_error(
+        "[[camera]]\nname = \"a\"\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, nan, 0]\n",
+        1,
+        1,
+        &["finite"],
+    );
 }
 
 #[test]
@@ -415,10 +427,35 @@ fn materials_override_by_name_and_define_new_ones() {
         9,
         &["unknown variant `cube`", "`box`"],
     );
+    assert_error(
+        "[[material]]\nname = \"chrome\"\nreflectivity = 0.5\n[[material]]\nname = \"chrome\"\nior = 1.2\n",
+        5,
+        8,
+        &["overridden twice"],
+    );
 }
 
 #[test]
 fn positions_count_characters_not_bytes() {
     assert_eq!(build::line_column("é\nab", 4), (2, 2));
     assert_eq!(build::line_column("ab", 1), (1, 2));
+}
+
+#[test]
+fn one_file_is_one_texture_however_it_is_spelt() {
+    let s = show(
+        "[scene]\nbuiltin = \"empty\"\n\
+         [[material]]\nname = \"a\"\ntexture = \"examples/shows/textures/rug-weave.png\"\n\
+         [[material]]\nname = \"b\"\ntexture = { file = \"./examples/shows/textures/rug-weave.png\", encoding = \"srgb\" }\n\
+         [[material]]\nname = \"c\"\ntexture = { file = \"examples/shows/textures/rug-weave.png\", filter = \"nearest\" }\n\
+         [[mesh]]\nshape = \"box\"\nmaterial = \"a\"\n[[mesh]]\nshape = \"box\"\nmaterial = \"b\"\n[[mesh]]\nshape = \"box\"\nmaterial = \"c\"\n",
+    );
+    let scene = s.pose(0.0);
+    let t: Vec<usize> = scene.materials.iter().map(|m| m.base_texture.unwrap()).collect();
+    assert_eq!(
+        t[0], t[1],
+        "the same file and settings, spelt two ways, load twice"
+    );
+    assert_ne!(t[0], t[2], "another sampler is another texture");
+    assert_eq!(scene.textures.len(), 2);
 }
