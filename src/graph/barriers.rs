@@ -25,7 +25,8 @@ struct SubState {
 
 pub(crate) struct SubresourceTracker {
     levels: u32,
-    states: Vec<SubState>,
+    /// One per (layer, level); inline for the usual single subresource (no allocation).
+    states: smallvec::SmallVec<[SubState; 1]>,
 }
 
 impl SubresourceTracker {
@@ -47,7 +48,7 @@ impl SubresourceTracker {
         };
         Self {
             levels,
-            states: vec![state; (levels * layers) as usize],
+            states: smallvec::smallvec![state; (levels * layers) as usize],
         }
     }
 
@@ -67,6 +68,15 @@ impl SubresourceTracker {
         next: SyncState,
         writes: bool,
     ) -> Vec<(Subresources, SyncState, SyncState)> {
+        // Most accesses touch one subresource: no runs to merge, and no allocation unless a
+        // barrier is needed.
+        if range.level_count == 1 && range.layer_count == 1 {
+            let index = (range.base_layer * self.levels + range.base_level) as usize;
+            return match step(&mut self.states[index], next, writes) {
+                Some((src, dst)) => vec![(range, src, dst)],
+                None => Vec::new(),
+            };
+        }
         let mut per_layer: Vec<Vec<(Subresources, SyncState, SyncState)>> = Vec::new();
         for layer in range.base_layer..range.base_layer + range.layer_count {
             let mut runs: Vec<(Subresources, SyncState, SyncState)> = Vec::new();

@@ -13,6 +13,22 @@ use crate::gpu::{
     Subresources, SyncState,
 };
 
+/// Every (version, reading pass) pair, sorted by version: one allocation instead of a list
+/// per version.
+#[derive(Default)]
+pub(crate) struct Readers(Vec<(Handle, usize)>);
+
+impl Readers {
+    /// The passes that read `version`, in pass order.
+    fn of(&self, version: Handle) -> impl Iterator<Item = usize> + '_ {
+        let start = self.0.partition_point(|&(h, _)| h < version);
+        self.0[start..]
+            .iter()
+            .take_while(move |&&(h, _)| h == version)
+            .map(|&(_, p)| p)
+    }
+}
+
 /// The format support compile checks accesses against.
 #[derive(Debug, Clone, Default)]
 pub struct DeviceFormats {
@@ -139,12 +155,15 @@ impl FrameGraph<'_> {
     /// Validates, culls, orders and plans the graph against `formats`.
     pub fn compile(&self, formats: &DeviceFormats) -> Result<CompiledGraph, GraphError> {
         let writers = self.validate(formats)?;
-        let mut readers: FxHashMap<Handle, Vec<usize>> = FxHashMap::default();
+        let mut readers = Readers::default();
         for (p, pass) in self.passes.iter().enumerate() {
             for decl in pass.accesses.iter().filter(|d| d.writes.is_none()) {
-                readers.entry(decl.handle).or_default().push(p);
+                readers.0.push((decl.handle, p));
             }
         }
+
+        // By handle, each handle's readers in pass order (a stable sort).
+        readers.0.sort_by_key(|&(h, _)| h);
 
         // Data edges (the consumer needs the producer's output) decide culling; ordering
         // edges (write-after-write, write-after-read) only constrain the order.
@@ -166,7 +185,7 @@ impl FrameGraph<'_> {
                             }
                             order_edges.push((w, p));
                         }
-                        for &r in readers.get(&decl.handle).into_iter().flatten() {
+                        for r in readers.of(decl.handle) {
                             order_edges.push((r, p));
                         }
                     }
@@ -364,7 +383,7 @@ impl FrameGraph<'_> {
         order: &[usize],
         live: &[bool],
         writers: &FxHashMap<Handle, (usize, usize)>,
-        readers: &FxHashMap<Handle, Vec<usize>>,
+        readers: &Readers,
     ) -> (Vec<PassPlan>, Vec<PlannedBarrier>, Vec<SyncState>) {
         let mut trackers: Vec<SubresourceTracker> = self
             .resources
@@ -382,7 +401,8 @@ impl FrameGraph<'_> {
             })
             .collect();
         // Versions that a live pass modifies (writes without discarding) need their contents.
-        let mut modified: FxHashSet<Handle> = FxHashSet::default();
+        let mut modified: FxHashSet<Handle> =
+            FxHashSet::with_capacity_and_hasher(self.resources.len(), Default::default());
         for pass in self.live(live) {
             modified.extend(
                 pass.accesses
@@ -393,16 +413,16 @@ impl FrameGraph<'_> {
         }
         let needed_later = |version: Handle| {
             self.resources[version.resource].kind.is_imported()
-                || readers
-                    .get(&version)
-                    .is_some_and(|rs| rs.iter().any(|&r| live[r]))
+                || readers.of(version).any(|r| live[r])
                 || modified.contains(&version)
         };
         let mut plans = Vec::with_capacity(order.len());
         for &p in order {
             let pass = &self.passes[p];
-            let mut barriers = Vec::new();
-            let mut attachments = Vec::new();
+            // Sized up front: growing these per pass was a fifth of compile time.
+            let mut barriers = Vec::with_capacity(pass.accesses.len());
+            let mut attachments =
+                Vec::with_capacity(pass.accesses.iter().filter(|d| d.access.is_attachment()).count());
             for decl in &pass.accesses {
                 let r = decl.handle.resource;
                 let is_image = self.resources[r].kind.is_image();

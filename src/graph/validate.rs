@@ -52,7 +52,9 @@ impl FrameGraph<'_> {
                 }
             }
         }
-        let mut writers: FxHashMap<Handle, (usize, usize)> = FxHashMap::default();
+        let writes = self.passes.iter().map(|p| p.accesses.len()).sum();
+        let mut writers: FxHashMap<Handle, (usize, usize)> =
+            FxHashMap::with_capacity_and_hasher(writes, Default::default());
         for (p, pass) in self.passes.iter().enumerate() {
             for (i, decl) in pass.accesses.iter().enumerate() {
                 self.check_access(p, decl, formats)?;
