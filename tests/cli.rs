@@ -162,7 +162,8 @@ fn render_matches_the_library_and_the_showcase_golden() {
     // is the showcase (against the golden, at the cross-driver tolerance: the golden case is
     // the strict check).
     let dir = scratch("render-golden");
-    let cli = render_with_validation(&dir.join("golden-size.png"), 320, 240);
+    // The library's default anisotropy is 16 everywhere; the CLI's is the device's.
+    let cli = render_with_validation_and(&dir.join("golden-size.png"), 320, 240, &["--anisotropy", "16"]);
     std::fs::remove_dir_all(dir).unwrap();
 
     use lightshow::gpu::{ContextOptions, GpuContext};
@@ -1039,4 +1040,25 @@ fn render_views_match_single_runs() {
         ),
         "views.txt:1",
     );
+}
+
+/// Without `--anisotropy`, the tool picks the device's default: 1 where a known defect makes
+/// anisotropic filtering worse than trilinear (lavapipe 22.3), else 16; `info` says which.
+#[test]
+fn render_default_anisotropy_follows_the_device() {
+    let dir = scratch("anisotropy-default");
+    let default = render_with_validation(&dir.join("default.png"), 160, 120);
+    let one = render_with_validation_and(&dir.join("one.png"), 160, 120, &["--anisotropy", "1"]);
+    let sixteen = render_with_validation_and(&dir.join("sixteen.png"), 160, 120, &["--anisotropy", "16"]);
+    let info = String::from_utf8_lossy(&lightshow(&["info"], &[]).stdout).into_owned();
+    if info.contains("default anisotropy:     1 (") {
+        assert!(default == one, "the default is not anisotropy 1 on this driver");
+        assert!(default != sixteen, "anisotropy 16 renders like 1 here");
+    } else {
+        assert!(info.contains("default anisotropy:     16"), "{info}");
+        assert!(
+            default == sixteen,
+            "the default is not anisotropy 16 on this driver"
+        );
+    }
 }

@@ -99,6 +99,22 @@ pub fn built_in() -> &'static [KnownDefect] {
     })
 }
 
+/// The anisotropy `lightshow render` uses unless told: 16, or 1 (plain trilinear) on a driver
+/// whose anisotropic filtering a known defect shows to be worse than trilinear — on lavapipe
+/// 22.3 it is blurrier on round footprints (22.4 codes from trilinear where the two should
+/// agree) and further from the spec's scheme at grazing angles (18.4 codes against
+/// trilinear's 8.4), for 1.38× the steady frame. Returns the value and the defect's id.
+pub fn default_anisotropy(device: &DeviceInfo) -> (f32, Option<&'static str>) {
+    let cases = ["texture_anisotropy_round_footprint", "texture_anisotropy_grazing"];
+    match built_in()
+        .iter()
+        .find(|d| cases.iter().any(|c| d.applies(c, device)))
+    {
+        Some(defect) => (1.0, Some(defect.id.as_str())),
+        None => (16.0, None),
+    }
+}
+
 impl KnownDefect {
     /// Whether the defect concerns `case` on `device`'s driver.
     pub fn applies(&self, case: &str, device: &DeviceInfo) -> bool {

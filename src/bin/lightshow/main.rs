@@ -75,8 +75,9 @@ struct RenderArgs {
     /// Print where the time went (device creation, upload, draws, readback, encode).
     #[arg(long)]
     timings: bool,
-    /// Maximum anisotropic filtering (1 for none; default: the show's, or 16); clamped to
-    /// what the device offers.
+    /// Maximum anisotropic filtering (1 for none); clamped to what the device offers.
+    /// Default: the show's, else 16, or 1 on a driver whose anisotropic filtering is known to
+    /// be worse than trilinear (lavapipe; `lightshow info` says which).
     #[arg(long)]
     anisotropy: Option<f32>,
     /// Add the grayscale post pass (the chapter's intensity, 0.299 R + 0.587 G + 0.114 B).
@@ -283,7 +284,8 @@ struct Settings {
     width: u32,
     height: u32,
     time: f32,
-    anisotropy: f32,
+    /// `None`: the device's default (see `conform::defects::default_anisotropy`).
+    anisotropy: Option<f32>,
     tonemap: Option<Tonemap>,
     transparent: bool,
     poses: Vec<Pose>,
@@ -301,9 +303,11 @@ impl Settings {
         if !time.is_finite() {
             bail!("--time must be a finite number of seconds, got {time}");
         }
-        let anisotropy = args.anisotropy.or(show.anisotropy).unwrap_or(16.0);
-        if anisotropy.is_nan() || anisotropy < 1.0 {
-            bail!("--anisotropy must be at least 1, got {anisotropy}");
+        let anisotropy = args.anisotropy.or(show.anisotropy);
+        if let Some(a) = anisotropy
+            && (a.is_nan() || a < 1.0)
+        {
+            bail!("--anisotropy must be at least 1, got {a}");
         }
         Ok(Self {
             width,
@@ -467,6 +471,17 @@ fn render_sequence(
     Ok(())
 }
 
+/// The anisotropy asked for, or the device's default.
+pub(crate) fn anisotropy_for(ctx: &GpuContext, asked: Option<f32>) -> f32 {
+    asked.unwrap_or_else(|| {
+        let (default, defect) = lightshow::conform::defects::default_anisotropy(ctx.device_info());
+        if let Some(id) = defect {
+            log::info!("anisotropy 1 by default on this driver (known defect {id})");
+        }
+        default
+    })
+}
+
 fn tonemap_of(t: TonemapArg) -> Tonemap {
     match t {
         TonemapArg::None => Tonemap::None,
@@ -505,7 +520,8 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     settings.prepare(args, &camera, &source, &mut scene);
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;
-    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, settings.anisotropy)?;
+    let anisotropy = anisotropy_for(&ctx, settings.anisotropy);
+    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, anisotropy)?;
     phase("upload + pipelines", started);
 
     let post: &[PostEffect] = if args.grayscale {
@@ -693,6 +709,13 @@ fn info() -> Result<()> {
         );
         println!("  fillModeNonSolid:       {}", yes_no(c.fill_mode_non_solid));
         println!("  indexTypeUint8:         {}", yes_no(c.index_type_uint8));
+        let (aniso, defect) = lightshow::conform::defects::default_anisotropy(&d);
+        println!(
+            "  default anisotropy:     {aniso}{}",
+            defect.map_or(String::new(), |id| format!(
+                " (anisotropic filtering is worse than trilinear here: {id})"
+            ))
+        );
         println!(
             "  depth-stencil format:   {}",
             c.depth_stencil_format

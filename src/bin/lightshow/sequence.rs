@@ -175,7 +175,8 @@ pub struct Plan<'a> {
     pub skip_existing: bool,
     pub width: u32,
     pub height: u32,
-    pub anisotropy: f32,
+    /// `None`: the device's default.
+    pub anisotropy: Option<f32>,
     pub transparent: bool,
     /// Frames rendered ahead of the one being read back (at least 1).
     pub frames_in_flight: usize,
@@ -250,7 +251,8 @@ pub fn run(
         scene
     };
     let first = scene_for(todo[0]);
-    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &first, plan.anisotropy)?;
+    let anisotropy = super::anisotropy_for(&ctx, plan.anisotropy);
+    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &first, anisotropy)?;
     let mut ring = FramesInFlight::new(&ctx, plan.frames_in_flight, plan.width, plan.height, plan.exr)?;
 
     let bar = if std::io::stderr().is_terminal() {
