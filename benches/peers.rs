@@ -135,9 +135,11 @@ fn p1(report: &mut Report, runs: usize, scratch: &Path) {
 fn p3(report: &mut Report, runs: usize) {
     let mut per_pass = Vec::new();
     for n in [10usize, 100, 1000] {
+        // The graph is built once: only the compile is timed.
+        let graph = harness::graphs::synthetic(n);
+        let formats = harness::graphs::formats();
         let stats = Stats::time(2, runs, || {
-            let graph = harness::graphs::synthetic(n);
-            std::hint::black_box(graph.compile(&harness::graphs::formats()).expect("compiles"));
+            std::hint::black_box(graph.compile(&formats).expect("compiles"));
         });
         per_pass.push((n, stats.median() / n as f64));
         let row = Row::new("P3", &format!("frame-graph compile, {n} passes"), "s", stats);
