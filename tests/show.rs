@@ -138,7 +138,7 @@ fn camera_flag_picks_a_camera_by_name_or_index() {
     assert!(view0 != view1, "the show's views are all alike");
     let size = ["--width", "64", "--height", "48"];
     let by_name = render(
-        &[s, "--camera", "above", size[0], size[1], size[2], size[3]],
+        &[&[s, "--camera", "above"][..], &size[..]].concat(),
         &dir.join("n.png"),
     );
     assert!(
@@ -146,7 +146,7 @@ fn camera_flag_picks_a_camera_by_name_or_index() {
         "--camera above differs from the show's view of that camera"
     );
     let by_index = render(
-        &[s, "--camera", "0", size[0], size[1], size[2], size[3]],
+        &[&[s, "--camera", "0"][..], &size[..]].concat(),
         &dir.join("i.png"),
     );
     assert!(
@@ -177,25 +177,25 @@ fn transparent_keeps_alpha_as_the_twin_says() {
         .join("tests/data/gltf/AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb");
     let m = model.to_str().unwrap();
     let size = ["--width", "96", "--height", "64"];
-    let opaque = render(&[m, size[0], size[1], size[2], size[3]], &dir.join("opaque.png"));
+    let opaque = render(&[&[m][..], &size[..]].concat(), &dir.join("opaque.png"));
     let clear = render(
-        &[m, "--transparent", size[0], size[1], size[2], size[3]],
+        &[&[m, "--transparent"][..], &size[..]].concat(),
         &dir.join("clear.png"),
     );
     let exr = dir.join("clear.exr");
     let run = lightshow(
         &[
-            "--validate",
-            "render",
-            m,
-            "--transparent",
-            "-o",
-            exr.to_str().unwrap(),
-            size[0],
-            size[1],
-            size[2],
-            size[3],
-        ],
+            &[
+                "--validate",
+                "render",
+                m,
+                "--transparent",
+                "-o",
+                exr.to_str().unwrap(),
+            ][..],
+            &size[..],
+        ]
+        .concat(),
         &[],
     );
     assert!(run.status.success(), "{}", stderr(&run));
@@ -338,18 +338,18 @@ fn turntable_of_a_symmetric_scene_turns_by_quarters() {
     let run = |show: &Path, template: &Path| {
         let out = lightshow(
             &[
-                "--validate",
-                "render",
-                show.to_str().unwrap(),
-                "-o",
-                template.to_str().unwrap(),
-                "--turntable",
-                "4",
-                size[0],
-                size[1],
-                size[2],
-                size[3],
-            ],
+                &[
+                    "--validate",
+                    "render",
+                    show.to_str().unwrap(),
+                    "-o",
+                    template.to_str().unwrap(),
+                    "--turntable",
+                    "4",
+                ][..],
+                &size[..],
+            ]
+            .concat(),
             &[],
         );
         assert!(out.status.success(), "{}", stderr(&out));
@@ -362,14 +362,7 @@ fn turntable_of_a_symmetric_scene_turns_by_quarters() {
             .collect::<Vec<_>>()
     };
     let symmetric = dir.join("symmetric.toml");
-    std::fs::write(
-        &symmetric,
-        FOUR_BOXES.replace(
-            "name = \"marked\"\nbase_colour = [0.8, 0.8, 0.8]",
-            "name = \"marked\"\nbase_colour = [0.8, 0.8, 0.8]\nshininess = 1",
-        ),
-    )
-    .unwrap();
+    std::fs::write(&symmetric, FOUR_BOXES).unwrap();
     let views = run(&symmetric, &dir.join("s_{view}.png"));
     for k in 1..4 {
         // Rasterising rotated geometry moves edges by a pixel here and there.
@@ -383,14 +376,10 @@ fn turntable_of_a_symmetric_scene_turns_by_quarters() {
     for (k, yaw) in ["0", "90", "180", "270"].iter().enumerate() {
         let single = render(
             &[
-                symmetric.to_str().unwrap(),
-                "--orbit",
-                &format!("{yaw},15"),
-                size[0],
-                size[1],
-                size[2],
-                size[3],
-            ],
+                &[symmetric.to_str().unwrap(), "--orbit", &format!("{yaw},15")][..],
+                &size[..],
+            ]
+            .concat(),
             &dir.join(format!("o{k}.png")),
         );
         assert!(
@@ -427,22 +416,13 @@ fn orbit_distance_and_frames_in_flight_flags() {
     let size = ["--width", "64", "--height", "48"];
     let views = dir.join("v{view}.png");
     let run = lightshow(
-        &[
-            "render",
-            s,
-            "-o",
-            views.to_str().unwrap(),
-            size[0],
-            size[1],
-            size[2],
-            size[3],
-        ],
+        &[&["render", s, "-o", views.to_str().unwrap()][..], &size[..]].concat(),
         &[],
     );
     assert!(run.status.success(), "{}", stderr(&run));
     let view1 = image::open(dir.join("v1.png")).unwrap().to_rgba8();
     let orbit = render(
-        &[s, "--orbit", "60,10,2.2", size[0], size[1], size[2], size[3]],
+        &[&[s, "--orbit", "60,10,2.2"][..], &size[..]].concat(),
         &dir.join("o.png"),
     );
     assert!(
@@ -455,19 +435,19 @@ fn orbit_distance_and_frames_in_flight_flags() {
         let t = d.join("{frame:02}.png");
         let run = lightshow(
             &[
-                "--validate",
-                "render",
-                "-o",
-                t.to_str().unwrap(),
-                "--frames",
-                "0..4",
-                "--frames-in-flight",
-                fif,
-                size[0],
-                size[1],
-                size[2],
-                size[3],
-            ],
+                &[
+                    "--validate",
+                    "render",
+                    "-o",
+                    t.to_str().unwrap(),
+                    "--frames",
+                    "0..4",
+                    "--frames-in-flight",
+                    fif,
+                ][..],
+                &size[..],
+            ]
+            .concat(),
             &[],
         );
         assert!(run.status.success(), "{}", stderr(&run));
