@@ -4,13 +4,16 @@
 //!
 //! - P1: the whole `lightshow render` process at 1920×1080 → PNG for three Khronos models,
 //!   wall time and peak RSS, against F3D (`f3d --output`, under an Xvfb started once).
+//! - P2: the showcase's steady 1080p frame against a minimal hand-written ash loop that
+//!   submits the same commands (recorded once by lightshow into the loop's command buffer)
+//!   on its own device: the graph's whole per-frame cost.
 //! - P3: frame-graph compile of 10, 100 and 1,000 passes.
 //! - P5: transient memory of the showcase graph (mirrors, fog, a post pass) with aliasing
 //!   against without.
 //! - P6: a 60-frame 1080p sequence to PNG against the steady frame.
 //!
-//! P2 (a hand-written ash loop drawing the showcase) and P4 (10,000 draws against wgpu) are not
-//! built; the table says so.
+//! P4 (10,000 draws against wgpu) is a crate of its own, so that wgpu never becomes a
+//! dependency of lightshow: `cargo run --release --manifest-path benches/draws/Cargo.toml`.
 
 mod harness;
 
@@ -132,6 +135,53 @@ fn p1(report: &mut Report, runs: usize, scratch: &Path) {
     }
 }
 
+fn p2(report: &mut Report, runs: usize, (width, height): (u32, u32)) {
+    let raw = harness::replay::RawLoop::new(width, height);
+    let ctx = raw.lightshow();
+    let scene = lightshow::showcase::default_scene();
+    // Anisotropy 1, lightshow's default on lavapipe; both sides use the same pipelines anyway.
+    let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, 1.0).expect("upload");
+    let own_target = OffscreenTarget::new(&ctx, width, height).expect("target");
+    let mut cache = GraphCache::default();
+    // lightshow's frame as `lightshow render` makes it: frame data, graph, recording,
+    // submission, readback into an image.
+    let mut ours = Vec::new();
+    let graph = Stats::time(2, runs, || {
+        let (image, _) = renderer
+            .render_plan(&ctx, &scene, &own_target, &FramePlan::camera(), &mut cache)
+            .expect("frame");
+        ours = image.into_raw();
+    });
+    // The same frame recorded once into the loop's command buffer, then only submitted.
+    let loop_target = raw.target(&ctx);
+    let mut loop_cache = GraphCache::default();
+    raw.record(&ctx, &mut renderer, &scene, &loop_target, &mut loop_cache);
+    let mut theirs = Vec::new();
+    let replay = Stats::time(2, runs, || theirs = raw.submit());
+    // The comparison holds only if both drew the same thing.
+    let differing = ours
+        .chunks_exact(4)
+        .zip(theirs.chunks_exact(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(
+        differing, 0,
+        "the loop's frame differs from lightshow's in {differing} pixels"
+    );
+    report.add(
+        Row::new(
+            "P2",
+            &format!("showcase steady frame {width}x{height}, lightshow"),
+            "s",
+            graph,
+        )
+        .against("ash loop", replay)
+        .target(Target::RatioAtMost(1.05))
+        .note("the loop submits lightshow's recorded commands: its frame is identical, pixel for pixel"),
+    );
+    drop((loop_cache, loop_target, cache, own_target, renderer, ctx));
+}
+
 fn p3(report: &mut Report, runs: usize) {
     let mut per_pass = Vec::new();
     for n in [10usize, 100, 1000] {
@@ -240,8 +290,16 @@ fn p6(report: &mut Report, scratch: &Path) {
 }
 
 fn main() {
-    // `cargo bench` passes --bench; under `cargo test` this is a short smoke run.
-    let full = std::env::args().any(|a| a == "--bench");
+    // `cargo bench` passes --bench; under `cargo test` this is a short smoke run. Row names
+    // (`cargo bench --bench peers -- P2 P5`) run only those rows.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let full = args.iter().any(|a| a == "--bench");
+    let chosen: Vec<&str> = args
+        .iter()
+        .map(String::as_str)
+        .filter(|a| a.starts_with('P'))
+        .collect();
+    let wanted = |row: &str| chosen.is_empty() || chosen.contains(&row);
     let scratch = std::env::temp_dir().join(format!("lightshow-bench-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).unwrap();
     println!("machine: {}", harness::machine());
@@ -250,21 +308,36 @@ fn main() {
         "row", "what", "median [min .. max]", "baseline", "ratio"
     );
     let mut report = Report::default();
-    if full {
+    if full && wanted("P1") {
         p1(&mut report, 5, &scratch);
     }
-    println!("P2   steady showcase frame against a hand-written ash loop: not built (see the issue note)");
-    p3(&mut report, if full { 50 } else { 1 });
-    println!("P4   10,000 small draws against wgpu: not built (see the issue note)");
-    let ctx = GpuContext::new(&ContextOptions {
-        validation: Validation::Off,
-        ..ContextOptions::default()
-    })
-    .expect("a Vulkan device");
-    p5(&mut report, &ctx);
-    drop(ctx);
-    if full {
+    if wanted("P2") {
+        p2(
+            &mut report,
+            if full { 5 } else { 1 },
+            if full { (1920, 1080) } else { (160, 90) },
+        );
+    }
+    if wanted("P3") {
+        p3(&mut report, if full { 50 } else { 1 });
+    }
+    if wanted("P4") {
+        println!(
+            "P4   10,000 small draws against wgpu: cargo run --release --manifest-path benches/draws/Cargo.toml"
+        );
+    }
+    if wanted("P5") {
+        let ctx = GpuContext::new(&ContextOptions {
+            validation: Validation::Off,
+            ..ContextOptions::default()
+        })
+        .expect("a Vulkan device");
+        p5(&mut report, &ctx);
+    }
+    if full && wanted("P6") {
         p6(&mut report, &scratch);
+    }
+    if full {
         report.write_json("peers");
     }
     let _ = std::fs::remove_dir_all(&scratch);

@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Our buffer: the HDR image's texels, for the host to read after the frame.
     let ours = Readback::of_format(&ctx, width, height, HDR_FORMAT)?;
 
-    let mut cache = GraphCache::default();
+    let mut cache = GraphCache::default().with_timing(true);
     for frame in 0..2 {
         // The renderer writes this frame's views, transforms and lights.
         let view = View::of_camera(&scene.camera, width, height);

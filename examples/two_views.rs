@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
         .collect();
 
-    let mut cache = GraphCache::default();
+    let mut cache = GraphCache::default().with_timing(true);
     let (image, report) = renderer.render_views(&ctx, &scene, &target, &views, &mut cache)?;
     for pass in &report.passes {
         println!("pass {:<16} {:?}", pass.name, pass.gpu);

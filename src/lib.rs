@@ -24,15 +24,19 @@
 //!
 //! ```
 //! use lightshow::gpu::{ContextOptions, GpuContext};
-//! use lightshow::render::{OffscreenTarget, SceneRenderer};
+//! use lightshow::graph::GraphCache;
+//! use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 //!
 //! # fn main() -> lightshow::Result<()> {
 //! let ctx = GpuContext::new(&ContextOptions::default())?;
 //! let scene = lightshow::showcase::default_scene();
 //! let target = OffscreenTarget::new(&ctx, 160, 120)?;
 //! let mut renderer = SceneRenderer::new(&ctx, &scene)?;
-//! let (image, report) = renderer.render(&ctx, &scene, &target)?;
+//! let (image, _) = renderer.render(&ctx, &scene, &target)?;
 //! assert_eq!(image.dimensions(), (160, 120));
+//! // Per-pass GPU times, from a cache that keeps timestamps (off by default: they cost).
+//! let mut timed = GraphCache::default().with_timing(true);
+//! let (_, report) = renderer.render_plan(&ctx, &scene, &target, &FramePlan::camera(), &mut timed)?;
 //! for pass in &report.passes {
 //!     println!("{}: {:?} on the GPU", pass.name, pass.gpu);
 //! }

@@ -5,6 +5,7 @@
 #![allow(dead_code)] // each bench uses a part
 
 pub mod graphs;
+pub mod replay;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -228,7 +229,7 @@ pub fn machine() -> String {
     )
 }
 
-fn date() -> String {
+pub fn date() -> String {
     std::process::Command::new("date")
         .arg("-u")
         .arg("+%Y-%m-%dT%H:%M:%SZ")

@@ -1,10 +1,11 @@
-// The mesh shaders' push constant: which object, material and view a draw uses.
+// The mesh shaders' push constant: which material and view a draw uses. The object is the
+// instance (gl_InstanceIndex; a draw's firstInstance is its first object's index), so
+// consecutive objects of one mesh and material are one instanced draw.
 // Twin: render::layouts::DrawIndices.
 #ifndef LIGHTSHOW_DRAW_GLSL
 #define LIGHTSHOW_DRAW_GLSL
 
 layout(push_constant, std430) uniform Draw {
-    uint object;
     uint material;
     uint view;
 } draw;

@@ -382,6 +382,18 @@ static CASES: &[Case] = &[
         run: super::view_cases::output_transform,
     },
     Case {
+        name: "instanced_runs",
+        summary: "144 unlit squares in scene order with runs of one mesh and material (drawn as instanced draws, \
+                  the instance index naming the object), broken by material and mesh changes, by blended objects \
+                  drawn later and by objects out of grid order: each square lands in its cell in its object's \
+                  colour",
+        tolerance_reason: "1 code: the squares' edges lie on pixel boundaries, half a pixel from every pixel centre, \
+                           so coverage is certain; the colour passes through the half-float target and the sRGB \
+                           encode, which may round a value on a code boundary either way",
+        measured: Measured::EXACT,
+        run: super::draw_cases::instanced_runs,
+    },
+    Case {
         name: "unlit_texel_round_trip",
         summary: "an sRGB texture holding every code, drawn unlit with nearest filtering: decoded by the sampler, \
                   held in linear HDR, encoded by the output transform, each texel comes back as its code",

@@ -6,6 +6,7 @@
 mod cases;
 pub mod compare;
 pub mod defects;
+mod draw_cases;
 mod environment_cases;
 mod fog_cases;
 mod gltf_cases;

@@ -620,10 +620,28 @@ impl<'a> Recorder<'a> {
 
     /// Draws `index_count` indices starting at `first_index`.
     pub fn draw_indexed(&mut self, index_count: u32, first_index: u32) {
+        self.draw_indexed_instances(index_count, first_index, 0, 1);
+    }
+
+    /// `instance_count` instances of `index_count` indices from `first_index`, numbered from
+    /// `first_instance` (`gl_InstanceIndex`).
+    pub fn draw_indexed_instances(
+        &mut self,
+        index_count: u32,
+        first_index: u32,
+        first_instance: u32,
+        instance_count: u32,
+    ) {
         // SAFETY: inside a render pass with a pipeline and index buffer bound.
         unsafe {
-            self.device()
-                .cmd_draw_indexed(self.cmd, index_count, 1, first_index, 0, 0)
+            self.device().cmd_draw_indexed(
+                self.cmd,
+                index_count,
+                instance_count,
+                first_index,
+                0,
+                first_instance,
+            )
         };
     }
 }

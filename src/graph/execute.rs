@@ -127,7 +127,7 @@ impl GraphCache {
     pub fn new(aliasing: bool) -> Self {
         Self {
             aliasing,
-            timing: true,
+            timing: false,
             key: None,
             compiled: None,
             alias_plan: AliasPlan::default(),
@@ -145,7 +145,8 @@ impl GraphCache {
         }
     }
 
-    /// The same cache with per-pass GPU timestamps on (the default) or off.
+    /// The same cache with per-pass GPU timestamps on or off (the default: on lavapipe each
+    /// timestamp drains the rasterizer's threads, 2-5% of the showcase's 1080p frame).
     pub fn with_timing(mut self, timing: bool) -> Self {
         self.timing = timing;
         self

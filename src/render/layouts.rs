@@ -328,11 +328,12 @@ impl GpuLight {
     }
 }
 
-/// The per-draw push constants (`Draw` in frame.glsl): indices only, 12 bytes.
+/// The mesh shaders' push constants (`Draw` in `glsl/include/draw.glsl`): indices only, 8
+/// bytes. The object's index is not here but the instance's
+/// ([`Recorder::draw_indexed_instances`](crate::gpu::Recorder::draw_indexed_instances)), so
+/// consecutive objects of one mesh and material are one instanced draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DrawIndices {
-    /// Into the object buffer.
-    pub object: u32,
     /// Into the material buffer.
     pub material: u32,
     /// Into the view buffer.
@@ -341,14 +342,14 @@ pub struct DrawIndices {
 
 impl DrawIndices {
     /// Push-constant bytes.
-    pub const SIZE: u32 = 12;
+    pub const SIZE: u32 = 8;
     // Push constants carry indices only: at most 64 bytes.
     const _FITS: () = assert!(Self::SIZE <= 64);
 
     /// The block's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
         Std430::new()
-            .u32s([self.object, self.material, self.view])
+            .u32s([self.material, self.view])
             .finish(Self::SIZE as usize)
     }
 }
@@ -400,11 +401,7 @@ mod tests {
             GpuLights::bytes(&[light.clone(), light]).len() as u64,
             GpuLights::HEADER + 2 * GpuLight::SIZE
         );
-        let push = DrawIndices {
-            object: 1,
-            material: 2,
-            view: 3,
-        };
+        let push = DrawIndices { material: 2, view: 3 };
         assert_eq!(push.to_bytes().len() as u32, DrawIndices::SIZE);
     }
 }

@@ -319,6 +319,29 @@ pub struct Scene {
     pub deformations: Vec<Deformation>,
 }
 
+impl Scene {
+    /// An empty stage seen through `camera`: no meshes, textures, materials, objects or
+    /// lights, a black background, no fog, mirrors or environment, no tone mapping. Fill in
+    /// the fields that matter with struct update syntax.
+    pub fn with_camera(camera: Camera) -> Self {
+        Self {
+            meshes: Vec::new(),
+            textures: Vec::new(),
+            materials: Vec::new(),
+            objects: Vec::new(),
+            camera,
+            lights: Vec::new(),
+            background: [0.0, 0.0, 0.0, 1.0],
+            tonemap: Tonemap::None,
+            fog: Fog::none(),
+            mirrors: Vec::new(),
+            reflections: Reflections::default(),
+            environment: None,
+            deformations: Vec::new(),
+        }
+    }
+}
+
 /// One object's deformation for a frame: its skin's joint matrices (in the object's space:
 /// the inverse of its transform × the joint's world transform × the inverse bind matrix)
 /// and its mesh's morph weights.

@@ -14,7 +14,7 @@ use super::materials::{TextureLoader, apply_material};
 use super::schema::*;
 use super::{Overlay, Show, ShowBase, ShowCamera, ShowError, ShowOutput, ShowView, closest};
 use crate::scene::gltf::{GltfModel, orbit_camera};
-use crate::scene::{Camera, Fog, Material, Mesh, Object, Reflections, Scene, Tonemap};
+use crate::scene::{Camera, Material, Mesh, Object, Reflections, Scene, Tonemap};
 
 /// Where in the file, and how to say what is wrong there.
 pub(super) struct Source<'a> {
@@ -374,11 +374,8 @@ fn load_base(src: &Source<'_>, spec: Option<&SceneSpec>) -> Result<(ShowBase, Op
 /// An empty stage: nothing, no lights, a dark grey background.
 fn empty_scene() -> Scene {
     Scene {
-        meshes: Vec::new(),
-        textures: Vec::new(),
-        materials: Vec::new(),
-        objects: Vec::new(),
-        camera: Camera {
+        background: [0.05, 0.05, 0.06, 1.0],
+        ..Scene::with_camera(Camera {
             eye: Vec3::new(0.0, 1.0, 4.0),
             target: Vec3::ZERO,
             up: Vec3::Y,
@@ -386,15 +383,7 @@ fn empty_scene() -> Scene {
             near: 0.05,
             far: 500.0,
             orthographic: None,
-        },
-        lights: Vec::new(),
-        background: [0.05, 0.05, 0.06, 1.0],
-        tonemap: Tonemap::None,
-        fog: Fog::none(),
-        mirrors: Vec::new(),
-        reflections: Reflections::default(),
-        environment: None,
-        deformations: Vec::new(),
+        })
     }
 }
 

@@ -533,7 +533,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         .with_post(post)
         .at_time(time)
         .with_transparency(settings.transparent);
-    let mut cache = GraphCache::default();
+    let mut cache = GraphCache::default().with_timing(args.timings);
     let (image, first) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
     phases.push(("first frame (CPU wall)", first.cpu));
     let mut gpu_lines = Vec::new();

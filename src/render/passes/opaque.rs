@@ -179,6 +179,8 @@ pub fn add_named_opaque_pass<'a>(
         }
         rec.set_raster_state(&raster);
         let mut bound: Option<MeshShaders> = None;
+        let mut bound_material: Option<u32> = None;
+        let mut bound_mesh = None;
         let fogged = frame.fogged();
         let frame_set = if capturing {
             frame.capture_set()
@@ -197,8 +199,13 @@ pub fn add_named_opaque_pass<'a>(
             .map(|d| (frame.centre(d.object).distance_squared(eye), d))
             .collect();
         blended.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let ordered: Vec<&DrawItem> = opaque
+            .into_iter()
+            .chain(blended.into_iter().map(|(_, d)| d))
+            .collect();
         let mut state = raster;
-        for draw in opaque.into_iter().chain(blended.into_iter().map(|(_, d)| d)) {
+        for run in instance_runs(&ordered) {
+            let draw = run[0];
             let wanted = RasterState {
                 cull: if draw.double_sided {
                     CullMode::None
@@ -221,23 +228,45 @@ pub fn add_named_opaque_pass<'a>(
                 draw.shaders_in(fogged)
             };
             let pipeline = scene.pipeline(shaders)?;
+            // Only what changes is bound again: on drivers that translate descriptor sets at
+            // bind time (lavapipe), a bind per draw costs more than the draw.
             if bound != Some(shaders) {
                 rec.bind_pipeline(pipeline);
                 rec.bind_descriptor_set(pipeline, 0, frame_set);
                 bound = Some(shaders);
+                bound_material = None;
             }
-            rec.bind_descriptor_set(pipeline, 1, &scene.material_sets[draw.material as usize]);
+            if bound_material != Some(draw.material) {
+                rec.bind_descriptor_set(pipeline, 1, &scene.material_sets[draw.material as usize]);
+                bound_material = Some(draw.material);
+            }
             let indices = DrawIndices {
-                object: draw.object,
                 material: draw.material,
                 view: view_index,
             };
             rec.push_constants(pipeline, &indices.to_bytes());
-            let mesh = scene.mesh(draw.mesh);
-            rec.bind_vertex_buffer(&mesh.vertices);
-            rec.bind_index_buffer(&mesh.indices, mesh.index_width);
-            rec.draw_indexed(mesh.index_count, 0);
+            if bound_mesh != Some(draw.mesh) {
+                let mesh = scene.mesh(draw.mesh);
+                rec.bind_vertex_buffer(&mesh.vertices);
+                rec.bind_index_buffer(&mesh.indices, mesh.index_width);
+                bound_mesh = Some(draw.mesh);
+            }
+            let index_count = scene.mesh(draw.mesh).index_count;
+            rec.draw_indexed_instances(index_count, 0, draw.object, run.len() as u32);
         }
         Ok(())
     });
+}
+
+/// `draws` split into runs that one instanced draw can make: consecutive objects (the
+/// instance index is the object's) with the same mesh, material and shaders. Instances are
+/// drawn in order, so a run keeps the draws' order, blended ones included.
+fn instance_runs<'d, 'a>(draws: &'d [&'a DrawItem]) -> impl Iterator<Item = &'d [&'a DrawItem]> {
+    draws.chunk_by(|a, b| {
+        b.object == a.object + 1
+            && b.mesh == a.mesh
+            && b.material == a.material
+            && b.shaders == a.shaders
+            && b.double_sided == a.double_sided
+    })
 }
