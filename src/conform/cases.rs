@@ -624,8 +624,8 @@ static CASES: &[Case] = &[
     Case {
         name: "gltf_texture_encodings",
         summary: "Khronos TextureEncodingTest: base colour and emissive textures sampled as sRGB, metallic-roughness as linear, PNG gAMA and ICC chunks ignored: every textured sphere matches its row's factor sphere",
-        tolerance_reason: "6 codes (14 for the metal row, whose reflections differ per column's view direction): a wrong transfer function moves the greens by ~40; beside it the reviewed golden within 24 codes on all but 2% of pixels",
-        measured: Measured::EXACT,
+        tolerance_reason: "6 codes (14 for the metal row, whose reflections differ per column's view direction): a wrong transfer function moves the greens by ~40; beside it the reviewed golden within 24 codes on all but 2% of pixels. Measured 1 since the environment cube's mips are made by a compute pass on CPU devices, which rounds to half floats as the shader does, not as lavapipe's blit",
+        measured: Measured::codes(1),
         run: super::gltf_cases::texture_encodings,
     },
     Case {

@@ -9,8 +9,9 @@ use std::cell::Cell;
 
 use super::ibl::IblImages;
 use super::passes::environment::{
-    EnvironmentPipelines, add_cube_mip_passes, add_equirect_pass, add_sphere_map_pass,
+    CubeMips, EnvironmentPipelines, add_cube_mip_passes, add_equirect_pass, add_sphere_map_pass,
 };
+use super::passes::mips::MipPreference;
 use super::passes::post::HDR_FORMAT;
 use super::textures::upload_image;
 use crate::error::Result;
@@ -36,6 +37,8 @@ pub struct EnvironmentGpu {
     environment: Option<Environment>,
     /// Whether the cube holds its contents (false for a capture not yet run).
     ready: Cell<bool>,
+    /// Whether its mips are made by the compute downsample (else by blits).
+    compute_mips: bool,
     pipelines: Option<EnvironmentPipelines>,
     /// Image-based lighting made from the cube (stand-ins without PBR materials).
     pub(crate) ibl: IblImages,
@@ -115,7 +118,15 @@ impl EnvironmentGpu {
             _ => environment.size,
         };
         let levels = cube_levels(scene, side);
+        // Where textures' mips are computed (CPU devices, whose first blits are costly), so
+        // are the cube's, when every level halves exactly.
+        let compute_mips = MipPreference::for_device(ctx) == MipPreference::Compute
+            && side.is_power_of_two()
+            && ctx.format_features(HDR_FORMAT).storage;
         let mut usage = ImageUsage::SAMPLED | ImageUsage::TRANSFER_DST | ImageUsage::TRANSFER_SRC;
+        if compute_mips {
+            usage |= ImageUsage::STORAGE;
+        }
         match environment.source {
             EnvironmentSource::Equirect(_) => usage |= ImageUsage::STORAGE,
             EnvironmentSource::Captured { .. } => usage |= ImageUsage::COLOUR_ATTACHMENT,
@@ -186,6 +197,7 @@ impl EnvironmentGpu {
             equirect_sampler,
             environment: Some(environment.clone()),
             ready: Cell::new(false),
+            compute_mips,
             pipelines,
             ibl: if uses_pbr(scene) {
                 IblImages::new(ctx)?
@@ -278,6 +290,7 @@ impl EnvironmentGpu {
             equirect_sampler: None,
             environment: None,
             ready: Cell::new(true),
+            compute_mips: false,
             pipelines: None,
             ibl: IblImages::stand_ins(ctx)?,
         })
@@ -352,7 +365,11 @@ impl EnvironmentGpu {
         cube: &mut ImageNode,
         sphere: &mut ImageNode,
     ) -> Vec<ImageNode> {
-        add_cube_mip_passes(graph, cube, self.cube.mip_levels());
+        let method = match (&self.pipelines, self.compute_mips) {
+            (Some(pipelines), true) => CubeMips::Compute(pipelines, &self.sampler),
+            _ => CubeMips::Blits,
+        };
+        add_cube_mip_passes(graph, cube, self.cube.width(), self.cube.mip_levels(), method);
         if let (Some(map), Some(pipelines)) = (self.sphere_map(), &self.pipelines) {
             add_sphere_map_pass(graph, pipelines, *cube, &self.sampler, map, sphere);
         }

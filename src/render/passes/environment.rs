@@ -1,5 +1,6 @@
 //! Environment passes: an equirectangular image resampled into a cube (compute), a cube's
-//! mip chain (blits of all six faces per level), and a classic sphere map made from a cube
+//! mip chain (per level, all six faces at once: a compute downsample, or blits where the
+//! cube's side is not a power of two), and a classic sphere map made from a cube
 //! (a full-screen pass). The capture of a cube from a point is six opaque passes, one per
 //! face (see [`crate::render::FramePlan`]).
 
@@ -19,6 +20,7 @@ use crate::scene::SphereMap;
 pub struct EnvironmentPipelines {
     equirect: ComputePipeline,
     sphere: GraphicsPipeline,
+    cube_downsample: ComputePipeline,
 }
 
 impl EnvironmentPipelines {
@@ -29,6 +31,13 @@ impl EnvironmentPipelines {
                 ctx,
                 "equirect to cube",
                 &shaders::EQUIRECT_TO_CUBE_COMP,
+                &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
+                4,
+            )?,
+            cube_downsample: ComputePipeline::new(
+                ctx,
+                "cube downsample",
+                &shaders::CUBE_DOWNSAMPLE_COMP,
                 &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
                 4,
             )?,
@@ -95,8 +104,25 @@ pub fn add_equirect_pass<'a>(
         });
 }
 
-/// Adds a blit pass per level making `cube`'s mip chain (all six faces at once) from level 0.
-pub fn add_cube_mip_passes(graph: &mut FrameGraph<'_>, cube: &mut ImageNode, levels: u32) {
+/// How an environment cube's mip chain is made.
+#[derive(Clone, Copy)]
+pub enum CubeMips<'a> {
+    /// Linear 2:1 blits of all six faces per level.
+    Blits,
+    /// The downsample compute pass (sides that are powers of two), reading through `sampler`
+    /// (bilinear, clamped).
+    Compute(&'a EnvironmentPipelines, &'a Sampler),
+}
+
+/// Adds a pass per level making `cube`'s mip chain (all six faces at once) from level 0, as
+/// `method` says; `side` is level 0's.
+pub fn add_cube_mip_passes<'a>(
+    graph: &mut FrameGraph<'a>,
+    cube: &mut ImageNode,
+    side: u32,
+    levels: u32,
+    method: CubeMips<'a>,
+) {
     let faces = |level| Subresources {
         base_level: level,
         level_count: 1,
@@ -105,15 +131,45 @@ pub fn add_cube_mip_passes(graph: &mut FrameGraph<'_>, cube: &mut ImageNode, lev
     };
     let image = *cube;
     for level in 1..levels {
-        graph
-            .pass(&format!("environment mip {level}"), QueueType::Transfer)
-            .read_range(*cube, Access::TransferSrc, faces(level - 1))
-            .write_range(cube, Access::TransferDst, faces(level))
-            .record(move |pass| {
-                let img = pass.image(image);
-                pass.recorder().blit_mip(img, level);
-                Ok(())
-            });
+        let name = format!("environment mip {level}");
+        match method {
+            CubeMips::Blits => {
+                graph
+                    .pass(&name, QueueType::Transfer)
+                    .read_range(*cube, Access::TransferSrc, faces(level - 1))
+                    .write_range(cube, Access::TransferDst, faces(level))
+                    .record(move |pass| {
+                        let img = pass.image(image);
+                        pass.recorder().blit_mip(img, level);
+                        Ok(())
+                    });
+            }
+            CubeMips::Compute(pipelines, sampler) => {
+                let destination_side = (side >> level).max(1);
+                graph
+                    .pass(&name, QueueType::Compute)
+                    .read_range(*cube, Access::SampledRead(ShaderStage::Compute), faces(level - 1))
+                    .write_range(cube, Access::StorageWrite(ShaderStage::Compute), faces(level))
+                    .record(move |pass| {
+                        let img = pass.image(image);
+                        let pipeline = &pipelines.cube_downsample;
+                        let set = pass.descriptor_set(
+                            pipeline,
+                            0,
+                            &[
+                                Descriptor::TextureLevel(img, level - 1, sampler),
+                                Descriptor::StorageLevel(img, level),
+                            ],
+                        )?;
+                        let rec = pass.recorder();
+                        rec.bind_pipeline(pipeline);
+                        rec.bind_descriptor_set(pipeline, 0, &set);
+                        rec.push_constants(pipeline, &destination_side.to_ne_bytes());
+                        rec.dispatch(destination_side.div_ceil(8), destination_side.div_ceil(8), 6);
+                        Ok(())
+                    });
+            }
+        }
     }
 }
 
