@@ -603,22 +603,22 @@ static CASES: &[Case] = &[
     Case {
         name: "gltf_texture_settings",
         summary: "Khronos TextureSettingsTest: wrap modes per axis (repeat, clamp, mirrored repeat) and double- vs single-sided culling show green check marks and never a red X",
-        tolerance_reason: "the sign decides: no red pixel, over 1,500 green ones, 40% of them in the test column; beside it the reviewed lavapipe golden within 24 codes on all but 2% of pixels, loose enough for other drivers' filtering",
-        measured: Measured::EXACT,
+        tolerance_reason: "the sign decides: no red pixel, over 1,500 green ones, 40% of them in the test column; beside it the reviewed lavapipe golden within 24 codes on all but 2% of pixels, loose enough for other drivers' filtering. Measured 1 against the golden since the irradiance cube is 16 texels a face (was 32): the cosine-weighted light it holds changes little over a 16-texel face, and its integral costs a quarter",
+        measured: Measured::codes(1),
         run: super::gltf_cases::texture_settings,
     },
     Case {
         name: "gltf_texture_coordinates",
         summary: "Khronos TextureCoordinateTest: UV (0,0) is the image's top-left, so each corner label lands in its corner",
-        tolerance_reason: "the sign decides: the four label colours' centroids in their quadrants; beside it the reviewed golden within 24 codes on all but 2% of pixels",
-        measured: Measured::EXACT,
+        tolerance_reason: "the sign decides: the four label colours' centroids in their quadrants; beside it the reviewed golden within 24 codes on all but 2% of pixels. Measured 1 against the golden since the irradiance cube is 16 texels a face (was 32): the cosine-weighted light it holds changes little over a 16-texel face, and its integral costs a quarter",
+        measured: Measured::codes(1),
         run: super::gltf_cases::texture_coordinates,
     },
     Case {
         name: "gltf_vertex_colours",
         summary: "Khronos VertexColorTest: COLOR_0 multiplies the base colour, so the test row's checks come out red and green like the sample row's",
-        tolerance_reason: "the sign decides: red and green pixels in the test row within 25% of the sample row's; beside it the reviewed golden within 24 codes on all but 2% of pixels",
-        measured: Measured::EXACT,
+        tolerance_reason: "the sign decides: red and green pixels in the test row within 25% of the sample row's; beside it the reviewed golden within 24 codes on all but 2% of pixels. Measured 1 against the golden since the irradiance cube is 16 texels a face (was 32): the cosine-weighted light it holds changes little over a 16-texel face, and its integral costs a quarter",
+        measured: Measured::codes(1),
         run: super::gltf_cases::vertex_colours,
     },
     Case {

@@ -44,9 +44,11 @@ pub(super) fn float_texture(
 ) -> Texture {
     Texture {
         name: name.into(),
-        pixels: TexturePixels::Rgba32F(image::Rgba32FImage::from_fn(width, height, |x, y| {
-            image::Rgba(texel(x, y))
-        })),
+        pixels: TexturePixels::Rgba32F(std::sync::Arc::new(image::Rgba32FImage::from_fn(
+            width,
+            height,
+            |x, y| image::Rgba(texel(x, y)),
+        ))),
         encoding: TextureEncoding::Linear,
         sampler: crate::scene::DEFAULT_SAMPLER,
     }

@@ -341,13 +341,13 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
     for texture in [
         Texture {
             name: "wide 16".into(),
-            pixels: TexturePixels::Rgba16(wide16),
+            pixels: TexturePixels::Rgba16(std::sync::Arc::new(wide16)),
             encoding: TextureEncoding::Linear,
             sampler: crate::scene::DEFAULT_SAMPLER,
         },
         Texture {
             name: "float".into(),
-            pixels: TexturePixels::Rgba32F(float),
+            pixels: TexturePixels::Rgba32F(std::sync::Arc::new(float)),
             encoding: TextureEncoding::Linear,
             sampler: crate::scene::DEFAULT_SAMPLER,
         },

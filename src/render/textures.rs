@@ -2,6 +2,7 @@
 //! the mip passes of [`super::passes::mips`] for the rest. A [`TextureUploader`] shares one
 //! set of downsample pipelines across textures; the free functions make their own.
 
+use std::borrow::Cow;
 use std::cell::OnceCell;
 
 use super::passes::mips::{
@@ -9,8 +10,8 @@ use super::passes::mips::{
 };
 use crate::error::{Error, Result};
 use crate::gpu::{
-    Access, Buffer, BufferUsage, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage,
-    ShaderStage, Subresources, SyncState,
+    Access, Buffer, BufferMemory, BufferUsage, Format, GpuContext, Image, ImageDesc, ImageDimension,
+    ImageUsage, ShaderStage, Subresources, SyncState,
 };
 use crate::graph::{FrameGraph, GraphCache, QueueType};
 use crate::reference::colour::srgb_to_linear;
@@ -114,7 +115,7 @@ impl TextureUploader {
                     format,
                     ImageDimension::D2,
                     size,
-                    vec![encode(&values)],
+                    vec![Cow::Owned(encode(&values))],
                     &downsample,
                 )
             }
@@ -136,7 +137,7 @@ impl TextureUploader {
                     format,
                     ImageDimension::D2,
                     size,
-                    vec![bytes],
+                    vec![Cow::Owned(bytes)],
                     &downsample,
                 )
             }
@@ -185,7 +186,10 @@ impl TextureUploader {
             }
             .into_raw()
         };
-        let given: Vec<Vec<u8>> = given.iter().map(|l| l.as_raw().clone()).collect();
+        let given: Vec<Cow<'_, [u8]>> = given
+            .iter()
+            .map(|l| Cow::Borrowed(l.as_raw().as_slice()))
+            .collect();
         self.chain(
             ctx,
             name,
@@ -225,7 +229,7 @@ impl TextureUploader {
             Format::Rgba8Unorm,
             ImageDimension::D3,
             size,
-            vec![level0.texels.clone()],
+            vec![Cow::Borrowed(level0.texels.as_slice())],
             &downsample,
         )
     }
@@ -240,7 +244,7 @@ impl TextureUploader {
         format: Format,
         dimension: ImageDimension,
         size: (u32, u32, u32),
-        mut uploaded: Vec<Vec<u8>>,
+        mut uploaded: Vec<Cow<'_, [u8]>>,
         downsample: &Downsample<'_>,
     ) -> Result<(Image, MipSource)> {
         let (width, height, depth) = size;
@@ -277,7 +281,7 @@ impl TextureUploader {
                     uploaded.last().expect("level 0 is given"),
                     level_size(uploaded.len() as u32 - 1),
                 );
-                uploaded.push(next);
+                uploaded.push(Cow::Owned(next));
             }
             methods.iter_mut().for_each(|m| *m = MipMethod::Cpu);
         }
@@ -298,13 +302,24 @@ impl TextureUploader {
             depth,
         };
         let image = Image::new(ctx, &desc)?;
+        // The levels go straight into the staging memory: no copy of them is made on the way
+        // (a 2048² texture's chain is 21 MiB).
         let mut offsets = Vec::new();
-        let mut bytes = Vec::new();
+        let mut total = 0;
         for level in &uploaded {
-            offsets.push(bytes.len() as u64);
-            bytes.extend_from_slice(level);
+            offsets.push(total as u64);
+            total += level.len();
         }
-        let staging = Buffer::with_data(ctx, &format!("{name} staging"), &bytes, BufferUsage::TRANSFER_SRC)?;
+        let mut staging = Buffer::new(
+            ctx,
+            &format!("{name} staging"),
+            total as u64,
+            BufferUsage::TRANSFER_SRC,
+            BufferMemory::Upload,
+        )?;
+        for (level, &offset) in uploaded.iter().zip(&offsets) {
+            staging.write(offset as usize, level);
+        }
         let generator = match self.generator.get() {
             Some(generator) => Some(generator),
             None if compute_needed => {

@@ -102,7 +102,7 @@ pub fn preetham_sky(width: u32, sun: Vec3, turbidity: f32, exposure: f32, ground
     });
     Texture {
         name: "Preetham sky".into(),
-        pixels: TexturePixels::Rgba32F(image),
+        pixels: TexturePixels::Rgba32F(std::sync::Arc::new(image)),
         encoding: TextureEncoding::Linear,
         sampler: crate::scene::DEFAULT_SAMPLER,
     }

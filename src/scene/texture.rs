@@ -1,3 +1,5 @@
+use std::sync::Arc;
+
 /// The sampler a texture gets unless it names one: trilinear, repeating, anisotropic up to 16
 /// where the device can (renderers may cap the anisotropy).
 pub const DEFAULT_SAMPLER: crate::sampling::SamplerDesc =
@@ -33,15 +35,16 @@ impl TextureRole {
     }
 }
 
-/// Texels at the precision of their source.
+/// Texels at the precision of their source, shared: cloning a scene (posing a model, a
+/// sequence's frames) copies no texels.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TexturePixels {
     /// 8 bits per channel.
-    Rgba8(image::RgbaImage),
+    Rgba8(Arc<image::RgbaImage>),
     /// 16 bits per channel (UNORM).
-    Rgba16(image::ImageBuffer<image::Rgba<u16>, Vec<u16>>),
+    Rgba16(Arc<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>>),
     /// 32-bit float per channel (HDR).
-    Rgba32F(image::Rgba32FImage),
+    Rgba32F(Arc<image::Rgba32FImage>),
 }
 
 impl TexturePixels {
@@ -57,9 +60,9 @@ impl TexturePixels {
     /// The texels rounded to 8 bits (for previews and 8-bit paths).
     pub fn to_rgba8(&self) -> image::RgbaImage {
         match self {
-            Self::Rgba8(i) => i.clone(),
-            Self::Rgba16(i) => image::DynamicImage::ImageRgba16(i.clone()).to_rgba8(),
-            Self::Rgba32F(i) => image::DynamicImage::ImageRgba32F(i.clone()).to_rgba8(),
+            Self::Rgba8(i) => (**i).clone(),
+            Self::Rgba16(i) => image::DynamicImage::ImageRgba16((**i).clone()).to_rgba8(),
+            Self::Rgba32F(i) => image::DynamicImage::ImageRgba32F((**i).clone()).to_rgba8(),
         }
     }
 }
@@ -82,7 +85,7 @@ impl Texture {
     pub fn rgba8(name: &str, image: image::RgbaImage, encoding: TextureEncoding) -> Self {
         Self {
             name: name.to_string(),
-            pixels: TexturePixels::Rgba8(image),
+            pixels: TexturePixels::Rgba8(Arc::new(image)),
             encoding,
             sampler: DEFAULT_SAMPLER,
         }
@@ -131,13 +134,17 @@ pub fn load_texture(path: &std::path::Path, role: TextureRole) -> crate::Result<
     use image::ColorType as C;
     let (pixels, encoding) = match decoded.color() {
         C::Rgb32F | C::Rgba32F => (
-            TexturePixels::Rgba32F(decoded.to_rgba32f()),
+            TexturePixels::Rgba32F(Arc::new(decoded.to_rgba32f())),
             TextureEncoding::Linear,
         ),
-        C::L16 | C::La16 | C::Rgb16 | C::Rgba16 => {
-            (TexturePixels::Rgba16(decoded.to_rgba16()), role.encoding())
-        }
-        _ => (TexturePixels::Rgba8(decoded.to_rgba8()), role.encoding()),
+        C::L16 | C::La16 | C::Rgb16 | C::Rgba16 => (
+            TexturePixels::Rgba16(Arc::new(decoded.to_rgba16())),
+            role.encoding(),
+        ),
+        _ => (
+            TexturePixels::Rgba8(Arc::new(decoded.to_rgba8())),
+            role.encoding(),
+        ),
     };
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
@@ -172,7 +179,7 @@ mod tests {
         assert_eq!(
             (loaded.pixels.clone(), loaded.encoding, loaded.name.as_str()),
             (
-                TexturePixels::Rgba8(source.clone()),
+                TexturePixels::Rgba8(Arc::new(source.clone())),
                 TextureEncoding::Srgb,
                 "colour.png"
             )

@@ -13,8 +13,10 @@ use crate::graph::{FrameGraph, ImageNode, QueueType};
 pub const BRDF_TABLE_SIZE: u32 = 64;
 /// Samples per BRDF table entry.
 pub const BRDF_TABLE_SAMPLES: u32 = 256;
-/// Texels per face side of the irradiance cube.
-pub const IRRADIANCE_SIDE: u32 = 32;
+/// Texels per face side of the irradiance cube: irradiance is the cosine-weighted integral
+/// over a hemisphere, smooth enough for 16 (32 moved glTF renders by at most 1 code and cost
+/// 4x: 75 ms of NormalTangentTest's 0.6 s process on lavapipe).
+pub const IRRADIANCE_SIDE: u32 = 16;
 /// The irradiance integral's grid over the hemisphere: θ steps, φ steps.
 pub const IRRADIANCE_GRID: (u32, u32) = (16, 64);
 /// Texels per face side of the prefiltered cube's first mip.

@@ -4,6 +4,7 @@
 //! combination becomes one texture with its sampler.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use glam::{Vec2, Vec3, Vec4};
 use gltf::texture::{MagFilter, MinFilter, WrappingMode};
@@ -97,18 +98,18 @@ fn pixels_of(data: &gltf::image::Data) -> Option<TexturePixels> {
     let (w, h) = (data.width, data.height);
     let n = (w * h) as usize;
     let p = &data.pixels;
+    // A loop per channel count over whole texels: the per-texel iterator it replaces was a
+    // twentieth of NormalTangentTest's whole render.
     let expand8 = |channels: usize| -> Vec<u8> {
-        (0..n)
-            .flat_map(|i| {
-                let t = &p[i * channels..i * channels + channels];
-                match channels {
-                    1 => [t[0], t[0], t[0], 255],
-                    2 => [t[0], t[0], t[0], t[1]],
-                    3 => [t[0], t[1], t[2], 255],
-                    _ => [t[0], t[1], t[2], t[3]],
-                }
-            })
-            .collect()
+        let texels = p[..n * channels].chunks_exact(channels);
+        let mut out = Vec::with_capacity(n * 4);
+        match channels {
+            1 => texels.for_each(|t| out.extend_from_slice(&[t[0], t[0], t[0], 255])),
+            2 => texels.for_each(|t| out.extend_from_slice(&[t[0], t[0], t[0], t[1]])),
+            3 => texels.for_each(|t| out.extend_from_slice(&[t[0], t[1], t[2], 255])),
+            _ => out.extend_from_slice(&p[..n * 4]),
+        }
+        out
     };
     let expand16 = |channels: usize| -> Vec<u16> {
         let at = |i: usize| u16::from_ne_bytes([p[2 * i], p[2 * i + 1]]);
@@ -145,7 +146,7 @@ fn pixels_of(data: &gltf::image::Data) -> Option<TexturePixels> {
         _ => None,
     };
     if let Some(c) = channels8 {
-        return image::RgbaImage::from_raw(w, h, expand8(c)).map(TexturePixels::Rgba8);
+        return image::RgbaImage::from_raw(w, h, expand8(c)).map(|i| TexturePixels::Rgba8(Arc::new(i)));
     }
     let channels16 = match data.format {
         F::R16 => Some(1),
@@ -155,11 +156,15 @@ fn pixels_of(data: &gltf::image::Data) -> Option<TexturePixels> {
         _ => None,
     };
     if let Some(c) = channels16 {
-        return image::ImageBuffer::from_raw(w, h, expand16(c)).map(TexturePixels::Rgba16);
+        return image::ImageBuffer::from_raw(w, h, expand16(c)).map(|i| TexturePixels::Rgba16(Arc::new(i)));
     }
     match data.format {
-        F::R32G32B32FLOAT => image::Rgba32FImage::from_raw(w, h, expand32(3)).map(TexturePixels::Rgba32F),
-        F::R32G32B32A32FLOAT => image::Rgba32FImage::from_raw(w, h, expand32(4)).map(TexturePixels::Rgba32F),
+        F::R32G32B32FLOAT => {
+            image::Rgba32FImage::from_raw(w, h, expand32(3)).map(|i| TexturePixels::Rgba32F(Arc::new(i)))
+        }
+        F::R32G32B32A32FLOAT => {
+            image::Rgba32FImage::from_raw(w, h, expand32(4)).map(|i| TexturePixels::Rgba32F(Arc::new(i)))
+        }
         _ => None,
     }
 }

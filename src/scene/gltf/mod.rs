@@ -188,9 +188,59 @@ impl GltfModel {
         };
         let buffers = gltf::import_buffers(&document, base, blob).map_err(resource("a buffer".into()))?;
         check_images(&document, &buffers, file)?;
-        let images = gltf::import_images(&document, base, &buffers).map_err(resource("an image".into()))?;
+        let images = import_images(&document, base, &buffers).map_err(resource("an image".into()))?;
         model::build(&document, &buffers, &images, file)
     }
+}
+
+/// `gltf::import_images`, decoding the images on up to as many threads as there are cores:
+/// decoding is most of a textured model's import (NormalTangentTest's three 2048² PNGs, about
+/// 120 ms one after another on this project's 2-core machine).
+fn import_images(
+    document: &gltf::Document,
+    base: Option<&Path>,
+    buffers: &[gltf::buffer::Data],
+) -> Result<Vec<gltf::image::Data>, gltf::Error> {
+    let images: Vec<gltf::Image<'_>> = document.images().collect();
+    let decode = |image: &gltf::Image<'_>| gltf::image::Data::from_source(image.source(), base, buffers);
+    let threads = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .min(images.len());
+    if threads <= 1 {
+        return images.iter().map(decode).collect();
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut decoded: Vec<Option<Result<gltf::image::Data, gltf::Error>>> =
+        images.iter().map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(image) = images.get(i) else {
+                            return done;
+                        };
+                        done.push((i, decode(image)));
+                    }
+                })
+            })
+            .collect();
+        for worker in workers {
+            // A decoder's panic is the caller's, as it would be without the threads.
+            let done = worker
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            for (i, result) in done {
+                decoded[i] = Some(result);
+            }
+        }
+    });
+    decoded
+        .into_iter()
+        .map(|d| d.expect("every image is decoded by some worker"))
+        .collect()
 }
 
 /// What `gltf::import_images` unwraps or slices unchecked: an image needs a URI or a buffer
