@@ -9,7 +9,7 @@
 //! `cargo run --example custom_pass -- out.png`
 
 use lightshow::gpu::{Access, ContextOptions, GpuContext, Readback, SyncState, Validation};
-use lightshow::graph::{DeviceFormats, FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
+use lightshow::graph::{DeviceFormats, FrameGraph, GraphCache, ImageSize, QueueType};
 use lightshow::output::write_png_atomic;
 use lightshow::render::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
 use lightshow::render::passes::output::add_output_pass;
@@ -38,6 +38,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Our buffer: the HDR image's texels, for the host to read after the frame.
     let ours = Readback::of_format(&ctx, width, height, HDR_FORMAT)?;
 
+    // One ordinary frame first: it captures the showcase's environment cube, which the
+    // hand-built frames below sample but do not capture again.
+    renderer.render(&ctx, &scene, &target)?;
     let mut cache = GraphCache::default().with_timing(true);
     for frame in 0..2 {
         // The renderer writes this frame's views, transforms and lights.
@@ -57,9 +60,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &mut targets,
             TargetLoad::Clear(scene.background),
         );
-        let mut grey = graph.create_image("grey", TransientImageDesc::new(ImageSize::Output, HDR_FORMAT));
+        // The grayscale post pass rewrites the colour in place.
+        let mut grey = targets.colour;
         let post = renderer.post_pipelines(&ctx)?;
-        add_post_pass(&mut graph, post, PostEffect::Grayscale, targets.colour, &mut grey);
+        add_post_pass(
+            &mut graph,
+            post,
+            PostEffect::Grayscale,
+            &mut grey,
+            (width, height),
+        );
 
         // Our own pass: declare what it reads and writes, and record its commands. The graph
         // puts the barriers around it and never culls it (it writes an imported buffer).

@@ -322,7 +322,7 @@ fn graph_dot_describes_the_frame() {
         ". mirror north mirror L1 mark (Graphics)",
         ". opaque view 1 (Graphics)",
         ". mirror north mirror L1 surface (Graphics)",
-        ". post Grayscale (Graphics)",
+        ". post Grayscale (Compute)",
         ". output (Graphics)",
         ". readback (Transfer)",
     ] {

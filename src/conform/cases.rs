@@ -124,7 +124,7 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "aliased_transients",
-        summary: "a frame whose transients alias in memory renders pixel for pixel like the same frame without aliasing",
+        summary: "a frame whose transients alias in memory (the scene copied through two more HDR images, the first and last never live at once) renders pixel for pixel like the same frame without aliasing",
         tolerance_reason: "exact: the same commands on the same device; only memory placement differs",
         measured: Measured::EXACT,
         run: super::graph_cases::aliased_transients,

@@ -465,20 +465,66 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
 }
 
 pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
+    use crate::graph::{ImageSize, TransientImageDesc};
+    use crate::render::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_opaque_pass};
+    use crate::render::passes::output::add_output_pass;
+    use crate::render::passes::post::HDR_FORMAT;
+    use crate::render::{FramePlan, View};
+
     let scene = default_scene();
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    // Scene -> t1 -> t2 -> t3 -> target: t1 and t3 never live at once.
-    let chain = [
-        PostEffect::Grayscale,
-        PostEffect::Invert,
-        PostEffect::Grayscale,
-        PostEffect::Invert,
-    ];
+    // An ordinary frame first captures the environment, which the graph below samples.
+    renderer.render(ctx, &scene, &target)?;
+    let view = View::of_camera(&scene.camera, SIZE.0, SIZE.1);
+    renderer.prepare(ctx, &scene, &target, &FramePlan::views(vec![view]))?;
+    // The scene into t1, copied to t2, t2 copied to t3, t3 through the output transform: t1
+    // and t3 never live at once, so with aliasing they share memory.
+    let frame = |cache: &mut GraphCache| -> Result<(RgbaImage, crate::graph::FrameReport)> {
+        let mut graph = FrameGraph::new(SIZE.0, SIZE.1);
+        let scene_nodes = renderer.scene_gpu().import(&mut graph);
+        let frame_nodes = renderer.frame_data().import(&mut graph);
+        let inputs = SceneInputs::of(&renderer, &scene_nodes, &frame_nodes);
+        let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
+        add_opaque_pass(
+            &mut graph,
+            inputs,
+            0,
+            &view,
+            &mut targets,
+            TargetLoad::Clear(scene.background),
+        );
+        let mut colour = targets.colour;
+        for name in ["t2", "t3"] {
+            let mut copy = graph.create_image(name, TransientImageDesc::new(ImageSize::Output, HDR_FORMAT));
+            let (source, destination) = (colour, copy);
+            graph
+                .pass(&format!("copy to {name}"), QueueType::Transfer)
+                .read(source, Access::TransferSrc)
+                .write(&mut copy, Access::TransferDst)
+                .record(move |pass| {
+                    let (src, dst) = (pass.image(source), pass.image(destination));
+                    pass.recorder().blit_image(src, dst);
+                    Ok(())
+                });
+            colour = copy;
+        }
+        let mut output = target.import_colour(&mut graph);
+        add_output_pass(
+            &mut graph,
+            renderer.output_pipeline(),
+            scene.tonemap,
+            colour,
+            &mut output,
+        );
+        target.add_readback_pass(&mut graph, output);
+        let report = graph.execute(ctx, cache)?;
+        Ok((target.rgba8(), report))
+    };
     let mut plain_cache = GraphCache::new(false);
-    let (expected, plain) = renderer.render_with(ctx, &scene, &target, &chain, &mut plain_cache)?;
+    let (expected, plain) = frame(&mut plain_cache)?;
     let mut aliased_cache = GraphCache::new(true);
-    let (actual, aliased) = renderer.render_with(ctx, &scene, &target, &chain, &mut aliased_cache)?;
+    let (actual, aliased) = frame(&mut aliased_cache)?;
     let saved = aliased.transient_bytes_requested - aliased.transient_bytes_allocated;
     if saved == 0 || plain.transient_bytes_allocated != plain.transient_bytes_requested {
         return Err(Error::CheckFailed(format!(
@@ -487,7 +533,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
         )));
     }
     // A second frame through the same cache reuses the compiled graph and its memory.
-    let (again, second) = renderer.render_with(ctx, &scene, &target, &chain, &mut aliased_cache)?;
+    let (again, second) = frame(&mut aliased_cache)?;
     if second.recompiled || aliased_cache.compiles() != 1 || again != actual {
         return Err(Error::CheckFailed(
             "the cached graph was recompiled or rendered differently".into(),

@@ -373,6 +373,16 @@ impl Image {
     /// Creates the views; each is stored as soon as it exists, so `Drop` cleans up after a
     /// failure part-way.
     fn create_views(&mut self) -> Result<()> {
+        // An image only copied to and from (a transfer-only transient) has no views: Vulkan
+        // allows a view only of an image some view usage names.
+        let view_usages = vk::ImageUsageFlags::SAMPLED
+            | vk::ImageUsageFlags::STORAGE
+            | vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+            | vk::ImageUsageFlags::INPUT_ATTACHMENT;
+        if !self.usage.0.intersects(view_usages) {
+            return Ok(());
+        }
         let format = self.format_vk();
         let srgb_storage = Self::srgb_storage(self.format, self.usage);
         // An sRGB view must not claim the storage usage its format lacks.

@@ -8,7 +8,7 @@ use super::passes::mirror::{
 };
 use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_named_opaque_pass, add_opaque_pass};
 use super::passes::output::{OutputTransform, add_output_pass};
-use super::passes::post::{HDR_FORMAT, PostEffect, add_post_pass};
+use super::passes::post::{PostEffect, add_post_pass};
 use super::passes::readback::add_readback_pass;
 use super::renderer::SceneRenderer;
 use super::target::OffscreenTarget;
@@ -321,14 +321,15 @@ impl FramePlan {
             }
         }
         let mut colour = targets.colour;
-        for (i, &effect) in self.post.iter().enumerate() {
+        for &effect in &self.post {
             let pipelines = post_pipelines.expect("made above when there are post effects");
-            let mut destination = graph.create_image(
-                &format!("post {i} colour"),
-                TransientImageDesc::new(ImageSize::Output, HDR_FORMAT),
+            add_post_pass(
+                &mut graph,
+                pipelines,
+                effect,
+                &mut colour,
+                (target.width(), target.height()),
             );
-            add_post_pass(&mut graph, pipelines, effect, colour, &mut destination);
-            colour = destination;
         }
         if let Some(hdr) = &target.hdr {
             add_readback_pass(&mut graph, colour, hdr);

@@ -4,7 +4,7 @@
 use crate::error::Result;
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
-    Access, BindingKind, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,
+    Access, BindingKind, ColourOutput, ComputePipeline, Descriptor, Format, GpuContext, GraphicsPipeline,
     GraphicsPipelineDesc, Sampler, ShaderStage,
 };
 use crate::graph::{FrameGraph, ImageNode, QueueType};
@@ -33,8 +33,8 @@ impl PostEffect {
 
     fn shader(self) -> &'static ShaderBinary {
         match self {
-            Self::Grayscale => &shaders::POST_FRAG_GRAYSCALE,
-            Self::Invert => &shaders::POST_FRAG_INVERT,
+            Self::Grayscale => &shaders::POST_COMP_GRAYSCALE,
+            Self::Invert => &shaders::POST_COMP_INVERT,
         }
     }
 }
@@ -72,27 +72,31 @@ pub(crate) fn fullscreen_sampler(ctx: &GpuContext) -> Result<Sampler> {
     Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))
 }
 
-/// Pipelines for every post effect, and the sampler they read through.
+/// Pipelines for every post effect.
 pub struct PostPipelines {
-    grayscale: GraphicsPipeline,
-    invert: GraphicsPipeline,
-    sampler: Sampler,
+    grayscale: ComputePipeline,
+    invert: ComputePipeline,
 }
 
 impl PostPipelines {
     /// Creates the pipelines.
     pub fn new(ctx: &GpuContext) -> Result<Self> {
         let pipeline = |effect: PostEffect| {
-            fullscreen_pipeline(ctx, &format!("post {effect:?}"), effect.shader(), HDR_FORMAT, 0)
+            ComputePipeline::new(
+                ctx,
+                &format!("post {effect:?}"),
+                effect.shader(),
+                &[&[BindingKind::StorageImage]],
+                8,
+            )
         };
         Ok(Self {
             grayscale: pipeline(PostEffect::Grayscale)?,
             invert: pipeline(PostEffect::Invert)?,
-            sampler: fullscreen_sampler(ctx)?,
         })
     }
 
-    fn pipeline(&self, effect: PostEffect) -> &GraphicsPipeline {
+    fn pipeline(&self, effect: PostEffect) -> &ComputePipeline {
         match effect {
             PostEffect::Grayscale => &self.grayscale,
             PostEffect::Invert => &self.invert,
@@ -100,28 +104,29 @@ impl PostPipelines {
     }
 }
 
-/// Adds a pass that applies `effect` to `source` and writes all of `destination` (an
-/// [`HDR_FORMAT`] image, discarding its contents); `destination` becomes the written version.
+/// Adds a pass that applies `effect` to `colour` (an [`HDR_FORMAT`] image of `size`) in place:
+/// every texel is read and rewritten by its own invocation, so no second image is needed;
+/// `colour` becomes the written version.
 pub fn add_post_pass<'a>(
     graph: &mut FrameGraph<'a>,
     pipelines: &'a PostPipelines,
     effect: PostEffect,
-    source: ImageNode,
-    destination: &mut ImageNode,
+    colour: &mut ImageNode,
+    (width, height): (u32, u32),
 ) {
     let pipeline = pipelines.pipeline(effect);
-    let sampler = &pipelines.sampler;
+    let image = *colour;
     graph
-        .pass(&format!("post {effect:?}"), QueueType::Graphics)
-        .read(source, Access::SampledRead(ShaderStage::Fragment))
-        .write(destination, Access::ColourAttachment)
+        .pass(&format!("post {effect:?}"), QueueType::Compute)
+        .write(colour, Access::StorageWrite(ShaderStage::Compute))
         .record(move |pass| {
-            let set =
-                pass.descriptor_set(pipeline, 0, &[Descriptor::Texture(pass.image(source), sampler)])?;
+            let set = pass.descriptor_set(pipeline, 0, &[Descriptor::StorageLevel(pass.image(image), 0)])?;
+            let size: Vec<u8> = [width, height].iter().flat_map(|v| v.to_ne_bytes()).collect();
             let rec = pass.recorder();
             rec.bind_pipeline(pipeline);
             rec.bind_descriptor_set(pipeline, 0, &set);
-            rec.draw_range(3, 0);
+            rec.push_constants(pipeline, &size);
+            rec.dispatch(width.div_ceil(8), height.div_ceil(8), 1);
             Ok(())
         });
 }
