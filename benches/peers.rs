@@ -192,7 +192,7 @@ fn p3(report: &mut Report, runs: usize) {
             std::hint::black_box(graph.compile(&formats).expect("compiles"));
         });
         per_pass.push((n, stats.median() / n as f64));
-        let row = Row::new("P3", &format!("frame-graph compile, {n} passes"), "s", stats);
+        let row = Row::new("P3", &format!("frame-graph compile, {n} passes"), "us", stats);
         report.add(if n == 1000 {
             row.target(Target::AtMost(0.3e-3))
         } else {
@@ -232,7 +232,8 @@ fn p5(report: &mut Report, ctx: &GpuContext) {
             Stats::of(vec![aliased]),
         )
         .against("aliasing off", Stats::of(vec![plain]))
-        .target(Target::RatioAtMost(0.6)),
+        .target(Target::RatioAtMost(0.6))
+        .note("post effects rewrite the HDR image in place, so no two transients of this graph have disjoint lifetimes"),
     );
 }
 

@@ -71,13 +71,11 @@ impl SceneRenderer {
         self.scene.mip_sources()
     }
 
-    /// Graphics pipelines made so far: the scene's mesh pipelines, the output pass, the
-    /// post effects' once one was used, and the mirrors' once a frame had mirrors.
+    /// Graphics pipelines made so far: the scene's mesh pipelines, the output pass, and the
+    /// mirrors' once a frame had mirrors. (Post effects are compute pipelines, made on first
+    /// use.)
     pub fn pipeline_count(&self) -> usize {
-        self.scene.pipeline_count()
-            + 1
-            + self.post.get().map_or(0, |_| 2)
-            + self.mirror.get().map_or(0, |_| 3)
+        self.scene.pipeline_count() + 1 + self.mirror.get().map_or(0, |_| 3)
     }
 
     /// The mirror pipelines, made on first use.
