@@ -83,7 +83,7 @@ fn bench_execute(runs: usize) {
         })
         .expect("submit");
     };
-    let mut timed_cache = GraphCache::default();
+    let mut timed_cache = GraphCache::default().with_timing(true);
     let mut untimed_cache = GraphCache::default().with_timing(false);
     let by_graph = |cache: &mut GraphCache| {
         let mut graph = FrameGraph::new(w, h);

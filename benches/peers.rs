@@ -137,7 +137,9 @@ fn p1(report: &mut Report, runs: usize, scratch: &Path) {
 
 fn p2(report: &mut Report, runs: usize, (width, height): (u32, u32)) {
     let raw = harness::replay::RawLoop::new(width, height);
-    let ctx = raw.lightshow();
+    // SAFETY: the context, target and everything made with them are dropped at the end of
+    // this function, before `raw`.
+    let ctx = unsafe { raw.lightshow() };
     let scene = lightshow::showcase::default_scene();
     // Anisotropy 1, lightshow's default on lavapipe; both sides use the same pipelines anyway.
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, 1.0).expect("upload");
@@ -153,7 +155,8 @@ fn p2(report: &mut Report, runs: usize, (width, height): (u32, u32)) {
         ours = image.into_raw();
     });
     // The same frame recorded once into the loop's command buffer, then only submitted.
-    let loop_target = raw.target(&ctx);
+    // SAFETY: as for the context.
+    let loop_target = unsafe { raw.target(&ctx) };
     let mut loop_cache = GraphCache::default();
     raw.record(&ctx, &mut renderer, &scene, &loop_target, &mut loop_cache);
     let mut theirs = Vec::new();
@@ -192,7 +195,7 @@ fn p3(report: &mut Report, runs: usize) {
             std::hint::black_box(graph.compile(&formats).expect("compiles"));
         });
         per_pass.push((n, stats.median() / n as f64));
-        let row = Row::new("P3", &format!("frame-graph compile, {n} passes"), "us", stats);
+        let row = Row::new("P3", &format!("frame-graph compile, {n} passes"), "s", stats);
         report.add(if n == 1000 {
             row.target(Target::AtMost(0.3e-3))
         } else {
@@ -215,6 +218,11 @@ fn p5(report: &mut Report, ctx: &GpuContext) {
     let target = OffscreenTarget::new(ctx, 1920, 1080).unwrap();
     let mut renderer = SceneRenderer::with_anisotropy(ctx, &scene, 1.0).unwrap();
     let plan = FramePlan::camera().with_post(&[PostEffect::Grayscale]);
+    // A first frame captures the environment (with transients of its own): both figures
+    // below are of the steady frame after it.
+    renderer
+        .render_plan(ctx, &scene, &target, &plan, &mut GraphCache::default())
+        .unwrap();
     let mut bytes = |aliasing: bool| {
         let mut cache = GraphCache::new(aliasing);
         let (_, frame) = renderer

@@ -63,13 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // The grayscale post pass rewrites the colour in place.
         let mut grey = targets.colour;
         let post = renderer.post_pipelines(&ctx)?;
-        add_post_pass(
-            &mut graph,
-            post,
-            PostEffect::Grayscale,
-            &mut grey,
-            (width, height),
-        );
+        add_post_pass(&mut graph, post, PostEffect::Grayscale, &mut grey);
 
         // Our own pass: declare what it reads and writes, and record its commands. The graph
         // puts the barriers around it and never culls it (it writes an imported buffer).

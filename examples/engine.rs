@@ -203,6 +203,13 @@ fn main() -> Result<(), Box<dyn Error>> {
                 buffer,
                 &[region],
             );
+            // The copy's writes made visible to the host before it maps the buffer.
+            let to_host = [vk::MemoryBarrier2::default()
+                .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+                .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
             device.end_command_buffer(cmd)?;
             let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
             device.queue_submit2(

@@ -3,7 +3,8 @@
 // texel is the mean of the 2x2 source texels it covers, read as one bilinear lookup at their
 // shared corner (what a linear 2:1 blit computes). A compute pass instead of blits because
 // lavapipe builds its blit shaders on a process's first blits (70 ms measured for a 128-texel
-// cube's chain). Sides are powers of two, so the corners are exact in float.
+// cube's chain). Sides are powers of two, so the corners fall on texel boundaries (to an ulp:
+// the direction is normalised, and a bilinear weight of 0.5 +- 1e-7 changes nothing).
 // Twin: reference::mip's box filter, through reference::environment::cube_direction.
 #include "environment.glsl"
 

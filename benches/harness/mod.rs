@@ -142,6 +142,7 @@ impl Report {
 
     fn print_row(&self, r: &Row) {
         let scale = |v: f64| match r.unit {
+            "s" if v < 1e-3 => format!("{:.1} us", v * 1e6),
             "s" => format!("{:.1} ms", v * 1e3),
             "us" => format!("{:.1} us", v * 1e6),
             "MiB" => format!("{v:.0} MiB"),

@@ -33,6 +33,8 @@ pub struct RawLoop {
     fence: vk::Fence,
     width: u32,
     height: u32,
+    /// Whether the command buffer holds a recorded frame.
+    recorded: std::cell::Cell<bool>,
     entry: ash::Entry,
 }
 
@@ -175,13 +177,17 @@ impl RawLoop {
                 fence,
                 width,
                 height,
+                recorded: std::cell::Cell::new(false),
             }
         }
     }
 
     /// lightshow on this device, borrowed: it destroys nothing of the loop's.
-    pub fn lightshow(&self) -> GpuContext {
-        // SAFETY: the handles are live and outlive the context (the caller drops it first).
+    ///
+    /// # Safety
+    /// The context, and everything made with it, must be dropped before the loop.
+    pub unsafe fn lightshow(&self) -> GpuContext {
+        // SAFETY: the handles are live; the caller drops the context first.
         unsafe {
             GpuContext::from_raw(RawDevice {
                 entry: self.entry.clone(),
@@ -204,8 +210,11 @@ impl RawLoop {
     }
 
     /// The loop's colour image as a lightshow target, left ready for the loop's copy.
-    pub fn target(&self, ctx: &GpuContext) -> OffscreenTarget {
-        // SAFETY: the image is the loop's, live, and outlives the target.
+    ///
+    /// # Safety
+    /// The target must be dropped before the loop.
+    pub unsafe fn target(&self, ctx: &GpuContext) -> OffscreenTarget {
+        // SAFETY: the image is the loop's and live; the caller drops the target first.
         let colour = unsafe {
             Image::from_raw(
                 ctx,
@@ -233,7 +242,9 @@ impl RawLoop {
     }
 
     /// Records one frame of `scene` into the loop's command buffer: lightshow's passes, then
-    /// the loop's copy into its readback buffer.
+    /// the loop's copy into its readback buffer. The recording uses `cache`'s descriptor sets
+    /// and transients and the renderer's frame slot 0: resubmitting it stays valid while
+    /// `cache` runs no other frame and slot 0 is not prepared again.
     pub fn record(
         &self,
         ctx: &GpuContext,
@@ -273,12 +284,22 @@ impl RawLoop {
                 self.buffer,
                 &[region],
             );
+            // The copy's writes made visible to the host (a fence wait alone does not).
+            let to_host = [vk::MemoryBarrier2::default()
+                .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+                .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+            self.device
+                .cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
             self.device.end_command_buffer(self.cmd).expect("end");
         }
+        self.recorded.set(true);
     }
 
     /// The loop's frame: submit the recorded commands, wait, copy the pixels out.
     pub fn submit(&self) -> Vec<u8> {
+        assert!(self.recorded.get(), "RawLoop::submit before RawLoop::record");
         // SAFETY: the command buffer was recorded and its last submission waited for; the
         // mapping covers the whole readback buffer, written by the waited-for copy.
         unsafe {

@@ -52,7 +52,7 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "post_grayscale",
-        summary: "a multi-pass frame graph (scene -> grayscale post pass sampling it -> readback) matches the CPU \
+        summary: "a multi-pass frame graph (scene -> grayscale post pass rewriting its HDR image -> readback) matches the CPU \
                   grayscale of the scene rendered alone",
         tolerance_reason: "1 code: the GPU evaluates the luma dot product in float with its own rounding order",
         measured: Measured::codes(1),

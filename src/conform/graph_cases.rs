@@ -39,7 +39,7 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
         &mut GraphCache::default(),
     )?;
     // The scene's passes (the camera's opaque pass, then its mirrors'), then the post pass
-    // sampling their image, then the output transform.
+    // rewriting their image, then the output transform.
     let passes: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
     let scene_passes = passes
         .iter()

@@ -56,8 +56,8 @@ impl<'a, 'r> PassContext<'a, 'r> {
 pub struct PassTiming {
     /// The pass's name.
     pub name: String,
-    /// From the timestamp before its barriers to the one after its commands; `None` where
-    /// the queue has no timestamps.
+    /// From the timestamp before its barriers to the one after its commands; `None` unless
+    /// the cache keeps timestamps ([`GraphCache::with_timing`]) and the queue has them.
     pub gpu: Option<Duration>,
 }
 
@@ -145,8 +145,8 @@ impl GraphCache {
         }
     }
 
-    /// The same cache with per-pass GPU timestamps on or off (the default: on lavapipe each
-    /// timestamp drains the rasterizer's threads, 2-5% of the showcase's 1080p frame).
+    /// The same cache with per-pass GPU timestamps on or off. Off by default: on lavapipe each
+    /// timestamp drains the rasterizer's threads, 2-5% of the showcase's 1080p frame.
     pub fn with_timing(mut self, timing: bool) -> Self {
         self.timing = timing;
         self

@@ -118,8 +118,8 @@ impl EnvironmentGpu {
             _ => environment.size,
         };
         let levels = cube_levels(scene, side);
-        // Where textures' mips are computed (CPU devices, whose first blits are costly), so
-        // are the cube's, when every level halves exactly.
+        // On devices where textures' mips are computed by default (CPU devices, whose first
+        // blits are costly), so are the cube's, when every level halves exactly.
         let compute_mips = MipPreference::for_device(ctx) == MipPreference::Compute
             && side.is_power_of_two()
             && ctx.format_features(HDR_FORMAT).storage;

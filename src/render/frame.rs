@@ -323,13 +323,7 @@ impl FramePlan {
         let mut colour = targets.colour;
         for &effect in &self.post {
             let pipelines = post_pipelines.expect("made above when there are post effects");
-            add_post_pass(
-                &mut graph,
-                pipelines,
-                effect,
-                &mut colour,
-                (target.width(), target.height()),
-            );
+            add_post_pass(&mut graph, pipelines, effect, &mut colour);
         }
         if let Some(hdr) = &target.hdr {
             add_readback_pass(&mut graph, colour, hdr);

@@ -116,7 +116,7 @@ impl SceneRenderer {
     }
 
     /// Like [`render`](Self::render), then applies `post` effects in order, each a pass
-    /// sampling the previous one's output, through `cache`.
+    /// rewriting the HDR image in place, through `cache`.
     pub fn render_with(
         &mut self,
         ctx: &GpuContext,

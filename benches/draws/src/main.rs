@@ -2,9 +2,11 @@
 //! process on the same Vulkan device (lavapipe on CI machines).
 //!
 //! Both draw the same frame: a 100 × 100 grid of quads (two triangles each, a few pixels on
-//! screen) seen from above through the same orthographic camera, one draw per quad with its
-//! own model matrix from a storage buffer written every frame, depth-tested into a 512 × 512
-//! target, then read back to host memory. lightshow draws them through its frame graph as a
+//! screen) seen from above through the same orthographic camera, each quad with its own
+//! model matrix from a storage buffer written every frame, depth-tested into a 512 × 512
+//! target, then read back to host memory. wgpu makes one draw per quad; lightshow one
+//! instanced draw per run of one mesh and material (the whole grid with one material, one
+//! draw per quad with two alternating). lightshow draws them through its frame graph as a
 //! scene of 10,000 unlit objects (its HDR target, output pass and readback); wgpu through one
 //! render pass into an RGBA8 target and a copy to a mapped buffer, one `draw_indexed` per quad
 //! with the quad's index as its instance. A frame is timed from the first CPU work to pixels

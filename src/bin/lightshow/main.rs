@@ -242,7 +242,8 @@ enum Command {
         /// Graphviz dot output (the only format so far).
         #[arg(long)]
         dot: bool,
-        /// Add post effects after the opaque pass (grayscale, invert), to see transients.
+        /// Add post effects after the opaque pass (grayscale, invert): compute passes that
+        /// rewrite the HDR image in place.
         #[arg(long, value_delimiter = ',')]
         post: Vec<PostArg>,
     },
@@ -533,22 +534,24 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         .with_post(post)
         .at_time(time)
         .with_transparency(settings.transparent);
-    let mut cache = GraphCache::default().with_timing(args.timings);
+    // Untimed: GPU timestamps cost (on lavapipe each drains the rasterizer), so the frames
+    // whose wall time is printed have none; one more frame, timed, gives the per-pass lines.
+    let mut cache = GraphCache::default();
     let (image, first) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
     phases.push(("first frame (CPU wall)", first.cpu));
     let mut gpu_lines = Vec::new();
     if args.timings {
         let (_, steady) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
         phases.push(("steady frame (CPU wall)", steady.cpu));
-        for (label, report) in [("first", &first), ("steady", &steady)] {
-            for pass in &report.passes {
-                if let Some(gpu) = pass.gpu {
-                    gpu_lines.push(format!(
-                        "{label} frame, pass {:<14} {:>9.1} ms",
-                        pass.name,
-                        gpu.as_secs_f64() * 1e3
-                    ));
-                }
+        let mut timed = GraphCache::default().with_timing(true);
+        let (_, report) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut timed)?;
+        for pass in &report.passes {
+            if let Some(gpu) = pass.gpu {
+                gpu_lines.push(format!(
+                    "timed frame, pass {:<14} {:>9.1} ms",
+                    pass.name,
+                    gpu.as_secs_f64() * 1e3
+                ));
             }
         }
     }

@@ -110,7 +110,7 @@ pub enum CubeMips<'a> {
     /// Linear 2:1 blits of all six faces per level.
     Blits,
     /// The downsample compute pass (sides that are powers of two), reading through `sampler`
-    /// (bilinear, clamped).
+    /// (linear, clamped; one level is bound, so trilinear reads as bilinear).
     Compute(&'a EnvironmentPipelines, &'a Sampler),
 }
 

@@ -187,8 +187,9 @@ pub fn add_named_opaque_pass<'a>(
         } else {
             frame.set()
         };
-        // Opaque draws in the scene's order, then blended ones back to front from this
-        // view's eye (by their bounds' centres), which must not hide what lies behind them.
+        // Opaque draws in the scene's draw order (by pipeline, then scene order), then blended
+        // ones back to front from this view's eye (by their bounds' centres), which must not
+        // hide what lies behind them.
         let (opaque, blended): (Vec<&DrawItem>, Vec<&DrawItem>) = scene
             .draws
             .iter()

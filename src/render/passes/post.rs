@@ -1,5 +1,5 @@
-//! Full-screen post effects as frame-graph passes on linear HDR light: each samples the
-//! previous image texel for texel and writes a new one, before the output transform.
+//! Post effects as frame-graph passes on linear HDR light, before the output transform: each
+//! a compute pass rewriting the HDR image in place, texel for texel.
 
 use crate::error::Result;
 use crate::gpu::shaders::{self, ShaderBinary};
@@ -104,15 +104,15 @@ impl PostPipelines {
     }
 }
 
-/// Adds a pass that applies `effect` to `colour` (an [`HDR_FORMAT`] image of `size`) in place:
-/// every texel is read and rewritten by its own invocation, so no second image is needed;
-/// `colour` becomes the written version.
+/// Adds a pass that applies `effect` to `colour` (an [`HDR_FORMAT`] image) in place: every
+/// texel is read and rewritten by its own invocation, so no second image is needed; `colour`
+/// becomes the written version. A transient gets the STORAGE usage this needs from the graph;
+/// an imported image must have been created with it.
 pub fn add_post_pass<'a>(
     graph: &mut FrameGraph<'a>,
     pipelines: &'a PostPipelines,
     effect: PostEffect,
     colour: &mut ImageNode,
-    (width, height): (u32, u32),
 ) {
     let pipeline = pipelines.pipeline(effect);
     let image = *colour;
@@ -120,7 +120,9 @@ pub fn add_post_pass<'a>(
         .pass(&format!("post {effect:?}"), QueueType::Compute)
         .write(colour, Access::StorageWrite(ShaderStage::Compute))
         .record(move |pass| {
-            let set = pass.descriptor_set(pipeline, 0, &[Descriptor::StorageLevel(pass.image(image), 0)])?;
+            let img = pass.image(image);
+            let (width, height) = (img.width(), img.height());
+            let set = pass.descriptor_set(pipeline, 0, &[Descriptor::StorageLevel(img, 0)])?;
             let size: Vec<u8> = [width, height].iter().flat_map(|v| v.to_ne_bytes()).collect();
             let rec = pass.recorder();
             rec.bind_pipeline(pipeline);

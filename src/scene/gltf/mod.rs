@@ -210,6 +210,8 @@ fn import_images(
         return images.iter().map(decode).collect();
     }
     let next = std::sync::atomic::AtomicUsize::new(0);
+    // After a failure the rest are not decoded (the first error is what the caller gets).
+    let failed = std::sync::atomic::AtomicBool::new(false);
     let mut decoded: Vec<Option<Result<gltf::image::Data, gltf::Error>>> =
         images.iter().map(|_| None).collect();
     std::thread::scope(|scope| {
@@ -222,7 +224,14 @@ fn import_images(
                         let Some(image) = images.get(i) else {
                             return done;
                         };
-                        done.push((i, decode(image)));
+                        if failed.load(std::sync::atomic::Ordering::Relaxed) {
+                            return done;
+                        }
+                        let result = decode(image);
+                        if result.is_err() {
+                            failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                        }
+                        done.push((i, result));
                     }
                 })
             })
@@ -237,10 +246,17 @@ fn import_images(
             }
         }
     });
-    decoded
-        .into_iter()
-        .map(|d| d.expect("every image is decoded by some worker"))
-        .collect()
+    // In image order: the first error stops the collection, as in the sequential import
+    // (images after a failure may be missing).
+    let mut images = Vec::with_capacity(decoded.len());
+    for d in decoded {
+        match d {
+            Some(Ok(image)) => images.push(image),
+            Some(Err(e)) => return Err(e),
+            None => break,
+        }
+    }
+    Ok(images)
 }
 
 /// What `gltf::import_images` unwraps or slices unchecked: an image needs a URI or a buffer
