@@ -507,6 +507,13 @@ fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
                     targets[k].buffer,
                     &[region],
                 );
+                // The copy's writes made visible to the host before it maps the buffer.
+                let to_host = [vk::MemoryBarrier2::default()
+                    .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                    .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+                    .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+                    .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+                d.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
                 d.end_command_buffer(cmd).unwrap();
                 let queue = d.get_device_queue(engine.family, 0);
                 let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
