@@ -2,9 +2,11 @@
 // @axis shading: unlit flat gouraud phong blinn pbr
 // @axis mapping: perspective affine
 // Mesh fragments in linear light, into the HDR target. The material is data (the material
-// buffer, and its textures in descriptor set 1 with 1x1 stand-ins where it has none), so the
-// only variants are the shading model and the mapping.
+// buffer, and its textures in descriptor set 1 with 1x1 stand-ins where it has none); the
+// variants are the shading model and the mapping, and specialization constants
+// (features.glsl) leave out the code of features no material of the pipeline has.
 #include "frame.glsl"
+#include "features.glsl"
 #include "draw.glsl"
 #include "lighting.glsl"
 #include "combine.glsl"
@@ -95,12 +97,14 @@ void main() {
     vec2 emission_dy = dFdy(emission_uv);
 
     vec4 albedo = material.base_colour * in_colour * texture(base_texture, base_uv);
-    for (uint i = 0u; i < material.stage_count; ++i) {
+    uint stage_count = STAGES ? material.stage_count : 0u;
+    for (uint i = 0u; i < stage_count; ++i) {
         bool second = material.stage_uv_set[i] == 1u;
         vec4 texel = second ? stage_texel(i, uv1, uv1_dx, uv1_dy) : stage_texel(i, uv, uv_dx, uv_dy);
         albedo = combine(int(material.stage_op[i]), albedo, texel);
     }
-    if (material.alpha_mode == ALPHA_MASK && albedo.a < material.alpha_cutoff) {
+    // Without the test the pipeline has no discard, so depth can be tested early.
+    if (ALPHA_TEST && material.alpha_mode == ALPHA_MASK && albedo.a < material.alpha_cutoff) {
         discard;
     }
     float alpha = material.alpha_mode == ALPHA_OPAQUE ? 1.0 : albedo.a;
@@ -109,7 +113,7 @@ void main() {
     float facing = (material.double_sided != 0u && !gl_FrontFacing) ? -1.0 : 1.0;
     vec3 surface_normal = normalize(in_world_normal) * facing;
 #if defined(SHADING_PHONG) || defined(SHADING_BLINN) || defined(SHADING_PBR)
-    if (material.normal_mapped != 0u) {
+    if (NORMAL_MAP && material.normal_mapped != 0u) {
         // Dot3 bump mapping: the map's normal, from tangent space (t, n x t * w, n) to world.
         // Twin: the analytic normals of conform::material_cases::normal_mapped_bump.
         vec3 n = surface_normal;
@@ -122,7 +126,7 @@ void main() {
 #endif
     vec3 incident = normalize(in_view_vector);
     vec3 emitted = material.emission;
-    if (material.emission_mapped != 0u) {
+    if (EMISSION_MAP && material.emission_mapped != 0u) {
         emitted *= textureGrad(emission_map, emission_uv, emission_dx, emission_dy).rgb;
     }
     vec3 colour;
@@ -131,7 +135,7 @@ void main() {
     // glTF metallic-roughness: the punctual lights, then image-based lighting.
     float metallic = material.metallic;
     float roughness = material.roughness;
-    if (material.metallic_roughness_mapped != 0u) {
+    if (METALLIC_ROUGHNESS_MAP && material.metallic_roughness_mapped != 0u) {
         vec4 mr = textureGrad(metallic_roughness_map, mr_uv, mr_dx, mr_dy);
         roughness *= mr.g;
         metallic *= mr.b;
@@ -139,7 +143,7 @@ void main() {
     roughness = clamp(roughness, 0.03, 1.0);
     metallic = clamp(metallic, 0.0, 1.0);
     float occlusion = 1.0;
-    if (material.occlusion_mapped != 0u) {
+    if (OCCLUSION_MAP && material.occlusion_mapped != 0u) {
         float ao = textureGrad(occlusion_map, occlusion_uv, occlusion_dx, occlusion_dy).r;
         occlusion = 1.0 + material.occlusion_strength * (ao - 1.0);
     }
@@ -184,7 +188,7 @@ void main() {
     light_surface(views[draw.view].eye, in_world_position, surface_normal, material.shininess, BLINN_HIGHLIGHT, diffuse, specular);
 #endif
     // Maps a material lacks are not sampled at all.
-    float gloss = material.gloss_mapped != 0u ? textureGrad(gloss_map, uv, uv_dx, uv_dy).r : 1.0;
+    float gloss = GLOSS_MAP && material.gloss_mapped != 0u ? textureGrad(gloss_map, uv, uv_dx, uv_dy).r : 1.0;
     highlight = material.specular * specular * gloss;
     colour = albedo.rgb * diffuse + highlight + emitted;
 #endif
@@ -192,7 +196,7 @@ void main() {
     // varyings in uniform control flow; the lookups take explicit gradients (scaled by the
     // material's blur, 2^blur, for rougher reflections).
     vec3 reflected = reflect(incident, surface_normal);
-    vec3 refracted = in_eta > 0.0 ? refract(incident, surface_normal, in_eta) : vec3(0.0);
+    vec3 refracted = REFRACTION && in_eta > 0.0 ? refract(incident, surface_normal, in_eta) : vec3(0.0);
     vec3 reflected_dx = dFdx(reflected);
     vec3 reflected_dy = dFdy(reflected);
     vec3 refracted_dx = dFdx(refracted);
@@ -200,12 +204,12 @@ void main() {
     vec2 sphere_uv = sphere_map_uv(in_view_rotation * reflected);
     vec2 sphere_dx = dFdx(sphere_uv);
     vec2 sphere_dy = dFdy(sphere_uv);
-    if (material.environment_lookup != ENVIRONMENT_NONE) {
+    if (ENVIRONMENT && material.environment_lookup != ENVIRONMENT_NONE) {
         float blur = exp2(material.environment_blur);
         vec3 mirrored = material.environment_lookup == ENVIRONMENT_SPHERE
             ? textureGrad(sphere_map, sphere_uv, sphere_dx * blur, sphere_dy * blur).rgb
             : textureGrad(environment, reflected, reflected_dx * blur, reflected_dy * blur).rgb;
-        if (material.ior > 0.0) {
+        if (REFRACTION && material.ior > 0.0) {
             // Twin: reference::environment::refraction_split. Total internal reflection
             // (refract returns 0) falls back to the reflection.
             vec3 through = vec3(0.0);

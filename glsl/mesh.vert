@@ -9,8 +9,10 @@
 // materials from a faceted mesh, so its normal is the face's) happens here; per pixel, in
 // mesh.frag. The material's texture transforms are applied here too: they are affine, so
 // interpolating their results is exact. `clip: plane` writes the view's clip plane as a clip
-// distance (devices without shaderClipDistance get `none`).
+// distance (devices without shaderClipDistance get `none`). Outputs only features the
+// pipeline compiles read (features.glsl) are written as constants otherwise.
 #include "frame.glsl"
+#include "features.glsl"
 #include "draw.glsl"
 #include "lighting.glsl"
 
@@ -93,32 +95,40 @@ void main() {
     vec4 world = object.model * (skin * vec4(position, 1.0));
     out_world_position = world.xyz;
     out_world_normal = mat3(object.normal_matrix) * (mat3(skin) * normal);
-    out_world_tangent = vec4(mat3(object.model) * (mat3(skin) * tangent), in_tangent.w);
+    out_world_tangent = NORMAL_MAP ? vec4(mat3(object.model) * (mat3(skin) * tangent), in_tangent.w) : vec4(0.0);
     gl_Position = view.view_proj * world;
     // Read only when the mesh is points (glTF's POINTS: one pixel each).
     gl_PointSize = 1.0;
     out_view_vector = world.xyz - view.eye;
-    out_eta = material.ior > 0.0 ? 1.0 / material.ior : 0.0;
-    out_view_rotation = mat3(view.view);
+    out_eta = REFRACTION && material.ior > 0.0 ? 1.0 / material.ior : 0.0;
+    out_view_rotation = ENVIRONMENT ? mat3(view.view) : mat3(1.0);
     out_colour = in_colour;
 #ifdef CLIP_PLANE
     gl_ClipDistance[0] = view.clip_enabled != 0u ? dot(view.clip_plane.xyz, world.xyz) + view.clip_plane.w : 1.0;
 #endif
-    vec4 maps0 = vec4(transformed(material.base_uv), transformed(material.metallic_roughness_uv));
-    vec4 maps1 = vec4(transformed(material.normal_uv), transformed(material.occlusion_uv));
-    vec2 maps2 = transformed(material.emission_uv);
+    vec2 unused = vec2(0.0);
+    vec4 maps0 = vec4(
+        transformed(material.base_uv),
+        METALLIC_ROUGHNESS_MAP ? transformed(material.metallic_roughness_uv) : unused);
+    vec4 maps1 = vec4(
+        NORMAL_MAP ? transformed(material.normal_uv) : unused,
+        OCCLUSION_MAP ? transformed(material.occlusion_uv) : unused);
+    vec2 maps2 = EMISSION_MAP ? transformed(material.emission_uv) : unused;
+    // uv and uv1 themselves are read by the combiner stages and the gloss map only.
+    vec2 uv = STAGES || GLOSS_MAP ? in_uv : unused;
+    vec2 uv1 = STAGES ? in_uv1 : unused;
 #ifdef MAPPING_AFFINE
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).
     float w = gl_Position.w;
-    out_uv = in_uv * w;
-    out_uv1 = in_uv1 * w;
+    out_uv = uv * w;
+    out_uv1 = uv1 * w;
     out_map_uv0 = maps0 * w;
     out_map_uv1 = maps1 * w;
     out_map_uv2 = maps2 * w;
 #else
-    out_uv = in_uv;
-    out_uv1 = in_uv1;
+    out_uv = uv;
+    out_uv1 = uv1;
     out_map_uv0 = maps0;
     out_map_uv1 = maps1;
     out_map_uv2 = maps2;

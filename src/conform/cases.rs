@@ -394,6 +394,18 @@ static CASES: &[Case] = &[
         run: super::draw_cases::instanced_runs,
     },
     Case {
+        name: "specialised_pipelines",
+        summary: "the showcase with a PBR sphere (metallic-roughness, occlusion, normal and emission maps), an \
+                  alpha-tested panel and a sphere-mapped ball, so that every material feature is used by some \
+                  objects and left out by others: pipelines specialised per feature set draw what one generic \
+                  pipeline per shading model draws",
+        tolerance_reason: "exact: a specialization constant only removes code whose result the material's own \
+                           field would discard, so both pipelines run the same arithmetic on every pixel drawn \
+                           (the generic pipeline is itself checked against the CPU twins by every other case)",
+        measured: Measured::EXACT,
+        run: super::pipeline_cases::specialised_pipelines,
+    },
+    Case {
         name: "unlit_texel_round_trip",
         summary: "an sRGB texture holding every code, drawn unlit with nearest filtering: decoded by the sampler, \
                   held in linear HDR, encoded by the output transform, each texel comes back as its code",

@@ -16,6 +16,7 @@ mod material_cases;
 mod mirror_cases;
 mod pass_cases;
 mod pbr_cases;
+mod pipeline_cases;
 pub mod renderers;
 pub mod report;
 mod shading_cases;

@@ -56,9 +56,9 @@ pub struct GraphicsPipelineDesc<'a> {
     pub colour_format: Format,
     /// Whether it renders with a [`Format::DepthStencil`] attachment.
     pub depth_stencil: bool,
-    /// Specialization constants of the fragment stage: `(constant_id, 32-bit value)`
-    /// (booleans as 0 or 1).
-    pub fragment_constants: &'a [(u32, u32)],
+    /// Specialization constants of both stages: `(constant_id, 32-bit value)` (booleans as 0
+    /// or 1). An id a stage does not declare leaves that stage as it is (Vulkan allows it).
+    pub constants: &'a [(u32, u32)],
     /// What the fragment shader's colour does to the attachment.
     pub colour_output: ColourOutput,
     /// What the vertices make.
@@ -182,7 +182,7 @@ fn build_pipeline(
     fragment_module: vk::ShaderModule,
 ) -> Result<vk::Pipeline> {
     let entries: Vec<vk::SpecializationMapEntry> = desc
-        .fragment_constants
+        .constants
         .iter()
         .enumerate()
         .map(|(i, &(id, _))| vk::SpecializationMapEntry {
@@ -192,27 +192,27 @@ fn build_pipeline(
         })
         .collect();
     let data: Vec<u8> = desc
-        .fragment_constants
+        .constants
         .iter()
         .flat_map(|&(_, value)| value.to_ne_bytes())
         .collect();
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(&data);
-    let fragment_stage = vk::PipelineShaderStageCreateInfo::default()
-        .stage(vk::ShaderStageFlags::FRAGMENT)
-        .module(fragment_module)
-        .name(c"main");
-    let stages = [
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vertex_module)
-            .name(c"main"),
+    let stage = |stage, module| {
+        let info = vk::PipelineShaderStageCreateInfo::default()
+            .stage(stage)
+            .module(module)
+            .name(c"main");
         if entries.is_empty() {
-            fragment_stage
+            info
         } else {
-            fragment_stage.specialization_info(&specialization)
-        },
+            info.specialization_info(&specialization)
+        }
+    };
+    let stages = [
+        stage(vk::ShaderStageFlags::VERTEX, vertex_module),
+        stage(vk::ShaderStageFlags::FRAGMENT, fragment_module),
     ];
     let vertex_bindings = [vk::VertexInputBindingDescription {
         binding: 0,

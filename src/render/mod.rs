@@ -16,6 +16,7 @@ mod frame_data;
 mod ibl;
 mod in_flight;
 mod layouts;
+mod mesh_pipelines;
 mod mirrors;
 pub mod passes;
 mod renderer;
@@ -34,6 +35,7 @@ pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use in_flight::{FinishedFrame, FramesInFlight};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
+pub use mesh_pipelines::{MaterialFeatures, MaterialPipelines, MeshShaders};
 pub use mirrors::{
     MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, ReflectedView, mirror_matrix_of, plan_mirrors,
     reflected_view, screen_bounds,
@@ -45,7 +47,7 @@ pub use passes::mips::{
 pub use passes::normal_map::NormalMapBuilder;
 pub use passes::post::{HDR_FORMAT, PostEffect, PostPipelines};
 pub use renderer::SceneRenderer;
-pub use scene_gpu::{MeshShaders, SceneGpu, SceneNodes};
+pub use scene_gpu::{SceneGpu, SceneNodes, UploadOptions};
 pub use target::OffscreenTarget;
 pub use textures::{
     TextureUploader, check_cube_faces, full_mip_levels, single_texel, texture_format, upload_cube,

@@ -9,7 +9,7 @@ use super::passes::mips::MipSource;
 use super::passes::mirror::MirrorPipelines;
 use super::passes::output::OutputPipeline;
 use super::passes::post::{PostEffect, PostPipelines};
-use super::scene_gpu::SceneGpu;
+use super::scene_gpu::{SceneGpu, UploadOptions};
 use super::target::OffscreenTarget;
 use super::view::View;
 use crate::error::Result;
@@ -43,7 +43,19 @@ impl SceneRenderer {
     /// isotropic). On CPU drivers anisotropic filtering is expensive: lavapipe's 1080p
     /// opaque pass of the showcase takes about three times longer at 16 than at 1.
     pub fn with_anisotropy(ctx: &GpuContext, scene: &Scene, max_anisotropy: f32) -> Result<Self> {
-        let gpu = SceneGpu::new(ctx, scene, max_anisotropy)?;
+        Self::with_options(
+            ctx,
+            scene,
+            &UploadOptions {
+                max_anisotropy,
+                ..UploadOptions::default()
+            },
+        )
+    }
+
+    /// [`new`](Self::new) with the scene uploaded as `options` say.
+    pub fn with_options(ctx: &GpuContext, scene: &Scene, options: &UploadOptions) -> Result<Self> {
+        let gpu = SceneGpu::new(ctx, scene, options)?;
         let frame = FrameData::new(ctx, &gpu, scene.objects.len())?;
         Ok(Self {
             scene: gpu,

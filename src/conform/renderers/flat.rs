@@ -39,7 +39,7 @@ impl FlatRenderer {
                     push_constant_size: 16,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: depth,
-                    fragment_constants: &[],
+                    constants: &[],
                     colour_output: ColourOutput::Write,
                     topology: crate::gpu::PrimitiveTopology::Triangles,
                 },

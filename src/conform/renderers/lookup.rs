@@ -50,7 +50,7 @@ impl LookupRenderer {
                     push_constant_size: 64,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
-                    fragment_constants: &[],
+                    constants: &[],
                     colour_output: ColourOutput::Write,
                     topology: crate::gpu::PrimitiveTopology::Triangles,
                 };

@@ -85,7 +85,7 @@ impl TexturedQuadRenderer {
                     push_constant_size: 0,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
-                    fragment_constants: &[],
+                    constants: &[],
                     colour_output: ColourOutput::Write,
                     topology: crate::gpu::PrimitiveTopology::Triangles,
                 },

@@ -53,7 +53,7 @@ impl EnvironmentPipelines {
                     push_constant_size: 36,
                     colour_format: HDR_FORMAT,
                     depth_stencil: false,
-                    fragment_constants: &[],
+                    constants: &[],
                     colour_output: ColourOutput::Write,
                     topology: crate::gpu::PrimitiveTopology::Triangles,
                 },

@@ -4,8 +4,9 @@
 
 use super::super::frame_data::{FrameData, FrameNodes};
 use super::super::layouts::DrawIndices;
+use super::super::mesh_pipelines::MeshShaders;
 use super::super::renderer::SceneRenderer;
-use super::super::scene_gpu::{DrawItem, MeshShaders, SceneGpu, SceneNodes};
+use super::super::scene_gpu::{DrawItem, SceneGpu, SceneNodes};
 use super::super::view::View;
 use super::post::HDR_FORMAT;
 use crate::gpu::{Access, ClearValue, CullMode, DepthState, Format, RasterState, ShaderStage, Subresources};

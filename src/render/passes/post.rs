@@ -59,7 +59,7 @@ pub(crate) fn fullscreen_pipeline(
             push_constant_size,
             colour_format: format,
             depth_stencil: false,
-            fragment_constants: &[],
+            constants: &[],
             colour_output: ColourOutput::Write,
             topology: crate::gpu::PrimitiveTopology::Triangles,
         },

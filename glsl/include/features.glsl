@@ -1,0 +1,22 @@
+// Which of the material code a mesh pipeline compiles. Each constant is true in the generic
+// pipeline, where every feature is decided from the material buffer at run time, and false in
+// a pipeline specialised for materials without the feature, which then compiles none of its
+// code: CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a material
+// would otherwise pay for every feature any material has. A constant only ever guards code
+// together with the material's own field, so a pipeline with more features than its material
+// draws it exactly as one with fewer. Twin: render::mesh_pipelines::MaterialFeatures (its
+// constant ids; FOG, id 0, is the frame's and is declared in mesh.frag).
+#ifndef LIGHTSHOW_FEATURES_GLSL
+#define LIGHTSHOW_FEATURES_GLSL
+
+layout(constant_id = 1) const bool STAGES = true;
+layout(constant_id = 2) const bool ALPHA_TEST = true;
+layout(constant_id = 3) const bool NORMAL_MAP = true;
+layout(constant_id = 4) const bool EMISSION_MAP = true;
+layout(constant_id = 5) const bool GLOSS_MAP = true;
+layout(constant_id = 6) const bool METALLIC_ROUGHNESS_MAP = true;
+layout(constant_id = 7) const bool OCCLUSION_MAP = true;
+layout(constant_id = 8) const bool ENVIRONMENT = true;
+layout(constant_id = 9) const bool REFRACTION = true;
+
+#endif

@@ -1,0 +1,226 @@
+//! Pipelines specialised by material features draw what the generic pipeline draws: the
+//! showcase, with objects added so that every feature is used by some material and left out
+//! by others, rendered once with a pipeline per feature set and once with one shared
+//! pipeline per shading model.
+
+use glam::{Mat4, Quat, Vec3, Vec4};
+
+use super::compare::Tolerance;
+use super::{CaseOutput, Check};
+use crate::error::Result;
+use crate::gpu::GpuContext;
+use crate::render::{MaterialFeatures, MaterialPipelines, OffscreenTarget, SceneRenderer, UploadOptions};
+use crate::scene::{
+    AlphaMode, EnvironmentLookup, Material, Object, Scene, ShadingModel, SphereMap, Texture, TextureEncoding,
+};
+
+/// The target's size in pixels.
+const SIZE: (u32, u32) = (320, 180);
+
+/// A texture whose texels run from dark to light across and down, in each channel
+/// differently: a metallic-roughness or occlusion map that varies over an object.
+fn ramp(name: &str, encoding: TextureEncoding) -> Texture {
+    let image = image::RgbaImage::from_fn(64, 64, |x, y| {
+        image::Rgba([(x * 4) as u8, (64 + y * 3) as u8, (255 - x * 3) as u8, 255])
+    });
+    Texture::rgba8(name, image, encoding)
+}
+
+/// A checker of opaque and clear squares, for alpha testing.
+fn holes() -> Texture {
+    let image = image::RgbaImage::from_fn(64, 64, |x, y| {
+        let clear = (x / 8 + y / 8) % 2 == 0;
+        image::Rgba([230, 200, 90, if clear { 20 } else { 255 }])
+    });
+    Texture::rgba8("holes", image, TextureEncoding::Srgb)
+}
+
+/// The showcase with two PBR spheres (metallic-roughness, occlusion, normal and emission
+/// maps; metallic-roughness alone), an alpha-tested panel and a sphere-mapped chrome ball in
+/// front of its cubes.
+pub(super) fn feature_scene() -> Scene {
+    let mut scene = crate::showcase::default_scene();
+    if let Some(environment) = &mut scene.environment {
+        environment.sphere_map = Some(SphereMap {
+            size: 64,
+            highlight: None,
+        });
+    }
+    let texture = |scene: &mut Scene, t: Texture| {
+        scene.textures.push(t);
+        scene.textures.len() - 1
+    };
+    let metallic_roughness = texture(
+        &mut scene,
+        ramp("metallic-roughness ramp", TextureEncoding::Linear),
+    );
+    let occlusion = texture(&mut scene, ramp("occlusion ramp", TextureEncoding::Linear));
+    let holes = texture(&mut scene, holes());
+    // The showcase's bump map (the brick wall's) and neon glow.
+    let (normal_map, glow) = (3, 5);
+    let material = |scene: &mut Scene, m: Material| {
+        scene.materials.push(m);
+        scene.materials.len() - 1
+    };
+    let pbr = material(
+        &mut scene,
+        Material {
+            name: "feature pbr".into(),
+            shading: ShadingModel::Pbr,
+            metallic: 0.8,
+            roughness: 0.6,
+            metallic_roughness_map: Some(metallic_roughness),
+            occlusion_map: Some(occlusion),
+            occlusion_strength: 1.0,
+            normal_map: Some(normal_map),
+            emission: Vec3::new(0.3, 0.1, 0.0),
+            emission_map: Some(glow),
+            ..Material::coloured(Vec4::new(0.9, 0.6, 0.4, 1.0))
+        },
+    );
+    // The same maps in other combinations, so that one feature's code cannot stand in for
+    // another's: metallic-roughness without occlusion.
+    let rough = material(
+        &mut scene,
+        Material {
+            name: "feature pbr, metallic-roughness only".into(),
+            shading: ShadingModel::Pbr,
+            metallic: 1.0,
+            roughness: 1.0,
+            metallic_roughness_map: Some(metallic_roughness),
+            ..Material::coloured(Vec4::new(0.7, 0.8, 0.9, 1.0))
+        },
+    );
+    let masked = material(
+        &mut scene,
+        Material {
+            name: "feature mask".into(),
+            alpha: AlphaMode::Mask(0.5),
+            double_sided: true,
+            ..Material::textured(holes)
+        },
+    );
+    let sphere_chrome = material(
+        &mut scene,
+        Material {
+            name: "feature sphere map".into(),
+            reflectivity: 0.8,
+            environment_lookup: EnvironmentLookup::Sphere,
+            ..Material::coloured(Vec4::new(0.3, 0.3, 0.3, 1.0))
+        },
+    );
+    let (plane, sphere) = (2, 3);
+    let place =
+        |scale: Vec3, rotation: Quat, at: Vec3| Mat4::from_scale_rotation_translation(scale, rotation, at);
+    scene.objects.extend([
+        Object {
+            mesh: sphere,
+            material: pbr,
+            transform: place(
+                Vec3::splat(0.5),
+                Quat::from_rotation_y(0.5),
+                Vec3::new(0.2, 0.5, 2.6),
+            ),
+        },
+        Object {
+            mesh: sphere,
+            material: rough,
+            transform: place(
+                Vec3::splat(0.4),
+                Quat::from_rotation_y(1.0),
+                Vec3::new(-0.9, 0.4, 2.4),
+            ),
+        },
+        Object {
+            mesh: plane,
+            material: masked,
+            transform: place(
+                Vec3::new(1.4, 1.0, 1.0),
+                Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+                Vec3::new(-2.0, 0.8, 3.2),
+            ),
+        },
+        Object {
+            mesh: sphere,
+            material: sphere_chrome,
+            transform: place(Vec3::splat(0.45), Quat::IDENTITY, Vec3::new(2.4, 0.45, 3.4)),
+        },
+    ]);
+    scene
+}
+
+/// For each material feature, how many of `scene`'s drawn materials have it and how many
+/// lack it.
+fn feature_use(scene: &Scene) -> Vec<(&'static str, usize, usize)> {
+    let drawn: Vec<MaterialFeatures> = scene
+        .objects
+        .iter()
+        .map(|o| MaterialFeatures::of(&scene.materials[o.material]))
+        .collect();
+    let count = |name, has: fn(&MaterialFeatures) -> bool| {
+        let with = drawn.iter().filter(|f| has(f)).count();
+        (name, with, drawn.len() - with)
+    };
+    vec![
+        count("stages", |f| f.stages),
+        count("alpha test", |f| f.alpha_test),
+        count("normal map", |f| f.normal_map),
+        count("emission map", |f| f.emission_map),
+        count("gloss map", |f| f.gloss_map),
+        count("metallic-roughness map", |f| f.metallic_roughness_map),
+        count("occlusion map", |f| f.occlusion_map),
+        count("environment", |f| f.environment),
+        count("refraction", |f| f.refraction),
+    ]
+}
+
+pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
+    let scene = feature_scene();
+    let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
+    let render = |material_pipelines| -> Result<(image::RgbaImage, usize)> {
+        let options = UploadOptions {
+            max_anisotropy: 1.0,
+            material_pipelines,
+        };
+        let mut renderer = SceneRenderer::with_options(ctx, &scene, &options)?;
+        let (image, _) = renderer.render(ctx, &scene, &target)?;
+        Ok((image, renderer.scene_gpu().pipeline_count()))
+    };
+    let (generic, shared_pipelines) = render(MaterialPipelines::Shared)?;
+    let (specialised, specialised_pipelines) = render(MaterialPipelines::Specialised)?;
+    let uses = feature_use(&scene);
+    let least_used = uses
+        .iter()
+        .map(|&(_, with, without)| with.min(without))
+        .min()
+        .unwrap_or(0);
+    let mut out = CaseOutput::images(generic, specialised, Tolerance::EXACT);
+    out.checks.extend([
+        Check::at_least("objects_with_and_without_each_feature", least_used as f64, 1.0),
+        Check::at_least(
+            "specialised_pipelines_over_shared",
+            specialised_pipelines as f64 - shared_pipelines as f64,
+            1.0,
+        ),
+    ]);
+    out.notes.push(format!(
+        "{specialised_pipelines} specialised mesh pipelines against {shared_pipelines} shared; objects with / without each feature: {}",
+        uses.iter()
+            .map(|(name, with, without)| format!("{name} {with}/{without}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_feature_is_used_and_left_out() {
+        for (name, with, without) in feature_use(&feature_scene()) {
+            assert!(with > 0 && without > 0, "{name}: {with} with, {without} without");
+        }
+    }
+}

@@ -1,0 +1,423 @@
+//! The mesh pipelines: which shaders, specialization constants and blend state a draw needs
+//! ([`MeshShaders`]), the material features a pipeline compiles ([`MaterialFeatures`]), and
+//! making the pipelines a scene needs, several at once.
+
+use std::collections::HashMap;
+
+use super::passes::post::HDR_FORMAT;
+use crate::error::Result;
+use crate::gpu::shaders::{mesh_frag, mesh_vert};
+use crate::gpu::{
+    BindingKind, ColourOutput, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, PrimitiveTopology,
+    VertexAttribute, VertexFormat,
+};
+use crate::scene::{AlphaMode, Material, ShadingModel, TextureMapping, Topology};
+
+/// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2), tangent (vec4),
+/// colour (vec4).
+pub(crate) const VERTEX_STRIDE: u32 = 72;
+const VERTEX_ATTRIBUTES: [VertexAttribute; 6] = [
+    VertexAttribute {
+        location: 0,
+        format: VertexFormat::Float3,
+        offset: 0,
+    },
+    VertexAttribute {
+        location: 1,
+        format: VertexFormat::Float3,
+        offset: 12,
+    },
+    VertexAttribute {
+        location: 2,
+        format: VertexFormat::Float2,
+        offset: 24,
+    },
+    VertexAttribute {
+        location: 3,
+        format: VertexFormat::Float2,
+        offset: 32,
+    },
+    VertexAttribute {
+        location: 4,
+        format: VertexFormat::Float4,
+        offset: 40,
+    },
+    VertexAttribute {
+        location: 5,
+        format: VertexFormat::Float4,
+        offset: 56,
+    },
+];
+
+/// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog,
+/// the environment cube and the sphere map, skin vertices, morph deltas, joint matrices,
+/// morph weights, then the irradiance cube, the prefiltered cube and the BRDF table.
+pub(crate) const FRAME_BINDINGS: [BindingKind; 14] = [
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::StorageBuffer,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+    BindingKind::SampledTexture,
+];
+/// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
+/// normal maps, the metallic-roughness and occlusion maps.
+pub(crate) const MATERIAL_BINDINGS: [BindingKind; 9] = [BindingKind::SampledTexture; 9];
+const MESH_SETS: [&[BindingKind]; 2] = [&FRAME_BINDINGS, &MATERIAL_BINDINGS];
+
+/// `constant_id` of `FOG` in `glsl/mesh.frag`.
+const FOG_CONSTANT_ID: u32 = 0;
+
+/// The parts of the mesh shaders' material code a pipeline compiles: specialization constants
+/// 1 to 9 of `glsl/include/features.glsl`, in field order. A feature left out is not compiled
+/// at all; one kept in still checks the material's own field, so a pipeline with a feature
+/// draws a material without it exactly as one without. [`ALL`](Self::ALL) is the generic
+/// pipeline, which draws every material.
+///
+/// Why: CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so one
+/// pipeline for every material makes each pay for every feature any material has. Specialised,
+/// NormalTangentTest's 1080p opaque pass takes a third less time on lavapipe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MaterialFeatures {
+    /// Combiner stages after the base texture (`STAGES`).
+    pub stages: bool,
+    /// Alpha testing, glTF's MASK (`ALPHA_TEST`); without it the pipeline never discards.
+    pub alpha_test: bool,
+    /// A normal map (`NORMAL_MAP`).
+    pub normal_map: bool,
+    /// An emission map (`EMISSION_MAP`).
+    pub emission_map: bool,
+    /// A gloss map (`GLOSS_MAP`).
+    pub gloss_map: bool,
+    /// A metallic-roughness map (`METALLIC_ROUGHNESS_MAP`).
+    pub metallic_roughness_map: bool,
+    /// An occlusion map (`OCCLUSION_MAP`).
+    pub occlusion_map: bool,
+    /// Environment lookups: reflection or refraction (`ENVIRONMENT`).
+    pub environment: bool,
+    /// Refraction through the environment (`REFRACTION`; only read with `environment`).
+    pub refraction: bool,
+}
+
+impl MaterialFeatures {
+    /// Every feature: the generic pipeline.
+    pub const ALL: Self = Self {
+        stages: true,
+        alpha_test: true,
+        normal_map: true,
+        emission_map: true,
+        gloss_map: true,
+        metallic_roughness_map: true,
+        occlusion_map: true,
+        environment: true,
+        refraction: true,
+    };
+
+    /// What `material` uses, decided as the material buffer decides it
+    /// ([`GpuMaterial`](super::GpuMaterial)).
+    pub fn of(material: &Material) -> Self {
+        let environment = material.reflectivity > 0.0 || material.ior.is_some();
+        Self {
+            stages: !material.stages.is_empty(),
+            alpha_test: matches!(material.alpha, AlphaMode::Mask(_)),
+            normal_map: material.normal_map.is_some(),
+            emission_map: material.emission_map.is_some(),
+            gloss_map: material.gloss_map.is_some(),
+            metallic_roughness_map: material.metallic_roughness_map.is_some(),
+            occlusion_map: material.occlusion_map.is_some(),
+            environment,
+            refraction: environment && material.ior.is_some(),
+        }
+    }
+
+    /// The features as `(constant_id, value)` pairs.
+    pub fn constants(self) -> [(u32, u32); 9] {
+        [
+            self.stages,
+            self.alpha_test,
+            self.normal_map,
+            self.emission_map,
+            self.gloss_map,
+            self.metallic_roughness_map,
+            self.occlusion_map,
+            self.environment,
+            self.refraction,
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, on)| (i as u32 + 1, u32::from(on)))
+        .collect::<Vec<_>>()
+        .try_into()
+        .expect("nine features")
+    }
+
+    /// The names of the features it has, for pipeline names ("none" without any).
+    fn describe(self) -> String {
+        let names = [
+            (self.stages, "stages"),
+            (self.alpha_test, "alpha test"),
+            (self.normal_map, "normal map"),
+            (self.emission_map, "emission map"),
+            (self.gloss_map, "gloss map"),
+            (self.metallic_roughness_map, "metallic-roughness map"),
+            (self.occlusion_map, "occlusion map"),
+            (self.environment, "environment"),
+            (self.refraction, "refraction"),
+        ];
+        let on: Vec<&str> = names
+            .iter()
+            .filter(|(on, _)| *on)
+            .map(|(_, name)| *name)
+            .collect();
+        if on.is_empty() {
+            "none".into()
+        } else {
+            on.join(", ")
+        }
+    }
+}
+
+/// How many mesh pipelines a scene's materials get.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MaterialPipelines {
+    /// A pipeline per set of [`MaterialFeatures`] the materials use (and per shading model,
+    /// mapping and blend state): each compiles only the code its materials need.
+    #[default]
+    Specialised,
+    /// One pipeline per shading model, mapping and blend state, with every feature decided at
+    /// run time ([`MaterialFeatures::ALL`]): fewer pipelines to build (a scene with many
+    /// distinct materials on a cold shader cache), slower fragments on CPU drivers.
+    Shared,
+}
+
+/// The shaders a material is drawn with: keys generated by `build.rs` from the shaders' axes,
+/// the material features compiled in, and whether the fragment shader is specialised with fog.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MeshShaders {
+    /// The vertex shader's variant.
+    pub vertex: mesh_vert::Key,
+    /// The fragment shader's variant.
+    pub fragment: mesh_frag::Key,
+    /// What its mesh's indices make.
+    pub topology: PrimitiveTopology,
+    /// Blended over what lies behind (glTF's BLEND): drawn after the opaque surfaces.
+    pub blend: bool,
+    /// The material code both shaders compile.
+    pub features: MaterialFeatures,
+    /// The fragment shader's `FOG` specialization constant. Fog's modes, parameters and
+    /// volumes are frame data; only whether a draw is fogged at all is compiled in, because
+    /// CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a fogless
+    /// frame would pay for the fog code (8% of the showcase's opaque pass, measured).
+    pub fog: bool,
+}
+
+impl MeshShaders {
+    /// The same shaders, fogged or not.
+    pub fn with_fog(self, fog: bool) -> Self {
+        Self { fog, ..self }
+    }
+
+    /// The same shaders compiling `features`.
+    pub fn with_features(self, features: MaterialFeatures) -> Self {
+        Self { features, ..self }
+    }
+
+    /// Cheaper shaders for the same material: per-pixel shading (Phong, Blinn-Phong) becomes
+    /// per-vertex (Gouraud); the rest stay.
+    pub fn cheaper(self) -> Self {
+        use mesh_frag::Shading;
+        match self.fragment.shading {
+            Shading::Phong | Shading::Blinn => Self {
+                vertex: mesh_vert::Key {
+                    lighting: mesh_vert::Lighting::PerVertex,
+                    ..self.vertex
+                },
+                fragment: mesh_frag::Key {
+                    shading: Shading::Gouraud,
+                    ..self.fragment
+                },
+                ..self
+            },
+            _ => self,
+        }
+    }
+
+    /// The variants for `material` drawing `topology` (unfogged, compiling the material's
+    /// features); `clip_planes` when the device writes clip distances.
+    pub fn of(material: &Material, topology: Topology, clip_planes: bool) -> Self {
+        use mesh_frag::Shading;
+        use mesh_vert::Lighting;
+        let (lighting, shading) = match material.shading {
+            ShadingModel::Unlit => (Lighting::PerPixel, Shading::Unlit),
+            ShadingModel::Flat => (Lighting::PerFace, Shading::Flat),
+            ShadingModel::Gouraud => (Lighting::PerVertex, Shading::Gouraud),
+            ShadingModel::Phong => (Lighting::PerPixel, Shading::Phong),
+            ShadingModel::BlinnPhong => (Lighting::PerPixel, Shading::Blinn),
+            ShadingModel::Pbr => (Lighting::PerPixel, Shading::Pbr),
+        };
+        let affine = material.mapping == TextureMapping::Affine;
+        Self {
+            vertex: mesh_vert::Key {
+                lighting,
+                mapping: if affine {
+                    mesh_vert::Mapping::Affine
+                } else {
+                    mesh_vert::Mapping::Perspective
+                },
+                clip: if clip_planes {
+                    mesh_vert::Clip::Plane
+                } else {
+                    mesh_vert::Clip::None
+                },
+            },
+            fragment: mesh_frag::Key {
+                shading,
+                mapping: if affine {
+                    mesh_frag::Mapping::Affine
+                } else {
+                    mesh_frag::Mapping::Perspective
+                },
+            },
+            topology: match topology {
+                Topology::Triangles => PrimitiveTopology::Triangles,
+                Topology::Lines => PrimitiveTopology::Lines,
+                Topology::Points => PrimitiveTopology::Points,
+            },
+            blend: material.alpha == AlphaMode::Blend,
+            features: MaterialFeatures::of(material),
+            fog: false,
+        }
+    }
+}
+
+/// Makes the pipelines of `wanted` that `pipelines` lacks, several at once (pipeline creation
+/// compiles shaders, which on CPU drivers takes tens of milliseconds each on a cold cache).
+/// On failure, the first error in `wanted`'s order; the pipelines made are kept.
+pub(crate) fn make_pipelines(
+    ctx: &GpuContext,
+    pipelines: &mut HashMap<MeshShaders, GraphicsPipeline>,
+    wanted: impl IntoIterator<Item = MeshShaders>,
+) -> Result<()> {
+    let mut missing: Vec<MeshShaders> = Vec::new();
+    for shaders in wanted {
+        if !pipelines.contains_key(&shaders) && !missing.contains(&shaders) {
+            missing.push(shaders);
+        }
+    }
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let made: Vec<Result<GraphicsPipeline>> = if missing.len() < 2 || threads < 2 {
+        missing.iter().map(|&s| mesh_pipeline(ctx, s)).collect()
+    } else {
+        let per_thread = missing.len().div_ceil(threads);
+        std::thread::scope(|scope| {
+            let workers: Vec<_> = missing
+                .chunks(per_thread)
+                .map(|chunk| {
+                    scope.spawn(move || chunk.iter().map(|&s| mesh_pipeline(ctx, s)).collect::<Vec<_>>())
+                })
+                .collect();
+            workers
+                .into_iter()
+                .flat_map(|w| match w.join() {
+                    Ok(made) => made,
+                    Err(panic) => std::panic::resume_unwind(panic),
+                })
+                .collect()
+        })
+    };
+    let mut first_error = None;
+    for (shaders, pipeline) in missing.into_iter().zip(made) {
+        match pipeline {
+            Ok(p) => {
+                pipelines.insert(shaders, p);
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    first_error.map_or(Ok(()), Err)
+}
+
+/// A mesh pipeline for `shaders`, drawing into the HDR target with depth and stencil.
+fn mesh_pipeline(ctx: &GpuContext, shaders: MeshShaders) -> Result<GraphicsPipeline> {
+    let mut constants = vec![(FOG_CONSTANT_ID, u32::from(shaders.fog))];
+    constants.extend(shaders.features.constants());
+    GraphicsPipeline::new(
+        ctx,
+        &GraphicsPipelineDesc {
+            name: &format!(
+                "mesh {:?} {:?} {:?}{}{} (features: {})",
+                shaders.vertex,
+                shaders.fragment,
+                shaders.topology,
+                if shaders.blend { " blended" } else { "" },
+                if shaders.fog { " fogged" } else { "" },
+                shaders.features.describe()
+            ),
+            vertex: shaders.vertex.shader(),
+            fragment: shaders.fragment.shader(),
+            vertex_stride: VERTEX_STRIDE,
+            attributes: &VERTEX_ATTRIBUTES,
+            sets: &MESH_SETS,
+            push_constant_size: super::layouts::DrawIndices::SIZE,
+            colour_format: HDR_FORMAT,
+            depth_stencil: true,
+            constants: &constants,
+            colour_output: if shaders.blend {
+                ColourOutput::AlphaBlend
+            } else {
+                ColourOutput::Write
+            },
+            topology: shaders.topology,
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_constants_are_ids_one_to_nine_in_field_order() {
+        let only_normal_map = MaterialFeatures {
+            normal_map: true,
+            ..MaterialFeatures::of(&Material::coloured(glam::Vec4::ONE))
+        };
+        let constants = only_normal_map.constants();
+        assert_eq!(constants.map(|(id, _)| id), [1, 2, 3, 4, 5, 6, 7, 8, 9]);
+        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 9]);
+    }
+
+    #[test]
+    fn features_follow_the_material() {
+        let plain = Material::coloured(glam::Vec4::ONE);
+        assert_eq!(MaterialFeatures::of(&plain).describe(), "none");
+        let glass = Material {
+            ior: Some(1.5),
+            ..plain.clone()
+        };
+        let features = MaterialFeatures::of(&glass);
+        assert!(features.environment && features.refraction);
+        let chrome = Material {
+            reflectivity: 0.5,
+            ..plain.clone()
+        };
+        let features = MaterialFeatures::of(&chrome);
+        assert!(features.environment && !features.refraction);
+        let masked = Material {
+            alpha: AlphaMode::Mask(0.5),
+            ..plain
+        };
+        assert_eq!(MaterialFeatures::of(&masked).describe(), "alpha test");
+    }
+}
