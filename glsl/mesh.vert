@@ -66,7 +66,7 @@ vec2 transformed(UvTransform t) {
 
 void main() {
     View view = views[draw.view];
-    Object object = objects[gl_InstanceIndex];
+    Object object = objects[draw_objects[gl_InstanceIndex]];
     Material material = materials[draw.material];
 
     vec3 position = in_position;

@@ -79,6 +79,10 @@ layout(set = 0, binding = 0, std430) readonly buffer Views {
 layout(set = 0, binding = 1, std430) readonly buffer Objects {
     Object objects[];
 };
+// The object of each draw, in the renderer's draw order: instance i draws draw_objects[i].
+layout(set = 0, binding = 14, std430) readonly buffer DrawObjects {
+    uint draw_objects[];
+};
 layout(set = 0, binding = 2, std430) readonly buffer Materials {
     Material materials[];
 };

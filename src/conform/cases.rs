@@ -383,10 +383,9 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "instanced_runs",
-        summary: "144 unlit squares in scene order with runs of one mesh and material (drawn as instanced draws, \
-                  the instance index naming the object), broken by material and mesh changes, by blended objects \
-                  drawn later and by objects out of grid order: each square lands in its cell in its object's \
-                  colour",
+        summary: "144 unlit squares whose materials and meshes alternate in scene order, some blended (drawn \
+                  later, back to front) and some out of grid order, drawn as one instanced draw per mesh and \
+                  material through the draw list: each square lands in its cell in its object's colour",
         tolerance_reason: "1 code: the squares' edges lie on pixel boundaries, half a pixel from every pixel centre, \
                            so coverage is certain; the colour passes through the half-float target and the sRGB \
                            encode, which may round a value on a code boundary either way",

@@ -1,6 +1,6 @@
-//! How draws are submitted: consecutive objects of one mesh and material become one instanced
-//! draw (the instance index is the object's), and every object must still land in its place
-//! with its material.
+//! How draws are submitted: the objects of one mesh and material, wherever they lie in the
+//! scene, become one instanced draw (the instance index is a place in the draw list, which
+//! names the object), and every object must still land in its place with its material.
 
 use glam::{Mat4, Vec3, Vec4};
 use image::RgbaImage;
@@ -27,21 +27,25 @@ const COLOURS: [Vec4; 4] = [
     Vec4::new(0.2, 0.3, 0.9, 1.0),
     Vec4::new(0.9, 0.9, 0.2, 0.5),
 ];
-/// The blended material: drawn after the opaque ones, so objects of it inside a run of
-/// opaque ones leave a gap in that run's object indices.
+/// The blended material: drawn after the opaque ones, back to front.
 const BLENDED: usize = 3;
+/// The blended objects, in row 1 at columns 0, 5, 7 and 9: seen from above the grid's
+/// centre, back to front is 12, 21, 17, 19, so their places in the draw list (in scene
+/// order) do not run in drawing order and a run may only join places that follow each other.
+const BLENDED_OBJECTS: [u32; 4] = [12, 17, 19, 21];
 const BACKGROUND: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 
-/// Object `i`'s material and mesh: a long run of one kind first (one instanced draw, but for
-/// blended objects in its middle, which are drawn later), then short runs broken by material
-/// changes, a second mesh and out-of-order objects.
+/// Object `i`'s material and mesh: a long run of one kind first (but for blended objects in
+/// its middle, which are drawn later), then materials and meshes interleaved in scene order,
+/// and out-of-order objects. Materials 1 and 2 use the first mesh only, so where the draw
+/// list goes from one to the other only the material changes.
 fn kind(i: u32) -> (usize, usize) {
     match i {
-        20..24 => (BLENDED, 0),
+        _ if BLENDED_OBJECTS.contains(&i) => (BLENDED, 0),
         0..40 => (0, 0),
         40..80 => (if i % 7 < 4 { 1 } else { 2 }, 0),
         80..110 => (0, 1),
-        _ => ((i % 3) as usize, (i % 2) as usize),
+        _ => ((i % 3) as usize, usize::from(i % 6 == 0)),
     }
 }
 

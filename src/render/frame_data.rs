@@ -97,6 +97,7 @@ impl FrameData {
                     Descriptor::Texture(&environment.ibl.irradiance, &environment.sampler),
                     Descriptor::Texture(&environment.ibl.prefiltered, &environment.sampler),
                     Descriptor::Texture(&environment.ibl.brdf_table, &environment.ibl.table_sampler),
+                    Descriptor::Storage(&scene.draw_objects),
                 ],
             )
         };

@@ -329,9 +329,10 @@ impl GpuLight {
 }
 
 /// The mesh shaders' push constants (`Draw` in `glsl/include/draw.glsl`): indices only, 8
-/// bytes. The object's index is not here but the instance's
-/// ([`Recorder::draw_indexed_instances`](crate::gpu::Recorder::draw_indexed_instances)), so
-/// consecutive objects of one mesh and material are one instanced draw.
+/// bytes. The object is not here: the instance index
+/// ([`Recorder::draw_indexed_instances`](crate::gpu::Recorder::draw_indexed_instances)) is a
+/// place in the scene's draw list, which names it, so the objects of one mesh and material are
+/// one instanced draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DrawIndices {
     /// Into the material buffer.

@@ -51,8 +51,9 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 6] = [
 
 /// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog,
 /// the environment cube and the sphere map, skin vertices, morph deltas, joint matrices,
-/// morph weights, then the irradiance cube, the prefiltered cube and the BRDF table.
-pub(crate) const FRAME_BINDINGS: [BindingKind; 14] = [
+/// morph weights, the irradiance cube, the prefiltered cube and the BRDF table, then the
+/// draw list (each draw's object).
+pub(crate) const FRAME_BINDINGS: [BindingKind; 15] = [
     BindingKind::StorageBuffer,
     BindingKind::StorageBuffer,
     BindingKind::StorageBuffer,
@@ -67,6 +68,7 @@ pub(crate) const FRAME_BINDINGS: [BindingKind; 14] = [
     BindingKind::SampledTexture,
     BindingKind::SampledTexture,
     BindingKind::SampledTexture,
+    BindingKind::StorageBuffer,
 ];
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
 /// normal maps, the metallic-roughness and occlusion maps.

@@ -113,6 +113,9 @@ pub(crate) enum MeshRef {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct DrawItem {
     pub(crate) object: u32,
+    /// Its place in the draw order, and in the draw list the vertex shader finds its object
+    /// in (its instance index).
+    pub(crate) slot: u32,
     pub(crate) material: u32,
     pub(crate) mesh: MeshRef,
     /// Its shaders, unfogged.
@@ -148,8 +151,12 @@ pub struct SceneGpu {
     /// Descriptor set 1 of each material.
     pub(crate) material_sets: Vec<DescriptorSet>,
     pub(crate) pipelines: HashMap<MeshShaders, GraphicsPipeline>,
-    /// Every object's draw, grouped by pipeline.
+    /// Every object's draw, grouped by pipeline, then material, then mesh.
     pub(crate) draws: Vec<DrawItem>,
+    /// The object of each draw, in draw order (u32s): instance `i` of a draw draws object
+    /// `draw_objects[i]`, so one instanced draw makes every object of one mesh and material
+    /// wherever they lie in the scene.
+    pub(crate) draw_objects: Buffer,
     /// Each mesh's bounds centre in its own space.
     pub(crate) mesh_centres: Vec<glam::Vec3>,
     clip_planes: bool,
@@ -284,6 +291,7 @@ impl SceneGpu {
                 let material = &scene.materials[object.material];
                 DrawItem {
                     object: i as u32,
+                    slot: 0,
                     material: object.material as u32,
                     mesh: if material.shading == ShadingModel::Flat {
                         MeshRef::Faceted(object.mesh)
@@ -297,8 +305,25 @@ impl SceneGpu {
             })
             .collect();
         // Opaque surfaces first, blended ones after (sorted back to front per view when
-        // drawn); fewer pipeline binds; within a pipeline, the scene's order (stable).
-        draws.sort_by_key(|d| (d.shaders.blend, d.shaders));
+        // drawn); then by pipeline, material and mesh, so that binds are few and the objects
+        // of one mesh and material are one instanced draw; otherwise the scene's order
+        // (stable). Opaque surfaces at exactly equal depth therefore resolve in this order.
+        draws.sort_by_key(|d| (d.shaders.blend, d.shaders, d.material, mesh_order(d.mesh)));
+        for (slot, draw) in draws.iter_mut().enumerate() {
+            draw.slot = slot as u32;
+        }
+        let draw_object_bytes: Vec<u8> = draws.iter().flat_map(|d| d.object.to_le_bytes()).collect();
+        let draw_objects = Buffer::with_data(
+            ctx,
+            "draw objects",
+            // Vulkan has no empty buffers.
+            if draw_object_bytes.is_empty() {
+                &[0; 4][..]
+            } else {
+                &draw_object_bytes
+            },
+            BufferUsage::STORAGE,
+        )?;
         Ok(Self {
             meshes,
             faceted,
@@ -310,6 +335,7 @@ impl SceneGpu {
             material_sets,
             pipelines,
             draws,
+            draw_objects,
             mesh_centres: scene
                 .meshes
                 .iter()
@@ -448,6 +474,7 @@ impl SceneGpu {
                 .map(|(i, image)| graph.import_image(&format!("texture {i}"), image, sampled, Some(sampled)))
                 .collect(),
             materials: graph.import_buffer("materials", &self.materials, SyncState::UNDEFINED, None),
+            draw_objects: graph.import_buffer("draw objects", &self.draw_objects, SyncState::UNDEFINED, None),
         }
     }
 }
@@ -466,4 +493,14 @@ pub struct SceneNodes {
     pub textures: Vec<ImageNode>,
     /// The material buffer.
     pub materials: BufferNode,
+    /// The object of each draw, in draw order.
+    pub draw_objects: BufferNode,
+}
+
+/// Where a mesh's draws sort: the plain meshes, then the faceted copies, each by index.
+fn mesh_order(mesh: MeshRef) -> (u8, usize) {
+    match mesh {
+        MeshRef::Plain(i) => (0, i),
+        MeshRef::Faceted(i) => (1, i),
+    }
 }

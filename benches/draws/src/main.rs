@@ -5,8 +5,8 @@
 //! screen) seen from above through the same orthographic camera, each quad with its own
 //! model matrix from a storage buffer written every frame, depth-tested into a 512 × 512
 //! target, then read back to host memory. wgpu makes one draw per quad; lightshow one
-//! instanced draw per run of one mesh and material (the whole grid with one material, one
-//! draw per quad with two alternating). lightshow draws them through its frame graph as a
+//! instanced draw per mesh and material (its draw list names each instance's object, so the
+//! alternating materials of the second row sort into two draws). lightshow draws them through its frame graph as a
 //! scene of 10,000 unlit objects (its HDR target, output pass and readback); wgpu through one
 //! render pass into an RGBA8 target and a copy to a mapped buffer, one `draw_indexed` per quad
 //! with the quad's index as its instance. A frame is timed from the first CPU work to pixels
@@ -143,9 +143,9 @@ fn compare(report: &mut Report, materials: u32, (warmup, runs): (usize, usize), 
         format!("{count} quads/frame, {materials} materials alternating, frames/s")
     };
     let how = if materials == 1 {
-        "lightshow draws consecutive objects of one mesh and material as one instanced draw; wgpu makes one draw per quad"
+        "lightshow draws the objects of one mesh and material as one instanced draw; wgpu makes one draw per quad"
     } else {
-        "every draw binds its material on both sides: one draw per quad"
+        "lightshow sorts the draws by material and makes one instanced draw per material; wgpu makes one draw per quad, binding its material's group before each"
     };
     report.add(
         Row::new("P4", &what, "fps", per_second(&lightshow))

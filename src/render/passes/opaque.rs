@@ -149,6 +149,7 @@ pub fn add_named_opaque_pass<'a>(
         )
         .read(frame_nodes.lights, vertex_reads)
         .read(scene_nodes.materials, vertex_reads)
+        .read(scene_nodes.draw_objects, vertex_reads)
         .read(scene_nodes.materials, fragment_reads)
         .read_all(
             scene_nodes.textures.iter().copied(),
@@ -188,9 +189,9 @@ pub fn add_named_opaque_pass<'a>(
         } else {
             frame.set()
         };
-        // Opaque draws in the scene's draw order (by pipeline, then scene order), then blended
-        // ones back to front from this view's eye (by their bounds' centres), which must not
-        // hide what lies behind them.
+        // Opaque draws in the scene's draw order (by pipeline, material and mesh, then scene
+        // order), then blended ones back to front from this view's eye (by their bounds' centres),
+        // which must not hide what lies behind them.
         let (opaque, blended): (Vec<&DrawItem>, Vec<&DrawItem>) = scene
             .draws
             .iter()
@@ -254,18 +255,18 @@ pub fn add_named_opaque_pass<'a>(
                 bound_mesh = Some(draw.mesh);
             }
             let index_count = scene.mesh(draw.mesh).index_count;
-            rec.draw_indexed_instances(index_count, 0, draw.object, run.len() as u32);
+            rec.draw_indexed_instances(index_count, 0, draw.slot, run.len() as u32);
         }
         Ok(())
     });
 }
 
-/// `draws` split into runs that one instanced draw can make: consecutive objects (the
-/// instance index is the object's) with the same mesh, material and shaders. Instances are
-/// drawn in order, so a run keeps the draws' order, blended ones included.
+/// `draws` split into runs that one instanced draw can make: consecutive places in the draw
+/// list (the instance index is the place) with the same mesh, material and shaders.
+/// Instances are drawn in order, so a run keeps the draws' order, blended ones included.
 fn instance_runs<'d, 'a>(draws: &'d [&'a DrawItem]) -> impl Iterator<Item = &'d [&'a DrawItem]> {
     draws.chunk_by(|a, b| {
-        b.object == a.object + 1
+        b.slot == a.slot + 1
             && b.mesh == a.mesh
             && b.material == a.material
             && b.shaders == a.shaders
