@@ -27,6 +27,10 @@ fn bench_compile(runs: usize) {
     let mut baseline = None;
     for n in [10, 100, 1000] {
         let graph = synthetic(n);
+        // Warm-up: the first compiles fault in the allocator's pages.
+        for _ in 0..runs.min(10) {
+            std::hint::black_box(graph.compile(&formats).expect("synthetic graphs compile"));
+        }
         let samples = (0..runs)
             .map(|_| {
                 let started = Instant::now();

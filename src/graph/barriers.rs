@@ -62,20 +62,36 @@ impl SubresourceTracker {
 
     /// Applies an access to `range`; returns the barriers it needs, merged over runs of
     /// levels (then layers) that need the same one.
+    #[cfg(test)]
     pub(crate) fn access(
         &mut self,
         range: Subresources,
         next: SyncState,
         writes: bool,
     ) -> Vec<(Subresources, SyncState, SyncState)> {
-        // Most accesses touch one subresource: no runs to merge, and no allocation unless a
-        // barrier is needed.
+        let mut barriers = Vec::new();
+        self.access_each(range, next, writes, |sub, src, dst| {
+            barriers.push((sub, src, dst))
+        });
+        barriers
+    }
+
+    /// [`access`](Self::access), handing each barrier to `emit` instead of returning them.
+    pub(crate) fn access_each(
+        &mut self,
+        range: Subresources,
+        next: SyncState,
+        writes: bool,
+        mut emit: impl FnMut(Subresources, SyncState, SyncState),
+    ) {
+        // Most accesses touch one subresource: no runs to merge, and no allocation (a
+        // returned Vec per access was a third of the allocations of a compile).
         if range.level_count == 1 && range.layer_count == 1 {
             let index = (range.base_layer * self.levels + range.base_level) as usize;
-            return match step(&mut self.states[index], next, writes) {
-                Some((src, dst)) => vec![(range, src, dst)],
-                None => Vec::new(),
-            };
+            if let Some((src, dst)) = step(&mut self.states[index], next, writes) {
+                emit(range, src, dst);
+            }
+            return;
         }
         let mut per_layer: Vec<Vec<(Subresources, SyncState, SyncState)>> = Vec::new();
         for layer in range.base_layer..range.base_layer + range.layer_count {
@@ -128,7 +144,9 @@ impl SubresourceTracker {
                 merged.push(runs);
             }
         }
-        merged.into_iter().flatten().collect()
+        for (sub, src, dst) in merged.into_iter().flatten() {
+            emit(sub, src, dst);
+        }
     }
 }
 

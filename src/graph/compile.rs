@@ -155,7 +155,9 @@ impl FrameGraph<'_> {
     /// Validates, culls, orders and plans the graph against `formats`.
     pub fn compile(&self, formats: &DeviceFormats) -> Result<CompiledGraph, GraphError> {
         let writers = self.validate(formats)?;
-        let mut readers = Readers::default();
+        // Sized up front: every access is a read or a write, and makes an edge or two.
+        let accesses: usize = self.passes.iter().map(|p| p.accesses.len()).sum();
+        let mut readers = Readers(Vec::with_capacity(accesses));
         for (p, pass) in self.passes.iter().enumerate() {
             for decl in pass.accesses.iter().filter(|d| d.writes.is_none()) {
                 readers.0.push((decl.handle, p));
@@ -167,8 +169,8 @@ impl FrameGraph<'_> {
 
         // Data edges (the consumer needs the producer's output) decide culling; ordering
         // edges (write-after-write, write-after-read) only constrain the order.
-        let mut data_edges: Vec<(usize, usize)> = Vec::new();
-        let mut order_edges: Vec<(usize, usize)> = Vec::new();
+        let mut data_edges: Vec<(usize, usize)> = Vec::with_capacity(accesses);
+        let mut order_edges: Vec<(usize, usize)> = Vec::with_capacity(accesses);
         for (p, pass) in self.passes.iter().enumerate() {
             for decl in &pass.accesses {
                 let producer = writers.get(&decl.handle).map(|&(w, _)| w);
@@ -225,10 +227,7 @@ impl FrameGraph<'_> {
     /// Passes reachable backwards over data edges from the roots: side-effect passes and
     /// passes that write imported resources.
     fn live_passes(&self, data_edges: &[(usize, usize)]) -> Vec<bool> {
-        let mut producers: Vec<Vec<usize>> = vec![Vec::new(); self.passes.len()];
-        for &(from, to) in data_edges {
-            producers[to].push(from);
-        }
+        let producers = Adjacency::new(self.passes.len(), data_edges.iter().map(|&(from, to)| (to, from)));
         let mut live = vec![false; self.passes.len()];
         let mut stack: Vec<usize> = (0..self.passes.len())
             .filter(|&p| {
@@ -244,7 +243,7 @@ impl FrameGraph<'_> {
             if std::mem::replace(&mut live[p], true) {
                 continue;
             }
-            stack.extend(producers[p].iter().copied().filter(|&f| !live[f]));
+            stack.extend(producers.of(p).iter().copied().filter(|&f| !live[f]));
         }
         live
     }
@@ -253,19 +252,18 @@ impl FrameGraph<'_> {
     /// order.
     fn order(&self, live: &[bool], edges: Vec<(usize, usize)>) -> Result<Vec<usize>, GraphError> {
         let n = self.passes.len();
-        let mut successors: Vec<Vec<usize>> = vec![Vec::new(); n];
-        let mut predecessors: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let live_edges = || edges.iter().copied().filter(|&(a, b)| live[a] && live[b]);
+        let successors = Adjacency::new(n, live_edges());
+        let predecessors = Adjacency::new(n, live_edges().map(|(a, b)| (b, a)));
         let mut indegree = vec![0usize; n];
-        for (a, b) in edges.into_iter().filter(|&(a, b)| live[a] && live[b]) {
-            successors[a].push(b);
-            predecessors[b].push(a);
+        for (_, b) in live_edges() {
             indegree[b] += 1;
         }
         let mut ready: BTreeSet<usize> = (0..n).filter(|&p| live[p] && indegree[p] == 0).collect();
         let mut order = Vec::new();
         while let Some(p) = ready.pop_first() {
             order.push(p);
-            for &b in &successors[p] {
+            for &b in successors.of(p) {
                 indegree[b] -= 1;
                 if indegree[b] == 0 {
                     ready.insert(b);
@@ -282,7 +280,8 @@ impl FrameGraph<'_> {
         let mut path = vec![start];
         loop {
             let current = *path.last().unwrap();
-            let previous = *predecessors[current]
+            let previous = *predecessors
+                .of(current)
                 .iter()
                 .find(|&&a| indegree[a] > 0)
                 .expect("an unplaced pass has an unplaced predecessor");
@@ -432,14 +431,14 @@ impl FrameGraph<'_> {
                 } else {
                     decl.access.state().without_layout()
                 };
-                for (sub, src, dst) in trackers[r].access(range, state, decl.writes.is_some()) {
+                trackers[r].access_each(range, state, decl.writes.is_some(), |sub, src, dst| {
                     barriers.push(PlannedBarrier {
                         resource: r,
                         src,
                         dst,
                         range: is_image.then_some(sub),
                     });
-                }
+                });
                 if decl.access.is_attachment() {
                     let previous_defined = writers.get(&decl.handle).is_some_and(|&(w, _)| live[w])
                         || (decl.handle.version == 0
@@ -502,18 +501,19 @@ impl FrameGraph<'_> {
             } else {
                 final_state.without_layout()
             };
-            for (sub, src, dst) in trackers[r].access(
+            trackers[r].access_each(
                 Subresources::all(levels, layers),
                 final_state,
                 final_state.writes(),
-            ) {
-                final_barriers.push(PlannedBarrier {
-                    resource: r,
-                    src,
-                    dst,
-                    range: is_image.then_some(sub),
-                });
-            }
+                |sub, src, dst| {
+                    final_barriers.push(PlannedBarrier {
+                        resource: r,
+                        src,
+                        dst,
+                        range: is_image.then_some(sub),
+                    });
+                },
+            );
         }
         (plans, final_barriers, last_use)
     }
@@ -526,5 +526,36 @@ pub(crate) fn clear_bits(value: &ClearValue) -> [u32; 5] {
         ClearValue::DepthStencil(d, s) => [1, d.to_bits(), *s, 0, 0],
         ClearValue::Depth(d) => [2, d.to_bits(), 0, 0, 0],
         ClearValue::Stencil(s) => [3, *s, 0, 0, 0],
+    }
+}
+
+/// Adjacency lists of `n` nodes in two allocations (compressed rows): [`of`](Self::of)
+/// `(i)` lists the second members of the edges whose first member is `i`, in edge order.
+/// A `Vec` per node was a third of a compile's allocations.
+struct Adjacency {
+    offsets: Vec<usize>,
+    targets: Vec<usize>,
+}
+
+impl Adjacency {
+    fn new(n: usize, edges: impl Iterator<Item = (usize, usize)> + Clone) -> Self {
+        let mut offsets = vec![0; n + 1];
+        for (from, _) in edges.clone() {
+            offsets[from + 1] += 1;
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut next = offsets.clone();
+        let mut targets = vec![0; offsets[n]];
+        for (from, to) in edges {
+            targets[next[from]] = to;
+            next[from] += 1;
+        }
+        Self { offsets, targets }
+    }
+
+    fn of(&self, node: usize) -> &[usize] {
+        &self.targets[self.offsets[node]..self.offsets[node + 1]]
     }
 }
