@@ -35,7 +35,7 @@ layout(location = 13) in vec4 in_map_uv1;
 layout(location = 14) in vec2 in_map_uv2;
 layout(location = 15) in vec4 in_colour;
 
-// Whether this pipeline fogs (render::scene_gpu::FOG_CONSTANT_ID).
+// Whether this pipeline fogs (render::mesh_pipelines::FOG_CONSTANT_ID).
 layout(constant_id = 0) const bool FOG = false;
 
 layout(set = 1, binding = 0) uniform sampler2D base_texture;

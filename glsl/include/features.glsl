@@ -2,10 +2,11 @@
 // pipeline, where every feature is decided from the material buffer at run time, and false in
 // a pipeline specialised for materials without the feature, which then compiles none of its
 // code: CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a material
-// would otherwise pay for every feature any material has. A constant only ever guards code
-// together with the material's own field, so a pipeline with more features than its material
-// draws it exactly as one with fewer. Twin: render::mesh_pipelines::MaterialFeatures (its
-// constant ids; FOG, id 0, is the frame's and is declared in mesh.frag).
+// would otherwise pay for every feature any material has. In the fragment shader a constant
+// only ever guards code together with the material's own field, and the vertex shader writes
+// constants to the outputs that only such code reads, so a pipeline with more features than
+// its material draws it exactly as one with fewer. Twin: render::mesh_pipelines::
+// MaterialFeatures (its constant ids; FOG, id 0, is the frame's and is declared in mesh.frag).
 #ifndef LIGHTSHOW_FEATURES_GLSL
 #define LIGHTSHOW_FEATURES_GLSL
 

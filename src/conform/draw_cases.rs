@@ -30,8 +30,9 @@ const COLOURS: [Vec4; 4] = [
 /// The blended material: drawn after the opaque ones, back to front.
 const BLENDED: usize = 3;
 /// The blended objects, in row 1 at columns 0, 5, 7 and 9: seen from above the grid's
-/// centre, back to front is 12, 21, 17, 19, so their places in the draw list (in scene
-/// order) do not run in drawing order and a run may only join places that follow each other.
+/// centre, back to front is 12, 21, 19, 17 (|x| = 0.92, 0.58, 0.25, 0.08), so their places
+/// in the draw list (in scene order) do not run in drawing order, and a run may only join
+/// places that follow each other.
 const BLENDED_OBJECTS: [u32; 4] = [12, 17, 19, 21];
 const BACKGROUND: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 

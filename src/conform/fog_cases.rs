@@ -214,7 +214,9 @@ fn fog_case(ctx: &GpuContext, eye: Vec3, fog: Fog, times: &[f32], min_changed: u
         fog: Fog::none(),
         ..scene.clone()
     };
+    // Uploaded fogged: its pipelines are made fogged; the clear frame makes fogless ones.
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
+    let fogged_pipelines = renderer.pipeline_count();
     let (unfogged, clear_report) = render(ctx, &mut renderer, &clear, 0.0)?;
     let pipelines = renderer.pipeline_count();
     let width = SIZE.0 * times.len() as u32;
@@ -243,7 +245,7 @@ fn fog_case(ctx: &GpuContext, eye: Vec3, fog: Fog, times: &[f32], min_changed: u
         }
     }
     // Another mode and other volumes, in a frame of their own: data only, so no pipeline.
-    let fogged_pipelines = renderer.pipeline_count();
+    let after_fogged_frames = renderer.pipeline_count();
     let switched = Scene {
         fog: Fog {
             mode: FogMode::Exp2 { density: 0.05 },
@@ -259,14 +261,21 @@ fn fog_case(ctx: &GpuContext, eye: Vec3, fog: Fog, times: &[f32], min_changed: u
         Check::at_least("pixels_fog_changes", fogged_pixels as f64, f64::from(min_changed)),
         Check::equals("passes_as_without_fog", f64::from(u8::from(same_passes)), 1.0),
         Check::equals(
-            "pipelines_made_by_a_mode_switch",
-            (renderer.pipeline_count() - fogged_pipelines) as f64,
+            "pipelines_made_by_fogged_frames",
+            (after_fogged_frames - pipelines) as f64,
             0.0,
         ),
-        // Fog is compiled in or out per pipeline (a specialization constant), never per mode.
-        Check::at_most(
-            "fogged_pipelines_per_fogless_one",
-            (fogged_pipelines - pipelines) as f64 / (pipelines - 1) as f64,
+        Check::equals(
+            "pipelines_made_by_a_mode_switch",
+            (renderer.pipeline_count() - after_fogged_frames) as f64,
+            0.0,
+        ),
+        // Fog is compiled in or out per pipeline (a specialization constant), never per mode:
+        // the fogless frame makes one pipeline for each fogged one (the output pipeline, 1 of
+        // the count, is neither).
+        Check::equals(
+            "fogless_pipelines_per_fogged_one",
+            (pipelines - fogged_pipelines) as f64 / (fogged_pipelines - 1) as f64,
             1.0,
         ),
     ]);

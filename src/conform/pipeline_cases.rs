@@ -1,7 +1,7 @@
 //! Pipelines specialised by material features draw what the generic pipeline draws: the
 //! showcase, with objects added so that every feature is used by some material and left out
-//! by others, rendered once with a pipeline per feature set and once with one shared
-//! pipeline per shading model.
+//! by others, and its reflections shaded per vertex (the cheaper pipelines), rendered once
+//! with a pipeline per feature set and once with one shared pipeline per shading model.
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 
@@ -12,6 +12,7 @@ use crate::gpu::GpuContext;
 use crate::render::{MaterialFeatures, MaterialPipelines, OffscreenTarget, SceneRenderer, UploadOptions};
 use crate::scene::{
     AlphaMode, EnvironmentLookup, Material, Object, Scene, ShadingModel, SphereMap, Texture, TextureEncoding,
+    TextureMapping,
 };
 
 /// The target's size in pixels.
@@ -36,10 +37,12 @@ fn holes() -> Texture {
 }
 
 /// The showcase with two PBR spheres (metallic-roughness, occlusion, normal and emission
-/// maps; metallic-roughness alone), an alpha-tested panel and a sphere-mapped chrome ball in
-/// front of its cubes.
+/// maps; metallic-roughness alone), a gloss-mapped cube without a normal map, an
+/// affine-mapped panel, an alpha-tested panel and a sphere-mapped chrome ball in front of its
+/// cubes; its reflections are shaded per vertex.
 pub(super) fn feature_scene() -> Scene {
     let mut scene = crate::showcase::default_scene();
+    scene.reflections.cheap_shading = true;
     if let Some(environment) = &mut scene.environment {
         environment.sphere_map = Some(SphereMap {
             size: 64,
@@ -57,7 +60,7 @@ pub(super) fn feature_scene() -> Scene {
     let occlusion = texture(&mut scene, ramp("occlusion ramp", TextureEncoding::Linear));
     let holes = texture(&mut scene, holes());
     // The showcase's bump map (the brick wall's) and neon glow.
-    let (normal_map, glow) = (3, 5);
+    let (normal_map, gloss, glow) = (3, 4, 5);
     let material = |scene: &mut Scene, m: Material| {
         scene.materials.push(m);
         scene.materials.len() - 1
@@ -91,6 +94,24 @@ pub(super) fn feature_scene() -> Scene {
             ..Material::coloured(Vec4::new(0.7, 0.8, 0.9, 1.0))
         },
     );
+    let glossy = material(
+        &mut scene,
+        Material {
+            name: "feature gloss only".into(),
+            gloss_map: Some(gloss),
+            specular: Vec3::splat(0.8),
+            shininess: 20.0,
+            ..Material::textured(1)
+        },
+    );
+    let affine = material(
+        &mut scene,
+        Material {
+            name: "feature affine".into(),
+            mapping: TextureMapping::Affine,
+            ..Material::textured(1)
+        },
+    );
     let masked = material(
         &mut scene,
         Material {
@@ -109,7 +130,7 @@ pub(super) fn feature_scene() -> Scene {
             ..Material::coloured(Vec4::new(0.3, 0.3, 0.3, 1.0))
         },
     );
-    let (plane, sphere) = (2, 3);
+    let (cube, plane, sphere) = (1, 2, 3);
     let place =
         |scale: Vec3, rotation: Quat, at: Vec3| Mat4::from_scale_rotation_translation(scale, rotation, at);
     scene.objects.extend([
@@ -129,6 +150,24 @@ pub(super) fn feature_scene() -> Scene {
                 Vec3::splat(0.4),
                 Quat::from_rotation_y(1.0),
                 Vec3::new(-0.9, 0.4, 2.4),
+            ),
+        },
+        Object {
+            mesh: cube,
+            material: glossy,
+            transform: place(
+                Vec3::splat(0.4),
+                Quat::from_rotation_y(0.3),
+                Vec3::new(1.2, 0.2, 2.9),
+            ),
+        },
+        Object {
+            mesh: plane,
+            material: affine,
+            transform: place(
+                Vec3::new(1.2, 1.0, 0.8),
+                Quat::from_rotation_x(1.2),
+                Vec3::new(-1.3, 0.5, 3.6),
             ),
         },
         Object {
@@ -176,18 +215,25 @@ fn feature_use(scene: &Scene) -> Vec<(&'static str, usize, usize)> {
 
 pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = feature_scene();
-    let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
-    let render = |material_pipelines| -> Result<(image::RgbaImage, usize)> {
+    let target = OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?;
+    let render = |material_pipelines| -> Result<(image::RgbaImage, Vec<[f32; 4]>, usize)> {
         let options = UploadOptions {
             max_anisotropy: 1.0,
             material_pipelines,
         };
         let mut renderer = SceneRenderer::with_options(ctx, &scene, &options)?;
         let (image, _) = renderer.render(ctx, &scene, &target)?;
-        Ok((image, renderer.scene_gpu().pipeline_count()))
+        let hdr = target.hdr_pixels().expect("the target reads its HDR image back");
+        Ok((image, hdr, renderer.scene_gpu().pipeline_count()))
     };
-    let (generic, shared_pipelines) = render(MaterialPipelines::Shared)?;
-    let (specialised, specialised_pipelines) = render(MaterialPipelines::Specialised)?;
+    let (generic, generic_hdr, shared_pipelines) = render(MaterialPipelines::Shared)?;
+    let (specialised, specialised_hdr, specialised_pipelines) = render(MaterialPipelines::Specialised)?;
+    let bits = |p: &[f32; 4]| p.map(f32::to_bits);
+    let hdr_differing = generic_hdr
+        .iter()
+        .zip(&specialised_hdr)
+        .filter(|(a, b)| bits(a) != bits(b))
+        .count();
     let uses = feature_use(&scene);
     let least_used = uses
         .iter()
@@ -196,6 +242,7 @@ pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
         .unwrap_or(0);
     let mut out = CaseOutput::images(generic, specialised, Tolerance::EXACT);
     out.checks.extend([
+        Check::equals("hdr_pixels_differing", hdr_differing as f64, 0.0),
         Check::at_least("objects_with_and_without_each_feature", least_used as f64, 1.0),
         Check::at_least(
             "specialised_pipelines_over_shared",

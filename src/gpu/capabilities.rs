@@ -2,6 +2,12 @@
 
 use ash::vk;
 
+/// Storage buffers the mesh shaders read in one stage (descriptor set 0 of
+/// `render::mesh_pipelines`: views, objects, materials, lights, fog, skin vertices, morph
+/// deltas, joint matrices, morph weights, the draw list). Vulkan guarantees only 4 per stage;
+/// desktop drivers offer far more, lavapipe 32.
+pub const STORAGE_BUFFERS_PER_STAGE: u32 = 10;
+
 /// Optional features, formats and limits lightshow uses, as reported by one device.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Capabilities {
@@ -27,6 +33,9 @@ pub struct Capabilities {
     pub storage_image_extended_formats: bool,
     /// `maxImageDimension2D`: the largest render target side.
     pub max_image_dimension_2d: u32,
+    /// `maxPerStageDescriptorStorageBuffers` (Vulkan guarantees 4; the mesh shaders need
+    /// [`STORAGE_BUFFERS_PER_STAGE`]).
+    pub max_per_stage_storage_buffers: u32,
     /// `maxImageDimension3D`.
     pub max_image_dimension_3d: u32,
     /// `maxPushConstantsSize` in bytes.
@@ -147,6 +156,7 @@ impl DeviceInfo {
             fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,
             storage_image_extended_formats: features.shader_storage_image_extended_formats == vk::TRUE,
             max_image_dimension_2d: limits.max_image_dimension2_d,
+            max_per_stage_storage_buffers: limits.max_per_stage_descriptor_storage_buffers,
             max_image_dimension_3d: limits.max_image_dimension3_d,
             max_push_constants_size: limits.max_push_constants_size,
             sub_texel_precision_bits: limits.sub_texel_precision_bits,
@@ -213,7 +223,8 @@ impl DeviceInfo {
     }
 
     /// What this device lacks for lightshow (Vulkan 1.3, dynamic rendering,
-    /// synchronization2, a graphics queue), or `None` when it is usable.
+    /// synchronization2, a graphics queue, storage buffers enough for the mesh shaders), or
+    /// `None` when it is usable.
     pub fn unusable_reason(&self) -> Option<String> {
         let caps = &self.capabilities;
         if self.api_version < vk::API_VERSION_1_3 {
@@ -222,6 +233,11 @@ impl DeviceInfo {
             Some("no dynamicRendering/synchronization2".into())
         } else if caps.graphics_queue_family.is_none() {
             Some("no graphics queue".into())
+        } else if caps.max_per_stage_storage_buffers < STORAGE_BUFFERS_PER_STAGE {
+            Some(format!(
+                "maxPerStageDescriptorStorageBuffers {} < {STORAGE_BUFFERS_PER_STAGE} (the mesh shaders read that many storage buffers)",
+                caps.max_per_stage_storage_buffers
+            ))
         } else {
             None
         }

@@ -29,7 +29,7 @@ mod validation;
 
 pub use adopt::{EnabledFeatures, Ownership, RawDevice};
 pub use buffer::{Buffer, BufferMemory, BufferUsage};
-pub use capabilities::{Capabilities, DeviceInfo};
+pub use capabilities::{Capabilities, DeviceInfo, STORAGE_BUFFERS_PER_STAGE};
 pub use commands::{Attachment, ClearValue, ColourLoad, ImageState, IndexWidth, LoadOp, Recorder, StoreOp};
 pub use compute::ComputePipeline;
 pub use context::{ContextOptions, GpuContext, Validation};

@@ -529,7 +529,7 @@ pub(crate) fn clear_bits(value: &ClearValue) -> [u32; 5] {
     }
 }
 
-/// Adjacency lists of `n` nodes in two allocations (compressed rows): [`of`](Self::of)
+/// Adjacency lists of `n` nodes in three allocations (compressed rows): [`of`](Self::of)
 /// `(i)` lists the second members of the edges whose first member is `i`, in edge order.
 /// A `Vec` per node was a third of a compile's allocations.
 struct Adjacency {

@@ -80,9 +80,10 @@ const FOG_CONSTANT_ID: u32 = 0;
 
 /// The parts of the mesh shaders' material code a pipeline compiles: specialization constants
 /// 1 to 9 of `glsl/include/features.glsl`, in field order. A feature left out is not compiled
-/// at all; one kept in still checks the material's own field, so a pipeline with a feature
-/// draws a material without it exactly as one without. [`ALL`](Self::ALL) is the generic
-/// pipeline, which draws every material.
+/// at all; one kept in still checks the material's own field (the vertex shader writes
+/// constants to the outputs only such code reads), so a pipeline with a feature draws a
+/// material without it exactly as one without. [`ALL`](Self::ALL) is the generic pipeline,
+/// which draws every material.
 ///
 /// Why: CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so one
 /// pipeline for every material makes each pay for every feature any material has. Specialised,
@@ -137,6 +138,25 @@ impl MaterialFeatures {
             occlusion_map: material.occlusion_map.is_some(),
             environment,
             refraction: environment && material.ior.is_some(),
+        }
+    }
+
+    /// Only the features `shading` reads: the normal map with per-pixel lighting (Phong,
+    /// Blinn-Phong, PBR), the metallic-roughness and occlusion maps with PBR, the gloss map
+    /// with the chapter's models that have a highlight (Gouraud, Phong, Blinn-Phong).
+    /// Materials that differ only in a map
+    /// their shading ignores then share a pipeline.
+    pub fn read_by(self, shading: mesh_frag::Shading) -> Self {
+        use mesh_frag::Shading;
+        let per_pixel = matches!(shading, Shading::Phong | Shading::Blinn | Shading::Pbr);
+        let pbr = shading == Shading::Pbr;
+        Self {
+            normal_map: self.normal_map && per_pixel,
+            metallic_roughness_map: self.metallic_roughness_map && pbr,
+            occlusion_map: self.occlusion_map && pbr,
+            gloss_map: self.gloss_map
+                && matches!(shading, Shading::Gouraud | Shading::Phong | Shading::Blinn),
+            ..self
         }
     }
 
@@ -233,7 +253,7 @@ impl MeshShaders {
     }
 
     /// Cheaper shaders for the same material: per-pixel shading (Phong, Blinn-Phong) becomes
-    /// per-vertex (Gouraud); the rest stay.
+    /// per-vertex (Gouraud), which reads no normal map; the rest stay.
     pub fn cheaper(self) -> Self {
         use mesh_frag::Shading;
         match self.fragment.shading {
@@ -246,6 +266,7 @@ impl MeshShaders {
                     shading: Shading::Gouraud,
                     ..self.fragment
                 },
+                features: self.features.read_by(Shading::Gouraud),
                 ..self
             },
             _ => self,
@@ -294,7 +315,7 @@ impl MeshShaders {
                 Topology::Points => PrimitiveTopology::Points,
             },
             blend: material.alpha == AlphaMode::Blend,
-            features: MaterialFeatures::of(material),
+            features: MaterialFeatures::of(material).read_by(shading),
             fog: false,
         }
     }
@@ -389,6 +410,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_device_requirement_counts_the_frame_set() {
+        let storage = FRAME_BINDINGS
+            .iter()
+            .filter(|&&b| b == BindingKind::StorageBuffer)
+            .count();
+        assert_eq!(storage as u32, crate::gpu::STORAGE_BUFFERS_PER_STAGE);
+    }
+
+    #[test]
     fn the_constants_are_ids_one_to_nine_in_field_order() {
         let only_normal_map = MaterialFeatures {
             normal_map: true,
@@ -421,5 +451,34 @@ mod tests {
             ..plain
         };
         assert_eq!(MaterialFeatures::of(&masked).describe(), "alpha test");
+    }
+
+    #[test]
+    fn maps_a_shading_model_ignores_are_left_out() {
+        use mesh_frag::Shading;
+        let mapped = MaterialFeatures {
+            normal_map: true,
+            gloss_map: true,
+            metallic_roughness_map: true,
+            occlusion_map: true,
+            ..MaterialFeatures::of(&Material::coloured(glam::Vec4::ONE))
+        };
+        assert_eq!(mapped.read_by(Shading::Phong).describe(), "normal map, gloss map");
+        assert_eq!(mapped.read_by(Shading::Gouraud).describe(), "gloss map");
+        assert_eq!(mapped.read_by(Shading::Unlit).describe(), "none");
+        assert_eq!(
+            mapped.read_by(Shading::Pbr).describe(),
+            "normal map, metallic-roughness map, occlusion map"
+        );
+        let phong = MeshShaders::of(
+            &Material {
+                normal_map: Some(0),
+                shading: ShadingModel::Phong,
+                ..Material::coloured(glam::Vec4::ONE)
+            },
+            Topology::Triangles,
+            false,
+        );
+        assert!(phong.features.normal_map && !phong.cheaper().features.normal_map);
     }
 }

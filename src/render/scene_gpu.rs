@@ -220,8 +220,8 @@ impl SceneGpu {
 
         let clip_planes = ctx.capabilities().shader_clip_distance;
         let mut pipelines = HashMap::new();
-        // Set layouts are the same in every mesh pipeline: the unfogged one of the first
-        // material allocates the sets below.
+        // Set layouts are the same in every mesh pipeline (one made for the first material at
+        // least), so any of them allocates the sets below.
         let shaders_of = |material: &crate::scene::Material, topology: Topology| {
             let shaders = MeshShaders::of(material, topology, clip_planes);
             match options.material_pipelines {

@@ -727,6 +727,7 @@ fn info() -> Result<()> {
         println!("  RGBA8 linear blit:      {}", yes_no(c.rgba8_linear_blit));
         println!("  maxImageDimension2D:    {}", c.max_image_dimension_2d);
         println!("  maxPushConstantsSize:   {}", c.max_push_constants_size);
+        println!("  storage buffers/stage:  {}", c.max_per_stage_storage_buffers);
         println!("  subPixelPrecisionBits:  {}", c.sub_pixel_precision_bits);
         println!("  subTexelPrecisionBits:  {}", c.sub_texel_precision_bits);
         println!("  mipmapPrecisionBits:    {}", c.mipmap_precision_bits);
