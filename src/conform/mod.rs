@@ -320,7 +320,13 @@ pub fn run_case_with(case: &Case, options: &RunOptions, alter: impl FnOnce(&mut 
         notes: Vec::new(),
         duration: Duration::ZERO,
     };
-    let ctx = match GpuContext::new(&options.context) {
+    // No disk caches: every run exercises the driver's compiles and the image-based
+    // lighting passes, never what an earlier run left.
+    let context = ContextOptions {
+        pipeline_cache_dir: None,
+        ..options.context.clone()
+    };
+    let ctx = match GpuContext::new(&context) {
         Ok(ctx) => ctx,
         Err(e) => {
             report.problems.push(format!("no Vulkan context: {e}"));

@@ -35,9 +35,10 @@ pub struct ContextOptions {
     /// Instance extensions to enable besides lightshow's own (a window's surface
     /// extensions); with any, the device also gets `VK_KHR_swapchain`. Default: none.
     pub instance_extensions: Vec<&'static std::ffi::CStr>,
-    /// Where the pipeline cache file lives (see [`super::pipeline_cache`]); `None`: kept in
-    /// memory only. Default: from `LIGHTSHOW_PIPELINE_CACHE_DIR`, `XDG_CACHE_HOME` or
-    /// `~/.cache/lightshow`.
+    /// Where the pipeline cache file lives (see [`super::pipeline_cache`]), and the renderer's
+    /// cache of image-based lighting images beside it; `None`: the pipeline cache is kept in
+    /// memory only and the lighting images are always made. Default: from
+    /// `LIGHTSHOW_PIPELINE_CACHE_DIR`, `XDG_CACHE_HOME` or `~/.cache/lightshow`.
     pub pipeline_cache_dir: Option<std::path::PathBuf>,
 }
 

@@ -8,6 +8,7 @@
 use std::cell::Cell;
 
 use super::ibl::IblImages;
+use super::ibl_cache::IblCacheFile;
 use super::passes::environment::{
     CubeMips, EnvironmentPipelines, add_cube_mip_passes, add_equirect_pass, add_sphere_map_pass,
 };
@@ -37,6 +38,8 @@ pub struct EnvironmentGpu {
     environment: Option<Environment>,
     /// Whether the cube holds its contents (false for a capture not yet run).
     ready: Cell<bool>,
+    /// Whether the IBL images came from the disk cache.
+    cached_ibl: Cell<bool>,
     /// Whether its mips are made by the compute downsample (else by blits).
     compute_mips: bool,
     pipelines: Option<EnvironmentPipelines>,
@@ -197,6 +200,7 @@ impl EnvironmentGpu {
             equirect_sampler,
             environment: Some(environment.clone()),
             ready: Cell::new(false),
+            cached_ibl: Cell::new(false),
             compute_mips,
             pipelines,
             ibl: if uses_pbr(scene) {
@@ -243,8 +247,14 @@ impl EnvironmentGpu {
                 SyncState::UNDEFINED,
                 Some(Access::SampledRead(ShaderStage::Fragment).state()),
             );
-            gpu.add_maintenance_passes(&mut graph, &mut cube, &mut sphere);
+            // With a disk cache, the image-based lighting waits for the cube: its key hashes
+            // the cube's texels.
+            let cached = gpu.ibl.is_made_on_gpu() && ctx.pipeline_cache_path().is_some();
+            gpu.add_maintenance_passes(&mut graph, &mut cube, &mut sphere, !cached);
             graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
+            if cached {
+                gpu.cached_ibl.set(gpu.cached_image_based_lighting(ctx)?);
+            }
             gpu.ready.set(true);
         }
         Ok(gpu)
@@ -290,6 +300,7 @@ impl EnvironmentGpu {
             equirect_sampler: None,
             environment: None,
             ready: Cell::new(true),
+            cached_ibl: Cell::new(false),
             compute_mips: false,
             pipelines: None,
             ibl: IblImages::stand_ins(ctx)?,
@@ -364,6 +375,7 @@ impl EnvironmentGpu {
         graph: &mut FrameGraph<'a>,
         cube: &mut ImageNode,
         sphere: &mut ImageNode,
+        ibl: bool,
     ) -> Vec<ImageNode> {
         let method = match (&self.pipelines, self.compute_mips) {
             (Some(pipelines), true) => CubeMips::Compute(pipelines, &self.sampler),
@@ -373,7 +385,36 @@ impl EnvironmentGpu {
         if let (Some(map), Some(pipelines)) = (self.sphere_map(), &self.pipelines) {
             add_sphere_map_pass(graph, pipelines, *cube, &self.sampler, map, sphere);
         }
+        if !ibl {
+            return Vec::new();
+        }
         self.ibl
             .add_passes(graph, *cube, &self.sampler, !self.ready.get())
+    }
+
+    /// The image-based lighting of a static environment, from the disk cache when it holds
+    /// this cube's, else made and stored. Returns whether it came from the cache.
+    fn cached_image_based_lighting(&self, ctx: &GpuContext) -> Result<bool> {
+        let file = IblCacheFile::for_cube(ctx, &self.cube)?;
+        if let Some(file) = &file
+            && file.load(ctx, &self.ibl)?
+        {
+            log::debug!("image-based lighting from {}", file.path.display());
+            return Ok(true);
+        }
+        let mut graph = FrameGraph::new(self.cube.width(), self.cube.width());
+        let cube = self.import_cube(&mut graph, Access::SampledRead(ShaderStage::Fragment).state());
+        self.ibl.add_passes(&mut graph, cube, &self.sampler, true);
+        graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
+        if let Some(file) = &file {
+            file.store(ctx, &self.ibl)?;
+        }
+        Ok(false)
+    }
+
+    /// Whether the image-based lighting images came from the disk cache (kept beside the
+    /// pipeline cache, for static environments) rather than from their compute passes.
+    pub fn image_based_lighting_cached(&self) -> bool {
+        self.cached_ibl.get()
     }
 }

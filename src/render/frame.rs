@@ -263,7 +263,7 @@ impl FramePlan {
             }
             let mut sphere = scene_nodes.sphere_map;
             scene_nodes.ibl =
-                environment.add_maintenance_passes(&mut graph, &mut capture.colour, &mut sphere);
+                environment.add_maintenance_passes(&mut graph, &mut capture.colour, &mut sphere, true);
             scene_nodes.environment = capture.colour;
             scene_nodes.sphere_map = sphere;
         }

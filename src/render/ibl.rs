@@ -83,7 +83,9 @@ impl IblImages {
 
     /// Images to be made on the GPU by [`Self::add_passes`].
     pub fn new(ctx: &GpuContext) -> Result<Self> {
-        let usage = ImageUsage::SAMPLED | ImageUsage::STORAGE;
+        // Transfers: the disk cache (ibl_cache) reads them back and fills them.
+        let usage =
+            ImageUsage::SAMPLED | ImageUsage::STORAGE | ImageUsage::TRANSFER_SRC | ImageUsage::TRANSFER_DST;
         let irradiance = Image::new(ctx, &cube_desc("irradiance", IRRADIANCE_SIDE, 1, usage))?;
         let prefiltered = Image::new(
             ctx,
@@ -97,6 +99,11 @@ impl IblImages {
             table_sampler: Self::table_sampler(ctx)?,
             pipelines: Some(IblPipelines::new(ctx)?),
         })
+    }
+
+    /// Whether its images are made on the GPU (not stand-ins).
+    pub(crate) fn is_made_on_gpu(&self) -> bool {
+        self.pipelines.is_some()
     }
 
     fn table_sampler(ctx: &GpuContext) -> Result<Sampler> {

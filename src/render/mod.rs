@@ -14,6 +14,7 @@ mod fog;
 mod frame;
 mod frame_data;
 mod ibl;
+mod ibl_cache;
 mod in_flight;
 mod layouts;
 mod mesh_pipelines;

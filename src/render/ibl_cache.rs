@@ -1,0 +1,258 @@
+//! The image-based lighting images of a static environment kept on disk between runs: their
+//! compute passes take about 70 ms of a process on lavapipe, and every glTF model rendered
+//! under the default sky makes the same ones.
+//!
+//! A file is named after a key that hashes everything the images are made from: the
+//! environment cube's texels (every mip level, read back once it is built), the passes'
+//! shaders and sizes, and the device's identity (vendor, device, `pipelineCacheUUID`), so a
+//! file is only ever used where the passes would make the same bytes. The file is a magic,
+//! the key, the payload's length and its CRC-32, then the irradiance cube, the prefiltered
+//! cube (every level) and the BRDF table, tightly packed. A missing file is made; one that is
+//! truncated, corrupt or not a lightshow IBL file is ignored with a warning and replaced.
+//! It lives beside the pipeline cache (`LIGHTSHOW_PIPELINE_CACHE_DIR`; `off` turns both
+//! off).
+
+use std::hash::{Hash, Hasher};
+use std::path::{Path, PathBuf};
+
+use super::ibl::IblImages;
+use super::passes::ibl::{
+    BRDF_TABLE_SIZE, IRRADIANCE_SIDE, PREFILTER_SAMPLES, PREFILTERED_MIPS, PREFILTERED_SIDE,
+};
+use crate::error::Result;
+use crate::gpu::pipeline_cache::write_atomic;
+use crate::gpu::{
+    Access, Buffer, BufferMemory, BufferUsage, GpuContext, Image, ShaderStage, SyncState, shaders,
+};
+use crate::graph::{FrameGraph, GraphCache, ImageNode, QueueType};
+
+const MAGIC: &[u8; 8] = b"LSIBL\0\0\x01";
+/// Magic, key, payload length, CRC-32.
+const ENVELOPE: usize = 8 + 8 + 8 + 4;
+
+/// Where a static environment's IBL images are cached, and under which key.
+pub(crate) struct IblCacheFile {
+    pub(crate) path: PathBuf,
+    key: u64,
+}
+
+/// Bytes of every level of `image` (all layers), tightly packed, level by level.
+fn level_sizes(image: &Image) -> Vec<usize> {
+    (0..image.mip_levels())
+        .map(|l| {
+            let side = |s: u32| u64::from((s >> l).max(1));
+            (side(image.width())
+                * side(image.height())
+                * u64::from(image.layers())
+                * image.format().texel_bytes()) as usize
+        })
+        .collect()
+}
+
+/// The three images' levels in payload order.
+fn payload_images(ibl: &IblImages) -> [&Image; 3] {
+    [&ibl.irradiance, &ibl.prefiltered, &ibl.brdf_table]
+}
+
+fn payload_len(ibl: &IblImages) -> usize {
+    payload_images(ibl).iter().flat_map(|i| level_sizes(i)).sum()
+}
+
+impl IblCacheFile {
+    /// The file for an environment whose cube is `cube`, on `ctx`'s device, in the directory
+    /// of its pipeline cache; `None` when caching is off. Reads the cube back (every level),
+    /// so call it once the cube is made.
+    pub(crate) fn for_cube(ctx: &GpuContext, cube: &Image) -> Result<Option<Self>> {
+        let Some(dir) = ctx.pipeline_cache_path().and_then(Path::parent) else {
+            return Ok(None);
+        };
+        let mut hasher = std::hash::DefaultHasher::new();
+        "lightshow image-based lighting 1".hash(&mut hasher);
+        for shader in [
+            &shaders::IBL_BRDF_COMP,
+            &shaders::IBL_IRRADIANCE_COMP,
+            &shaders::IBL_PREFILTER_COMP,
+        ] {
+            shader.spirv.hash(&mut hasher);
+        }
+        (
+            IRRADIANCE_SIDE,
+            PREFILTERED_SIDE,
+            PREFILTERED_MIPS,
+            PREFILTER_SAMPLES,
+            BRDF_TABLE_SIZE,
+        )
+            .hash(&mut hasher);
+        let identity = ctx.pipeline_cache_identity();
+        (identity.vendor_id, identity.device_id, identity.uuid).hash(&mut hasher);
+        (cube.width(), cube.mip_levels(), cube.format().texel_bytes()).hash(&mut hasher);
+        for level in read_levels(ctx, &[cube])? {
+            level.hash(&mut hasher);
+        }
+        let key = hasher.finish();
+        Ok(Some(Self {
+            path: dir.join(format!("ibl-{key:016x}.bin")),
+            key,
+        }))
+    }
+
+    /// Fills `ibl`'s images from the file; `false` (with a warning unless the file is simply
+    /// missing) when it cannot be used.
+    pub(crate) fn load(&self, ctx: &GpuContext, ibl: &IblImages) -> Result<bool> {
+        let file = match std::fs::read(&self.path) {
+            Ok(file) => file,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+            Err(e) => {
+                log::warn!(
+                    "cannot read {}: {e}; making the image-based lighting again",
+                    self.path.display()
+                );
+                return Ok(false);
+            }
+        };
+        match self.check(&file, payload_len(ibl)) {
+            Ok(payload) => {
+                upload_levels(ctx, ibl, payload)?;
+                Ok(true)
+            }
+            Err(reason) => {
+                log::warn!(
+                    "ignoring {}: {reason}; making the image-based lighting again and replacing it",
+                    self.path.display()
+                );
+                Ok(false)
+            }
+        }
+    }
+
+    /// The payload of `file`, or why it cannot be used.
+    fn check<'f>(&self, file: &'f [u8], expected: usize) -> std::result::Result<&'f [u8], String> {
+        if file.len() < ENVELOPE || &file[..8] != MAGIC {
+            return Err("it is not a lightshow image-based lighting cache (bad magic or too short)".into());
+        }
+        let word = |i: usize| u64::from_le_bytes(file[i..i + 8].try_into().expect("8 bytes"));
+        let (key, len) = (word(8), word(16) as usize);
+        let crc = u32::from_le_bytes(file[24..28].try_into().expect("4 bytes"));
+        let payload = &file[ENVELOPE..];
+        if key != self.key {
+            return Err(format!(
+                "it was made for another environment or device (key {key:016x})"
+            ));
+        }
+        if len != expected || payload.len() != len {
+            return Err(format!(
+                "it holds {} bytes of images where its header says {len} and these images take {expected} (truncated?)",
+                payload.len()
+            ));
+        }
+        if crc32fast::hash(payload) != crc {
+            return Err("its checksum does not match (corrupt)".into());
+        }
+        Ok(payload)
+    }
+
+    /// Reads `ibl`'s images back (once made) and writes the file, through a temporary name.
+    /// A failure to write is a warning: the cache is an optimisation.
+    pub(crate) fn store(&self, ctx: &GpuContext, ibl: &IblImages) -> Result<()> {
+        let levels = read_levels(ctx, &payload_images(ibl))?;
+        let payload: Vec<u8> = levels.concat();
+        let mut file = Vec::with_capacity(ENVELOPE + payload.len());
+        file.extend_from_slice(MAGIC);
+        file.extend_from_slice(&self.key.to_le_bytes());
+        file.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        file.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
+        file.extend_from_slice(&payload);
+        if let Err(e) = write_atomic(&self.path, &file) {
+            log::warn!(
+                "cannot write {}: {e}; the image-based lighting is not cached",
+                self.path.display()
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Every level of every image in `images` (sampled by fragment shaders before and after),
+/// read back to the host.
+fn read_levels(ctx: &GpuContext, images: &[&Image]) -> Result<Vec<Vec<u8>>> {
+    let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+    let mut buffers = Vec::new();
+    for (i, image) in images.iter().enumerate() {
+        for (level, size) in level_sizes(image).into_iter().enumerate() {
+            let buffer = Buffer::new(
+                ctx,
+                &format!("ibl cache readback {i} level {level}"),
+                size as u64,
+                BufferUsage::TRANSFER_DST,
+                BufferMemory::Readback,
+            )?;
+            buffers.push((i, level as u32, buffer));
+        }
+    }
+    let mut graph = FrameGraph::new(1, 1);
+    let nodes: Vec<ImageNode> = images
+        .iter()
+        .enumerate()
+        .map(|(i, image)| graph.import_image(&format!("ibl cache source {i}"), image, sampled, Some(sampled)))
+        .collect();
+    for (i, level, buffer) in &buffers {
+        let source = nodes[*i];
+        let mut target = graph.import_buffer(
+            "ibl cache readback",
+            buffer,
+            SyncState::UNDEFINED,
+            Some(Access::HostRead.state()),
+        );
+        graph
+            .pass("ibl cache readback", QueueType::Transfer)
+            .read(source, Access::TransferSrc)
+            .write(&mut target, Access::TransferDst)
+            .record(move |pass| {
+                let image = pass.image(source);
+                pass.recorder().copy_level_to_buffer(image, *level, buffer);
+                Ok(())
+            });
+    }
+    graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
+    Ok(buffers.iter().map(|(_, _, b)| b.read().to_vec()).collect())
+}
+
+/// Copies `payload` (levels in [`payload_images`] order) into `ibl`'s images.
+fn upload_levels(ctx: &GpuContext, ibl: &IblImages, payload: &[u8]) -> Result<()> {
+    let staging = Buffer::with_data(ctx, "ibl cache staging", payload, BufferUsage::TRANSFER_SRC)?;
+    let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+    let mut graph = FrameGraph::new(1, 1);
+    let staged = graph.import_buffer("ibl cache staging", &staging, SyncState::UNDEFINED, None);
+    let mut offset = 0u64;
+    for (i, image) in payload_images(ibl).into_iter().enumerate() {
+        let target = graph.import_image(
+            &format!("ibl cache target {i}"),
+            image,
+            SyncState::UNDEFINED,
+            Some(sampled),
+        );
+        let mut written = target;
+        let offsets: Vec<u64> = level_sizes(image)
+            .into_iter()
+            .map(|size| {
+                let at = offset;
+                offset += size as u64;
+                at
+            })
+            .collect();
+        graph
+            .pass("ibl cache upload", QueueType::Transfer)
+            .read(staged, Access::TransferSrc)
+            .write(&mut written, Access::TransferDst)
+            .record(move |pass| {
+                let (buffer, image) = (pass.buffer(staged), pass.image(target));
+                for (level, &at) in offsets.iter().enumerate() {
+                    pass.recorder()
+                        .copy_buffer_to_image(buffer, at, image, level as u32);
+                }
+                Ok(())
+            });
+    }
+    graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
+    Ok(())
+}
