@@ -28,6 +28,12 @@ fn render_under(dir: &Path, other_sky: bool) -> (RgbaImage, bool) {
     let mut model = GltfModel::load(&file).expect("BoxTextured imports");
     model.frame(1.0, 0.6, 0.3);
     let mut scene = model.pose(None, 0.0);
+    // Shiny metal: the box then reads the prefiltered cube's sharper levels (1 and 2) as well
+    // as the irradiance and the BRDF table; at its own roughness 1 it would read level 4 only.
+    for material in &mut scene.materials {
+        material.metallic = 0.9;
+        material.roughness = 0.3;
+    }
     if other_sky {
         // The same sizes, other texels: only the cube's contents tell the two apart.
         let Some(Environment {

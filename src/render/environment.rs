@@ -368,8 +368,10 @@ impl EnvironmentGpu {
         graph.import_image("sphere map", &self.sphere, initial, Some(sampled))
     }
 
-    /// After level 0 of `cube` changed: its mips, the sphere map (`sphere`) and the IBL
-    /// images from it. Returns the IBL images' nodes for the passes that shade with them.
+    /// After level 0 of `cube` changed: its mips, the sphere map (`sphere`) and, with `ibl`,
+    /// the IBL images from it (without, a static environment's are made or read from the
+    /// disk cache once the cube exists). Returns the IBL images' nodes for the passes that
+    /// shade with them.
     pub(crate) fn add_maintenance_passes<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
@@ -395,7 +397,11 @@ impl EnvironmentGpu {
     /// The image-based lighting of a static environment, from the disk cache when it holds
     /// this cube's, else made and stored. Returns whether it came from the cache.
     fn cached_image_based_lighting(&self, ctx: &GpuContext) -> Result<bool> {
-        let file = IblCacheFile::for_cube(ctx, &self.cube)?;
+        // The cache is an optimisation: a failure to read the cube back is a warning.
+        let file = IblCacheFile::for_cube(ctx, &self.cube, &self.sampler, &self.ibl).unwrap_or_else(|e| {
+            log::warn!("image-based lighting not cached: {e}");
+            None
+        });
         if let Some(file) = &file
             && file.load(ctx, &self.ibl)?
         {
@@ -406,8 +412,10 @@ impl EnvironmentGpu {
         let cube = self.import_cube(&mut graph, Access::SampledRead(ShaderStage::Fragment).state());
         self.ibl.add_passes(&mut graph, cube, &self.sampler, true);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
-        if let Some(file) = &file {
-            file.store(ctx, &self.ibl)?;
+        if let Some(file) = &file
+            && let Err(e) = file.store(ctx, &self.ibl)
+        {
+            log::warn!("image-based lighting not cached: {e}");
         }
         Ok(false)
     }

@@ -1,7 +1,7 @@
 //! Image-based lighting's images for metallic-roughness materials: the irradiance cube, the
 //! prefiltered specular cube (one roughness per mip) and the split sum's BRDF table. They are
 //! made from the environment cube by compute passes ([`super::passes::ibl`]) whenever the
-//! cube changes; a scene without an environment, or without PBR materials, binds 1×1 black
+//! cube changes (a static environment's are kept on disk by `ibl_cache`); a scene without an environment, or without PBR materials, binds 1×1 black
 //! stand-ins (no image-based light).
 
 use super::passes::ibl::{

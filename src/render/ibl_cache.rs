@@ -2,10 +2,14 @@
 //! compute passes take about 70 ms of a process on lavapipe, and every glTF model rendered
 //! under the default sky makes the same ones.
 //!
-//! A file is named after a key that hashes everything the images are made from: the
-//! environment cube's texels (every mip level, read back once it is built), the passes'
-//! shaders and sizes, and the device's identity (vendor, device, `pipelineCacheUUID`), so a
-//! file is only ever used where the passes would make the same bytes. The file is a magic,
+//! A file is named after a key that hashes what the images are made from: the environment
+//! cube's texels (every mip level, read back once it is built), its sampler and the images'
+//! formats, the passes' shaders and the Rust that drives them (sizes, sample counts, the
+//! roughness of each level), and the device and driver (vendor, device, `pipelineCacheUUID`,
+//! name, driver version and info: lavapipe's results depend on its LLVM and vector width,
+//! which only its name and driver info record). A change to any of them makes another file.
+//! Cubes over [`MAX_CACHED_SIDE`] are not cached (their readback would cost more than the
+//! passes). At most [`MAX_FILES`] files are kept; the oldest go first. The file is a magic,
 //! the key, the payload's length and its CRC-32, then the irradiance cube, the prefiltered
 //! cube (every level) and the BRDF table, tightly packed. A missing file is made; one that is
 //! truncated, corrupt or not a lightshow IBL file is ignored with a warning and replaced.
@@ -17,16 +21,21 @@ use std::path::{Path, PathBuf};
 
 use super::ibl::IblImages;
 use super::passes::ibl::{
-    BRDF_TABLE_SIZE, IRRADIANCE_SIDE, PREFILTER_SAMPLES, PREFILTERED_MIPS, PREFILTERED_SIDE,
+    BRDF_TABLE_SAMPLES, BRDF_TABLE_SIZE, IRRADIANCE_GRID, IRRADIANCE_SIDE, PREFILTER_SAMPLES,
+    PREFILTERED_MIPS, PREFILTERED_SIDE,
 };
 use crate::error::Result;
 use crate::gpu::pipeline_cache::write_atomic;
 use crate::gpu::{
-    Access, Buffer, BufferMemory, BufferUsage, GpuContext, Image, ShaderStage, SyncState, shaders,
+    Access, Buffer, BufferMemory, BufferUsage, GpuContext, Image, Sampler, ShaderStage, SyncState, shaders,
 };
 use crate::graph::{FrameGraph, GraphCache, ImageNode, QueueType};
 
 const MAGIC: &[u8; 8] = b"LSIBL\0\0\x01";
+/// Environment cubes with larger faces are not cached.
+pub(crate) const MAX_CACHED_SIDE: u32 = 512;
+/// IBL files kept in the cache directory.
+pub(crate) const MAX_FILES: usize = 16;
 /// Magic, key, payload length, CRC-32.
 const ENVELOPE: usize = 8 + 8 + 8 + 4;
 
@@ -59,13 +68,22 @@ fn payload_len(ibl: &IblImages) -> usize {
 }
 
 impl IblCacheFile {
-    /// The file for an environment whose cube is `cube`, on `ctx`'s device, in the directory
-    /// of its pipeline cache; `None` when caching is off. Reads the cube back (every level),
-    /// so call it once the cube is made.
-    pub(crate) fn for_cube(ctx: &GpuContext, cube: &Image) -> Result<Option<Self>> {
+    /// The file for an environment whose cube is `cube` (sampled through `sampler`) making
+    /// `ibl`, on `ctx`'s device, in the directory of its pipeline cache; `None` when caching
+    /// is off or the cube is too large to be worth it. Reads the cube back (every level), so
+    /// call it once the cube is made.
+    pub(crate) fn for_cube(
+        ctx: &GpuContext,
+        cube: &Image,
+        sampler: &Sampler,
+        ibl: &IblImages,
+    ) -> Result<Option<Self>> {
         let Some(dir) = ctx.pipeline_cache_path().and_then(Path::parent) else {
             return Ok(None);
         };
+        if cube.width() > MAX_CACHED_SIDE {
+            return Ok(None);
+        }
         let mut hasher = std::hash::DefaultHasher::new();
         "lightshow image-based lighting 1".hash(&mut hasher);
         for shader in [
@@ -75,20 +93,34 @@ impl IblCacheFile {
         ] {
             shader.spirv.hash(&mut hasher);
         }
+        // The Rust that sizes the images and pushes each pass's constants.
+        include_bytes!("passes/ibl.rs").hash(&mut hasher);
+        include_bytes!("ibl.rs").hash(&mut hasher);
         (
             IRRADIANCE_SIDE,
+            IRRADIANCE_GRID,
             PREFILTERED_SIDE,
             PREFILTERED_MIPS,
             PREFILTER_SAMPLES,
             BRDF_TABLE_SIZE,
+            BRDF_TABLE_SAMPLES,
         )
             .hash(&mut hasher);
+        format!("{:?}", sampler.desc()).hash(&mut hasher);
+        for image in [cube].into_iter().chain(payload_images(ibl)) {
+            format!("{:?} {} {}", image.format(), image.width(), image.mip_levels()).hash(&mut hasher);
+        }
         let identity = ctx.pipeline_cache_identity();
         (identity.vendor_id, identity.device_id, identity.uuid).hash(&mut hasher);
-        (cube.width(), cube.mip_levels(), cube.format().texel_bytes()).hash(&mut hasher);
-        for level in read_levels(ctx, &[cube])? {
-            level.hash(&mut hasher);
-        }
+        let device = ctx.device_info();
+        (
+            &device.name,
+            &device.driver,
+            &device.driver_id,
+            &device.driver_info,
+        )
+            .hash(&mut hasher);
+        read_levels(ctx, &[cube], |level| level.hash(&mut hasher))?;
         let key = hasher.finish();
         Ok(Some(Self {
             path: dir.join(format!("ibl-{key:016x}.bin")),
@@ -151,11 +183,14 @@ impl IblCacheFile {
         Ok(payload)
     }
 
-    /// Reads `ibl`'s images back (once made) and writes the file, through a temporary name.
-    /// A failure to write is a warning: the cache is an optimisation.
+    /// Reads `ibl`'s images back (once made) and writes the file, through a temporary name,
+    /// then removes the oldest files beyond [`MAX_FILES`]. A failure to write is a warning:
+    /// the cache is an optimisation.
     pub(crate) fn store(&self, ctx: &GpuContext, ibl: &IblImages) -> Result<()> {
-        let levels = read_levels(ctx, &payload_images(ibl))?;
-        let payload: Vec<u8> = levels.concat();
+        let mut payload = Vec::with_capacity(payload_len(ibl));
+        read_levels(ctx, &payload_images(ibl), |level| {
+            payload.extend_from_slice(level)
+        })?;
         let mut file = Vec::with_capacity(ENVELOPE + payload.len());
         file.extend_from_slice(MAGIC);
         file.extend_from_slice(&self.key.to_le_bytes());
@@ -167,14 +202,41 @@ impl IblCacheFile {
                 "cannot write {}: {e}; the image-based lighting is not cached",
                 self.path.display()
             );
+            return Ok(());
+        }
+        if let Some(dir) = self.path.parent() {
+            prune(dir);
         }
         Ok(())
     }
 }
 
+/// Removes the oldest IBL files in `dir` beyond [`MAX_FILES`] (best effort).
+fn prune(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut files: Vec<(std::time::SystemTime, PathBuf)> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| {
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            name.starts_with("ibl-") && name.ends_with(".bin")
+        })
+        .filter_map(|e| Some((e.metadata().ok()?.modified().ok()?, e.path())))
+        .collect();
+    if files.len() <= MAX_FILES {
+        return;
+    }
+    files.sort();
+    for (_, path) in &files[..files.len() - MAX_FILES] {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
 /// Every level of every image in `images` (sampled by fragment shaders before and after),
-/// read back to the host.
-fn read_levels(ctx: &GpuContext, images: &[&Image]) -> Result<Vec<Vec<u8>>> {
+/// read back to the host and handed to `each` in order, straight from the mapped memory.
+fn read_levels(ctx: &GpuContext, images: &[&Image], mut each: impl FnMut(&[u8])) -> Result<()> {
     let sampled = Access::SampledRead(ShaderStage::Fragment).state();
     let mut buffers = Vec::new();
     for (i, image) in images.iter().enumerate() {
@@ -214,7 +276,10 @@ fn read_levels(ctx: &GpuContext, images: &[&Image]) -> Result<Vec<Vec<u8>>> {
             });
     }
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
-    Ok(buffers.iter().map(|(_, _, b)| b.read().to_vec()).collect())
+    for (_, _, buffer) in &buffers {
+        each(buffer.read());
+    }
+    Ok(())
 }
 
 /// Copies `payload` (levels in [`payload_images`] order) into `ibl`'s images.

@@ -1,6 +1,6 @@
 //! The mesh pipelines: which shaders, specialization constants and blend state a draw needs
 //! ([`MeshShaders`]), the material features a pipeline compiles ([`MaterialFeatures`]), and
-//! making the pipelines a scene needs, several at once.
+//! making the pipelines a scene needs.
 
 use std::collections::HashMap;
 
@@ -321,53 +321,22 @@ impl MeshShaders {
     }
 }
 
-/// Makes the pipelines of `wanted` that `pipelines` lacks, several at once (pipeline creation
-/// compiles shaders, which on CPU drivers takes tens of milliseconds each on a cold cache).
-/// On failure, the first error in `wanted`'s order; the pipelines made are kept.
+/// Makes the pipelines of `wanted` that `pipelines` lacks, one after another. (Made on
+/// several threads at once, they gained nothing on lavapipe, which compiles at the first
+/// draw, and the GPU tests crashed (SIGSEGV) once in a fresh-clone run with them, not in three
+/// runs since; one at a time removes the suspicion at no measured cost.) On failure, the
+/// first error; the pipelines made are kept.
 pub(crate) fn make_pipelines(
     ctx: &GpuContext,
     pipelines: &mut HashMap<MeshShaders, GraphicsPipeline>,
     wanted: impl IntoIterator<Item = MeshShaders>,
 ) -> Result<()> {
-    let mut missing: Vec<MeshShaders> = Vec::new();
     for shaders in wanted {
-        if !pipelines.contains_key(&shaders) && !missing.contains(&shaders) {
-            missing.push(shaders);
+        if let std::collections::hash_map::Entry::Vacant(slot) = pipelines.entry(shaders) {
+            slot.insert(mesh_pipeline(ctx, shaders)?);
         }
     }
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let made: Vec<Result<GraphicsPipeline>> = if missing.len() < 2 || threads < 2 {
-        missing.iter().map(|&s| mesh_pipeline(ctx, s)).collect()
-    } else {
-        let per_thread = missing.len().div_ceil(threads);
-        std::thread::scope(|scope| {
-            let workers: Vec<_> = missing
-                .chunks(per_thread)
-                .map(|chunk| {
-                    scope.spawn(move || chunk.iter().map(|&s| mesh_pipeline(ctx, s)).collect::<Vec<_>>())
-                })
-                .collect();
-            workers
-                .into_iter()
-                .flat_map(|w| match w.join() {
-                    Ok(made) => made,
-                    Err(panic) => std::panic::resume_unwind(panic),
-                })
-                .collect()
-        })
-    };
-    let mut first_error = None;
-    for (shaders, pipeline) in missing.into_iter().zip(made) {
-        match pipeline {
-            Ok(p) => {
-                pipelines.insert(shaders, p);
-            }
-            Err(e) => {
-                first_error.get_or_insert(e);
-            }
-        }
-    }
-    first_error.map_or(Ok(()), Err)
+    Ok(())
 }
 
 /// A mesh pipeline for `shaders`, drawing into the HDR target with depth and stencil.
