@@ -96,7 +96,10 @@ void main() {
     vec2 emission_dx = dFdx(emission_uv);
     vec2 emission_dy = dFdy(emission_uv);
 
-    vec4 albedo = material.base_colour * in_colour * texture(base_texture, base_uv);
+    vec4 albedo = material.base_colour * in_colour;
+    if (BASE_TEXTURE) {
+        albedo *= texture(base_texture, base_uv);
+    }
     uint stage_count = STAGES ? material.stage_count : 0u;
     for (uint i = 0u; i < stage_count; ++i) {
         bool second = material.stage_uv_set[i] == 1u;

@@ -72,7 +72,8 @@ void main() {
     vec3 position = in_position;
     vec3 normal = in_normal;
     vec3 tangent = in_tangent.xyz;
-    for (uint t = 0u; t < object.morph_count; ++t) {
+    uint morph_count = MORPH ? object.morph_count : 0u;
+    for (uint t = 0u; t < morph_count; ++t) {
         float w = morph_weights[object.weight_first + t];
         MorphDelta d = morph_deltas[object.morph_first + t * object.morph_vertices + uint(gl_VertexIndex)];
         position += w * d.position.xyz;
@@ -80,7 +81,7 @@ void main() {
         tangent += w * d.tangent.xyz;
     }
     mat4 skin = mat4(1.0);
-    if (object.joint_count > 0u) {
+    if (SKIN && object.joint_count > 0u) {
         SkinVertex s = skin_vertices[object.skin_first + uint(gl_VertexIndex)];
         skin = mat4(0.0);
         for (int k = 0; k < 8; ++k) {
@@ -108,7 +109,7 @@ void main() {
 #endif
     vec2 unused = vec2(0.0);
     vec4 maps0 = vec4(
-        transformed(material.base_uv),
+        BASE_TEXTURE ? transformed(material.base_uv) : unused,
         METALLIC_ROUGHNESS_MAP ? transformed(material.metallic_roughness_uv) : unused);
     vec4 maps1 = vec4(
         NORMAL_MAP ? transformed(material.normal_uv) : unused,

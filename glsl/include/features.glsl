@@ -1,12 +1,14 @@
-// Which of the material code a mesh pipeline compiles. Each constant is true in the generic
+// Which of the material and deformation code a mesh pipeline compiles. Each constant is true in the generic
 // pipeline, where every feature is decided from the material buffer at run time, and false in
 // a pipeline specialised for materials without the feature, which then compiles none of its
 // code: CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a material
 // would otherwise pay for every feature any material has. In the fragment shader a constant
-// only ever guards code together with the material's own field, and the vertex shader writes
-// constants to the outputs that only such code reads, so a pipeline with more features than
-// its material draws it exactly as one with fewer. Twin: render::mesh_pipelines::
-// MaterialFeatures (its constant ids; FOG, id 0, is the frame's and is declared in mesh.frag).
+// only ever guards code together with the material's own field (or the object's own counts),
+// and the vertex shader writes constants to the outputs that only such code reads, so a
+// pipeline with more features than its material draws it exactly as one with fewer; without
+// BASE_TEXTURE the colour is not multiplied by the white stand-in's texel, exactly 1. Twins:
+// render::mesh_pipelines::MaterialFeatures (ids 1-10) and MeshFeatures (11, 12); FOG, id 0,
+// is the frame's and is declared in mesh.frag.
 #ifndef LIGHTSHOW_FEATURES_GLSL
 #define LIGHTSHOW_FEATURES_GLSL
 
@@ -19,5 +21,8 @@ layout(constant_id = 6) const bool METALLIC_ROUGHNESS_MAP = true;
 layout(constant_id = 7) const bool OCCLUSION_MAP = true;
 layout(constant_id = 8) const bool ENVIRONMENT = true;
 layout(constant_id = 9) const bool REFRACTION = true;
+layout(constant_id = 10) const bool BASE_TEXTURE = true;
+layout(constant_id = 11) const bool SKIN = true;
+layout(constant_id = 12) const bool MORPH = true;
 
 #endif

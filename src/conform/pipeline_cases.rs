@@ -1,7 +1,8 @@
-//! Pipelines specialised by material features draw what the generic pipeline draws: the
-//! showcase, with objects added so that every feature is used by some material and left out
-//! by others, and its reflections shaded per vertex (the cheaper pipelines), rendered once
-//! with a pipeline per feature set and once with one shared pipeline per shading model.
+//! Pipelines specialised by material and mesh features draw what the generic pipeline draws:
+//! the showcase, with objects added so that every feature is used by some material or mesh
+//! and left out by others, and its reflections shaded per vertex (the cheaper pipelines),
+//! rendered once with a pipeline per feature set and once with one shared pipeline per
+//! shading model.
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 
@@ -9,10 +10,12 @@ use super::compare::Tolerance;
 use super::{CaseOutput, Check};
 use crate::error::Result;
 use crate::gpu::GpuContext;
-use crate::render::{MaterialFeatures, MaterialPipelines, OffscreenTarget, SceneRenderer, UploadOptions};
+use crate::render::{
+    MaterialFeatures, MaterialPipelines, MeshFeatures, OffscreenTarget, SceneRenderer, UploadOptions,
+};
 use crate::scene::{
-    AlphaMode, EnvironmentLookup, Material, Object, Scene, ShadingModel, SphereMap, Texture, TextureEncoding,
-    TextureMapping,
+    AlphaMode, Deformation, EnvironmentLookup, Material, Mesh, MeshSkin, MorphTarget, Object, Scene,
+    ShadingModel, SphereMap, Texture, TextureEncoding, TextureMapping,
 };
 
 /// The target's size in pixels.
@@ -39,7 +42,9 @@ fn holes() -> Texture {
 /// The showcase with two PBR spheres (metallic-roughness, occlusion, normal and emission
 /// maps; metallic-roughness alone), a gloss-mapped cube without a normal map, an
 /// affine-mapped panel, an alpha-tested panel and a sphere-mapped chrome ball in front of its
-/// cubes; its reflections are shaded per vertex.
+/// cubes, and three meshes of their own: a cube with vertex colours, a panel skinned to two
+/// joints (one bends its far edge up) and a sphere with a morph target (it bulges); its
+/// reflections are shaded per vertex.
 pub(super) fn feature_scene() -> Scene {
     let mut scene = crate::showcase::default_scene();
     scene.reflections.cheap_shading = true;
@@ -185,19 +190,105 @@ pub(super) fn feature_scene() -> Scene {
             transform: place(Vec3::splat(0.45), Quat::IDENTITY, Vec3::new(2.4, 0.45, 3.4)),
         },
     ]);
+    deformed_objects(&mut scene);
     scene
 }
 
-/// For each material feature, how many of `scene`'s drawn materials have it and how many
+/// Adds a cube with vertex colours, a skinned panel and a morphed sphere, each with a mesh of
+/// its own, and the panel's and sphere's deformations.
+fn deformed_objects(scene: &mut Scene) {
+    let mut coloured = Mesh::cube(0.35);
+    coloured.colours = Some(
+        coloured
+            .vertices
+            .iter()
+            .map(|v| (v.position / 0.35 + 0.5).extend(1.0))
+            .collect(),
+    );
+    let mut skinned = Mesh::plane(0.8, 1.0);
+    // The far edge (z < 0) follows joint 1, the near one joint 0.
+    skinned.skin = Some(MeshSkin {
+        joints: vec![[0, 1, 0, 0, 0, 0, 0, 0]; 4],
+        weights: skinned
+            .vertices
+            .iter()
+            .map(|v| {
+                let far = if v.position.z < 0.0 { 0.9 } else { 0.1 };
+                [1.0 - far, far, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+            })
+            .collect(),
+    });
+    let mut morphed = Mesh::sphere(0.3, 16, 8);
+    morphed.morph_targets = vec![MorphTarget {
+        positions: morphed
+            .vertices
+            .iter()
+            .map(|v| Vec3::new(v.position.x, 0.0, 0.0))
+            .collect(),
+        normals: morphed.vertices.iter().map(|v| v.normal * 0.2).collect(),
+        tangents: Vec::new(),
+    }];
+    let material = scene.materials.len();
+    scene.materials.push(Material {
+        name: "feature deformed".into(),
+        shading: ShadingModel::Phong,
+        specular: Vec3::splat(0.5),
+        shininess: 30.0,
+        ..Material::coloured(Vec4::new(0.5, 0.7, 0.6, 1.0))
+    });
+    let first_mesh = scene.meshes.len();
+    scene.meshes.extend([coloured, skinned, morphed]);
+    let first_object = scene.objects.len();
+    for (i, at) in [
+        Vec3::new(0.9, 0.3, 3.6),
+        Vec3::new(4.1, 0.1, 2.0),
+        Vec3::new(3.3, 0.4, 3.3),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        scene.objects.push(Object {
+            mesh: first_mesh + i,
+            material,
+            transform: Mat4::from_rotation_translation(Quat::from_rotation_y(0.4), at),
+        });
+    }
+    scene.deformations.extend([
+        Deformation {
+            object: first_object + 1,
+            joint_matrices: vec![
+                Mat4::IDENTITY,
+                Mat4::from_rotation_translation(Quat::from_rotation_x(0.6), Vec3::new(0.0, 0.2, 0.0)),
+            ],
+            morph_weights: Vec::new(),
+        },
+        Deformation {
+            object: first_object + 2,
+            joint_matrices: Vec::new(),
+            morph_weights: vec![0.7],
+        },
+    ]);
+}
+
+/// For each material and mesh feature, how many of `scene`'s objects have it and how many
 /// lack it.
 fn feature_use(scene: &Scene) -> Vec<(&'static str, usize, usize)> {
-    let drawn: Vec<MaterialFeatures> = scene
+    let drawn: Vec<(MaterialFeatures, MeshFeatures)> = scene
         .objects
         .iter()
-        .map(|o| MaterialFeatures::of(&scene.materials[o.material]))
+        .map(|o| {
+            (
+                MaterialFeatures::of(&scene.materials[o.material]),
+                MeshFeatures::of(&scene.meshes[o.mesh]),
+            )
+        })
         .collect();
     let count = |name, has: fn(&MaterialFeatures) -> bool| {
-        let with = drawn.iter().filter(|f| has(f)).count();
+        let with = drawn.iter().filter(|(f, _)| has(f)).count();
+        (name, with, drawn.len() - with)
+    };
+    let count_mesh = |name, has: fn(&MeshFeatures) -> bool| {
+        let with = drawn.iter().filter(|(_, f)| has(f)).count();
         (name, with, drawn.len() - with)
     };
     vec![
@@ -210,6 +301,9 @@ fn feature_use(scene: &Scene) -> Vec<(&'static str, usize, usize)> {
         count("occlusion map", |f| f.occlusion_map),
         count("environment", |f| f.environment),
         count("refraction", |f| f.refraction),
+        count("base texture", |f| f.base_texture),
+        count_mesh("skin", |f| f.skin),
+        count_mesh("morph", |f| f.morph),
     ]
 }
 

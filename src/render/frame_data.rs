@@ -22,6 +22,8 @@ pub const MAX_MIRROR_VERTICES: usize = 16 * 14 * 3;
 pub struct FrameData {
     views: Buffer,
     objects: Buffer,
+    /// The objects' bytes, kept to be rewritten each frame.
+    object_bytes: Vec<u8>,
     lights: Buffer,
     fog: Buffer,
     fogged: bool,
@@ -106,6 +108,7 @@ impl FrameData {
         Ok(Self {
             views,
             objects: objects_buffer,
+            object_bytes: Vec::new(),
             lights,
             fog,
             fogged: false,
@@ -135,19 +138,20 @@ impl FrameData {
         self.views.write(0, &view_bytes);
         self.view_count = views.len();
         let deforms = self.deform.write(scene, &gpu.deform, |o| gpu.deformed_mesh(o))?;
-        let object_bytes: Vec<u8> = scene
-            .objects
-            .iter()
-            .zip(deforms)
-            .flat_map(|(o, deform)| {
-                GpuObject {
-                    model: o.transform,
-                    deform,
-                }
-                .to_bytes()
-            })
-            .collect();
+        // One vector kept across frames: collecting 10,000 objects' bytes one by one into a
+        // new one cost a P4 frame ~5 ms of reallocation and page faults.
+        let mut object_bytes = std::mem::take(&mut self.object_bytes);
+        object_bytes.clear();
+        object_bytes.reserve(scene.objects.len() * GpuObject::SIZE as usize);
+        for (o, deform) in scene.objects.iter().zip(deforms) {
+            object_bytes = GpuObject {
+                model: o.transform,
+                deform,
+            }
+            .append_to(object_bytes);
+        }
         self.objects.write(0, &object_bytes);
+        self.object_bytes = object_bytes;
         self.centres = scene
             .objects
             .iter()

@@ -11,15 +11,23 @@ use crate::scene::{
 /// Little helper that appends std430 fields and checks offsets as it goes.
 pub(super) struct Std430 {
     bytes: Vec<u8>,
+    /// Where this block starts in `bytes` (blocks may be appended to earlier ones).
+    base: usize,
 }
 
 impl Std430 {
     pub(super) fn new() -> Self {
-        Self { bytes: Vec::new() }
+        Self::appending(Vec::new())
+    }
+
+    /// A block appended to `bytes`, its offsets counted from their end.
+    pub(super) fn appending(bytes: Vec<u8>) -> Self {
+        let base = bytes.len();
+        Self { bytes, base }
     }
 
     pub(super) fn at(&mut self, offset: usize) -> &mut Self {
-        assert_eq!(self.bytes.len(), offset, "std430 field offset");
+        assert_eq!(self.bytes.len() - self.base, offset, "std430 field offset");
         self
     }
 
@@ -41,8 +49,9 @@ impl Std430 {
         self.f32s(m.to_cols_array())
     }
 
+    /// The bytes, this block's last (`size` of them).
     pub(super) fn finish(&mut self, size: usize) -> Vec<u8> {
-        assert_eq!(self.bytes.len(), size, "std430 block size");
+        assert_eq!(self.bytes.len() - self.base, size, "std430 block size");
         std::mem::take(&mut self.bytes)
     }
 }
@@ -117,9 +126,15 @@ impl GpuObject {
     /// (normals stay perpendicular under non-uniform scale; made once here, not per vertex),
     /// and the deformation's offsets.
     pub fn to_bytes(&self) -> Vec<u8> {
+        self.append_to(Vec::with_capacity(Self::SIZE as usize))
+    }
+
+    /// `bytes` with this object's block appended: a frame writes all its objects into one
+    /// vector, without a vector of each.
+    pub fn append_to(&self, bytes: Vec<u8>) -> Vec<u8> {
         let normal = Mat4::from_mat3(Mat3::from_mat4(self.model).inverse().transpose());
         let d = self.deform;
-        Std430::new()
+        Std430::appending(bytes)
             .at(0)
             .mat4(self.model)
             .at(64)

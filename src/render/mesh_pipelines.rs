@@ -11,7 +11,7 @@ use crate::gpu::{
     BindingKind, ColourOutput, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, PrimitiveTopology,
     VertexAttribute, VertexFormat,
 };
-use crate::scene::{AlphaMode, Material, ShadingModel, TextureMapping, Topology};
+use crate::scene::{AlphaMode, Material, Mesh, ShadingModel, TextureMapping, Topology};
 
 /// Bytes per vertex: position (vec3), normal (vec3), uv (vec2), uv1 (vec2), tangent (vec4),
 /// colour (vec4).
@@ -79,7 +79,7 @@ const MESH_SETS: [&[BindingKind]; 2] = [&FRAME_BINDINGS, &MATERIAL_BINDINGS];
 const FOG_CONSTANT_ID: u32 = 0;
 
 /// The parts of the mesh shaders' material code a pipeline compiles: specialization constants
-/// 1 to 9 of `glsl/include/features.glsl`, in field order. A feature left out is not compiled
+/// 1 to 10 of `glsl/include/features.glsl`, in field order. A feature left out is not compiled
 /// at all; one kept in still checks the material's own field (the vertex shader writes
 /// constants to the outputs only such code reads), so a pipeline with a feature draws a
 /// material without it exactly as one without. [`ALL`](Self::ALL) is the generic pipeline,
@@ -108,6 +108,9 @@ pub struct MaterialFeatures {
     pub environment: bool,
     /// Refraction through the environment (`REFRACTION`; only read with `environment`).
     pub refraction: bool,
+    /// A base-colour texture (`BASE_TEXTURE`); without one the material's colour is not
+    /// multiplied by a white stand-in's texel, which is exact, but costs a lookup per pixel.
+    pub base_texture: bool,
 }
 
 impl MaterialFeatures {
@@ -122,6 +125,7 @@ impl MaterialFeatures {
         occlusion_map: true,
         environment: true,
         refraction: true,
+        base_texture: true,
     };
 
     /// What `material` uses, decided as the material buffer decides it
@@ -138,6 +142,7 @@ impl MaterialFeatures {
             occlusion_map: material.occlusion_map.is_some(),
             environment,
             refraction: environment && material.ior.is_some(),
+            base_texture: material.base_texture.is_some(),
         }
     }
 
@@ -161,7 +166,7 @@ impl MaterialFeatures {
     }
 
     /// The features as `(constant_id, value)` pairs.
-    pub fn constants(self) -> [(u32, u32); 9] {
+    pub fn constants(self) -> [(u32, u32); 10] {
         [
             self.stages,
             self.alpha_test,
@@ -172,13 +177,14 @@ impl MaterialFeatures {
             self.occlusion_map,
             self.environment,
             self.refraction,
+            self.base_texture,
         ]
         .into_iter()
         .enumerate()
         .map(|(i, on)| (i as u32 + 1, u32::from(on)))
         .collect::<Vec<_>>()
         .try_into()
-        .expect("nine features")
+        .expect("ten features")
     }
 
     /// The names of the features it has, for pipeline names ("none" without any).
@@ -193,6 +199,7 @@ impl MaterialFeatures {
             (self.occlusion_map, "occlusion map"),
             (self.environment, "environment"),
             (self.refraction, "refraction"),
+            (self.base_texture, "base texture"),
         ];
         let on: Vec<&str> = names
             .iter()
@@ -204,6 +211,54 @@ impl MaterialFeatures {
         } else {
             on.join(", ")
         }
+    }
+}
+
+/// The parts of the vertex shader's deformation code a pipeline compiles: specialization
+/// constants 11 and 12 of `glsl/include/features.glsl`. As with [`MaterialFeatures`], one kept
+/// in still checks the object's own counts, so a pipeline with a feature draws a mesh without
+/// it exactly as one without; [`ALL`](Self::ALL) is the generic pipeline.
+///
+/// Why: lavapipe runs the vertex shader eight vertices at a time and pays for the skinning
+/// and morphing loops' uniform branches even when no object has them (P4's grid of 10,000
+/// quads: about a sixth of its frame). Vertex colours are not a feature: a mesh without them
+/// has white ones, and lavapipe's perspective-correct interpolation of a constant 1 is not
+/// always exactly 1, so leaving the multiply out would change some pixels' last bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MeshFeatures {
+    /// Skinning by joint matrices (`SKIN`).
+    pub skin: bool,
+    /// Morph targets (`MORPH`).
+    pub morph: bool,
+}
+
+impl MeshFeatures {
+    /// Every feature: the generic pipeline.
+    pub const ALL: Self = Self {
+        skin: true,
+        morph: true,
+    };
+
+    /// What `mesh` has: a skin, morph targets.
+    pub fn of(mesh: &Mesh) -> Self {
+        Self {
+            skin: mesh.skin.is_some(),
+            morph: !mesh.morph_targets.is_empty(),
+        }
+    }
+
+    /// The features as `(constant_id, value)` pairs.
+    pub fn constants(self) -> [(u32, u32); 2] {
+        [(11, u32::from(self.skin)), (12, u32::from(self.morph))]
+    }
+
+    /// The names of the features it has, each after ", ", for pipeline names.
+    fn describe(self) -> String {
+        [(self.skin, ", skin"), (self.morph, ", morph")]
+            .iter()
+            .filter(|(on, _)| *on)
+            .map(|(_, name)| *name)
+            .collect()
     }
 }
 
@@ -234,6 +289,8 @@ pub struct MeshShaders {
     pub blend: bool,
     /// The material code both shaders compile.
     pub features: MaterialFeatures,
+    /// The deformation code the vertex shader compiles.
+    pub mesh_features: MeshFeatures,
     /// The fragment shader's `FOG` specialization constant. Fog's modes, parameters and
     /// volumes are frame data; only whether a draw is fogged at all is compiled in, because
     /// CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a fogless
@@ -250,6 +307,16 @@ impl MeshShaders {
     /// The same shaders compiling `features`.
     pub fn with_features(self, features: MaterialFeatures) -> Self {
         Self { features, ..self }
+    }
+
+    /// The same shaders with every material and mesh feature decided at run time: the
+    /// generic pipeline for their shading model, mapping and blend state.
+    pub fn generic(self) -> Self {
+        Self {
+            features: MaterialFeatures::ALL,
+            mesh_features: MeshFeatures::ALL,
+            ..self
+        }
     }
 
     /// Cheaper shaders for the same material: per-pixel shading (Phong, Blinn-Phong) becomes
@@ -273,9 +340,9 @@ impl MeshShaders {
         }
     }
 
-    /// The variants for `material` drawing `topology` (unfogged, compiling the material's
-    /// features); `clip_planes` when the device writes clip distances.
-    pub fn of(material: &Material, topology: Topology, clip_planes: bool) -> Self {
+    /// The variants for `material` drawing `mesh` (unfogged, compiling the material's and
+    /// the mesh's features); `clip_planes` when the device writes clip distances.
+    pub fn of(material: &Material, mesh: &Mesh, clip_planes: bool) -> Self {
         use mesh_frag::Shading;
         use mesh_vert::Lighting;
         let (lighting, shading) = match material.shading {
@@ -309,13 +376,14 @@ impl MeshShaders {
                     mesh_frag::Mapping::Perspective
                 },
             },
-            topology: match topology {
+            topology: match mesh.topology {
                 Topology::Triangles => PrimitiveTopology::Triangles,
                 Topology::Lines => PrimitiveTopology::Lines,
                 Topology::Points => PrimitiveTopology::Points,
             },
             blend: material.alpha == AlphaMode::Blend,
             features: MaterialFeatures::of(material).read_by(shading),
+            mesh_features: MeshFeatures::of(mesh),
             fog: false,
         }
     }
@@ -343,17 +411,19 @@ pub(crate) fn make_pipelines(
 fn mesh_pipeline(ctx: &GpuContext, shaders: MeshShaders) -> Result<GraphicsPipeline> {
     let mut constants = vec![(FOG_CONSTANT_ID, u32::from(shaders.fog))];
     constants.extend(shaders.features.constants());
+    constants.extend(shaders.mesh_features.constants());
     GraphicsPipeline::new(
         ctx,
         &GraphicsPipelineDesc {
             name: &format!(
-                "mesh {:?} {:?} {:?}{}{} (features: {})",
+                "mesh {:?} {:?} {:?}{}{} (features: {}{})",
                 shaders.vertex,
                 shaders.fragment,
                 shaders.topology,
                 if shaders.blend { " blended" } else { "" },
                 if shaders.fog { " fogged" } else { "" },
-                shaders.features.describe()
+                shaders.features.describe(),
+                shaders.mesh_features.describe()
             ),
             vertex: shaders.vertex.shader(),
             fragment: shaders.fragment.shader(),
@@ -388,15 +458,22 @@ mod tests {
     }
 
     #[test]
-    fn the_constants_are_ids_one_to_nine_in_field_order() {
+    fn the_constants_are_ids_one_to_twelve_in_field_order() {
         let only_normal_map = MaterialFeatures {
             normal_map: true,
             ..MaterialFeatures::of(&Material::coloured(glam::Vec4::ONE))
         };
         let constants = only_normal_map.constants();
-        assert_eq!(constants.map(|(id, _)| id), [1, 2, 3, 4, 5, 6, 7, 8, 9]);
-        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0]);
-        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 9]);
+        assert_eq!(constants.map(|(id, _)| id), [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]);
+        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 10]);
+        let morphed = MeshFeatures {
+            skin: false,
+            morph: true,
+        };
+        assert_eq!(morphed.constants(), [(11, 0), (12, 1)]);
+        assert_eq!(MeshFeatures::ALL.constants(), [(11, 1), (12, 1)]);
+        assert_eq!(MeshFeatures::ALL.describe(), ", skin, morph");
     }
 
     #[test]
@@ -420,6 +497,10 @@ mod tests {
             ..plain
         };
         assert_eq!(MaterialFeatures::of(&masked).describe(), "alpha test");
+        assert_eq!(
+            MaterialFeatures::of(&Material::textured(0)).describe(),
+            "base texture"
+        );
     }
 
     #[test]
@@ -445,7 +526,7 @@ mod tests {
                 shading: ShadingModel::Phong,
                 ..Material::coloured(glam::Vec4::ONE)
             },
-            Topology::Triangles,
+            &Mesh::plane(1.0, 1.0),
             false,
         );
         assert!(phong.features.normal_map && !phong.cheaper().features.normal_map);

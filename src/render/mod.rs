@@ -36,7 +36,7 @@ pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use in_flight::{FinishedFrame, FramesInFlight};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
-pub use mesh_pipelines::{MaterialFeatures, MaterialPipelines, MeshShaders};
+pub use mesh_pipelines::{MaterialFeatures, MaterialPipelines, MeshFeatures, MeshShaders};
 pub use mirrors::{
     MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, ReflectedView, mirror_matrix_of, plan_mirrors,
     reflected_view, screen_bounds,

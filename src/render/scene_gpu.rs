@@ -8,7 +8,7 @@ use std::sync::Arc;
 use super::deform::SceneDeform;
 use super::environment::EnvironmentGpu;
 use super::layouts::{GpuMaterial, f32_bytes};
-use super::mesh_pipelines::{MaterialFeatures, MaterialPipelines, MeshShaders, make_pipelines};
+use super::mesh_pipelines::{MaterialPipelines, MeshShaders, make_pipelines};
 use super::passes::mips::MipSource;
 use super::textures::{TextureUploader, single_texel, upload_image};
 use crate::error::{Error, Result};
@@ -153,6 +153,8 @@ pub struct SceneGpu {
     pub(crate) pipelines: HashMap<MeshShaders, GraphicsPipeline>,
     /// Every object's draw, grouped by pipeline, then material, then mesh.
     pub(crate) draws: Vec<DrawItem>,
+    /// The draws' shaders (unfogged), each once: what a frame's pipelines are made from.
+    draw_shaders: Vec<MeshShaders>,
     /// The object of each draw, in draw order (u32s): instance `i` of a draw draws object
     /// `draw_objects[i]`, so one instanced draw makes every object of one mesh and material
     /// wherever they lie in the scene.
@@ -222,20 +224,19 @@ impl SceneGpu {
         let mut pipelines = HashMap::new();
         // Set layouts are the same in every mesh pipeline (one made for the first material at
         // least), so any of them allocates the sets below.
-        let shaders_of = |material: &crate::scene::Material, topology: Topology| {
-            let shaders = MeshShaders::of(material, topology, clip_planes);
+        let shaders_of = |material: &crate::scene::Material, mesh: &Mesh| {
+            let shaders = MeshShaders::of(material, mesh, clip_planes);
             match options.material_pipelines {
                 MaterialPipelines::Specialised => shaders,
-                MaterialPipelines::Shared => shaders.with_features(MaterialFeatures::ALL),
+                MaterialPipelines::Shared => shaders.generic(),
             }
         };
-        let object_shaders = |o: &crate::scene::Object| {
-            shaders_of(&scene.materials[o.material], scene.meshes[o.mesh].topology)
-        };
+        let object_shaders =
+            |o: &crate::scene::Object| shaders_of(&scene.materials[o.material], &scene.meshes[o.mesh]);
         let mut wanted: Vec<MeshShaders> = scene.objects.iter().map(object_shaders).collect();
         if let Some(first) = scene.materials.first() {
             // One pipeline at least: every set below is allocated through one.
-            wanted.push(shaders_of(first, Topology::Triangles));
+            wanted.push(shaders_of(first, &Mesh::default()));
         }
         // Fogged or not as the scene's frames will be (a frame that differs makes its own,
         // in prepare_pipelines).
@@ -312,6 +313,9 @@ impl SceneGpu {
         for (slot, draw) in draws.iter_mut().enumerate() {
             draw.slot = slot as u32;
         }
+        let mut draw_shaders: Vec<MeshShaders> = draws.iter().map(|d| d.shaders).collect();
+        draw_shaders.sort();
+        draw_shaders.dedup();
         let draw_object_bytes: Vec<u8> = draws.iter().flat_map(|d| d.object.to_le_bytes()).collect();
         let draw_objects = Buffer::with_data(
             ctx,
@@ -335,6 +339,7 @@ impl SceneGpu {
             material_sets,
             pipelines,
             draws,
+            draw_shaders,
             draw_objects,
             mesh_centres: scene
                 .meshes
@@ -357,8 +362,8 @@ impl SceneGpu {
     /// Makes the pipelines a frame with fog (`fogged`) or without needs that do not exist
     /// yet, and their [cheaper](MeshShaders::cheaper) versions when some view is `cheap`.
     pub fn prepare_pipelines(&mut self, ctx: &GpuContext, fogged: bool, cheap: bool) -> Result<()> {
-        let wanted = self.draws.iter().flat_map(|draw| {
-            let shaders = draw.shaders_in(fogged);
+        let wanted = self.draw_shaders.iter().flat_map(|draw| {
+            let shaders = draw.with_fog(fogged);
             [Some(shaders), cheap.then(|| shaders.cheaper())]
                 .into_iter()
                 .flatten()
