@@ -155,6 +155,8 @@ pub struct SceneGpu {
     pub(crate) draws: Vec<DrawItem>,
     /// The draws' shaders (unfogged), each once: what a frame's pipelines are made from.
     draw_shaders: Vec<MeshShaders>,
+    /// Each object's place in `draws` (every object has one draw).
+    object_draws: Vec<u32>,
     /// The object of each draw, in draw order (u32s): instance `i` of a draw draws object
     /// `draw_objects[i]`, so one instanced draw makes every object of one mesh and material
     /// wherever they lie in the scene.
@@ -313,6 +315,10 @@ impl SceneGpu {
         for (slot, draw) in draws.iter_mut().enumerate() {
             draw.slot = slot as u32;
         }
+        let mut object_draws = vec![0; draws.len()];
+        for (slot, draw) in draws.iter().enumerate() {
+            object_draws[draw.object as usize] = slot as u32;
+        }
         let mut draw_shaders: Vec<MeshShaders> = draws.iter().map(|d| d.shaders).collect();
         draw_shaders.sort();
         draw_shaders.dedup();
@@ -340,6 +346,7 @@ impl SceneGpu {
             pipelines,
             draws,
             draw_shaders,
+            object_draws,
             draw_objects,
             mesh_centres: scene
                 .meshes
@@ -384,13 +391,11 @@ impl SceneGpu {
     /// Which of the scene's meshes object `object` draws with its deformation data (`None`
     /// when it draws a faceted copy, which has none).
     pub(crate) fn deformed_mesh(&self, object: usize) -> Option<usize> {
-        self.draws
-            .iter()
-            .find(|d| d.object as usize == object)
-            .and_then(|d| match d.mesh {
-                MeshRef::Plain(m) => Some(m),
-                MeshRef::Faceted(_) => None,
-            })
+        let draw = self.draws.get(*self.object_draws.get(object)? as usize)?;
+        match draw.mesh {
+            MeshRef::Plain(m) => Some(m),
+            MeshRef::Faceted(_) => None,
+        }
     }
 
     /// How wide each mesh's indices are stored, in the scene's mesh order.
