@@ -17,7 +17,7 @@ fn median(mut samples: Vec<Duration>) -> Duration {
 }
 
 /// 144 spheres on a 12 × 12 grid, seen from above and in front, with `count` white point
-/// lights on a circle of radius 6 at height 2 (their sum about as bright for any count).
+/// lights on a circle of radius 6 at height 2 (their sum as bright for any count).
 fn spheres_lit_by(count: usize) -> Scene {
     let camera = Camera {
         eye: Vec3::new(0.0, 9.0, 14.0),
@@ -51,7 +51,7 @@ fn spheres_lit_by(count: usize) -> Scene {
             let a = std::f32::consts::TAU * k as f32 / count as f32;
             Light {
                 name: format!("point {k}"),
-                colour: Vec3::splat(1.5 / (count as f32).sqrt()),
+                colour: Vec3::splat(1.5 / count as f32),
                 kind: LightKind::Point {
                     position: Vec3::new(6.0 * a.cos(), 2.0, 6.0 * a.sin()),
                     attenuation: Attenuation {

@@ -2,11 +2,11 @@
 // pipeline, where every feature is decided from the material buffer at run time, and false in
 // a pipeline specialised for materials without the feature, which then compiles none of its
 // code: CPU drivers (lavapipe) run both sides of a uniform branch under a mask, so a material
-// would otherwise pay for every feature any material has. In the fragment shader a constant
-// only ever guards code together with the material's own field (or the object's own counts),
-// and the vertex shader writes constants to the outputs that only such code reads, so a
-// pipeline with more features than its material draws it exactly as one with fewer; without
-// BASE_TEXTURE the colour is not multiplied by the white stand-in's texel, exactly 1. Twins:
+// would otherwise pay for every feature any material has. A constant only ever guards code
+// that, without the feature, changes nothing: code also guarded by the material's own field
+// or the object's own counts, or (BASE_TEXTURE) a multiply by the white stand-in's texel,
+// exactly 1; the vertex shader writes constants to the outputs that only such code reads. So
+// a pipeline with more features than its material draws it exactly as one with fewer. Twins:
 // render::mesh_pipelines::MaterialFeatures (ids 1-10) and MeshFeatures (11, 12); FOG, id 0,
 // is the frame's and is declared in mesh.frag.
 #ifndef LIGHTSHOW_FEATURES_GLSL
