@@ -396,9 +396,13 @@ fn poses(args: &RenderArgs, source: &Source) -> Result<Vec<Pose>> {
 
 /// Whether the options ask for more than one plain PNG.
 fn is_sequence(args: &RenderArgs, settings: &Settings) -> bool {
+    settings.poses.len() > 1 || args_ask_for_sequence(args)
+}
+
+/// Whether the arguments alone make a render a sequence (the source's poses may too).
+fn args_ask_for_sequence(args: &RenderArgs) -> bool {
     let output = args.output.to_string_lossy();
     args.frames.is_some()
-        || settings.poses.len() > 1
         || args.format == Some(FormatArg::Exr)
         || output.ends_with(".exr")
         || args.shard.is_some()
@@ -497,10 +501,21 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     let mut phase = |name, started: Instant| phases.push((name, started.elapsed()));
     let camera = CameraOverride::from_args(args)?;
     let started = Instant::now();
-    let source = Source::load(args.model.as_deref(), args.animation)?;
+    // A single image: the device is made on another thread while the scene loads (a core is
+    // idle for part of a model's image decoding, and device creation is serial work): on
+    // lavapipe NormalTangentTest's whole process went from 0.50-0.55 to 0.44-0.54 s.
+    let (source, device) = std::thread::scope(|s| {
+        let device = (!args_ask_for_sequence(args)).then(|| s.spawn(|| GpuContext::new(options)));
+        let source = Source::load(args.model.as_deref(), args.animation);
+        let device = device.map(|d| d.join().expect("device creation does not panic"));
+        (source, device)
+    });
+    let source = source?;
     let settings = Settings::resolve(args, &source)?;
-    phase("scene load", started);
+    phase("scene load (device made meanwhile)", started);
     if is_sequence(args, &settings) {
+        // Several poses make a sequence, which makes its devices itself.
+        drop(device);
         return render_sequence(options, args, &source, &settings);
     }
     let Settings {
@@ -513,8 +528,11 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     }
 
     let started = Instant::now();
-    let ctx = GpuContext::new(options)?;
-    phase("device creation", started);
+    let ctx = match device {
+        Some(device) => device?,
+        None => GpuContext::new(options)?,
+    };
+    phase("device creation (after the load)", started);
     ctx.check_image_size(width, height)?;
 
     let mut scene = source.scene(settings.poses[0], time, width as f32 / height as f32);
