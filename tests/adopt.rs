@@ -3,6 +3,8 @@
 //! `GpuContext::from_raw`, and checks lightshow renders as on its own device, leaves the
 //! handles alive and leaks nothing into them.
 
+mod one_device;
+
 use std::ffi::{CStr, CString, c_void};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -178,6 +180,7 @@ fn showcase(ctx: &GpuContext) -> image::RgbaImage {
 
 #[test]
 fn adopt_an_engines_device_renders_as_lightshows_own() {
+    let _one_device = one_device::one_at_a_time();
     let own = {
         let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
         showcase(&ctx)
@@ -217,6 +220,7 @@ fn adopt_an_engines_device_renders_as_lightshows_own() {
 
 #[test]
 fn adopt_names_a_missing_feature() {
+    let _one_device = one_device::one_at_a_time();
     let engine = Engine::new(false);
     // SAFETY: as above; the call fails before using the device.
     let error = unsafe { GpuContext::from_raw(engine.raw()) }.unwrap_err();
@@ -229,6 +233,7 @@ fn adopt_names_a_missing_feature() {
 /// draw the same pixels.
 #[test]
 fn adopt_without_uint8_indices_widens_them_and_draws_the_same() {
+    let _one_device = one_device::one_at_a_time();
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/gltf/TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb");
     let mut model = lightshow::scene::gltf::GltfModel::load(&file).unwrap();
@@ -384,6 +389,7 @@ impl Engine {
 /// times, and validation (synchronization included) reports nothing.
 #[test]
 fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
+    let _one_device = one_device::one_at_a_time();
     use lightshow::gpu::{Image, ImageDesc, ImageDimension, ImageUsage, SyncState};
     use lightshow::graph::GraphCache;
     use lightshow::render::FramePlan;

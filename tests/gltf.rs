@@ -5,6 +5,7 @@
 //! at two times that must differ.
 
 mod common;
+mod one_device;
 
 use std::path::{Path, PathBuf};
 
@@ -122,6 +123,7 @@ fn mean_at(image: &RgbaImage, fx: f32, fy: f32, half: u32) -> [f32; 3] {
 /// message and covers a real part of the image.
 #[test]
 fn every_sample_model_renders_with_clean_validation() {
+    let _one_device = one_device::one_at_a_time();
     let files = SAMPLE_FILES;
     for file in files {
         let label = file.replace('/', "_");
@@ -141,6 +143,7 @@ fn every_sample_model_renders_with_clean_validation() {
 /// The two forms of the same model (binary and base64-embedded) render identically.
 #[test]
 fn binary_and_embedded_forms_render_the_same() {
+    let _one_device = one_device::one_at_a_time();
     let a = render("Box/glTF-Binary/Box.glb", REST, "box_glb");
     let b = render("Box/glTF-Embedded/Box.gltf", REST, "box_embedded");
     assert!(
@@ -155,6 +158,7 @@ fn binary_and_embedded_forms_render_the_same() {
 /// and 16 get brighter from left to right (until the display transform saturates them).
 #[test]
 fn emissive_strength_brightens_left_to_right() {
+    let _one_device = one_device::one_at_a_time();
     let image = render(
         "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
         REST,
@@ -178,6 +182,7 @@ fn emissive_strength_brightens_left_to_right() {
 /// period comes back to where it started.
 #[test]
 fn animations_move_the_models() {
+    let _one_device = one_device::one_at_a_time();
     for (file, times, label) in [
         (
             "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",
@@ -226,6 +231,7 @@ fn animations_move_the_models() {
 /// renders as the same pose deformed on the CPU and drawn as static meshes.
 #[test]
 fn deformations_match_the_cpu_twin() {
+    let _one_device = one_device::one_at_a_time();
     for (file, time, label) in [
         ("SimpleSkin/glTF-Embedded/SimpleSkin.gltf", 1.5, "deform_skin"),
         ("RiggedSimple/glTF-Binary/RiggedSimple.glb", 1.2, "deform_rigged"),
@@ -245,11 +251,20 @@ fn deformations_match_the_cpu_twin() {
             animation: Some(0),
             time,
         };
-        let scene = posed(file, shot);
+        let mut scene = posed(file, shot);
         assert!(
             !scene.deformations.is_empty(),
             "{file}: no deformation at t={time}"
         );
+        // A tiny static cube with the first deformed object's material: its draw sorts before
+        // every deformed one (a pipeline without skin or morph code sorts first), so a
+        // deformation found through the wrong draw shows.
+        let first = scene.objects[scene.deformations[0].object].clone();
+        scene.meshes.push(lightshow::scene::Mesh::cube(0.001));
+        scene.objects.push(lightshow::scene::Object {
+            mesh: scene.meshes.len() - 1,
+            ..first
+        });
         let mut twin = scene.clone();
         for d in std::mem::take(&mut twin.deformations) {
             let mesh = deform(&scene.meshes[scene.objects[d.object].mesh], &d);
@@ -304,6 +319,7 @@ fn runs(filled: impl Iterator<Item = bool>) -> Vec<(u32, u32)> {
 /// match when the tangents and the map's +Y-green convention are right.
 #[test]
 fn normal_mapped_spheres_match_their_geometric_twins() {
+    let _one_device = one_device::one_at_a_time();
     // Orthographic, so both spheres of a pair are seen along the same direction (in
     // perspective their reflections differ by the angle between them).
     let file = "NormalTangentTest/glTF-Binary/NormalTangentTest.glb";
@@ -359,6 +375,7 @@ fn normal_mapped_spheres_match_their_geometric_twins() {
 /// committing.
 #[test]
 fn models_without_a_sign_match_their_goldens() {
+    let _one_device = one_device::one_at_a_time();
     let goldens = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/gltf");
     let bless = std::env::var("LIGHTSHOW_BLESS").is_ok_and(|v| v == "1");
     let mut failures = Vec::new();

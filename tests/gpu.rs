@@ -19,7 +19,13 @@ fn artifacts_dir() -> PathBuf {
 
 fn main() {
     let _ = env_logger::builder().is_test(true).try_init();
-    let args = Arguments::from_args();
+    let mut args = Arguments::from_args();
+    // One case at a time unless `--test-threads` says otherwise: Debian 12's validation layer
+    // races when one thread creates or destroys a device while another calls into a
+    // different one (see tests/one_device/mod.rs), and every case makes its own device.
+    if args.test_threads.is_none() {
+        args.test_threads = Some(1);
+    }
     // LIGHTSHOW_ARTIFACTS=all keeps the images of passing cases too, to look at them.
     let options = RunOptions {
         always_write_artifacts: std::env::var("LIGHTSHOW_ARTIFACTS").is_ok_and(|v| v == "all"),

@@ -3,6 +3,8 @@
 //! frame, recursive mirrors, drifting fog) and a skinned, animated glTF model (joint
 //! matrices written per frame), over several frames at different times.
 
+mod one_device;
+
 use lightshow::gpu::{ContextOptions, GpuContext};
 use lightshow::graph::GraphCache;
 use lightshow::render::{FramePlan, FramesInFlight, OffscreenTarget, SceneRenderer};
@@ -82,6 +84,7 @@ fn assert_same(name: &str, sequential: &[image::RgbaImage], in_flight: &[image::
 
 #[test]
 fn in_flight_showcase_frames_match_one_at_a_time() {
+    let _one_device = one_device::one_at_a_time();
     let scene_at = |_t: f32| lightshow::showcase::default_scene();
     let (a, b) = both_ways(&scene_at, 5, 2);
     assert_same("showcase", &a, &b);
@@ -89,6 +92,7 @@ fn in_flight_showcase_frames_match_one_at_a_time() {
 
 #[test]
 fn in_flight_animated_skin_frames_match_one_at_a_time() {
+    let _one_device = one_device::one_at_a_time();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/gltf/RiggedSimple/glTF-Binary/RiggedSimple.glb");
     let mut model = lightshow::scene::gltf::GltfModel::load(&path).unwrap();

@@ -72,6 +72,12 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
     if context.validation != Validation::Off {
         context.validation = Validation::Required;
     }
+    if args.jobs > 1 && context.validation == Validation::Required {
+        log::warn!(
+            "--jobs {} with validation: the Khronos validation layer (Debian 12's 1.3.239 among others) can crash when one job creates or destroys its device while another draws (KhronosGroup/Vulkan-ValidationLayers#4391); use --jobs 1 if a run dies with SIGSEGV",
+            args.jobs
+        );
+    }
     let device = GpuContext::new(&context)?.device_info().clone();
     std::fs::create_dir_all(&args.report)
         .with_context(|| format!("cannot create {}", args.report.display()))?;
