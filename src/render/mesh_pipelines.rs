@@ -405,9 +405,9 @@ impl MeshShaders {
 
 /// Makes the pipelines of `wanted` that `pipelines` lacks, one after another. (Made on
 /// several threads at once, they gained nothing on lavapipe, which compiles at the first
-/// draw, and the GPU tests crashed (SIGSEGV) once in a fresh-clone run with them, not in three
-/// runs since; one at a time removes the suspicion at no measured cost.) On failure, the
-/// first error; the pipelines made are kept.
+/// draw. A SIGSEGV once blamed on those threads was the validation layer's race between
+/// devices, see `tests/one_device/mod.rs`.) On failure, the first error; the pipelines made
+/// are kept.
 pub(crate) fn make_pipelines(
     ctx: &GpuContext,
     pipelines: &mut HashMap<MeshShaders, GraphicsPipeline>,
