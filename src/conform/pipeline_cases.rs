@@ -283,27 +283,23 @@ fn feature_use(scene: &Scene) -> Vec<(&'static str, usize, usize)> {
             )
         })
         .collect();
-    let count = |name, has: fn(&MaterialFeatures) -> bool| {
-        let with = drawn.iter().filter(|(f, _)| has(f)).count();
-        (name, with, drawn.len() - with)
-    };
-    let count_mesh = |name, has: fn(&MeshFeatures) -> bool| {
-        let with = drawn.iter().filter(|(_, f)| has(f)).count();
+    let count = |name, has: fn(&(MaterialFeatures, MeshFeatures)) -> bool| {
+        let with = drawn.iter().filter(|d| has(d)).count();
         (name, with, drawn.len() - with)
     };
     vec![
-        count("stages", |f| f.stages),
-        count("alpha test", |f| f.alpha_test),
-        count("normal map", |f| f.normal_map),
-        count("emission map", |f| f.emission_map),
-        count("gloss map", |f| f.gloss_map),
-        count("metallic-roughness map", |f| f.metallic_roughness_map),
-        count("occlusion map", |f| f.occlusion_map),
-        count("environment", |f| f.environment),
-        count("refraction", |f| f.refraction),
-        count("base texture", |f| f.base_texture),
-        count_mesh("skin", |f| f.skin),
-        count_mesh("morph", |f| f.morph),
+        count("stages", |(f, _)| f.stages),
+        count("alpha test", |(f, _)| f.alpha_test),
+        count("normal map", |(f, _)| f.normal_map),
+        count("emission map", |(f, _)| f.emission_map),
+        count("gloss map", |(f, _)| f.gloss_map),
+        count("metallic-roughness map", |(f, _)| f.metallic_roughness_map),
+        count("occlusion map", |(f, _)| f.occlusion_map),
+        count("environment", |(f, _)| f.environment),
+        count("refraction", |(f, _)| f.refraction),
+        count("base texture", |(f, _)| f.base_texture),
+        count("skin", |(_, m)| m.skin),
+        count("morph", |(_, m)| m.morph),
     ]
 }
 

@@ -202,11 +202,7 @@ impl MaterialFeatures {
             (self.refraction, "refraction"),
             (self.base_texture, "base texture"),
         ];
-        let on: Vec<&str> = names
-            .iter()
-            .filter(|(on, _)| *on)
-            .map(|(_, name)| *name)
-            .collect();
+        let on = names_on(&names);
         if on.is_empty() {
             "none".into()
         } else {
@@ -261,12 +257,17 @@ impl MeshFeatures {
 
     /// The names of the features it has, each after ", ", for pipeline names.
     fn describe(self) -> String {
-        [(self.skin, ", skin"), (self.morph, ", morph")]
-            .iter()
-            .filter(|(on, _)| *on)
-            .map(|(_, name)| *name)
-            .collect()
+        names_on(&[(self.skin, ", skin"), (self.morph, ", morph")]).concat()
     }
+}
+
+/// The names whose flag is set, in order.
+fn names_on<'a>(names: &[(bool, &'a str)]) -> Vec<&'a str> {
+    names
+        .iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, name)| *name)
+        .collect()
 }
 
 /// How many mesh pipelines a scene's materials get.
