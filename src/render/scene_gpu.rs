@@ -312,11 +312,9 @@ impl SceneGpu {
         // of one mesh and material are one instanced draw; otherwise the scene's order
         // (stable). Opaque surfaces at exactly equal depth therefore resolve in this order.
         draws.sort_by_key(|d| (d.shaders.blend, d.shaders, d.material, mesh_order(d.mesh)));
+        let mut object_draws = vec![0; draws.len()];
         for (slot, draw) in draws.iter_mut().enumerate() {
             draw.slot = slot as u32;
-        }
-        let mut object_draws = vec![0; draws.len()];
-        for (slot, draw) in draws.iter().enumerate() {
             object_draws[draw.object as usize] = slot as u32;
         }
         let mut draw_shaders: Vec<MeshShaders> = draws.iter().map(|d| d.shaders).collect();
@@ -369,8 +367,8 @@ impl SceneGpu {
     /// Makes the pipelines a frame with fog (`fogged`) or without needs that do not exist
     /// yet, and their [cheaper](MeshShaders::cheaper) versions when some view is `cheap`.
     pub fn prepare_pipelines(&mut self, ctx: &GpuContext, fogged: bool, cheap: bool) -> Result<()> {
-        let wanted = self.draw_shaders.iter().flat_map(|draw| {
-            let shaders = draw.with_fog(fogged);
+        let wanted = self.draw_shaders.iter().flat_map(|unfogged| {
+            let shaders = unfogged.with_fog(fogged);
             [Some(shaders), cheap.then(|| shaders.cheaper())]
                 .into_iter()
                 .flatten()
