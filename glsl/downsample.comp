@@ -7,6 +7,8 @@
 // area (or volume) it covers, with partial texels weighted by coverage, so odd sizes average
 // every texel (a 3x3 level becomes the mean of all 9). Stored in the image's own format
 // (8-bit, 16-bit UNORM or 32-bit float), so no format needs the CPU. Twin: reference::mip.
+// Two specialization constants compile out what a level does not need: lavapipe runs a
+// uniform branch's both sides, and its per-lane loop bounds cost as much again.
 #include "colour.glsl"
 
 #ifdef VOLUME
@@ -20,11 +22,15 @@ layout(set = 0, binding = 0) uniform sampler2D source;
 layout(set = 0, binding = 1, STORE_FORMAT) uniform writeonly image2D destination;
 #endif
 
+// Each side is exactly twice the destination's (2D only): each texel is the mean of its 2x2
+// source texels, fetched directly.
+layout(constant_id = 0) const bool HALVES = false;
+// The destination is an sRGB image seen through a UNORM view: encode before storing.
+layout(constant_id = 1) const bool ENCODE_SRGB = false;
+
 layout(push_constant, std430) uniform Sizes {
     ivec4 source_size;      // xyz (z = 1 for 2D)
     ivec4 destination_size; // xyz
-    // 1: the destination is an sRGB image seen through a UNORM view; encode before storing.
-    int encode_srgb;
 } sizes;
 
 // Coverage of source texel i by the destination interval [lo, hi).
@@ -32,11 +38,8 @@ float coverage(int i, float lo, float hi) {
     return min(hi, float(i + 1)) - max(lo, float(i));
 }
 
-void main() {
-    ivec3 d = ivec3(gl_GlobalInvocationID.xyz);
-    if (any(greaterThanEqual(d, sizes.destination_size.xyz))) {
-        return;
-    }
+// The coverage-weighted mean of the source area (or volume) destination texel `d` covers.
+vec4 coverage_mean(ivec3 d) {
     vec3 scale = vec3(sizes.source_size.xyz) / vec3(sizes.destination_size.xyz);
     vec3 lo = vec3(d) * scale;
     vec3 hi = lo + scale;
@@ -64,11 +67,40 @@ void main() {
         }
     }
 #ifdef VOLUME
-    vec4 mean = sum / (scale.x * scale.y * scale.z);
+    return sum / (scale.x * scale.y * scale.z);
 #else
-    vec4 mean = sum / (scale.x * scale.y);
+    return sum / (scale.x * scale.y);
 #endif
-    if (sizes.encode_srgb != 0) {
+}
+
+#ifndef VOLUME
+// coverage_mean of an exact halving: the same sums in the same order (its weights are then
+// exactly 1, so the results are the same bits), without the loops.
+vec4 halved_mean(ivec2 d) {
+    ivec2 s = 2 * d;
+    vec4 sum = texelFetch(source, s, 0) + texelFetch(source, s + ivec2(1, 0), 0);
+    sum += texelFetch(source, s + ivec2(0, 1), 0);
+    sum += texelFetch(source, s + ivec2(1, 1), 0);
+    return sum / 4.0;
+}
+#endif
+
+void main() {
+    ivec3 d = ivec3(gl_GlobalInvocationID.xyz);
+    if (any(greaterThanEqual(d, sizes.destination_size.xyz))) {
+        return;
+    }
+#ifdef VOLUME
+    vec4 mean = coverage_mean(d);
+#else
+    vec4 mean;
+    if (HALVES) {
+        mean = halved_mean(d.xy);
+    } else {
+        mean = coverage_mean(d);
+    }
+#endif
+    if (ENCODE_SRGB) {
         mean.rgb = srgb_encode(mean.rgb);
     }
 #ifdef VOLUME

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::context::{DeviceShared, GpuContext};
-use super::layout::{BindingKind, Pipeline, PipelineLayout, shader_module};
+use super::layout::{BindingKind, Pipeline, PipelineLayout, Specialization, shader_module};
 use super::shaders::{ShaderBinary, ShaderStage};
 use crate::error::{Error, Result};
 
@@ -29,6 +29,23 @@ impl ComputePipeline {
         sets: &[&[BindingKind]],
         push_constant_size: u32,
     ) -> Result<Self> {
+        Self::specialised(ctx, name, shader, sets, push_constant_size, &[])
+    }
+
+    /// [`ComputePipeline::new`] with specialization constants, `(constant_id, 32-bit value)`
+    /// (booleans as 0 or 1): code a constant turns off is compiled out, where a uniform
+    /// branch would still cost on drivers that run both sides under a mask (lavapipe).
+    ///
+    /// # Panics
+    /// If `shader` is not a compute shader.
+    pub fn specialised(
+        ctx: &GpuContext,
+        name: &str,
+        shader: &'static ShaderBinary,
+        sets: &[&[BindingKind]],
+        push_constant_size: u32,
+        constants: &[(u32, u32)],
+    ) -> Result<Self> {
         assert_eq!(
             shader.stage,
             ShaderStage::Compute,
@@ -43,10 +60,16 @@ impl ComputePipeline {
             vk::PipelineBindPoint::COMPUTE,
         )?;
         let module = shader_module(&ctx.shared, shader)?;
+        let constants = Specialization::new(constants);
+        let specialization = constants.info();
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module)
             .name(c"main");
+        let stage = match &specialization {
+            Some(specialization) => stage.specialization_info(specialization),
+            None => stage,
+        };
         let info = vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(layout.layout);

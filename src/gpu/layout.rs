@@ -143,6 +143,43 @@ pub trait Pipeline {
     fn raw(&self) -> vk::Pipeline;
 }
 
+/// Specialization constants, `(constant_id, 32-bit value)`, laid out as Vulkan reads them:
+/// the map entries and the bytes they point into, kept together so the info borrowing them
+/// cannot outlive either.
+pub(crate) struct Specialization {
+    entries: Vec<vk::SpecializationMapEntry>,
+    data: Vec<u8>,
+}
+
+impl Specialization {
+    /// The layout of `constants`, each value 4 bytes at its index's offset.
+    pub(crate) fn new(constants: &[(u32, u32)]) -> Self {
+        let entries = (0u32..)
+            .zip(constants)
+            .map(|(i, &(constant_id, _))| vk::SpecializationMapEntry {
+                constant_id,
+                offset: 4 * i,
+                size: 4,
+            })
+            .collect();
+        let data = constants
+            .iter()
+            .flat_map(|&(_, value)| value.to_ne_bytes())
+            .collect();
+        Self { entries, data }
+    }
+
+    /// The info pointing at them, or `None` when there are none (the stage is then left
+    /// without specialization).
+    pub(crate) fn info(&self) -> Option<vk::SpecializationInfo<'_>> {
+        (!self.entries.is_empty()).then(|| {
+            vk::SpecializationInfo::default()
+                .map_entries(&self.entries)
+                .data(&self.data)
+        })
+    }
+}
+
 pub(crate) fn shader_module(shared: &DeviceShared, binary: &ShaderBinary) -> Result<vk::ShaderModule> {
     let info = vk::ShaderModuleCreateInfo::default().code(binary.spirv);
     // SAFETY: the words are SPIR-V produced by shaderc at build time.

@@ -6,7 +6,7 @@ use ash::vk;
 
 use super::context::{DeviceShared, GpuContext};
 use super::format::Format;
-use super::layout::{BindingKind, Pipeline, PipelineLayout, shader_module};
+use super::layout::{BindingKind, Pipeline, PipelineLayout, Specialization, shader_module};
 use super::shaders::{ShaderBinary, ShaderStage};
 use crate::error::{Error, Result};
 
@@ -181,33 +181,16 @@ fn build_pipeline(
     vertex_module: vk::ShaderModule,
     fragment_module: vk::ShaderModule,
 ) -> Result<vk::Pipeline> {
-    let entries: Vec<vk::SpecializationMapEntry> = desc
-        .constants
-        .iter()
-        .enumerate()
-        .map(|(i, &(id, _))| vk::SpecializationMapEntry {
-            constant_id: id,
-            offset: 4 * i as u32,
-            size: 4,
-        })
-        .collect();
-    let data: Vec<u8> = desc
-        .constants
-        .iter()
-        .flat_map(|&(_, value)| value.to_ne_bytes())
-        .collect();
-    let specialization = vk::SpecializationInfo::default()
-        .map_entries(&entries)
-        .data(&data);
+    let constants = Specialization::new(desc.constants);
+    let specialization = constants.info();
     let stage = |stage, module| {
         let info = vk::PipelineShaderStageCreateInfo::default()
             .stage(stage)
             .module(module)
             .name(c"main");
-        if entries.is_empty() {
-            info
-        } else {
-            info.specialization_info(&specialization)
+        match &specialization {
+            Some(specialization) => info.specialization_info(specialization),
+            None => info,
         }
     };
     let stages = [

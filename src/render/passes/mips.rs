@@ -122,7 +122,7 @@ pub fn plan_mips(
 /// The downsample compute pipelines, each made when a level first needs it, and the sampler
 /// they read through.
 pub struct MipGenerator {
-    pipelines: RefCell<Vec<(&'static shaders::ShaderBinary, Rc<ComputePipeline>)>>,
+    pipelines: RefCell<Vec<(DownsampleKey, Rc<ComputePipeline>)>>,
     sampler: Sampler,
 }
 
@@ -135,30 +135,62 @@ impl MipGenerator {
         })
     }
 
-    /// The pipeline storing `format` (3D with `volume`).
+    /// The pipeline storing `format` (3D with `volume`), specialised for `halves` (each
+    /// side exactly twice the destination's) and for encoding sRGB when `format` is sRGB.
     fn pipeline(
         &self,
         ctx: &GpuContext,
         format: Format,
         volume: bool,
+        halves: bool,
     ) -> Result<std::rc::Rc<ComputePipeline>> {
         let shader = downsample_shader(format, volume).ok_or_else(|| Error::Unsupported {
             device: ctx.device_info().name.clone(),
             what: format!("a downsample pass for {format:?}"),
         })?;
-        if let Some((_, p)) = self
-            .pipelines
-            .borrow()
-            .iter()
-            .find(|(s, _)| std::ptr::eq(*s, shader))
-        {
+        let key = DownsampleKey {
+            shader,
+            halves,
+            encode_srgb: format == Format::Rgba8Srgb,
+        };
+        if let Some((_, p)) = self.pipelines.borrow().iter().find(|(k, _)| *k == key) {
             return Ok(p.clone());
         }
         let bindings: &[BindingKind] = &[BindingKind::SampledTexture, BindingKind::StorageImage];
-        let name = format!("downsample {}", shader.variant);
-        let pipeline = Rc::new(ComputePipeline::new(ctx, &name, shader, &[bindings], 36)?);
-        self.pipelines.borrow_mut().push((shader, pipeline.clone()));
+        let name = format!(
+            "downsample {}{}{}",
+            shader.variant,
+            if halves { " halves" } else { "" },
+            if key.encode_srgb { " sRGB" } else { "" }
+        );
+        let constants = [(0, u32::from(halves)), (1, u32::from(key.encode_srgb))];
+        let pipeline = Rc::new(ComputePipeline::specialised(
+            ctx,
+            &name,
+            shader,
+            &[bindings],
+            32,
+            &constants,
+        )?);
+        self.pipelines.borrow_mut().push((key, pipeline.clone()));
         Ok(pipeline)
+    }
+}
+
+/// Which downsample pipeline a level needs: the shader variant and its specialization
+/// constants (`glsl/downsample.comp`'s `HALVES` and `ENCODE_SRGB`).
+#[derive(Clone, Copy)]
+struct DownsampleKey {
+    shader: &'static shaders::ShaderBinary,
+    halves: bool,
+    encode_srgb: bool,
+}
+
+impl PartialEq for DownsampleKey {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.shader, other.shader)
+            && self.halves == other.halves
+            && self.encode_srgb == other.encode_srgb
     }
 }
 
@@ -232,7 +264,9 @@ pub fn add_mip_passes<'a>(
                         let img = pass.image(image);
                         let volume = img.dimension() == ImageDimension::D3;
                         let group = if volume { 4 } else { 8 };
-                        let pipeline = generator.pipeline(ctx, img.format(), volume)?;
+                        // Exact halving in both directions (a side of 1 staying 1 is not).
+                        let halves = !volume && source[0] == 2 * dest[0] && source[1] == 2 * dest[1];
+                        let pipeline = generator.pipeline(ctx, img.format(), volume, halves)?;
                         let set = pass.descriptor_set(
                             &*pipeline,
                             0,
@@ -241,13 +275,11 @@ pub fn add_mip_passes<'a>(
                                 Descriptor::StorageLevel(img, level),
                             ],
                         )?;
-                        let encode = u32::from(img.format() == Format::Rgba8Srgb);
-                        let push: Vec<u8> = [
-                            source[0], source[1], source[2], 0, dest[0], dest[1], dest[2], 0, encode,
-                        ]
-                        .iter()
-                        .flat_map(|v| v.to_ne_bytes())
-                        .collect();
+                        let push: Vec<u8> =
+                            [source[0], source[1], source[2], 0, dest[0], dest[1], dest[2], 0]
+                                .iter()
+                                .flat_map(|v| v.to_ne_bytes())
+                                .collect();
                         let rec = pass.recorder();
                         rec.bind_pipeline(&*pipeline);
                         rec.bind_descriptor_set(&*pipeline, 0, &set);
