@@ -8,6 +8,13 @@
 
 const float PI = 3.14159265358979;
 
+// x^5 by multiplying, as the twins' powi(5) does: pow(x, 5.0) compiles to exp2(5 log2 x)
+// on lavapipe, two polynomial approximations per call (3 ms of BoxTextured's 1080p frame).
+float pow5(float x) {
+    float x2 = x * x;
+    return x2 * x2 * x;
+}
+
 // Trowbridge-Reitz (GGX) with alpha = roughness^2. Twin: reference::pbr::distribution_ggx.
 float distribution_ggx(float n_dot_h, float alpha) {
     float a2 = alpha * alpha;
@@ -26,7 +33,7 @@ float visibility_smith(float n_dot_l, float n_dot_v, float alpha) {
 
 // Twin: reference::pbr::fresnel.
 vec3 fresnel_schlick(vec3 f0, float v_dot_h) {
-    return f0 + (1.0 - f0) * pow(clamp(1.0 - v_dot_h, 0.0, 1.0), 5.0);
+    return f0 + (1.0 - f0) * pow5(clamp(1.0 - v_dot_h, 0.0, 1.0));
 }
 
 // Radiance leaving towards v from light of `radiance` arriving along l, at a surface of
@@ -54,7 +61,7 @@ void pbr_ibl_weights(float n_dot_v, vec2 ab, vec3 base, float metallic, float ro
     vec3 f0 = mix(vec3(0.04), base, metallic);
     vec3 c_diff = mix(base, vec3(0.0), metallic);
     vec3 fr = max(vec3(1.0 - roughness), f0) - f0;
-    vec3 k_s = f0 + fr * pow(1.0 - n_dot_v, 5.0);
+    vec3 k_s = f0 + fr * pow5(1.0 - n_dot_v);
     vec3 fss_ess = k_s * ab.x + ab.y;
     float ems = 1.0 - (ab.x + ab.y);
     vec3 f_avg = f0 + (1.0 - f0) / 21.0;
