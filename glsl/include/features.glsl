@@ -7,8 +7,9 @@
 // or the object's own counts, or (BASE_TEXTURE) a multiply by the white stand-in's texel,
 // exactly 1; the vertex shader writes constants to the outputs that only such code reads. So
 // a pipeline with more features than its material draws it exactly as one with fewer. Twins:
-// render::mesh_pipelines::MaterialFeatures (ids 1-10) and MeshFeatures (11, 12); FOG, id 0,
-// is the frame's and is declared in mesh.frag.
+// render::mesh_pipelines::MaterialFeatures (ids 1-10) and MeshFeatures (11, 12). The frame's
+// own constants are declared where they are used: FOG, id 0, in mesh.frag, and the kinds of
+// light, 13-17, in lighting.glsl.
 #ifndef LIGHTSHOW_FEATURES_GLSL
 #define LIGHTSHOW_FEATURES_GLSL
 

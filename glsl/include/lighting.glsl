@@ -9,6 +9,17 @@ const uint LIGHT_POINT = 2u;
 const uint LIGHT_SPOT_EXPONENT = 3u;
 const uint LIGHT_SPOT_CONE = 4u;
 
+// The kinds of light the pipeline handles (render::light_kinds::LightKinds; the frame's lights
+// decide them). Each is true in the generic pipeline and false where the frame has no light of
+// the kind, whose code is then not compiled: CPU drivers (lavapipe) run both sides of a
+// uniform branch under a mask. A constant only guards code that lights of its kind alone
+// reach, so a pipeline with more kinds lights exactly as one with fewer.
+layout(constant_id = 13) const bool AMBIENT_LIGHTS = true;
+layout(constant_id = 14) const bool DIRECTIONAL_LIGHTS = true;
+layout(constant_id = 15) const bool POINT_LIGHTS = true;
+layout(constant_id = 16) const bool SPOT_EXPONENT_LIGHTS = true;
+layout(constant_id = 17) const bool SPOT_CONE_LIGHTS = true;
+
 // Layout mirrors `render::GpuLight` (std430, 80 bytes).
 struct Light {
     vec4 position_kind; // xyz: position; w: kind
@@ -65,22 +76,23 @@ float range_window(float d, float range) {
 // `radiance`: it has no direction). Twin: reference::lighting::light_arriving.
 bool light_arriving(Light light, vec3 p, out vec3 l, out vec3 radiance) {
     uint kind = uint(light.position_kind.w);
-    if (kind == LIGHT_AMBIENT) {
+    if (AMBIENT_LIGHTS && kind == LIGHT_AMBIENT) {
         l = vec3(0.0);
         radiance = light.colour.rgb;
         return false;
     }
     float intensity = 1.0;
-    if (kind == LIGHT_DIRECTIONAL) {
+    bool positional_lights = POINT_LIGHTS || SPOT_EXPONENT_LIGHTS || SPOT_CONE_LIGHTS;
+    if (!positional_lights || (DIRECTIONAL_LIGHTS && kind == LIGHT_DIRECTIONAL)) {
         l = normalize(light.direction.xyz);
     } else {
         vec3 to_light = light.position_kind.xyz - p;
         float d = length(to_light);
         l = to_light / d;
         intensity = attenuation(light.attenuation.xyz, d) * range_window(d, light.cone.z);
-        if (kind == LIGHT_SPOT_EXPONENT) {
+        if (SPOT_EXPONENT_LIGHTS && kind == LIGHT_SPOT_EXPONENT) {
             intensity *= spot_exponent(normalize(light.direction.xyz), -l, light.direction.w);
-        } else if (kind == LIGHT_SPOT_CONE) {
+        } else if (SPOT_CONE_LIGHTS && kind == LIGHT_SPOT_CONE) {
             intensity *= spot_cone(normalize(light.direction.xyz), -l, light.cone.x, light.cone.y);
         }
     }

@@ -395,11 +395,12 @@ static CASES: &[Case] = &[
     Case {
         name: "specialised_pipelines",
         summary: "the showcase with a PBR sphere (metallic-roughness, occlusion, normal and emission maps), an \
-                  alpha-tested panel and a sphere-mapped ball, so that every material feature is used by some \
-                  objects and left out by others: pipelines specialised per feature set draw what one generic \
-                  pipeline per shading model draws",
+                  alpha-tested panel, a sphere-mapped ball, a vertex-coloured cube, a skinned panel and a morphed \
+                  sphere, so that every material and mesh feature is used by some objects and left out by others, \
+                  and lights of every kind but the exponent spot: pipelines specialised per feature set and for \
+                  the frame's kinds of light draw what one generic pipeline per shading model draws",
         tolerance_reason: "exact: a specialization constant only removes code whose result the material's own \
-                           field would discard, so both pipelines run the same arithmetic on every pixel drawn \
+                           field (or the light's own kind) would discard, so both pipelines run the same arithmetic on every pixel drawn \
                            (the generic pipeline is itself checked against the CPU twins by every other case)",
         measured: Measured::EXACT,
         run: super::pipeline_cases::specialised_pipelines,

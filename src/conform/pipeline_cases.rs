@@ -1,5 +1,6 @@
-//! Pipelines specialised by material and mesh features draw what the generic pipeline draws:
-//! the showcase, with objects added so that every feature is used by some material or mesh
+//! Pipelines specialised by material and mesh features and by the frame's kinds of light draw
+//! what the generic pipeline draws: the showcase (its lights are of every kind but the
+//! exponent spot), with objects added so that every feature is used by some material or mesh
 //! and left out by others, and its reflections shaded per vertex (the cheaper pipelines),
 //! rendered once with a pipeline per feature set and once with one shared pipeline per
 //! shading model.
@@ -11,7 +12,8 @@ use super::{CaseOutput, Check};
 use crate::error::Result;
 use crate::gpu::GpuContext;
 use crate::render::{
-    MaterialFeatures, MaterialPipelines, MeshFeatures, OffscreenTarget, SceneRenderer, UploadOptions,
+    LightKinds, MaterialFeatures, MaterialPipelines, MeshFeatures, OffscreenTarget, SceneRenderer,
+    UploadOptions,
 };
 use crate::scene::{
     AlphaMode, Deformation, EnvironmentLookup, Material, Mesh, MeshSkin, MorphTarget, Object, Scene,
@@ -330,10 +332,16 @@ pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
         .map(|&(_, with, without)| with.min(without))
         .min()
         .unwrap_or(0);
+    let kinds_left_out = LightKinds::of(&scene.lights)
+        .constants()
+        .iter()
+        .filter(|&&(_, on)| on == 0)
+        .count();
     let mut out = CaseOutput::images(generic, specialised, Tolerance::EXACT);
     out.checks.extend([
         Check::equals("hdr_pixels_differing", hdr_differing as f64, 0.0),
         Check::at_least("objects_with_and_without_each_feature", least_used as f64, 1.0),
+        Check::at_least("light_kinds_left_out", kinds_left_out as f64, 1.0),
         Check::at_least(
             "specialised_pipelines_over_shared",
             specialised_pipelines as f64 - shared_pipelines as f64,

@@ -5,6 +5,7 @@
 use super::deform::FrameDeform;
 use super::fog::GpuFog;
 use super::layouts::{GpuLight, GpuLights, GpuObject, GpuView};
+use super::light_kinds::LightKinds;
 use super::scene_gpu::SceneGpu;
 use super::view::View;
 use crate::error::{Error, Result};
@@ -27,6 +28,7 @@ pub struct FrameData {
     lights: Buffer,
     fog: Buffer,
     fogged: bool,
+    light_kinds: LightKinds,
     mirror_vertices: Buffer,
     mirror_ranges: Vec<(u32, u32)>,
     deform: FrameDeform,
@@ -112,6 +114,7 @@ impl FrameData {
             lights,
             fog,
             fogged: false,
+            light_kinds: LightKinds::ALL,
             mirror_vertices,
             mirror_ranges: Vec::new(),
             deform,
@@ -160,6 +163,7 @@ impl FrameData {
         self.lights.write(0, &GpuLights::bytes(&scene.lights));
         self.fog.write(0, &GpuFog::bytes(&scene.fog, time));
         self.fogged = !scene.fog.is_none();
+        self.light_kinds = gpu.light_kinds(&scene.lights);
         let triangles = super::passes::mirror::mirror_triangles(&scene.mirrors);
         if triangles.len() / 3 > MAX_MIRROR_VERTICES {
             return Err(Error::InvalidInput {
@@ -193,6 +197,11 @@ impl FrameData {
     /// Whether the current frame has fog.
     pub fn fogged(&self) -> bool {
         self.fogged
+    }
+
+    /// The kinds of light the current frame's pipelines handle.
+    pub fn light_kinds(&self) -> LightKinds {
+        self.light_kinds
     }
 
     /// Views written for the current frame.

@@ -17,6 +17,7 @@ mod ibl;
 mod ibl_cache;
 mod in_flight;
 mod layouts;
+mod light_kinds;
 mod mesh_pipelines;
 mod mirrors;
 pub mod passes;
@@ -36,6 +37,7 @@ pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use in_flight::{FinishedFrame, FramesInFlight};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
 pub(crate) use layouts::{f32_bytes, vec3_bytes};
+pub use light_kinds::LightKinds;
 pub use mesh_pipelines::{MaterialFeatures, MaterialPipelines, MeshFeatures, MeshShaders};
 pub use mirrors::{
     MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, ReflectedView, mirror_matrix_of, plan_mirrors,

@@ -254,9 +254,9 @@ impl SceneRenderer {
         plan.check(&views, self, target)?;
         let frame = &mut self.frames[self.slot];
         frame.write(scene, &self.scene, &views.all, plan.time)?;
-        let fogged = frame.fogged();
+        let (fogged, lights) = (frame.fogged(), frame.light_kinds());
         let cheap = views.all.iter().any(|v| v.cheap_shading);
-        self.scene.prepare_pipelines(ctx, fogged, cheap)?;
+        self.scene.prepare_pipelines(ctx, fogged, lights, cheap)?;
         if !scene.mirrors.is_empty() {
             self.mirror_pipelines(ctx)?;
         }

@@ -8,6 +8,7 @@ use std::sync::Arc;
 use super::deform::SceneDeform;
 use super::environment::EnvironmentGpu;
 use super::layouts::{GpuMaterial, f32_bytes};
+use super::light_kinds::LightKinds;
 use super::mesh_pipelines::{MaterialPipelines, MeshShaders, make_pipelines};
 use super::passes::mips::MipSource;
 use super::textures::{TextureUploader, single_texel, upload_image};
@@ -118,7 +119,7 @@ pub(crate) struct DrawItem {
     pub(crate) slot: u32,
     pub(crate) material: u32,
     pub(crate) mesh: MeshRef,
-    /// Its shaders, unfogged.
+    /// Its shaders, unfogged and for every kind of light.
     pub(crate) shaders: MeshShaders,
     /// Whether its material reflects or refracts the environment (capture views skip it).
     pub(crate) uses_environment: bool,
@@ -128,9 +129,10 @@ pub(crate) struct DrawItem {
 
 impl DrawItem {
     /// The shaders it is drawn with in a frame with fog or without (a material that opts
-    /// out is told so by its `fogged` field, not by another pipeline).
-    pub(crate) fn shaders_in(&self, frame_fogged: bool) -> MeshShaders {
-        self.shaders.with_fog(frame_fogged)
+    /// out is told so by its `fogged` field, not by another pipeline) and with lights of
+    /// `frame_lights`' kinds.
+    pub(crate) fn shaders_in(&self, frame_fogged: bool, frame_lights: LightKinds) -> MeshShaders {
+        self.shaders.with_fog(frame_fogged).with_lights(frame_lights)
     }
 }
 
@@ -164,6 +166,9 @@ pub struct SceneGpu {
     /// Each mesh's bounds centre in its own space.
     pub(crate) mesh_centres: Vec<glam::Vec3>,
     clip_planes: bool,
+    /// Whether pipelines are specialised by the frame's kinds of light (as by material
+    /// features: not with [`MaterialPipelines::Shared`]).
+    specialised_lights: bool,
     /// The environment map (1×1 black stand-ins without one).
     pub(crate) environment: EnvironmentGpu,
     /// Black stand-ins bound where a pass writes the environment (its capture views).
@@ -240,13 +245,15 @@ impl SceneGpu {
             // One pipeline at least: every set below is allocated through one.
             wanted.push(shaders_of(first, &Mesh::default()));
         }
-        // Fogged or not as the scene's frames will be (a frame that differs makes its own,
-        // in prepare_pipelines).
+        // Fogged or not and with the kinds of light as the scene's frames will be (a frame
+        // that differs makes its own, in prepare_pipelines).
         let fogged = !scene.fog.is_none();
+        let specialised_lights = options.material_pipelines == MaterialPipelines::Specialised;
+        let lights = light_kinds_of(specialised_lights, &scene.lights);
         make_pipelines(
             ctx,
             &mut pipelines,
-            wanted.into_iter().map(|s| s.with_fog(fogged)),
+            wanted.into_iter().map(|s| s.with_fog(fogged).with_lights(lights)),
         )?;
         let material_bytes: Vec<u8> = scene.materials.iter().flat_map(GpuMaterial::bytes).collect();
         let material_bytes = if material_bytes.is_empty() {
@@ -358,17 +365,31 @@ impl SceneGpu {
                 })
                 .collect(),
             clip_planes,
+            specialised_lights,
             environment,
             no_environment,
             deform: SceneDeform::new(ctx, scene)?,
         })
     }
 
-    /// Makes the pipelines a frame with fog (`fogged`) or without needs that do not exist
-    /// yet, and their [cheaper](MeshShaders::cheaper) versions when some view is `cheap`.
-    pub fn prepare_pipelines(&mut self, ctx: &GpuContext, fogged: bool, cheap: bool) -> Result<()> {
+    /// The kinds of light a frame with `lights` compiles in its pipelines: theirs, or every
+    /// kind when pipelines are shared.
+    pub fn light_kinds(&self, lights: &[crate::scene::Light]) -> LightKinds {
+        light_kinds_of(self.specialised_lights, lights)
+    }
+
+    /// Makes the pipelines a frame with fog (`fogged`) or without and with lights of the
+    /// kinds `lights` needs that do not exist yet, and their [cheaper](MeshShaders::cheaper)
+    /// versions when some view is `cheap`.
+    pub fn prepare_pipelines(
+        &mut self,
+        ctx: &GpuContext,
+        fogged: bool,
+        lights: LightKinds,
+        cheap: bool,
+    ) -> Result<()> {
         let wanted = self.draw_shaders.iter().flat_map(|unfogged| {
-            let shaders = unfogged.with_fog(fogged);
+            let shaders = unfogged.with_fog(fogged).with_lights(lights);
             [Some(shaders), cheap.then(|| shaders.cheaper())]
                 .into_iter()
                 .flatten()
@@ -510,5 +531,14 @@ fn mesh_order(mesh: MeshRef) -> (u8, usize) {
     match mesh {
         MeshRef::Plain(i) => (0, i),
         MeshRef::Faceted(i) => (1, i),
+    }
+}
+
+/// `lights`' kinds when pipelines are specialised by them, else every kind.
+fn light_kinds_of(specialised: bool, lights: &[crate::scene::Light]) -> LightKinds {
+    if specialised {
+        LightKinds::of(lights)
+    } else {
+        LightKinds::ALL
     }
 }

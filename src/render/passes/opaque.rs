@@ -183,7 +183,7 @@ pub fn add_named_opaque_pass<'a>(
         let mut bound: Option<MeshShaders> = None;
         let mut bound_material: Option<u32> = None;
         let mut bound_mesh = None;
-        let fogged = frame.fogged();
+        let (fogged, lights) = (frame.fogged(), frame.light_kinds());
         let frame_set = if capturing {
             frame.capture_set()
         } else {
@@ -226,9 +226,9 @@ pub fn add_named_opaque_pass<'a>(
                 state = wanted;
             }
             let shaders = if cheap {
-                draw.shaders_in(fogged).cheaper()
+                draw.shaders_in(fogged, lights).cheaper()
             } else {
-                draw.shaders_in(fogged)
+                draw.shaders_in(fogged, lights)
             };
             let pipeline = scene.pipeline(shaders)?;
             // Only what changes is bound again: on drivers that translate descriptor sets at
