@@ -74,8 +74,9 @@ vec4 coverage_mean(ivec3 d) {
 }
 
 #ifndef VOLUME
-// coverage_mean of an exact halving: the same sums in the same order (its weights are then
-// exactly 1, so the results are the same bits), without the loops.
+// coverage_mean of an exact halving: the same sums in the same order, without the loops. Its
+// weights are exactly 1 where the division 2n / n is exactly 2 (lavapipe's is), so there the
+// results are the same bits; where the division is looser, this one is the exact box filter.
 vec4 halved_mean(ivec2 d) {
     ivec2 s = 2 * d;
     vec4 sum = texelFetch(source, s, 0) + texelFetch(source, s + ivec2(1, 0), 0);

@@ -114,8 +114,9 @@ static CASES: &[Case] = &[
     Case {
         name: "mip_chain_wide",
         summary: "mip chains of a 16-bit UNORM texture (20x12) and a 32-bit float one (13x9, values past 1), made by \
-                  blits and by the compute pass storing each format, checked value by value in their own precision \
-                  against the CPU box filter of the level above",
+                  blits and by the compute pass storing each format, then by the compute pass alone (its exact \
+                  halving on even levels), checked value by value in their own precision against the CPU box \
+                  filter of the level above",
         tolerance_reason: "checks: 1 LSB for 16-bit (one rounding of the mean; measured 0.5 LSB), 2e-6 relative for \
                            float (f32 sums of up to 9 weighted texels; measured 8.3e-7); the 8-bit previews get 1 code \
                            (measured 0)",
@@ -207,6 +208,19 @@ static CASES: &[Case] = &[
                            footprint leaves an anisotropic filter free only in how it places its samples",
         measured: Measured::EXACT,
         run: super::texture_cases::anisotropy_round_footprint,
+    },
+    Case {
+        name: "texture_anisotropy_quality",
+        summary: "the tilted plane's far two thirds supersampled on the CPU (16x16 bilinear lookups of the base \
+                  level per pixel: each pixel's area filtered) against the device's trilinear and 16x anisotropic \
+                  renders: the default anisotropy of `lightshow render` must be the one nearer this truth",
+        tolerance_reason: "a band: neither filter is the box filter of the pixel, so the default's render may sit \
+                           60 codes from it on all but 10% of the 546 compared pixels; the checks carry the \
+                           measurement: trilinear's mean distance at most 30 codes (the reference and the renders \
+                           line up), and the default the filter with the smaller mean distance; measured on \
+                           lavapipe: trilinear 10.6 codes, anisotropic 11.6, default 1",
+        measured: Measured::codes(48),
+        run: super::anisotropy_quality::anisotropy_quality,
     },
     Case {
         name: "texture_anisotropy_grazing",

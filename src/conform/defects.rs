@@ -102,8 +102,10 @@ pub fn built_in() -> &'static [KnownDefect] {
 /// The anisotropy `lightshow render` uses unless told: 16, or 1 (plain trilinear) on a driver
 /// whose anisotropic filtering a known defect shows to be worse than trilinear — on lavapipe
 /// 22.3 it is blurrier on round footprints (22.4 codes from trilinear where the two should
-/// agree) and further from the spec's scheme at grazing angles (18.4 codes against
-/// trilinear's 8.4), for 1.38× the steady frame. Returns the value and the defect's id.
+/// agree), further from the spec's scheme at grazing angles (18.4 codes against trilinear's
+/// 8.4) and from the plane supersampled on the CPU (11.6 codes against 10.6; the
+/// `texture_anisotropy_quality` case checks the choice on every device), for 1.6× the steady
+/// frame. Returns the value and the defect's id.
 pub fn default_anisotropy(device: &DeviceInfo) -> (f32, Option<&'static str>) {
     let cases = ["texture_anisotropy_round_footprint", "texture_anisotropy_grazing"];
     match built_in()

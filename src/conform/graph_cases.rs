@@ -322,8 +322,8 @@ fn read_levels_into(ctx: &GpuContext, image: &crate::gpu::Image, buffers: &[&Buf
 pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
     use crate::scene::TexturePixels;
     // 16-bit UNORM (20x12) and 32-bit float (13x9, values above 1): both go odd, so blits and
-    // the compute pass storing each format run; each level checked in its own precision
-    // against the CPU box filter of the level above.
+    // the compute pass storing each format run, then the compute pass alone; each level checked
+    // in its own precision against the CPU box filter of the level above.
     let wide16 = image::ImageBuffer::from_fn(20, 12, |x, y| {
         image::Rgba([
             (x * 3000) as u16,
@@ -338,7 +338,7 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
     let mut notes = Vec::new();
     let mut checks = Vec::new();
     let mut previews = (Vec::new(), Vec::new());
-    for texture in [
+    let textures = [
         Texture {
             name: "wide 16".into(),
             pixels: TexturePixels::Rgba16(std::sync::Arc::new(wide16)),
@@ -351,10 +351,16 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
             encoding: TextureEncoding::Linear,
             sampler: crate::scene::DEFAULT_SAMPLER,
         },
-    ] {
-        Claim::ComputeAndBlits.require(ctx, texture_format(&texture), false)?;
-        let (image, methods) = Claim::ComputeAndBlits.uploader().texture(ctx, &texture)?;
-        checks.extend(Claim::ComputeAndBlits.checks(&methods));
+    ];
+    // Each chain twice: blits where they can, then the compute pass alone, whose even levels
+    // take its exact-halving path and odd ones the coverage loop.
+    let runs = [Claim::ComputeAndBlits, Claim::Compute]
+        .into_iter()
+        .flat_map(|claim| textures.iter().map(move |texture| (claim, texture)));
+    for (claim, texture) in runs {
+        claim.require(ctx, texture_format(texture), false)?;
+        let (image, methods) = claim.uploader().texture(ctx, texture)?;
+        checks.extend(claim.checks(&methods));
         let texel_bytes = image.format().texel_bytes();
         let sizes: Vec<(u32, u32)> = (0..image.mip_levels())
             .map(|l| ((image.width() >> l).max(1), (image.height() >> l).max(1)))

@@ -3,6 +3,7 @@
 //! under validation. The same registry backs `cargo test` (one named test per case) and, later,
 //! `lightshow conform`.
 
+mod anisotropy_quality;
 mod cases;
 pub mod compare;
 pub mod defects;

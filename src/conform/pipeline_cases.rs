@@ -2,6 +2,7 @@
 //! what the generic pipeline draws: the showcase (its lights are of every kind but the
 //! exponent spot), with objects added so that every feature is used by some material or mesh
 //! and left out by others, and its reflections shaded per vertex (the cheaper pipelines),
+//! uploaded with an exponent spot besides (so the frame makes its lights' pipelines),
 //! rendered once with a pipeline per feature set and once with one shared pipeline per
 //! shading model.
 
@@ -16,8 +17,9 @@ use crate::render::{
     UploadOptions,
 };
 use crate::scene::{
-    AlphaMode, Deformation, EnvironmentLookup, Material, Mesh, MeshSkin, MorphTarget, Object, Scene,
-    ShadingModel, SphereMap, Texture, TextureEncoding, TextureMapping,
+    AlphaMode, Attenuation, Deformation, EnvironmentLookup, Light, LightKind, Material, Mesh, MeshSkin,
+    MorphTarget, Object, Scene, ShadingModel, SphereMap, SpotFalloff, Texture, TextureEncoding,
+    TextureMapping,
 };
 
 /// The target's size in pixels.
@@ -307,19 +309,37 @@ fn feature_use(scene: &Scene) -> Vec<(&'static str, usize, usize)> {
 
 pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = feature_scene();
+    // Uploaded with an exponent spot besides, so the pipelines made at upload handle every
+    // kind of light and the frame, which has the showcase's kinds only, must make its own.
+    let mut uploaded = scene.clone();
+    uploaded.lights.push(Light {
+        name: "exponent spot".into(),
+        colour: Vec3::splat(0.5),
+        kind: LightKind::Spot {
+            position: Vec3::new(0.0, 5.0, 0.0),
+            direction: Vec3::NEG_Y,
+            falloff: SpotFalloff::Exponent(4.0),
+            attenuation: Attenuation::NONE,
+        },
+        range: None,
+    });
     let target = OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?;
-    let render = |material_pipelines| -> Result<(image::RgbaImage, Vec<[f32; 4]>, usize)> {
+    // The image, its HDR pixels, the mesh pipelines, and those specialised by kinds of light.
+    let render = |material_pipelines| -> Result<(image::RgbaImage, Vec<[f32; 4]>, usize, usize)> {
         let options = UploadOptions {
             max_anisotropy: 1.0,
             material_pipelines,
         };
-        let mut renderer = SceneRenderer::with_options(ctx, &scene, &options)?;
+        let mut renderer = SceneRenderer::with_options(ctx, &uploaded, &options)?;
         let (image, _) = renderer.render(ctx, &scene, &target)?;
         let hdr = target.hdr_pixels().expect("the target reads its HDR image back");
-        Ok((image, hdr, renderer.scene_gpu().pipeline_count()))
+        let pipelines = &renderer.scene_gpu().pipelines;
+        let by_light_kinds = pipelines.keys().filter(|k| k.lights != LightKinds::ALL).count();
+        Ok((image, hdr, pipelines.len(), by_light_kinds))
     };
-    let (generic, generic_hdr, shared_pipelines) = render(MaterialPipelines::Shared)?;
-    let (specialised, specialised_hdr, specialised_pipelines) = render(MaterialPipelines::Specialised)?;
+    let (generic, generic_hdr, shared_pipelines, shared_by_light_kinds) = render(MaterialPipelines::Shared)?;
+    let (specialised, specialised_hdr, specialised_pipelines, specialised_by_light_kinds) =
+        render(MaterialPipelines::Specialised)?;
     let bits = |p: &[f32; 4]| p.map(f32::to_bits);
     let hdr_differing = generic_hdr
         .iter()
@@ -342,6 +362,16 @@ pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
         Check::equals("hdr_pixels_differing", hdr_differing as f64, 0.0),
         Check::at_least("objects_with_and_without_each_feature", least_used as f64, 1.0),
         Check::at_least("light_kinds_left_out", kinds_left_out as f64, 1.0),
+        Check::at_least(
+            "specialised_pipelines_by_light_kinds",
+            specialised_by_light_kinds as f64,
+            1.0,
+        ),
+        Check::equals(
+            "shared_pipelines_by_light_kinds",
+            shared_by_light_kinds as f64,
+            0.0,
+        ),
         Check::at_least(
             "specialised_pipelines_over_shared",
             specialised_pipelines as f64 - shared_pipelines as f64,

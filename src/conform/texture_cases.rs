@@ -412,7 +412,7 @@ fn facing_quad() -> TexturedQuad {
 
 /// Mean absolute difference per channel and the share of pixels differing by more than
 /// `threshold` codes, over pixels where `mask` holds.
-fn difference_stats(a: &RgbaImage, b: &RgbaImage, mask: &[bool], threshold: u8) -> (f64, f64) {
+pub(super) fn difference_stats(a: &RgbaImage, b: &RgbaImage, mask: &[bool], threshold: u8) -> (f64, f64) {
     let (mut sum, mut over, mut n) = (0u64, 0usize, 0usize);
     for (i, (p, q)) in a.pixels().zip(b.pixels()).enumerate().filter(|(i, _)| mask[*i]) {
         let _ = i;
@@ -426,15 +426,16 @@ fn difference_stats(a: &RgbaImage, b: &RgbaImage, mask: &[bool], threshold: u8) 
 }
 
 /// Isotropic and anisotropic renders of a facing quad and the tilted plane.
-struct AnisotropyRun {
-    iso: [RgbaImage; 2],
+pub(super) struct AnisotropyRun {
+    /// Isotropic trilinear (facing quad, plane).
+    pub(super) iso: [RgbaImage; 2],
     /// For 2, 4 and 16: the anisotropy in effect and the two renders.
-    aniso: Vec<(f32, [RgbaImage; 2])>,
+    pub(super) aniso: Vec<(f32, [RgbaImage; 2])>,
     /// Pixels inside each quad (facing, plane).
-    masks: [Vec<bool>; 2],
+    pub(super) masks: [Vec<bool>; 2],
 }
 
-fn anisotropy_run(ctx: &GpuContext) -> Result<AnisotropyRun> {
+pub(super) fn anisotropy_run(ctx: &GpuContext) -> Result<AnisotropyRun> {
     let chain = test_chain();
     let (texture, _) = upload_levels(ctx, "anisotropy test", Format::Rgba8Unorm, &chain)?;
     let renderer = TexturedQuadRenderer::new(ctx)?;
@@ -478,7 +479,7 @@ fn anisotropy_run(ctx: &GpuContext) -> Result<AnisotropyRun> {
 }
 
 impl AnisotropyRun {
-    fn notes(&self) -> Vec<String> {
+    pub(super) fn notes(&self) -> Vec<String> {
         let identical = self.aniso.windows(2).all(|w| w[0].1 == w[1].1);
         vec![
             format!(

@@ -301,11 +301,6 @@ impl TexturedQuad {
             if area.abs() < 1e-12 {
                 continue;
             }
-            let weights = |q: (f64, f64)| {
-                let wa = ((b.0 - q.0) * (c.1 - q.1) - (b.1 - q.1) * (c.0 - q.0)) / area;
-                let wb = ((c.0 - q.0) * (a.1 - q.1) - (c.1 - q.1) * (a.0 - q.0)) / area;
-                [wa, wb, 1.0 - wa - wb]
-            };
             // Distance (in pixels) from the centre to the triangle, negative inside.
             let edge_distance = |e0: (f64, f64), e1: (f64, f64), q: (f64, f64)| {
                 let d = ((e1.0 - e0.0) * (q.1 - e0.1) - (e1.1 - e0.1) * (q.0 - e0.0))
@@ -319,26 +314,7 @@ impl TexturedQuad {
             if inside < -reach {
                 continue;
             }
-            let uv_at = |q: (f64, f64)| {
-                let w = weights(q);
-                if perspective {
-                    let inv_w = tri.map(|i| 1.0 / f64::from(self.clip[i].w));
-                    let denom: f64 = (0..3).map(|k| w[k] * inv_w[k]).sum();
-                    let u: f64 = (0..3)
-                        .map(|k| w[k] * inv_w[k] * f64::from(self.uv[tri[k]].x))
-                        .sum::<f64>()
-                        / denom;
-                    let v: f64 = (0..3)
-                        .map(|k| w[k] * inv_w[k] * f64::from(self.uv[tri[k]].y))
-                        .sum::<f64>()
-                        / denom;
-                    glam::Vec2::new(u as f32, v as f32)
-                } else {
-                    let u: f64 = (0..3).map(|k| w[k] * f64::from(self.uv[tri[k]].x)).sum();
-                    let v: f64 = (0..3).map(|k| w[k] * f64::from(self.uv[tri[k]].y)).sum();
-                    glam::Vec2::new(u as f32, v as f32)
-                }
-            };
+            let uv_at = |q: (f64, f64)| self.interpolate(tri, barycentric(&s, tri, q), perspective);
             out.push(UvFootprint {
                 centre: uv_at((px, py)),
                 right: uv_at((px + 1.0, py)),
@@ -349,4 +325,42 @@ impl TexturedQuad {
         }
         out
     }
+
+    /// The texture coordinates at screen point `q` (pixels, as a pixel centre is at
+    /// x + ½), interpolated from the triangle that covers it; `None` outside the quad.
+    pub fn uv_at(&self, width: u32, height: u32, q: (f64, f64), perspective: bool) -> Option<glam::Vec2> {
+        let s = self.screen(width, height);
+        Self::TRIANGLES.into_iter().find_map(|tri| {
+            let w = barycentric(&s, tri, q);
+            w.iter()
+                .all(|&w| w >= 0.0 && w.is_finite())
+                .then(|| self.interpolate(tri, w, perspective))
+        })
+    }
+
+    /// Triangle `tri`'s texture coordinates at barycentric weights `w`: perspective-correct
+    /// (`u/w, v/w, 1/w` linear in screen space) or affine.
+    fn interpolate(&self, tri: [usize; 3], w: [f64; 3], perspective: bool) -> glam::Vec2 {
+        let uv = |k: usize| self.uv[tri[k]].as_dvec2();
+        let (u, v) = if perspective {
+            let inv_w = tri.map(|i| 1.0 / f64::from(self.clip[i].w));
+            let denom: f64 = (0..3).map(|k| w[k] * inv_w[k]).sum();
+            let sum = (0..3).fold(glam::DVec2::ZERO, |acc, k| acc + w[k] * inv_w[k] * uv(k));
+            ((sum.x / denom), (sum.y / denom))
+        } else {
+            let sum = (0..3).fold(glam::DVec2::ZERO, |acc, k| acc + w[k] * uv(k));
+            (sum.x, sum.y)
+        };
+        glam::Vec2::new(u as f32, v as f32)
+    }
+}
+
+/// The barycentric weights of screen point `q` in triangle `tri` of the screen-space corners
+/// `s` (non-finite for a degenerate triangle).
+fn barycentric(s: &[(f64, f64); 4], tri: [usize; 3], q: (f64, f64)) -> [f64; 3] {
+    let [a, b, c] = tri.map(|i| s[i]);
+    let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+    let wa = ((b.0 - q.0) * (c.1 - q.1) - (b.1 - q.1) * (c.0 - q.0)) / area;
+    let wb = ((c.0 - q.0) * (a.1 - q.1) - (c.1 - q.1) * (a.0 - q.0)) / area;
+    [wa, wb, 1.0 - wa - wb]
 }

@@ -276,13 +276,14 @@ fn names_on<'a>(names: &[(bool, &'a str)]) -> Vec<&'a str> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MaterialPipelines {
     /// A pipeline per set of [`MaterialFeatures`] and [`MeshFeatures`] the objects use (and
-    /// per shading model, mapping and blend state): each compiles only the code its objects
-    /// need.
+    /// per shading model, mapping and blend state), for the [`LightKinds`] of the frame's
+    /// lights: each compiles only the code its objects and lights need.
     #[default]
     Specialised,
-    /// One pipeline per shading model, mapping and blend state, with every feature decided at
-    /// run time ([`MeshShaders::generic`]): fewer pipelines to build (a scene with many
-    /// distinct materials on a cold shader cache), slower fragments on CPU drivers.
+    /// One pipeline per shading model, mapping and blend state, with every feature and kind
+    /// of light decided at run time ([`MeshShaders::generic`]): fewer pipelines to build (a
+    /// scene with many distinct materials on a cold shader cache), slower fragments on CPU
+    /// drivers.
     Shared,
 }
 

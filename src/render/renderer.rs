@@ -233,7 +233,8 @@ impl SceneRenderer {
 
     /// Checks `scene` and `plan`, writes the frame data for them and makes any pipeline the
     /// frame needs that does not exist yet (the fogged ones, the first time a frame has
-    /// fog); returns the views.
+    /// fog; those for other kinds of light, the first time its lights have them); returns
+    /// the views.
     pub fn prepare(
         &mut self,
         ctx: &GpuContext,

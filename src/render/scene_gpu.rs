@@ -155,7 +155,8 @@ pub struct SceneGpu {
     pub(crate) pipelines: HashMap<MeshShaders, GraphicsPipeline>,
     /// Every object's draw, grouped by pipeline, then material, then mesh.
     pub(crate) draws: Vec<DrawItem>,
-    /// The draws' shaders (unfogged), each once: what a frame's pipelines are made from.
+    /// The draws' shaders (unfogged, for every kind of light), each once: what a frame's
+    /// pipelines are made from.
     draw_shaders: Vec<MeshShaders>,
     /// Each object's place in `draws` (every object has one draw).
     object_draws: Vec<u32>,
