@@ -26,6 +26,8 @@
 //! an enum per axis, a `Key` of one value per axis, `Key::ALL`, and `Key::shader()`: code picks
 //! a variant by key, so the list of variants is written once, here in the shader.
 
+// Linked for its link lines: glslang and SPIRV-Tools, which Debian's shaderc needs.
+use libshaderc_link as _;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

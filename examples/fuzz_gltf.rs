@@ -1,8 +1,12 @@
 //! A mutation fuzzer for the glTF importer: starts from the sample models in
 //! `tests/data/gltf/`, changes their JSON structurally (numbers swapped for hostile values,
 //! keys dropped, array entries duplicated or removed) or their bytes (flips, overwrites,
-//! truncations, splices), and imports each result. Any outcome but `Ok` or a typed error — a
-//! panic, or a run past the time limit — is saved under `target/fuzz-gltf/` and counted.
+//! truncations, splices) or the URIs of its buffers and images (escapes out of the folder,
+//! absolute paths, `file:` and other schemes, malformed and non-UTF-8 percent-escapes, NUL
+//! bytes, and names of a FIFO, symlinks to devices and out of the folder, a symlink loop and a
+//! directory planted beside the model: `fuzz_common::hazards`), and imports each result from
+//! inside that planted folder. Any outcome but `Ok` or a typed error — a panic, or a run past
+//! the time limit — is saved under `target/fuzz-gltf/` and counted.
 //!
 //! ```text
 //! cargo run --example fuzz_gltf -- 1800            # half an hour; prints execs and crashes
@@ -13,8 +17,8 @@ mod fuzz_common;
 
 use std::path::{Path, PathBuf};
 
-use fuzz_common::{Campaign, Rng, seconds_and_seed};
-use lightshow::scene::gltf::GltfModel;
+use fuzz_common::{Campaign, Rng, hazards, seconds_and_seed};
+use lightshow::scene::gltf::{GltfError, GltfModel};
 use serde_json::Value;
 
 /// Values that break importers: zero, negatives, off-by-one sizes, overflow bait.
@@ -135,6 +139,39 @@ fn mutate_json(json: &mut Value, rng: &mut Rng) {
     }
 }
 
+/// Points one buffer's or image's `uri` somewhere hostile (or spells its own with escapes).
+fn mutate_uri(json: &mut Value, rng: &mut Rng) {
+    let kind = ["buffers", "images"][rng.below(2)];
+    let Some(items) = json.get_mut(kind).and_then(Value::as_array_mut) else {
+        return;
+    };
+    if items.is_empty() {
+        return;
+    }
+    let pick = rng.below(items.len());
+    let item = &mut items[pick];
+    let own = item.get("uri").and_then(Value::as_str).unwrap_or("").to_string();
+    if let Value::Object(map) = item {
+        map.insert("uri".into(), Value::String(hazards::mangle(&own, rng)));
+        if kind == "images" {
+            map.remove("bufferView");
+        }
+    }
+}
+
+/// Whether any buffer or image names an external file (not the GLB chunk, not a data: URI).
+fn names_a_file(json: &Value) -> bool {
+    ["buffers", "images"].iter().any(|kind| {
+        json.get(kind).and_then(Value::as_array).is_some_and(|items| {
+            items.iter().any(|i| {
+                i.get("uri")
+                    .and_then(Value::as_str)
+                    .is_some_and(|u| !u.starts_with("data:"))
+            })
+        })
+    })
+}
+
 fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
     let pad = |n: usize| (4 - n % 4) % 4;
     let json_len = json.len() + pad(json.len());
@@ -201,14 +238,31 @@ fn main() {
         "fuzzing the glTF importer for {seconds} s from {} seed files, seed {seed}",
         corpus.len()
     );
-    let mut campaign = Campaign::start(&Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-gltf"));
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-gltf");
+    // Each seed loads from a planted folder holding copies of its own files.
+    let arenas: Vec<PathBuf> = corpus
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let model = hazards::arena(&out.join(format!("arena/{i}")));
+            hazards::copy_files(&s.base, &model);
+            model
+        })
+        .collect();
+    let mut campaign = Campaign::start(&out);
     let mut rng = Rng(seed);
     while campaign.elapsed().as_secs() < seconds {
-        let s = &corpus[rng.below(corpus.len())];
+        let pick = rng.below(corpus.len());
+        let (s, base) = (&corpus[pick], &arenas[pick]);
         let mut json = s.json.clone();
         for _ in 0..1 + rng.below(3) {
-            mutate_json(&mut json, &mut rng);
+            if rng.below(3) == 0 {
+                mutate_uri(&mut json, &mut rng);
+            } else {
+                mutate_json(&mut json, &mut rng);
+            }
         }
+        let external = names_a_file(&json);
         let text = serde_json::to_vec(&json).unwrap();
         let mut bytes = if s.bin.is_some() {
             glb(&text, s.bin.as_deref())
@@ -218,9 +272,17 @@ fn main() {
         if rng.below(3) == 0 {
             mutate_bytes(&mut bytes, &mut rng);
         }
-        campaign.run(&s.name, &bytes, || {
-            GltfModel::from_bytes(&bytes, Some(&s.base), &s.name).map(|_| ())
+        let outcome = campaign.run(&s.name, &bytes, || {
+            GltfModel::from_bytes(&bytes, Some(base), &s.name).map(|_| ())
         });
+        // Past the parser and its checks to where files are resolved and read.
+        let reached = matches!(
+            outcome,
+            Some(Ok(()) | Err(GltfError::Resource { .. } | GltfError::File { .. } | GltfError::Image { .. }))
+        );
+        if external && reached {
+            campaign.reached_files += 1;
+        }
     }
     campaign.finish("imported");
 }

@@ -2,7 +2,10 @@
 //! `examples/shows/`, changes their TOML structurally (numbers swapped for hostile values —
 //! NaN, infinities, zero, huge — strings for other names and paths, keys dropped or misspelt,
 //! array entries duplicated or removed, values moved elsewhere) or as text (characters
-//! flipped, lines cut, fragments spliced), then loads each result and poses every view. Any
+//! flipped, lines cut, fragments spliced) or the paths it names (escapes, absolute paths,
+//! schemes, bad escapes, NUL, and a FIFO, device links, links out of the folder and a loop
+//! planted beside it: `fuzz_common::hazards`), then loads each result from a planted copy of
+//! the shows' folder and poses every view. Any
 //! outcome but a show or a typed error — a panic, or a run past five seconds — is saved under
 //! `target/fuzz-show/` and counted.
 //!
@@ -15,7 +18,7 @@ mod fuzz_common;
 
 use std::path::{Path, PathBuf};
 
-use fuzz_common::{Campaign, Rng, seconds_and_seed};
+use fuzz_common::{Campaign, Rng, hazards, seconds_and_seed};
 use lightshow::show::Show;
 use toml::Value;
 
@@ -99,7 +102,9 @@ fn mutate_value(root: &mut Value, rng: &mut Rng) {
     match (rng.below(5), &mut *target) {
         (0 | 1, Value::Float(_)) => *target = Value::Float(HOSTILE_FLOATS[rng.below(12)]),
         (0 | 1, Value::Integer(_)) => *target = Value::Integer(HOSTILE_INTEGERS[rng.below(9)]),
-        (0 | 1, Value::String(_)) => *target = Value::String(STRINGS[rng.below(16)].to_string()),
+        (0, Value::String(_)) => *target = Value::String(STRINGS[rng.below(16)].to_string()),
+        // Paths the show names: escapes, schemes, special files (fuzz_common::hazards).
+        (1, Value::String(own)) => *target = Value::String(hazards::mangle(own, rng)),
         (0, Value::Array(items)) if !items.is_empty() => {
             let copy = items[rng.below(items.len())].clone();
             items.push(copy);
@@ -200,7 +205,11 @@ fn main() {
         "fuzzing the show parser for {seconds} s from {} example shows, seed {seed}",
         corpus.len()
     );
-    let mut campaign = Campaign::start(&Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-show"));
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-show");
+    // The shows load from a planted copy of their folder (textures, models and hazards).
+    let arena = hazards::arena(&out.join("arena"));
+    copy_tree(&shows, &arena);
+    let mut campaign = Campaign::start(&out);
     let mut rng = Rng(seed);
     while campaign.elapsed().as_secs() < seconds {
         let (name, value) = &corpus[rng.below(corpus.len())];
@@ -215,8 +224,43 @@ fn main() {
         if rng.below(3) == 0 {
             mutate_text(&mut text, &mut rng);
         }
-        let path = shows.join(name);
-        campaign.run(name, text.as_bytes(), || exercise(&text, &path));
+        let path = arena.join(name);
+        let names_a_file = ["model", "texture", "_map", "file", "sky", "environment"]
+            .iter()
+            .any(|k| text.contains(k));
+        let outcome = campaign.run(name, text.as_bytes(), || exercise(&text, &path));
+        // Parsed far enough to resolve a path: accepted, or refused at one.
+        let reached = match &outcome {
+            Some(Ok(_)) => true,
+            Some(Err(e)) => [
+                "outside",
+                "absolute path",
+                "URI",
+                "regular file",
+                "No such file",
+                "cannot be used as a file name",
+            ]
+            .iter()
+            .any(|m| e.contains(m)),
+            None => false,
+        };
+        if names_a_file && reached {
+            campaign.reached_files += 1;
+        }
     }
     campaign.finish("loaded");
+}
+
+/// Copies `from` into `to`, folders and files (the example shows with their textures and
+/// models).
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap().flatten() {
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
 }

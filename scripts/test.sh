@@ -16,6 +16,8 @@ cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 cargo test --all-targets
 cargo test --doc
+# The crate as a dependency of a new crate outside the repository (no configuration copied).
+bash scripts/outside-crate.sh
 # The window feature: the viewer presents 30 frames under Xvfb with validation on, the
 # swapchain recreated once by a resize, and no validation message.
 cargo clippy --features window --lib --example viewer --test present -- -D warnings

@@ -110,8 +110,13 @@ pub enum Error {
     #[error("check failed: {0}")]
     CheckFailed(String),
 
+    /// A file named by an input cannot be read: confined, not regular, too large, over the
+    /// load's memory budget, or missing.
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
+
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{}: {source}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -119,8 +124,19 @@ pub enum Error {
         source: std::io::Error,
     },
 
-    /// An image could not be encoded or decoded.
-    #[error("{path}: {source}")]
+    /// An image could not be encoded.
+    #[error("{}: cannot encode it as {format}: {message}", path.display())]
+    Encode {
+        /// The file.
+        path: PathBuf,
+        /// The format.
+        format: String,
+        /// The encoder's reason.
+        message: String,
+    },
+
+    /// An image could not be decoded.
+    #[error("{}: {source}", path.display())]
     Image {
         /// The file.
         path: PathBuf,

@@ -52,6 +52,7 @@
 
 pub mod conform;
 pub mod error;
+pub mod files;
 pub mod gpu;
 pub mod graph;
 pub mod output;

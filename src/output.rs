@@ -1,100 +1,277 @@
-//! Writing images to disk atomically: a reader never sees a half-written file, and a failed
-//! write leaves nothing behind.
+//! Writing files so that no reader ever sees half of one and no planted file is written
+//! through: a temporary with a random name is created beside the target with `O_CREAT|O_EXCL`
+//! (which refuses to follow a symlink planted at that name), written, synced and renamed over
+//! the target, so a target that is a symlink is replaced as a link. A target that is a
+//! character device or a FIFO (`/dev/stdout`, a pipe) is written straight to, never replaced;
+//! a socket, block device or directory is refused. Temporaries still open are removed by
+//! [`remove_temporaries`], which the command-line tool calls on SIGINT and SIGTERM.
 
+use std::collections::HashSet;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use image::RgbaImage;
 
 use crate::error::{Error, Result};
 
-/// Encodes `image` as PNG into a temporary file beside `path`, then renames it over `path`.
+/// Where advisory locks are missing, how long a temporary of a target may sit before a later
+/// write of that target takes it for a killed writer's. No image or cache takes this long.
+const STALE_AFTER: std::time::Duration = std::time::Duration::from_secs(3600);
+
+/// The temporaries this process has open, for [`remove_temporaries`].
+static LIVE: Mutex<Option<HashSet<PathBuf>>> = Mutex::new(None);
+
+fn live() -> std::sync::MutexGuard<'static, Option<HashSet<PathBuf>>> {
+    LIVE.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Removes every temporary this process is writing (for a signal handler's thread, before
+/// the process exits: their writes never finish). Returns how many were removed.
+pub fn remove_temporaries() -> usize {
+    let paths: Vec<PathBuf> = live().take().unwrap_or_default().into_iter().collect();
+    paths.iter().filter(|p| std::fs::remove_file(p).is_ok()).count()
+}
+
+/// Encodes `image` as PNG into `path` (see the module's rules).
 pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<()> {
-    write_atomic(path, image::ImageFormat::Png, |writer, format| {
+    write_image(path, image::ImageFormat::Png, |writer, format| {
         image.write_to(writer, format)
     })
 }
 
 /// Writes linear RGBA as OpenEXR (32-bit float channels, uncompressed scanlines as the image
-/// crate's encoder writes them) atomically, as [`write_png_atomic`] does.
+/// crate's encoder writes them) into `path`, as [`write_png_atomic`] does.
 pub fn write_exr_atomic(path: &Path, image: &image::Rgba32FImage) -> Result<()> {
-    write_atomic(path, image::ImageFormat::OpenExr, |writer, format| {
+    write_image(path, image::ImageFormat::OpenExr, |writer, format| {
         image.write_to(writer, format)
     })
 }
 
-/// Encodes into a temporary file beside `path` (a hidden name with the process id), syncs it
-/// and renames it over `path`; on any failure the temporary is removed.
-fn write_atomic(
-    path: &Path,
-    format: image::ImageFormat,
-    encode: impl FnOnce(&mut BufWriter<File>, image::ImageFormat) -> image::ImageResult<()>,
-) -> Result<()> {
-    let io_error = |source| Error::Io {
+/// Writes `bytes` into `path` (see the module's rules); the folder is made when missing.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+    }
+    write_with(path, |writer| {
+        writer.write_all(bytes).map_err(|e| io_error(path, e))
+    })
+}
+
+fn io_error(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
         path: path.to_path_buf(),
         source,
+    }
+}
+
+fn write_image<W>(path: &Path, format: image::ImageFormat, encode: W) -> Result<()>
+where
+    W: FnOnce(&mut BufWriter<File>, image::ImageFormat) -> image::ImageResult<()>,
+{
+    write_with(path, |writer| {
+        encode(writer, format).map_err(|e| match e {
+            // The disk, not the codec: say so.
+            image::ImageError::IoError(source) => io_error(path, source),
+            other => Error::Encode {
+                path: path.to_path_buf(),
+                format: format!("{format:?}"),
+                message: other.to_string(),
+            },
+        })
+    })
+}
+
+/// What the target is, and so how it is written.
+enum Target {
+    /// Missing, a regular file or a symlink: a temporary renamed over it.
+    Replace,
+    /// A character device or FIFO: written straight to.
+    Stream,
+}
+
+fn target_of(path: &Path) -> Result<Target> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Ok(meta) => meta,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Target::Replace),
+        Err(e) => return Err(io_error(path, e)),
     };
-    let file_name = path.file_name().ok_or_else(|| {
-        io_error(std::io::Error::new(
+    let kind = meta.file_type();
+    if kind.is_file() || kind.is_symlink() {
+        return Ok(Target::Replace);
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_char_device() || kind.is_fifo() {
+            return Ok(Target::Stream);
+        }
+    }
+    let what = if kind.is_dir() {
+        "a directory"
+    } else {
+        "a socket or block device"
+    };
+    Err(io_error(
+        path,
+        std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
-            "the output path names no file",
-        ))
+            format!("it is {what}: lightshow writes files, character devices and FIFOs only"),
+        ),
+    ))
+}
+
+/// Writes through `write` into `path`: straight into a device or FIFO, else through a
+/// temporary renamed into place (removed on any failure).
+fn write_with(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
+    let file_name = path.file_name().ok_or_else(|| {
+        io_error(
+            path,
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, "the output path names no file"),
+        )
     })?;
+    if let Target::Stream = target_of(path)? {
+        return write_stream(path, write);
+    }
     let dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let temp = dir.join(format!(
-        ".{}.{}.tmp",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    remove_stale_temporaries(&dir, &file_name.to_string_lossy());
+    let prefix = format!(".{}.", file_name.to_string_lossy());
+    remove_stale_temporaries(&dir, &prefix);
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp").rand_bytes(12);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        // As `File::create` would make it: the umask decides.
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let temp = builder.tempfile_in(&dir).map_err(|e| io_error(path, e))?;
+    // Held until the file is closed or the process dies: a later writer of this target tells
+    // a killed writer's temporary (lock free) from a live one's, in any PID namespace.
+    lock(temp.as_file(), false);
+    let temp_path = temp.path().to_path_buf();
+    live().get_or_insert_with(HashSet::new).insert(temp_path.clone());
     let result = (|| {
-        let file = File::create(&temp).map_err(io_error)?;
+        let (file, temp_name) = temp.into_parts();
         let mut writer = BufWriter::new(file);
-        encode(&mut writer, format).map_err(|source| Error::Image {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let file = writer.into_inner().map_err(|e| io_error(e.into_error()))?;
-        file.sync_all().map_err(io_error)?;
-        std::fs::rename(&temp, path).map_err(io_error)
+        write(&mut writer)?;
+        let file = writer.into_inner().map_err(|e| io_error(path, e.into_error()))?;
+        file.sync_all().map_err(|e| io_error(path, e))?;
+        drop(file);
+        temp_name.persist(path).map_err(|e| io_error(path, e.error))
     })();
+    if let Some(live) = live().as_mut() {
+        live.remove(&temp_path);
+    }
     if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
+        // `persist` failing keeps the name; an error before it dropped (removed) it.
+        let _ = std::fs::remove_file(&temp_path);
     }
     result
 }
 
-/// Removes temporaries a killed writer of `name` left in `dir` (`.NAME.PID.tmp` whose
-/// process no longer runs; where `/proc` is missing, liveness cannot be told and nothing is
-/// removed).
-fn remove_stale_temporaries(dir: &Path, name: &str) {
-    let proc = Path::new("/proc");
-    if !proc.is_dir() {
-        return;
+/// Writes into a character device or FIFO as it is: opened for writing without creating or
+/// truncating anything; a FIFO nobody reads is refused rather than waited on.
+fn write_stream(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY);
     }
-    let prefix = format!(".{name}.");
+    let file = options.open(path).map_err(|e| {
+        if e.raw_os_error() == Some(libc::ENXIO) {
+            io_error(
+                path,
+                std::io::Error::new(e.kind(), "it is a FIFO that no process is reading"),
+            )
+        } else {
+            io_error(path, e)
+        }
+    })?;
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsRawFd;
+        // Blocking writes from here on: a pipe's reader sets the pace.
+        // SAFETY: fcntl on a descriptor this function owns.
+        unsafe {
+            let flags = libc::fcntl(file.as_raw_fd(), libc::F_GETFL);
+            if flags >= 0 {
+                libc::fcntl(file.as_raw_fd(), libc::F_SETFL, flags & !libc::O_NONBLOCK);
+            }
+        }
+    }
+    let mut writer = BufWriter::new(file);
+    write(&mut writer)?;
+    writer.flush().map_err(|e| io_error(path, e))
+}
+
+/// Takes an exclusive advisory lock on `file` (`try`: without waiting); whether it was taken.
+fn lock(file: &File, try_only: bool) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsRawFd;
+        let flags = libc::LOCK_EX | if try_only { libc::LOCK_NB } else { 0 };
+        // SAFETY: flock on a descriptor the caller owns.
+        unsafe { libc::flock(file.as_raw_fd(), flags) == 0 }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, try_only);
+        false
+    }
+}
+
+/// Removes temporaries of one target (`prefix` is `.NAME.`) that a killed writer left:
+/// regular files named `.NAME.<12 random characters>.tmp` whose lock nobody holds (a live
+/// writer holds its temporary's lock until it renames it; the kernel drops a killed one's).
+/// Where locks are not available, those untouched for an hour.
+fn remove_stale_temporaries(dir: &Path, prefix: &str) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
     for entry in entries.flatten() {
-        let file = entry.file_name();
-        let file = file.to_string_lossy();
-        let Some(pid) = file
-            .strip_prefix(&prefix)
-            .and_then(|rest| rest.strip_suffix(".tmp"))
-        else {
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        let Some(random) = name.strip_prefix(prefix).and_then(|r| r.strip_suffix(".tmp")) else {
             continue;
         };
-        if pid.parse::<u32>().is_ok() && pid != std::process::id().to_string() && !proc.join(pid).exists() {
-            log::info!(
-                "removing {}, left by a writer that was killed",
-                entry.path().display()
-            );
-            let _ = std::fs::remove_file(entry.path());
+        if random.len() != 12 || !random.chars().all(|c| c.is_ascii_alphanumeric()) {
+            continue;
+        }
+        let path = entry.path();
+        let mut options = std::fs::OpenOptions::new();
+        options.read(true);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
+        }
+        let Ok(file) = options.open(&path) else {
+            continue;
+        };
+        let Ok(meta) = file.metadata() else { continue };
+        if !meta.file_type().is_file() {
+            continue;
+        }
+        let abandoned = if cfg!(unix) {
+            lock(&file, true)
+        } else {
+            meta.modified()
+                .ok()
+                .and_then(|m| std::time::SystemTime::now().duration_since(m).ok())
+                .is_some_and(|age| age > STALE_AFTER)
+        };
+        if abandoned {
+            log::info!("removing {}, left by a writer that was killed", path.display());
+            let _ = std::fs::remove_file(&path);
         }
     }
 }
@@ -115,8 +292,18 @@ mod tests {
 
     fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("lightshow-output-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
     }
 
     #[test]
@@ -126,25 +313,34 @@ mod tests {
         let image = RgbaImage::from_pixel(3, 2, image::Rgba([1, 2, 3, 4]));
         write_png_atomic(&path, &image).unwrap();
         assert_eq!(read_png(&path).unwrap(), image);
-        let names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        assert_eq!(names, vec![std::ffi::OsString::from("out.png")]);
+        assert_eq!(names(&dir), vec!["out.png".to_string()]);
         std::fs::remove_dir_all(dir).unwrap();
     }
 
+    #[cfg(unix)]
     #[test]
-    fn a_killed_writers_temporary_is_removed_by_the_next_write() {
+    fn a_killed_writers_temporary_is_removed_by_the_next_write_and_a_live_ones_kept() {
         let dir = scratch("stale");
-        // No process has this id (above Linux's pid_max).
-        let stale = dir.join(".out.png.4294967295.tmp");
+        // A killed writer's: nobody holds its lock.
+        let stale = dir.join(".out.png.AbCdEf123456.tmp");
         std::fs::write(&stale, b"half a PNG").unwrap();
-        let other = dir.join(".other.png.4294967295.tmp");
+        // A live writer's (another process, or a pod sharing the volume): its lock is held.
+        let live = dir.join(".out.png.ZyXwVu987654.tmp");
+        std::fs::write(&live, b"being written").unwrap();
+        let held = File::open(&live).unwrap();
+        assert!(lock(&held, true));
+        // Another target's, and a link of the same shape: never touched.
+        let other = dir.join(".other.png.AbCdEf123456.tmp");
         std::fs::write(&other, b"someone else's").unwrap();
+        let link = dir.join(".out.png.LiNkLiNk1234.tmp");
+        std::os::unix::fs::symlink(&other, &link).unwrap();
         write_png_atomic(&dir.join("out.png"), &RgbaImage::new(2, 2)).unwrap();
         assert!(!stale.exists(), "the stale temporary is still there");
+        assert!(live.exists(), "a live writer's temporary was removed");
         assert!(other.exists(), "another file's temporary was removed");
+        assert!(link.symlink_metadata().is_ok(), "a link was removed");
+        drop(held);
+        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
@@ -155,6 +351,82 @@ mod tests {
         assert!(err.to_string().contains("no-such-dir/out.png"), "{err}");
         assert!(!path.exists());
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn planted_symlinks_are_never_written_through() {
+        let dir = scratch("planted");
+        let victim = dir.join("victim.txt");
+        std::fs::write(&victim, b"precious").unwrap();
+        // Symlinks at every name an old-style temporary could have had, and at the target.
+        for pid in [1, std::process::id()] {
+            std::os::unix::fs::symlink(&victim, dir.join(format!(".out.png.{pid}.tmp"))).unwrap();
+        }
+        std::os::unix::fs::symlink(&victim, dir.join("out.png")).unwrap();
+        let image = RgbaImage::from_pixel(2, 2, image::Rgba([9, 8, 7, 255]));
+        write_png_atomic(&dir.join("out.png"), &image).unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        let target = dir.join("out.png").symlink_metadata().unwrap();
+        assert!(
+            target.file_type().is_file(),
+            "the link was not replaced by the image"
+        );
+        assert_eq!(read_png(&dir.join("out.png")).unwrap(), image);
+        write_bytes_atomic(&dir.join("cache.bin"), b"cache").unwrap();
+        assert_eq!(std::fs::read(dir.join("cache.bin")).unwrap(), b"cache");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn fifos_are_written_straight_to_and_never_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = scratch("fifo");
+        let fifo = dir.join("pipe.png");
+        let c = std::ffi::CString::new(fifo.display().to_string()).unwrap();
+        // SAFETY: a path in our scratch folder.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        // Nobody reads: refused at once, not waited on.
+        let e = write_png_atomic(&fifo, &RgbaImage::new(2, 2))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no process is reading"), "{e}");
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        let image = RgbaImage::from_pixel(4, 4, image::Rgba([1, 2, 3, 255]));
+        // The reader opens in its own time.
+        let mut tries = 0;
+        while let Err(e) = write_png_atomic(&fifo, &image) {
+            tries += 1;
+            assert!(tries < 500, "{e}");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let bytes = reader.join().unwrap();
+        assert_eq!(image::load_from_memory(&bytes).unwrap().to_rgba8(), image);
+        assert!(fifo.symlink_metadata().unwrap().file_type().is_fifo());
+        assert_eq!(names(&dir), vec!["pipe.png".to_string()]);
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn live_temporaries_are_removed_on_request() {
+        let dir = scratch("signal");
+        let path = dir.join("frame.png");
+        let result = write_with(&path, |writer| {
+            writer.write_all(b"half").unwrap();
+            writer.flush().unwrap();
+            assert_eq!(names(&dir).len(), 1, "the temporary is there while writing");
+            assert_eq!(remove_temporaries(), 1);
+            assert!(names(&dir).is_empty());
+            Ok(())
+        });
+        // The rename finds its temporary gone.
+        assert!(result.is_err());
+        assert!(names(&dir).is_empty());
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -103,7 +103,7 @@ fn the_valid_triangle_imports() {
 #[test]
 fn a_missing_file_is_an_io_error_naming_it() {
     let e = GltfModel::load(Path::new("/nonexistent/model.glb")).unwrap_err();
-    assert!(matches!(e, GltfError::Io { .. }), "{e:?}");
+    assert!(matches!(e, GltfError::File { .. }), "{e:?}");
     assert!(e.to_string().contains("/nonexistent/model.glb"), "{e}");
 }
 
@@ -191,8 +191,112 @@ fn non_finite_transforms_are_refused() {
     // JSON has no NaN; a value past f32's range parses to infinity.
     refused(
         &triangle(|j| j["nodes"][0]["translation"] = serde_json::json!([1e39, 0.0, 0.0])),
-        &["node 0"],
+        &["nodes[0].translation[0]", "inf", "finite"],
     );
+}
+
+#[test]
+fn non_finite_and_absurd_values_are_refused_with_their_json_path() {
+    use serde_json::json;
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(Edit, &str)> = vec![
+        (
+            Box::new(|j| j["nodes"][0]["scale"] = json!([1.0, 1e39, 1.0])),
+            "nodes[0].scale[1]",
+        ),
+        (
+            Box::new(|j| j["nodes"][0]["rotation"] = json!([0.0, 0.0, 0.0, 2.0])),
+            "nodes[0].rotation",
+        ),
+        (
+            Box::new(|j| j["nodes"][0]["translation"] = json!([1e17, 0.0, 0.0])),
+            "nodes[0].translation[0]",
+        ),
+        (
+            Box::new(|j| {
+                j["nodes"][0]["matrix"] = json!([1e39, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1])
+            }),
+            "nodes[0].matrix[0]",
+        ),
+        (
+            Box::new(|j| {
+                j["cameras"] = json!([{ "type": "orthographic",
+                    "orthographic": { "xmag": 1e300, "ymag": 1.0, "znear": 0.1, "zfar": 10.0 } }]);
+                j["nodes"][0]["camera"] = json!(0);
+            }),
+            "cameras[0].orthographic.xmag",
+        ),
+        (
+            Box::new(|j| {
+                j["cameras"] = json!([{ "type": "perspective",
+                    "perspective": { "yfov": 0.8, "znear": 2.0, "zfar": 1.0 } }]);
+            }),
+            "cameras[0].perspective.zfar",
+        ),
+        (
+            Box::new(|j| {
+                j["extensionsUsed"] = json!(["KHR_texture_transform"]);
+                j["images"] = json!([{ "uri": "data:image/png;base64,AA==" }]);
+                j["textures"] = json!([{ "source": 0 }]);
+                j["materials"] = json!([{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0,
+                    "extensions": { "KHR_texture_transform": { "scale": [1e300, 1.0] } } } } }]);
+                j["meshes"][0]["primitives"][0]["material"] = json!(0);
+            }),
+            "materials[0].pbrMetallicRoughness.baseColorTexture.extensions.KHR_texture_transform.scale[0]",
+        ),
+        (
+            Box::new(|j| {
+                j["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+                j["extensions"] = json!({ "KHR_lights_punctual": { "lights": [
+                    { "type": "point", "intensity": 1e39 } ] } });
+            }),
+            "extensions.KHR_lights_punctual.lights[0].intensity",
+        ),
+        (
+            Box::new(|j| {
+                j["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+                j["extensions"] = json!({ "KHR_lights_punctual": { "lights": [
+                    { "type": "spot", "spot": { "innerConeAngle": 0.9, "outerConeAngle": 0.5 } } ] } });
+            }),
+            "extensions.KHR_lights_punctual.lights[0].spot.innerConeAngle",
+        ),
+        (
+            Box::new(|j| j["meshes"][0]["weights"] = json!([1e39])),
+            "meshes[0].weights",
+        ),
+    ];
+    for (edit, path) in cases {
+        refused(&triangle(|j| edit(j)), &[path]);
+    }
+}
+
+#[test]
+fn an_infinite_morph_target_is_refused_naming_its_accessor() {
+    // A morph target whose POSITION displacement holds +inf.
+    let mut bytes = Vec::new();
+    for v in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+        v.iter().for_each(|c| bytes.extend_from_slice(&c.to_le_bytes()));
+    }
+    for i in [0u16, 1, 2, 0] {
+        bytes.extend_from_slice(&i.to_le_bytes());
+    }
+    for v in [[f32::INFINITY, 0.0, 0.0], [0.0; 3], [0.0; 3]] {
+        v.iter().for_each(|c| bytes.extend_from_slice(&c.to_le_bytes()));
+    }
+    let file = triangle(|j| {
+        j["buffers"][0] = serde_json::json!({
+            "uri": format!("data:application/octet-stream;base64,{}", base64(&bytes)),
+            "byteLength": bytes.len() });
+        j["bufferViews"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({ "buffer": 0, "byteOffset": 44, "byteLength": 36 }));
+        j["accessors"].as_array_mut().unwrap().push(serde_json::json!(
+            { "bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3" }));
+        j["meshes"][0]["primitives"][0]["targets"] = serde_json::json!([{ "POSITION": 2 }]);
+        j["meshes"][0]["weights"] = serde_json::json!([0.5]);
+    });
+    refused(&file, &["accessor 2", "inf", "finite"]);
 }
 
 #[test]

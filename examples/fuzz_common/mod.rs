@@ -1,6 +1,9 @@
 //! What the fuzzers share: a reproducible random source, the seed and duration from the
 //! command line, and panics caught, saved and counted instead of printed.
 
+#[allow(dead_code)] // each fuzzer uses a subset
+pub mod hazards;
+
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -44,6 +47,9 @@ pub struct Campaign {
     pub accepted: u64,
     pub refused: u64,
     pub found: u64,
+    /// Inputs that reached the file-system layer: they named an external file and got past
+    /// parsing to where it is resolved (counted by the fuzzer, which knows its inputs).
+    pub reached_files: u64,
     pub slowest: Duration,
     start: Instant,
 }
@@ -64,6 +70,7 @@ impl Campaign {
             accepted: 0,
             refused: 0,
             found: 0,
+            reached_files: 0,
             slowest: Duration::ZERO,
             start: Instant::now(),
         }
@@ -74,22 +81,29 @@ impl Campaign {
     }
 
     /// Runs one input (`bytes`, a mutant of `seed`), counting an `Ok`, a typed error, a
-    /// panic (saved) or a run over five seconds (saved).
+    /// panic (saved) or a run over five seconds (saved); returns the outcome when there was
+    /// no panic.
     pub fn run<T, E>(
         &mut self,
         seed: &str,
         bytes: &[u8],
         f: impl FnOnce() -> Result<T, E> + std::panic::UnwindSafe,
-    ) {
+    ) -> Option<Result<T, E>> {
         let began = Instant::now();
         let outcome = std::panic::catch_unwind(f);
         let took = began.elapsed();
         self.slowest = self.slowest.max(took);
         self.execs += 1;
         let file_name = seed.replace('/', "_");
-        match outcome {
-            Ok(Ok(_)) => self.accepted += 1,
-            Ok(Err(_)) => self.refused += 1,
+        let outcome = match outcome {
+            Ok(Ok(v)) => {
+                self.accepted += 1;
+                Some(Ok(v))
+            }
+            Ok(Err(e)) => {
+                self.refused += 1;
+                Some(Err(e))
+            }
             Err(panic) => {
                 self.found += 1;
                 let message = panic
@@ -104,8 +118,9 @@ impl Campaign {
                     "PANIC at {location} on a mutant of {seed}: {message} (saved {})",
                     path.display()
                 );
+                None
             }
-        }
+        };
         if took > Duration::from_secs(5) {
             let path = self.crashes.join(format!("slow-{}-{file_name}", self.execs));
             std::fs::write(&path, bytes).unwrap();
@@ -115,6 +130,7 @@ impl Campaign {
                 path.display()
             );
         }
+        outcome
     }
 
     /// Prints the totals (`accepted` says what an accepted input is) and exits non-zero when
@@ -122,12 +138,13 @@ impl Campaign {
     pub fn finish(self, accepted: &str) {
         let secs = self.start.elapsed().as_secs_f64();
         println!(
-            "{} executions in {secs:.0} s ({:.0}/s): {} {accepted}, {} refused with an error, {} panics; slowest {:.0} ms",
+            "{} executions in {secs:.0} s ({:.0}/s): {} {accepted}, {} refused with an error, {} panics, {} reached the file-system layer; slowest {:.0} ms",
             self.execs,
             self.execs as f64 / secs,
             self.accepted,
             self.refused,
             self.found,
+            self.reached_files,
             self.slowest.as_secs_f64() * 1e3
         );
         if self.found > 0 {

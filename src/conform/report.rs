@@ -52,6 +52,9 @@ impl Status {
 /// Why a baseline, flake or skip file cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ExpectationError {
+    /// The file cannot be read: missing, not a regular file or too large.
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
     /// The file cannot be read.
     #[error("cannot read {}: {cause}", path.display())]
     Io {
@@ -81,11 +84,28 @@ pub struct Expectations {
     skips: Vec<Regex>,
 }
 
+/// The statuses a baseline line may give: deqp-runner's result names, and lightshow's own.
+pub const BASELINE_STATUSES: [&str; 10] = [
+    "Pass",
+    "Fail",
+    "Crash",
+    "Timeout",
+    "Skip",
+    "Flake",
+    "Warn",
+    "Missing",
+    "ExpectedFail",
+    "UnexpectedPass",
+];
+
 fn lines(path: &Path) -> Result<Vec<(usize, String)>, ExpectationError> {
-    let text = std::fs::read_to_string(path).map_err(|cause| ExpectationError::Io {
+    let io = |cause| ExpectationError::Io {
         path: path.to_path_buf(),
         cause,
-    })?;
+    };
+    let bytes = crate::files::read_regular(path, 64 << 20, "an expectations file's limit")?;
+    let text =
+        String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
     Ok(text
         .lines()
         .enumerate()
@@ -123,8 +143,18 @@ impl Expectations {
                     line,
                     problem: format!("`{text}` is not `case,Status` (e.g. `fog_linear,Fail`)"),
                 })?;
-                out.baseline
-                    .insert(name.trim().to_string(), status.trim().to_string());
+                let status = status.trim();
+                if !BASELINE_STATUSES.contains(&status) {
+                    return Err(ExpectationError::Line {
+                        path: path.to_path_buf(),
+                        line,
+                        problem: format!(
+                            "`{status}` is not a status; a baseline line is `case,Status` with one of {}",
+                            BASELINE_STATUSES.join(", ")
+                        ),
+                    });
+                }
+                out.baseline.insert(name.trim().to_string(), status.to_string());
             }
         }
         if let Some(path) = flakes {
@@ -205,11 +235,14 @@ pub fn write(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> std::io::Resu
             writeln!(failures, "{},{}", row.case.name, row.status.as_str()).unwrap();
         }
     }
-    std::fs::write(dir.join("results.csv"), results)?;
-    std::fs::write(dir.join("failures.csv"), failures)?;
-    std::fs::write(dir.join("results.json"), json(dir, device, rows))?;
-    std::fs::write(dir.join("junit.xml"), junit(device, rows))?;
-    std::fs::write(dir.join("report.html"), html(dir, device, rows))?;
+    let write = |name: &str, text: String| {
+        crate::output::write_bytes_atomic(&dir.join(name), text.as_bytes()).map_err(std::io::Error::other)
+    };
+    write("results.csv", results)?;
+    write("failures.csv", failures)?;
+    write("results.json", json(dir, device, rows))?;
+    write("junit.xml", junit(device, rows))?;
+    write("report.html", html(dir, device, rows))?;
     Ok(())
 }
 
@@ -437,6 +470,17 @@ mod tests {
         std::fs::write(&path, "# lavapipe\nfog_linear,Fail\nbroken line\n").unwrap();
         let e = Expectations::load(Some(&path), None, None).unwrap_err();
         assert!(e.to_string().contains("fails.txt:3"), "{e}");
+        // An unknown status is refused, not counted as an expected failure.
+        std::fs::write(&path, "clear_colour,Fail\ncase,Banana\n").unwrap();
+        let e = Expectations::load(Some(&path), None, None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("fails.txt:2") && e.contains("`Banana` is not a status"),
+            "{e}"
+        );
+        std::fs::write(&path, "clear_colour,ExpectedFail\nfog_linear,Crash\n").unwrap();
+        assert!(Expectations::load(Some(&path), None, None).is_ok());
         std::fs::write(&path, "(unclosed\n").unwrap();
         assert!(Expectations::load(None, None, Some(&path)).is_err());
         std::fs::write(&path, "fog_.*\n").unwrap();

@@ -59,6 +59,10 @@ pub struct Capabilities {
     pub index_type_uint8: bool,
     /// `timestampPeriod` in nanoseconds per tick.
     pub timestamp_period: f32,
+    /// `maxMemoryAllocationSize` (Vulkan 1.1): the largest single allocation.
+    pub max_memory_allocation_size: u64,
+    /// The size of the largest device-local memory heap (on a CPU driver, host memory).
+    pub largest_device_heap: u64,
 }
 
 /// A device as the loader reports it.
@@ -98,8 +102,11 @@ impl Capabilities {
 
 impl DeviceInfo {
     pub(crate) fn query(instance: &ash::Instance, pd: vk::PhysicalDevice, index: usize) -> Self {
+        let mut v11 = vk::PhysicalDeviceVulkan11Properties::default();
         let mut v12 = vk::PhysicalDeviceVulkan12Properties::default();
-        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut v12);
+        let mut props2 = vk::PhysicalDeviceProperties2::default()
+            .push_next(&mut v11)
+            .push_next(&mut v12);
         let mut v13_features = vk::PhysicalDeviceVulkan13Features::default();
         let mut uint8 = vk::PhysicalDeviceIndexTypeUint8FeaturesEXT::default();
         // SAFETY: `pd` came from this instance.
@@ -115,11 +122,20 @@ impl DeviceInfo {
             features2 = features2.push_next(&mut uint8);
         }
         // SAFETY: `pd` came from this instance; the out-structs are valid chains.
-        let families = unsafe {
+        let (families, memory) = unsafe {
             instance.get_physical_device_properties2(pd, &mut props2);
             instance.get_physical_device_features2(pd, &mut features2);
-            instance.get_physical_device_queue_family_properties(pd)
+            (
+                instance.get_physical_device_queue_family_properties(pd),
+                instance.get_physical_device_memory_properties(pd),
+            )
         };
+        let largest_device_heap = memory.memory_heaps[..memory.memory_heap_count as usize]
+            .iter()
+            .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0);
         let props = props2.properties;
         let features = features2.features;
         let limits = props.limits;
@@ -172,6 +188,8 @@ impl DeviceInfo {
             timestamp_valid_bits: graphics.map_or(0, |g| families[g as usize].timestamp_valid_bits),
             timestamp_period: limits.timestamp_period,
             index_type_uint8: has_uint8 && uint8.index_type_uint8 == vk::TRUE,
+            max_memory_allocation_size: v11.max_memory_allocation_size,
+            largest_device_heap,
         };
         Self {
             index,

@@ -200,7 +200,46 @@ impl GpuContext {
         self.shared.instance.canary.clone()
     }
 
-    /// Checks a render-target size against zero and `maxImageDimension2D`.
+    /// Why a frame of `width`×`height` would not fit, if it would not. A frame's transients
+    /// (HDR colour RGBA16F and depth-stencil: 12 bytes a pixel, measured on lavapipe, where
+    /// 13000² renders and 13500² fails its allocation) are one allocation, so they must fit
+    /// `maxMemoryAllocationSize`. The host then holds the readback, the image and the encoder's
+    /// buffers (12 bytes a pixel), and on a CPU device the device memory as well (16 more: an
+    /// 11800² showcase peaked at 3.4 GB, 24 bytes a pixel): that must fit the memory available.
+    /// (lavapipe's reported 2 GiB heap is not a limit it enforces, so it is not checked.)
+    fn frame_memory_problem(&self, width: u32, height: u32) -> Option<String> {
+        const TRANSIENT_BYTES_PER_PIXEL: u64 = 12;
+        let caps = self.capabilities();
+        let pixels = u64::from(width) * u64::from(height);
+        let transients = pixels * TRANSIENT_BYTES_PER_PIXEL;
+        let text = crate::files::bytes_text;
+        if caps.max_memory_allocation_size > 0 && transients > caps.max_memory_allocation_size {
+            return Some(format!(
+                "its transients take about {} in one allocation ({TRANSIENT_BYTES_PER_PIXEL} bytes a pixel), over `{}`'s maxMemoryAllocationSize of {}: render a smaller image",
+                text(transients),
+                self.shared.info.name,
+                text(caps.max_memory_allocation_size)
+            ));
+        }
+        let host_bytes_per_pixel = if self.shared.info.device_type == vk::PhysicalDeviceType::CPU {
+            28
+        } else {
+            12
+        };
+        let host = pixels * host_bytes_per_pixel;
+        match available_memory() {
+            Some(available) if host > available => Some(format!(
+                "it needs about {} of host memory ({host_bytes_per_pixel} bytes a pixel) where {} is available: render a smaller image",
+                text(host),
+                text(available)
+            )),
+            _ => None,
+        }
+    }
+
+    /// Checks that a `width`×`height` render target is allowed: not empty, within
+    /// `maxImageDimension2D`, and with an estimate of the frame's memory that fits the
+    /// device's allocation limit and heap.
     pub fn check_image_size(&self, width: u32, height: u32) -> Result<()> {
         let limit = self.capabilities().max_image_dimension_2d;
         let reason = if width == 0 || height == 0 {
@@ -211,7 +250,7 @@ impl GpuContext {
                 self.shared.info.name
             ))
         } else {
-            None
+            self.frame_memory_problem(width, height)
         };
         match reason {
             Some(reason) => Err(Error::InvalidSize {
@@ -366,4 +405,12 @@ fn create_device(
         info,
         owned: true,
     }))
+}
+
+/// `MemAvailable` from `/proc/meminfo`, where there is one.
+fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

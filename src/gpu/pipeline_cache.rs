@@ -20,6 +20,9 @@ use crate::error::{Result, vk_error};
 
 const MAGIC: &[u8; 8] = b"LSPIPE\0\x01";
 const ENVELOPE: usize = 8 + 8 + 4;
+/// The largest pipeline cache file read (lavapipe's for every pipeline of the suite is some
+/// 30 MiB); a larger one is ignored and rewritten.
+const MAX_FILE_BYTES: u64 = 256 << 20;
 
 /// The directory cache files go in, from the environment (see the module docs); `None`
 /// when turned off or when there is no home directory.
@@ -132,7 +135,7 @@ impl PipelineCache {
         });
         let mut rejected = false;
         let initial = match &path {
-            Some(p) => match std::fs::read(p) {
+            Some(p) => match crate::files::read_regular(p, MAX_FILE_BYTES, "a pipeline cache's limit") {
                 Ok(bytes) => match check_file(&bytes, &identity) {
                     Ok(data) => data,
                     Err(why) => {
@@ -144,9 +147,14 @@ impl PipelineCache {
                         Vec::new()
                     }
                 },
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+                Err(crate::files::FileError::Io { source, .. })
+                    if source.kind() == std::io::ErrorKind::NotFound =>
+                {
+                    Vec::new()
+                }
                 Err(e) => {
-                    log::warn!("ignoring pipeline cache {}: {e}", p.display());
+                    log::warn!("ignoring pipeline cache: {e}; it will be rewritten");
+                    rejected = true;
                     Vec::new()
                 }
             },
@@ -199,25 +207,10 @@ impl PipelineCache {
     }
 }
 
-/// Writes `bytes` to `path` through a temporary name in the same directory and a rename, so
-/// that no reader ever sees a half-written file.
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    // Unique per process and per write: two contexts in one process may save at once.
-    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    let temp = dir.join(format!(
-        ".{}.{}.{}.tmp",
-        path.file_name().map_or("cache".into(), |n| n.to_string_lossy()),
-        std::process::id(),
-        WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
-    ));
-    // Whatever fails, no temporary is left behind (a full disk fails the write).
-    std::fs::write(&temp, bytes)
-        .and_then(|()| std::fs::rename(&temp, path))
-        .inspect_err(|_| {
-            let _ = std::fs::remove_file(&temp);
-        })
+/// Writes `bytes` to `path` as every output is written (`output::write_bytes_atomic`: a
+/// random, exclusive temporary renamed into place; no reader sees half a file).
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
+    crate::output::write_bytes_atomic(path, bytes)
 }
 
 impl super::GpuContext {

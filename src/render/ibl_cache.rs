@@ -131,14 +131,16 @@ impl IblCacheFile {
     /// Fills `ibl`'s images from the file; `false` (with a warning unless the file is simply
     /// missing) when it cannot be used.
     pub(crate) fn load(&self, ctx: &GpuContext, ibl: &IblImages) -> Result<bool> {
-        let file = match std::fs::read(&self.path) {
+        let limit = (ENVELOPE + payload_len(ibl)) as u64;
+        let file = match crate::files::read_regular(&self.path, limit, "the size of these images' cache") {
             Ok(file) => file,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+            Err(crate::files::FileError::Io { source, .. })
+                if source.kind() == std::io::ErrorKind::NotFound =>
+            {
+                return Ok(false);
+            }
             Err(e) => {
-                log::warn!(
-                    "cannot read {}: {e}; making the image-based lighting again",
-                    self.path.display()
-                );
+                log::warn!("ignoring the image-based lighting cache: {e}; making it again and replacing it");
                 return Ok(false);
             }
         };
@@ -211,18 +213,32 @@ impl IblCacheFile {
     }
 }
 
-/// Removes the oldest IBL files in `dir` beyond [`MAX_FILES`] (best effort).
+/// Whether `entry` is one of this cache's files: named `ibl-<16 hex digits>.bin`, a regular
+/// file (not a link), starting with the cache's magic. Nothing else in the folder is removed.
+fn is_cache_file(entry: &std::fs::DirEntry) -> bool {
+    let name = entry.file_name();
+    let name = name.to_string_lossy();
+    let well_named = name
+        .strip_prefix("ibl-")
+        .and_then(|r| r.strip_suffix(".bin"))
+        .is_some_and(|key| key.len() == 16 && key.chars().all(|c| c.is_ascii_hexdigit()));
+    if !well_named || !entry.file_type().is_ok_and(|t| t.is_file()) {
+        return false;
+    }
+    let mut magic = [0u8; 8];
+    std::fs::File::open(entry.path())
+        .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
+        .is_ok_and(|()| &magic == MAGIC)
+}
+
+/// Removes the oldest of this cache's own files in `dir` beyond [`MAX_FILES`] (best effort).
 fn prune(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
     let mut files: Vec<(std::time::SystemTime, PathBuf)> = entries
         .filter_map(|e| e.ok())
-        .filter(|e| {
-            let name = e.file_name();
-            let name = name.to_string_lossy();
-            name.starts_with("ibl-") && name.ends_with(".bin")
-        })
+        .filter(is_cache_file)
         .filter_map(|e| Some((e.metadata().ok()?.modified().ok()?, e.path())))
         .collect();
     if files.len() <= MAX_FILES {

@@ -3,6 +3,7 @@
 //! work, and importers make it.
 
 mod camera;
+pub(crate) mod decode;
 mod environment;
 mod fog;
 pub mod gltf;
@@ -11,7 +12,7 @@ mod mesh;
 mod mirror;
 mod sky;
 mod tangents;
-mod texture;
+pub(crate) mod texture;
 mod validate;
 
 pub use camera::Camera;

@@ -57,6 +57,15 @@ impl TexturePixels {
         }
     }
 
+    /// Bytes per texel (4 channels of 1, 2 or 4 bytes).
+    pub fn texel_bytes(&self) -> usize {
+        match self {
+            Self::Rgba8(_) => 4,
+            Self::Rgba16(_) => 8,
+            Self::Rgba32F(_) => 16,
+        }
+    }
+
     /// The texels rounded to 8 bits (for previews and 8-bit paths).
     pub fn to_rgba8(&self) -> image::RgbaImage {
         match self {
@@ -108,48 +117,42 @@ pub fn checker_texture(name: &str, size: u32, squares: u32, a: [u8; 4], b: [u8; 
 
 /// Loads a PNG, JPEG or Radiance HDR file as a texture in `role`'s encoding, keeping its
 /// precision: 8-bit sources as RGBA8, 16-bit as RGBA16, float (HDR) as RGBA32F (always
-/// linear).
+/// linear). The file must be regular; it is decoded within the default memory budget and
+/// refused when truncated.
 pub fn load_texture(path: &std::path::Path, role: TextureRole) -> crate::Result<Texture> {
-    let io_error = |source| crate::Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let decoded = image::ImageReader::open(path)
-        .map_err(io_error)?
-        .with_guessed_format()
-        .map_err(io_error)?
-        .decode()
-        .map_err(|source| crate::Error::Image {
-            path: path.to_path_buf(),
-            source,
-        })?;
-    let (width, height) = (decoded.width(), decoded.height());
-    if width == 0 || height == 0 {
-        return Err(crate::Error::InvalidSize {
-            width,
-            height,
-            reason: format!("{} holds no texels", path.display()),
-        });
-    }
-    use image::ColorType as C;
-    let (pixels, encoding) = match decoded.color() {
-        C::Rgb32F | C::Rgba32F => (
-            TexturePixels::Rgba32F(Arc::new(decoded.to_rgba32f())),
-            TextureEncoding::Linear,
-        ),
-        C::L16 | C::La16 | C::Rgb16 | C::Rgba16 => (
-            TexturePixels::Rgba16(Arc::new(decoded.to_rgba16())),
-            role.encoding(),
-        ),
-        _ => (
-            TexturePixels::Rgba8(Arc::new(decoded.to_rgba8())),
-            role.encoding(),
-        ),
-    };
+    let options = crate::files::LoadOptions::default();
+    let budget = crate::files::MemoryBudget::new(options.max_memory);
+    load_texture_within(path, role, &budget, options.lenient_images)
+}
+
+/// [`load_texture`] charging `budget`, with truncated images decoded as far as they go when
+/// `lenient`.
+pub(crate) fn load_texture_within(
+    path: &std::path::Path,
+    role: TextureRole,
+    budget: &crate::files::MemoryBudget,
+    lenient: bool,
+) -> crate::Result<Texture> {
+    let bytes = crate::files::read_regular(
+        path,
+        budget.remaining(),
+        "what is left of the load's memory budget",
+    )?;
+    budget.charge(bytes.len() as u64, || format!("{}'s bytes", path.display()))?;
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
+    let pixels = super::decode::decode_texels(&bytes, None, &name, budget, lenient).map_err(|message| {
+        crate::Error::InvalidInput {
+            what: path.display().to_string(),
+            message,
+        }
+    })?;
+    let encoding = match pixels {
+        TexturePixels::Rgba32F(_) => TextureEncoding::Linear,
+        _ => role.encoding(),
+    };
     Ok(Texture {
         name,
         pixels,

@@ -13,6 +13,7 @@ use super::effects::{environment, fog, light, mirror};
 use super::materials::{TextureLoader, apply_material};
 use super::schema::*;
 use super::{Overlay, Show, ShowBase, ShowCamera, ShowError, ShowOutput, ShowView, closest};
+use crate::files::{LoadOptions, MemoryBudget, ReadScope};
 use crate::scene::gltf::{GltfModel, orbit_camera};
 use crate::scene::{Camera, Material, Mesh, Object, Reflections, Scene, Tonemap};
 
@@ -20,7 +21,11 @@ use crate::scene::{Camera, Material, Mesh, Object, Reflections, Scene, Tonemap};
 pub(super) struct Source<'a> {
     pub(super) file: &'a Path,
     pub(super) text: &'a str,
-    pub(super) dir: PathBuf,
+    /// Where the show's paths may resolve: its folder, and any the caller allows.
+    pub(super) scope: ReadScope,
+    pub(super) options: &'a LoadOptions,
+    /// The show's textures' share of the load's memory (a model has its own budget).
+    pub(super) budget: MemoryBudget,
 }
 
 impl Source<'_> {
@@ -34,8 +39,15 @@ impl Source<'_> {
         }
     }
 
-    pub(super) fn path(&self, relative: &str) -> PathBuf {
-        self.dir.join(relative)
+    /// The file `path` names (a `what`: model, texture), confined to the show's scope; the
+    /// error is placed at `span`.
+    pub(super) fn path(&self, what: &str, path: &str, span: Range<usize>) -> Result<PathBuf, ShowError> {
+        self.scope.resolve_path(path).map_err(|e| {
+            self.at(
+                span,
+                format!("{what} {path}: {e} (paths are relative to the show file)"),
+            )
+        })
     }
 }
 
@@ -63,16 +75,25 @@ fn with_suggestion(message: &str) -> String {
     message.to_string()
 }
 
-pub(super) fn build(text: &str, file: &Path) -> Result<Show, ShowError> {
+pub(super) fn build(text: &str, file: &Path, options: &LoadOptions) -> Result<Show, ShowError> {
+    let dir = match file.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
     let src = Source {
         file,
         text,
-        dir: file
-            .parent()
-            .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+        scope: ReadScope::new(dir, options).map_err(|source| ShowError::File {
+            file: file.to_path_buf(),
+            source,
+        })?,
+        options,
+        budget: MemoryBudget::new(options.max_memory),
     };
+    super::limits::check_numbers(&src)?;
     let parsed: ShowFile = toml::from_str(text)
         .map_err(|e| src.at(e.span().unwrap_or(0..0), with_suggestion(e.message().trim_end())))?;
+    super::limits::check_counts(&parsed, &src)?;
     let scene_spec = parsed.scene.as_ref();
     let (base, animation) = load_base(&src, scene_spec)?;
     let rest = match &base {
@@ -339,8 +360,9 @@ fn load_base(src: &Source<'_>, spec: Option<&SceneSpec>) -> Result<(ShowBase, Op
     match (model, builtin) {
         (Some(_), Some(b)) => Err(src.at(b.span(), "give `model` or `builtin`, not both")),
         (Some(path), None) => {
-            let full = src.path(path.get_ref());
-            let model = GltfModel::load(&full).map_err(|e| src.at(path.span(), e.to_string()))?;
+            let full = src.path("model", path.get_ref(), path.span())?;
+            let model =
+                GltfModel::load_with(&full, src.options).map_err(|e| src.at(path.span(), e.to_string()))?;
             let animation = match animation {
                 Some(a) if *a.get_ref() >= model.animations.len() => {
                     return Err(src.at(

@@ -13,7 +13,7 @@ use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 use crate::sampling::{AddressMode, Filter, MipMode};
 use crate::scene::{
     AlphaMode, CombineOp, DEFAULT_SAMPLER, EnvironmentLookup, Material, ShadingModel, Texture,
-    TextureEncoding, TextureMapping, TextureRole, TextureStage, load_texture,
+    TextureEncoding, TextureMapping, TextureRole, TextureStage, texture::load_texture_within,
 };
 
 pub(super) fn apply_material(
@@ -215,10 +215,7 @@ impl<'a> TextureLoader<'a> {
         };
         // One load per file and effective settings, however the show spells them.
         let source = match &table.file {
-            Some(f) => {
-                let path = self.src.path(f);
-                format!("{:?}", std::fs::canonicalize(&path).unwrap_or(path))
-            }
+            Some(f) => format!("{:?}", self.src.path("texture", f, span.clone())?),
             None => format!("{:?}", table.checker),
         };
         let key = format!(
@@ -237,13 +234,9 @@ impl<'a> TextureLoader<'a> {
         }
         let mut texture = match (&table.file, &table.checker) {
             (Some(file), None) => {
-                let path = self.src.path(file);
-                load_texture(&path, role).map_err(|e| {
-                    self.src.at(
-                        span.clone(),
-                        format!("texture {file}: {e} (paths are relative to the show file)"),
-                    )
-                })?
+                let path = self.src.path("texture", file, span.clone())?;
+                load_texture_within(&path, role, &self.src.budget, self.src.options.lenient_images)
+                    .map_err(|e| self.src.at(span.clone(), format!("texture {file}: {e}")))?
             }
             (None, Some(c)) => {
                 if c.size == 0 || c.size > 8192 || c.squares == 0 || c.squares > c.size {

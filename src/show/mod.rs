@@ -36,27 +36,44 @@
 
 mod build;
 mod effects;
+mod limits;
 mod materials;
 mod schema;
+
+pub use limits::{MAX_MAGNITUDE, MAX_TABLES};
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
+use crate::files::{FileError, LoadOptions, read_regular};
 use crate::scene::gltf::GltfModel;
 use crate::scene::{Camera, Environment, Fog, Light, Material, Mesh, Mirror, Object, Reflections, Scene};
 use crate::scene::{SceneError, Texture, Tonemap};
 
+/// The largest show file read: a show is written by hand (the examples are under 4 KiB) and
+/// parsing takes some 60 times its size in memory.
+pub const MAX_SHOW_BYTES: u64 = 4 << 20;
+
 /// A show file that cannot be used, naming where and why.
 #[derive(Debug, thiserror::Error)]
 pub enum ShowError {
-    /// The show file cannot be read.
-    #[error("cannot read show file {}: {source}", path.display())]
-    Io {
+    /// The show file cannot be read (missing, not a regular file, too large, not UTF-8), or
+    /// its folder cannot be resolved.
+    #[error("{source}")]
+    File {
         /// The show file.
-        path: PathBuf,
+        file: PathBuf,
         /// Why.
-        source: std::io::Error,
+        source: FileError,
+    },
+    /// The show file is not UTF-8 text.
+    #[error("show file {}: not UTF-8 text ({source})", file.display())]
+    NotText {
+        /// The show file.
+        file: PathBuf,
+        /// Where the first invalid byte is.
+        source: std::string::FromUtf8Error,
     },
     /// A key, value or name in the file is wrong.
     #[error("{}:{line}:{column}: {message}", file.display())]
@@ -174,18 +191,46 @@ pub struct Show {
 }
 
 impl Show {
-    /// Reads and loads a show file (and the files it names).
+    /// Reads and loads a show file (and the files it names) with the default
+    /// [`LoadOptions`]: its paths read only under its folder.
     pub fn load(path: &Path) -> Result<Self, ShowError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ShowError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::parse(&text, path)
+        Self::load_with(path, &LoadOptions::default())
     }
 
-    /// Loads a show from its text; `path` names it in errors and anchors relative paths.
+    /// [`Show::load`] under `options`.
+    pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Self, ShowError> {
+        let bytes =
+            read_regular(path, MAX_SHOW_BYTES, "a show file's limit").map_err(|source| ShowError::File {
+                file: path.to_path_buf(),
+                source,
+            })?;
+        let text = String::from_utf8(bytes).map_err(|source| ShowError::NotText {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse_with(&text, path, options)
+    }
+
+    /// Loads a show from its text with the default [`LoadOptions`]; `path` names it in
+    /// errors and anchors relative paths.
     pub fn parse(text: &str, path: &Path) -> Result<Self, ShowError> {
-        build::build(text, path)
+        Self::parse_with(text, path, &LoadOptions::default())
+    }
+
+    /// [`Show::parse`] under `options`.
+    pub fn parse_with(text: &str, path: &Path, options: &LoadOptions) -> Result<Self, ShowError> {
+        if text.len() as u64 > MAX_SHOW_BYTES {
+            return Err(ShowError::File {
+                file: path.to_path_buf(),
+                source: FileError::TooLarge {
+                    path: path.to_path_buf(),
+                    size: text.len() as u64,
+                    limit: MAX_SHOW_BYTES,
+                    why: "a show file's limit".into(),
+                },
+            });
+        }
+        build::build(text, path, options)
     }
 
     /// The scene at `time` seconds: the base posed (a model's animation), then the show's

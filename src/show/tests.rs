@@ -166,9 +166,10 @@ fn cameras_and_views() {
     );
     assert_error(
         "[[camera]]\nname = \"a\"\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, nan, 0]\n",
-        1,
-        1,
-        &["finite"],
+        // At the number itself, not only its table.
+        5,
+        10,
+        &["`nan`", "finite"],
     );
 }
 

@@ -10,8 +10,9 @@ pub fn data(relative: &str) -> PathBuf {
 }
 
 /// Every sample file, in every form it ships in.
-pub const SAMPLE_FILES: [&str; 24] = [
+pub const SAMPLE_FILES: [&str; 25] = [
     "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
+    "Box With Spaces/glTF/Box With Spaces.gltf",
     "AnimatedCube/glTF/AnimatedCube.gltf",
     "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
     "AnimatedTriangle/glTF-Embedded/AnimatedTriangle.gltf",

@@ -2,6 +2,7 @@
 
 mod conform;
 mod sequence;
+mod signals;
 mod source;
 
 use std::path::{Path, PathBuf};
@@ -136,6 +137,69 @@ struct RenderArgs {
     /// with `{view}` in `-o`.
     #[arg(long, conflicts_with_all = ["orbit", "turntable", "look_at"])]
     views: Option<PathBuf>,
+    #[command(flatten)]
+    load: LoadArgs,
+}
+
+/// How the input and the files it names are read (docs/security.md).
+#[derive(clap::Args)]
+struct LoadArgs {
+    /// Let the input's references also read files under DIR (repeatable; the variable takes
+    /// a `:`-separated list). By default a glTF or show file reads only under its own folder.
+    #[arg(
+        long = "allow-path",
+        value_name = "DIR",
+        env = "LIGHTSHOW_ALLOW_PATH",
+        value_delimiter = ':'
+    )]
+    allow_path: Vec<PathBuf>,
+    /// The memory one load may take for file bytes, decoded texels, vertices and nodes, as
+    /// bytes or with a K, M, G or T suffix (powers of 1024). Default: a quarter of the machine's.
+    #[arg(long, value_name = "BYTES", value_parser = parse_bytes)]
+    max_memory: Option<u64>,
+    /// Decode truncated or corrupt images as far as they go, with a warning, instead of
+    /// refusing the file.
+    #[arg(long)]
+    lenient_images: bool,
+}
+
+impl LoadArgs {
+    fn options(&self) -> lightshow::files::LoadOptions {
+        let mut options = lightshow::files::LoadOptions::default().with_lenient_images(self.lenient_images);
+        for dir in self.allow_path.iter().filter(|d| !d.as_os_str().is_empty()) {
+            options = options.allow_path(dir);
+        }
+        if let Some(bytes) = self.max_memory {
+            options = options.with_max_memory(bytes);
+        }
+        options
+    }
+}
+
+/// `512M`, `2G`, `1048576`: bytes, with an optional binary suffix.
+fn parse_bytes(text: &str) -> std::result::Result<u64, String> {
+    let text = text.trim();
+    let (number, shift) = match text.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                _ => return Err(format!("`{text}`: the suffix must be K, M, G or T")),
+            };
+            (&text[..i], shift)
+        }
+        _ => (text, 0),
+    };
+    let value: u64 = number
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number of bytes (with an optional K, M, G or T)"))?;
+    value
+        .checked_mul(1 << shift)
+        .filter(|&b| b > 0)
+        .ok_or_else(|| format!("`{text}` must be above 0 and below 16 EiB"))
 }
 
 /// The camera flags that replace or adjust whatever camera the scene has.
@@ -232,7 +296,7 @@ enum Command {
     /// Run the conformance cases on a device and write a report (HTML, JSON, JUnit, CSV).
     Conform(conform::ConformArgs),
     /// Render the built-in scene, or a glTF model, to a PNG, offscreen.
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Build a normal map from a height map (its intensity is the height): central
     /// differences h(x+1) - h(x-1), n = (-dh/dx*S, -dh/dy*S, 1) normalised, packed as n/2 + 1/2.
     Normalmap(NormalmapArgs),
@@ -254,10 +318,29 @@ enum Command {
 
 fn main() {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    if let Err(error) = run(Cli::parse()) {
-        eprintln!("error: {error:#}");
+    let cli = Cli::parse();
+    signals::remove_temporaries_on_exit();
+    if let Err(error) = run(cli) {
+        eprintln!("error: {}", error_text(&error));
         std::process::exit(1);
     }
+}
+
+/// The error and its causes, each said once: a cause whose text its parent already quotes
+/// (a typed error that prints its source) is left out.
+fn error_text(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let line = cause.to_string();
+        if text.contains(&line) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&line);
+    }
+    text
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -506,7 +589,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     // lavapipe NormalTangentTest's whole process went from 0.50-0.55 to 0.44-0.54 s.
     let (source, device) = std::thread::scope(|s| {
         let device = (!args_ask_for_sequence(args)).then(|| s.spawn(|| GpuContext::new(options)));
-        let source = Source::load(args.model.as_deref(), args.animation);
+        let source = Source::load(args.model.as_deref(), args.animation, &args.load.options());
         let device = device.map(|d| d.join().expect("device creation does not panic"));
         (source, device)
     });
@@ -744,6 +827,11 @@ fn info() -> Result<()> {
         );
         println!("  RGBA8 linear blit:      {}", yes_no(c.rgba8_linear_blit));
         println!("  maxImageDimension2D:    {}", c.max_image_dimension_2d);
+        println!(
+            "  memory:                 largest device heap {}, maxMemoryAllocationSize {}",
+            lightshow::files::bytes_text(c.largest_device_heap),
+            lightshow::files::bytes_text(c.max_memory_allocation_size)
+        );
         println!("  maxPushConstantsSize:   {}", c.max_push_constants_size);
         println!("  storage buffers/stage:  {}", c.max_per_stage_storage_buffers);
         println!("  subPixelPrecisionBits:  {}", c.sub_pixel_precision_bits);

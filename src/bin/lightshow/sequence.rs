@@ -83,12 +83,19 @@ impl Shard {
     }
 }
 
+/// The most views a `--views` file may list.
+pub const MAX_VIEWS: usize = 100_000;
+/// The largest `--views` file read (100,000 lines of three numbers fit in 4 MiB).
+const MAX_VIEWS_BYTES: u64 = 4 << 20;
+
 /// A `--views` file: one view a line, `YAW,PITCH` in degrees (framed, as `--orbit`) or
 /// `YAW,PITCH,DIST` (DIST bounding radii from the centre); blank lines and `#` comments are
 /// skipped.
 pub fn parse_views(path: &Path) -> Result<Vec<Pose>> {
+    let bytes = lightshow::files::read_regular(path, MAX_VIEWS_BYTES, "a --views file's limit")
+        .with_context(|| format!("--views {}", path.display()))?;
     let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read --views {}", path.display()))?;
+        String::from_utf8(bytes).with_context(|| format!("--views {}: not UTF-8 text", path.display()))?;
     let mut views = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -108,6 +115,13 @@ pub fn parse_views(path: &Path) -> Result<Vec<Pose>> {
                     i + 1
                 )
             })?;
+        if views.len() == MAX_VIEWS {
+            bail!(
+                "{}:{}: more than {MAX_VIEWS} views; split the list across runs or shards",
+                path.display(),
+                i + 1
+            );
+        }
         views.push(pose);
     }
     if views.is_empty() {

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use anyhow::{Result, bail};
+use lightshow::files::LoadOptions;
 use lightshow::scene::Scene;
 use lightshow::scene::gltf::{GltfModel, framing_camera};
 use lightshow::show::{Show, ShowView};
@@ -27,9 +28,9 @@ pub enum Pose {
 }
 
 impl Source {
-    /// The showcase (no path), a `.toml` show, or a `.gltf`/`.glb` model; `animation`
-    /// overrides the show's.
-    pub fn load(path: Option<&Path>, animation: Option<usize>) -> Result<Self> {
+    /// The showcase (no path), a `.toml` show, or a `.gltf`/`.glb` model, read under
+    /// `options`; `animation` overrides the show's.
+    pub fn load(path: Option<&Path>, animation: Option<usize>, options: &LoadOptions) -> Result<Self> {
         let (mut show, name) = match path {
             None => (
                 Show::of_scene(lightshow::showcase::default_scene(), Path::new("showcase")),
@@ -41,9 +42,9 @@ impl Source {
                     .map_or("scene".to_string(), |s| s.to_string_lossy().into_owned());
                 let is_show = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
                 let show = if is_show {
-                    Show::load(p)?
+                    Show::load_with(p, options)?
                 } else {
-                    let model = GltfModel::load(p)?;
+                    let model = GltfModel::load_with(p, options)?;
                     let first = (!model.animations.is_empty()).then_some(0);
                     Show::of_model(model, first, p)
                 };

@@ -15,6 +15,8 @@ pub const MAX_ELEMENTS: usize = 1 << 26;
 pub(super) struct Buffers<'a> {
     pub(super) data: &'a [gltf::buffer::Data],
     pub(super) file: &'a str,
+    /// The load's memory, charged before each accessor's values are allocated.
+    pub(super) budget: &'a crate::files::MemoryBudget,
 }
 
 fn component_size(t: DataType) -> usize {
@@ -136,6 +138,12 @@ pub(super) fn read_floats(
     let (t, d) = (accessor.data_type(), accessor.dimensions());
     let n = components(d);
     let (element, offsets) = element_layout(t, d);
+    buffers
+        .budget
+        .charge_items(count * n, std::mem::size_of::<f32>(), || {
+            format!("{what} (accessor {}, {count} elements)", accessor.index())
+        })
+        .map_err(|e| bad(e.to_string()))?;
     let mut out = vec![0.0f32; count * n];
     if let Some(view) = accessor.view() {
         let bytes = view_bytes(&view, buffers, what)?;
@@ -211,6 +219,16 @@ pub(super) fn read_floats(
                     component(&value_bytes[base + o..base + o + size], t, accessor.normalized());
             }
         }
+    }
+    // Positions, normals, morph targets, weights, key times and values alike: an infinite or
+    // NaN value poisons every bound, matrix and pixel it reaches.
+    if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+        return Err(bad(format!(
+            "element {} component {} is {}: every value must be finite",
+            i / n.max(1),
+            i % n.max(1),
+            out[i]
+        )));
     }
     Ok(out)
 }

@@ -3,33 +3,38 @@
 //! KHR_materials_emissive_strength and KHR_materials_unlit; each (image, encoding, sampler)
 //! combination becomes one texture with its sampler.
 
-use std::collections::HashMap;
-use std::sync::Arc;
+use std::collections::{HashMap, HashSet};
 
 use glam::{Vec2, Vec3, Vec4};
 use gltf::texture::{MagFilter, MinFilter, WrappingMode};
 
 use super::GltfError;
+use super::resources::Images;
+use crate::files::MemoryBudget;
 use crate::sampling::{AddressMode, Filter, MipMode, SamplerDesc};
-use crate::scene::{
-    AlphaMode, MapTransforms, Material, ShadingModel, Texture, TextureEncoding, TexturePixels, UvTransform,
-};
+use crate::scene::{AlphaMode, MapTransforms, Material, ShadingModel, Texture, TextureEncoding, UvTransform};
 
-/// Makes the scene's textures from glTF images on demand, once per use.
+/// Makes the scene's textures from glTF images on demand, once per (source, encoding,
+/// sampler): images that name one file share one texture.
 pub(super) struct TextureMaker<'a> {
-    pub(super) images: &'a [gltf::image::Data],
+    images: &'a Images,
     pub(super) file: &'a str,
+    budget: &'a MemoryBudget,
     pub(super) textures: Vec<Texture>,
     made: HashMap<(usize, bool, Option<usize>), usize>,
+    /// Sources already uploaded once (the decode charged the first upload).
+    uploaded: HashSet<usize>,
 }
 
 impl<'a> TextureMaker<'a> {
-    pub(super) fn new(images: &'a [gltf::image::Data], file: &'a str) -> Self {
+    pub(super) fn new(images: &'a Images, file: &'a str, budget: &'a MemoryBudget) -> Self {
         Self {
             images,
             file,
+            budget,
             textures: Vec::new(),
             made: HashMap::new(),
+            uploaded: HashSet::new(),
         }
     }
 
@@ -43,27 +48,37 @@ impl<'a> TextureMaker<'a> {
     ) -> Result<(usize, UvTransform), GltfError> {
         let image = texture.source().index();
         let sampler = texture.sampler();
-        let key = (image, srgb, sampler.index());
+        let (Some(pixels), Some(&source)) = (self.images.pixels.get(image), self.images.source_of.get(image))
+        else {
+            return Err(GltfError::Image {
+                file: self.file.to_string(),
+                image,
+                problem: "it names an image the file does not hold".into(),
+            });
+        };
+        let key = (source, srgb, sampler.index());
         let index = match self.made.get(&key) {
             Some(&i) => i,
             None => {
-                let data = self.images.get(image).ok_or_else(|| GltfError::Image {
-                    file: self.file.to_string(),
-                    image,
-                    problem: "it names an image the file does not hold".into(),
-                })?;
-                let pixels = pixels_of(data).ok_or_else(|| GltfError::Image {
-                    file: self.file.to_string(),
-                    image,
-                    problem: format!("its pixel format {:?} is not supported", data.format),
-                })?;
+                if !self.uploaded.insert(source) {
+                    // Another sampler or encoding of a source: another copy on the GPU.
+                    let (w, h) = pixels.dimensions();
+                    let bytes = u64::from(w) * u64::from(h) * pixels.texel_bytes() as u64 * 4 / 3;
+                    self.budget
+                        .charge(bytes, || format!("another texture of image {image}"))
+                        .map_err(|e| GltfError::Image {
+                            file: self.file.to_string(),
+                            image,
+                            problem: e.to_string(),
+                        })?;
+                }
                 let name = texture
                     .source()
                     .name()
                     .map_or_else(|| format!("image {image}"), str::to_string);
                 self.textures.push(Texture {
                     name,
-                    pixels,
+                    pixels: pixels.clone(),
                     encoding: if srgb {
                         TextureEncoding::Srgb
                     } else {
@@ -89,83 +104,6 @@ impl<'a> TextureMaker<'a> {
             },
         };
         Ok((index, uv))
-    }
-}
-
-/// glTF image data as RGBA texels at their precision.
-fn pixels_of(data: &gltf::image::Data) -> Option<TexturePixels> {
-    use gltf::image::Format as F;
-    let (w, h) = (data.width, data.height);
-    let n = (w * h) as usize;
-    let p = &data.pixels;
-    // A loop per channel count over whole texels: the per-texel iterator it replaces was a
-    // twentieth of NormalTangentTest's whole render.
-    let expand8 = |channels: usize| -> Vec<u8> {
-        let texels = p[..n * channels].chunks_exact(channels);
-        let mut out = Vec::with_capacity(n * 4);
-        match channels {
-            1 => texels.for_each(|t| out.extend_from_slice(&[t[0], t[0], t[0], 255])),
-            2 => texels.for_each(|t| out.extend_from_slice(&[t[0], t[0], t[0], t[1]])),
-            3 => texels.for_each(|t| out.extend_from_slice(&[t[0], t[1], t[2], 255])),
-            _ => out.extend_from_slice(&p[..n * 4]),
-        }
-        out
-    };
-    let expand16 = |channels: usize| -> Vec<u16> {
-        let at = |i: usize| u16::from_ne_bytes([p[2 * i], p[2 * i + 1]]);
-        (0..n)
-            .flat_map(|i| {
-                let t: Vec<u16> = (0..channels).map(|c| at(i * channels + c)).collect();
-                match channels {
-                    1 => [t[0], t[0], t[0], 65535],
-                    2 => [t[0], t[0], t[0], t[1]],
-                    3 => [t[0], t[1], t[2], 65535],
-                    _ => [t[0], t[1], t[2], t[3]],
-                }
-            })
-            .collect()
-    };
-    let expand32 = |channels: usize| -> Vec<f32> {
-        let at = |i: usize| f32::from_ne_bytes([p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3]]);
-        (0..n)
-            .flat_map(|i| {
-                let t: Vec<f32> = (0..channels).map(|c| at(i * channels + c)).collect();
-                if channels == 3 {
-                    [t[0], t[1], t[2], 1.0]
-                } else {
-                    [t[0], t[1], t[2], t[3]]
-                }
-            })
-            .collect()
-    };
-    let channels8 = match data.format {
-        F::R8 => Some(1),
-        F::R8G8 => Some(2),
-        F::R8G8B8 => Some(3),
-        F::R8G8B8A8 => Some(4),
-        _ => None,
-    };
-    if let Some(c) = channels8 {
-        return image::RgbaImage::from_raw(w, h, expand8(c)).map(|i| TexturePixels::Rgba8(Arc::new(i)));
-    }
-    let channels16 = match data.format {
-        F::R16 => Some(1),
-        F::R16G16 => Some(2),
-        F::R16G16B16 => Some(3),
-        F::R16G16B16A16 => Some(4),
-        _ => None,
-    };
-    if let Some(c) = channels16 {
-        return image::ImageBuffer::from_raw(w, h, expand16(c)).map(|i| TexturePixels::Rgba16(Arc::new(i)));
-    }
-    match data.format {
-        F::R32G32B32FLOAT => {
-            image::Rgba32FImage::from_raw(w, h, expand32(3)).map(|i| TexturePixels::Rgba32F(Arc::new(i)))
-        }
-        F::R32G32B32A32FLOAT => {
-            image::Rgba32FImage::from_raw(w, h, expand32(4)).map(|i| TexturePixels::Rgba32F(Arc::new(i)))
-        }
-        _ => None,
     }
 }
 

@@ -25,14 +25,18 @@ mod animation;
 mod material;
 mod mesh;
 mod model;
+mod resources;
+mod values;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub use accessor::MAX_ELEMENTS;
 pub use animation::{Animation, Channel, Interpolation, Property, Trs};
 pub use model::{GltfModel, Node, framing_camera, orbit_camera};
+pub use values::MAX_MAGNITUDE;
 
 use super::MAX_JOINTS;
+use crate::files::{FileError, LoadOptions, MemoryBudget, ReadScope, read_regular};
 
 /// The extensions lightshow implements (a file may require these).
 pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
@@ -46,13 +50,14 @@ pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
 /// Why a glTF file cannot be imported.
 #[derive(Debug, thiserror::Error)]
 pub enum GltfError {
-    /// The file cannot be read.
-    #[error("cannot read {}: {cause}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
+    /// The file, or a file it names, cannot be read: confined, not regular, too large, over
+    /// the load's memory budget, or missing.
+    #[error("{file}: {source}")]
+    File {
+        /// The glTF file.
+        file: String,
         /// Why.
-        cause: std::io::Error,
+        source: FileError,
     },
     /// The JSON or the GLB container is malformed (truncated, invalid, inconsistent).
     #[error("{file}: not a valid glTF file: {message}")]
@@ -126,21 +131,49 @@ pub enum GltfError {
 }
 
 impl GltfModel {
-    /// Imports `path` (`.gltf` or `.glb`).
+    /// Imports `path` (`.gltf` or `.glb`) with the default [`LoadOptions`]: references read
+    /// only under the file's folder, within a quarter of the machine's memory.
     pub fn load(path: &Path) -> Result<Self, GltfError> {
-        let bytes = std::fs::read(path).map_err(|cause| GltfError::Io {
-            path: path.to_path_buf(),
-            cause,
-        })?;
-        Self::from_bytes(&bytes, path.parent(), &path.display().to_string())
+        Self::load_with(path, &LoadOptions::default())
     }
 
-    /// Imports a file's bytes; `base` is where relative URIs point, `file` names it in
-    /// errors.
+    /// Imports `path` under `options` (folders its references may also read, the memory
+    /// budget, lenient images).
+    pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Self, GltfError> {
+        let file = path.display().to_string();
+        let bytes = read_regular(path, options.max_memory, "the load's memory budget").map_err(|source| {
+            GltfError::File {
+                file: file.clone(),
+                source,
+            }
+        })?;
+        let base = match path.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() => dir,
+            _ => Path::new("."),
+        };
+        Self::from_bytes_with(&bytes, Some(base), &file, options)
+    }
+
+    /// Imports a file's bytes with the default [`LoadOptions`]; `base` is the folder relative
+    /// URIs resolve in (none: the file may name no external file), `file` names it in errors.
     pub fn from_bytes(bytes: &[u8], base: Option<&Path>, file: &str) -> Result<Self, GltfError> {
+        Self::from_bytes_with(bytes, base, file, &LoadOptions::default())
+    }
+
+    /// [`GltfModel::from_bytes`] under `options`.
+    pub fn from_bytes_with(
+        bytes: &[u8],
+        base: Option<&Path>,
+        file: &str,
+        options: &LoadOptions,
+    ) -> Result<Self, GltfError> {
         let parse = |e: gltf::Error| GltfError::Parse {
             file: file.to_string(),
             message: e.to_string(),
+        };
+        let file_error = |source: FileError| GltfError::File {
+            file: file.to_string(),
+            source,
         };
         // The gltf crate subtracts the header's size from the GLB's declared length
         // unchecked: refuse a declared length shorter than the header first.
@@ -155,6 +188,18 @@ impl GltfModel {
                 });
             }
         }
+        let ctx = resources::LoadContext {
+            file,
+            scope: base
+                .map(|b| ReadScope::new(b, options))
+                .transpose()
+                .map_err(file_error)?,
+            budget: MemoryBudget::new(options.max_memory),
+            options,
+        };
+        ctx.budget
+            .charge(bytes.len() as u64, || "the file's bytes".into())
+            .map_err(file_error)?;
         let gltf::Gltf { document, blob } =
             gltf::Gltf::from_slice_without_validation(bytes).map_err(parse)?;
         // Unsupported required extensions first: the crate's validation would call them
@@ -176,90 +221,15 @@ impl GltfModel {
             }
         }
         check_counts(&document, file)?;
-        let resource = |what: String| {
-            move |e: gltf::Error| GltfError::Resource {
-                file: file.to_string(),
-                what: what.clone(),
-                message: match e {
-                    gltf::Error::Io(io) => format!("{io} (is the file next to the model?)"),
-                    other => other.to_string(),
-                },
-            }
-        };
-        let buffers = gltf::import_buffers(&document, base, blob).map_err(resource("a buffer".into()))?;
+        values::check_values(&document, file)?;
+        let buffers = resources::buffers(&document, blob, &ctx)?;
         check_images(&document, &buffers, file)?;
-        let images = import_images(&document, base, &buffers).map_err(resource("an image".into()))?;
-        model::build(&document, &buffers, &images, file)
+        let images = resources::images(&document, &buffers, &ctx)?;
+        model::build(&document, &buffers, &images, &ctx)
     }
 }
 
-/// `gltf::import_images`, decoding the images on up to as many threads as there are cores:
-/// decoding is most of a textured model's import (NormalTangentTest's three 2048² PNGs, about
-/// 120 ms one after another on this project's 2-core machine).
-fn import_images(
-    document: &gltf::Document,
-    base: Option<&Path>,
-    buffers: &[gltf::buffer::Data],
-) -> Result<Vec<gltf::image::Data>, gltf::Error> {
-    let images: Vec<gltf::Image<'_>> = document.images().collect();
-    let decode = |image: &gltf::Image<'_>| gltf::image::Data::from_source(image.source(), base, buffers);
-    let threads = std::thread::available_parallelism()
-        .map_or(1, std::num::NonZeroUsize::get)
-        .min(images.len());
-    if threads <= 1 {
-        return images.iter().map(decode).collect();
-    }
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    // After a failure the rest are not decoded (the first error is what the caller gets).
-    let failed = std::sync::atomic::AtomicBool::new(false);
-    let mut decoded: Vec<Option<Result<gltf::image::Data, gltf::Error>>> =
-        images.iter().map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut done = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(image) = images.get(i) else {
-                            return done;
-                        };
-                        if failed.load(std::sync::atomic::Ordering::Relaxed) {
-                            return done;
-                        }
-                        let result = decode(image);
-                        if result.is_err() {
-                            failed.store(true, std::sync::atomic::Ordering::Relaxed);
-                        }
-                        done.push((i, result));
-                    }
-                })
-            })
-            .collect();
-        for worker in workers {
-            // A decoder's panic is the caller's, as it would be without the threads.
-            let done = worker
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            for (i, result) in done {
-                decoded[i] = Some(result);
-            }
-        }
-    });
-    // In image order: the first error stops the collection, as in the sequential import
-    // (images after a failure may be missing).
-    let mut images = Vec::with_capacity(decoded.len());
-    for d in decoded {
-        match d {
-            Some(Ok(image)) => images.push(image),
-            Some(Err(e)) => return Err(e),
-            None => break,
-        }
-    }
-    Ok(images)
-}
-
-/// What `gltf::import_images` unwraps or slices unchecked: an image needs a URI or a buffer
+/// What the image import would otherwise slice unchecked: an image needs a URI or a buffer
 /// view, a buffer view needs a MIME type, and the view must lie inside its buffer.
 fn check_images(
     document: &gltf::Document,
@@ -335,9 +305,70 @@ fn validate_json(document: &gltf::Document) -> Result<(), gltf::Error> {
     }
 }
 
+/// The most objects of each kind a file may hold: far above the Khronos samples and
+/// production scenes (a city block is some 10⁴ nodes), far below what would exhaust memory or
+/// time before the budget is reached.
+pub const MAX_COUNTS: [(&str, usize); 13] = [
+    ("nodes", 1 << 20),
+    ("meshes", 1 << 18),
+    ("materials", 1 << 16),
+    ("accessors", 1 << 20),
+    ("bufferViews", 1 << 20),
+    ("buffers", 1 << 12),
+    ("images", 1 << 14),
+    ("textures", 1 << 16),
+    ("samplers", 1 << 12),
+    ("skins", 1 << 14),
+    ("animations", 1 << 14),
+    ("cameras", 1 << 14),
+    ("scenes", 1 << 14),
+];
+
+/// The most primitives (draws) a file's meshes may hold in all.
+pub const MAX_PRIMITIVES: usize = 1 << 18;
+
 /// Refuses absurd sizes before anything is allocated: accessor counts, images' declared
 /// sizes through their buffer views, skins' joint counts.
 fn check_counts(document: &gltf::Document, file: &str) -> Result<(), GltfError> {
+    let root = document.as_json();
+    let counts = [
+        ("nodes", root.nodes.len()),
+        ("meshes", root.meshes.len()),
+        ("materials", root.materials.len()),
+        ("accessors", root.accessors.len()),
+        ("bufferViews", root.buffer_views.len()),
+        ("buffers", root.buffers.len()),
+        ("images", root.images.len()),
+        ("textures", root.textures.len()),
+        ("samplers", root.samplers.len()),
+        ("skins", root.skins.len()),
+        ("animations", root.animations.len()),
+        ("cameras", root.cameras.len()),
+        ("scenes", root.scenes.len()),
+    ];
+    for (what, count) in counts {
+        let cap = MAX_COUNTS
+            .iter()
+            .find(|(name, _)| *name == what)
+            .map_or(usize::MAX, |(_, cap)| *cap);
+        if count > cap {
+            return Err(GltfError::Invalid {
+                file: file.to_string(),
+                object: format!("`{what}`"),
+                problem: format!("{count} of them, more than the {cap} lightshow loads"),
+            });
+        }
+    }
+    let primitives: usize = root.meshes.iter().map(|m| m.primitives.len()).sum();
+    if primitives > MAX_PRIMITIVES {
+        return Err(GltfError::Invalid {
+            file: file.to_string(),
+            object: "`meshes`".into(),
+            problem: format!(
+                "{primitives} primitives in all, more than the {MAX_PRIMITIVES} lightshow loads"
+            ),
+        });
+    }
     for a in document.accessors() {
         if a.count() > MAX_ELEMENTS {
             return Err(GltfError::Accessor {

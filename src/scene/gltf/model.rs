@@ -10,6 +10,7 @@ use super::accessor::{Buffers, read_floats, read_vectors};
 use super::animation::{Animation, Channel, Interpolation, Property, Trs};
 use super::material::{TextureMaker, default_material, material};
 use super::mesh::primitive_mesh;
+use super::resources::{Images, LoadContext};
 use crate::scene::{
     Attenuation, Camera, Deformation, Environment, EnvironmentSource, Fog, Light, LightKind, Mesh, Object,
     Reflections, Scene, SpotFalloff, Tonemap, preetham_sky,
@@ -101,16 +102,21 @@ fn local(t: &Trs) -> Mat4 {
 pub(super) fn build(
     document: &gltf::Document,
     buffers: &[gltf::buffer::Data],
-    images: &[gltf::image::Data],
-    file: &str,
+    images: &Images,
+    ctx: &LoadContext<'_>,
 ) -> Result<GltfModel, GltfError> {
-    let buffers = Buffers { data: buffers, file };
+    let file = ctx.file;
+    let buffers = Buffers {
+        data: buffers,
+        file,
+        budget: &ctx.budget,
+    };
     let invalid = |object: String, problem: String| GltfError::Invalid {
         file: file.to_string(),
         object,
         problem,
     };
-    let mut textures = TextureMaker::new(images, file);
+    let mut textures = TextureMaker::new(images, file, &ctx.budget);
     let mut materials = Vec::new();
     for m in document.materials() {
         materials.push(material(&m, &mut textures)?);
