@@ -124,8 +124,8 @@ pub enum Error {
         source: std::io::Error,
     },
 
-    /// An image could not be encoded.
-    #[error("{}: cannot encode it as {format}: {message}", path.display())]
+    /// An image could not be encoded and written.
+    #[error("{}: cannot write it as {format}: {message}", path.display())]
     Encode {
         /// The file.
         path: PathBuf,

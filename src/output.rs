@@ -74,14 +74,29 @@ where
     W: FnOnce(&mut BufWriter<File>, image::ImageFormat) -> image::ImageResult<()>,
 {
     write_with(path, |writer| {
-        encode(writer, format).map_err(|e| match e {
-            // The disk, not the codec: say so.
-            image::ImageError::IoError(source) => io_error(path, source),
-            other => Error::Encode {
+        encode(writer, format).map_err(|e| {
+            // The disk, not the codec, when an I/O error lies under it (the image crate
+            // reports the OpenEXR encoder's write failures as "decoding" errors).
+            let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(&e);
+            while let Some(c) = cause {
+                if let Some(io) = c.downcast_ref::<std::io::Error>() {
+                    return io_error(path, std::io::Error::new(io.kind(), io.to_string()));
+                }
+                cause = c.source();
+            }
+            let message = match &e {
+                image::ImageError::IoError(_) => e.to_string(),
+                // What went wrong, without the crate's "decoding" label.
+                image::ImageError::Decoding(d) => {
+                    std::error::Error::source(d).map_or_else(|| e.to_string(), ToString::to_string)
+                }
+                _ => e.to_string(),
+            };
+            Error::Encode {
                 path: path.to_path_buf(),
                 format: format!("{format:?}"),
-                message: other.to_string(),
-            },
+                message,
+            }
         })
     })
 }

@@ -271,6 +271,31 @@ fn non_finite_and_absurd_values_are_refused_with_their_json_path() {
 }
 
 #[test]
+fn sparse_offsets_that_overflow_are_refused_not_wrapped() {
+    for offset in [u64::MAX - 3, 1 << 62] {
+        refused(
+            &triangle(|j| {
+                j["accessors"][0]["sparse"] = serde_json::json!({
+                    "count": 1,
+                    "indices": { "bufferView": 1, "byteOffset": offset, "componentType": 5123 },
+                    "values": { "bufferView": 0, "byteOffset": 0 }
+                })
+            }),
+            &["accessor 0"],
+        );
+    }
+}
+
+#[test]
+fn data_uris_are_read_case_blind_and_may_hold_any_byte() {
+    let (uri, _) = triangle_buffer();
+    let upper = uri
+        .replacen("data:", "DATA:", 1)
+        .replacen(";base64,", ";BASE64,", 1);
+    assert!(import(&triangle(|j| j["buffers"][0]["uri"] = upper.clone().into())).is_ok());
+}
+
+#[test]
 fn an_infinite_morph_target_is_refused_naming_its_accessor() {
     // A morph target whose POSITION displacement holds +inf.
     let mut bytes = Vec::new();

@@ -456,9 +456,17 @@ fn absurd_values_are_refused_where_the_file_says_them() {
     );
     assert!(json.contains("1.8e308"));
     let path = write_model(&dir, "huge.gltf", &json);
+    // Refused by the JSON parser, at its line and column.
     let e = GltfModel::load(&path).unwrap_err().to_string();
-    assert!(e.contains("huge.gltf"), "{e}");
-    refused_by_binary(&dir, &path, &[], &["huge.gltf"]);
+    assert!(
+        e.contains("huge.gltf") && e.contains("number out of range at line 1 column"),
+        "{e}"
+    );
+    refused_by_binary(&dir, &path, &[], &["huge.gltf", "out of range"]);
+    // Past f32's range but within f64's: refused by the value check, at its JSON path.
+    let path = write_model(&dir, "f32.gltf", &json.replace("1.8e308", "1e39"));
+    let e = GltfModel::load(&path).unwrap_err().to_string();
+    assert!(e.contains("nodes[0].scale[0]") && e.contains("finite"), "{e}");
     let show = dir.join("model/repeat.toml");
     std::fs::write(&show, "[[material]]\nname = \"m\"\nuv_repeat = 1e308\n").unwrap();
     let e = Show::load(&show).unwrap_err().to_string();
@@ -554,6 +562,22 @@ fn output_onto_a_device_or_fifo_is_written_through_never_replaced() {
     let output = tiny(None, device.to_str().unwrap(), &[]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(device.symlink_metadata().unwrap().file_type().is_char_device());
+    // The full device (1:7): a write failure is said as one, not as "decoding".
+    let full = dir.join("out/full.exr");
+    let c = std::ffi::CString::new(full.display().to_string()).unwrap();
+    // SAFETY: as above.
+    assert_eq!(
+        unsafe { libc::mknod(c.as_ptr(), libc::S_IFCHR | 0o666, libc::makedev(1, 7)) },
+        0
+    );
+    let output = tiny(None, full.to_str().unwrap(), &[]);
+    let text = stderr(&output);
+    assert!(
+        !output.status.success() && text.contains("No space left on device"),
+        "{text}"
+    );
+    assert!(!text.contains("decoding"), "{text}");
+    assert!(full.symlink_metadata().unwrap().file_type().is_char_device());
     // A FIFO with a reader gets the PNG; without one the write is refused, not waited on.
     let fifo = dir.join("out/pipe.png");
     mkfifo(&fifo);

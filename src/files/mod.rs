@@ -19,7 +19,7 @@ mod scope;
 
 pub use budget::{MemoryBudget, default_memory_budget};
 pub use read::{read_regular, read_regular_exact};
-pub use scope::{ReadScope, percent_decode};
+pub use scope::{ReadScope, percent_decode, percent_decode_bytes};
 
 use std::path::PathBuf;
 

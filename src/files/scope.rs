@@ -32,6 +32,8 @@ impl ReadScope {
         let allowed = options
             .allow_paths
             .iter()
+            // An empty entry (`LIGHTSHOW_ALLOW_PATH=:x`) allows nothing, not the current folder.
+            .filter(|d| !d.as_os_str().is_empty())
             .map(|d| canonical(d))
             .collect::<Result<Vec<_>, _>>()?;
         let mut roots = vec![base.clone()];
@@ -134,10 +136,19 @@ pub(crate) fn scheme_of(uri: &str) -> Option<&str> {
         .then_some(scheme)
 }
 
-/// Decodes `%XX` escapes to bytes; other characters stay as their UTF-8 bytes (glTF files in
-/// the wild hold raw spaces and non-ASCII letters). A `%` without two hex digits, or an
-/// escape that decodes to NUL, is refused.
+/// Decodes `%XX` escapes to bytes for a file name; other characters stay as their UTF-8
+/// bytes (glTF files in the wild hold raw spaces and non-ASCII letters). A `%` without two hex
+/// digits, or an escape that decodes to NUL, is refused.
 pub fn percent_decode(text: &str) -> Result<Vec<u8>, String> {
+    let out = percent_decode_bytes(text)?;
+    if out.contains(&0) {
+        return Err("it holds a NUL byte".into());
+    }
+    Ok(out)
+}
+
+/// [`percent_decode`] for data, where any byte may appear (a `data:` URI's payload).
+pub fn percent_decode_bytes(text: &str) -> Result<Vec<u8>, String> {
     let bytes = text.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -158,9 +169,6 @@ pub fn percent_decode(text: &str) -> Result<Vec<u8>, String> {
             out.push(bytes[i]);
             i += 1;
         }
-    }
-    if out.contains(&0) {
-        return Err("it holds a NUL byte".into());
     }
     Ok(out)
 }

@@ -209,34 +209,41 @@ impl FrameGraph<'_> {
 
     fn check_conflicts(&self, p: usize) -> Result<(), GraphError> {
         let pass = &self.passes[p];
-        for (i, a) in pass.accesses.iter().enumerate() {
-            for b in &pass.accesses[i + 1..] {
-                if a.handle.resource != b.handle.resource {
-                    continue;
-                }
-                let resource = &self.resources[a.handle.resource];
-                let overlap = !resource.kind.is_image() || self.range_of(a).overlaps(&self.range_of(b));
-                if !overlap {
-                    continue;
-                }
-                let (sa, sb) = (a.access.state(), b.access.state());
-                let both_read = a.writes.is_none() && b.writes.is_none();
-                let storage_rw = matches!(
-                    (a.access, b.access),
-                    (
-                        Access::StorageRead(_) | Access::StorageWrite(_),
-                        Access::StorageRead(_) | Access::StorageWrite(_)
-                    )
-                ) && (a.writes.is_none() || b.writes.is_none());
-                let compatible =
-                    (both_read && (!resource.kind.is_image() || sa.same_layout(sb))) || storage_rw;
-                if !compatible {
-                    return Err(GraphError::ConflictingAccess {
-                        pass: pass.name.clone(),
-                        resource: resource.name.clone(),
-                        first: access_name(a.access),
-                        second: access_name(b.access),
-                    });
+        // Pairs within one resource only: a pass that samples 30,000 materials' resources
+        // compared every access with every other (74% of a frame's CPU time).
+        let mut by_resource: Vec<usize> = (0..pass.accesses.len()).collect();
+        by_resource.sort_by_key(|&i| (pass.accesses[i].handle.resource, i));
+        let groups = by_resource
+            .chunk_by(|&x, &y| pass.accesses[x].handle.resource == pass.accesses[y].handle.resource);
+        for group in groups {
+            for (i, &x) in group.iter().enumerate() {
+                let a = &pass.accesses[x];
+                for &y in &group[i + 1..] {
+                    let b = &pass.accesses[y];
+                    let resource = &self.resources[a.handle.resource];
+                    let overlap = !resource.kind.is_image() || self.range_of(a).overlaps(&self.range_of(b));
+                    if !overlap {
+                        continue;
+                    }
+                    let (sa, sb) = (a.access.state(), b.access.state());
+                    let both_read = a.writes.is_none() && b.writes.is_none();
+                    let storage_rw = matches!(
+                        (a.access, b.access),
+                        (
+                            Access::StorageRead(_) | Access::StorageWrite(_),
+                            Access::StorageRead(_) | Access::StorageWrite(_)
+                        )
+                    ) && (a.writes.is_none() || b.writes.is_none());
+                    let compatible =
+                        (both_read && (!resource.kind.is_image() || sa.same_layout(sb))) || storage_rw;
+                    if !compatible {
+                        return Err(GraphError::ConflictingAccess {
+                            pass: pass.name.clone(),
+                            resource: resource.name.clone(),
+                            first: access_name(a.access),
+                            second: access_name(b.access),
+                        });
+                    }
                 }
             }
         }

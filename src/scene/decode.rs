@@ -8,23 +8,31 @@ use std::sync::Arc;
 use super::TexturePixels;
 use crate::files::{MemoryBudget, bytes_text};
 
-/// Decodes `bytes` (a PNG, JPEG, Radiance HDR or OpenEXR file; `format` when the caller knows
-/// it, else guessed from the bytes) to texels at their precision: 8-bit sources as RGBA8,
+/// Decodes `bytes` (`format` when the caller knows it, else guessed from the bytes among
+/// `allowed`: glTF allows PNG and JPEG, a show also Radiance HDR and OpenEXR) to texels at their precision: 8-bit sources as RGBA8,
 /// 16-bit as RGBA16, float as RGBA32F. `name` says which image in warnings (errors are the
 /// caller's to place). The decoded size, the RGBA copy and the GPU's copy with its mips are
 /// charged to `budget` first.
 pub(crate) fn decode_texels(
     bytes: &[u8],
     format: Option<image::ImageFormat>,
+    allowed: &[image::ImageFormat],
     name: &str,
     budget: &MemoryBudget,
     lenient: bool,
 ) -> Result<TexturePixels, String> {
     let format = match format {
         Some(f) => f,
-        None => image::guess_format(bytes).map_err(|_| {
-            "its bytes are not a PNG, JPEG, Radiance HDR or OpenEXR file (unknown signature)".to_string()
-        })?,
+        None => image::guess_format(bytes)
+            .ok()
+            .filter(|f| allowed.contains(f))
+            .ok_or_else(|| {
+                let names: Vec<String> = allowed.iter().map(|f| format!("{f:?}")).collect();
+                format!(
+                    "its bytes are not one of {} (by their signature)",
+                    names.join(", ")
+                )
+            })?,
     };
     if format == image::ImageFormat::Jpeg && !jpeg_is_complete(bytes) {
         let problem = "the JPEG data ends before its end-of-image marker (truncated or corrupt)";
@@ -56,9 +64,13 @@ pub(crate) fn decode_texels(
         c if c.bytes_per_pixel() / c.channel_count().max(1) >= 2 => 2,
         _ => 1,
     };
-    let rgba = texels * 4 * channel_bytes;
+    // A header may claim 2³²-1 on a side: saturate rather than wrap.
+    let rgba = texels.saturating_mul(4 * channel_bytes);
     // Decoded as stored, copied to RGBA, then uploaded with a mip chain (a third more).
-    let needed = decoder.total_bytes() + rgba + rgba / 3 * 4;
+    let needed = decoder
+        .total_bytes()
+        .saturating_add(rgba)
+        .saturating_add(rgba / 3 * 4);
     budget
         .charge(needed, || {
             format!(
@@ -86,6 +98,17 @@ pub(crate) fn texels_of(decoded: image::DynamicImage) -> TexturePixels {
         _ => TexturePixels::Rgba8(Arc::new(decoded.into_rgba8())),
     }
 }
+
+/// The formats a glTF image may be in (core glTF 2.0).
+pub(crate) const GLTF_FORMATS: &[image::ImageFormat] = &[image::ImageFormat::Png, image::ImageFormat::Jpeg];
+
+/// The formats a show's texture may be in.
+pub(crate) const TEXTURE_FORMATS: &[image::ImageFormat] = &[
+    image::ImageFormat::Png,
+    image::ImageFormat::Jpeg,
+    image::ImageFormat::Hdr,
+    image::ImageFormat::OpenExr,
+];
 
 /// Whether a JPEG's marker structure runs to its end-of-image marker: segments are walked by
 /// their lengths, entropy-coded data is scanned to the next marker (`FF` then neither `00` nor
@@ -165,26 +188,71 @@ mod tests {
         let budget = MemoryBudget::new(1 << 30);
         let whole = jpeg(64);
         assert_eq!(
-            decode_texels(&whole, None, "whole.jpg", &budget, false)
+            decode_texels(&whole, None, GLTF_FORMATS, "whole.jpg", &budget, false)
                 .unwrap()
                 .dimensions(),
             (64, 64)
         );
         for cut in [whole.len() / 2, whole.len() / 10] {
-            let e = decode_texels(&whole[..cut], None, "cut.jpg", &budget, false).unwrap_err();
+            let e = decode_texels(&whole[..cut], None, GLTF_FORMATS, "cut.jpg", &budget, false).unwrap_err();
             assert!(e.contains("truncated"), "{e}");
         }
         // Lenient: what is there, with a warning.
-        assert!(decode_texels(&whole[..whole.len() / 2], None, "cut.jpg", &budget, true).is_ok());
+        assert!(
+            decode_texels(
+                &whole[..whole.len() / 2],
+                None,
+                GLTF_FORMATS,
+                "cut.jpg",
+                &budget,
+                true
+            )
+            .is_ok()
+        );
     }
 
     #[test]
     fn the_budget_is_charged_before_decoding() {
         let whole = jpeg(64);
         let small = MemoryBudget::new(10_000);
-        let e = decode_texels(&whole, None, "a.jpg", &small, false).unwrap_err();
+        let e = decode_texels(&whole, None, GLTF_FORMATS, "a.jpg", &small, false).unwrap_err();
         assert!(e.contains("decoding it (64x64"), "{e}");
         assert_eq!(small.used(), 0, "a refused image charges nothing");
+    }
+
+    #[test]
+    fn a_header_claiming_four_billion_squared_is_refused_without_overflow() {
+        // A PNG signature and an IHDR of 0xFFFFFFFF × 0xFFFFFFFF, RGBA 16-bit, nothing else.
+        let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+        let mut ihdr = b"IHDR".to_vec();
+        ihdr.extend_from_slice(&u32::MAX.to_be_bytes());
+        ihdr.extend_from_slice(&u32::MAX.to_be_bytes());
+        ihdr.extend_from_slice(&[16, 6, 0, 0, 0]);
+        png.extend_from_slice(&13u32.to_be_bytes());
+        png.extend_from_slice(&ihdr);
+        png.extend_from_slice(&crc32fast::hash(&ihdr).to_be_bytes());
+        let budget = MemoryBudget::new(1 << 30);
+        assert!(decode_texels(&png, None, GLTF_FORMATS, "huge.png", &budget, false).is_err());
+        assert_eq!(budget.used(), 0);
+    }
+
+    #[test]
+    fn gltf_images_are_png_or_jpeg_only() {
+        let hdr = {
+            let mut bytes = Vec::new();
+            image::DynamicImage::ImageRgb32F(image::Rgb32FImage::from_pixel(
+                2,
+                2,
+                image::Rgb([1.0, 2.0, 3.0]),
+            ))
+            .write_to(&mut Cursor::new(&mut bytes), image::ImageFormat::Hdr)
+            .unwrap();
+            bytes
+        };
+        let budget = MemoryBudget::new(1 << 30);
+        let e = decode_texels(&hdr, None, GLTF_FORMATS, "sky.hdr", &budget, false).unwrap_err();
+        assert!(e.contains("Png, Jpeg"), "{e}");
+        assert!(decode_texels(&hdr, None, TEXTURE_FORMATS, "sky.hdr", &budget, false).is_ok());
     }
 
     #[test]
@@ -197,7 +265,7 @@ mod tests {
         let budget = MemoryBudget::new(1 << 30);
         for cut in [bytes.len() / 2, bytes.len() - 20] {
             assert!(
-                decode_texels(&bytes[..cut], None, "cut.png", &budget, false).is_err(),
+                decode_texels(&bytes[..cut], None, GLTF_FORMATS, "cut.png", &budget, false).is_err(),
                 "a PNG cut at {cut} of {} decoded",
                 bytes.len()
             );

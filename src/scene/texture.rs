@@ -143,11 +143,17 @@ pub(crate) fn load_texture_within(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let pixels = super::decode::decode_texels(&bytes, None, &name, budget, lenient).map_err(|message| {
-        crate::Error::InvalidInput {
-            what: path.display().to_string(),
-            message,
-        }
+    let pixels = super::decode::decode_texels(
+        &bytes,
+        None,
+        super::decode::TEXTURE_FORMATS,
+        &name,
+        budget,
+        lenient,
+    )
+    .map_err(|message| crate::Error::InvalidInput {
+        what: path.display().to_string(),
+        message,
     })?;
     let encoding = match pixels {
         TexturePixels::Rgba32F(_) => TextureEncoding::Linear,

@@ -24,7 +24,7 @@ pub(super) struct Source<'a> {
     /// Where the show's paths may resolve: its folder, and any the caller allows.
     pub(super) scope: ReadScope,
     pub(super) options: &'a LoadOptions,
-    /// The show's textures' share of the load's memory (a model has its own budget).
+    /// The load's memory, shared by the show's model and its textures.
     pub(super) budget: MemoryBudget,
 }
 

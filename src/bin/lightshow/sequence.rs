@@ -83,6 +83,8 @@ impl Shard {
     }
 }
 
+/// The most frames one `--frames` range may hold (11.5 hours at 24 fps).
+pub const MAX_FRAMES: u64 = 1_000_000;
 /// The most views a `--views` file may list.
 pub const MAX_VIEWS: usize = 100_000;
 /// The largest `--views` file read (100,000 lines of three numbers fit in 4 MiB).
@@ -143,6 +145,9 @@ pub fn parse_frames(text: &str) -> Result<(i64, i64)> {
     );
     if b < a {
         bail!("--frames {text}: the last frame comes before the first");
+    }
+    if b.abs_diff(a) >= MAX_FRAMES {
+        bail!("--frames {text}: more than {MAX_FRAMES} frames; split the range across runs or shards");
     }
     Ok((a, b))
 }

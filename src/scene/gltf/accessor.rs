@@ -192,9 +192,10 @@ pub(super) fn read_floats(
         };
         let values = sparse.values();
         let value_bytes = view_bytes(&values.view(), buffers, what)?;
-        let need_i = indices.offset() + k * index_size;
-        let need_v = values.offset() + k * element;
-        if need_i > index_bytes.len() || need_v > value_bytes.len() {
+        // Offsets come from the file: overflow is a refusal, not a wrap.
+        let need = |offset: usize, size: usize| k.checked_mul(size).and_then(|n| n.checked_add(offset));
+        let (need_i, need_v) = (need(indices.offset(), index_size), need(values.offset(), element));
+        if need_i.is_none_or(|n| n > index_bytes.len()) || need_v.is_none_or(|n| n > value_bytes.len()) {
             return Err(bad("its sparse indices or values leave their buffer views".into()));
         }
         let size = component_size(t);

@@ -126,10 +126,18 @@ pub(super) fn sampler_desc(sampler: &gltf::texture::Sampler<'_>) -> SamplerDesc 
         Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, MipMode::Linear),
         Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, MipMode::Linear),
     };
+    // NEAREST both ways asks for no filtering at all: anisotropic filtering (lavapipe's blends
+    // texels even under NEAREST, as tests/gltf_spec.rs found) would smear pixel art.
+    let anisotropy = if mag == Filter::Nearest && min == Filter::Nearest {
+        1.0
+    } else {
+        crate::scene::DEFAULT_SAMPLER.max_anisotropy
+    };
     SamplerDesc {
         mag_filter: mag,
         min_filter: min,
         mip_mode: mip,
+        max_anisotropy: anisotropy,
         address: [
             wrap(sampler.wrap_s()),
             wrap(sampler.wrap_t()),

@@ -18,6 +18,29 @@ pub(super) fn primitive_mesh(
     tangents_wanted: bool,
 ) -> Result<Mesh, GltfError> {
     let attr = |semantic: gltf::Semantic| primitive.get(&semantic);
+    // What the mesh made from this primitive takes beyond the accessors' own values (charged
+    // as they are read): vertices with skin, tangent and colour (160 bytes each, with the
+    // copies made on the way), each morph target's offsets (36), and per index the list,
+    // its copy and, for a mesh shaded flat, a vertex of its own (56).
+    let vertices = attr(gltf::Semantic::Positions).map_or(0, |a| a.count());
+    let indices = primitive.indices().map_or(vertices, |a| a.count());
+    let targets = primitive.morph_targets().len();
+    buffers
+        .budget
+        .charge(
+            (vertices as u64).saturating_mul(160 + 36 * targets as u64) + (indices as u64).saturating_mul(56),
+            || {
+                format!(
+                    "primitive {}'s mesh ({vertices} vertices, {indices} indices)",
+                    primitive.index()
+                )
+            },
+        )
+        .map_err(|e| GltfError::Primitive {
+            file: buffers.file.to_string(),
+            primitive: primitive.index(),
+            problem: e.to_string(),
+        })?;
     let positions = match attr(gltf::Semantic::Positions) {
         Some(a) => read_vectors::<3>(&a, buffers, "POSITION")?,
         None => {

@@ -25,6 +25,7 @@ mod animation;
 mod material;
 mod mesh;
 mod model;
+mod precount;
 mod resources;
 mod values;
 
@@ -140,18 +141,31 @@ impl GltfModel {
     /// Imports `path` under `options` (folders its references may also read, the memory
     /// budget, lenient images).
     pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Self, GltfError> {
+        Self::load_within(path, options, &MemoryBudget::new(options.max_memory))
+    }
+
+    /// [`GltfModel::load_with`] charging `budget`, which the caller's load shares (a show's
+    /// model and its textures are one load).
+    pub(crate) fn load_within(
+        path: &Path,
+        options: &LoadOptions,
+        budget: &MemoryBudget,
+    ) -> Result<Self, GltfError> {
         let file = path.display().to_string();
-        let bytes = read_regular(path, options.max_memory, "the load's memory budget").map_err(|source| {
-            GltfError::File {
-                file: file.clone(),
-                source,
-            }
+        let bytes = read_regular(
+            path,
+            budget.remaining(),
+            "what is left of the load's memory budget",
+        )
+        .map_err(|source| GltfError::File {
+            file: file.clone(),
+            source,
         })?;
         let base = match path.parent() {
             Some(dir) if !dir.as_os_str().is_empty() => dir,
             _ => Path::new("."),
         };
-        Self::from_bytes_with(&bytes, Some(base), &file, options)
+        Self::from_bytes_within(&bytes, Some(base), &file, options, budget)
     }
 
     /// Imports a file's bytes with the default [`LoadOptions`]; `base` is the folder relative
@@ -166,6 +180,16 @@ impl GltfModel {
         base: Option<&Path>,
         file: &str,
         options: &LoadOptions,
+    ) -> Result<Self, GltfError> {
+        Self::from_bytes_within(bytes, base, file, options, &MemoryBudget::new(options.max_memory))
+    }
+
+    fn from_bytes_within(
+        bytes: &[u8],
+        base: Option<&Path>,
+        file: &str,
+        options: &LoadOptions,
+        budget: &MemoryBudget,
     ) -> Result<Self, GltfError> {
         let parse = |e: gltf::Error| GltfError::Parse {
             file: file.to_string(),
@@ -194,14 +218,21 @@ impl GltfModel {
                 .map(|b| ReadScope::new(b, options))
                 .transpose()
                 .map_err(file_error)?,
-            budget: MemoryBudget::new(options.max_memory),
+            budget,
             options,
         };
         ctx.budget
             .charge(bytes.len() as u64, || "the file's bytes".into())
             .map_err(file_error)?;
+        precount::precount(bytes, file)?;
         let gltf::Gltf { document, blob } =
             gltf::Gltf::from_slice_without_validation(bytes).map_err(parse)?;
+        if let Some(blob) = &blob {
+            // The crate's copy of the binary chunk.
+            ctx.budget
+                .charge(blob.len() as u64, || "the GLB's binary chunk".into())
+                .map_err(file_error)?;
+        }
         // Unsupported required extensions first: the crate's validation would call them
         // invalid, where the truth is that lightshow does not implement them.
         for required in document.extensions_required() {
@@ -311,7 +342,7 @@ fn validate_json(document: &gltf::Document) -> Result<(), gltf::Error> {
 pub const MAX_COUNTS: [(&str, usize); 13] = [
     ("nodes", 1 << 20),
     ("meshes", 1 << 18),
-    ("materials", 1 << 16),
+    ("materials", 1 << 18),
     ("accessors", 1 << 20),
     ("bufferViews", 1 << 20),
     ("buffers", 1 << 12),

@@ -109,14 +109,14 @@ pub(super) fn build(
     let buffers = Buffers {
         data: buffers,
         file,
-        budget: &ctx.budget,
+        budget: ctx.budget,
     };
     let invalid = |object: String, problem: String| GltfError::Invalid {
         file: file.to_string(),
         object,
         problem,
     };
-    let mut textures = TextureMaker::new(images, file, &ctx.budget);
+    let mut textures = TextureMaker::new(images, file, ctx.budget);
     let mut materials = Vec::new();
     for m in document.materials() {
         materials.push(material(&m, &mut textures)?);

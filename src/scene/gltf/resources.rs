@@ -12,7 +12,7 @@ use base64::Engine as _;
 use super::GltfError;
 use crate::files::{FileError, LoadOptions, MemoryBudget, ReadScope, read_regular, read_regular_exact};
 use crate::scene::TexturePixels;
-use crate::scene::decode::decode_texels;
+use crate::scene::decode::{GLTF_FORMATS, decode_texels};
 
 /// The largest image file read from a URI; the decoded texels are bounded by the budget.
 const MAX_IMAGE_FILE: u64 = 1 << 30;
@@ -23,7 +23,7 @@ pub(super) struct LoadContext<'a> {
     pub(super) file: &'a str,
     /// Where its external references may resolve; `None`: it may name no external file.
     pub(super) scope: Option<ReadScope>,
-    pub(super) budget: MemoryBudget,
+    pub(super) budget: &'a MemoryBudget,
     pub(super) options: &'a LoadOptions,
 }
 
@@ -49,7 +49,10 @@ struct Encoded<'b> {
 
 /// The bytes of a `data:` URI, if `uri` is one, with its media type.
 fn data_uri<'u>(uri: &'u str, what: &str, ctx: &LoadContext<'_>) -> Option<Result<DataUri<'u>, GltfError>> {
-    let rest = uri.strip_prefix("data:")?;
+    let rest = uri
+        .get(..5)
+        .filter(|scheme| scheme.eq_ignore_ascii_case("data:"))
+        .map(|_| &uri[5..])?;
     let fail = |message: String| GltfError::Resource {
         file: ctx.file.to_string(),
         what: what.to_string(),
@@ -58,10 +61,8 @@ fn data_uri<'u>(uri: &'u str, what: &str, ctx: &LoadContext<'_>) -> Option<Resul
     let Some((meta, payload)) = rest.split_once(',') else {
         return Some(Err(fail("its data: URI has no `,` before the data".into())));
     };
-    let (mime, base64) = match meta.strip_suffix(";base64") {
-        Some(mime) => (mime, true),
-        None => (meta, false),
-    };
+    let base64 = meta.len() >= 7 && meta[meta.len() - 7..].eq_ignore_ascii_case(";base64");
+    let mime = if base64 { &meta[..meta.len() - 7] } else { meta };
     let mime = (!mime.is_empty()).then_some(mime);
     let decoded_len = if base64 {
         payload.len() / 4 * 3 + 3
@@ -84,7 +85,7 @@ fn data_uri<'u>(uri: &'u str, what: &str, ctx: &LoadContext<'_>) -> Option<Resul
             .decode(payload.trim_end())
             .map_err(|e| fail(format!("its data: URI is not valid base64: {e}")))
     } else {
-        crate::files::percent_decode(payload).map_err(|e| fail(format!("its data: URI: {e}")))
+        crate::files::percent_decode_bytes(payload).map_err(|e| fail(format!("its data: URI: {e}")))
     };
     Some(bytes.map(|bytes| DataUri { mime, bytes }))
 }
@@ -287,7 +288,14 @@ fn decode_all(sources: &[Encoded<'_>], ctx: &LoadContext<'_>) -> Vec<Decoded> {
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
     let decode = |e: &Encoded<'_>| {
         let name = format!("{} of {}", e.label, ctx.file);
-        decode_texels(&e.bytes, e.format, &name, &ctx.budget, ctx.options.lenient_images)
+        decode_texels(
+            &e.bytes,
+            e.format,
+            GLTF_FORMATS,
+            &name,
+            ctx.budget,
+            ctx.options.lenient_images,
+        )
     };
     let threads = std::thread::available_parallelism()
         .map_or(1, std::num::NonZeroUsize::get)
@@ -318,8 +326,13 @@ fn decode_all(sources: &[Encoded<'_>], ctx: &LoadContext<'_>) -> Vec<Decoded> {
                 scope.spawn(|| {
                     let mut done = Vec::new();
                     loop {
+                        // Checked before taking an index, so that every index taken is
+                        // decoded and the first failure is the one reported.
+                        if failed.load(Ordering::Relaxed) {
+                            return done;
+                        }
                         let i = next.fetch_add(1, Ordering::Relaxed);
-                        if i >= sources.len() || failed.load(Ordering::Relaxed) {
+                        if i >= sources.len() {
                             return done;
                         }
                         let result = decode(&sources[i]);

@@ -1,0 +1,627 @@
+//! glTF semantics checked against the specification, apart from the importer: small files made
+//! here hold exactly what the sample models never exercise (interleaved strides, splines
+//! between keys with an interval other than 1, skins whose joints and inverse bind matrices
+//! do not commute, un-animated morphs, a non-uniform texture transform with a rotation, alpha
+//! exactly at the cutoff), and a small evaluator written from the specification's formulas
+//! (glTF 2.0 §3.6.2.4 accessors and byteStride, §3.7.3 skins, §3.7.2.2 morph targets, Appendix
+//! C interpolation, KHR_texture_transform, §3.9.4 alpha coverage) gives the expected values.
+//! The evaluator reads the JSON and the bytes itself and never calls the importer's math; its
+//! own checks against hand-worked answers come first.
+
+mod one_device;
+
+use glam::{Mat4, Quat, Vec2, Vec3};
+use lightshow::scene::gltf::GltfModel;
+use serde_json::{Value, json};
+
+// ---------------------------------------------------------------------------------------
+// Making files
+
+/// Bytes of a buffer, with the offsets where each part starts.
+#[derive(Default)]
+struct Bytes(Vec<u8>);
+
+impl Bytes {
+    fn floats(&mut self, values: &[f32]) -> usize {
+        let at = self.0.len();
+        values
+            .iter()
+            .for_each(|v| self.0.extend_from_slice(&v.to_le_bytes()));
+        at
+    }
+    fn u16s(&mut self, values: &[u16]) -> usize {
+        let at = self.0.len();
+        values
+            .iter()
+            .for_each(|v| self.0.extend_from_slice(&v.to_le_bytes()));
+        while self.0.len() % 4 != 0 {
+            self.0.push(0);
+        }
+        at
+    }
+    fn uri(&self) -> String {
+        const ALPHABET: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::from("data:application/octet-stream;base64,");
+        for chunk in self.0.chunks(3) {
+            let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+            let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+            for i in 0..4 {
+                out.push(if i <= chunk.len() {
+                    ALPHABET[(n >> (18 - 6 * i) & 63) as usize] as char
+                } else {
+                    '='
+                });
+            }
+        }
+        out
+    }
+}
+
+fn import(json: &Value) -> GltfModel {
+    GltfModel::from_bytes(json.to_string().as_bytes(), None, "spec.gltf").unwrap_or_else(|e| panic!("{e}"))
+}
+
+// ---------------------------------------------------------------------------------------
+// The evaluator: the specification's formulas, on the JSON and bytes
+
+/// An accessor's floats, element by element, read as §3.6.2.4 says: element `i` starts at
+/// `bufferView.byteOffset + accessor.byteOffset + i * stride`, where the stride is
+/// `byteStride` when given and the element's size otherwise.
+fn spec_floats(json: &Value, bytes: &[u8], accessor: usize) -> Vec<Vec<f32>> {
+    let a = &json["accessors"][accessor];
+    assert_eq!(a["componentType"], 5126, "the evaluator reads float accessors");
+    let n = match a["type"].as_str().unwrap() {
+        "SCALAR" => 1,
+        "VEC2" => 2,
+        "VEC3" => 3,
+        "VEC4" => 4,
+        "MAT4" => 16,
+        other => panic!("{other}"),
+    };
+    let view = &json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+    let start = view["byteOffset"].as_u64().unwrap_or(0) + a["byteOffset"].as_u64().unwrap_or(0);
+    let stride = view["byteStride"].as_u64().unwrap_or(4 * n as u64);
+    (0..a["count"].as_u64().unwrap())
+        .map(|i| {
+            (0..n)
+                .map(|c| {
+                    let at = (start + i * stride + 4 * c as u64) as usize;
+                    f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A node's local matrix: `matrix`, else T · R · S (§3.5.3).
+fn spec_local(node: &Value) -> Mat4 {
+    if let Some(m) = node.get("matrix") {
+        let m: Vec<f32> = m
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap() as f32)
+            .collect();
+        return Mat4::from_cols_slice(&m);
+    }
+    let get = |key: &str, default: &[f32]| -> Vec<f32> {
+        node.get(key).map_or(default.to_vec(), |v| {
+            v.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap() as f32)
+                .collect()
+        })
+    };
+    let t = get("translation", &[0.0, 0.0, 0.0]);
+    let r = get("rotation", &[0.0, 0.0, 0.0, 1.0]);
+    let s = get("scale", &[1.0, 1.0, 1.0]);
+    Mat4::from_translation(Vec3::new(t[0], t[1], t[2]))
+        * Mat4::from_quat(Quat::from_xyzw(r[0], r[1], r[2], r[3]))
+        * Mat4::from_scale(Vec3::new(s[0], s[1], s[2]))
+}
+
+/// Every node's world matrix: its parents' locals, root first, times its own.
+fn spec_world(json: &Value) -> Vec<Mat4> {
+    let nodes = json["nodes"].as_array().unwrap();
+    let mut parent = vec![None; nodes.len()];
+    for (p, node) in nodes.iter().enumerate() {
+        for c in node
+            .get("children")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
+            parent[c.as_u64().unwrap() as usize] = Some(p);
+        }
+    }
+    (0..nodes.len())
+        .map(|mut i| {
+            let mut m = spec_local(&nodes[i]);
+            while let Some(p) = parent[i] {
+                m = spec_local(&nodes[p]) * m;
+                i = p;
+            }
+            m
+        })
+        .collect()
+}
+
+/// Appendix C's cubic Hermite spline between keys k and k+1 at `time`, with the out-tangent
+/// of key k and the in-tangent of key k+1 both scaled by the interval `t[k+1] - t[k]`.
+/// `values` holds, per key, in-tangent, value, out-tangent.
+fn spec_cubic(times: &[f32], values: &[Vec<f32>], time: f32) -> Vec<f32> {
+    let k = times
+        .windows(2)
+        .position(|w| time >= w[0] && time <= w[1])
+        .expect("between keys");
+    let (t0, t1) = (times[k], times[k + 1]);
+    let dt = t1 - t0;
+    let t = (time - t0) / dt;
+    let (t2, t3) = (t * t, t * t * t);
+    let (p0, b0) = (&values[3 * k + 1], &values[3 * k + 2]);
+    let (a1, p1) = (&values[3 * (k + 1)], &values[3 * (k + 1) + 1]);
+    (0..p0.len())
+        .map(|c| {
+            (2.0 * t3 - 3.0 * t2 + 1.0) * p0[c]
+                + (t3 - 2.0 * t2 + t) * dt * b0[c]
+                + (-2.0 * t3 + 3.0 * t2) * p1[c]
+                + (t3 - t2) * dt * a1[c]
+        })
+        .collect()
+}
+
+/// KHR_texture_transform: `uv' = T · R · S · uv`, with R rotating by `rotation` as the
+/// extension's matrix `[cos sin; -sin cos]` does.
+fn spec_uv(uv: Vec2, offset: Vec2, rotation: f32, scale: Vec2) -> Vec2 {
+    let s = uv * scale;
+    let (sin, cos) = rotation.sin_cos();
+    let r = Vec2::new(cos * s.x + sin * s.y, -sin * s.x + cos * s.y);
+    r + offset
+}
+
+#[test]
+fn the_evaluator_gives_the_hand_worked_answers() {
+    // A spline from 0 to 1 over 2 s, tangents 0 at the start and 1 per second at the end:
+    // at the middle, t = 1/2: p = 1/2·0 + ... = 0.5 + (1/8 - 1/4)·2·1 = 0.25.
+    let values = vec![vec![0.0], vec![0.0], vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+    let v = spec_cubic(&[1.0, 3.0], &values, 2.0);
+    assert!((v[0] - 0.25).abs() < 1e-6, "{v:?}");
+    // At the keys, the values.
+    assert_eq!(spec_cubic(&[1.0, 3.0], &values, 1.0), vec![0.0]);
+    assert!((spec_cubic(&[1.0, 3.0], &values, 3.0)[0] - 1.0).abs() < 1e-6);
+    // Scale (2, 1) then a quarter turn: (1, 0) → (2, 0) → (0, -2) in the extension's frame,
+    // then the offset.
+    let uv = spec_uv(
+        Vec2::new(1.0, 0.0),
+        Vec2::new(0.5, 0.5),
+        std::f32::consts::FRAC_PI_2,
+        Vec2::new(2.0, 1.0),
+    );
+    assert!((uv - Vec2::new(0.5, -1.5)).length() < 1e-6, "{uv}");
+    // T · R · S with a parent: the child at (0, 2, 0) under a quarter turn about Z sits at (-2, 0).
+    let nodes = json!({ "nodes": [
+        { "rotation": [0.0, 0.0, 0.70710677, 0.70710677], "children": [1] },
+        { "translation": [0.0, 2.0, 0.0] }
+    ]});
+    let world = spec_world(&nodes);
+    assert!((world[1].transform_point3(Vec3::ZERO) - Vec3::new(-2.0, 0.0, 0.0)).length() < 1e-5);
+    // An interleaved accessor: the second element of a stride-12 view starting at byte 4.
+    let mut b = Bytes::default();
+    b.floats(&[9.0, 1.0, 2.0, 7.0, 3.0, 4.0, 7.0]);
+    let j = json!({ "bufferViews": [{ "buffer": 0, "byteOffset": 4, "byteStride": 12 }],
+        "accessors": [{ "bufferView": 0, "componentType": 5126, "count": 2, "type": "VEC2" }] });
+    assert_eq!(spec_floats(&j, &b.0, 0), vec![vec![1.0, 2.0], vec![3.0, 4.0]]);
+}
+
+// ---------------------------------------------------------------------------------------
+// The importer against the evaluator
+
+/// One triangle strip of two triangles (a quad), interleaved as POSITION, NORMAL, TEXCOORD_0
+/// in a 32-byte stride whose fields are in an unusual order, with a leading pad.
+fn interleaved() -> (Value, Vec<u8>) {
+    let mut b = Bytes::default();
+    b.floats(&[0.0; 3]); // a pad the view skips
+    let vertices = [
+        ([-1.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0]),
+        ([1.0, -1.0, 0.0], [0.0, 0.6, 0.8], [1.0, 1.0]),
+        ([1.0, 1.0, 0.0], [0.6, 0.0, 0.8], [1.0, 0.0]),
+        ([-1.0, 1.0, 0.0], [0.0, -0.6, 0.8], [0.0, 0.0]),
+    ];
+    for (p, n, uv) in vertices {
+        b.floats(&uv);
+        b.floats(&p);
+        b.floats(&n);
+    }
+    let indices = b.u16s(&[0, 1, 2, 0, 2, 3]);
+    let json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "TEXCOORD_0": 0, "POSITION": 1, "NORMAL": 2 }, "indices": 3 }] }],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 12, "byteLength": 128, "byteStride": 32 },
+            { "buffer": 0, "byteOffset": indices, "byteLength": 12 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC2" },
+            { "bufferView": 0, "byteOffset": 8, "componentType": 5126, "count": 4, "type": "VEC3",
+              "min": [-1.0, -1.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 0, "byteOffset": 20, "componentType": 5126, "count": 4, "type": "VEC3" },
+            { "bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR" }
+        ]
+    });
+    (json, b.0)
+}
+
+#[test]
+fn interleaved_attributes_are_read_at_their_byte_stride() {
+    let (json, bytes) = interleaved();
+    let model = import(&json);
+    let mesh = &model.scene.meshes[0];
+    let (uvs, positions, normals) = (
+        spec_floats(&json, &bytes, 0),
+        spec_floats(&json, &bytes, 1),
+        spec_floats(&json, &bytes, 2),
+    );
+    // Corner by corner of each triangle, whatever order the importer keeps its vertices in.
+    let expected_triangles = [[0, 1, 2], [0, 2, 3]];
+    for (t, triangle) in expected_triangles.iter().enumerate() {
+        for (c, &i) in triangle.iter().enumerate() {
+            let v = &mesh.vertices[mesh.indices[3 * t + c] as usize];
+            let close = |a: &[f32], b: &[f32]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6);
+            assert!(
+                close(&v.position.to_array(), &positions[i]),
+                "position {i}: {:?} vs {:?}",
+                v.position,
+                positions[i]
+            );
+            assert!(
+                close(&v.normal.to_array(), &normals[i]),
+                "normal {i}: {:?} vs {:?}",
+                v.normal,
+                normals[i]
+            );
+            assert!(
+                close(&v.uv.to_array(), &uvs[i]),
+                "uv {i}: {:?} vs {:?}",
+                v.uv,
+                uvs[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn cubic_splines_between_keys_scale_both_tangents_by_the_interval() {
+    let mut b = Bytes::default();
+    let times = [1.0f32, 3.0, 3.5];
+    let t_at = b.floats(&times);
+    // Per key: in-tangent, value, out-tangent (VEC3). Every tangent non-zero and different,
+    // so that each one's scaling shows.
+    let values: [[f32; 3]; 9] = [
+        [0.3, -0.2, 0.1],
+        [0.0, 0.0, 0.0],
+        [1.0, 0.5, -0.5],
+        [-0.7, 0.9, 0.4],
+        [2.0, 1.0, -1.0],
+        [0.25, -0.3, 0.6],
+        [0.5, 0.5, 0.5],
+        [1.0, 3.0, 0.0],
+        [0.0, 0.0, 0.0],
+    ];
+    let v_at = b.floats(values.as_flattened());
+    let positions = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 2 } }] }],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": t_at, "byteLength": 12 },
+            { "buffer": 0, "byteOffset": v_at, "byteLength": 108 },
+            { "buffer": 0, "byteOffset": positions, "byteLength": 36 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "SCALAR", "min": [1.0], "max": [3.5] },
+            { "bufferView": 1, "componentType": 5126, "count": 9, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] }
+        ],
+        "animations": [{
+            "samplers": [{ "input": 0, "output": 1, "interpolation": "CUBICSPLINE" }],
+            "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
+        }]
+    });
+    let model = import(&json);
+    let spec_values = spec_floats(&json, &b.0, 1);
+    for time in [1.0f32, 1.3, 2.0, 2.71, 3.0, 3.2, 3.5] {
+        let expected = Vec3::from_slice(&spec_cubic(&times, &spec_values, time));
+        let got = model.pose(Some(0), time).objects[0]
+            .transform
+            .transform_point3(Vec3::ZERO);
+        assert!(
+            (got - expected).length() < 1e-5,
+            "at {time} s: {got} where the spline gives {expected}"
+        );
+    }
+}
+
+#[test]
+fn skin_joint_matrices_are_the_joints_world_times_their_inverse_bind() {
+    let mut b = Bytes::default();
+    // Inverse bind matrices that neither commute with the joints' transforms nor are their
+    // inverses: the bind pose differs from the current one.
+    let ibm = [
+        Mat4::from_rotation_y(0.4) * Mat4::from_translation(Vec3::new(-0.5, 0.2, 0.0)),
+        Mat4::from_scale(Vec3::new(1.0, 0.5, 2.0))
+            * Mat4::from_rotation_x(-0.3)
+            * Mat4::from_translation(Vec3::new(0.0, -1.0, 0.3)),
+    ];
+    let ibm_at = b.floats(&[ibm[0].to_cols_array(), ibm[1].to_cols_array()].concat());
+    let positions = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let joints_at = b.0.len();
+    for _ in 0..3 {
+        b.0.extend_from_slice(&[0, 1, 0, 0]);
+    }
+    let weights = b.floats(&[0.5, 0.5, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0]);
+    let json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0, 1] }],
+        "nodes": [
+            // The skinned mesh's own node is moved: the specification ignores its transform.
+            { "mesh": 0, "skin": 0, "translation": [5.0, -3.0, 1.0], "rotation": [0.0, 0.38268343, 0.0, 0.9238795] },
+            { "translation": [1.0, 0.0, 0.0], "rotation": [0.0, 0.0, 0.25881905, 0.9659258], "children": [2] },
+            { "translation": [0.0, 2.0, 0.0], "rotation": [0.3826834, 0.0, 0.0, 0.9238795], "scale": [1.0, 1.5, 1.0] }
+        ],
+        "skins": [{ "joints": [1, 2], "inverseBindMatrices": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 1, "JOINTS_0": 2, "WEIGHTS_0": 3 } }] }],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": ibm_at, "byteLength": 128 },
+            { "buffer": 0, "byteOffset": positions, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": joints_at, "byteLength": 12 },
+            { "buffer": 0, "byteOffset": weights, "byteLength": 48 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 2, "type": "MAT4" },
+            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 2, "componentType": 5121, "count": 3, "type": "VEC4" },
+            { "bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC4" }
+        ]
+    });
+    let model = import(&json);
+    let scene = model.pose(None, 0.0);
+    let world = spec_world(&json);
+    let spec_ibm = spec_floats(&json, &b.0, 0);
+    let deformation = &scene.deformations[0];
+    let object = &scene.objects[deformation.object];
+    for (j, joint) in [1usize, 2].into_iter().enumerate() {
+        // §3.7.3: a vertex goes to world space by Σ w · world(joint) · inverseBind(joint).
+        let expected = world[joint] * Mat4::from_cols_slice(&spec_ibm[j]);
+        // The importer's joint matrices are in the mesh node's space (its transform is
+        // applied after): together they must be the specification's world-space matrix.
+        let got = object.transform * deformation.joint_matrices[j];
+        assert!(
+            got.abs_diff_eq(expected, 1e-5),
+            "joint {j}: {got:?}\nwhere the specification gives {expected:?}"
+        );
+    }
+}
+
+#[test]
+fn morph_weights_come_from_the_node_else_the_mesh_else_zero() {
+    let mut b = Bytes::default();
+    let positions = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let target = b.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]);
+    let primitive =
+        json!({ "attributes": { "POSITION": 0 }, "targets": [{ "POSITION": 1 }, { "POSITION": 1 }] });
+    let json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0, 1, 2] }],
+        "nodes": [
+            { "name": "own", "mesh": 0, "weights": [0.25, 0.5] },
+            { "name": "mesh's", "mesh": 0 },
+            { "name": "none", "mesh": 1 }
+        ],
+        "meshes": [
+            { "primitives": [primitive.clone()], "weights": [0.3, 0.7] },
+            { "primitives": [primitive] }
+        ],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": positions, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": target, "byteLength": 36 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 1.0], "max": [0.0, 0.0, 1.0] }
+        ]
+    });
+    let model = import(&json);
+    let scene = model.pose(None, 0.0);
+    // §3.7.2.2: node.weights, else mesh.weights, else 0 — for each node, written apart.
+    let spec = |node: usize| -> Vec<f32> {
+        let n = &json["nodes"][node];
+        let mesh = &json["meshes"][n["mesh"].as_u64().unwrap() as usize];
+        let list = |v: &Value| {
+            v.as_array()
+                .map(|a| a.iter().map(|x| x.as_f64().unwrap() as f32).collect())
+        };
+        list(&n["weights"])
+            .or_else(|| list(&mesh["weights"]))
+            .unwrap_or(vec![0.0, 0.0])
+    };
+    // The importer's nodes are in its own order: found by name.
+    let weights_of = |node: usize| -> Vec<f32> {
+        let name = json["nodes"][node]["name"].as_str().unwrap();
+        let object = model.nodes.iter().find(|n| n.name == name).unwrap().objects[0];
+        scene
+            .deformations
+            .iter()
+            .find(|d| d.object == object)
+            .map(|d| d.morph_weights.clone())
+            .unwrap_or_default()
+    };
+    for node in 0..3 {
+        let mut got = weights_of(node);
+        got.resize(2, 0.0);
+        assert_eq!(got, spec(node), "node {node}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// What only the rendered pixels show: the texture transform's order and the alpha cutoff
+
+use lightshow::gpu::{ContextOptions, GpuContext};
+use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::scene::{Camera, Tonemap};
+
+const SIDE: u32 = 64;
+
+/// Renders `json` unlit through an orthographic camera that sees x, y in [-1, 1] on a square
+/// image, with no tone mapping, saves it as `target/gltf-artifacts/spec_<label>.png` and
+/// returns it.
+fn render_flat(json: &Value, label: &str) -> image::RgbaImage {
+    let _one = one_device::one_at_a_time();
+    let model = import(json);
+    let mut scene = model.pose(None, 0.0);
+    scene.camera = Camera {
+        eye: Vec3::new(0.0, 0.0, 2.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y: 1.0,
+        near: 0.1,
+        far: 10.0,
+        orthographic: Some(1.0),
+    };
+    scene.tonemap = Tonemap::None;
+    scene.background = [0.0, 0.0, 0.0, 1.0];
+    scene.environment = None;
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    let canary = ctx.canary();
+    let target = OffscreenTarget::new(&ctx, SIDE, SIDE).unwrap();
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let (image, _) = renderer.render(&ctx, &scene, &target).unwrap();
+    drop(renderer);
+    drop(target);
+    drop(ctx);
+    assert_eq!(canary.count(), 0, "validation: {:#?}", canary.messages());
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/gltf-artifacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    image.save(dir.join(format!("spec_{label}.png"))).unwrap();
+    image
+}
+
+/// A quad over the whole view (UV (0,0) at the top left, as glTF puts it) with `material`,
+/// whose base colour texture, if `texture` names one, is a data-URI PNG.
+fn quad_file(material: Value, texture: Option<&image::RgbaImage>) -> Value {
+    let mut b = Bytes::default();
+    let p = b.floats(&[-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 1.0, 1.0, 0.0, -1.0, 1.0, 0.0]);
+    let uv = b.floats(&[0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+    let i = b.u16s(&[0, 1, 2, 0, 2, 3]);
+    let mut json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0] }],
+        "extensionsUsed": ["KHR_materials_unlit", "KHR_texture_transform"],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "TEXCOORD_0": 1 }, "indices": 2, "material": 0 }] }],
+        "materials": [material],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": p, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": uv, "byteLength": 32 },
+            { "buffer": 0, "byteOffset": i, "byteLength": 12 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+              "min": [-1.0, -1.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2" },
+            { "bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR" }
+        ]
+    });
+    if let Some(image) = texture {
+        let mut png = Vec::new();
+        image
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        let png = Bytes(png);
+        json["images"] = json!([{ "uri": png.uri().replace("application/octet-stream", "image/png") }]);
+        // Nearest, clamped: a texel's colour is the texture's at the transformed UV.
+        json["samplers"] = json!([{ "magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071 }]);
+        json["textures"] = json!([{ "source": 0, "sampler": 0 }]);
+    }
+    json
+}
+
+#[test]
+fn texture_transforms_apply_scale_then_rotation_then_offset() {
+    // 4×4 texels, each its own colour; a non-uniform scale with a rotation, where S·R and R·S
+    // differ.
+    let palette = |x: u32, y: u32| {
+        image::Rgba([
+            40 + 60 * x as u8,
+            40 + 60 * y as u8,
+            200 - 40 * ((x + y) % 4) as u8,
+            255,
+        ])
+    };
+    let texture = image::RgbaImage::from_fn(4, 4, palette);
+    let (offset, rotation, scale) = (Vec2::new(0.1, 0.95), 1.0f32, Vec2::new(0.6, 0.3));
+    let material = json!({
+        "pbrMetallicRoughness": { "baseColorTexture": { "index": 0, "extensions": { "KHR_texture_transform": {
+            "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() } } } },
+        "extensions": { "KHR_materials_unlit": {} }
+    });
+    let image = render_flat(&quad_file(material, Some(&texture)), "texture_transform");
+    let (mut checked, mut wrong) = (0, Vec::new());
+    for y in 0..SIDE {
+        for x in 0..SIDE {
+            // The pixel centre's UV on the quad, then the extension's transform.
+            let uv = Vec2::new((x as f32 + 0.5) / SIDE as f32, (y as f32 + 0.5) / SIDE as f32);
+            let t = spec_uv(uv, offset, rotation, scale) * 4.0;
+            // Pixels within a quarter texel of a texel edge (or past clamping) are left out:
+            // rasterisation and interpolation precision decide those.
+            let frac = t - t.floor();
+            if frac.min_element() < 0.25 || frac.max_element() > 0.75 {
+                continue;
+            }
+            let texel = t.floor().clamp(Vec2::ZERO, Vec2::splat(3.0));
+            let expected = palette(texel.x as u32, texel.y as u32).0;
+            let got = image.get_pixel(x, y).0;
+            checked += 1;
+            if expected.iter().zip(got).any(|(&e, g)| e.abs_diff(g) > 2) {
+                wrong.push(format!("({x}, {y}): {got:?} where texel {texel} is {expected:?}"));
+            }
+        }
+    }
+    assert!(
+        checked > SIDE * SIDE / 8,
+        "only {checked} pixels away from texel edges"
+    );
+    assert!(
+        wrong.is_empty(),
+        "{} of {checked} pixels wrong, e.g. {:?}",
+        wrong.len(),
+        &wrong[..wrong.len().min(4)]
+    );
+}
+
+#[test]
+fn alpha_exactly_at_the_cutoff_is_opaque_and_below_it_discarded() {
+    // §3.9.4: MASK renders a fragment when alpha >= alphaCutoff.
+    for (alpha, visible) in [(0.5f32, true), (0.49, false), (0.75, true)] {
+        let material = json!({
+            "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.5, 0.25, alpha] },
+            "alphaMode": "MASK", "alphaCutoff": 0.5,
+            "extensions": { "KHR_materials_unlit": {} }
+        });
+        let image = render_flat(&quad_file(material, None), &format!("alpha_{alpha}"));
+        let centre = image.get_pixel(SIDE / 2, SIDE / 2).0;
+        let lit = centre[0] > 200;
+        assert_eq!(
+            lit, visible,
+            "alpha {alpha} at cutoff 0.5: centre pixel {centre:?}"
+        );
+    }
+}
