@@ -16,22 +16,43 @@ use image::RgbaImage;
 
 use crate::error::{Error, Result};
 
-/// Where advisory locks are missing, how long a temporary of a target may sit before a later
-/// write of that target takes it for a killed writer's. No image or cache takes this long.
+/// Where advisory locks are missing, how long a temporary may sit before a later writer takes
+/// it for a killed writer's. No image or cache takes this long to write.
 const STALE_AFTER: std::time::Duration = std::time::Duration::from_secs(3600);
 
 /// The temporaries this process has open, for [`remove_temporaries`].
-static LIVE: Mutex<Option<HashSet<PathBuf>>> = Mutex::new(None);
+struct Live {
+    paths: Vec<PathBuf>,
+    /// Set once [`remove_temporaries`] ran: the process is exiting, no new temporary is made.
+    exiting: bool,
+}
 
-fn live() -> std::sync::MutexGuard<'static, Option<HashSet<PathBuf>>> {
+static LIVE: Mutex<Live> = Mutex::new(Live {
+    paths: Vec::new(),
+    exiting: false,
+});
+
+/// Folders whose killed writers' temporaries this process has already looked for.
+static SWEPT: Mutex<Option<HashSet<PathBuf>>> = Mutex::new(None);
+
+fn live() -> std::sync::MutexGuard<'static, Live> {
     LIVE.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-/// Removes every temporary this process is writing (for a signal handler's thread, before
-/// the process exits: their writes never finish). Returns how many were removed.
+/// Removes every temporary this process is writing and refuses new ones (for a signal
+/// thread, before the process exits: their writes never finish). Returns how many were
+/// removed.
 pub fn remove_temporaries() -> usize {
-    let paths: Vec<PathBuf> = live().take().unwrap_or_default().into_iter().collect();
-    paths.iter().filter(|p| std::fs::remove_file(p).is_ok()).count()
+    remove_temporaries_where(|_| true, true)
+}
+
+/// Removes the live temporaries `which` selects; `exiting`: and refuses new ones.
+fn remove_temporaries_where(which: impl Fn(&Path) -> bool, exiting: bool) -> usize {
+    let mut live = live();
+    live.exiting |= exiting;
+    let (chosen, kept): (Vec<PathBuf>, Vec<PathBuf>) = live.paths.drain(..).partition(|p| which(p));
+    live.paths = kept;
+    chosen.iter().filter(|p| std::fs::remove_file(p).is_ok()).count()
 }
 
 /// Encodes `image` as PNG into `path` (see the module's rules).
@@ -71,7 +92,7 @@ fn io_error(path: &Path, source: std::io::Error) -> Error {
 
 fn write_image<W>(path: &Path, format: image::ImageFormat, encode: W) -> Result<()>
 where
-    W: FnOnce(&mut BufWriter<File>, image::ImageFormat) -> image::ImageResult<()>,
+    W: FnOnce(&mut BufWriter<&mut File>, image::ImageFormat) -> image::ImageResult<()>,
 {
     write_with(path, |writer| {
         encode(writer, format).map_err(|e| {
@@ -101,6 +122,20 @@ where
     })
 }
 
+/// A character device or FIFO: written straight to.
+fn is_stream(kind: std::fs::FileType) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        kind.is_char_device() || kind.is_fifo()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = kind;
+        false
+    }
+}
+
 /// What the target is, and so how it is written.
 enum Target {
     /// Missing, a regular file or a symlink: a temporary renamed over it.
@@ -115,17 +150,22 @@ fn target_of(path: &Path) -> Result<Target> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Target::Replace),
         Err(e) => return Err(io_error(path, e)),
     };
-    let kind = meta.file_type();
-    if kind.is_file() || kind.is_symlink() {
-        return Ok(Target::Replace);
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if kind.is_char_device() || kind.is_fifo() {
-            return Ok(Target::Stream);
+    let mut kind = meta.file_type();
+    if kind.is_symlink() {
+        // `/dev/stdout` is a link to the process's descriptor: what it names decides. A link
+        // to anything else (or to nothing) is replaced as a link.
+        match std::fs::metadata(path) {
+            Ok(target) if is_stream(target.file_type()) => return Ok(Target::Stream),
+            _ => return Ok(Target::Replace),
         }
     }
+    if kind.is_file() {
+        return Ok(Target::Replace);
+    }
+    if is_stream(kind) {
+        return Ok(Target::Stream);
+    }
+    kind = meta.file_type();
     let what = if kind.is_dir() {
         "a directory"
     } else {
@@ -142,7 +182,7 @@ fn target_of(path: &Path) -> Result<Target> {
 
 /// Writes through `write` into `path`: straight into a device or FIFO, else through a
 /// temporary renamed into place (removed on any failure).
-fn write_with(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
+fn write_with(path: &Path, write: impl FnOnce(&mut BufWriter<&mut File>) -> Result<()>) -> Result<()> {
     let file_name = path.file_name().ok_or_else(|| {
         io_error(
             path,
@@ -152,12 +192,9 @@ fn write_with(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()
     if let Target::Stream = target_of(path)? {
         return write_stream(path, write);
     }
-    let dir = match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let dir = crate::files::folder_of(path).to_path_buf();
+    sweep_once(&dir);
     let prefix = format!(".{}.", file_name.to_string_lossy());
-    remove_stale_temporaries(&dir, &prefix);
     let mut builder = tempfile::Builder::new();
     builder.prefix(&prefix).suffix(".tmp").rand_bytes(12);
     #[cfg(unix)]
@@ -166,34 +203,71 @@ fn write_with(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()
         // As `File::create` would make it: the umask decides.
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    let temp = builder.tempfile_in(&dir).map_err(|e| io_error(path, e))?;
-    // Held until the file is closed or the process dies: a later writer of this target tells
-    // a killed writer's temporary (lock free) from a live one's, in any PID namespace.
-    lock(temp.as_file(), false);
+    let mut temp = locked_temporary(&builder, &dir).map_err(|e| io_error(path, e))?;
     let temp_path = temp.path().to_path_buf();
-    live().get_or_insert_with(HashSet::new).insert(temp_path.clone());
-    let result = (|| {
-        let (file, temp_name) = temp.into_parts();
-        let mut writer = BufWriter::new(file);
-        write(&mut writer)?;
-        let file = writer.into_inner().map_err(|e| io_error(path, e.into_error()))?;
-        file.sync_all().map_err(|e| io_error(path, e))?;
-        drop(file);
-        temp_name.persist(path).map_err(|e| io_error(path, e.error))
-    })();
-    if let Some(live) = live().as_mut() {
-        live.remove(&temp_path);
+    {
+        let mut live = live();
+        if live.exiting {
+            // The process is exiting on a signal: no new output (`temp` is removed on drop).
+            return Err(io_error(
+                path,
+                std::io::Error::new(std::io::ErrorKind::Interrupted, "interrupted by a signal"),
+            ));
+        }
+        live.paths.push(temp_path.clone());
     }
+    let result = (|| {
+        let mut writer = BufWriter::new(temp.as_file_mut());
+        write(&mut writer)?;
+        writer.flush().map_err(|e| io_error(path, e))?;
+        drop(writer);
+        temp.as_file().sync_all().map_err(|e| io_error(path, e))?;
+        let file = temp.persist(path).map_err(|e| io_error(path, e.error))?;
+        // The new name survives a crash once the folder is synced too (best effort: some
+        // file systems refuse to sync a folder).
+        if let Ok(folder) = File::open(&dir) {
+            let _ = folder.sync_all();
+        }
+        // Unlocked only now, renamed.
+        drop(file);
+        Ok(())
+    })();
+    live().paths.retain(|p| p != &temp_path);
+    // On failure the temporary was dropped (and removed) with `temp`, or kept by a failed
+    // `persist`, which this removes.
     if result.is_err() {
-        // `persist` failing keeps the name; an error before it dropped (removed) it.
         let _ = std::fs::remove_file(&temp_path);
     }
     result
 }
 
+/// A new temporary in `dir`, locked. The lock is held until after the rename (the descriptor
+/// stays open through it) or the process's death: a later writer tells a killed writer's
+/// temporary (lock free) from a live one's, in any PID namespace. Another process's sweep may
+/// take the file in the moment between its creation and the lock; then it is gone from its
+/// name, and another is made.
+fn locked_temporary(
+    builder: &tempfile::Builder<'_, '_>,
+    dir: &Path,
+) -> std::io::Result<tempfile::NamedTempFile> {
+    let mut tries = 0;
+    loop {
+        let temp = builder.tempfile_in(dir)?;
+        lock(temp.as_file(), false);
+        let still_ours = temp
+            .as_file()
+            .metadata()
+            .is_ok_and(|opened| same_file(temp.path(), &opened));
+        tries += 1;
+        if still_ours || tries == 3 {
+            return Ok(temp);
+        }
+    }
+}
+
 /// Writes into a character device or FIFO as it is: opened for writing without creating or
 /// truncating anything; a FIFO nobody reads is refused rather than waited on.
-fn write_stream(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
+fn write_stream(path: &Path, write: impl FnOnce(&mut BufWriter<&mut File>) -> Result<()>) -> Result<()> {
     let mut options = std::fs::OpenOptions::new();
     options.write(true);
     #[cfg(unix)]
@@ -201,7 +275,7 @@ fn write_stream(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<
         use std::os::unix::fs::OpenOptionsExt;
         options.custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY);
     }
-    let file = options.open(path).map_err(|e| {
+    let mut file = options.open(path).map_err(|e| {
         if e.raw_os_error() == Some(libc::ENXIO) {
             io_error(
                 path,
@@ -223,7 +297,19 @@ fn write_stream(path: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<
             }
         }
     }
-    let mut writer = BufWriter::new(file);
+    // What was opened, not what the name was when it was checked: a regular file swapped in
+    // since would be overwritten in place, so it is refused.
+    let kind = file.metadata().map_err(|e| io_error(path, e))?.file_type();
+    if !is_stream(kind) {
+        return Err(io_error(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "it changed from a device or FIFO to something else while it was opened",
+            ),
+        ));
+    }
+    let mut writer = BufWriter::new(&mut file);
     write(&mut writer)?;
     writer.flush().map_err(|e| io_error(path, e))
 }
@@ -244,18 +330,31 @@ fn lock(file: &File, try_only: bool) -> bool {
     }
 }
 
-/// Removes temporaries of one target (`prefix` is `.NAME.`) that a killed writer left:
-/// regular files named `.NAME.<12 random characters>.tmp` whose lock nobody holds (a live
-/// writer holds its temporary's lock until it renames it; the kernel drops a killed one's).
-/// Where locks are not available, those untouched for an hour.
-fn remove_stale_temporaries(dir: &Path, prefix: &str) {
+/// Removes, once per folder and process, the temporaries killed writers left there:
+/// regular files named `.NAME.<12 random characters>.tmp` whose lock nobody holds (a live writer holds its temporary's lock until after the rename; the
+/// kernel drops a killed one's), and still the file that was opened and locked when it is
+/// unlinked. Where locks are not available, those untouched for [`STALE_AFTER`].
+fn sweep_once(dir: &Path) {
+    let key = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    {
+        let mut swept = SWEPT.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if !swept.get_or_insert_with(HashSet::new).insert(key) {
+            return;
+        }
+    }
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
+    let now = std::time::SystemTime::now();
     for entry in entries.flatten() {
         let name = entry.file_name();
         let name = name.to_string_lossy();
-        let Some(random) = name.strip_prefix(prefix).and_then(|r| r.strip_suffix(".tmp")) else {
+        let Some(random) = name
+            .strip_prefix('.')
+            .and_then(|r| r.strip_suffix(".tmp"))
+            .and_then(|r| r.rsplit_once('.'))
+            .map(|(_, random)| random)
+        else {
             continue;
         };
         if random.len() != 12 || !random.chars().all(|c| c.is_ascii_alphanumeric()) {
@@ -273,21 +372,38 @@ fn remove_stale_temporaries(dir: &Path, prefix: &str) {
             continue;
         };
         let Ok(meta) = file.metadata() else { continue };
+        let age = meta
+            .modified()
+            .ok()
+            .and_then(|m| now.duration_since(m).ok())
+            .unwrap_or_default();
         if !meta.file_type().is_file() {
             continue;
         }
         let abandoned = if cfg!(unix) {
             lock(&file, true)
         } else {
-            meta.modified()
-                .ok()
-                .and_then(|m| std::time::SystemTime::now().duration_since(m).ok())
-                .is_some_and(|age| age > STALE_AFTER)
+            age > STALE_AFTER
         };
-        if abandoned {
+        if abandoned && same_file(&path, &meta) {
             log::info!("removing {}, left by a writer that was killed", path.display());
             let _ = std::fs::remove_file(&path);
         }
+    }
+}
+
+/// Whether `path` still names the file whose metadata is `opened`.
+fn same_file(path: &Path, opened: &std::fs::Metadata) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        path.symlink_metadata()
+            .is_ok_and(|now| now.ino() == opened.ino() && now.dev() == opened.dev())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (path, opened);
+        true
     }
 }
 
@@ -336,24 +452,47 @@ mod tests {
     #[test]
     fn a_killed_writers_temporary_is_removed_by_the_next_write_and_a_live_ones_kept() {
         let dir = scratch("stale");
+        let minute_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(60);
+        let aged = |path: &Path| {
+            File::options()
+                .write(true)
+                .open(path)
+                .unwrap()
+                .set_modified(minute_ago)
+                .unwrap()
+        };
         // A killed writer's: nobody holds its lock.
         let stale = dir.join(".out.png.AbCdEf123456.tmp");
         std::fs::write(&stale, b"half a PNG").unwrap();
+        aged(&stale);
+
         // A live writer's (another process, or a pod sharing the volume): its lock is held.
         let live = dir.join(".out.png.ZyXwVu987654.tmp");
         std::fs::write(&live, b"being written").unwrap();
+        aged(&live);
         let held = File::open(&live).unwrap();
         assert!(lock(&held, true));
-        // Another target's, and a link of the same shape: never touched.
+        // Another target's killed writer's: removed too (its lock is free as well).
         let other = dir.join(".other.png.AbCdEf123456.tmp");
         std::fs::write(&other, b"someone else's").unwrap();
+        aged(&other);
+        // A link of the same shape, and a file that is not of the shape: never touched.
         let link = dir.join(".out.png.LiNkLiNk1234.tmp");
-        std::os::unix::fs::symlink(&other, &link).unwrap();
+        std::os::unix::fs::symlink(&live, &link).unwrap();
+        let foreign = dir.join(".out.png.notours.tmp");
+        std::fs::write(&foreign, b"a user's").unwrap();
+        aged(&foreign);
         write_png_atomic(&dir.join("out.png"), &RgbaImage::new(2, 2)).unwrap();
         assert!(!stale.exists(), "the stale temporary is still there");
+        assert!(!other.exists(), "another target's stale temporary is still there");
         assert!(live.exists(), "a live writer's temporary was removed");
-        assert!(other.exists(), "another file's temporary was removed");
         assert!(link.symlink_metadata().is_ok(), "a link was removed");
+        assert!(foreign.exists(), "a file of another shape was removed");
+        // Once per folder and process: a later stale temporary waits for the next process.
+        std::fs::write(&stale, b"half a PNG").unwrap();
+        aged(&stale);
+        write_png_atomic(&dir.join("out.png"), &RgbaImage::new(2, 2)).unwrap();
+        assert!(stale.exists(), "the folder was swept twice");
         drop(held);
         std::fs::remove_dir_all(dir).unwrap();
     }
@@ -435,7 +574,8 @@ mod tests {
             writer.write_all(b"half").unwrap();
             writer.flush().unwrap();
             assert_eq!(names(&dir).len(), 1, "the temporary is there while writing");
-            assert_eq!(remove_temporaries(), 1);
+            // Only this test's: others in this process write in their own folders.
+            assert_eq!(remove_temporaries_where(|p| p.starts_with(&dir), false), 1);
             assert!(names(&dir).is_empty());
             Ok(())
         });

@@ -625,8 +625,8 @@ fn planted_symlinks_at_the_output_are_not_written_through() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
-/// SIGTERM at several moments of a sequence: the process exits 143 (its handler ran) and no
-/// temporary is left, whatever it was doing.
+/// SIGTERM at several moments of a sequence: the process ends by SIGTERM and no temporary is
+/// left, whatever it was doing.
 #[cfg(unix)]
 #[test]
 fn sigterm_mid_sequence_leaves_no_temporary() {
@@ -656,7 +656,9 @@ fn sigterm_mid_sequence_leaves_no_temporary() {
         // SAFETY: signalling our own child.
         unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
         let status = child.wait().unwrap();
-        assert_eq!(status.code(), Some(143), "the handler did not exit: {status:?}");
+        // Ended by SIGTERM itself (after the cleanup), not by a crash or a plain exit.
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(status.signal(), Some(libc::SIGTERM), "{status:?}");
         let left: Vec<String> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -27,8 +27,25 @@ const LIBS: &[&str] = &[
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
-    let arch = std::env::var("CARGO_CFG_TARGET_ARCH").unwrap_or_default();
-    let dir = format!("/usr/lib/{arch}-linux-gnu");
+    println!("cargo:rerun-if-env-changed=SHADERC_LIB_DIR");
+    // shaderc-sys's own override, honoured here too: the folder holding the static libraries
+    // (a Vulkan SDK's `lib`, another distribution's). Debian's multiarch folder otherwise.
+    let dir = std::env::var("SHADERC_LIB_DIR").unwrap_or_else(|_| {
+        let arch = match std::env::var("CARGO_CFG_TARGET_ARCH")
+            .unwrap_or_default()
+            .as_str()
+        {
+            "x86" => "i386".to_string(),
+            "arm" => "arm".to_string(),
+            other => other.to_string(),
+        };
+        let abi = if arch == "arm" {
+            "linux-gnueabihf"
+        } else {
+            "linux-gnu"
+        };
+        format!("/usr/lib/{arch}-{abi}")
+    });
     let paths: Vec<String> = std::iter::once("shaderc_combined")
         .chain(LIBS.iter().copied())
         .map(|lib| format!("{dir}/lib{lib}.a"))
@@ -46,7 +63,8 @@ fn main() {
             "lightshow compiles its GLSL shaders at build time with shaderc, linked statically.\n\
              Missing: {}\n\
              Install Debian's static shaderc/glslang/SPIRV-Tools libraries:\n\
-             \n    sudo apt-get install libshaderc-dev\n",
+             \n    sudo apt-get install libshaderc-dev\n\n\
+             or point SHADERC_LIB_DIR at the folder that holds them.\n",
             missing.join(", ")
         );
         std::process::exit(1);

@@ -18,7 +18,7 @@ mod read;
 mod scope;
 
 pub use budget::{MemoryBudget, default_memory_budget};
-pub use read::{read_regular, read_regular_exact};
+pub use read::{open_regular, read_regular, read_regular_exact};
 pub use scope::{ReadScope, percent_decode, percent_decode_bytes};
 
 use std::path::PathBuf;
@@ -131,6 +131,14 @@ fn roots_text(roots: &[PathBuf]) -> String {
         .map(|r| r.display().to_string())
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// The folder `path` lies in: its parent, or `.` for a bare name.
+pub fn folder_of(path: &std::path::Path) -> &std::path::Path {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => std::path::Path::new("."),
+    }
 }
 
 /// A byte count for people: `512.0 MiB`, `3.25 GiB`, `700 bytes`.

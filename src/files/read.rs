@@ -31,8 +31,8 @@ fn kind_of(file_type: std::fs::FileType) -> &'static str {
 }
 
 /// Opens `path` for reading without blocking (a FIFO with no writer would block `open`) and
-/// checks, on the opened file, that it is a regular file.
-fn open_regular(path: &Path) -> Result<(std::fs::File, u64), FileError> {
+/// checks, on the opened file, that it is a regular file; returns it with its size.
+pub fn open_regular(path: &Path) -> Result<(std::fs::File, u64), FileError> {
     let io = |source| FileError::Io {
         path: path.to_path_buf(),
         source,

@@ -193,7 +193,8 @@ impl PipelineCache {
             if let Some(path) = &self.path {
                 match shared.device.get_pipeline_cache_data(self.handle) {
                     Ok(data) if data.len() != self.loaded => {
-                        if let Err(e) = write_atomic(path, &wrap(&data)) {
+                        // As every output: a random, exclusive temporary renamed into place.
+                        if let Err(e) = crate::output::write_bytes_atomic(path, &wrap(&data)) {
                             log::warn!("could not save the pipeline cache {}: {e}", path.display());
                         }
                     }
@@ -205,12 +206,6 @@ impl PipelineCache {
         }
         self.handle = vk::PipelineCache::null();
     }
-}
-
-/// Writes `bytes` to `path` as every output is written (`output::write_bytes_atomic`: a
-/// random, exclusive temporary renamed into place; no reader sees half a file).
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
-    crate::output::write_bytes_atomic(path, bytes)
 }
 
 impl super::GpuContext {

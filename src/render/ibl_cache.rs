@@ -25,7 +25,6 @@ use super::passes::ibl::{
     PREFILTERED_MIPS, PREFILTERED_SIDE,
 };
 use crate::error::Result;
-use crate::gpu::pipeline_cache::write_atomic;
 use crate::gpu::{
     Access, Buffer, BufferMemory, BufferUsage, GpuContext, Image, Sampler, ShaderStage, SyncState, shaders,
 };
@@ -199,7 +198,7 @@ impl IblCacheFile {
         file.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         file.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
         file.extend_from_slice(&payload);
-        if let Err(e) = write_atomic(&self.path, &file) {
+        if let Err(e) = crate::output::write_bytes_atomic(&self.path, &file) {
             log::warn!(
                 "cannot write {}: {e}; the image-based lighting is not cached",
                 self.path.display()
@@ -225,9 +224,16 @@ fn is_cache_file(entry: &std::fs::DirEntry) -> bool {
     if !well_named || !entry.file_type().is_ok_and(|t| t.is_file()) {
         return false;
     }
+    // Opened without blocking, and regular on the descriptor: a FIFO swapped in since the
+    // listing can neither hang this nor pass.
     let mut magic = [0u8; 8];
-    std::fs::File::open(entry.path())
-        .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
+    crate::files::open_regular(&entry.path())
+        .and_then(|(mut f, _)| {
+            std::io::Read::read_exact(&mut f, &mut magic).map_err(|source| crate::files::FileError::Io {
+                path: entry.path(),
+                source,
+            })
+        })
         .is_ok_and(|()| &magic == MAGIC)
 }
 

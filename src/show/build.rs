@@ -76,10 +76,7 @@ fn with_suggestion(message: &str) -> String {
 }
 
 pub(super) fn build(text: &str, file: &Path, options: &LoadOptions) -> Result<Show, ShowError> {
-    let dir = match file.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir,
-        _ => Path::new("."),
-    };
+    let dir = crate::files::folder_of(file);
     let src = Source {
         file,
         text,

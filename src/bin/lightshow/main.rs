@@ -706,10 +706,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
 
 /// Fails before any GPU work when the output cannot possibly be written.
 pub(crate) fn check_output_dir(output: &Path) -> Result<()> {
-    let dir = match output.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir,
-        _ => Path::new("."),
-    };
+    let dir = lightshow::files::folder_of(output);
     let meta = std::fs::metadata(dir).with_context(|| {
         format!(
             "cannot write {}: no directory {}",

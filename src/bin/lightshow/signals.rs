@@ -3,8 +3,8 @@
 //! it), and one thread takes them synchronously with `sigwait`: no handler ever interrupts the
 //! Vulkan driver's threads (with a handler installed, an interrupted system call in lavapipe
 //! crashed the process with SIGSEGV or SIGABRT in about one SIGTERM of four). That thread
-//! removes the files still being written (`lightshow::output::remove_temporaries`) and exits
-//! at once with the shell's code for the signal (128 + its number).
+//! removes the files still being written (`lightshow::output::remove_temporaries`) and ends the
+//! process by the same signal, with its default action.
 
 /// Blocks SIGINT and SIGTERM and starts the thread that waits for them. Call it first, before
 /// any other thread exists. Where that fails, says so and goes on: the signals then end the
@@ -32,11 +32,22 @@ pub fn remove_temporaries_on_exit() {
         if unsafe { libc::sigwait(&set, &mut signal) } == 0 {
             let removed = lightshow::output::remove_temporaries();
             log::info!("signal {signal}: removed {removed} temporary file(s)");
-            // `_exit`: the other threads are inside the Vulkan driver, and `exit`'s atexit
-            // handlers and static destructors would run under them. Finished outputs were
-            // synced before their rename; nothing else is owed.
-            // SAFETY: ends the process at once; nothing is relied on afterwards.
-            unsafe { libc::_exit(128 + signal) };
+            // Ended by the signal itself, as without this thread (a supervisor sees
+            // WIFSIGNALED; a shell says 128 + n): its default action restored and the signal
+            // unblocked here and raised. Nothing else runs: the other threads are inside the
+            // Vulkan driver, and `exit`'s handlers and destructors would run under them.
+            // Finished outputs were synced before their rename; nothing else is owed.
+            // SAFETY: signal-state calls on this thread; the process ends in `raise`.
+            unsafe {
+                libc::signal(signal, libc::SIG_DFL);
+                let mut only = std::mem::zeroed::<libc::sigset_t>();
+                libc::sigemptyset(&mut only);
+                libc::sigaddset(&mut only, signal);
+                libc::pthread_sigmask(libc::SIG_UNBLOCK, &only, std::ptr::null_mut());
+                libc::raise(signal);
+                // Not reached; should the signal be ignored after all, exit as a shell would say.
+                libc::_exit(128 + signal);
+            }
         }
     });
     if let Err(e) = spawned {

@@ -161,11 +161,13 @@ impl GltfModel {
             file: file.clone(),
             source,
         })?;
-        let base = match path.parent() {
-            Some(dir) if !dir.as_os_str().is_empty() => dir,
-            _ => Path::new("."),
-        };
-        Self::from_bytes_within(&bytes, Some(base), &file, options, budget)
+        Self::from_bytes_within(
+            &bytes,
+            Some(crate::files::folder_of(path)),
+            &file,
+            options,
+            budget,
+        )
     }
 
     /// Imports a file's bytes with the default [`LoadOptions`]; `base` is the folder relative
