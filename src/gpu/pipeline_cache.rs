@@ -247,6 +247,39 @@ mod tests {
         assert_eq!(check_file(&wrap(&data), &ID).unwrap(), data);
     }
 
+    /// Each field that decides reuse, changed alone in an otherwise good file, refuses it: a
+    /// comparison dropped from `check_file` fails its row.
+    #[test]
+    fn each_header_field_alone_decides_reuse() {
+        let data = driver_data(&ID);
+        let good = wrap(&data);
+        assert!(check_file(&good, &ID).is_ok());
+        type Edit = fn(&mut Vec<u8>);
+        // (field, the edit on the whole file, the reason given)
+        let rows: [(&str, Edit, &str); 9] = [
+            ("magic", |f| f[0] ^= 1, "magic"),
+            ("envelope length", |f| f[8] ^= 1, "truncated"),
+            ("checksum", |f| f[16] ^= 1, "corrupt"),
+            ("Vulkan header length", |f| f[ENVELOPE] = 16, "malformed"),
+            ("Vulkan header version", |f| f[ENVELOPE + 4] = 2, "malformed"),
+            ("vendor id", |f| f[ENVELOPE + 8] ^= 1, "another device"),
+            ("device id", |f| f[ENVELOPE + 12] ^= 1, "another device"),
+            ("UUID first byte", |f| f[ENVELOPE + 16] ^= 1, "another device"),
+            ("UUID last byte", |f| f[ENVELOPE + 31] ^= 1, "another device"),
+        ];
+        for (field, edit, reason) in rows {
+            let mut file = good.clone();
+            edit(&mut file);
+            // Re-seal the envelope when the edit is inside the driver's data, so that only
+            // the field itself differs (not the checksum too).
+            if field.starts_with("Vulkan") || field.contains("id") || field.starts_with("UUID") {
+                file = wrap(&file[ENVELOPE..]);
+            }
+            let e = check_file(&file, &ID).expect_err(field);
+            assert!(e.contains(reason), "{field}: {e}");
+        }
+    }
+
     #[test]
     fn corrupt_truncated_and_foreign_files_are_refused_with_a_reason() {
         let good = wrap(&driver_data(&ID));

@@ -343,3 +343,80 @@ fn upload_levels(ctx: &GpuContext, ibl: &IblImages, payload: &[u8]) -> Result<()
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A file as `store` writes it, for `key` and `payload`.
+    fn file(key: u64, payload: &[u8]) -> Vec<u8> {
+        let mut file = Vec::new();
+        file.extend_from_slice(MAGIC);
+        file.extend_from_slice(&key.to_le_bytes());
+        file.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        file.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+        file.extend_from_slice(payload);
+        file
+    }
+
+    /// Each field that decides reuse, changed alone, refuses the file with its reason.
+    #[test]
+    fn each_header_field_alone_decides_reuse() {
+        let cache = IblCacheFile {
+            path: PathBuf::from("ibl-test.bin"),
+            key: 0x1234_5678_9abc_def0,
+        };
+        let payload: Vec<u8> = (0..64u8).collect();
+        let good = file(cache.key, &payload);
+        assert_eq!(cache.check(&good, payload.len()).unwrap(), &payload[..]);
+        let rows: [(&str, Vec<u8>, usize, &str); 6] = [
+            (
+                "magic",
+                {
+                    let mut f = good.clone();
+                    f[3] ^= 1;
+                    f
+                },
+                64,
+                "bad magic",
+            ),
+            (
+                "key",
+                file(cache.key ^ 1, &payload),
+                64,
+                "another environment or device",
+            ),
+            (
+                "declared length",
+                {
+                    let mut f = good.clone();
+                    f[16] ^= 1;
+                    f
+                },
+                64,
+                "header says",
+            ),
+            ("expected length", good.clone(), 65, "these images take 65"),
+            (
+                "truncated payload",
+                good[..good.len() - 1].to_vec(),
+                64,
+                "truncated",
+            ),
+            (
+                "checksum",
+                {
+                    let mut f = good.clone();
+                    f[24] ^= 1;
+                    f
+                },
+                64,
+                "corrupt",
+            ),
+        ];
+        for (field, bytes, expected, reason) in rows {
+            let e = cache.check(&bytes, expected).expect_err(field);
+            assert!(e.contains(reason), "{field}: {e}");
+        }
+    }
+}
