@@ -287,6 +287,24 @@ fn sparse_offsets_that_overflow_are_refused_not_wrapped() {
 }
 
 #[test]
+fn an_orthographic_camera_may_have_znear_zero_and_a_data_uri_no_media_type() {
+    // Both valid glTF: `znear` of an orthographic camera is ≥ 0; `data:;base64,` has no type.
+    let camera = triangle(|j| {
+        j["cameras"] = serde_json::json!([{ "type": "orthographic",
+            "orthographic": { "xmag": 1.0, "ymag": 1.0, "znear": 0.0, "zfar": 10.0 } }]);
+        j["nodes"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({ "camera": 0, "translation": [0.0, 0.0, 3.0] }));
+        j["scenes"][0]["nodes"] = serde_json::json!([0, 1]);
+    });
+    import(&camera).unwrap_or_else(|e| panic!("{e}"));
+    let (uri, _) = triangle_buffer();
+    let untyped = uri.replacen("data:application/octet-stream;base64,", "data:;base64,", 1);
+    import(&triangle(|j| j["buffers"][0]["uri"] = untyped.clone().into())).unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
 fn data_uris_are_read_case_blind_and_may_hold_any_byte() {
     let (uri, _) = triangle_buffer();
     let upper = uri

@@ -471,6 +471,116 @@ fn morph_weights_come_from_the_node_else_the_mesh_else_zero() {
     }
 }
 
+#[test]
+fn samplers_wrap_each_axis_as_named_and_texcoord_1_is_its_own() {
+    // §3.8.4.4: wrapS for U, wrapT for V; §3.7.2.1: TEXCOORD_1 is the second set.
+    let mut b = Bytes::default();
+    let p = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let uv0 = b.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0]);
+    let uv1 = b.floats(&[0.5, 0.25, 0.75, 0.125, 0.0, 2.0]);
+    let png = {
+        let mut png = Vec::new();
+        image::RgbaImage::from_pixel(2, 2, image::Rgba([9, 9, 9, 255]))
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        Bytes(png).uri().replace("application/octet-stream", "image/png")
+    };
+    let json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 2 }, "material": 0 }] }],
+        "materials": [{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
+        "textures": [{ "source": 0, "sampler": 0 }],
+        "samplers": [{ "wrapS": 33071, "wrapT": 33648 }],
+        "images": [{ "uri": png }],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": p, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": uv0, "byteLength": 24 },
+            { "buffer": 0, "byteOffset": uv1, "byteLength": 24 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2" },
+            { "bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2" }
+        ]
+    });
+    let model = import(&json);
+    let address = model.scene.textures[0].sampler.address;
+    use lightshow::sampling::AddressMode;
+    assert_eq!(
+        (address[0], address[1]),
+        (AddressMode::ClampToEdge, AddressMode::MirroredRepeat)
+    );
+    let spec = spec_floats(&json, &b.0, 2);
+    for (v, uv) in model.scene.meshes[0].vertices.iter().zip(&spec) {
+        assert!(
+            (v.uv1 - Vec2::new(uv[0], uv[1])).length() < 1e-6,
+            "uv1 {} for {uv:?}",
+            v.uv1
+        );
+    }
+}
+
+#[test]
+fn rgb_vertex_colours_are_opaque() {
+    // §3.7.2.1: COLOR_0 as VEC3 is RGB, alpha 1.
+    let mut b = Bytes::default();
+    let p = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let c = b.floats(&[0.2, 0.4, 0.6, 0.1, 0.3, 0.5, 0.9, 0.8, 0.7]);
+    let json = json!({
+        "asset": { "version": "2.0" }, "scene": 0, "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "COLOR_0": 1 } }] }],
+        "buffers": [{ "uri": b.uri(), "byteLength": b.0.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": p, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": c, "byteLength": 36 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+              "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3" }
+        ]
+    });
+    let model = import(&json);
+    let colours = model.scene.meshes[0].colours.as_ref().expect("vertex colours");
+    let spec = spec_floats(&json, &b.0, 1);
+    for (got, rgb) in colours.iter().zip(&spec) {
+        assert!(
+            close4(got.to_array(), [rgb[0], rgb[1], rgb[2], 1.0]),
+            "{got} for RGB {rgb:?}"
+        );
+    }
+}
+
+fn close4(a: [f32; 4], b: [f32; 4]) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6)
+}
+
+#[test]
+fn the_cpu_texture_transform_is_the_extensions_formula() {
+    let t = lightshow::scene::UvTransform {
+        offset: Vec2::new(0.25, -0.5),
+        rotation: 0.7,
+        scale: Vec2::new(2.0, 0.5),
+        uv_set: 0,
+    };
+    for uv in [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(0.3, 0.8),
+        Vec2::new(-1.0, 2.0),
+    ] {
+        let (got, want) = (t.apply(uv), spec_uv(uv, t.offset, t.rotation, t.scale));
+        assert!(
+            (got - want).length() < 1e-6,
+            "{uv}: {got} where the extension gives {want}"
+        );
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // What only the rendered pixels show: the texture transform's order and the alpha cutoff
 

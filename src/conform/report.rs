@@ -462,6 +462,59 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
 mod tests {
     use super::*;
 
+    /// Every (verdict, expectation) pair against the status it must give: a baseline `Fail`
+    /// that fails is expected and one that passes is an unexpected pass; a baseline `Pass`
+    /// is no expected failure; a flake that fails is a flake; a known defect seen is expected
+    /// and one not seen an unexpected pass; a missing feature is a skip.
+    #[test]
+    fn statuses_follow_the_baseline_flakes_and_known_defects() {
+        use crate::conform::{CaseReport, Verdict};
+        let dir = std::env::temp_dir().join(format!("lightshow-status-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (baseline, flakes) = (dir.join("fails.txt"), dir.join("flakes.txt"));
+        std::fs::write(&baseline, "failing,Fail\npassing,Pass\ncrashing,Crash\n").unwrap();
+        std::fs::write(&flakes, "flaky\n").unwrap();
+        let e = Expectations::load(Some(&baseline), Some(&flakes), None).unwrap();
+        let report = |name: &'static str, verdict: Verdict| CaseReport {
+            name,
+            device: String::new(),
+            driver: String::new(),
+            verdict,
+            problems: Vec::new(),
+            comparison: None,
+            outliers: Vec::new(),
+            checks: Vec::new(),
+            artifacts: None,
+            validation_messages: Vec::new(),
+            notes: Vec::new(),
+            duration: std::time::Duration::ZERO,
+        };
+        let defect = || "lavapipe-defect".to_string();
+        let table = [
+            ("plain", Verdict::Pass, Status::Pass),
+            ("plain", Verdict::Fail, Status::Fail),
+            ("failing", Verdict::Fail, Status::ExpectedFail),
+            ("failing", Verdict::Pass, Status::UnexpectedPass),
+            ("crashing", Verdict::Fail, Status::ExpectedFail),
+            ("passing", Verdict::Pass, Status::Pass),
+            ("passing", Verdict::Fail, Status::Fail),
+            ("flaky", Verdict::Fail, Status::Flake),
+            ("flaky", Verdict::Pass, Status::Pass),
+            ("plain", Verdict::ExpectedFailure(defect()), Status::ExpectedFail),
+            ("plain", Verdict::DefectNotSeen(defect()), Status::UnexpectedPass),
+            (
+                "plain",
+                Verdict::Unsupported("samplerAnisotropy".into()),
+                Status::Skip,
+            ),
+        ];
+        for (name, verdict, want) in table {
+            let got = e.status(&report(name, verdict.clone()));
+            assert_eq!(got, want, "{name} {verdict:?}");
+        }
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
     #[test]
     fn baseline_lines_must_name_a_status() {
         let dir = std::env::temp_dir().join(format!("lightshow-baseline-{}", std::process::id()));

@@ -146,5 +146,20 @@ fn the_budget_refuses_what_does_not_fit_and_says_how_much() {
         .to_string();
     assert!(e.contains("image 2 (11000x11000) needs 500 bytes more, with 600 bytes already used of the 1000 bytes allowed"), "{e}");
     assert_eq!(budget.used(), 600);
+    // Exactly filling the budget is allowed; a byte more is not.
+    budget.charge(400, || "the rest".into()).unwrap();
+    assert_eq!(budget.remaining(), 0);
+    assert!(budget.charge(1, || "one more".into()).is_err());
     assert!(default_memory_budget() >= 1 << 20);
+}
+
+#[test]
+fn an_empty_allowed_folder_allows_nothing() {
+    // `LIGHTSHOW_ALLOW_PATH=:` or `allow_path("")`: not the current folder.
+    let dir = scratch("empty-allow");
+    let scope = ReadScope::new(&dir.join("model"), &LoadOptions::default().allow_path("")).unwrap();
+    assert!(scope.resolve_uri("../secret.txt").is_err());
+    let cwd_file = std::env::current_dir().unwrap().join("Cargo.toml");
+    assert!(scope.resolve_path(&cwd_file.display().to_string()).is_err());
+    std::fs::remove_dir_all(dir).unwrap();
 }

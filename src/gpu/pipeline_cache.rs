@@ -27,13 +27,28 @@ const MAX_FILE_BYTES: u64 = 256 << 20;
 /// The directory cache files go in, from the environment (see the module docs); `None`
 /// when turned off or when there is no home directory.
 pub fn default_dir() -> Option<PathBuf> {
-    match std::env::var_os("LIGHTSHOW_PIPELINE_CACHE_DIR") {
+    let var = std::env::var_os;
+    dir_from(
+        var("LIGHTSHOW_PIPELINE_CACHE_DIR"),
+        var("XDG_CACHE_HOME"),
+        var("HOME"),
+    )
+}
+
+/// [`default_dir`] from the three variables' values.
+fn dir_from(
+    own: Option<std::ffi::OsString>,
+    xdg: Option<std::ffi::OsString>,
+    home: Option<std::ffi::OsString>,
+) -> Option<PathBuf> {
+    match own {
+        // Empty is off too: never the current folder.
         Some(v) if v == "off" || v.is_empty() => None,
         Some(v) => Some(PathBuf::from(v)),
-        None => std::env::var_os("XDG_CACHE_HOME")
+        None => xdg
             .filter(|v| !v.is_empty())
             .map(PathBuf::from)
-            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .or_else(|| home.map(|h| PathBuf::from(h).join(".cache")))
             .map(|d| d.join("lightshow")),
     }
 }
@@ -239,6 +254,27 @@ mod tests {
         d.extend_from_slice(&id.uuid);
         d.extend_from_slice(b"the driver's own bytes");
         d
+    }
+
+    #[test]
+    fn the_cache_folder_follows_the_environment() {
+        let os = |s: &str| Some(std::ffi::OsString::from(s));
+        assert_eq!(dir_from(os("off"), os("/x"), os("/h")), None);
+        assert_eq!(
+            dir_from(os(""), os("/x"), os("/h")),
+            None,
+            "empty must be off, not the current folder"
+        );
+        assert_eq!(dir_from(os("/c"), os("/x"), os("/h")), Some(PathBuf::from("/c")));
+        assert_eq!(
+            dir_from(None, os("/x"), os("/h")),
+            Some(PathBuf::from("/x/lightshow"))
+        );
+        assert_eq!(
+            dir_from(None, os(""), os("/h")),
+            Some(PathBuf::from("/h/.cache/lightshow"))
+        );
+        assert_eq!(dir_from(None, None, None), None);
     }
 
     #[test]

@@ -379,6 +379,24 @@ fn depth_and_stencil_load_ops_are_inferred_each() {
 }
 
 #[test]
+fn a_cube_is_square_with_six_layers() {
+    for desc in [
+        TransientImageDesc::new(ImageSize::Absolute(4, 4), Format::Rgba8Unorm)
+            .cube()
+            .with_layers(1),
+        TransientImageDesc::new(ImageSize::Absolute(4, 2), Format::Rgba8Unorm).cube(),
+    ] {
+        let mut g = FrameGraph::new(8, 8);
+        let mut cube = g.create_image("cube", desc);
+        g.pass("fill", QueueType::Graphics)
+            .write(&mut cube, Access::TransferDst)
+            .side_effect()
+            .record(nothing);
+        assert!(g.compile(&formats()).is_err(), "{desc:?} compiled");
+    }
+}
+
+#[test]
 fn layers_of_a_cube_are_rendered_and_sampled_one_by_one() {
     let mut g = FrameGraph::new(8, 8);
     let cube = g.create_image(

@@ -49,3 +49,36 @@ impl Camera {
         self.projection(aspect) * self.view()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An orthographic camera sees ±half_height·aspect across and ±half_height up: the
+    /// corners of that rectangle land on the corners of clip space (Vulkan: y down).
+    #[test]
+    fn orthographic_views_span_the_aspect() {
+        let camera = Camera {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y: 1.0,
+            near: 0.1,
+            far: 10.0,
+            orthographic: Some(1.5),
+        };
+        let clip = camera.projection(2.0) * camera.view();
+        for (world, ndc) in [
+            (Vec3::new(3.0, 1.5, 0.0), (1.0, -1.0)),
+            (Vec3::new(-3.0, -1.5, 0.0), (-1.0, 1.0)),
+            (Vec3::new(1.5, 0.75, 0.0), (0.5, -0.5)),
+        ] {
+            let p = clip * world.extend(1.0);
+            let (x, y) = (p.x / p.w, p.y / p.w);
+            assert!(
+                (x - ndc.0).abs() < 1e-5 && (y - ndc.1).abs() < 1e-5,
+                "{world} -> ({x}, {y}), not {ndc:?}"
+            );
+        }
+    }
+}

@@ -187,6 +187,31 @@ mod tests {
         }
     }
 
+    /// KHR_lights_punctual's cone: 0 ≤ inner < outer ≤ π/2, at each boundary (an inner equal to
+    /// the outer angle would divide by zero in the falloff).
+    #[test]
+    fn spot_cones_at_their_bounds() {
+        let spot = |inner: f32, outer: f32| Light {
+            name: "spot".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Spot {
+                position: Vec3::ZERO,
+                direction: -Vec3::Y,
+                falloff: SpotFalloff::Cone { inner, outer },
+                attenuation: Attenuation::NONE,
+            },
+            range: None,
+        };
+        let half_pi = std::f32::consts::FRAC_PI_2;
+        assert!(spot(0.0, 0.5).validate().is_ok());
+        assert!(spot(0.49, 0.5).validate().is_ok());
+        assert!(spot(0.3, half_pi).validate().is_ok());
+        assert!(spot(0.5, 0.5).validate().is_err(), "inner = outer");
+        assert!(spot(0.6, 0.5).validate().is_err(), "inner > outer");
+        assert!(spot(-0.01, 0.5).validate().is_err(), "inner < 0");
+        assert!(spot(0.3, half_pi + 0.001).validate().is_err(), "outer > π/2");
+    }
+
     #[test]
     fn attenuation_formula() {
         let a = Attenuation {

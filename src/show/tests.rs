@@ -460,3 +460,61 @@ fn one_file_is_one_texture_however_it_is_spelt() {
     assert_ne!(t[0], t[2], "another sampler is another texture");
     assert_eq!(scene.textures.len(), 2);
 }
+
+/// Lights: exactly the cap is accepted, one more is refused at the one too many.
+#[test]
+fn the_light_cap_is_exact() {
+    let lights = |n: usize| {
+        "[scene]\nbuiltin = \"empty\"\n".to_string() + &"[[light]]\ntype = \"ambient\"\n".repeat(n)
+    };
+    let cap = crate::scene::MAX_LIGHTS;
+    assert!(Show::parse(&lights(cap), std::path::Path::new("cap.toml")).is_ok());
+    let e = Show::parse(&lights(cap + 1), std::path::Path::new("cap.toml"))
+        .unwrap_err()
+        .to_string();
+    // The first table past the cap: its line, after the [scene] table's two lines.
+    assert!(
+        e.contains(&format!("cap.toml:{}:1", 3 + 2 * cap)) && e.contains("at most 256"),
+        "{e}"
+    );
+}
+
+/// An animation index must be below the model's count: one animation means index 0 only.
+#[test]
+fn the_animation_index_is_below_the_count() {
+    let cube = "tests/data/gltf/AnimatedCube/glTF/AnimatedCube.gltf";
+    assert_eq!(
+        show(&format!("[scene]\nmodel = \"{cube}\"\nanimation = 0\n")).animation,
+        Some(0)
+    );
+    let (line, _, message) = error(&format!("[scene]\nmodel = \"{cube}\"\nanimation = 1\n"));
+    assert_eq!(line, 3, "{message}");
+    assert!(message.contains("1 animation(s)"), "{message}");
+}
+
+/// `[fog] distance` picks the distance the classic factor is taken over.
+#[test]
+fn fog_distance_depth_is_view_depth() {
+    let fog = |d: &str| {
+        show(&format!("[fog]\nmode = \"exp\"\ndensity = 0.1\n{d}"))
+            .pose(0.0)
+            .fog
+            .distance
+    };
+    assert_eq!(
+        fog("distance = \"depth\"\n"),
+        crate::scene::FogDistance::ViewDepth
+    );
+    assert_eq!(fog("distance = \"radial\"\n"), crate::scene::FogDistance::Radial);
+}
+
+/// Columns count characters, not bytes: an error after non-ASCII text on its line.
+#[test]
+fn columns_count_characters() {
+    assert_error(
+        "[[material]]\nname = \"chrome\"\ntexture = { file = \"é.png\", fiel = 1 }\n",
+        3,
+        29,
+        &["unknown field `fiel`"],
+    );
+}
