@@ -544,7 +544,7 @@ fn conform_writes_every_report_form() {
         lines.len() >= 5
             && lines
                 .iter()
-                .all(|l| l.starts_with("fog_") && l.ends_with(",Pass")),
+                .all(|l| l.starts_with("fog_") && l.split(',').nth(1) == Some("Pass")),
         "{results}"
     );
     let html = std::fs::read_to_string(report.join("report.html")).unwrap();
@@ -605,13 +605,13 @@ fn conform_bad_input_is_an_error() {
 fn conform_baseline_and_skips_follow_deqp_runner() {
     let dir = scratch("conform-baseline");
     let (baseline, skips) = (dir.join("fails.txt"), dir.join("skips.txt"));
-    // A passing case listed as failing is an unexpected pass (reported, exit 0); a skipped
-    // case is not run.
+    // A passing case the baseline lists as failing is a stale baseline: deqp-runner's
+    // UnexpectedImprovement(Pass), which fails the run; a skipped case is not run.
     std::fs::write(&baseline, "clear_colour,Fail\n").unwrap();
     std::fs::write(&skips, "flat_.*\n").unwrap();
     let report = dir.join("r");
-    let output = lightshow(
-        &[
+    let run = |extra: &[&str]| {
+        let mut args = vec![
             "conform",
             "--filter",
             "clear_colour,flat_triangles",
@@ -621,17 +621,29 @@ fn conform_baseline_and_skips_follow_deqp_runner() {
             skips.to_str().unwrap(),
             "--report",
             report.to_str().unwrap(),
-        ],
-        &[],
-    );
-    assert!(output.status.success(), "{}", stderr(&output));
+        ];
+        args.extend_from_slice(extra);
+        lightshow(&args, &[])
+    };
+    let output = run(&[]);
+    assert_fails_with(&output, "unexpected improvement");
     let results = std::fs::read_to_string(report.join("results.csv")).unwrap();
-    assert!(
-        results.contains("clear_colour,UnexpectedPass") && results.contains("flat_triangles,Skip"),
+    let rows: Vec<Vec<&str>> = results.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2, "{results}");
+    assert_eq!(
+        rows[0][..2],
+        ["clear_colour", "UnexpectedImprovement(Pass)"],
         "{results}"
     );
+    assert!(rows[0][2].parse::<f32>().unwrap() > 0.0, "a duration: {results}");
+    assert_eq!(rows[1], ["flat_triangles", "Skip", "0"], "{results}");
     let failures = std::fs::read_to_string(report.join("failures.csv")).unwrap();
-    assert_eq!(failures.trim(), "clear_colour,UnexpectedPass");
+    assert_eq!(failures.trim(), "clear_colour,UnexpectedImprovement(Pass)");
+    // The flag deqp-runner lacks lets an improvement through, and says so.
+    let output = run(&["--allow-unexpected-improvement"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let out = String::from_utf8_lossy(&output.stdout);
+    assert!(out.contains("unexpected improvement: clear_colour"), "{out}");
 }
 
 fn names(dir: &Path) -> Vec<String> {

@@ -294,6 +294,15 @@ static CASES: &[Case] = &[
         run: super::lighting_cases::spot_falloff,
     },
     Case {
+        name: "light_formula_bounds",
+        summary: "lighting at the ends of its formulas' ranges on a floor: a spot cone through both cut-offs, spot \
+                  exponents 0 and 1, a point light 0.25 above the floor with 1/(1 + 2d + d^2), a range window's edge, \
+                  specular exponents 0 and 1; against the twin and against each formula written out by hand",
+        tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::bounds_cases::light_bounds,
+    },
+    Case {
         name: "shading_phong_vs_gouraud",
         summary: "a highlight inside one large triangle: present with Phong and Blinn-Phong, absent with Gouraud, each matching its reference",
         tolerance_reason: super::lighting_cases::LIGHTING_TOLERANCE,
@@ -434,6 +443,14 @@ static CASES: &[Case] = &[
         tolerance_reason: super::fog_cases::FOG_TOLERANCE,
         measured: Measured::codes(1),
         run: super::fog_cases::linear,
+    },
+    Case {
+        name: "fog_linear_clamped",
+        summary: "linear fog from 8 to 14 units in a uniform layer: the classic factor clamped to [0, 1] before the \
+                  layer's transmittance multiplies it, nearer than start and past end; by hand and against the twin",
+        tolerance_reason: super::fog_cases::FOG_TOLERANCE,
+        measured: Measured::codes(1),
+        run: super::bounds_cases::fog_linear_clamped,
     },
     Case {
         name: "fog_exp",

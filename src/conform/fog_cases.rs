@@ -20,7 +20,7 @@ use crate::scene::{
     Scene, ShadingModel, Tonemap,
 };
 
-const SIZE: (u32, u32) = (96, 64);
+pub(super) const SIZE: (u32, u32) = (96, 64);
 
 /// Why the fog cases allow what they allow.
 pub(super) const FOG_TOLERANCE: &str = "1 code (measured 1), rounded once after the sRGB encoding: the shader fogs \
@@ -29,15 +29,15 @@ pub(super) const FOG_TOLERANCE: &str = "1 code (measured 1), rounded once after 
 const GROUND_HALF: f32 = 30.0;
 
 /// A box of the test scene: centre, half extent, linear colour, fogged.
-struct Block {
-    centre: Vec3,
+pub(super) struct Block {
+    pub(super) centre: Vec3,
     half: Vec3,
-    colour: Vec3,
-    fogged: bool,
+    pub(super) colour: Vec3,
+    pub(super) fogged: bool,
 }
 
 /// Boxes at 3, 7, 12 and 20 units in front of the camera, the nearest opting out of fog.
-fn blocks() -> [Block; 4] {
+pub(super) fn blocks() -> [Block; 4] {
     [
         Block {
             centre: Vec3::new(-1.6, 0.5, 1.0),
@@ -66,7 +66,7 @@ fn blocks() -> [Block; 4] {
     ]
 }
 
-const GROUND: Vec3 = Vec3::new(0.12, 0.2, 0.1);
+pub(super) const GROUND: Vec3 = Vec3::new(0.12, 0.2, 0.1);
 const BACKGROUND: [f32; 4] = [0.05, 0.1, 0.3, 1.0];
 
 fn unlit(colour: Vec3, fogged: bool) -> Material {
@@ -78,7 +78,7 @@ fn unlit(colour: Vec3, fogged: bool) -> Material {
 }
 
 /// The ground, the boxes and a camera 4 units behind the origin, with `fog`.
-fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
+pub(super) fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
     let mut materials = vec![unlit(GROUND, true)];
     let mut objects = vec![Object {
         mesh: 0,
@@ -120,7 +120,7 @@ fn fog_scene(eye: Vec3, fog: Fog) -> Scene {
 
 /// What a ray from the eye through pixel (x, y) hits first: the point and the surface (0:
 /// ground, i + 1: box i), or `None` for the background.
-fn cast(scene: &Scene, x: f32, y: f32) -> Option<(Vec3, usize)> {
+pub(super) fn cast(scene: &Scene, x: f32, y: f32) -> Option<(Vec3, usize)> {
     let camera = &scene.camera;
     let inverse = (camera.projection(SIZE.0 as f32 / SIZE.1 as f32) * camera.view()).inverse();
     let ndc = (2.0 * x / SIZE.0 as f32 - 1.0, 2.0 * y / SIZE.1 as f32 - 1.0);
@@ -208,7 +208,13 @@ fn render(
 /// The case's output for `fog` seen from `eye` at each of `times` (side by side), with the
 /// checks every fog case makes: fog changes at least `min_changed` pixels at every time,
 /// and adds no pass or pipeline.
-fn fog_case(ctx: &GpuContext, eye: Vec3, fog: Fog, times: &[f32], min_changed: u32) -> Result<CaseOutput> {
+pub(super) fn fog_case(
+    ctx: &GpuContext,
+    eye: Vec3,
+    fog: Fog,
+    times: &[f32],
+    min_changed: u32,
+) -> Result<CaseOutput> {
     let scene = fog_scene(eye, fog);
     let clear = Scene {
         fog: Fog::none(),
@@ -282,12 +288,12 @@ fn fog_case(ctx: &GpuContext, eye: Vec3, fog: Fog, times: &[f32], min_changed: u
     Ok(out)
 }
 
-const EYE: Vec3 = Vec3::new(0.0, 1.6, 4.0);
+pub(super) const EYE: Vec3 = Vec3::new(0.0, 1.6, 4.0);
 /// The pixels distance and ground fog must change: a third of the image.
 const MOST: u32 = SIZE.0 * SIZE.1 / 3;
-const FOG_COLOUR: Vec3 = Vec3::new(0.7, 0.72, 0.75);
+pub(super) const FOG_COLOUR: Vec3 = Vec3::new(0.7, 0.72, 0.75);
 
-fn classic(mode: FogMode, distance: FogDistance) -> Fog {
+pub(super) fn classic(mode: FogMode, distance: FogDistance) -> Fog {
     Fog {
         colour: FOG_COLOUR,
         mode,

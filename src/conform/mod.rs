@@ -4,6 +4,7 @@
 //! `lightshow conform`.
 
 mod anisotropy_quality;
+mod bounds_cases;
 mod cases;
 pub mod compare;
 pub mod defects;
@@ -22,6 +23,7 @@ pub mod renderers;
 pub mod report;
 mod shading_cases;
 pub mod shape_cases;
+pub mod status;
 pub mod texture_cases;
 pub mod texture_verify;
 mod view_cases;

@@ -12,42 +12,7 @@ use regex::Regex;
 use super::{Case, CaseReport, Verdict};
 use crate::gpu::DeviceInfo;
 
-/// A case's status, named as deqp-runner names them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Status {
-    /// Passed.
-    Pass,
-    /// Failed, unexplained.
-    Fail,
-    /// Failed as a known defect or the baseline says it does.
-    ExpectedFail,
-    /// Passed where a known defect or the baseline expected a failure: the list wants
-    /// updating.
-    UnexpectedPass,
-    /// Not run: a skip pattern matched, or the device lacks a feature the case needs.
-    Skip,
-    /// Failed, but the case is on the flake list.
-    Flake,
-}
-
-impl Status {
-    /// The name in `results.csv`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Pass => "Pass",
-            Self::Fail => "Fail",
-            Self::ExpectedFail => "ExpectedFail",
-            Self::UnexpectedPass => "UnexpectedPass",
-            Self::Skip => "Skip",
-            Self::Flake => "Flake",
-        }
-    }
-
-    /// Whether the run fails because of it.
-    pub fn is_failure(self) -> bool {
-        self == Self::Fail
-    }
-}
+pub use super::status::{Status, TestStatus, UnknownStatus};
 
 /// Why a baseline, flake or skip file cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -75,95 +40,124 @@ pub enum ExpectationError {
     },
 }
 
-/// What a driver's CI expects: `--baseline` (lines `case,Fail`), `--flakes` and `--skips`
-/// (one regular expression a line; `#` starts a comment).
+/// What a driver's CI expects, read as deqp-runner reads it: `--baseline` (lines
+/// `case,Status[,…]`), `--flakes` and `--skips` (one unanchored regular expression a line,
+/// `#` starting a comment line, a line ending in `.txt` naming a further list beside it).
 #[derive(Debug, Default)]
 pub struct Expectations {
-    baseline: HashMap<String, String>,
+    baseline: HashMap<String, Status>,
     flakes: Vec<Regex>,
     skips: Vec<Regex>,
 }
 
-/// The statuses a baseline line may give: deqp-runner's result names, and lightshow's own.
-pub const BASELINE_STATUSES: [&str; 10] = [
-    "Pass",
-    "Fail",
-    "Crash",
-    "Timeout",
-    "Skip",
-    "Flake",
-    "Warn",
-    "Missing",
-    "ExpectedFail",
-    "UnexpectedPass",
-];
-
-fn lines(path: &Path) -> Result<Vec<(usize, String)>, ExpectationError> {
-    let io = |cause| ExpectationError::Io {
-        path: path.to_path_buf(),
-        cause,
-    };
+fn text_of(path: &Path) -> Result<String, ExpectationError> {
     let bytes = crate::files::read_regular(path, 64 << 20, "an expectations file's limit")?;
-    let text =
-        String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
-    Ok(text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim().to_string()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
-        .collect())
+    String::from_utf8(bytes).map_err(|e| ExpectationError::Io {
+        path: path.to_path_buf(),
+        cause: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+    })
 }
 
-fn patterns(path: &Path) -> Result<Vec<Regex>, ExpectationError> {
-    lines(path)?
-        .into_iter()
-        .map(|(line, text)| {
-            // Anchored, as deqp-runner matches whole names.
-            Regex::new(&format!("^(?:{text})$")).map_err(|e| ExpectationError::Line {
-                path: path.to_path_buf(),
+/// How deep `.txt` lines may include further lists (a cycle stops here).
+const MAX_LIST_DEPTH: usize = 8;
+
+/// A list's lines with their file and 1-based number, sub-lists inlined where they are named.
+fn list_lines(path: &Path, depth: usize) -> Result<Vec<(PathBuf, usize, String)>, ExpectationError> {
+    let mut out = Vec::new();
+    for (i, line) in text_of(path)?.lines().enumerate() {
+        if line.ends_with(".txt") {
+            if depth >= MAX_LIST_DEPTH {
+                return Err(ExpectationError::Line {
+                    path: path.to_path_buf(),
+                    line: i + 1,
+                    problem: format!(
+                        "`{line}` includes lists more than {MAX_LIST_DEPTH} deep (a list that includes itself?)"
+                    ),
+                });
+            }
+            let folder = path.parent().unwrap_or(Path::new("."));
+            out.extend(list_lines(&folder.join(line), depth + 1)?);
+        } else {
+            out.push((path.to_path_buf(), i + 1, line.to_string()));
+        }
+    }
+    Ok(out)
+}
+
+/// deqp-runner's `parse_regex_set`: empty and `#` lines dropped, each other line an
+/// unanchored expression; a line whose last field is a status is a baseline given by
+/// mistake.
+fn patterns(paths: &[PathBuf]) -> Result<Vec<Regex>, ExpectationError> {
+    let mut out = Vec::new();
+    for path in paths {
+        for (file, line, text) in list_lines(path, 0)? {
+            if text.is_empty() || text.starts_with('#') {
+                continue;
+            }
+            let bad = |problem: String| ExpectationError::Line {
+                path: file.clone(),
                 line,
-                problem: format!("not a regular expression: {e}"),
-            })
-        })
-        .collect()
+                problem,
+            };
+            if let Some((_, last)) = text.rsplit_once(',')
+                && last.parse::<Status>().is_ok()
+            {
+                return Err(bad(format!(
+                    "`{text}` ends in a status: a flakes or skips line is a regular expression (a baseline goes to --baseline)"
+                )));
+            }
+            out.push(Regex::new(&text).map_err(|e| bad(format!("not a regular expression: {e}")))?);
+        }
+    }
+    Ok(out)
+}
+
+/// deqp-runner's `RunnerResults::from_csv`: empty and `#` lines skipped; every other line
+/// `name,Status` and anything after a further comma (the duration) ignored; nothing trimmed;
+/// an unknown status or a name given twice refused.
+fn baseline(path: &Path) -> Result<HashMap<String, Status>, ExpectationError> {
+    let mut out = HashMap::new();
+    for (i, line) in text_of(path)?.lines().enumerate() {
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let bad = |problem: String| ExpectationError::Line {
+            path: path.to_path_buf(),
+            line: i + 1,
+            problem,
+        };
+        let mut fields = line.splitn(3, ',');
+        let (name, status) = match (fields.next(), fields.next()) {
+            (Some(name), Some(status)) if !name.is_empty() && !status.is_empty() => (name, status),
+            _ => {
+                return Err(bad(format!(
+                    "`{line}` is not `case,Status[,duration]` (e.g. `fog_linear,Fail`)"
+                )));
+            }
+        };
+        let status = status
+            .parse::<Status>()
+            .map_err(|e| bad(format!("{e}; a baseline line is `case,Status`")))?;
+        if out.insert(name.to_string(), status).is_some() {
+            return Err(bad(format!("`{name}` is listed twice")));
+        }
+    }
+    Ok(out)
 }
 
 impl Expectations {
-    /// Reads whichever files are given.
+    /// Reads whichever files are given (deqp-runner takes one baseline and any number of
+    /// flake and skip lists).
     pub fn load(
-        baseline: Option<&Path>,
-        flakes: Option<&Path>,
-        skips: Option<&Path>,
+        baseline_file: Option<&Path>,
+        flakes: &[PathBuf],
+        skips: &[PathBuf],
     ) -> Result<Self, ExpectationError> {
-        let mut out = Self::default();
-        if let Some(path) = baseline {
-            for (line, text) in lines(path)? {
-                let (name, status) = text.split_once(',').ok_or_else(|| ExpectationError::Line {
-                    path: path.to_path_buf(),
-                    line,
-                    problem: format!("`{text}` is not `case,Status` (e.g. `fog_linear,Fail`)"),
-                })?;
-                let status = status.trim();
-                if !BASELINE_STATUSES.contains(&status) {
-                    return Err(ExpectationError::Line {
-                        path: path.to_path_buf(),
-                        line,
-                        problem: format!(
-                            "`{status}` is not a status; a baseline line is `case,Status` with one of {}",
-                            BASELINE_STATUSES.join(", ")
-                        ),
-                    });
-                }
-                out.baseline.insert(name.trim().to_string(), status.to_string());
-            }
-        }
-        if let Some(path) = flakes {
-            out.flakes = patterns(path)?;
-        }
-        if let Some(path) = skips {
-            out.skips = patterns(path)?;
-        }
-        Ok(out)
+        Ok(Self {
+            baseline: baseline_file.map(baseline).transpose()?.unwrap_or_default(),
+            flakes: patterns(flakes)?,
+            skips: patterns(skips)?,
+        })
     }
 
     /// Whether a skip pattern names `case`.
@@ -171,20 +165,35 @@ impl Expectations {
         self.skips.iter().any(|r| r.is_match(case))
     }
 
-    /// The status of a case that ran.
+    /// What the baseline says of `case`.
+    pub fn baseline_of(&self, case: &str) -> Option<Status> {
+        self.baseline.get(case).copied()
+    }
+
+    /// The status of a case that ran: its outcome against the baseline by deqp-runner's
+    /// rules, a known defect of the driver counting as a baseline `Fail`, then the flake
+    /// list for whatever is not a success.
     pub fn status(&self, report: &CaseReport) -> Status {
-        let expected_failure = self.baseline.get(report.name).is_some_and(|s| s != "Pass");
-        match &report.verdict {
-            Verdict::Pass if expected_failure => Status::UnexpectedPass,
-            Verdict::Pass => Status::Pass,
-            Verdict::DefectNotSeen(_) => Status::UnexpectedPass,
-            Verdict::ExpectedFailure(_) => Status::ExpectedFail,
-            Verdict::Unsupported(_) => Status::Skip,
-            Verdict::Fail if expected_failure => Status::ExpectedFail,
-            Verdict::Fail if self.flakes.iter().any(|r| r.is_match(report.name)) => Status::Flake,
-            Verdict::Fail => Status::Fail,
+        let baseline = self.baseline_of(report.name);
+        let status = match &report.verdict {
+            Verdict::Pass => Status::with_baseline(TestStatus::Pass, baseline),
+            Verdict::Fail => Status::with_baseline(TestStatus::Fail, baseline),
+            Verdict::Unsupported(_) => Status::with_baseline(TestStatus::Skip, baseline),
+            Verdict::ExpectedFailure(_) => Status::with_baseline(TestStatus::Fail, Some(Status::Fail)),
+            Verdict::DefectNotSeen(_) => Status::with_baseline(TestStatus::Pass, Some(Status::Fail)),
+        };
+        if !status.is_success() && self.flakes.iter().any(|r| r.is_match(report.name)) {
+            Status::KnownFlake
+        } else {
+            status
         }
     }
+}
+
+/// deqp-runner's flake detection: a case that did not succeed is run again, and a second
+/// run that ends otherwise makes it a `Flake`.
+pub fn after_rerun(first: Status, second: Status) -> Status {
+    if first != second { Status::Flake } else { first }
 }
 
 /// One case's row in the report: the case, its outcome (none when skipped) and status.
@@ -224,17 +233,28 @@ fn metrics(report: &CaseReport) -> Vec<(String, String)> {
     out
 }
 
+/// `results.csv` and `failures.csv` as deqp-runner writes them: no header, sorted by name,
+/// `name,status,duration` (seconds, as `f32` prints them; 0 for a case not run) and
+/// `name,status` for the statuses that are not a success.
+pub fn deqp_csvs(rows: &[Row<'_>]) -> (String, String) {
+    let mut sorted: Vec<&Row<'_>> = rows.iter().collect();
+    sorted.sort_by_key(|r| r.case.name);
+    let mut results = String::new();
+    let mut failures = String::new();
+    for row in sorted {
+        let seconds = row.report.as_ref().map_or(0.0, |r| r.duration.as_secs_f32());
+        writeln!(results, "{},{},{seconds}", row.case.name, row.status).unwrap();
+        if !row.status.is_success() {
+            writeln!(failures, "{},{}", row.case.name, row.status).unwrap();
+        }
+    }
+    (results, failures)
+}
+
 /// Writes `results.csv`, `failures.csv`, `results.json`, `junit.xml` and `report.html` into
 /// `dir` (the case images are already under it).
 pub fn write(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> std::io::Result<()> {
-    let mut results = String::new();
-    let mut failures = String::new();
-    for row in rows {
-        writeln!(results, "{},{}", row.case.name, row.status.as_str()).unwrap();
-        if !matches!(row.status, Status::Pass | Status::Skip | Status::ExpectedFail) {
-            writeln!(failures, "{},{}", row.case.name, row.status.as_str()).unwrap();
-        }
-    }
+    let (results, failures) = deqp_csvs(rows);
     let write = |name: &str, text: String| {
         crate::output::write_bytes_atomic(&dir.join(name), text.as_bytes()).map_err(std::io::Error::other)
     };
@@ -310,25 +330,71 @@ fn json(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
     serde_json::to_string_pretty(&value).unwrap()
 }
 
+/// Why a row has its status, in a line: the known defect or baseline line that expected
+/// it, the flake list, or the first problem.
+pub fn status_message(row: &Row<'_>) -> String {
+    let report = row.report.as_ref();
+    let first_problem = report
+        .and_then(|r| r.problems.first())
+        .and_then(|p| p.lines().next())
+        .unwrap_or("");
+    let defect = report.and_then(|r| match &r.verdict {
+        Verdict::ExpectedFailure(id) | Verdict::DefectNotSeen(id) => Some(id.as_str()),
+        _ => None,
+    });
+    match (row.status, defect) {
+        (Status::ExpectedFail, Some(id)) => {
+            format!("ExpectedFail: known defect `{id}`, whose signature matched: {first_problem}")
+        }
+        (Status::UnexpectedImprovement(_), Some(id)) => format!(
+            "{}: known defect `{id}` of this driver was not seen; update src/conform/known-defects.toml if the driver is fixed",
+            row.status
+        ),
+        (Status::ExpectedFail, None) => format!("ExpectedFail: the baseline lists it: {first_problem}"),
+        (Status::UnexpectedImprovement(_), None) => {
+            format!(
+                "{}: the baseline lists it as failing; update the baseline",
+                row.status
+            )
+        }
+        (Status::KnownFlake, _) => format!("KnownFlake: a flakes pattern names it: {first_problem}"),
+        (Status::Flake, _) => format!("Flake: it ended otherwise when run again: {first_problem}"),
+        (Status::Skip, _) if report.is_none() => "Skip: a skips pattern names it".to_string(),
+        (status, _) if first_problem.is_empty() => status.to_string(),
+        (status, _) => format!("{status}: {first_problem}"),
+    }
+}
+
+/// A status as a CSS class name (no parentheses).
+fn css_class(status: Status) -> &'static str {
+    match status {
+        Status::UnexpectedImprovement(_) => "UnexpectedImprovement",
+        other => other.as_str(),
+    }
+}
+
 fn junit(device: &DeviceInfo, rows: &[Row<'_>]) -> String {
     use quick_junit::{NonSuccessKind, Report, TestCase, TestCaseStatus, TestSuite};
     let mut suite = TestSuite::new(format!("lightshow conform on {}", device.name));
     for row in rows {
+        // ExpectedFail is a skip naming what expected it, as CI dashboards show known
+        // failures; an unexpected improvement fails, as it fails the run.
         let mut status = match row.status {
-            Status::Pass | Status::ExpectedFail | Status::UnexpectedPass => TestCaseStatus::success(),
-            Status::Skip => TestCaseStatus::skipped(),
-            Status::Fail | Status::Flake => TestCaseStatus::non_success(NonSuccessKind::Failure),
+            Status::Pass | Status::Warn | Status::Flake | Status::KnownFlake => TestCaseStatus::success(),
+            Status::Skip | Status::ExpectedFail => TestCaseStatus::skipped(),
+            Status::Crash | Status::Timeout | Status::Missing => {
+                TestCaseStatus::non_success(NonSuccessKind::Error)
+            }
+            Status::Fail | Status::UnexpectedImprovement(_) => {
+                TestCaseStatus::non_success(NonSuccessKind::Failure)
+            }
         };
         if let Some(r) = &row.report
             && !r.problems.is_empty()
         {
             status.set_description(r.problems.join("\n"));
-            status.set_message(format!(
-                "{}: {}",
-                row.status.as_str(),
-                r.problems[0].lines().next().unwrap_or("")
-            ));
         }
+        status.set_message(status_message(row));
         let mut case = TestCase::new(row.case.name, status);
         case.set_classname(row.case.tags()[0]);
         if let Some(r) = &row.report {
@@ -342,15 +408,12 @@ fn junit(device: &DeviceInfo, rows: &[Row<'_>]) -> String {
 }
 
 fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
+    // Each status the run has, in the order a reader looks for them.
     let mut counts: Vec<(Status, usize)> = Vec::new();
-    for status in [
-        Status::Pass,
-        Status::Fail,
-        Status::ExpectedFail,
-        Status::UnexpectedPass,
-        Status::Flake,
-        Status::Skip,
-    ] {
+    let mut order: Vec<Status> = rows.iter().map(|r| r.status).collect();
+    order.sort_by_key(|s| (s.is_success(), *s == Status::Pass, s.as_str()));
+    order.dedup();
+    for status in order {
         counts.push((status, rows.iter().filter(|r| r.status == status).count()));
     }
     let mut h = String::new();
@@ -358,7 +421,7 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>lightshow conform</title><style>\n\
          body{font:14px system-ui,sans-serif;margin:2em;max-width:1200px}\n\
          table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}\n\
-         .Pass{background:#dfd}.Fail{background:#fcc}.ExpectedFail{background:#ffd}.UnexpectedPass{background:#def}\n\
+         .Pass{background:#dfd}.Fail{background:#fcc}.ExpectedFail{background:#ffd}.UnexpectedImprovement{background:#def}.Crash,.Timeout,.Missing{background:#f99}.KnownFlake{background:#fdb}\n\
          .Flake{background:#fdb}.Skip{background:#eee}\n\
          .case{border-top:2px solid #888;margin-top:1.5em;padding-top:.5em}\n\
          .images{display:flex;gap:12px}.images figure{margin:0}\n\
@@ -378,7 +441,12 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
     .unwrap();
     h.push_str("<table><tr>");
     for (status, n) in &counts {
-        write!(h, "<th class=\"{0}\">{0}</th><td>{n}</td>", status.as_str()).unwrap();
+        write!(
+            h,
+            "<th class=\"{}\">{status}</th><td>{n}</td>",
+            css_class(*status)
+        )
+        .unwrap();
     }
     writeln!(h, "<th>total</th><td>{}</td></tr></table>", rows.len()).unwrap();
     h.push_str("<h2>Cases</h2><table><tr><th>case</th><th>tags</th><th>status</th><th>max error</th><th>failing pixels</th><th>time</th></tr>\n");
@@ -397,10 +465,11 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
                 });
         writeln!(
             h,
-            "<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td class=\"{2}\">{2}</td><td>{error}</td><td>{failing}</td><td>{time}</td></tr>",
+            "<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td class=\"{2}\">{3}</td><td>{error}</td><td>{failing}</td><td>{time}</td></tr>",
             row.case.name,
             row.case.tags().join(", "),
-            row.status.as_str()
+            css_class(row.status),
+            row.status
         )
         .unwrap();
     }
@@ -408,11 +477,13 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
     for row in rows {
         writeln!(
             h,
-            "<div class=\"case\" id=\"{0}\"><h3>{0} <span class=\"{1}\">{1}</span></h3><p>{2}</p><p><b>Tolerance:</b> {3}</p>",
+            "<div class=\"case\" id=\"{0}\"><h3>{0} <span class=\"{1}\">{2}</span></h3><p>{3}</p><p><b>Tolerance:</b> {4}</p><p><b>Status:</b> {5}</p>",
             row.case.name,
-            row.status.as_str(),
+            css_class(row.status),
+            row.status,
             escape(row.case.summary),
-            escape(row.case.tolerance_reason)
+            escape(row.case.tolerance_reason),
+            escape(&status_message(row))
         )
         .unwrap();
         let Some(r) = &row.report else {
@@ -461,84 +532,365 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::conform::{CaseReport, Verdict};
 
-    /// Every (verdict, expectation) pair against the status it must give: a baseline `Fail`
-    /// that fails is expected and one that passes is an unexpected pass; a baseline `Pass`
-    /// is no expected failure; a flake that fails is a flake; a known defect seen is expected
-    /// and one not seen an unexpected pass; a missing feature is a skip.
+    /// deqp-runner's `with_baseline`, written out as its table (anholt/deqp-runner,
+    /// `src/runner_results.rs`): for each baseline entry, what an observed Pass, Fail, Skip,
+    /// Crash, Timeout and Warn become.
+    const DEQP_RUNNER_TABLE: [(&str, [&str; 6]); 16] = [
+        ("", ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"]),
+        ("Pass", ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"]),
+        (
+            "Fail",
+            [
+                "UnexpectedImprovement(Pass)",
+                "ExpectedFail",
+                "UnexpectedImprovement(Skip)",
+                "Crash",
+                "Timeout",
+                "UnexpectedImprovement(Warn)",
+            ],
+        ),
+        (
+            "Crash",
+            [
+                "UnexpectedImprovement(Pass)",
+                "UnexpectedImprovement(Fail)",
+                "UnexpectedImprovement(Skip)",
+                "ExpectedFail",
+                "Timeout",
+                "UnexpectedImprovement(Warn)",
+            ],
+        ),
+        (
+            "Timeout",
+            [
+                "UnexpectedImprovement(Pass)",
+                "UnexpectedImprovement(Fail)",
+                "UnexpectedImprovement(Skip)",
+                "Crash",
+                "ExpectedFail",
+                "Warn",
+            ],
+        ),
+        ("Skip", ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"]),
+        ("Flake", ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"]),
+        ("KnownFlake", ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"]),
+        (
+            "Warn",
+            ["Pass", "Fail", "Skip", "Crash", "Timeout", "ExpectedFail"],
+        ),
+        (
+            "Missing",
+            [
+                "UnexpectedImprovement(Pass)",
+                "Fail",
+                "UnexpectedImprovement(Skip)",
+                "Crash",
+                "Timeout",
+                "Warn",
+            ],
+        ),
+        (
+            "ExpectedFail",
+            ["Pass", "ExpectedFail", "Skip", "ExpectedFail", "Timeout", "Warn"],
+        ),
+        (
+            "UnexpectedImprovement(Pass)",
+            ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"],
+        ),
+        (
+            "UnexpectedImprovement(Fail)",
+            ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"],
+        ),
+        (
+            "UnexpectedImprovement(Skip)",
+            ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"],
+        ),
+        (
+            "UnexpectedImprovement(Warn)",
+            ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"],
+        ),
+        (
+            "UnexpectedImprovement(Crash)",
+            ["Pass", "Fail", "Skip", "Crash", "Timeout", "Warn"],
+        ),
+    ];
+    const OBSERVED: [TestStatus; 6] = [
+        TestStatus::Pass,
+        TestStatus::Fail,
+        TestStatus::Skip,
+        TestStatus::Crash,
+        TestStatus::Timeout,
+        TestStatus::Warn,
+    ];
+    /// deqp-runner's `is_success`, written out.
+    const SUCCESSES: [&str; 6] = ["Pass", "Skip", "Warn", "Flake", "KnownFlake", "ExpectedFail"];
+
     #[test]
-    fn statuses_follow_the_baseline_flakes_and_known_defects() {
-        use crate::conform::{CaseReport, Verdict};
-        let dir = std::env::temp_dir().join(format!("lightshow-status-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let (baseline, flakes) = (dir.join("fails.txt"), dir.join("flakes.txt"));
-        std::fs::write(&baseline, "failing,Fail\npassing,Pass\ncrashing,Crash\n").unwrap();
-        std::fs::write(&flakes, "flaky\n").unwrap();
-        let e = Expectations::load(Some(&baseline), Some(&flakes), None).unwrap();
-        let report = |name: &'static str, verdict: Verdict| CaseReport {
+    fn every_observed_status_against_every_baseline_entry() {
+        for (baseline, results) in DEQP_RUNNER_TABLE {
+            let baseline = (!baseline.is_empty()).then(|| baseline.parse::<Status>().unwrap());
+            for (observed, want) in OBSERVED.iter().zip(results) {
+                let got = Status::with_baseline(*observed, baseline);
+                assert_eq!(got.as_str(), want, "observed {observed}, baseline {baseline:?}");
+                assert_eq!(got.is_success(), SUCCESSES.contains(&want), "{want}");
+            }
+        }
+        // Only the improvements are forgiven by --allow-unexpected-improvement.
+        let improvement = Status::UnexpectedImprovement(TestStatus::Pass);
+        assert!(improvement.fails_run(false) && !improvement.fails_run(true));
+        for failure in [Status::Fail, Status::Crash, Status::Timeout, Status::Missing] {
+            assert!(failure.fails_run(true), "{failure}");
+        }
+        assert_eq!(after_rerun(Status::Fail, Status::Pass), Status::Flake);
+        assert_eq!(after_rerun(Status::Fail, Status::Fail), Status::Fail);
+    }
+
+    fn report(name: &'static str, verdict: Verdict) -> CaseReport {
+        CaseReport {
             name,
             device: String::new(),
             driver: String::new(),
             verdict,
-            problems: Vec::new(),
+            problems: vec!["what went wrong".into()],
             comparison: None,
             outliers: Vec::new(),
             checks: Vec::new(),
             artifacts: None,
             validation_messages: Vec::new(),
             notes: Vec::new(),
-            duration: std::time::Duration::ZERO,
-        };
+            duration: std::time::Duration::from_millis(1250),
+        }
+    }
+
+    fn scratch(label: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("lightshow-{label}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// A case's verdict through the baseline, the flakes list and lightshow's known defects:
+    /// a known defect seen with its signature is a baseline `Fail` that failed, one not seen
+    /// a stale baseline, and one seen with another signature (a plain `Fail` verdict) fails.
+    #[test]
+    fn verdicts_through_baseline_flakes_and_known_defects() {
+        let dir = scratch("status");
+        let (baseline, flakes) = (dir.join("fails.txt"), dir.join("flakes.txt"));
+        std::fs::write(
+            &baseline,
+            "failing,Fail\npassing,Pass\ncrashing,Crash\nflaky_failing,Fail\nunsupported,Fail\n",
+        )
+        .unwrap();
+        std::fs::write(&flakes, "flaky\n").unwrap();
+        let e = Expectations::load(Some(&baseline), &[flakes], &[]).unwrap();
         let defect = || "lavapipe-defect".to_string();
+        let unsupported = || Verdict::Unsupported("samplerAnisotropy".into());
         let table = [
-            ("plain", Verdict::Pass, Status::Pass),
-            ("plain", Verdict::Fail, Status::Fail),
-            ("failing", Verdict::Fail, Status::ExpectedFail),
-            ("failing", Verdict::Pass, Status::UnexpectedPass),
-            ("crashing", Verdict::Fail, Status::ExpectedFail),
-            ("passing", Verdict::Pass, Status::Pass),
-            ("passing", Verdict::Fail, Status::Fail),
-            ("flaky", Verdict::Fail, Status::Flake),
-            ("flaky", Verdict::Pass, Status::Pass),
-            ("plain", Verdict::ExpectedFailure(defect()), Status::ExpectedFail),
-            ("plain", Verdict::DefectNotSeen(defect()), Status::UnexpectedPass),
+            ("plain", Verdict::Pass, "Pass"),
+            ("plain", Verdict::Fail, "Fail"),
+            ("plain", unsupported(), "Skip"),
+            ("failing", Verdict::Fail, "ExpectedFail"),
+            ("failing", Verdict::Pass, "UnexpectedImprovement(Pass)"),
+            ("unsupported", unsupported(), "UnexpectedImprovement(Skip)"),
+            ("crashing", Verdict::Fail, "UnexpectedImprovement(Fail)"),
+            ("crashing", Verdict::Pass, "UnexpectedImprovement(Pass)"),
+            ("passing", Verdict::Pass, "Pass"),
+            ("passing", Verdict::Fail, "Fail"),
+            // Unanchored, as deqp-runner's RegexSet: `flaky` names `not_flaky_at_all` too.
+            ("flaky", Verdict::Fail, "KnownFlake"),
+            ("not_flaky_at_all", Verdict::Fail, "KnownFlake"),
+            ("flaky", Verdict::Pass, "Pass"),
+            // A success is never turned into a flake; a stale baseline on a flaky case is.
+            ("flaky_failing", Verdict::Fail, "ExpectedFail"),
+            ("flaky_failing", Verdict::Pass, "KnownFlake"),
+            ("plain", Verdict::ExpectedFailure(defect()), "ExpectedFail"),
             (
                 "plain",
-                Verdict::Unsupported("samplerAnisotropy".into()),
-                Status::Skip,
+                Verdict::DefectNotSeen(defect()),
+                "UnexpectedImprovement(Pass)",
+            ),
+            (
+                "passing",
+                Verdict::DefectNotSeen(defect()),
+                "UnexpectedImprovement(Pass)",
             ),
         ];
         for (name, verdict, want) in table {
             let got = e.status(&report(name, verdict.clone()));
-            assert_eq!(got, want, "{name} {verdict:?}");
+            assert_eq!(got.as_str(), want, "{name} {verdict:?}");
         }
         std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
-    fn baseline_lines_must_name_a_status() {
-        let dir = std::env::temp_dir().join(format!("lightshow-baseline-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+    fn baselines_are_read_as_deqp_runner_reads_them() {
+        let dir = scratch("baseline");
         let path = dir.join("fails.txt");
-        std::fs::write(&path, "# lavapipe\nfog_linear,Fail\nbroken line\n").unwrap();
-        let e = Expectations::load(Some(&path), None, None).unwrap_err();
-        assert!(e.to_string().contains("fails.txt:3"), "{e}");
-        // An unknown status is refused, not counted as an expected failure.
-        std::fs::write(&path, "clear_colour,Fail\ncase,Banana\n").unwrap();
-        let e = Expectations::load(Some(&path), None, None)
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("fails.txt:2") && e.contains("`Banana` is not a status"),
-            "{e}"
-        );
-        std::fs::write(&path, "clear_colour,ExpectedFail\nfog_linear,Crash\n").unwrap();
-        assert!(Expectations::load(Some(&path), None, None).is_ok());
-        std::fs::write(&path, "(unclosed\n").unwrap();
-        assert!(Expectations::load(None, None, Some(&path)).is_err());
-        std::fs::write(&path, "fog_.*\n").unwrap();
-        let skips = Expectations::load(None, None, Some(&path)).unwrap();
-        assert!(skips.skipped("fog_linear") && !skips.skipped("pbr_fog_x"));
+        let load = |text: &str| {
+            std::fs::write(&path, text).unwrap();
+            Expectations::load(Some(&path), &[], &[]).map_err(|e| e.to_string())
+        };
+        // Comments, blank lines, a third column (the duration of a results.csv) and
+        // UnexpectedImprovement(..) are accepted.
+        let e =
+            load("# lavapipe\n\nfog_linear,Fail\nclear_colour,Crash,0.25\nx,UnexpectedImprovement(Pass)\n")
+                .unwrap();
+        assert_eq!(e.baseline_of("clear_colour"), Some(Status::Crash));
+        assert_eq!(e.baseline_of("fog_linear"), Some(Status::Fail));
+        assert_eq!(e.baseline_of("fog_exp"), None);
+        for (text, line, says) in [
+            ("fog_linear,Fail\nbroken line\n", 2, "is not `case,Status"),
+            ("clear_colour,Fail\ncase,Banana\n", 2, "`Banana` is not a status"),
+            // Nothing is trimmed, as in deqp-runner.
+            ("clear_colour,Fail \n", 1, "`Fail ` is not a status"),
+            (
+                "clear_colour,UnexpectedPass\n",
+                1,
+                "`UnexpectedPass` is not a status",
+            ),
+            ("a,Fail\nb,Pass\na,Crash\n", 3, "`a` is listed twice"),
+            ("  \n", 1, "is not `case,Status"),
+            (",Fail\n", 1, "is not `case,Status"),
+        ] {
+            let e = load(text).unwrap_err();
+            assert!(
+                e.contains(&format!("fails.txt:{line}:")) && e.contains(says),
+                "{text:?}: {e}"
+            );
+        }
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn skip_and_flake_lists_are_unanchored_expressions_with_includes() {
+        let dir = scratch("lists");
+        let (skips, more) = (dir.join("skips.txt"), dir.join("more-skips.txt"));
+        std::fs::write(&skips, "# lavapipe\nfog_.*\n\nmore-skips.txt\n").unwrap();
+        std::fs::write(&more, "^pbr_white$\n").unwrap();
+        let e = Expectations::load(None, &[], std::slice::from_ref(&skips)).unwrap();
+        assert!(e.skipped("fog_linear") && e.skipped("pbr_fog_x") && e.skipped("pbr_white"));
+        assert!(!e.skipped("pbr_white_furnace") && !e.skipped("clear_colour"));
+        for (text, says) in [
+            ("(unclosed\n", "not a regular expression"),
+            ("fog_linear,Fail\n", "ends in a status"),
+            ("skips.txt\n", "more than 8 deep"),
+        ] {
+            std::fs::write(&skips, text).unwrap();
+            let e = Expectations::load(None, &[], std::slice::from_ref(&skips))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("skips.txt:1:") && e.contains(says), "{text:?}: {e}");
+        }
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    /// deqp-runner's reader, written out apart from lightshow's: each non-comment line must
+    /// match `^([^,]+),([^,]+)`, the status one of its names; results.csv's third column is
+    /// the duration in seconds.
+    fn parse_like_deqp_runner(text: &str) -> Vec<(String, String, Option<f32>)> {
+        let line_re = Regex::new(r"^([^,]+),([^,]+)(?:,(.*))?$").unwrap();
+        text.lines()
+            .filter(|l| !l.is_empty() && !l.starts_with('#'))
+            .map(|l| {
+                let cap = line_re
+                    .captures(l)
+                    .unwrap_or_else(|| panic!("deqp-runner refuses {l:?}"));
+                let status = cap[2].to_string();
+                assert!(
+                    status.parse::<Status>().is_ok(),
+                    "deqp-runner refuses the status {status:?}"
+                );
+                let duration = cap.get(3).map(|d| d.as_str().parse::<f32>().unwrap());
+                (cap[1].to_string(), status, duration)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn csvs_have_deqp_runners_columns_and_order() {
+        let cases = crate::conform::registry();
+        let (a, b, c) = (&cases[2], &cases[0], &cases[1]);
+        let rows = vec![
+            Row {
+                case: a,
+                report: Some(report(a.name, Verdict::Fail)),
+                status: Status::ExpectedFail,
+            },
+            Row {
+                case: b,
+                report: Some(report(b.name, Verdict::Pass)),
+                status: Status::UnexpectedImprovement(TestStatus::Pass),
+            },
+            Row {
+                case: c,
+                report: None,
+                status: Status::Skip,
+            },
+        ];
+        let (results, failures) = deqp_csvs(&rows);
+        let parsed = parse_like_deqp_runner(&results);
+        let mut names = [a.name, b.name, c.name];
+        names.sort();
+        assert_eq!(parsed.iter().map(|r| r.0.as_str()).collect::<Vec<_>>(), names);
+        for (name, status, duration) in &parsed {
+            let (want_status, want_duration) = if name == a.name {
+                ("ExpectedFail", 1.25)
+            } else if name == b.name {
+                ("UnexpectedImprovement(Pass)", 1.25)
+            } else {
+                ("Skip", 0.0)
+            };
+            assert_eq!(
+                (status.as_str(), *duration),
+                (want_status, Some(want_duration)),
+                "{name}"
+            );
+        }
+        // failures.csv: the statuses that are not a success, two columns.
+        let failed = parse_like_deqp_runner(&failures);
+        assert_eq!(
+            failed,
+            vec![(
+                b.name.to_string(),
+                "UnexpectedImprovement(Pass)".to_string(),
+                None
+            )]
+        );
+        // Our own baseline reader takes results.csv back as a baseline.
+        let dir = scratch("csv");
+        std::fs::write(dir.join("results.csv"), &results).unwrap();
+        let e = Expectations::load(Some(&dir.join("results.csv")), &[], &[]).unwrap();
+        assert_eq!(e.baseline_of(a.name), Some(Status::ExpectedFail));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn status_messages_name_what_expected_a_failure() {
+        let case = &crate::conform::registry()[0];
+        let row = |verdict: Verdict, status: Status| Row {
+            case,
+            report: Some(report(case.name, verdict)),
+            status,
+        };
+        let seen = status_message(&row(
+            Verdict::ExpectedFailure("lp-x".into()),
+            Status::ExpectedFail,
+        ));
+        assert!(
+            seen.contains("known defect `lp-x`") && seen.contains("what went wrong"),
+            "{seen}"
+        );
+        let gone = status_message(&row(
+            Verdict::DefectNotSeen("lp-x".into()),
+            Status::UnexpectedImprovement(TestStatus::Pass),
+        ));
+        assert!(gone.contains("`lp-x`") && gone.contains("not seen"), "{gone}");
+        let listed = status_message(&row(Verdict::Fail, Status::ExpectedFail));
+        assert!(listed.contains("baseline lists it"), "{listed}");
+        assert_eq!(
+            css_class(Status::UnexpectedImprovement(TestStatus::Skip)),
+            "UnexpectedImprovement"
+        );
     }
 }

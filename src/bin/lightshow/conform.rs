@@ -26,15 +26,22 @@ pub struct ConformArgs {
     /// List the cases (name and tags) and exit.
     #[arg(long)]
     list: bool,
-    /// Expected failures, lines of `case,Fail` (deqp-runner's `*-fails.txt`).
+    /// Expected results, lines of `case,Status` (deqp-runner's `*-fails.txt`; a
+    /// `results.csv` serves too).
     #[arg(long)]
     baseline: Option<PathBuf>,
-    /// Cases that may fail intermittently: regular expressions, one a line.
+    /// Cases that may fail intermittently: unanchored regular expressions, one a line (may
+    /// be given more than once).
     #[arg(long)]
-    flakes: Option<PathBuf>,
-    /// Cases not to run: regular expressions, one a line.
+    flakes: Vec<PathBuf>,
+    /// Cases not to run: unanchored regular expressions, one a line (may be given more than
+    /// once).
     #[arg(long)]
-    skips: Option<PathBuf>,
+    skips: Vec<PathBuf>,
+    /// Exit 0 when the only failures are unexpected improvements (a case passing that the
+    /// baseline or a known defect expects to fail); deqp-runner always fails the run.
+    #[arg(long)]
+    allow_unexpected_improvement: bool,
 }
 
 pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
@@ -62,11 +69,7 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
     if args.jobs == 0 {
         bail!("--jobs must be at least 1");
     }
-    let expectations = Expectations::load(
-        args.baseline.as_deref(),
-        args.flakes.as_deref(),
-        args.skips.as_deref(),
-    )?;
+    let expectations = Expectations::load(args.baseline.as_deref(), &args.flakes, &args.skips)?;
     // Validation is what makes a verdict count: required unless explicitly turned off.
     let mut context = options.clone();
     if context.validation != Validation::Off {
@@ -109,10 +112,21 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
                         }
                     } else {
                         bar.set_message(case.name);
-                        let report = run_case(case, &run_options);
-                        let status = expectations.status(&report);
-                        if status.is_failure() {
-                            bar.println(format!("FAIL {}: {}", case.name, report.problems.join("; ")));
+                        let mut report = run_case(case, &run_options);
+                        let mut status = expectations.status(&report);
+                        if !status.is_success() {
+                            // deqp-runner's flake detection: run it again; another ending
+                            // makes it a flake (the second run's images are the ones kept).
+                            bar.set_message(format!("{} (again)", case.name));
+                            let again = run_case(case, &run_options);
+                            let second = expectations.status(&again);
+                            status = lightshow::conform::report::after_rerun(status, second);
+                            if status == Status::Flake {
+                                report = again;
+                            }
+                        }
+                        if !status.is_success() {
+                            bar.println(format!("{status} {}: {}", case.name, report.problems.join("; ")));
                         }
                         Row {
                             case,
@@ -136,35 +150,65 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
     lightshow::conform::report::write(&report_dir, &device, &rows)
         .with_context(|| format!("writing the report in {}", report_dir.display()))?;
 
-    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    let mut counts: Vec<(Status, usize)> = Vec::new();
+    for row in &rows {
+        match counts.iter_mut().find(|(s, _)| *s == row.status) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((row.status, 1)),
+        }
+    }
+    counts.sort_by_key(|(s, _)| (s.is_success(), s.as_str()));
     println!(
-        "{} cases on {}: {} pass, {} fail, {} expected-fail, {} unexpected-pass, {} flake, {} skip",
+        "{} cases on {}: {}",
         rows.len(),
         device.name,
-        count(Status::Pass),
-        count(Status::Fail),
-        count(Status::ExpectedFail),
-        count(Status::UnexpectedPass),
-        count(Status::Flake),
-        count(Status::Skip)
+        counts
+            .iter()
+            .map(|(s, n)| format!("{n} {s}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
-    for row in rows.iter().filter(|r| r.status == Status::UnexpectedPass) {
-        println!(
-            "unexpected pass: {} (update the baseline or the known-defect list)",
-            row.case.name
-        );
-    }
-    for row in rows
-        .iter()
-        .filter(|r| matches!(r.status, Status::Skip) && r.report.is_some())
-    {
-        if let Some(r) = &row.report {
-            println!("unsupported: {}: {}", row.case.name, r.problems.join("; "));
+    for row in &rows {
+        match row.status {
+            Status::UnexpectedImprovement(_) => println!(
+                "unexpected improvement: {}: {}",
+                row.case.name,
+                lightshow::conform::report::status_message(row)
+            ),
+            Status::Skip if row.report.is_some() => {
+                if let Some(r) = &row.report {
+                    println!("unsupported: {}: {}", row.case.name, r.problems.join("; "));
+                }
+            }
+            _ => {}
         }
     }
     println!("report: {}", report_dir.join("report.html").display());
-    if count(Status::Fail) > 0 {
-        bail!("{} case(s) failed", count(Status::Fail));
+    let failing: Vec<&Row<'_>> = rows
+        .iter()
+        .filter(|r| r.status.fails_run(args.allow_unexpected_improvement))
+        .collect();
+    if !failing.is_empty() {
+        let improvements = failing
+            .iter()
+            .filter(|r| matches!(r.status, Status::UnexpectedImprovement(_)))
+            .count();
+        let hint = if improvements > 0 {
+            format!(
+                "; {improvements} unexpected improvement(s): update the baseline, or pass --allow-unexpected-improvement"
+            )
+        } else {
+            String::new()
+        };
+        bail!(
+            "{} case(s) did not succeed ({}){hint}",
+            failing.len(),
+            failing
+                .iter()
+                .map(|r| format!("{} {}", r.case.name, r.status))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
     }
     Ok(())
 }
