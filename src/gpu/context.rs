@@ -179,6 +179,14 @@ impl GpuContext {
         })
     }
 
+    /// Waits until the device has finished all work submitted to it (`vkDeviceWaitIdle`):
+    /// for changes to data every frame in flight may read, such as the material buffer.
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: a valid device; no queue is used from another thread by lightshow meanwhile
+        // (callers hold the renderer mutably).
+        unsafe { self.shared.device.device_wait_idle() }.map_err(vk_error("vkDeviceWaitIdle"))
+    }
+
     /// The device in use.
     pub fn device_info(&self) -> &DeviceInfo {
         &self.shared.info

@@ -113,6 +113,18 @@ impl SceneRenderer {
         Ok(self.post.get().expect("set above"))
     }
 
+    /// Applies the changes made to `scene`'s materials since upload (or the last update)
+    /// and returns how many materials changed. Values take effect from the next frame:
+    /// colours, specular and shininess, emission, metalness and roughness, reflectivity,
+    /// blur, an index of refraction, the alpha cut-off, occlusion strength, normal scale and
+    /// UV transforms. A change that needs other textures or pipelines (a map added, another
+    /// shading model, blending turned on) is refused, naming the material: make a new
+    /// renderer for it. Waits for the device to finish the frames in flight first. A frame
+    /// whose materials differ from the applied ones is refused, never drawn with the old ones.
+    pub fn update_materials(&mut self, ctx: &GpuContext, scene: &Scene) -> Result<usize> {
+        self.scene.update_materials(ctx, scene)
+    }
+
     /// Draws `scene` (the one this renderer was built from, possibly with a moved camera,
     /// lights or transforms) through its camera into `target` and reads the colour back.
     pub fn render(

@@ -176,6 +176,9 @@ pub struct SceneGpu {
     pub(crate) no_environment: EnvironmentGpu,
     /// Skin vertices and morph deltas.
     pub(crate) deform: SceneDeform,
+    /// The materials as uploaded (or last updated): a frame whose materials differ is
+    /// refused, so that an edit is never silently ignored.
+    uploaded_materials: Vec<crate::scene::Material>,
 }
 
 impl SceneGpu {
@@ -370,6 +373,7 @@ impl SceneGpu {
             environment,
             no_environment,
             deform: SceneDeform::new(ctx, scene)?,
+            uploaded_materials: scene.materials.clone(),
         })
     }
 
@@ -448,19 +452,102 @@ impl SceneGpu {
         self.draws.len()
     }
 
-    /// Checks `scene` is the one uploaded (same meshes, materials and objects), possibly moved.
+    /// Checks `scene` is the one uploaded: the same meshes, each object with its mesh and
+    /// material, and the materials as uploaded or last updated (possibly moved, relit or
+    /// posed).
     pub(crate) fn check_scene(&self, scene: &Scene) -> Result<()> {
         scene.validate()?;
-        if scene.meshes.len() != self.meshes.len()
-            || scene.materials.len() != self.material_sets.len()
-            || scene.objects.len() != self.draws.len()
+        self.check_shape(scene)?;
+        if let Some(i) =
+            (0..scene.materials.len()).find(|&i| scene.materials[i] != self.uploaded_materials[i])
         {
             return Err(Error::InvalidInput {
-                what: "scene".into(),
-                message: "its meshes, materials or objects changed since upload; make a new renderer".into(),
+                what: format!("material {i} `{}`", scene.materials[i].name),
+                message:
+                    "it changed since it was uploaded; apply the change with SceneRenderer::update_materials \
+                          before the frame, or make a new renderer"
+                        .into(),
             });
         }
         Ok(())
+    }
+
+    /// The counts of meshes, materials and objects, and each object's mesh and material.
+    fn check_shape(&self, scene: &Scene) -> Result<()> {
+        let changed = |message: String| Error::InvalidInput {
+            what: "scene".into(),
+            message,
+        };
+        if scene.meshes.len() != self.meshes.len()
+            || scene.textures.len() != self.textures.len()
+            || scene.materials.len() != self.uploaded_materials.len()
+            || scene.objects.len() != self.draws.len()
+        {
+            return Err(changed(
+                "its meshes, textures, materials or objects changed in number since upload; make a new renderer".into(),
+            ));
+        }
+        for (i, object) in scene.objects.iter().enumerate() {
+            let draw = &self.draws[self.object_draws[i] as usize];
+            let mesh = match draw.mesh {
+                MeshRef::Plain(m) | MeshRef::Faceted(m) => m,
+            };
+            if draw.material as usize != object.material || mesh != object.mesh {
+                return Err(changed(format!(
+                    "object {i} now draws mesh {} with material {} (uploaded: mesh {mesh}, material {}); make a new renderer",
+                    object.mesh, object.material, draw.material
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes `scene`'s materials where they differ from the uploaded ones, and returns how
+    /// many did. Only values the material buffer holds may change (colours, specular and
+    /// shininess, emission, metalness and roughness, reflectivity, blur, an index of
+    /// refraction, the alpha cut-off, occlusion strength, normal scale, UV transforms): a
+    /// change that would need other textures, pipelines or draws is refused, naming the
+    /// material. Waits for the device to go idle first, since every frame in flight reads the
+    /// buffer.
+    pub(crate) fn update_materials(&mut self, ctx: &GpuContext, scene: &Scene) -> Result<usize> {
+        scene.validate()?;
+        self.check_shape(scene)?;
+        let changed: Vec<usize> = (0..scene.materials.len())
+            .filter(|&i| scene.materials[i] != self.uploaded_materials[i])
+            .collect();
+        for &i in &changed {
+            let (new, old) = (&scene.materials[i], &self.uploaded_materials[i]);
+            let same_draws = self.draws.iter().filter(|d| d.material as usize == i).all(|d| {
+                self.shaders_for(new, &scene.meshes[scene.objects[d.object as usize].mesh]) == d.shaders
+            });
+            if !same_draws || MaterialBindings::of(new) != MaterialBindings::of(old) {
+                return Err(Error::InvalidInput {
+                    what: format!("material {i} `{}`", new.name),
+                    message: "the change needs other textures, pipelines or draws (its maps, stages, shading \
+                              model, alpha mode, sidedness or environment use changed), which are fixed at upload; \
+                              make a new renderer"
+                        .into(),
+                });
+            }
+        }
+        if changed.is_empty() {
+            return Ok(0);
+        }
+        let bytes: Vec<u8> = scene.materials.iter().flat_map(GpuMaterial::bytes).collect();
+        ctx.wait_idle()?;
+        self.materials.write(0, &bytes);
+        self.uploaded_materials.clone_from(&scene.materials);
+        Ok(changed.len())
+    }
+
+    /// The shaders a draw of `mesh` with `material` gets, as at upload.
+    fn shaders_for(&self, material: &crate::scene::Material, mesh: &Mesh) -> MeshShaders {
+        let shaders = MeshShaders::of(material, mesh, self.clip_planes);
+        if self.specialised_lights {
+            shaders
+        } else {
+            shaders.generic()
+        }
     }
 
     pub(crate) fn mesh(&self, mesh: MeshRef) -> &GpuMesh {
@@ -505,6 +592,39 @@ impl SceneGpu {
                 .collect(),
             materials: graph.import_buffer("materials", &self.materials, SyncState::UNDEFINED, None),
             draw_objects: graph.import_buffer("draw objects", &self.draw_objects, SyncState::UNDEFINED, None),
+        }
+    }
+}
+
+/// What a material decided at upload besides its bytes: the textures its descriptor set
+/// binds, the faceted mesh flat shading draws, whether it reads the environment, and its
+/// sidedness.
+#[derive(PartialEq)]
+struct MaterialBindings {
+    textures: [Option<usize>; 9],
+    flat: bool,
+    uses_environment: bool,
+    double_sided: bool,
+}
+
+impl MaterialBindings {
+    fn of(m: &crate::scene::Material) -> Self {
+        let stage = |i: usize| m.stages.get(i).map(|s| s.texture);
+        Self {
+            textures: [
+                m.base_texture,
+                stage(0),
+                stage(1),
+                stage(2),
+                m.gloss_map,
+                m.emission_map,
+                m.normal_map,
+                m.metallic_roughness_map,
+                m.occlusion_map,
+            ],
+            flat: m.shading == ShadingModel::Flat,
+            uses_environment: m.reflectivity > 0.0 || m.ior.is_some(),
+            double_sided: m.double_sided,
         }
     }
 }

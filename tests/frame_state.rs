@@ -1,0 +1,144 @@
+//! Uploaded assets against the frame's state: a material edited between frames takes effect
+//! through `SceneRenderer::update_materials` (the pixels follow its CPU twin), a frame whose
+//! materials were edited without it is refused, and changes the upload fixed (textures, the
+//! objects' meshes and materials) are refused with what to do.
+
+mod one_device;
+
+use glam::{Mat4, Vec3, Vec4};
+use lightshow::gpu::{ContextOptions, GpuContext};
+use lightshow::reference::lighting::light_surface;
+use lightshow::reference::tonemap::display_from_hdr;
+use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::scene::{Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, Tonemap};
+
+const SIZE: u32 = 48;
+
+/// A Phong floor filling the view, lit straight down, seen from straight above.
+fn floor(material: Material) -> Scene {
+    let camera = Camera {
+        eye: Vec3::new(0.0, 3.0, 0.0),
+        target: Vec3::ZERO,
+        up: Vec3::NEG_Z,
+        fov_y: 40f32.to_radians(),
+        near: 0.1,
+        far: 50.0,
+        orthographic: None,
+    };
+    Scene {
+        meshes: vec![Mesh::plane(40.0, 1.0)],
+        materials: vec![material.clone(), material],
+        objects: vec![Object {
+            mesh: 0,
+            material: 0,
+            transform: Mat4::IDENTITY,
+        }],
+        lights: vec![Light {
+            name: "sun".into(),
+            colour: Vec3::ONE,
+            kind: LightKind::Directional { direction: Vec3::Y },
+            range: None,
+        }],
+        tonemap: Tonemap::None,
+        ..Scene::with_camera(camera)
+    }
+}
+
+/// What the twin says the floor's centre pixel is: the point under the eye, lit by the sun.
+fn twin_centre(scene: &Scene) -> [u8; 4] {
+    let m = &scene.materials[0];
+    let lit = light_surface(
+        &scene.lights,
+        Vec3::ZERO,
+        Vec3::Y,
+        scene.camera.eye,
+        m.shininess,
+        false,
+    );
+    let c = m.base_colour.truncate() * lit.diffuse + m.specular * lit.specular;
+    display_from_hdr(Tonemap::None, c.extend(1.0))
+}
+
+fn assert_near(got: [u8; 4], want: [u8; 4], what: &str) {
+    let off = (0..3)
+        .map(|c| (i32::from(got[c]) - i32::from(want[c])).abs())
+        .max()
+        .unwrap();
+    // 2 codes, the lighting cases' tolerance: f32 on the GPU, one 8-bit rounding.
+    assert!(off <= 2, "{what}: rendered {got:?}, the twin says {want:?}");
+}
+
+#[test]
+fn materials_edited_between_frames() {
+    let _one_device = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    let canary = ctx.canary();
+    let target = OffscreenTarget::new(&ctx, SIZE, SIZE).unwrap();
+    let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let first = renderer.render(&ctx, &scene, &target).unwrap().0;
+    let centre = |image: &image::RgbaImage| image.get_pixel(SIZE / 2, SIZE / 2).0;
+    assert_near(centre(&first), twin_centre(&scene), "before the edit");
+
+    // Another colour and a highlight: refused until applied, then drawn as the twin says.
+    scene.materials[0].name = "floor".into();
+    scene.materials[0].base_colour = Vec4::new(0.1, 0.3, 0.7, 1.0);
+    scene.materials[0].specular = Vec3::splat(0.25);
+    scene.materials[0].shininess = 8.0;
+    let refused = renderer.render(&ctx, &scene, &target).unwrap_err().to_string();
+    assert!(
+        refused.contains("material 0 `floor`") && refused.contains("update_materials"),
+        "{refused}"
+    );
+    assert_eq!(renderer.update_materials(&ctx, &scene).unwrap(), 1);
+    let second = renderer.render(&ctx, &scene, &target).unwrap().0;
+    assert_near(centre(&second), twin_centre(&scene), "after the edit");
+    let changed = first
+        .pixels()
+        .zip(second.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(
+        changed,
+        (SIZE * SIZE) as usize,
+        "every pixel of the floor changes"
+    );
+    assert_eq!(
+        renderer.update_materials(&ctx, &scene).unwrap(),
+        0,
+        "nothing left to apply"
+    );
+
+    // What the upload fixed is refused, saying to make a new renderer.
+    let mut unlit = scene.clone();
+    unlit.materials[0].shading = ShadingModel::Unlit;
+    let e = renderer.update_materials(&ctx, &unlit).unwrap_err().to_string();
+    assert!(
+        e.contains("material 0 `floor`") && e.contains("make a new renderer"),
+        "{e}"
+    );
+    let mut textured = scene.clone();
+    textured.textures = vec![lightshow::scene::checker_texture(
+        "checker",
+        8,
+        2,
+        [255; 4],
+        [0, 0, 0, 255],
+    )];
+    let e = renderer.render(&ctx, &textured, &target).unwrap_err().to_string();
+    assert!(e.contains("textures") && e.contains("make a new renderer"), "{e}");
+    let mut moved = scene.clone();
+    moved.objects[0].material = 1;
+    let e = renderer.render(&ctx, &moved, &target).unwrap_err().to_string();
+    assert!(e.contains("object 0") && e.contains("make a new renderer"), "{e}");
+    // The renderer still draws the applied state.
+    assert_eq!(renderer.render(&ctx, &scene, &target).unwrap().0, second);
+    drop((renderer, target));
+    drop(ctx);
+    assert_eq!(
+        canary.count(),
+        0,
+        "validation reported {} message(s)",
+        canary.count()
+    );
+}
