@@ -47,6 +47,37 @@ struct Axis {
     values: Vec<String>,
 }
 
+/// Sets `LIGHTSHOW_COMMIT` to the checkout's commit when lightshow is built from its own git checkout, for the conformance report; `unknown`
+/// otherwise (a crate from a registry, or lightshow vendored inside another repository).
+fn emit_commit(manifest: &std::path::Path) {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(manifest)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let own_checkout = git(&["rev-parse", "--show-toplevel"])
+        .is_some_and(|top| std::path::Path::new(&top).canonicalize().ok() == manifest.canonicalize().ok());
+    let commit = if own_checkout {
+        let head = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
+        if let Some(dir) = git(&["rev-parse", "--absolute-git-dir"]) {
+            // The commit changes with HEAD and with the branch it names.
+            println!("cargo:rerun-if-changed={dir}/HEAD");
+            if let Some(reference) = git(&["symbolic-ref", "-q", "HEAD"]) {
+                println!("cargo:rerun-if-changed={dir}/{reference}");
+            }
+        }
+        head
+    } else {
+        "unknown".into()
+    };
+    println!("cargo:rustc-env=LIGHTSHOW_COMMIT={commit}");
+}
+
 fn main() {
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
     let glsl_dir = manifest.join("glsl");
@@ -54,6 +85,7 @@ fn main() {
     // A directory makes cargo rescan every file under it, includes among them.
     println!("cargo:rerun-if-changed=glsl");
     println!("cargo:rerun-if-changed=build.rs");
+    emit_commit(&manifest);
 
     let mut sources: Vec<PathBuf> = std::fs::read_dir(&glsl_dir)
         .unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", glsl_dir.display())))

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what lightshow needs to build and run on Debian 12 / Ubuntu, only where missing:
 # the Vulkan loader, Mesa's CPU driver (lavapipe), the Khronos validation layer, and the static
-# shaderc/glslang/SPIRV-Tools libraries that build.rs links. Uses sudo when not root.
+# shaderc/glslang/SPIRV-Tools libraries that build.rs links, and whatever the sourcing script
+# lists in `extra_packages`. Uses sudo when not root.
 # Sourced by scripts/showcase.sh and scripts/test.sh.
 set -euo pipefail
 
@@ -9,6 +10,8 @@ packages=(mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers l
           build-essential ca-certificates curl
           # the window viewer under a virtual X server; winit loads these at run time
           xvfb xauth libxkbcommon-x11-0 libxcursor1 libxrandr2 libxi6 libx11-xcb1)
+# What the sourcing script needs besides (scripts/test.sh: Chromium, for the report's test).
+packages+=(${extra_packages[@]+"${extra_packages[@]}"})
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

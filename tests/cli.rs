@@ -565,6 +565,54 @@ fn conform_writes_every_report_form() {
         serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap()).unwrap();
     assert_eq!(json["cases"].as_array().unwrap().len(), lines.len());
     assert!(json["device"]["name"].is_string());
+    // The run describes itself: validation on by default (this is a debug binary, but the
+    // default is the same in release), the filter, a date, a commit.
+    assert_eq!(
+        json["run"]["validation"],
+        serde_json::Value::Bool(true),
+        "{}",
+        json["run"]
+    );
+    assert_eq!(json["run"]["filters"], serde_json::json!(["fog_*"]));
+    assert!(
+        json["run"]["started"].as_str().unwrap().ends_with('Z'),
+        "{}",
+        json["run"]
+    );
+    assert!(!json["run"]["commit"].as_str().unwrap().is_empty());
+    let junit = std::fs::read_to_string(report.join("junit.xml")).unwrap();
+    assert!(
+        junit.contains("<property name=\"validation\" value=\"on:"),
+        "{junit}"
+    );
+}
+
+#[test]
+fn conform_without_validation_says_so_in_every_report() {
+    let dir = scratch("conform-no-validate");
+    let report = dir.join("report");
+    let output = lightshow(
+        &[
+            "--no-validate",
+            "conform",
+            "--filter",
+            "clear_colour",
+            "--report",
+            report.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap()).unwrap();
+    assert_eq!(json["run"]["validation"], serde_json::Value::Bool(false));
+    let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    assert!(
+        html.contains("<th>validation</th><td>OFF (--no-validate)"),
+        "{html}"
+    );
+    let junit = std::fs::read_to_string(report.join("junit.xml")).unwrap();
+    assert!(junit.contains("value=\"OFF (--no-validate)"), "{junit}");
 }
 
 #[test]

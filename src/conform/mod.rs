@@ -21,6 +21,7 @@ mod pbr_cases;
 mod pipeline_cases;
 pub mod renderers;
 pub mod report;
+pub mod run_info;
 mod shading_cases;
 pub mod shape_cases;
 pub mod status;
@@ -342,7 +343,7 @@ pub fn run_case_with(case: &Case, options: &RunOptions, alter: impl FnOnce(&mut 
     report.driver = info.driver.clone();
     let canary = ctx.canary();
     if !ctx.validation_enabled() {
-        log::warn!("case {} runs without validation", case.name);
+        log::debug!("case {} runs without validation", case.name);
     }
     let output = (case.run)(&ctx);
     drop(ctx);

@@ -56,7 +56,9 @@ pub(super) fn load_keeps_contents(ctx: &GpuContext) -> Result<CaseOutput> {
         f64::from(u8::from(loaded)),
         1.0,
     ));
-    out.notes.push(format!("colour load ops per pass: {loads:?}"));
+    let loads: Vec<String> = loads.iter().map(ToString::to_string).collect();
+    out.notes
+        .push(format!("colour load ops per pass: {}", loads.join("; ")));
     Ok(out)
 }
 

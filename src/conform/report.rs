@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use regex::Regex;
 
+use super::run_info::RunInfo;
 use super::{Case, CaseReport, Verdict};
 use crate::gpu::DeviceInfo;
 
@@ -214,13 +215,24 @@ fn escape(text: &str) -> String {
 }
 
 /// An artifact's path relative to the report directory, for links.
+/// A case's problems with the report directory's own path taken out: a report carries no
+/// absolute path of the machine it ran on, and its images are named relative to it.
+fn portable_problems(dir: &Path, report: &CaseReport) -> Vec<String> {
+    report.problems.iter().map(|p| portable(dir, p)).collect()
+}
+
+/// `text` with the report directory's path taken out of the paths in it.
+fn portable(dir: &Path, text: &str) -> String {
+    text.replace(&format!("{}/", dir.display()), "")
+}
+
 fn relative(dir: &Path, path: &Path) -> String {
     path.strip_prefix(dir).unwrap_or(path).display().to_string()
 }
 
 fn metrics(report: &CaseReport) -> Vec<(String, String)> {
     let mut out = Vec::new();
-    if let Some(c) = &report.comparison {
+    if let Some(c) = report.comparison.as_ref().filter(|c| c.compared > 0) {
         out.push(("max channel error".into(), c.max_channel_error.to_string()));
         out.push((
             "failing pixels".into(),
@@ -253,20 +265,20 @@ pub fn deqp_csvs(rows: &[Row<'_>]) -> (String, String) {
 
 /// Writes `results.csv`, `failures.csv`, `results.json`, `junit.xml` and `report.html` into
 /// `dir` (the case images are already under it).
-pub fn write(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> std::io::Result<()> {
+pub fn write(dir: &Path, device: &DeviceInfo, run: &RunInfo, rows: &[Row<'_>]) -> std::io::Result<()> {
     let (results, failures) = deqp_csvs(rows);
     let write = |name: &str, text: String| {
         crate::output::write_bytes_atomic(&dir.join(name), text.as_bytes()).map_err(std::io::Error::other)
     };
     write("results.csv", results)?;
     write("failures.csv", failures)?;
-    write("results.json", json(dir, device, rows))?;
-    write("junit.xml", junit(device, rows))?;
-    write("report.html", html(dir, device, rows))?;
+    write("results.json", json(dir, device, run, rows))?;
+    write("junit.xml", junit(dir, device, run, rows))?;
+    write("report.html", html(dir, device, run, rows))?;
     Ok(())
 }
 
-fn json(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
+fn json(dir: &Path, device: &DeviceInfo, run: &RunInfo, rows: &[Row<'_>]) -> String {
     let cases: Vec<serde_json::Value> = rows
         .iter()
         .map(|row| {
@@ -279,7 +291,8 @@ fn json(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
             });
             if let Some(r) = &row.report {
                 case["duration_s"] = r.duration.as_secs_f64().into();
-                case["problems"] = r.problems.clone().into();
+                case["problems"] = portable_problems(dir, r).into();
+                case["status_message"] = portable(dir, &status_message(row)).into();
                 case["notes"] = r.notes.clone().into();
                 case["validation_messages"] = r.validation_messages.clone().into();
                 if let Some(c) = &r.comparison {
@@ -317,12 +330,16 @@ fn json(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
             "driver_id": device.driver_id,
             "driver_name": device.driver_name,
             "driver_info": device.driver_info,
-            "api_version": format!(
-                "{}.{}.{}",
-                ash::vk::api_version_major(device.api_version),
-                ash::vk::api_version_minor(device.api_version),
-                ash::vk::api_version_patch(device.api_version)
-            ),
+            "api_version": device.vulkan_version(),
+        },
+        "run": {
+            "lightshow_version": run.lightshow_version,
+            "commit": run.commit,
+            "validation": run.validation,
+            "filters": run.filters,
+            "expectations": run.expectations.iter().map(|(role, file)| serde_json::json!({ "role": role, "file": file })).collect::<Vec<_>>(),
+            "started": run.started,
+            "duration_s": run.duration.as_secs_f64(),
         },
         "counts": counts,
         "cases": cases,
@@ -373,9 +390,16 @@ fn css_class(status: Status) -> &'static str {
     }
 }
 
-fn junit(device: &DeviceInfo, rows: &[Row<'_>]) -> String {
-    use quick_junit::{NonSuccessKind, Report, TestCase, TestCaseStatus, TestSuite};
+fn junit(dir: &Path, device: &DeviceInfo, run: &RunInfo, rows: &[Row<'_>]) -> String {
+    use quick_junit::{NonSuccessKind, Property, Report, TestCase, TestCaseStatus, TestSuite};
     let mut suite = TestSuite::new(format!("lightshow conform on {}", device.name));
+    for (name, value) in run.rows(device) {
+        suite.add_property(Property::new(name, value));
+    }
+    if let Ok(started) = chrono::DateTime::parse_from_rfc3339(&run.started) {
+        suite.set_timestamp(started);
+    }
+    suite.set_time(run.duration);
     for row in rows {
         // ExpectedFail is a skip naming what expected it, as CI dashboards show known
         // failures; an unexpected improvement fails, as it fails the run.
@@ -392,9 +416,9 @@ fn junit(device: &DeviceInfo, rows: &[Row<'_>]) -> String {
         if let Some(r) = &row.report
             && !r.problems.is_empty()
         {
-            status.set_description(r.problems.join("\n"));
+            status.set_description(portable_problems(dir, r).join("\n"));
         }
-        status.set_message(status_message(row));
+        status.set_message(portable(dir, &status_message(row)));
         let mut case = TestCase::new(row.case.name, status);
         case.set_classname(row.case.tags()[0]);
         if let Some(r) = &row.report {
@@ -407,7 +431,7 @@ fn junit(device: &DeviceInfo, rows: &[Row<'_>]) -> String {
     report.to_string().unwrap_or_default()
 }
 
-fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
+fn html(dir: &Path, device: &DeviceInfo, run: &RunInfo, rows: &[Row<'_>]) -> String {
     // Each status the run has, in the order a reader looks for them.
     let mut counts: Vec<(Status, usize)> = Vec::new();
     let mut order: Vec<Status> = rows.iter().map(|r| r.status).collect();
@@ -420,7 +444,7 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
     h.push_str(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>lightshow conform</title><style>\n\
          body{font:14px system-ui,sans-serif;margin:2em;max-width:1200px}\n\
-         table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}\n\
+         table{border-collapse:collapse}.run th{text-align:right}td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}\n\
          .Pass{background:#dfd}.Fail{background:#fcc}.ExpectedFail{background:#ffd}.UnexpectedImprovement{background:#def}.Crash,.Timeout,.Missing{background:#f99}.KnownFlake{background:#fdb}\n\
          .Flake{background:#fdb}.Skip{background:#eee}\n\
          .case{border-top:2px solid #888;margin-top:1.5em;padding-top:.5em}\n\
@@ -430,15 +454,11 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
          </style></head><body>\n",
     );
     writeln!(h, "<h1>lightshow conform</h1>").unwrap();
-    writeln!(
-        h,
-        "<p>Device <b>{}</b>, driver {} ({}), {}.</p>",
-        escape(&device.name),
-        escape(&device.driver),
-        escape(&device.driver_id),
-        escape(&device.driver_info)
-    )
-    .unwrap();
+    h.push_str("<table class=\"run\">");
+    for (name, value) in run.rows(device) {
+        write!(h, "<tr><th>{}</th><td>{}</td></tr>", escape(name), escape(&value)).unwrap();
+    }
+    h.push_str("</table><h2>Summary</h2>\n");
     h.push_str("<table><tr>");
     for (status, n) in &counts {
         write!(
@@ -457,9 +477,13 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
                 .map_or((String::new(), String::new(), String::new()), |r| {
                     (
                         r.comparison
+                            .filter(|c| c.compared > 0)
                             .map_or(String::new(), |c| c.max_channel_error.to_string()),
-                        r.comparison
-                            .map_or(String::new(), |c| format!("{} / {}", c.outliers, c.compared)),
+                        match r.comparison {
+                            Some(c) if c.compared > 0 => format!("{} / {}", c.outliers, c.compared),
+                            // No pixel was compared: say what was checked instead.
+                            _ => format!("checks only ({})", r.checks.len()),
+                        },
                         format!("{:.2} s", r.duration.as_secs_f64()),
                     )
                 });
@@ -483,7 +507,7 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
             row.status,
             escape(row.case.summary),
             escape(row.case.tolerance_reason),
-            escape(&status_message(row))
+            escape(&portable(dir, &status_message(row)))
         )
         .unwrap();
         let Some(r) = &row.report else {
@@ -497,10 +521,11 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
                 ("actual", &a.actual),
                 ("error mask", &a.difference),
             ] {
+                let src = escape(&relative(dir, path));
                 write!(
                     h,
-                    "<figure><img src=\"{}\" alt=\"{label}\"><figcaption>{label}</figcaption></figure>",
-                    escape(&relative(dir, path))
+                    "<figure><a href=\"{src}\" title=\"full size\"><img src=\"{src}\" alt=\"{label}\"></a>\
+                     <figcaption>{label} (<a href=\"{src}\">full size</a>)</figcaption></figure>",
                 )
                 .unwrap();
             }
@@ -520,8 +545,22 @@ fn html(dir: &Path, device: &DeviceInfo, rows: &[Row<'_>]) -> String {
         for note in &r.notes {
             write!(h, "<p>{}</p>", escape(note)).unwrap();
         }
+        if r.comparison.is_none_or(|c| c.compared == 0) {
+            write!(
+                h,
+                "<p>No image is compared: the case checks {}.</p>",
+                escape(
+                    &r.checks
+                        .iter()
+                        .map(|c| c.name.replace('_', " "))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            )
+            .unwrap();
+        }
         if !r.problems.is_empty() {
-            write!(h, "<pre>{}</pre>", escape(&r.problems.join("\n"))).unwrap();
+            write!(h, "<pre>{}</pre>", escape(&portable_problems(dir, r).join("\n"))).unwrap();
         }
         h.push_str("</div>\n");
     }

@@ -122,7 +122,10 @@ pub(super) fn two_views(ctx: &GpuContext) -> Result<CaseOutput> {
         f64::from(w * h) / 2.0,
     ));
     out.notes
-        .push(format!("left: the scene's camera; right: {other:?}"));
+        .push(format!(
+            "left: the scene's camera; right: the camera moved to the eye ({:.2}, {:.2}, {:.2}), looking at the same target",
+            other.eye.x, other.eye.y, other.eye.z
+        ));
     Ok(out)
 }
 

@@ -88,6 +88,18 @@ pub struct DeviceInfo {
     pub capabilities: Capabilities,
 }
 
+impl DeviceInfo {
+    /// `apiVersion` as `major.minor.patch`.
+    pub fn vulkan_version(&self) -> String {
+        format!(
+            "{}.{}.{}",
+            vk::api_version_major(self.api_version),
+            vk::api_version_minor(self.api_version),
+            vk::api_version_patch(self.api_version)
+        )
+    }
+}
+
 impl Capabilities {
     /// The anisotropy a sampler asking for `requested` gets: 1 without `samplerAnisotropy`,
     /// else clamped to `maxSamplerAnisotropy`.

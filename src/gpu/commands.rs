@@ -55,6 +55,27 @@ pub enum LoadOp {
     DontCare,
 }
 
+impl std::fmt::Display for LoadOp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Clear(value) => write!(f, "clear to {value}"),
+            Self::Load => f.write_str("load"),
+            Self::DontCare => f.write_str("don't care"),
+        }
+    }
+}
+
+impl std::fmt::Display for ClearValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Colour([r, g, b, a]) => write!(f, "colour ({r:.3}, {g:.3}, {b:.3}, {a:.3})"),
+            Self::DepthStencil(d, s) => write!(f, "depth {d}, stencil {s}"),
+            Self::Depth(d) => write!(f, "depth {d}"),
+            Self::Stencil(s) => write!(f, "stencil {s}"),
+        }
+    }
+}
+
 /// What a render pass does with what it wrote.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StoreOp {

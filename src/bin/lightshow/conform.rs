@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::{Context, Result, bail};
 use lightshow::conform::report::{Expectations, Row, Status};
+use lightshow::conform::run_info::RunInfo;
 use lightshow::conform::{Case, RunOptions, registry, run_case};
 use lightshow::gpu::{ContextOptions, GpuContext, Validation};
 
@@ -44,7 +45,8 @@ pub struct ConformArgs {
     allow_unexpected_improvement: bool,
 }
 
-pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
+pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) -> Result<()> {
+    let started = (std::time::SystemTime::now(), std::time::Instant::now());
     let patterns = args
         .filter
         .iter()
@@ -70,11 +72,15 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
         bail!("--jobs must be at least 1");
     }
     let expectations = Expectations::load(args.baseline.as_deref(), &args.flakes, &args.skips)?;
-    // Validation is what makes a verdict count: required unless explicitly turned off.
+    // Validation is what makes a verdict count: required, in release builds too, unless
+    // --no-validate turns it off (and then every report says so).
     let mut context = options.clone();
-    if context.validation != Validation::Off {
-        context.validation = Validation::Required;
-    }
+    context.validation = if no_validate {
+        log::warn!("--no-validate: verdicts will not count validation messages; the report says so");
+        Validation::Off
+    } else {
+        Validation::Required
+    };
     if args.jobs > 1 && context.validation == Validation::Required {
         log::warn!(
             "--jobs {} with validation: the Khronos validation layer (Debian 12's 1.3.239 among others) can crash when one job creates or destroys its device while another draws (KhronosGroup/Vulkan-ValidationLayers#4391); use --jobs 1 if a run dies with SIGSEGV",
@@ -86,7 +92,7 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
         .with_context(|| format!("cannot create {}", args.report.display()))?;
     let report_dir = args.report.canonicalize()?;
     let run_options = RunOptions {
-        context,
+        context: context.clone(),
         always_write_artifacts: true,
         ..RunOptions::new(report_dir.join("images"))
     };
@@ -147,7 +153,25 @@ pub fn conform(options: &ContextOptions, args: &ConformArgs) -> Result<()> {
         .into_iter()
         .map(|r| r.expect("every case ran"))
         .collect();
-    lightshow::conform::report::write(&report_dir, &device, &rows)
+    let file_name = |p: &PathBuf| {
+        p.file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+    };
+    let expectations = args
+        .baseline
+        .iter()
+        .map(|p| ("baseline".to_string(), file_name(p)))
+        .chain(args.flakes.iter().map(|p| ("flakes".to_string(), file_name(p))))
+        .chain(args.skips.iter().map(|p| ("skips".to_string(), file_name(p))))
+        .collect();
+    let run = RunInfo::new(
+        context.validation == Validation::Required,
+        args.filter.clone(),
+        expectations,
+        started.0,
+        started.1.elapsed(),
+    );
+    lightshow::conform::report::write(&report_dir, &device, &run, &rows)
         .with_context(|| format!("writing the report in {}", report_dir.display()))?;
 
     let mut counts: Vec<(Status, usize)> = Vec::new();

@@ -357,7 +357,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => render(&options, &args),
         Command::Normalmap(args) => normalmap(&args),
         Command::Info => info(),
-        Command::Conform(args) => conform::conform(&options, &args),
+        Command::Conform(args) => conform::conform(&options, cli.no_validate, &args),
         Command::Graph { dot, post } => graph(&options, dot, &post),
     }
 }
