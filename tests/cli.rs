@@ -1122,3 +1122,105 @@ fn render_default_anisotropy_follows_the_device() {
         );
     }
 }
+
+/// `--isolate` runs each case in a child process: a case whose process aborts is a `Crash`,
+/// one that hangs past `--timeout` is killed as a `Timeout`, and the run goes on to the next
+/// case either way; a baseline listing the crash makes it expected. (The faults are injected
+/// into the child by `LIGHTSHOW_TEST_FAULT`, the binary's test hook.)
+#[test]
+fn conform_isolate_records_crash_and_timeout_and_goes_on() {
+    let dir = scratch("conform-isolate");
+    let run = |fault: &str, extra: &[&str]| {
+        let report = dir.join(fault.replace(':', "-"));
+        let mut args = vec![
+            "conform",
+            "--isolate",
+            "--timeout",
+            "3",
+            "--filter",
+            "clear_colour,flat_triangles",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let output = lightshow(&args, &[("LIGHTSHOW_TEST_FAULT", fault)]);
+        let results = std::fs::read_to_string(report.join("results.csv")).unwrap();
+        let statuses: Vec<(String, String)> = results
+            .lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[0].to_string(), f[1].to_string())
+            })
+            .collect();
+        (output, statuses, report)
+    };
+    let pair = |a: &str, b: &str| (a.to_string(), b.to_string());
+    let (output, statuses, report) = run("abort:clear_colour", &[]);
+    assert_fails_with(&output, "clear_colour Crash");
+    assert_eq!(
+        statuses,
+        [pair("clear_colour", "Crash"), pair("flat_triangles", "Pass")]
+    );
+    let log = std::fs::read_to_string(report.join("logs/clear_colour.log")).unwrap();
+    let json = std::fs::read_to_string(report.join("results.json")).unwrap();
+    assert!(
+        json.contains("SIGABRT"),
+        "the problem names the signal: {json} (log: {log})"
+    );
+
+    let started = std::time::Instant::now();
+    let (output, statuses, _) = run("hang:flat_triangles", &[]);
+    assert_fails_with(&output, "flat_triangles Timeout");
+    assert_eq!(
+        statuses,
+        [pair("clear_colour", "Pass"), pair("flat_triangles", "Timeout")]
+    );
+    // Killed at the timeout, twice (the flake rerun), not left running.
+    assert!(started.elapsed().as_secs_f64() < 30.0, "{:?}", started.elapsed());
+
+    let baseline = dir.join("fails.txt");
+    std::fs::write(&baseline, "clear_colour,Crash\n").unwrap();
+    let (output, statuses, _) = run("abort:clear_colour", &["--baseline", baseline.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(statuses[0], pair("clear_colour", "ExpectedFail"));
+}
+
+/// deqp-runner's selection: `--fraction N --fraction-start K` take every N-th case from the
+/// K-th, over the whole registry, so the parts are disjoint and together the whole list;
+/// `--include-tests` keeps names an unanchored expression matches.
+#[test]
+fn conform_fractions_partition_the_cases() {
+    let list = |extra: &[&str]| -> Vec<String> {
+        let mut args = vec!["conform", "--list"];
+        args.extend_from_slice(extra);
+        let output = lightshow(&args, &[]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        String::from_utf8_lossy(&output.stdout)
+            .lines()
+            .map(|l| l.split(' ').next().unwrap().to_string())
+            .collect()
+    };
+    let all = list(&[]);
+    let mut parts: Vec<String> = (1..=3)
+        .flat_map(|k| list(&["--fraction", "3", "--fraction-start", &k.to_string()]))
+        .collect();
+    let first = list(&["--fraction", "3", "--fraction-start", "1"]);
+    assert_eq!(first, all.iter().step_by(3).cloned().collect::<Vec<_>>());
+    parts.sort();
+    let mut sorted = all.clone();
+    sorted.sort();
+    assert_eq!(parts, sorted, "the three parts are the whole list, once each");
+    let fog = list(&["--include-tests", "fog_exp"]);
+    assert_eq!(fog, ["fog_exp", "fog_exp2", "fog_exp_view_depth"]);
+    assert_fails_with(
+        &lightshow(
+            &["conform", "--list", "--fraction", "2", "--fraction-start", "3"],
+            &[],
+        ),
+        "--fraction-start 3 is past --fraction 2",
+    );
+    assert_fails_with(
+        &lightshow(&["conform", "--list", "--fraction", "0"], &[]),
+        "--fraction",
+    );
+}

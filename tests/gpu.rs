@@ -97,12 +97,14 @@ fn verdict_of(report: &CaseReport) -> Result<(), Failed> {
             );
             Ok(())
         }
-        Verdict::Unsupported(_) | Verdict::Fail => Err(Failed::from(format!(
-            "{name} on `{}` ({:?}):\n{}",
-            report.device,
-            report.verdict,
-            report.problems.join("\n")
-        ))),
+        Verdict::Unsupported(_) | Verdict::Fail | Verdict::Crash(_) | Verdict::Timeout(_) => {
+            Err(Failed::from(format!(
+                "{name} on `{}` ({:?}):\n{}",
+                report.device,
+                report.verdict,
+                report.problems.join("\n")
+            )))
+        }
     }
 }
 

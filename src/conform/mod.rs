@@ -28,6 +28,7 @@ pub mod status;
 pub mod texture_cases;
 pub mod texture_verify;
 mod view_cases;
+pub mod wire;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -262,6 +263,10 @@ pub enum Verdict {
     DefectNotSeen(String),
     /// The device lacks an optional feature the case needs (named).
     Unsupported(String),
+    /// The process running it died (a case run in a child process): how it ended.
+    Crash(String),
+    /// It ran past its time limit (a case run in a child process).
+    Timeout(Duration),
 }
 
 /// A case's outcome.
@@ -296,7 +301,10 @@ pub struct CaseReport {
 impl CaseReport {
     /// Whether the verdict is a failure no known defect explains.
     pub fn failed(&self) -> bool {
-        self.verdict == Verdict::Fail
+        matches!(
+            self.verdict,
+            Verdict::Fail | Verdict::Crash(_) | Verdict::Timeout(_)
+        )
     }
 }
 

@@ -182,6 +182,8 @@ impl Expectations {
             Verdict::Unsupported(_) => Status::with_baseline(TestStatus::Skip, baseline),
             Verdict::ExpectedFailure(_) => Status::with_baseline(TestStatus::Fail, Some(Status::Fail)),
             Verdict::DefectNotSeen(_) => Status::with_baseline(TestStatus::Pass, Some(Status::Fail)),
+            Verdict::Crash(_) => Status::with_baseline(TestStatus::Crash, baseline),
+            Verdict::Timeout(_) => Status::with_baseline(TestStatus::Timeout, baseline),
         };
         if !status.is_success() && self.flakes.iter().any(|r| r.is_match(report.name)) {
             Status::KnownFlake

@@ -43,23 +43,95 @@ pub struct ConformArgs {
     /// baseline or a known defect expects to fail); deqp-runner always fails the run.
     #[arg(long)]
     allow_unexpected_improvement: bool,
+    /// Run each case in a child process, as deqp-runner does: a driver crash ends that case
+    /// as `Crash` and the run goes on; a case past `--timeout` is killed (`Timeout`).
+    #[arg(long)]
+    isolate: bool,
+    /// Seconds a case may run before it is killed and recorded as `Timeout` (with
+    /// `--isolate`; deqp-runner's default).
+    #[arg(long, default_value_t = 60.0, value_parser = positive_seconds)]
+    timeout: f64,
+    /// Run only cases whose name one of these unanchored regular expressions matches
+    /// (deqp-runner's `-t`; may be given more than once).
+    #[arg(long = "include-tests", short = 't')]
+    include_tests: Vec<String>,
+    /// Run every N-th case of the registry (deqp-runner's `--fraction`), for splitting a run
+    /// across machines.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    fraction: u32,
+    /// Which of the `--fraction` parts, from 1 (deqp-runner's `--fraction-start`).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    fraction_start: u32,
+    /// (Internal: the child of `--isolate`.) Run this one case and write its result.
+    #[arg(long, hide = true, requires = "result_file")]
+    run_one: Option<String>,
+    /// (Internal: the child of `--isolate`.) Where the case's result goes.
+    #[arg(long, hide = true)]
+    result_file: Option<PathBuf>,
 }
 
-pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) -> Result<()> {
-    let started = (std::time::SystemTime::now(), std::time::Instant::now());
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 => Ok(s),
+        _ => Err(format!("`{text}` is not a positive number of seconds")),
+    }
+}
+
+/// deqp-runner's selection: `--fraction` first, over the whole list (so the parts of a run
+/// split across machines stay the same whatever the filters), then `--include-tests` and
+/// `--filter`. deqp-runner shuffles its caselist first with a fixed seed; lightshow keeps the
+/// registry's order, whose neighbours are alike, so each part gets a mix.
+fn select(args: &ConformArgs) -> Result<Vec<&'static Case>> {
     let patterns = args
         .filter
         .iter()
         .map(|f| glob::Pattern::new(f).with_context(|| format!("--filter {f} is not a glob")))
         .collect::<Result<Vec<_>>>()?;
-    let cases: Vec<&'static Case> = registry()
+    let include = args
+        .include_tests
         .iter()
-        .filter(|c| patterns.is_empty() || patterns.iter().any(|p| c.matches(p)))
-        .collect();
-    if cases.is_empty() {
+        .map(|t| {
+            regex::Regex::new(t).with_context(|| format!("--include-tests {t} is not a regular expression"))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    if args.fraction_start > args.fraction {
         bail!(
-            "--filter {} matches no case (`lightshow conform --list` names them)",
-            args.filter.join(",")
+            "--fraction-start {} is past --fraction {}: the parts are 1 to {}",
+            args.fraction_start,
+            args.fraction,
+            args.fraction
+        );
+    }
+    Ok(registry()
+        .iter()
+        .skip(args.fraction_start as usize - 1)
+        .step_by(args.fraction as usize)
+        .filter(|c| include.is_empty() || include.iter().any(|r| r.is_match(c.name)))
+        .filter(|c| patterns.is_empty() || patterns.iter().any(|p| c.matches(p)))
+        .collect())
+}
+
+pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) -> Result<()> {
+    let started = (std::time::SystemTime::now(), std::time::Instant::now());
+    let cases = select(args)?;
+    if cases.is_empty() {
+        let mut given = Vec::new();
+        if !args.filter.is_empty() {
+            given.push(format!("--filter {}", args.filter.join(",")));
+        }
+        for t in &args.include_tests {
+            given.push(format!("--include-tests {t}"));
+        }
+        if args.fraction > 1 {
+            given.push(format!(
+                "--fraction {} --fraction-start {}",
+                args.fraction, args.fraction_start
+            ));
+        }
+        bail!(
+            "{} {} no case (`lightshow conform --list` names them)",
+            given.join(" with "),
+            if given.len() == 1 { "matches" } else { "match" }
         );
     }
     if args.list {
@@ -81,9 +153,11 @@ pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) 
     } else {
         Validation::Required
     };
-    if args.jobs > 1 && context.validation == Validation::Required {
+    // Children are processes of their own: the layer's race between devices of one process
+    // cannot happen there.
+    if args.jobs > 1 && context.validation == Validation::Required && !args.isolate {
         log::warn!(
-            "--jobs {} with validation: the Khronos validation layer (Debian 12's 1.3.239 among others) can crash when one job creates or destroys its device while another draws (KhronosGroup/Vulkan-ValidationLayers#4391); use --jobs 1 if a run dies with SIGSEGV",
+            "--jobs {} with validation: the Khronos validation layer (Debian 12's 1.3.239 among others) can crash when one job creates or destroys its device while another draws (KhronosGroup/Vulkan-ValidationLayers#4391); use --jobs 1 or --isolate if a run dies with SIGSEGV",
             args.jobs
         );
     }
@@ -95,6 +169,36 @@ pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) 
         context: context.clone(),
         always_write_artifacts: true,
         ..RunOptions::new(report_dir.join("images"))
+    };
+    if let (Some(name), Some(result_file)) = (&args.run_one, &args.result_file) {
+        let case = registry()
+            .iter()
+            .find(|c| c.name == name)
+            .with_context(|| format!("--run-one {name}: no such case"))?;
+        return crate::isolate::run_one(case, &run_options, result_file);
+    }
+    let isolation = args.isolate.then(|| {
+        let mut global_args: Vec<std::ffi::OsString> = Vec::new();
+        if let Some(device) = &options.device {
+            global_args.extend(["--device".into(), device.into()]);
+        }
+        if no_validate {
+            global_args.push("--no-validate".into());
+        }
+        crate::isolate::Isolation {
+            exe: std::env::current_exe().unwrap_or_else(|_| "lightshow".into()),
+            global_args,
+            report_dir: report_dir.clone(),
+            timeout: std::time::Duration::from_secs_f64(args.timeout),
+        }
+    });
+    let run = |case: &'static Case| match &isolation {
+        Some(isolation) => crate::isolate::run_isolated(case, isolation),
+        None => {
+            // Without --isolate a driver crash ends the whole run: name the case first.
+            log::info!("running {}", case.name);
+            run_case(case, &run_options)
+        }
     };
 
     let bar = indicatif::ProgressBar::new(cases.len() as u64);
@@ -118,13 +222,13 @@ pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) 
                         }
                     } else {
                         bar.set_message(case.name);
-                        let mut report = run_case(case, &run_options);
+                        let mut report = run(case);
                         let mut status = expectations.status(&report);
                         if !status.is_success() {
                             // deqp-runner's flake detection: run it again; another ending
                             // makes it a flake (the second run's images are the ones kept).
                             bar.set_message(format!("{} (again)", case.name));
-                            let again = run_case(case, &run_options);
+                            let again = run(case);
                             let second = expectations.status(&again);
                             status = lightshow::conform::report::after_rerun(status, second);
                             if status == Status::Flake {

@@ -1,6 +1,7 @@
 //! The `lightshow` command-line tool.
 
 mod conform;
+mod isolate;
 mod sequence;
 mod signals;
 mod source;
