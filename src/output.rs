@@ -62,11 +62,101 @@ pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<()> {
     })
 }
 
-/// Writes linear RGBA as OpenEXR (32-bit float channels, uncompressed scanlines as the image
-/// crate's encoder writes them) into `path`, as [`write_png_atomic`] does.
+/// Encodes `image`'s colour as an sRGB JPEG of `quality` (1-100) into `path`, as
+/// [`write_png_atomic`] does; JPEG has no alpha, so alpha is dropped.
+pub fn write_jpeg_atomic(path: &Path, image: &RgbaImage, quality: u8) -> Result<()> {
+    let rgb = image::DynamicImage::ImageRgba8(image.clone()).into_rgb8();
+    write_image(path, image::ImageFormat::Jpeg, |writer, _| {
+        image::codecs::jpeg::JpegEncoder::new_with_quality(writer, quality.clamp(1, 100)).encode_image(&rgb)
+    })
+}
+
+/// How an OpenEXR file stores its channels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExrOptions {
+    /// Half floats (the renderer's own precision: its HDR target is RGBA16F) or 32-bit.
+    pub precision: ExrPrecision,
+    /// The lossless compression of the scanline blocks.
+    pub compression: ExrCompression,
+}
+
+impl Default for ExrOptions {
+    /// Half floats, ZIP: what the frame holds, at about a third of float32's size.
+    fn default() -> Self {
+        Self {
+            precision: ExrPrecision::Half,
+            compression: ExrCompression::Zip,
+        }
+    }
+}
+
+/// An OpenEXR channel type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExrPrecision {
+    /// 16-bit floats.
+    Half,
+    /// 32-bit floats.
+    Float,
+}
+
+/// An OpenEXR compression (all lossless).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExrCompression {
+    /// None.
+    None,
+    /// Deflate over blocks of 16 scanlines (OpenEXR's `ZIP`).
+    Zip,
+    /// Wavelet and Huffman coding (OpenEXR's `PIZ`), often smaller on noisy images.
+    Piz,
+}
+
+/// Writes linear RGBA as OpenEXR with the default [`ExrOptions`] (half floats, ZIP) into
+/// `path`, as [`write_png_atomic`] does.
 pub fn write_exr_atomic(path: &Path, image: &image::Rgba32FImage) -> Result<()> {
-    write_image(path, image::ImageFormat::OpenExr, |writer, format| {
-        image.write_to(writer, format)
+    write_exr_atomic_with(path, image, ExrOptions::default())
+}
+
+/// Writes linear RGBA as OpenEXR (channels R, G, B, A; scanlines top to bottom) stored as
+/// `options` say into `path`, as [`write_png_atomic`] does.
+pub fn write_exr_atomic_with(path: &Path, image: &image::Rgba32FImage, options: ExrOptions) -> Result<()> {
+    use exr::prelude::{
+        Blocks, Compression, Encoding, Image, Layer, LayerAttributes, LineOrder, SpecificChannels, Vec2,
+        WritableImage, f16,
+    };
+    let encoding = Encoding {
+        compression: match options.compression {
+            ExrCompression::None => Compression::Uncompressed,
+            ExrCompression::Zip => Compression::ZIP16,
+            ExrCompression::Piz => Compression::PIZ,
+        },
+        blocks: Blocks::ScanLines,
+        line_order: LineOrder::Increasing,
+    };
+    let size = (image.width() as usize, image.height() as usize);
+    let texel = |Vec2(x, y): Vec2<usize>| image.get_pixel(x as u32, y as u32).0;
+    write_with(path, |writer| {
+        let written = match options.precision {
+            ExrPrecision::Half => Image::from_layer(Layer::new(
+                size,
+                LayerAttributes::default(),
+                encoding,
+                SpecificChannels::rgba(|at| texel(at).map(f16::from_f32).into()),
+            ))
+            .write()
+            .to_buffered(&mut *writer),
+            ExrPrecision::Float => Image::from_layer(Layer::new(
+                size,
+                LayerAttributes::default(),
+                encoding,
+                SpecificChannels::rgba(|at| texel(at).into()),
+            ))
+            .write()
+            .to_buffered(&mut *writer),
+        };
+        written.map_err(|e| match e {
+            exr::error::Error::Io(io) => io_error(path, io),
+            other => io_error(path, std::io::Error::other(format!("OpenEXR encoding: {other}"))),
+        })
     })
 }
 
@@ -420,6 +510,57 @@ pub fn read_png(path: &Path) -> Result<RgbaImage> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every precision and compression reads back (through the image crate's decoder, an
+    /// OpenEXR reader apart from the writer's settings) as written: exactly in float32, and
+    /// within half's rounding (2^-11 relative) in half.
+    #[test]
+    fn exr_files_read_back_in_every_precision_and_compression() {
+        let dir = std::env::temp_dir().join(format!("lightshow-exr-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let image = image::Rgba32FImage::from_fn(37, 19, |x, y| {
+            image::Rgba([
+                x as f32 * 0.37,
+                y as f32 * 1.9 + 0.001,
+                (x * y) as f32 / 50.0,
+                0.5 + x as f32 / 100.0,
+            ])
+        });
+        let mut sizes = Vec::new();
+        for precision in [ExrPrecision::Half, ExrPrecision::Float] {
+            for compression in [ExrCompression::None, ExrCompression::Zip, ExrCompression::Piz] {
+                let path = dir.join(format!("{precision:?}-{compression:?}.exr"));
+                write_exr_atomic_with(
+                    &path,
+                    &image,
+                    ExrOptions {
+                        precision,
+                        compression,
+                    },
+                )
+                .unwrap();
+                sizes.push(std::fs::metadata(&path).unwrap().len());
+                let back = image::open(&path).unwrap().to_rgba32f();
+                assert_eq!(back.dimensions(), image.dimensions());
+                for (a, b) in image.pixels().zip(back.pixels()) {
+                    for c in 0..4 {
+                        let allowed = match precision {
+                            ExrPrecision::Half => a.0[c].abs() * 2f32.powi(-11) + 1e-7,
+                            ExrPrecision::Float => 0.0,
+                        };
+                        assert!(
+                            (a.0[c] - b.0[c]).abs() <= allowed,
+                            "{precision:?} {compression:?}: {} read back as {}",
+                            a.0[c],
+                            b.0[c]
+                        );
+                    }
+                }
+            }
+        }
+        assert!(sizes[0] < sizes[3], "half is smaller than float: {sizes:?}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
 
     fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("lightshow-output-{name}-{}", std::process::id()));

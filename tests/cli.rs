@@ -278,13 +278,36 @@ fn size_over_the_device_limit_is_an_error() {
 #[test]
 fn unwritable_output_is_an_error() {
     let dir = scratch("unwritable");
-    let path = dir.join("missing-dir").join("out.png");
+    // A missing folder is made, as users expect.
+    let made = dir.join("new").join("dir").join("out.png");
+    let output = lightshow(
+        &[
+            "render",
+            "-o",
+            made.to_str().unwrap(),
+            "--width",
+            "32",
+            "--height",
+            "24",
+        ],
+        &[],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(made.is_file());
+    std::fs::remove_dir_all(dir.join("new")).unwrap();
+    // A folder that cannot be made: a file stands where it would go.
+    std::fs::write(dir.join("file"), b"x").unwrap();
+    let path = dir.join("file").join("out.png");
     let output = lightshow(&["render", "-o", path.to_str().unwrap()], &[]);
-    assert_fails_with(&output, "missing-dir");
+    assert_fails_with(&output, "is not a directory");
+    std::fs::remove_file(dir.join("file")).unwrap();
     assert_empty(&dir);
     // A directory where the file should be.
-    let output = lightshow(&["render", "-o", dir.to_str().unwrap()], &[]);
+    let folder = dir.join("d.png");
+    std::fs::create_dir(&folder).unwrap();
+    let output = lightshow(&["render", "-o", folder.to_str().unwrap()], &[]);
     assert_fails_with(&output, "is a directory");
+    std::fs::remove_dir(&folder).unwrap();
     assert_empty(&dir);
 }
 

@@ -1,7 +1,9 @@
 //! The `lightshow` command-line tool.
 
 mod conform;
+mod inputs;
 mod isolate;
+mod outputs;
 mod sequence;
 mod signals;
 mod source;
@@ -47,6 +49,11 @@ struct RenderArgs {
     /// A glTF 2.0 file (`.gltf` or `.glb`) or a show file (`.toml`, see docs/show-file.md)
     /// to render instead of the built-in showcase.
     model: Option<PathBuf>,
+    /// Render the inputs listed in FILE (one model or show a line, relative to the list),
+    /// each with all its images; a farm task's index (`--shard`, or the scheduler's
+    /// variables) picks its lines: line i goes to shard i mod N. Put `{model}` in `-o`.
+    #[arg(long, value_name = "FILE", conflicts_with = "model")]
+    inputs: Option<PathBuf>,
     /// Which of the model's animations poses it at `--time` (an index; the first by default,
     /// when it has any).
     #[arg(long)]
@@ -111,10 +118,11 @@ struct RenderArgs {
     /// and 15°); name the outputs with `{view}` in `-o`.
     #[arg(long)]
     turntable: Option<usize>,
-    /// Output format; by default from `-o`'s extension (`.exr`: linear HDR, 32-bit float
-    /// RGBA, before tone mapping).
+    /// Output format, which must agree with `-o`'s extension (the extension decides:
+    /// `.png`, `.jpg`/`.jpeg`, or `.exr` for linear HDR before tone mapping); for `-o -`,
+    /// what goes to stdout (PNG by default).
     #[arg(long, value_enum)]
-    format: Option<FormatArg>,
+    format: Option<outputs::ImageFormat>,
     /// Render only every N-th image from the I-th (0-based), `I/N`, for a farm; without it
     /// a Kubernetes Indexed Job's or a Slurm array's variables choose the shard.
     #[arg(long)]
@@ -126,6 +134,18 @@ struct RenderArgs {
     /// Leave images that exist already (a rerun of a killed job finishes the rest).
     #[arg(long)]
     skip_existing: bool,
+    /// EXR channels: `half` (16-bit floats, the renderer's own HDR precision) or `float`
+    /// (32-bit).
+    #[arg(long, value_enum, default_value = "half")]
+    exr_precision: ExrPrecisionArg,
+    /// EXR compression, all lossless: `zip` (deflate, 16 scanlines a block), `piz`
+    /// (wavelet) or `none`.
+    #[arg(long, value_enum, default_value = "zip")]
+    exr_compression: ExrCompressionArg,
+    /// Exit 0 when this shard of the run has no image to render (an array task with nothing
+    /// to do); without it, that is an error, so that a task never silently writes nothing.
+    #[arg(long)]
+    allow_empty_shard: bool,
     /// Place the camera: EYE,TARGET[,UP] as 6 or 9 numbers (world space), instead of the
     /// file's camera or the framing.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["orbit", "turntable"])]
@@ -258,10 +278,34 @@ impl CameraOverride {
     }
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum FormatArg {
-    Png,
-    Exr,
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ExrPrecisionArg {
+    Half,
+    Float,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ExrCompressionArg {
+    Zip,
+    Piz,
+    None,
+}
+
+impl RenderArgs {
+    fn exr_options(&self) -> lightshow::output::ExrOptions {
+        use lightshow::output::{ExrCompression, ExrOptions, ExrPrecision};
+        ExrOptions {
+            precision: match self.exr_precision {
+                ExrPrecisionArg::Half => ExrPrecision::Half,
+                ExrPrecisionArg::Float => ExrPrecision::Float,
+            },
+            compression: match self.exr_compression {
+                ExrCompressionArg::Zip => ExrCompression::Zip,
+                ExrCompressionArg::Piz => ExrCompression::Piz,
+                ExrCompressionArg::None => ExrCompression::None,
+            },
+        }
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -487,8 +531,8 @@ fn is_sequence(args: &RenderArgs, settings: &Settings) -> bool {
 fn args_ask_for_sequence(args: &RenderArgs) -> bool {
     let output = args.output.to_string_lossy();
     args.frames.is_some()
-        || args.format == Some(FormatArg::Exr)
-        || output.ends_with(".exr")
+        || args.format == Some(outputs::ImageFormat::Exr)
+        || output.to_ascii_lowercase().ends_with(".exr")
         || args.shard.is_some()
         || args.shard_count.is_some()
         || args.skip_existing
@@ -497,11 +541,62 @@ fn args_ask_for_sequence(args: &RenderArgs) -> bool {
         || std::env::var_os("SLURM_ARRAY_TASK_ID").is_some()
 }
 
+/// The shard this process renders: `--shard`, else the scheduler's variables, else all.
+fn shard_of(args: &RenderArgs) -> Result<sequence::Shard> {
+    match &args.shard {
+        Some(text) => sequence::Shard::parse(text),
+        None => sequence::Shard::from_environment(|k| std::env::var(k).ok(), args.shard_count),
+    }
+}
+
+/// `--inputs LIST`: this shard's lines, each rendered whole.
+fn render_inputs(options: &ContextOptions, args: &RenderArgs, list: &Path) -> Result<()> {
+    let inputs = inputs::read_list(list)?;
+    let shard = shard_of(args)?;
+    let output = args.output.to_string_lossy();
+    outputs::check_template(&output)?;
+    if inputs.len() > 1 && !output.contains("{model}") {
+        bail!(
+            "-o {output}: --inputs names {} inputs, whose images would take one name: put {{model}} in it",
+            inputs.len()
+        );
+    }
+    let mine = inputs::picked(&inputs, shard);
+    if mine.is_empty() {
+        if args.allow_empty_shard {
+            eprintln!(
+                "shard {}/{}: none of the {} input(s) is this shard's (--allow-empty-shard)",
+                shard.index,
+                shard.count,
+                inputs.len()
+            );
+            return Ok(());
+        }
+        bail!(
+            "shard {}/{} has no input: --inputs {} names {} input(s) for {} shards; list one input per task \
+             (or more), or pass --allow-empty-shard if an idle task is intended",
+            shard.index,
+            shard.count,
+            list.display(),
+            inputs.len(),
+            shard.count
+        );
+    }
+    for path in mine {
+        let source = Source::load(Some(path), args.animation, &args.load.options())
+            .with_context(|| format!("--inputs {}: {}", list.display(), path.display()))?;
+        let settings = Settings::resolve(args, &source)?;
+        render_sequence(options, args, &source, &settings, sequence::Shard::ALL)?;
+    }
+    Ok(())
+}
+
 fn render_sequence(
     options: &ContextOptions,
     args: &RenderArgs,
     source: &Source,
     settings: &Settings,
+    shard: sequence::Shard,
 ) -> Result<()> {
     if args.timings {
         bail!("--timings measures single images; leave it out of sequences");
@@ -509,15 +604,14 @@ fn render_sequence(
     if !(args.fps.is_finite() && args.fps > 0.0) {
         bail!("--fps must be positive, got {}", args.fps);
     }
-    let shard = match &args.shard {
-        Some(text) => sequence::Shard::parse(text)?,
-        None => sequence::Shard::from_environment(|k| std::env::var(k).ok(), args.shard_count)?,
-    };
     let output = args.output.to_string_lossy().into_owned();
-    let exr = match args.format {
-        Some(f) => f == FormatArg::Exr,
-        None => output.ends_with(".exr"),
-    };
+    if output == "-" {
+        bail!("-o - writes one PNG to stdout; sequences and EXR need file names");
+    }
+    let format = outputs::format_of(&output, args.format)?;
+    if format == outputs::ImageFormat::Jpeg && settings.transparent {
+        bail!("-o {output}: JPEG has no alpha, so --transparent cannot be kept; write .png or .exr");
+    }
     let post: &[PostEffect] = if args.grayscale {
         &[PostEffect::Grayscale]
     } else {
@@ -530,9 +624,11 @@ fn render_sequence(
         fps: args.fps,
         time: settings.time,
         output: &output,
-        exr,
+        format,
+        exr: args.exr_options(),
         shard,
         skip_existing: args.skip_existing,
+        allow_empty_shard: args.allow_empty_shard,
         width: settings.width,
         height: settings.height,
         anisotropy: settings.anisotropy,
@@ -541,9 +637,6 @@ fn render_sequence(
         post,
     };
     let camera = CameraOverride::from_args(args)?;
-    if output == "-" {
-        bail!("-o - writes one PNG to stdout; sequences and EXR need file names");
-    }
     let (written, skipped) = sequence::run(options, &plan, |scene| {
         settings.prepare(args, &camera, source, scene)
     })?;
@@ -580,6 +673,9 @@ fn tonemap_of(t: TonemapArg) -> Tonemap {
 }
 
 fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
+    if let Some(list) = &args.inputs {
+        return render_inputs(options, args, list);
+    }
     let process_start = Instant::now();
     let mut phases: Vec<(&str, Duration)> = Vec::new();
     let mut phase = |name, started: Instant| phases.push((name, started.elapsed()));
@@ -600,15 +696,22 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     if is_sequence(args, &settings) {
         // Several poses make a sequence, which makes its devices itself.
         drop(device);
-        return render_sequence(options, args, &source, &settings);
+        return render_sequence(options, args, &source, &settings, shard_of(args)?);
     }
     let Settings {
         width, height, time, ..
     } = settings;
     let output = args.output.as_path();
     let to_stdout = output == Path::new("-");
+    let format = outputs::format_of(&output.to_string_lossy(), args.format)?;
+    if format == outputs::ImageFormat::Jpeg && settings.transparent {
+        bail!(
+            "-o {}: JPEG has no alpha, so --transparent cannot be kept; write .png or .exr",
+            output.display()
+        );
+    }
     if !to_stdout {
-        check_output_dir(output)?;
+        outputs::prepare_folder(output)?;
     }
 
     let started = Instant::now();
@@ -660,15 +763,24 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
 
     let started = Instant::now();
     if to_stdout {
-        // `-o -`: the PNG on stdout, for pipes (nothing else is printed there).
+        // `-o -`: the image on stdout, for pipes (nothing else is printed there).
         let mut bytes = Vec::new();
-        image.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+        let mut cursor = std::io::Cursor::new(&mut bytes);
+        match format {
+            outputs::ImageFormat::Jpeg => {
+                image::codecs::jpeg::JpegEncoder::new_with_quality(&mut cursor, JPEG_QUALITY)
+                    .encode_image(&image::DynamicImage::ImageRgba8(image.clone()).into_rgb8())?
+            }
+            _ => image.write_to(&mut cursor, image::ImageFormat::Png)?,
+        }
         std::io::Write::write_all(&mut std::io::stdout().lock(), &bytes)
-            .context("writing the PNG to stdout")?;
+            .context("writing the image to stdout")?;
+    } else if format == outputs::ImageFormat::Jpeg {
+        lightshow::output::write_jpeg_atomic(output, &image, JPEG_QUALITY)?;
     } else {
         write_png_atomic(output, &image)?;
     }
-    phases.push(("PNG encode + write", started.elapsed()));
+    phases.push(("encode + write", started.elapsed()));
     let canary = ctx.canary();
     let validated = ctx.validation_enabled();
     let device = ctx.device_info().name.clone();
@@ -704,6 +816,9 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     }
     Ok(())
 }
+
+/// The JPEG quality lightshow writes: visually lossless for renders at 8 bits.
+pub(crate) const JPEG_QUALITY: u8 = 92;
 
 /// Fails before any GPU work when the output cannot possibly be written.
 pub(crate) fn check_output_dir(output: &Path) -> Result<()> {

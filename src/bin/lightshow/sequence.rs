@@ -11,10 +11,14 @@ use std::sync::mpsc;
 
 use anyhow::{Context, Result, bail};
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::output::{write_exr_atomic, write_png_atomic};
-use lightshow::render::{FinishedFrame, FramePlan, FramesInFlight, PostEffect, SceneRenderer};
+use lightshow::graph::GraphCache;
+use lightshow::output::{write_exr_atomic_with, write_jpeg_atomic, write_png_atomic};
+use lightshow::render::{
+    FinishedFrame, FramePlan, FramesInFlight, OffscreenTarget, PostEffect, SceneRenderer,
+};
 use lightshow::scene::Scene;
 
+use super::outputs::ImageFormat;
 use super::source::{Pose, Source};
 
 /// Which share of the images this process renders: every `count`-th, from `index`.
@@ -132,17 +136,20 @@ pub fn parse_views(path: &Path) -> Result<Vec<Pose>> {
     Ok(views)
 }
 
-/// `A..B`: the frames A to B, both included.
+/// `A..B`: the frames A to B, both included; `N` alone: frame N.
 pub fn parse_frames(text: &str) -> Result<(i64, i64)> {
-    let (a, b) = text
-        .split_once("..")
-        .with_context(|| format!("--frames {text}: expected A..B, e.g. 0..47"))?;
-    let (a, b): (i64, i64) = (
-        a.parse()
-            .with_context(|| format!("--frames {text}: {a} is not a frame number"))?,
-        b.parse()
-            .with_context(|| format!("--frames {text}: {b} is not a frame number"))?,
-    );
+    let number = |t: &str| {
+        t.trim()
+            .parse::<i64>()
+            .with_context(|| format!("--frames {text}: {t} is not a frame number (A..B, or N for one frame)"))
+    };
+    let (a, b) = match text.split_once("..") {
+        Some((a, b)) => (number(a)?, number(b)?),
+        None => {
+            let n = number(text)?;
+            (n, n)
+        }
+    };
     if b < a {
         bail!("--frames {text}: the last frame comes before the first");
     }
@@ -150,23 +157,6 @@ pub fn parse_frames(text: &str) -> Result<(i64, i64)> {
         bail!("--frames {text}: more than {MAX_FRAMES} frames; split the range across runs or shards");
     }
     Ok((a, b))
-}
-
-/// Fills `{model}`, `{view}` and `{frame}` / `{frame:0N}` in an output template.
-pub fn expand(template: &str, model: &str, view: usize, frame: i64) -> String {
-    let mut out = template
-        .replace("{model}", model)
-        .replace("{view}", &view.to_string());
-    while let Some(start) = out.find("{frame") {
-        let Some(len) = out[start..].find('}') else { break };
-        let spec = &out[start + 6..start + len];
-        let width = spec
-            .strip_prefix(":0")
-            .and_then(|w| w.parse::<usize>().ok())
-            .unwrap_or(0);
-        out.replace_range(start..=start + len, &format!("{frame:0width$}"));
-    }
-    out
 }
 
 /// One image to make.
@@ -189,9 +179,12 @@ pub struct Plan<'a> {
     pub fps: f32,
     pub time: f32,
     pub output: &'a str,
-    pub exr: bool,
+    pub format: ImageFormat,
+    pub exr: lightshow::output::ExrOptions,
     pub shard: Shard,
     pub skip_existing: bool,
+    /// A shard with no image exits 0 instead of failing.
+    pub allow_empty_shard: bool,
     pub width: u32,
     pub height: u32,
     /// `None`: the device's default.
@@ -211,15 +204,7 @@ pub fn jobs(plan: &Plan<'_>) -> Result<Vec<Job>> {
         Some((a, b)) => (a..=b).map(|f| (f, plan.time + f as f32 / plan.fps)).collect(),
         None => vec![(0, plan.time)],
     };
-    let many = views.len() * frames.len() > 1;
-    let distinct = plan.output.contains("{view}") || plan.output.contains("{frame");
-    if many && !distinct {
-        bail!(
-            "-o {} would be overwritten by each of {} images: put {{frame:04}} and/or {{view}} in it",
-            plan.output,
-            views.len() * frames.len()
-        );
-    }
+    super::outputs::check_template(plan.output)?;
     let mut out = Vec::new();
     for (view, &pose) in views.iter().enumerate() {
         for &(frame, time) in &frames {
@@ -228,10 +213,16 @@ pub fn jobs(plan: &Plan<'_>) -> Result<Vec<Job>> {
                 frame,
                 time,
                 pose,
-                output: PathBuf::from(expand(plan.output, model, view, frame)),
+                output: PathBuf::from(super::outputs::expand(plan.output, model, view, frame)?),
             });
         }
     }
+    let outputs: Vec<PathBuf> = out.iter().map(|j| j.output.clone()).collect();
+    super::outputs::refuse_collisions(
+        &outputs,
+        |i| format!("view {}, frame {}", out[i].view, out[i].frame),
+        plan.output,
+    )?;
     Ok(out)
 }
 
@@ -248,8 +239,29 @@ pub fn run(
         .filter(|(i, _)| i % plan.shard.count == plan.shard.index)
         .map(|(_, j)| j)
         .collect();
+    if mine.is_empty() {
+        if plan.allow_empty_shard {
+            eprintln!(
+                "shard {}/{}: the run has {} image(s), none of them this shard's (--allow-empty-shard)",
+                plan.shard.index,
+                plan.shard.count,
+                all.len()
+            );
+            return Ok((0, 0));
+        }
+        bail!(
+            "shard {}/{} has nothing to render: the run has {} image(s) for {} shards, so this task would \
+             write nothing. Give each task its own input with --inputs LIST.txt (one model or show a line; \
+             the task's index picks its lines), render more images (--frames, --turntable, --views), or pass \
+             --allow-empty-shard if an idle task is intended",
+            plan.shard.index,
+            plan.shard.count,
+            all.len(),
+            plan.shard.count
+        );
+    }
     for job in &mine {
-        super::check_output_dir(&job.output)?;
+        super::outputs::prepare_folder(&job.output)?;
     }
     let todo: Vec<&Job> = mine
         .iter()
@@ -269,10 +281,21 @@ pub fn run(
         prepare(&mut scene);
         scene
     };
-    let first = scene_for(todo[0]);
+    // The sequence's first image, whichever this process renders first: a captured
+    // environment is captured from the scene at that image's time, so that every frame is
+    // the same however the run is split or resumed.
+    let first = scene_for(&all[0]);
     let anisotropy = super::anisotropy_for(&ctx, plan.anisotropy);
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &first, anisotropy)?;
-    let mut ring = FramesInFlight::new(&ctx, plan.frames_in_flight, plan.width, plan.height, plan.exr)?;
+    if renderer.scene_gpu().environment().capture_point().is_some() {
+        let target = OffscreenTarget::new(&ctx, plan.width, plan.height)?;
+        let capture = FramePlan::camera().with_post(plan.post).at_time(all[0].time);
+        renderer
+            .render_plan(&ctx, &first, &target, &capture, &mut GraphCache::default())
+            .context("capturing the environment at the sequence's first image")?;
+    }
+    let exr = plan.format == ImageFormat::Exr;
+    let mut ring = FramesInFlight::new(&ctx, plan.frames_in_flight, plan.width, plan.height, exr)?;
 
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(todo.len() as u64)
@@ -283,11 +306,13 @@ pub fn run(
     // Encoding and writing on a worker, behind the frames in flight.
     let (send, receive) = mpsc::sync_channel::<(PathBuf, Encoded)>(plan.frames_in_flight.max(1));
     let progress = bar.clone();
+    let exr_options = plan.exr;
     let writer = std::thread::spawn(move || -> Result<()> {
         for (path, image) in receive {
             match image {
                 Encoded::Png(i) => write_png_atomic(&path, &i),
-                Encoded::Exr(i) => write_exr_atomic(&path, &i),
+                Encoded::Jpeg(i) => write_jpeg_atomic(&path, &i, super::JPEG_QUALITY),
+                Encoded::Exr(i) => write_exr_atomic_with(&path, &i, exr_options),
             }
             .with_context(|| format!("frame {} failed", path.display()))?;
             if piped {
@@ -297,13 +322,16 @@ pub fn run(
         }
         Ok(())
     });
-    let (width, height, exr) = (plan.width, plan.height, plan.exr);
+    let (width, height, format) = (plan.width, plan.height, plan.format);
     let hand_on = |frame: FinishedFrame| -> bool {
         let job = todo[frame.tag as usize];
-        let encoded = match frame.hdr {
-            Some(hdr) if exr => Encoded::Exr(image::Rgba32FImage::from_fn(width, height, |x, y| {
-                image::Rgba(hdr[(y * width + x) as usize])
-            })),
+        let encoded = match (frame.hdr, format) {
+            (Some(hdr), ImageFormat::Exr) => {
+                Encoded::Exr(image::Rgba32FImage::from_fn(width, height, |x, y| {
+                    image::Rgba(hdr[(y * width + x) as usize])
+                }))
+            }
+            (_, ImageFormat::Jpeg) => Encoded::Jpeg(frame.image),
             _ => Encoded::Png(frame.image),
         };
         // A closed channel: the writer failed, and its error is reported below.
@@ -352,21 +380,13 @@ pub fn run(
 
 enum Encoded {
     Png(image::RgbaImage),
+    Jpeg(image::RgbaImage),
     Exr(image::Rgba32FImage),
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn templates_fill_model_view_and_padded_frames() {
-        assert_eq!(
-            expand("out/{model}_{view}_{frame:04}.png", "Box", 2, 7),
-            "out/Box_2_0007.png"
-        );
-        assert_eq!(expand("{frame}.exr", "m", 0, 12), "12.exr");
-    }
 
     #[test]
     fn shards_come_from_flags_or_the_scheduler() {
@@ -398,6 +418,7 @@ mod tests {
     #[test]
     fn frames_are_inclusive_ranges() {
         assert_eq!(parse_frames("0..47").unwrap(), (0, 47));
-        assert!(parse_frames("5..2").is_err() && parse_frames("5").is_err());
+        assert_eq!(parse_frames("5").unwrap(), (5, 5), "N alone is one frame");
+        assert!(parse_frames("5..2").is_err() && parse_frames("x").is_err() && parse_frames("1..").is_err());
     }
 }
