@@ -20,6 +20,10 @@ cargo test --all-targets
 cargo test --doc
 # The crate as a dependency of a new crate outside the repository (no configuration copied).
 bash scripts/outside-crate.sh
+# The farm examples on real schedulers: a one-node Slurm cluster running docs/farm.md's sbatch
+# array, and the Kubernetes Job validated against its schema with its command run per index.
+bash scripts/slurm-test.sh
+bash scripts/kubernetes-test.sh
 # The window feature: the viewer presents 30 frames under Xvfb with validation on, the
 # swapchain recreated once by a resize, and no validation message.
 cargo clippy --features window --lib --example viewer --test present -- -D warnings
