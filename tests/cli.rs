@@ -1247,3 +1247,95 @@ fn conform_fractions_partition_the_cases() {
         "--fraction",
     );
 }
+
+/// The flags users bring from F3D and the Khronos render-fidelity conventions do what
+/// lightshow's own equivalents do, and what they say.
+#[test]
+fn peer_flags_match_their_lightshow_equivalents() {
+    let dir = scratch("peer-flags");
+    let model =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf/BoxAnimated/glTF-Binary/BoxAnimated.glb");
+    let model = model.to_str().unwrap();
+    let render = |name: &str, extra: &[&str]| -> image::RgbaImage {
+        let out = dir.join(name);
+        let mut args = vec!["render", model, "-o", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let output = lightshow(&args, &[]);
+        assert!(output.status.success(), "{extra:?}: {}", stderr(&output));
+        image::open(&out).unwrap().to_rgba8()
+    };
+    let size = ["--width", "64", "--height", "48"];
+    let sized = render("a.png", &size);
+    assert_eq!(render("b.png", &["--resolution", "64,48"]), sized);
+    assert_eq!(sized.dimensions(), (64, 48));
+    fn at<'a>(size: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+        [size, extra].concat()
+    }
+    assert_eq!(
+        render(
+            "c.png",
+            &at(&size, &["--animation-time", "0.7", "--animation-index", "0"])
+        ),
+        render("d.png", &at(&size, &["--time", "0.7", "--animation", "0"]))
+    );
+    assert_eq!(
+        render(
+            "e.png",
+            &at(
+                &size,
+                &[
+                    "--camera-position",
+                    "3,2,4",
+                    "--camera-focal-point",
+                    "0,0.5,0",
+                    "--camera-view-up",
+                    "0,1,0"
+                ]
+            )
+        ),
+        render("f.png", &at(&size, &["--look-at", "3,2,4,0,0.5,0,0,1,0"]))
+    );
+    // #FF4000 in sRGB is the clear colour's code where nothing covers the corner.
+    let red = render(
+        "g.png",
+        &at(&size, &["--background", "#ff4000", "--tonemap", "none"]),
+    );
+    assert_eq!(red.get_pixel(0, 0).0, [255, 64, 0, 255]);
+    // An environment lights and is reflected: the image changes.
+    // A 2:1 equirectangular sky: warm above the horizon, dark green below.
+    let hdri = dir.join("sky.png");
+    image::RgbaImage::from_fn(64, 32, |_, y| {
+        if y < 16 {
+            image::Rgba([255, 200, 120, 255])
+        } else {
+            image::Rgba([20, 60, 20, 255])
+        }
+    })
+    .save(&hdri)
+    .unwrap();
+    let lit = render("h.png", &at(&size, &["--hdri", hdri.to_str().unwrap()]));
+    let changed = lit.pixels().zip(sized.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 200, "--hdri changed {changed} pixels");
+    let out = dir.join("x.png");
+    assert_fails_with(
+        &lightshow(
+            &["render", model, "-o", out.to_str().unwrap(), "--resolution", "64"],
+            &[],
+        ),
+        "--resolution takes W,H",
+    );
+    assert_fails_with(
+        &lightshow(
+            &[
+                "render",
+                model,
+                "-o",
+                out.to_str().unwrap(),
+                "--background",
+                "red",
+            ],
+            &[],
+        ),
+        "#RRGGBB",
+    );
+}

@@ -25,6 +25,7 @@ pub use sky::{preetham, preetham_sky};
 pub use tangents::{chapter_tangents, mikktspace_tangents};
 pub use texture::{
     DEFAULT_SAMPLER, Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture,
+    load_texture_with,
 };
 pub use validate::SceneError;
 

@@ -125,6 +125,17 @@ pub fn load_texture(path: &std::path::Path, role: TextureRole) -> crate::Result<
     load_texture_within(path, role, &budget, options.lenient_images)
 }
 
+/// [`load_texture`] under `options`: its memory budget, and whether truncated images decode
+/// as far as they go.
+pub fn load_texture_with(
+    path: &std::path::Path,
+    role: TextureRole,
+    options: &crate::files::LoadOptions,
+) -> crate::Result<Texture> {
+    let budget = crate::files::MemoryBudget::new(options.max_memory);
+    load_texture_within(path, role, &budget, options.lenient_images)
+}
+
 /// [`load_texture`] charging `budget`, with truncated images decoded as far as they go when
 /// `lenient`.
 pub(crate) fn load_texture_within(

@@ -4,6 +4,7 @@ mod conform;
 mod inputs;
 mod isolate;
 mod outputs;
+mod peer_flags;
 mod sequence;
 mod signals;
 mod source;
@@ -56,7 +57,7 @@ struct RenderArgs {
     inputs: Option<PathBuf>,
     /// Which of the model's animations poses it at `--time` (an index; the first by default,
     /// when it has any).
-    #[arg(long)]
+    #[arg(long, visible_alias = "animation-index")]
     animation: Option<usize>,
     /// Look at the scene from YAW,PITCH degrees (yaw about +Y from the front, +Z; pitch
     /// above), framed on its bounds, or YAW,PITCH,DIST at DIST bounding radii from their
@@ -94,7 +95,7 @@ struct RenderArgs {
     grayscale: bool,
     /// The frame's time in seconds: where a model's animation is, or the showcase's drifting
     /// fog blob (default: the show's, or 0).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, visible_alias = "animation-time")]
     time: Option<f32>,
     /// Render without the showcase's fog.
     #[arg(long)]
@@ -160,6 +161,8 @@ struct RenderArgs {
     views: Option<PathBuf>,
     #[command(flatten)]
     load: LoadArgs,
+    #[command(flatten)]
+    peer: peer_flags::PeerArgs,
 }
 
 /// How the input and the files it names are read (docs/security.md).
@@ -418,13 +421,24 @@ struct Settings {
     tonemap: Option<Tonemap>,
     transparent: bool,
     poses: Vec<Pose>,
+    /// What the F3D-style flags set.
+    peer: peer_flags::PeerSettings,
 }
 
 impl Settings {
     fn resolve(args: &RenderArgs, source: &Source) -> Result<Self> {
         let show = &source.show.output;
-        let width = args.width.or(show.width).unwrap_or(1280);
-        let height = args.height.or(show.height).unwrap_or(720);
+        let resolution = args.peer.size()?;
+        let width = resolution
+            .map(|r| r.0)
+            .or(args.width)
+            .or(show.width)
+            .unwrap_or(1280);
+        let height = resolution
+            .map(|r| r.1)
+            .or(args.height)
+            .or(show.height)
+            .unwrap_or(720);
         if width == 0 || height == 0 {
             bail!("invalid size {width}x{height}: width and height must be at least 1");
         }
@@ -446,6 +460,7 @@ impl Settings {
             tonemap: args.tonemap.map(tonemap_of).or(show.tonemap),
             transparent: args.transparent || show.transparent.unwrap_or(false),
             poses: poses(args, source)?,
+            peer: args.peer.resolve(&args.load.options())?,
         })
     }
 
@@ -453,7 +468,8 @@ impl Settings {
     /// a transparent background.
     fn prepare(&self, args: &RenderArgs, camera: &CameraOverride, source: &Source, scene: &mut Scene) {
         camera.apply(scene);
-        if camera.look_at.is_some() {
+        self.peer.apply(scene);
+        if camera.look_at.is_some() || self.peer.places_camera() {
             source.show.aim_headlight(scene);
         }
         if args.no_fog {

@@ -1,0 +1,184 @@
+//! Flags users know from F3D and the Khronos render-fidelity conventions, beside lightshow's
+//! own: `--resolution W,H`, `--camera-position`, `--camera-focal-point`, `--camera-view-up`,
+//! `--background COLOUR` and `--hdri FILE` (`--animation-time` and `--animation-index` are
+//! aliases of `--time` and `--animation`).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use glam::Vec3;
+use lightshow::scene::{Environment, EnvironmentSource, Scene, Texture, TextureRole};
+
+#[derive(clap::Args, Default)]
+pub struct PeerArgs {
+    /// The image size, W,H in pixels (F3D's `--resolution`; or --width and --height).
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["width", "height"])]
+    pub resolution: Option<Vec<u32>>,
+    /// Where the camera is, X,Y,Z in world space (F3D's `--camera-position`; with
+    /// `--camera-focal-point`).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["look_at", "orbit", "turntable"], requires = "camera_focal_point")]
+    pub camera_position: Option<Vec<f32>>,
+    /// What the camera looks at, X,Y,Z (F3D's `--camera-focal-point`).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        requires = "camera_position"
+    )]
+    pub camera_focal_point: Option<Vec<f32>>,
+    /// The camera's up direction, X,Y,Z (F3D's `--camera-view-up`; default +Y).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        requires = "camera_position"
+    )]
+    pub camera_view_up: Option<Vec<f32>>,
+    /// The background colour: `#RRGGBB` or `R,G,B` from 0 to 1, in sRGB as F3D takes it.
+    #[arg(long, allow_hyphen_values = true)]
+    pub background: Option<String>,
+    /// An equirectangular environment (`.hdr`, `.png`, `.jpg`) lighting the scene (glTF's
+    /// image-based lighting) and seen in reflections and refractions (F3D's `--hdri`). It is
+    /// not drawn as the background: `--background` sets that.
+    #[arg(long, value_name = "FILE")]
+    pub hdri: Option<PathBuf>,
+}
+
+fn vec3(name: &str, values: &[f32]) -> Result<Vec3> {
+    match *values {
+        [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok(Vec3::new(x, y, z)),
+        _ => bail!("--{name} takes X,Y,Z: three finite numbers"),
+    }
+}
+
+/// An sRGB 8-bit or unit value to linear (IEC 61966-2-1).
+fn linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// `#RRGGBB` or `R,G,B` (0 to 1), sRGB, as linear RGBA.
+pub fn parse_colour(text: &str) -> Result<[f32; 4]> {
+    let srgb: [f32; 3] = if let Some(hex) = text.strip_prefix('#') {
+        if hex.len() != 6 || !hex.chars().all(|c| c.is_ascii_hexdigit()) {
+            bail!("--background {text}: a hex colour is #RRGGBB");
+        }
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).expect("checked hex") as f32 / 255.0;
+        [byte(0), byte(2), byte(4)]
+    } else {
+        let parts: Vec<f32> = text
+            .split(',')
+            .map(|p| p.trim().parse::<f32>())
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("--background {text}: expected #RRGGBB or R,G,B from 0 to 1"))?;
+        match parts[..] {
+            [r, g, b] if parts.iter().all(|v| (0.0..=1.0).contains(v)) => [r, g, b],
+            _ => bail!("--background {text}: expected #RRGGBB or R,G,B, each from 0 to 1"),
+        }
+    };
+    Ok([linear(srgb[0]), linear(srgb[1]), linear(srgb[2]), 1.0])
+}
+
+/// What the peer flags do to every scene, resolved once.
+pub struct PeerSettings {
+    camera: Option<(Vec3, Vec3, Vec3)>,
+    background: Option<[f32; 4]>,
+    hdri: Option<Texture>,
+}
+
+impl PeerArgs {
+    /// `--resolution`, checked.
+    pub fn size(&self) -> Result<Option<(u32, u32)>> {
+        match self.resolution.as_deref() {
+            None => Ok(None),
+            Some(&[w, h]) => Ok(Some((w, h))),
+            Some(_) => bail!("--resolution takes W,H: two whole numbers of pixels"),
+        }
+    }
+
+    /// Checks the flags and loads the HDRI (read with the run's load options).
+    pub fn resolve(&self, load: &lightshow::files::LoadOptions) -> Result<PeerSettings> {
+        let camera = match (&self.camera_position, &self.camera_focal_point) {
+            (Some(p), Some(f)) => {
+                let (eye, target) = (vec3("camera-position", p)?, vec3("camera-focal-point", f)?);
+                let up = self
+                    .camera_view_up
+                    .as_deref()
+                    .map(|u| vec3("camera-view-up", u))
+                    .transpose()?
+                    .unwrap_or(Vec3::Y);
+                if (target - eye).length() < 1e-6 || up.cross(target - eye).length() < 1e-6 {
+                    bail!(
+                        "--camera-position must differ from --camera-focal-point, and --camera-view-up must not lie along the view"
+                    );
+                }
+                Some((eye, target, up))
+            }
+            _ => None,
+        };
+        let hdri = self
+            .hdri
+            .as_deref()
+            .map(|path| {
+                lightshow::scene::load_texture_with(path, TextureRole::Colour, load)
+                    .with_context(|| format!("--hdri {}", path.display()))
+            })
+            .transpose()?;
+        Ok(PeerSettings {
+            camera,
+            background: self.background.as_deref().map(parse_colour).transpose()?,
+            hdri,
+        })
+    }
+}
+
+impl PeerSettings {
+    /// Applies the flags to one image's scene.
+    pub fn apply(&self, scene: &mut Scene) {
+        if let Some((eye, target, up)) = self.camera {
+            let camera = &mut scene.camera;
+            camera.eye = eye;
+            camera.target = target;
+            camera.up = up;
+            camera.far = camera.far.max(4.0 * (eye - target).length());
+        }
+        if let Some(background) = self.background {
+            scene.background = background;
+        }
+        if let Some(texture) = &self.hdri {
+            scene.textures.push(texture.clone());
+            scene.environment = Some(Environment {
+                source: EnvironmentSource::Equirect(scene.textures.len() - 1),
+                size: 256,
+                sphere_map: None,
+            });
+        }
+    }
+
+    /// Whether the camera is placed by the flags (the show then aims its headlight).
+    pub fn places_camera(&self) -> bool {
+        self.camera.is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colours_are_srgb_hex_or_unit_triples() {
+        assert_eq!(parse_colour("#000000").unwrap(), [0.0, 0.0, 0.0, 1.0]);
+        assert_eq!(parse_colour("#ffffff").unwrap(), [1.0, 1.0, 1.0, 1.0]);
+        // sRGB 0.5 is linear 0.214: the standard's value, written out.
+        let grey = parse_colour("0.5,0.5,0.5").unwrap();
+        assert!((grey[0] - 0.21404).abs() < 1e-4, "{grey:?}");
+        let hex = parse_colour("#808080").unwrap();
+        assert!((hex[0] - 0.21586).abs() < 1e-4, "{hex:?}");
+        for bad in ["#12345", "#gggggg", "1,2,3", "0.5,0.5", "red"] {
+            assert!(parse_colour(bad).is_err(), "{bad}");
+        }
+    }
+}
