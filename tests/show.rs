@@ -465,3 +465,216 @@ fn orbit_distance_and_frames_in_flight_flags() {
         "--frames-in-flight",
     );
 }
+
+// --- Each example show's effect, as a person would see it ------------------------------
+
+/// A copy of example `name` beside its textures in `dir`, with `drop` applied to its text.
+fn variant(dir: &Path, name: &str, drop: impl Fn(&str) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(example(name)).unwrap();
+    let textures = dir.join("textures");
+    if !textures.exists() {
+        std::fs::create_dir_all(&textures).unwrap();
+        for entry in std::fs::read_dir(example("textures")).unwrap() {
+            let entry = entry.unwrap();
+            std::fs::copy(entry.path(), textures.join(entry.file_name())).unwrap();
+        }
+    }
+    let path = dir.join(format!("variant-{name}"));
+    std::fs::write(&path, drop(&text)).unwrap();
+    path
+}
+
+/// The text without every `[[table]]` block of that name.
+fn without_tables(text: &str, table: &str) -> String {
+    let header = format!("[[{table}]]");
+    let mut out = String::new();
+    let mut skipping = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skipping = line.trim() == header;
+        }
+        if !skipping {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn luma(p: &image::Rgba<u8>) -> f64 {
+    0.299 * p.0[0] as f64 + 0.587 * p.0[1] as f64 + 0.114 * p.0[2] as f64
+}
+
+fn is_red(p: &image::Rgba<u8>) -> bool {
+    p.0[0] as i32 > p.0[1] as i32 + 50 && p.0[0] as i32 > p.0[2] as i32 + 50
+}
+
+fn is_grey(p: &image::Rgba<u8>) -> bool {
+    let (max, min) = (p.0[..3].iter().max().unwrap(), p.0[..3].iter().min().unwrap());
+    max - min < 40
+}
+
+/// How many 4-connected blobs of at least `least` pixels `mask` holds.
+fn blobs(mask: &[bool], width: u32, least: usize) -> usize {
+    let mut seen = vec![false; mask.len()];
+    let mut count = 0;
+    for start in 0..mask.len() {
+        if !mask[start] || seen[start] {
+            continue;
+        }
+        let (mut stack, mut size) = (vec![start], 0);
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            size += 1;
+            let x = i as u32 % width;
+            let mut push = |j: usize| {
+                if mask[j] && !seen[j] {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            };
+            if x > 0 {
+                push(i - 1);
+            }
+            if x + 1 < width {
+                push(i + 1);
+            }
+            if i >= width as usize {
+                push(i - width as usize);
+            }
+            if i + (width as usize) < mask.len() {
+                push(i + width as usize);
+            }
+        }
+        count += usize::from(size >= least);
+    }
+    count
+}
+
+const PROPERTY_SIZE: [&str; 4] = ["--width", "480", "--height", "270"];
+
+/// Renders the show at `path` at the property tests' size.
+fn render_show(path: &Path, output: &Path) -> image::RgbaImage {
+    let mut args = vec![path.to_str().unwrap()];
+    args.extend_from_slice(&PROPERTY_SIZE);
+    render(&args, output)
+}
+
+/// mirrors.toml: inside what the mirrors change, the reflected floor's checker (its light and
+/// dark squares) and the reflected box and sphere at several depths of the recursion.
+#[test]
+fn mirrors_show_reflects_the_floor_and_recurses() {
+    let dir = scratch("show-mirrors");
+    let with = render_show(&example("mirrors.toml"), &dir.join("with.png"));
+    let plain = variant(&dir, "mirrors.toml", |t| without_tables(t, "mirror"));
+    let without = render_show(&plain, &dir.join("without.png"));
+    let mask: Vec<bool> = with.pixels().zip(without.pixels()).map(|(a, b)| a != b).collect();
+    let inside: Vec<&image::Rgba<u8>> = with
+        .pixels()
+        .zip(&mask)
+        .filter(|(_, m)| **m)
+        .map(|(p, _)| p)
+        .collect();
+    let n = inside.len() as f64;
+    assert!(n > 0.1 * (480.0 * 270.0), "the mirrors change {n} pixels");
+    let light = inside.iter().filter(|p| is_grey(p) && luma(p) > 150.0).count() as f64;
+    let dark = inside.iter().filter(|p| is_grey(p) && luma(p) < 110.0).count() as f64;
+    assert!(
+        light > 0.03 * n && dark > 0.03 * n,
+        "no reflected checker: {light} light, {dark} dark of {n}"
+    );
+    let red: Vec<bool> = with.pixels().zip(&mask).map(|(p, m)| *m && is_red(p)).collect();
+    let reflections = blobs(&red, 480, 12);
+    assert!(
+        reflections >= 4,
+        "{reflections} reflected objects: the box and sphere at 2 depths at least"
+    );
+}
+
+/// mipmaps.toml: where the floors meet the horizon, the anisotropic (right) floor keeps more
+/// of its checks' contrast than the trilinear (left) one, which blurs them to grey.
+#[test]
+fn mipmaps_show_anisotropic_keeps_far_contrast() {
+    let dir = scratch("show-mipmaps");
+    let image = render_show(&example("mipmaps.toml"), &dir.join("m.png"));
+    let (w, h) = image.dimensions();
+    // The band just below the horizon: the first rows (from the top) of the left floor
+    // whose luma varies, and the 12 rows below.
+    let varies = |y: u32| {
+        let row: Vec<f64> = (w / 40..w / 3).map(|x| luma(image.get_pixel(x, y))).collect();
+        row.iter().cloned().fold(f64::MIN, f64::max) - row.iter().cloned().fold(f64::MAX, f64::min) > 30.0
+    };
+    let top = (h / 3..h)
+        .find(|&y| varies(y))
+        .expect("a floor below the horizon");
+    let contrast = |x0: u32, x1: u32| {
+        let values: Vec<f64> = (top..top + 12)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .map(|(x, y)| luma(image.get_pixel(x, y)))
+            .collect();
+        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / values.len() as f64).sqrt()
+    };
+    // The outer thirds: the affine quad hangs over the middle.
+    let (trilinear, anisotropic) = (contrast(w / 40, w / 3), contrast(w * 2 / 3, w * 39 / 40));
+    assert!(
+        anisotropic > 1.3 * trilinear,
+        "far contrast: anisotropic {anisotropic:.1}, trilinear {trilinear:.1} (rows {top}..)"
+    );
+}
+
+/// fog-volumetric.toml: the bank (left) and the blob (right of centre) each turn a patch of
+/// the dark wall and boxes pale, towards the fog's colour.
+#[test]
+fn fog_volumetric_show_bank_and_blob_read_as_haze() {
+    let dir = scratch("show-fog");
+    let with = render_show(&example("fog-volumetric.toml"), &dir.join("with.png"));
+    let plain = variant(&dir, "fog-volumetric.toml", |t| without_tables(t, "fog.volume"));
+    let without = render_show(&plain, &dir.join("without.png"));
+    let (w, h) = with.dimensions();
+    let mut paler = [0usize; 2];
+    let mut darker = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (luma(with.get_pixel(x, y)), luma(without.get_pixel(x, y)));
+            if a > b + 12.0 {
+                paler[usize::from(x > w * 2 / 5)] += 1;
+            } else if a + 12.0 < b {
+                darker += 1;
+            }
+        }
+    }
+    let area = (w * h) as usize;
+    assert!(paler[0] > area / 50, "the bank pales {} pixels", paler[0]);
+    assert!(paler[1] > area / 50, "the blob pales {} pixels", paler[1]);
+    assert!(darker < area / 500, "fog darkened {darker} pixels");
+}
+
+/// maps.toml: on the rug, the light map's sunlit patch keeps the weave's brightness while the
+/// room around it is dim: the ratio to the rug without its light map has both.
+#[test]
+fn maps_show_light_map_is_visible() {
+    let dir = scratch("show-maps");
+    let with = render_show(&example("maps.toml"), &dir.join("with.png"));
+    let plain = variant(&dir, "maps.toml", |t| {
+        t.lines()
+            .filter(|l| !l.starts_with("light_map"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    let without = render_show(&plain, &dir.join("without.png"));
+    let ratios: Vec<f64> = with
+        .pixels()
+        .zip(without.pixels())
+        .filter(|(_, b)| luma(b) > 40.0 && !is_grey(b))
+        .map(|(a, b)| luma(a) / luma(b))
+        .collect();
+    let n = ratios.len() as f64;
+    assert!(n > 0.1 * 480.0 * 270.0, "{n} rug pixels");
+    let dim = ratios.iter().filter(|&&r| r < 0.7).count() as f64;
+    let sunlit = ratios.iter().filter(|&&r| r > 0.9).count() as f64;
+    assert!(
+        dim > 0.25 * n && sunlit > 0.1 * n,
+        "{dim} dim and {sunlit} sunlit of {n} rug pixels"
+    );
+}
