@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong in lightshow, each with a message a user can act on.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The Vulkan loader library could not be loaded.
     #[error(
@@ -53,7 +54,7 @@ pub enum Error {
         /// The Vulkan entry point.
         call: &'static str,
         /// What it returned.
-        result: ash::vk::Result,
+        result: VulkanResult,
     },
 
     /// The GPU memory allocator could not serve a request.
@@ -145,10 +146,49 @@ pub enum Error {
     },
 }
 
+/// A `VkResult` error code, as lightshow reports it: its value and name, without exposing
+/// ash's types in lightshow's errors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct VulkanResult(i32);
+
+impl VulkanResult {
+    /// The `VkResult` value (negative for errors).
+    pub fn code(self) -> i32 {
+        self.0
+    }
+
+    /// `VK_ERROR_OUT_OF_HOST_MEMORY` or `VK_ERROR_OUT_OF_DEVICE_MEMORY`.
+    pub fn is_out_of_memory(self) -> bool {
+        self.0 == ash::vk::Result::ERROR_OUT_OF_HOST_MEMORY.as_raw()
+            || self.0 == ash::vk::Result::ERROR_OUT_OF_DEVICE_MEMORY.as_raw()
+    }
+
+    /// `VK_ERROR_DEVICE_LOST`: the driver crashed or reset the device.
+    pub fn is_device_lost(self) -> bool {
+        self.0 == ash::vk::Result::ERROR_DEVICE_LOST.as_raw()
+    }
+}
+
+impl From<ash::vk::Result> for VulkanResult {
+    fn from(result: ash::vk::Result) -> Self {
+        Self(result.as_raw())
+    }
+}
+
+impl std::fmt::Display for VulkanResult {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // ash names the known codes (`ERROR_DEVICE_LOST`) and prints others as numbers.
+        write!(f, "{:?}", ash::vk::Result::from_raw(self.0))
+    }
+}
+
 /// `Result` with lightshow's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Maps a failed Vulkan call to [`Error::Vulkan`], naming the entry point.
 pub(crate) fn vk_error(call: &'static str) -> impl Fn(ash::vk::Result) -> Error {
-    move |result| Error::Vulkan { call, result }
+    move |result| Error::Vulkan {
+        call,
+        result: result.into(),
+    }
 }

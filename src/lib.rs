@@ -63,4 +63,4 @@ pub mod scene;
 pub mod show;
 pub mod showcase;
 
-pub use error::{Error, Result};
+pub use error::{Error, Result, VulkanResult};

@@ -17,6 +17,7 @@ pub use super::status::{Status, TestStatus, UnknownStatus};
 
 /// Why a baseline, flake or skip file cannot be used.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExpectationError {
     /// The file cannot be read: missing, not a regular file or too large.
     #[error(transparent)]

@@ -123,6 +123,7 @@ fn interned(name: String) -> &'static str {
 
 /// Why a child's result cannot be used.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum WireError {
     /// Not the JSON [`to_json`] writes.
     #[error("not a case result: {0}")]

@@ -83,7 +83,7 @@ impl ComputePipeline {
         unsafe { ctx.shared.device.destroy_shader_module(module, None) };
         let pipeline = created.map(|p| p[0]).map_err(|(_, result)| Error::Vulkan {
             call: "vkCreateComputePipelines",
-            result,
+            result: result.into(),
         })?;
         ctx.shared.set_name(pipeline, name);
         Ok(Self {

@@ -114,7 +114,7 @@ impl InstanceShared {
             vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice,
             result => Error::Vulkan {
                 call: "vkCreateInstance",
-                result,
+                result: result.into(),
             },
         })?;
 

@@ -302,7 +302,7 @@ fn build_pipeline(
     .map(|pipelines| pipelines[0])
     .map_err(|(_, result)| Error::Vulkan {
         call: "vkCreateGraphicsPipelines",
-        result,
+        result: result.into(),
     })
 }
 

@@ -2,6 +2,7 @@
 
 /// A frame graph that cannot run, naming the passes and resources involved.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum GraphError {
     /// A pass reads a version of a resource that no pass writes.
     #[error("pass `{pass}` reads `{resource}` (version {version}), which no pass writes")]

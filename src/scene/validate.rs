@@ -7,6 +7,7 @@ use super::{MAX_LIGHTS, MAX_STAGES, Scene};
 
 /// What is wrong with a scene, naming the object.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SceneError {
     /// More lights than one light buffer holds.
     #[error("{count} lights, more than the {max} a scene may have: merge or drop some")]

@@ -57,6 +57,7 @@ pub const MAX_SHOW_BYTES: u64 = 4 << 20;
 
 /// A show file that cannot be used, naming where and why.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ShowError {
     /// The show file cannot be read (missing, not a regular file, too large, not UTF-8), or
     /// its folder cannot be resolved.

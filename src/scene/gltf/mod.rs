@@ -50,6 +50,7 @@ pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
 
 /// Why a glTF file cannot be imported.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum GltfError {
     /// The file, or a file it names, cannot be read: confined, not regular, too large, over
     /// the load's memory budget, or missing.
