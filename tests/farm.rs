@@ -244,3 +244,76 @@ fn array_tasks_never_lose_output() {
     assert_fails_with(&lightshow(&args, &[]), "put {model} in it");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Two images that would get one name are refused before anything renders, for every kind of
+/// sequence: a turntable, a views file, a frame range, and a show's views × frames; the
+/// message names both images, and nothing is written.
+#[test]
+fn names_that_collide_are_refused_for_every_kind_of_sequence() {
+    let dir = scratch("farm-collisions");
+    let model = sample("BoxAnimated/glTF-Binary/BoxAnimated.glb");
+    let model = model.to_str().unwrap();
+    let views = dir.join("views.txt");
+    std::fs::write(&views, "0,0\n90,10\n").unwrap();
+    let show = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/shows/gltf-effects.toml");
+    let out = |name: &str| dir.join("out").join(name).to_str().unwrap().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                model.into(),
+                "--turntable".into(),
+                "4".into(),
+                "-o".into(),
+                out("tt_{frame:04}.png"),
+            ],
+            "view 0, frame 0 and view 1, frame 0",
+        ),
+        (
+            vec![
+                model.into(),
+                "--views".into(),
+                views.to_str().unwrap().into(),
+                "-o".into(),
+                out("v.png"),
+            ],
+            "view 0, frame 0 and view 1, frame 0",
+        ),
+        (
+            vec![
+                model.into(),
+                "--frames".into(),
+                "0..3".into(),
+                "-o".into(),
+                out("{view}.png"),
+            ],
+            "view 0, frame 0 and view 0, frame 1",
+        ),
+        (
+            vec![
+                show.to_str().unwrap().into(),
+                "--frames".into(),
+                "0..1".into(),
+                "-o".into(),
+                out("{frame}.png"),
+            ],
+            "view 0, frame 0 and view 1, frame 0",
+        ),
+    ];
+    for (args, says) in cases {
+        let mut all: Vec<&str> = vec!["render"];
+        all.extend(args.iter().map(String::as_str));
+        all.extend_from_slice(&SIZE);
+        let output = lightshow(&all, &[]);
+        assert_fails_with(&output, says);
+        assert_fails_with(&output, "would both be written to");
+        assert!(!dir.join("out").exists(), "{all:?} wrote something");
+    }
+    // With the placeholders each needs, each renders.
+    let mut all = vec!["render", model, "--turntable", "2", "-o"];
+    let named = out("tt_{view}.png");
+    all.push(&named);
+    all.extend_from_slice(&SIZE);
+    let output = lightshow(&all, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    std::fs::remove_dir_all(dir).unwrap();
+}
