@@ -1266,19 +1266,22 @@ fn peer_flags_match_their_lightshow_equivalents() {
     };
     let size = ["--width", "64", "--height", "48"];
     let sized = render("a.png", &size);
-    assert_eq!(render("b.png", &["--resolution", "64,48"]), sized);
+    assert!(
+        render("b.png", &["--resolution", "64,48"]) == sized,
+        "--resolution"
+    );
     assert_eq!(sized.dimensions(), (64, 48));
     fn at<'a>(size: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
         [size, extra].concat()
     }
-    assert_eq!(
+    assert!(
         render(
             "c.png",
             &at(&size, &["--animation-time", "0.7", "--animation-index", "0"])
-        ),
-        render("d.png", &at(&size, &["--time", "0.7", "--animation", "0"]))
+        ) == render("d.png", &at(&size, &["--time", "0.7", "--animation", "0"])),
+        "--animation-time and --animation-index"
     );
-    assert_eq!(
+    assert!(
         render(
             "e.png",
             &at(
@@ -1292,8 +1295,8 @@ fn peer_flags_match_their_lightshow_equivalents() {
                     "0,1,0"
                 ]
             )
-        ),
-        render("f.png", &at(&size, &["--look-at", "3,2,4,0,0.5,0,0,1,0"]))
+        ) == render("f.png", &at(&size, &["--look-at", "3,2,4,0,0.5,0,0,1,0"])),
+        "--camera-position, --camera-focal-point and --camera-view-up"
     );
     // #FF4000 in sRGB is the clear colour's code where nothing covers the corner.
     let red = render(

@@ -132,7 +132,10 @@ fn materials_edited_between_frames() {
     let e = renderer.render(&ctx, &moved, &target).unwrap_err().to_string();
     assert!(e.contains("object 0") && e.contains("make a new renderer"), "{e}");
     // The renderer still draws the applied state.
-    assert_eq!(renderer.render(&ctx, &scene, &target).unwrap().0, second);
+    assert!(
+        renderer.render(&ctx, &scene, &target).unwrap().0 == second,
+        "the applied state"
+    );
     drop((renderer, target));
     drop(ctx);
     assert_eq!(

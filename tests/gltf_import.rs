@@ -540,3 +540,74 @@ fn orientation_test_arrows_point_at_their_targets() {
         );
     }
 }
+
+/// `--camera` over a model with cameras of its own: the model's come first, then the show's,
+/// by index and by name, and an index one past the last is refused. (A blind `cargo mutants`
+/// shard found both the offset and the bound unguarded: the sample models have no cameras.)
+#[test]
+fn show_cameras_come_after_the_models_own() {
+    use lightshow::show::{Show, ShowView};
+    let dir = std::env::temp_dir().join(format!("lightshow-show-cameras-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = triangle(|j| {
+        j["cameras"] = serde_json::json!([
+            { "type": "perspective", "name": "model-a", "perspective": { "yfov": 0.8, "znear": 0.1 } },
+            { "type": "perspective", "name": "model-b", "perspective": { "yfov": 0.6, "znear": 0.1 } }
+        ]);
+        j["nodes"] = serde_json::json!([
+            { "mesh": 0 },
+            { "camera": 0, "translation": [0.0, 0.0, 3.0] },
+            { "camera": 1, "translation": [0.0, 0.0, 5.0] }
+        ]);
+        j["scenes"] = serde_json::json!([{ "nodes": [0, 1, 2] }]);
+    });
+    std::fs::write(dir.join("tri.gltf"), model).unwrap();
+    std::fs::write(
+        dir.join("show.toml"),
+        "[scene]\nmodel = \"tri.gltf\"\n\
+         [[camera]]\nname = \"show-a\"\neye = [0, 0, 4]\ntarget = [0, 0, 0]\n\
+         [[camera]]\nname = \"show-b\"\neye = [4, 0, 0]\ntarget = [0, 0, 0]\n",
+    )
+    .unwrap();
+    let show = Show::load(&dir.join("show.toml")).unwrap();
+    assert_eq!(show.find_camera("0"), Ok(ShowView::ModelCamera(0)));
+    assert_eq!(show.find_camera("model-b"), Ok(ShowView::ModelCamera(1)));
+    assert_eq!(show.find_camera("2"), Ok(ShowView::Camera(0)));
+    assert_eq!(show.find_camera("3"), Ok(ShowView::Camera(1)));
+    assert_eq!(show.find_camera("show-b"), Ok(ShowView::Camera(1)));
+    let e = show.find_camera("4").unwrap_err();
+    assert!(e.contains("there are 4 camera(s)"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// A model without lights gets a headlight; when the camera is moved (`--look-at`,
+/// `--camera-position`), the headlight turns with it, from the new eye towards the target.
+/// (Found unguarded by the same `cargo mutants` shard.)
+#[test]
+fn the_headlight_follows_a_moved_camera() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf/BoxTextured/glTF-Binary/BoxTextured.glb");
+    let model = GltfModel::load(&path).unwrap();
+    let show = lightshow::show::Show::of_model(model, None, &path);
+    let mut scene = show.pose(0.0);
+    let directional = |scene: &lightshow::scene::Scene| -> Vec<glam::Vec3> {
+        scene
+            .lights
+            .iter()
+            .filter_map(|l| match l.kind {
+                lightshow::scene::LightKind::Directional { direction } => Some(direction),
+                _ => None,
+            })
+            .collect()
+    };
+    assert_eq!(directional(&scene).len(), 1, "one headlight: {:?}", scene.lights);
+    scene.camera.eye = glam::Vec3::new(7.0, 1.0, 0.5);
+    scene.camera.target = glam::Vec3::new(0.0, 0.5, 0.0);
+    show.aim_headlight(&mut scene);
+    let d = directional(&scene)[0].normalize();
+    let towards_eye = (scene.camera.eye - scene.camera.target).normalize();
+    assert!(
+        (d - towards_eye).length() < 1e-5,
+        "headlight {d:?}, eye direction {towards_eye:?}"
+    );
+}

@@ -518,3 +518,18 @@ fn columns_count_characters() {
         &["unknown field `fiel`"],
     );
 }
+
+/// The "did you mean" threshold: a third of the longer word's length, at least 2 edits.
+/// (Found unguarded by a `cargo mutants` shard over src/show.)
+#[test]
+fn suggestions_come_within_a_third_of_the_word() {
+    use super::closest;
+    // 9 letters: 3 edits are near enough, 4 are not.
+    assert_eq!(closest("abcdefghi", ["abcxyzghi"]), Some("abcxyzghi"));
+    assert_eq!(closest("abcdefghi", ["abwxyzghi"]), None);
+    assert_eq!(closest("abcdefghi", ["zzzzzzzzz"]), None);
+    // Short words still allow 2.
+    assert_eq!(closest("fov", ["fog"]), Some("fog"));
+    assert_eq!(closest("ab", ["xy"]), Some("xy"));
+    assert_eq!(closest("abc", ["xyz"]), None);
+}
