@@ -299,6 +299,25 @@ pub struct CaseReport {
 }
 
 impl CaseReport {
+    /// A report of case `name` that has nothing in it yet but `verdict`, the `problems` that
+    /// explain it, and how long it took.
+    pub fn of(name: &'static str, verdict: Verdict, problems: Vec<String>, duration: Duration) -> Self {
+        Self {
+            name,
+            device: String::new(),
+            driver: String::new(),
+            verdict,
+            problems,
+            comparison: None,
+            outliers: Vec::new(),
+            checks: Vec::new(),
+            artifacts: None,
+            validation_messages: Vec::new(),
+            notes: Vec::new(),
+            duration,
+        }
+    }
+
     /// Whether the verdict is a failure no known defect explains.
     pub fn failed(&self) -> bool {
         matches!(
@@ -318,20 +337,7 @@ pub fn run_case(case: &Case, options: &RunOptions) -> CaseReport {
 /// that show a wrong result is caught (an injected fault), never for real runs.
 pub fn run_case_with(case: &Case, options: &RunOptions, alter: impl FnOnce(&mut CaseOutput)) -> CaseReport {
     let started = Instant::now();
-    let mut report = CaseReport {
-        name: case.name,
-        device: String::new(),
-        driver: String::new(),
-        verdict: Verdict::Fail,
-        problems: Vec::new(),
-        comparison: None,
-        outliers: Vec::new(),
-        checks: Vec::new(),
-        artifacts: None,
-        validation_messages: Vec::new(),
-        notes: Vec::new(),
-        duration: Duration::ZERO,
-    };
+    let mut report = CaseReport::of(case.name, Verdict::Fail, Vec::new(), Duration::ZERO);
     // No disk caches: every run exercises the driver's compiles and the image-based
     // lighting passes, never what an earlier run left.
     let context = ContextOptions {

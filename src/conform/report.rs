@@ -690,20 +690,12 @@ mod tests {
     }
 
     fn report(name: &'static str, verdict: Verdict) -> CaseReport {
-        CaseReport {
+        CaseReport::of(
             name,
-            device: String::new(),
-            driver: String::new(),
             verdict,
-            problems: vec!["what went wrong".into()],
-            comparison: None,
-            outliers: Vec::new(),
-            checks: Vec::new(),
-            artifacts: None,
-            validation_messages: Vec::new(),
-            notes: Vec::new(),
-            duration: std::time::Duration::from_millis(1250),
-        }
+            vec!["what went wrong".into()],
+            std::time::Duration::from_millis(1250),
+        )
     }
 
     fn scratch(label: &str) -> PathBuf {

@@ -31,20 +31,7 @@ pub struct Isolation {
 const TEST_FAULT: &str = "LIGHTSHOW_TEST_FAULT";
 
 fn blank_report(case: &Case, verdict: Verdict, problem: String, duration: Duration) -> CaseReport {
-    CaseReport {
-        name: case.name,
-        device: String::new(),
-        driver: String::new(),
-        verdict,
-        problems: vec![problem],
-        comparison: None,
-        outliers: Vec::new(),
-        checks: Vec::new(),
-        artifacts: None,
-        validation_messages: Vec::new(),
-        notes: Vec::new(),
-        duration,
-    }
+    CaseReport::of(case.name, verdict, vec![problem], duration)
 }
 
 /// The last lines of a child's log, for the problem text.
