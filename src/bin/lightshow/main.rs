@@ -226,6 +226,26 @@ fn parse_bytes(text: &str) -> std::result::Result<u64, String> {
         .ok_or_else(|| format!("`{text}` must be above 0 and below 16 EiB"))
 }
 
+/// Whether a camera at `eye` looking at `target` with `up` is a view: the eye apart from the
+/// target, and up not along the line of sight.
+pub(crate) fn is_view(eye: glam::Vec3, target: glam::Vec3, up: glam::Vec3) -> bool {
+    (target - eye).length() >= 1e-6 && up.cross(target - eye).length() >= 1e-6
+}
+
+/// Places `camera` at `eye` looking at `target` with `up` (`--look-at`, `--camera-position`).
+pub(crate) fn place_camera(
+    camera: &mut lightshow::scene::Camera,
+    eye: glam::Vec3,
+    target: glam::Vec3,
+    up: glam::Vec3,
+) {
+    camera.eye = eye;
+    camera.target = target;
+    camera.up = up;
+    // Keep what is around the target inside the far plane from the new eye.
+    camera.far = camera.far.max(4.0 * (eye - target).length());
+}
+
 /// The camera flags that replace or adjust whatever camera the scene has.
 #[derive(Clone, Copy)]
 struct CameraOverride {
@@ -245,7 +265,7 @@ impl CameraOverride {
                 } else {
                     glam::Vec3::Y
                 };
-                if (target - eye).length() < 1e-6 || up.cross(target - eye).length() < 1e-6 {
+                if !is_view(eye, target, up) {
                     bail!(
                         "--look-at: the eye must differ from the target, and up must not be along the view"
                     );
@@ -267,12 +287,7 @@ impl CameraOverride {
 
     fn apply(&self, scene: &mut lightshow::scene::Scene) {
         if let Some((eye, target, up)) = self.look_at {
-            let camera = &mut scene.camera;
-            camera.eye = eye;
-            camera.target = target;
-            camera.up = up;
-            // Keep what is around the target inside the far plane from the new eye.
-            camera.far = camera.far.max(4.0 * (eye - target).length());
+            place_camera(&mut scene.camera, eye, target, up);
         }
         if let Some(f) = self.fov_degrees {
             scene.camera.fov_y = f.to_radians();

@@ -110,7 +110,7 @@ impl PeerArgs {
                     .map(|u| vec3("camera-view-up", u))
                     .transpose()?
                     .unwrap_or(Vec3::Y);
-                if (target - eye).length() < 1e-6 || up.cross(target - eye).length() < 1e-6 {
+                if !super::is_view(eye, target, up) {
                     bail!(
                         "--camera-position must differ from --camera-focal-point, and --camera-view-up must not lie along the view"
                     );
@@ -139,11 +139,7 @@ impl PeerSettings {
     /// Applies the flags to one image's scene.
     pub fn apply(&self, scene: &mut Scene) {
         if let Some((eye, target, up)) = self.camera {
-            let camera = &mut scene.camera;
-            camera.eye = eye;
-            camera.target = target;
-            camera.up = up;
-            camera.far = camera.far.max(4.0 * (eye - target).length());
+            super::place_camera(&mut scene.camera, eye, target, up);
         }
         if let Some(background) = self.background {
             scene.background = background;
