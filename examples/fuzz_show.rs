@@ -19,7 +19,7 @@ mod fuzz_common;
 use std::path::{Path, PathBuf};
 
 use fuzz_common::{Campaign, Rng, hazards, seconds_and_seed};
-use lightshow::show::Show;
+use lightshow_show::Show;
 use toml::Value;
 
 const HOSTILE_FLOATS: [f64; 12] = [

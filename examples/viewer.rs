@@ -18,7 +18,7 @@ use lightshow::gpu::swapchain::{Presented, required_extensions};
 use lightshow::gpu::{ContextOptions, GpuContext, Validation};
 use lightshow::render::{FramePlan, SceneRenderer, WindowRenderer};
 use lightshow::scene::Scene;
-use lightshow::show::Show;
+use lightshow_show::Show;
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, MouseButton, WindowEvent};

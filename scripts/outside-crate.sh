@@ -13,6 +13,15 @@ cp "$repo/examples/render_gltf.rs" "$work/engine/src/main.rs"
 cd "$work/engine"
 echo "--- $work/engine/Cargo.toml"
 cat Cargo.toml
+# The engine's normal dependencies: the core only, none of the CLI's or the report's crates.
+tree=$(cargo tree -e normal --prefix none | sed 's/ (\*)//' | sort -u)
+cli_only=$(grep -E '^(clap|anyhow|indicatif|env_logger|quick-junit|regex|glob|strsim|lightshow-cli|lightshow-conform|lightshow-show) ' <<<"$tree" || true)
+if [ -n "$cli_only" ]; then
+  echo "outside crate: the core pulls in CLI or report crates:" >&2
+  echo "$cli_only" >&2
+  exit 1
+fi
+echo "outside crate: $(wc -l <<<"$tree") crates in its normal dependency tree (itself included), none CLI- or report-only"
 # From the new crate's folder: cargo reads no configuration of the repository's.
 cargo run --quiet -- "$repo/tests/data/gltf/BoxTextured/glTF-Binary/BoxTextured.glb" box.png
 # The same file the example writes inside the repository: same code, same device, same bytes.

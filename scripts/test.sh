@@ -3,7 +3,7 @@
 # device (lavapipe when there is no GPU) with validation and synchronization validation on.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Chromium opens the conformance report as a person would (tests/report_browser.rs).
+# Chromium opens the conformance report as a person would (crates/lightshow-cli/tests/report_browser.rs).
 extra_packages=(chromium)
 source scripts/install-deps.sh
 components=$(rustup component list --installed 2>/dev/null || true)

@@ -16,7 +16,6 @@
 //! - [`render`]: turns a scene into frame-graph passes and reads the image back.
 //! - [`reference`](mod@reference): CPU twins of the GPU formulas (rasterizer, colour conversion, lighting,
 //!   mip reduction), used by tests and by the library's own CPU paths.
-//! - [`conform`]: conformance cases and image comparison with explicit tolerances.
 //! - [`output`]: atomic PNG writes.
 //! - [`sampling`]: sampler descriptions, shared by the GPU and the CPU reference.
 //!
@@ -50,7 +49,6 @@
 
 #![warn(missing_docs)]
 
-pub mod conform;
 pub mod error;
 pub mod files;
 pub mod gpu;
@@ -60,7 +58,13 @@ pub mod reference;
 pub mod render;
 pub mod sampling;
 pub mod scene;
-pub mod show;
 pub mod showcase;
 
 pub use error::{Error, Result, VulkanResult};
+
+/// lightshow's version, from its `Cargo.toml`.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The commit lightshow was built from when built in its own git checkout (12 hex digits);
+/// `unknown` for a crate from a registry or one vendored inside another repository.
+pub const COMMIT: &str = env!("LIGHTSHOW_COMMIT");

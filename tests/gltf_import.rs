@@ -546,7 +546,7 @@ fn orientation_test_arrows_point_at_their_targets() {
 /// shard found both the offset and the bound unguarded: the sample models have no cameras.)
 #[test]
 fn show_cameras_come_after_the_models_own() {
-    use lightshow::show::{Show, ShowView};
+    use lightshow_show::{Show, ShowView};
     let dir = std::env::temp_dir().join(format!("lightshow-show-cameras-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let model = triangle(|j| {
@@ -588,7 +588,7 @@ fn the_headlight_follows_a_moved_camera() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/gltf/BoxTextured/glTF-Binary/BoxTextured.glb");
     let model = GltfModel::load(&path).unwrap();
-    let show = lightshow::show::Show::of_model(model, None, &path);
+    let show = lightshow_show::Show::of_model(model, None, &path);
     let mut scene = show.pose(0.0);
     let directional = |scene: &lightshow::scene::Scene| -> Vec<glam::Vec3> {
         scene

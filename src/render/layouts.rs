@@ -371,12 +371,12 @@ impl DrawIndices {
 }
 
 /// Any `f32` sequence as bytes (vertex data).
-pub(crate) fn f32_bytes(floats: impl IntoIterator<Item = f32>) -> Vec<u8> {
+pub fn f32_bytes(floats: impl IntoIterator<Item = f32>) -> Vec<u8> {
     floats.into_iter().flat_map(f32::to_ne_bytes).collect()
 }
 
 /// Vertex positions as tightly packed `vec3`s.
-pub(crate) fn vec3_bytes(points: impl IntoIterator<Item = Vec3>) -> Vec<u8> {
+pub fn vec3_bytes(points: impl IntoIterator<Item = Vec3>) -> Vec<u8> {
     f32_bytes(points.into_iter().flat_map(|p| p.to_array()))
 }
 

@@ -9,6 +9,7 @@
 //! 8-bit target. sRGB textures are decoded by the sampler.
 
 mod deform;
+mod driver_quirks;
 mod environment;
 mod fog;
 mod frame;
@@ -30,13 +31,14 @@ mod view;
 mod window;
 
 pub use deform::{FrameDeform, MAX_FRAME_JOINTS, MAX_FRAME_WEIGHTS, SceneDeform};
+pub use driver_quirks::{ANISOTROPY_WORSE_THAN_TRILINEAR, DriverQuirk, default_anisotropy};
 pub use environment::EnvironmentGpu;
 pub use fog::GpuFog;
 pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
 pub use in_flight::{FinishedFrame, FramesInFlight};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
-pub(crate) use layouts::{f32_bytes, vec3_bytes};
+pub use layouts::{f32_bytes, vec3_bytes};
 pub use light_kinds::LightKinds;
 pub use mesh_pipelines::{MaterialFeatures, MaterialPipelines, MeshFeatures, MeshShaders};
 pub use mirrors::{

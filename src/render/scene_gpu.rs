@@ -182,6 +182,12 @@ pub struct SceneGpu {
 }
 
 impl SceneGpu {
+    /// The shader variants this upload made a pipeline for, one each: what material (and,
+    /// when specialised, light-kind) specialisation produced.
+    pub fn pipeline_keys(&self) -> impl ExactSizeIterator<Item = &MeshShaders> {
+        self.pipelines.keys()
+    }
+
     /// Validates `scene` and uploads it: meshes, textures with mip chains made on the GPU
     /// (each with its own sampler, its anisotropy capped at `options.max_anisotropy`),
     /// materials, and the pipelines they need (specialised or shared, as `options` say).

@@ -25,7 +25,7 @@ pub use sky::{preetham, preetham_sky};
 pub use tangents::{chapter_tangents, mikktspace_tangents};
 pub use texture::{
     DEFAULT_SAMPLER, Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture,
-    load_texture_with,
+    load_texture_with, load_texture_within,
 };
 pub use validate::SceneError;
 

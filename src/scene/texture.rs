@@ -138,7 +138,7 @@ pub fn load_texture_with(
 
 /// [`load_texture`] charging `budget`, with truncated images decoded as far as they go when
 /// `lenient`.
-pub(crate) fn load_texture_within(
+pub fn load_texture_within(
     path: &std::path::Path,
     role: TextureRole,
     budget: &crate::files::MemoryBudget,

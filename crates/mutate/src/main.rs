@@ -218,7 +218,8 @@ fn repository_root() -> Result<PathBuf> {
 }
 
 /// Copies every tracked (and untracked, not ignored) file into `tree`, writing only files whose
-/// contents differ, so the copy's incremental build stays warm between runs.
+/// contents differ, so the copy's incremental build stays warm between runs, and removes the
+/// copy's files the repository no longer has (a moved `src/bin/` would still be a target).
 fn sync_tree(root: &Path, tree: &Path) -> Result<()> {
     let output = Command::new("git")
         .current_dir(root)
@@ -229,7 +230,7 @@ fn sync_tree(root: &Path, tree: &Path) -> Result<()> {
         .split('\0')
         .filter(|f| !f.is_empty())
         .collect();
-    for file in files {
+    for &file in &files {
         let (from, to) = (root.join(file), tree.join(file));
         let Ok(contents) = std::fs::read(&from) else {
             continue; // deleted in the working tree but still tracked
@@ -237,6 +238,23 @@ fn sync_tree(root: &Path, tree: &Path) -> Result<()> {
         if std::fs::read(&to).ok().as_deref() != Some(&contents[..]) {
             std::fs::create_dir_all(to.parent().expect("a file has a parent"))?;
             std::fs::write(&to, contents)?;
+        }
+    }
+    remove_stale(tree, Path::new(""), &files)
+}
+
+/// Removes the files under `tree/dir` that are not in `keep` (paths relative to `tree`), and
+/// the folders that leaves empty.
+fn remove_stale(tree: &Path, dir: &Path, keep: &BTreeSet<&str>) -> Result<()> {
+    for entry in std::fs::read_dir(tree.join(dir))? {
+        let entry = entry?;
+        let relative = dir.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            remove_stale(tree, &relative, keep)?;
+            // A folder left empty (its files moved away) goes too; one with files fails here.
+            let _ = std::fs::remove_dir(tree.join(&relative));
+        } else if relative.to_str().is_none_or(|r| !keep.contains(r)) {
+            std::fs::remove_file(tree.join(&relative))?;
         }
     }
     Ok(())
