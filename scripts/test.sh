@@ -15,6 +15,8 @@ fi
 set -x
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
+# The core without its default glTF importer (an engine with its own asset pipeline).
+cargo clippy -p lightshow --no-default-features --lib -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 cargo test --all-targets
 cargo test --doc

@@ -91,6 +91,7 @@ pub enum Error {
     Scene(#[from] crate::scene::SceneError),
 
     /// A glTF file cannot be imported.
+    #[cfg(feature = "gltf")]
     #[error(transparent)]
     Gltf(#[from] crate::scene::gltf::GltfError),
 

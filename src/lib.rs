@@ -43,6 +43,16 @@
 //! # }
 //! ```
 //!
+//! ## Features
+//!
+//! - `gltf` (default): the glTF importer, [`scene::gltf`]. `default-features = false` leaves
+//!   it, the gltf crate, base64 and serde_json out, for an engine with its own assets.
+//! - `window`: presenting to a window (`gpu::swapchain`, `render::WindowRenderer`) with
+//!   ash-window and raw-window-handle; the viewer example adds winit.
+//!
+//! The show-file format, the conformance suite and the `lightshow` binary are the
+//! `lightshow-show`, `lightshow-conform` and `lightshow-cli` crates of this workspace.
+//!
 //! Errors are typed ([`Error`]) and say what to do: a missing driver names the Debian
 //! packages to install, an unknown device lists the devices there are, a size over the
 //! device limit names the limit.

@@ -100,6 +100,7 @@ pub(crate) fn texels_of(decoded: image::DynamicImage) -> TexturePixels {
 }
 
 /// The formats a glTF image may be in (core glTF 2.0).
+#[cfg(any(feature = "gltf", test))]
 pub(crate) const GLTF_FORMATS: &[image::ImageFormat] = &[image::ImageFormat::Png, image::ImageFormat::Jpeg];
 
 /// The formats a show's texture may be in.

@@ -6,6 +6,7 @@ mod camera;
 pub(crate) mod decode;
 mod environment;
 mod fog;
+#[cfg(feature = "gltf")]
 pub mod gltf;
 mod light;
 mod mesh;
