@@ -8,7 +8,7 @@ use crate::reference::normal_map::{NormalMapParams, build_normal_map};
 use crate::scene::{
     Attenuation, Camera, CombineOp, Environment, EnvironmentSource, Fog, FogDistance, FogDrift, FogMode,
     FogShape, FogVolume, HeightFog, Light, LightKind, Material, Mesh, Mirror, Object, Reflections, Scene,
-    SpotFalloff, Texture, TextureEncoding, TextureStage, Tonemap, checker_texture,
+    SpotFalloff, Texture, TextureEncoding, TextureStage, Tonemap, UpAxis, checker_texture,
 };
 
 /// A mirror of half-size `half` facing `normal` (horizontal) from `centre`.
@@ -327,6 +327,7 @@ pub fn default_scene() -> Scene {
             },
             size: 128,
             sphere_map: None,
+            up: UpAxis::Y,
         }),
         deformations: Vec::new(),
     }

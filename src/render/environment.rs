@@ -226,7 +226,15 @@ impl EnvironmentGpu {
                     .equirect_sampler
                     .as_ref()
                     .expect("made for an equirect source");
-                add_equirect_pass(&mut graph, pipelines, source, sampler, &mut cube, side);
+                add_equirect_pass(
+                    &mut graph,
+                    pipelines,
+                    source,
+                    sampler,
+                    &mut cube,
+                    side,
+                    environment.up,
+                );
             }
             if let Some(staging) = &staging {
                 let staged = graph.import_buffer("environment faces", staging, SyncState::UNDEFINED, None);

@@ -82,3 +82,74 @@ mod tests {
         }
     }
 }
+
+/// The world axis that is up, for framing, orbits and turntables (F3D's `--up`) and for
+/// the environment's orientation: glTF is +Y up; CAD and many scanned models are +Z up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum UpAxis {
+    /// +Y up; the front camera looks down −Z (from +Z).
+    #[default]
+    Y,
+    /// +Z up; the front camera looks down +Y (from −Y).
+    Z,
+}
+
+impl UpAxis {
+    /// The up direction.
+    pub fn up(self) -> Vec3 {
+        match self {
+            Self::Y => Vec3::Y,
+            Self::Z => Vec3::Z,
+        }
+    }
+
+    /// From the target towards a camera at yaw 0 and pitch 0: F3D's front, whose view
+    /// direction is up × right with right = +X.
+    pub fn front(self) -> Vec3 {
+        match self {
+            Self::Y => Vec3::Z,
+            Self::Z => Vec3::NEG_Y,
+        }
+    }
+
+    /// From the target towards a camera `yaw` degrees about the up axis (90: from +X) and
+    /// `pitch` degrees above the horizontal (clamped just short of ±90°).
+    pub fn orbit_direction(self, yaw: f32, pitch: f32) -> Vec3 {
+        let (yaw, pitch) = (yaw.to_radians(), pitch.to_radians().clamp(-1.55, 1.55));
+        (Vec3::X * yaw.sin() + self.front() * yaw.cos()) * pitch.cos() + self.up() * pitch.sin()
+    }
+
+    /// The rotation from this world into the environment's own frame, whose up is +Y (an
+    /// equirectangular image's top row, a cube's +Y face): the identity for +Y; for +Z,
+    /// (x, y, z) → (x, z, −y), so world +Z is the environment's +Y and the front (−Y) its +Z.
+    pub fn to_environment(self) -> glam::Mat3 {
+        match self {
+            Self::Y => glam::Mat3::IDENTITY,
+            Self::Z => glam::Mat3::from_cols(Vec3::X, Vec3::NEG_Z, Vec3::Y),
+        }
+    }
+}
+
+#[cfg(test)]
+mod up_axis_tests {
+    use super::*;
+
+    #[test]
+    fn up_axes_turn_the_world_into_the_environment_frame() {
+        for up in [UpAxis::Y, UpAxis::Z] {
+            let m = up.to_environment();
+            // A rotation (no mirror) taking up to +Y and the front to +Z.
+            assert!((m.determinant() - 1.0).abs() < 1e-6, "{up:?}");
+            assert!((m * up.up() - Vec3::Y).length() < 1e-6, "{up:?}");
+            assert!((m * up.front() - Vec3::Z).length() < 1e-6, "{up:?}");
+            // Yaw 0 is the front, yaw 90 is +X, and the pitch tilts towards up.
+            assert!((up.orbit_direction(0.0, 0.0) - up.front()).length() < 1e-6);
+            assert!((up.orbit_direction(90.0, 0.0) - Vec3::X).length() < 1e-6);
+            assert!(up.orbit_direction(0.0, 60.0).dot(up.up()) > 0.86);
+        }
+        // F3D's front: the view direction up × right, right = +X.
+        assert_eq!(UpAxis::Z.front(), -(Vec3::Z.cross(Vec3::X)));
+        assert_eq!(UpAxis::Y.front(), -(Vec3::Y.cross(Vec3::X)));
+    }
+}

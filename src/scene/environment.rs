@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use super::{Scene, SceneError};
+use super::{Scene, SceneError, UpAxis};
 
 /// Where the environment comes from.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +36,10 @@ pub struct Environment {
     /// Also make a classic sphere map from it (for materials that look it up that way),
     /// with this highlight in it when given.
     pub sphere_map: Option<SphereMap>,
+    /// The world axis the environment's own +Y (an equirectangular image's top row) stands
+    /// for. An equirectangular source is resampled turned that way; cube faces are taken as
+    /// they are, so they must be +Y up, and a captured environment is in world space already.
+    pub up: UpAxis,
 }
 
 /// The classic sphere map made from the cube, as seen looking down −Z.
@@ -73,6 +77,12 @@ impl Environment {
         };
         match &self.source {
             EnvironmentSource::Faces(faces) => {
+                if self.up != UpAxis::Y {
+                    return bad(format!(
+                        "cube faces are taken as they are, +Y up, but the world is {:?} up: give an equirectangular image instead, or faces turned to the world",
+                        self.up
+                    ));
+                }
                 let first = texture(faces[0])?.pixels.dimensions();
                 for (k, &f) in faces.iter().enumerate() {
                     let t = texture(f)?;
@@ -176,6 +186,7 @@ mod tests {
                 source,
                 size: 32,
                 sphere_map: None,
+                up: UpAxis::Y,
             }),
             deformations: Vec::new(),
         }

@@ -16,7 +16,7 @@ mod tangents;
 pub(crate) mod texture;
 mod validate;
 
-pub use camera::Camera;
+pub use camera::{Camera, UpAxis};
 pub use environment::{Environment, EnvironmentLookup, EnvironmentSource, SphereMap};
 pub use fog::{Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog, MAX_FOG_VOLUMES};
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};

@@ -263,7 +263,7 @@ impl CameraOverride {
                 let up = if v.len() == 9 {
                     glam::Vec3::new(v[6], v[7], v[8])
                 } else {
-                    glam::Vec3::Y
+                    args.peer.up.unwrap_or_default().up()
                 };
                 if !is_view(eye, target, up) {
                     bail!(
@@ -614,8 +614,9 @@ fn render_inputs(options: &ContextOptions, args: &RenderArgs, list: &Path) -> Re
         );
     }
     for path in mine {
-        let source = Source::load(Some(path), args.animation, &args.load.options())
+        let mut source = Source::load(Some(path), args.animation, &args.load.options())
             .with_context(|| format!("--inputs {}: {}", list.display(), path.display()))?;
+        source.show.up = args.peer.up.unwrap_or_default();
         let settings = Settings::resolve(args, &source)?;
         render_sequence(options, args, &source, &settings, sequence::Shard::ALL)?;
     }
@@ -721,7 +722,8 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         let device = device.map(|d| d.join().expect("device creation does not panic"));
         (source, device)
     });
-    let source = source?;
+    let mut source = source?;
+    source.show.up = args.peer.up.unwrap_or_default();
     let settings = Settings::resolve(args, &source)?;
     phase("scene load (device made meanwhile)", started);
     if is_sequence(args, &settings) {

@@ -1,13 +1,13 @@
 //! Flags users know from F3D and the Khronos render-fidelity conventions, beside lightshow's
 //! own: `--resolution W,H`, `--camera-position`, `--camera-focal-point`, `--camera-view-up`,
-//! `--background COLOUR` and `--hdri FILE` (`--animation-time` and `--animation-index` are
+//! `--background COLOUR`, `--hdri FILE` and `--up +Y|+Z` (`--animation-time` and `--animation-index` are
 //! aliases of `--time` and `--animation`).
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use glam::Vec3;
-use lightshow::scene::{Environment, EnvironmentSource, Scene, Texture, TextureRole};
+use lightshow::scene::{Environment, EnvironmentSource, Scene, Texture, TextureRole, UpAxis};
 
 #[derive(clap::Args, Default)]
 pub struct PeerArgs {
@@ -42,6 +42,21 @@ pub struct PeerArgs {
     /// not drawn as the background: `--background` sets that.
     #[arg(long, value_name = "FILE")]
     pub hdri: Option<PathBuf>,
+    /// The world's up axis, `+Y` (glTF's) or `+Z` (F3D's `--up`). It turns the framing,
+    /// `--orbit` and `--turntable` views, the default of `--camera-view-up` and of
+    /// `--look-at`'s UP, and the environment (`--hdri`, a show's equirectangular one, the
+    /// default sky); a show's own cameras stay where it puts them.
+    #[arg(long, value_name = "+Y|+Z", value_parser = parse_up, allow_hyphen_values = true)]
+    pub up: Option<UpAxis>,
+}
+
+/// `+Y` or `+Z` (the sign optional, either case).
+fn parse_up(text: &str) -> Result<UpAxis> {
+    match text.trim_start_matches('+').to_ascii_uppercase().as_str() {
+        "Y" => Ok(UpAxis::Y),
+        "Z" => Ok(UpAxis::Z),
+        _ => bail!("`{text}`: the up axis is +Y or +Z"),
+    }
 }
 
 fn vec3(name: &str, values: &[f32]) -> Result<Vec3> {
@@ -84,6 +99,7 @@ pub fn parse_colour(text: &str) -> Result<[f32; 4]> {
 
 /// What the peer flags do to every scene, resolved once.
 pub struct PeerSettings {
+    up: UpAxis,
     camera: Option<(Vec3, Vec3, Vec3)>,
     background: Option<[f32; 4]>,
     hdri: Option<Texture>,
@@ -109,7 +125,7 @@ impl PeerArgs {
                     .as_deref()
                     .map(|u| vec3("camera-view-up", u))
                     .transpose()?
-                    .unwrap_or(Vec3::Y);
+                    .unwrap_or(self.up.unwrap_or_default().up());
                 if !super::is_view(eye, target, up) {
                     bail!(
                         "--camera-position must differ from --camera-focal-point, and --camera-view-up must not lie along the view"
@@ -128,6 +144,7 @@ impl PeerArgs {
             })
             .transpose()?;
         Ok(PeerSettings {
+            up: self.up.unwrap_or_default(),
             camera,
             background: self.background.as_deref().map(parse_colour).transpose()?,
             hdri,
@@ -150,7 +167,15 @@ impl PeerSettings {
                 source: EnvironmentSource::Equirect(scene.textures.len() - 1),
                 size: 256,
                 sphere_map: None,
+                up: UpAxis::Y,
             });
+        }
+        // Every environment but a captured one (world space already) turns with the world;
+        // cube faces the scene's validation refuses unless the world is +Y up.
+        if let Some(environment) = &mut scene.environment
+            && !matches!(environment.source, EnvironmentSource::Captured { .. })
+        {
+            environment.up = self.up;
         }
     }
 

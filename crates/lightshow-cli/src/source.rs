@@ -78,7 +78,7 @@ impl Source {
         let show = &self.show;
         let framed = |yaw, pitch| {
             let (lo, hi) = show.bounds;
-            show.pose_camera(time, framing_camera(lo, hi, aspect, yaw, pitch))
+            show.pose_camera(time, framing_camera(lo, hi, aspect, yaw, pitch, show.up))
         };
         match pose {
             Pose::View(v) => show.pose_view(time, v),

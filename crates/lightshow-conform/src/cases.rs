@@ -609,6 +609,13 @@ static CASES: &[Case] = &[
         run: super::environment_cases::equirect_to_cube,
     },
     Case {
+        name: "environment_equirect_to_cube_z_up",
+        summary: "the same resampling in a +Z-up world (`--up +Z`): the image's +Y stands for world +Z and its +Z for the front (world −Y); every texel against the twin's turned lookup, and the up and front faces' centres against the image's top and front directly",
+        tolerance_reason: "as environment_equirect_to_cube; a face's central texel lies within half a texel of its axis, 0.1 in the direction colours",
+        measured: Measured::codes(1),
+        run: super::environment_cases::equirect_to_cube_z_up,
+    },
+    Case {
         name: "environment_dynamic_capture",
         summary: "the first frame captures the environment from a point into the cube's six faces (the chrome ball there left out); each face equals a direct render of the same view, and the second frame captures nothing",
         tolerance_reason: "exact in half floats: the same pipelines and state draw the same fragments into a cube layer or a 2D target",

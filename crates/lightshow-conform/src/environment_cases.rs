@@ -21,7 +21,7 @@ use lightshow::sampling::{AddressMode, SamplerDesc};
 use lightshow::scene::{
     Attenuation, Camera, Environment, EnvironmentLookup, EnvironmentSource, Fog, Light, LightKind, Material,
     Mesh, Object, Reflections, Scene, ShadingModel, SphereMap, Texture, TextureEncoding, TexturePixels,
-    Tonemap,
+    Tonemap, UpAxis,
 };
 
 /// Linear colours of the six faces, +X … −Z.
@@ -130,6 +130,7 @@ fn faces_environment() -> Environment {
         source: EnvironmentSource::Faces([0, 1, 2, 3, 4, 5]),
         size: FACE_SIDE,
         sphere_map: None,
+        up: UpAxis::Y,
     }
 }
 
@@ -349,9 +350,18 @@ fn faces_image(texels: &[[f32; 4]], side: u32) -> RgbaImage {
 }
 
 pub(super) fn equirect_to_cube(ctx: &GpuContext) -> Result<CaseOutput> {
+    equirect_to_cube_up(ctx, UpAxis::Y)
+}
+
+/// [`equirect_to_cube`] in a +Z-up world: the image's +Y stands for world +Z.
+pub(super) fn equirect_to_cube_z_up(ctx: &GpuContext) -> Result<CaseOutput> {
+    equirect_to_cube_up(ctx, UpAxis::Z)
+}
+
+fn equirect_to_cube_up(ctx: &GpuContext, up: UpAxis) -> Result<CaseOutput> {
     // A 64x32 equirectangular image holding each texel's direction as colour, resampled on
     // the GPU into 16² faces: each cube texel against the bilinear lookup (repeating in
-    // longitude) of the image at its direction's coordinates.
+    // longitude) of the image at its direction's coordinates, turned into the image's frame.
     let (w, h) = (64, 32);
     let texel_direction = |x: u32, y: u32| {
         lightshow::reference::environment::equirect_direction(glam::Vec2::new(
@@ -374,6 +384,7 @@ pub(super) fn equirect_to_cube(ctx: &GpuContext) -> Result<CaseOutput> {
             source: EnvironmentSource::Equirect(0),
             size: side,
             sphere_map: None,
+            up,
         },
         vec![Material::coloured(Vec4::ONE)],
         vec![Object {
@@ -399,7 +410,7 @@ pub(super) fn equirect_to_cube(ctx: &GpuContext) -> Result<CaseOutput> {
                 ((texel % side) as f32 + 0.5) / side as f32,
                 ((texel / side) as f32 + 0.5) / side as f32,
             );
-            let uv = equirect_uv(cube_direction(face as usize, s, t));
+            let uv = equirect_uv(up.to_environment() * cube_direction(face as usize, s, t));
             let c = sample_bilinear(&level, uv.x, uv.y, &desc);
             [c[0], c[1], c[2], 1.0]
         })
@@ -421,6 +432,33 @@ pub(super) fn equirect_to_cube(ctx: &GpuContext) -> Result<CaseOutput> {
         "largest_linear_error",
         f64::from(worst),
         f64::from(bound),
+    ));
+    // Apart from the twin's turn: the face centred on the world's up shows the image's top
+    // (the direction +Y as colour), and the face on the world's front its +Z.
+    let centre_of = |face: usize| {
+        let (x, y) = (side / 2, side / 2);
+        Vec4::from(actual[face * (side * side) as usize + (y * side + x) as usize]).truncate()
+    };
+    let face_of = |d: Vec3| match (d.x as i32, d.y as i32, d.z as i32) {
+        (1, 0, 0) => 0,
+        (-1, 0, 0) => 1,
+        (0, 1, 0) => 2,
+        (0, -1, 0) => 3,
+        (0, 0, 1) => 4,
+        _ => 5,
+    };
+    let (top, front) = (centre_of(face_of(up.up())), centre_of(face_of(up.front())));
+    let off = |c: Vec3, d: Vec3| f64::from((c - direction_colour(d).truncate()).abs().max_element());
+    // A face's central texel is within half a texel of its axis: 0.1 in these colours.
+    out.checks.push(Check::at_most(
+        "up_face_shows_the_image_top",
+        off(top, Vec3::Y),
+        0.1,
+    ));
+    out.checks.push(Check::at_most(
+        "front_face_shows_the_image_front",
+        off(front, Vec3::Z),
+        0.1,
     ));
     out.notes
         .push("faces left to right: +X, -X, +Y, -Y, +Z, -Z".into());
@@ -514,6 +552,7 @@ fn capture_scene(centre: Vec3) -> Scene {
             },
             size: 32,
             sphere_map: None,
+            up: UpAxis::Y,
         }),
         deformations: Vec::new(),
     }

@@ -24,7 +24,7 @@ use lightshow::render::passes::ibl::{
 };
 use lightshow::scene::{
     Attenuation, Environment, EnvironmentSource, Light, LightKind, Material, Scene, ShadingModel, Texture,
-    Tonemap,
+    Tonemap, UpAxis,
 };
 
 /// A PBR material of `base` colour, metalness and roughness.
@@ -53,6 +53,7 @@ fn sphere_scene(material: Material, textures: Vec<Texture>, environment: Option<
             source: EnvironmentSource::Faces([0; 6]),
             size: 1,
             sphere_map: None,
+            up: UpAxis::Y,
         }),
         vec![material],
         unit_sphere(),
@@ -226,6 +227,7 @@ fn faces(size: u32) -> Environment {
         source: EnvironmentSource::Faces([0, 1, 2, 3, 4, 5]),
         size,
         sphere_map: None,
+        up: UpAxis::Y,
     }
 }
 

@@ -15,7 +15,7 @@ use super::schema::*;
 use super::{Overlay, Show, ShowBase, ShowCamera, ShowError, ShowOutput, ShowView, closest};
 use lightshow::files::{LoadOptions, MemoryBudget, ReadScope};
 use lightshow::scene::gltf::{GltfModel, orbit_camera};
-use lightshow::scene::{Camera, Material, Mesh, Object, Reflections, Scene, Tonemap};
+use lightshow::scene::{Camera, Material, Mesh, Object, Reflections, Scene, Tonemap, UpAxis};
 
 /// Where in the file, and how to say what is wrong there.
 pub(super) struct Source<'a> {
@@ -276,6 +276,7 @@ pub(super) fn build(text: &str, file: &Path, options: &LoadOptions) -> Result<Sh
         views: Vec::new(),
         output: output(&src, parsed.output.as_ref())?,
         bounds: (Vec3::ZERO, Vec3::ZERO),
+        up: UpAxis::Y,
         overlay,
     };
     // Check the whole scene once, at rest.
@@ -459,7 +460,7 @@ fn camera(spec: &CameraSpec, bounds: (Vec3, Vec3), base: &Camera) -> Result<Came
             if !(distance.is_finite() && distance > 0.0 && yaw.is_finite() && pitch.is_finite()) {
                 return Err("orbit takes finite [yaw, pitch, distance], distance > 0".into());
             }
-            orbit_camera(bounds.0, bounds.1, yaw, pitch, distance)
+            orbit_camera(bounds.0, bounds.1, yaw, pitch, distance, UpAxis::Y)
         }
         _ => {
             return Err(format!(

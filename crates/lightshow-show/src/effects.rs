@@ -10,7 +10,7 @@ use super::materials::TextureLoader;
 use super::schema::*;
 use lightshow::scene::{
     Attenuation, Environment, EnvironmentSource, Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume,
-    HeightFog, Light, LightKind, Mirror, SphereMap, SpotFalloff, TextureRole,
+    HeightFog, Light, LightKind, Mirror, SphereMap, SpotFalloff, TextureRole, UpAxis,
 };
 
 pub(super) fn light(spec: &LightSpec) -> Result<Light, String> {
@@ -267,5 +267,6 @@ pub(super) fn environment(
                 )
             }),
         }),
+        up: UpAxis::Y,
     })
 }

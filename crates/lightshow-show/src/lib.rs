@@ -49,7 +49,7 @@ use glam::Vec3;
 use lightshow::files::{FileError, LoadOptions, read_regular};
 use lightshow::scene::gltf::GltfModel;
 use lightshow::scene::{Camera, Environment, Fog, Light, Material, Mesh, Mirror, Object, Reflections, Scene};
-use lightshow::scene::{SceneError, Texture, Tonemap};
+use lightshow::scene::{SceneError, Texture, Tonemap, UpAxis};
 
 /// The largest show file read: a show is written by hand (the examples are under 4 KiB) and
 /// parsing takes some 60 times its size in memory.
@@ -188,6 +188,9 @@ pub struct Show {
     pub output: ShowOutput,
     /// The bounds of the whole scene at rest (model and extra meshes), for orbits.
     pub bounds: (Vec3, Vec3),
+    /// The world's up axis for orbit views (+Y unless a caller says otherwise, as
+    /// `lightshow render --up` does); the show's own cameras are placed as it says.
+    pub up: UpAxis,
     overlay: Overlay,
 }
 
@@ -257,7 +260,7 @@ impl Show {
             }
             ShowView::Orbit { yaw, pitch, distance } => {
                 let mut scene = self.base_pose(time, None);
-                scene.camera = lightshow::scene::gltf::orbit_camera(lo, hi, yaw, pitch, distance);
+                scene.camera = lightshow::scene::gltf::orbit_camera(lo, hi, yaw, pitch, distance, self.up);
                 self.aim_headlight(&mut scene);
                 scene
             }
@@ -276,6 +279,7 @@ impl Show {
             views: Vec::new(),
             output: ShowOutput::default(),
             bounds,
+            up: UpAxis::Y,
             overlay: Overlay {
                 headlight,
                 ..Overlay::default()
@@ -297,6 +301,7 @@ impl Show {
             views: Vec::new(),
             output: ShowOutput::default(),
             bounds,
+            up: UpAxis::Y,
             overlay: Overlay::default(),
         }
     }

@@ -14,7 +14,7 @@ use crate::gpu::{
     GraphicsPipelineDesc, Sampler, ShaderStage, Subresources,
 };
 use crate::graph::{FrameGraph, ImageNode, QueueType};
-use crate::scene::SphereMap;
+use crate::scene::{SphereMap, UpAxis};
 
 /// The pipelines that make environment maps.
 pub struct EnvironmentPipelines {
@@ -32,7 +32,7 @@ impl EnvironmentPipelines {
                 "equirect to cube",
                 &shaders::EQUIRECT_TO_CUBE_COMP,
                 &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
-                4,
+                EQUIRECT_PUSH_SIZE,
             )?,
             cube_downsample: ComputePipeline::new(
                 ctx,
@@ -62,8 +62,23 @@ impl EnvironmentPipelines {
     }
 }
 
+/// `equirect_to_cube.comp`'s push constants: `mat3 world_to_environment` (std430: three
+/// columns, each padded to 16 bytes) at 0, then `uint side` at 48.
+const EQUIRECT_PUSH_SIZE: u32 = 52;
+
+fn equirect_push(world_to_environment: glam::Mat3, side: u32) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(EQUIRECT_PUSH_SIZE as usize);
+    for column in world_to_environment.to_cols_array_2d() {
+        bytes.extend(column.iter().chain(&[0.0]).flat_map(|v| v.to_ne_bytes()));
+    }
+    bytes.extend(side.to_ne_bytes());
+    debug_assert_eq!(bytes.len(), EQUIRECT_PUSH_SIZE as usize);
+    bytes
+}
+
 /// Adds the pass resampling the equirectangular `source` (sampled through `sampler`) into
-/// level 0 of every face of `cube` (`side` texels square).
+/// level 0 of every face of `cube` (`side` texels square), the image's +Y standing for the
+/// world's `up`.
 pub fn add_equirect_pass<'a>(
     graph: &mut FrameGraph<'a>,
     pipelines: &'a EnvironmentPipelines,
@@ -71,8 +86,10 @@ pub fn add_equirect_pass<'a>(
     sampler: &'a Sampler,
     cube: &mut ImageNode,
     side: u32,
+    up: UpAxis,
 ) {
     let target = *cube;
+    let push = equirect_push(up.to_environment(), side);
     graph
         .pass("equirect to cube", QueueType::Compute)
         .read(source, Access::SampledRead(ShaderStage::Compute))
@@ -98,7 +115,7 @@ pub fn add_equirect_pass<'a>(
             let rec = pass.recorder();
             rec.bind_pipeline(&pipelines.equirect);
             rec.bind_descriptor_set(&pipelines.equirect, 0, &set);
-            rec.push_constants(&pipelines.equirect, &side.to_ne_bytes());
+            rec.push_constants(&pipelines.equirect, &push);
             rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
             Ok(())
         });

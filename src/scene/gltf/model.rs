@@ -13,7 +13,7 @@ use super::mesh::primitive_mesh;
 use super::resources::{Images, LoadContext};
 use crate::scene::{
     Attenuation, Camera, Deformation, Environment, EnvironmentSource, Fog, Light, LightKind, Mesh, Object,
-    Reflections, Scene, SpotFalloff, Tonemap, preetham_sky,
+    Reflections, Scene, SpotFalloff, Tonemap, UpAxis, preetham_sky,
 };
 
 /// One node of the default scene.
@@ -375,7 +375,7 @@ pub(super) fn build(
     }
     let camera_view = match cameras.first() {
         Some((slot, projection, _)) => placed_camera(&world[*slot], projection),
-        None => framing_camera(lo, hi, 16.0 / 9.0, 0.0, 0.0),
+        None => framing_camera(lo, hi, 16.0 / 9.0, 0.0, 0.0, UpAxis::Y),
     };
     let mut environment = None;
     let mut headlight = None;
@@ -388,6 +388,7 @@ pub(super) fn build(
             source: EnvironmentSource::Equirect(textures.textures.len() - 1),
             size: 128,
             sphere_map: None,
+            up: UpAxis::Y,
         });
         lights.push(Light {
             name: "headlight".into(),
@@ -468,18 +469,17 @@ fn placed_camera(world: &Mat4, projection: &Camera) -> Camera {
     }
 }
 
-/// A camera looking at the bounds `lo`..`hi` from `yaw` degrees about +Y (0: from +Z,
-/// looking down −Z; 90: from +X) and `pitch` degrees above them, as close as it can be
-/// while every corner stays in a 45° vertical field of view at `aspect` (width / height),
-/// with a 5% margin.
-pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32) -> Camera {
+/// A camera looking at the bounds `lo`..`hi` from `yaw` degrees about the `up` axis (for
+/// +Y: 0 from +Z, looking down −Z; 90 from +X; see [`UpAxis::orbit_direction`]) and `pitch`
+/// degrees above them, as close as it can be while every corner stays in a 45° vertical
+/// field of view at `aspect` (width / height), with a 5% margin.
+pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32, up: UpAxis) -> Camera {
     let centre = (lo + hi) / 2.0;
     let fov_y = 45f32.to_radians();
     let (tan_y, tan_x) = ((fov_y / 2.0).tan(), (fov_y / 2.0).tan() * aspect.max(1e-3));
-    let (yaw, pitch) = (yaw.to_radians(), pitch.to_radians().clamp(-1.55, 1.55));
-    let back = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
-    let right = Vec3::Y.cross(back).normalize();
-    let up = back.cross(right);
+    let back = up.orbit_direction(yaw, pitch);
+    let right = up.up().cross(back).normalize();
+    let camera_up = back.cross(right);
     // Each corner, in the camera's axes about the centre, must fit at distance d:
     // |x| ≤ tan_x (d − z) and |y| ≤ tan_y (d − z), z towards the camera.
     let mut distance: f32 = 1e-3;
@@ -490,7 +490,7 @@ pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32) -> 
             if i & 2 == 0 { lo.y } else { hi.y },
             if i & 4 == 0 { lo.z } else { hi.z },
         ) - centre;
-        let (x, y, z) = (corner.dot(right), corner.dot(up), corner.dot(back));
+        let (x, y, z) = (corner.dot(right), corner.dot(camera_up), corner.dot(back));
         distance = distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y);
         radius = radius.max(corner.length());
     }
@@ -498,7 +498,7 @@ pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32) -> 
     Camera {
         eye: centre + back * distance,
         target: centre,
-        up: Vec3::Y,
+        up: up.up(),
         fov_y,
         near: (distance - radius * 1.5).max(distance * 1e-3),
         far: distance + radius * 4.0,
@@ -509,16 +509,15 @@ pub fn framing_camera(lo: Vec3, hi: Vec3, aspect: f32, yaw: f32, pitch: f32) -> 
 /// A camera looking at the centre of the bounds `lo`..`hi` from `yaw` and `pitch` degrees
 /// (as [`framing_camera`]) at `distance` bounding radii (half the bounds' diagonal) from it,
 /// with a 45° vertical field of view: the Khronos render-fidelity convention.
-pub fn orbit_camera(lo: Vec3, hi: Vec3, yaw: f32, pitch: f32, distance: f32) -> Camera {
+pub fn orbit_camera(lo: Vec3, hi: Vec3, yaw: f32, pitch: f32, distance: f32, up: UpAxis) -> Camera {
     let centre = (lo + hi) / 2.0;
     let radius = ((hi - lo).length() / 2.0).max(1e-3);
-    let (yaw, pitch) = (yaw.to_radians(), pitch.to_radians().clamp(-1.55, 1.55));
-    let back = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+    let back = up.orbit_direction(yaw, pitch);
     let d = distance * radius;
     Camera {
         eye: centre + back * d,
         target: centre,
-        up: Vec3::Y,
+        up: up.up(),
         fov_y: 45f32.to_radians(),
         near: (d - radius * 1.5).max(d * 1e-3),
         far: d + radius * 4.0,
@@ -693,7 +692,7 @@ impl GltfModel {
     pub fn frame(&mut self, aspect: f32, yaw: f32, pitch: f32) {
         let (lo, hi) = self.bounds;
         self.camera = None;
-        self.scene.camera = framing_camera(lo, hi, aspect, yaw, pitch);
+        self.scene.camera = framing_camera(lo, hi, aspect, yaw, pitch, UpAxis::Y);
     }
 
     /// The duration of animation `index` in seconds (0 when there is none).
