@@ -328,6 +328,7 @@ pub fn default_scene() -> Scene {
             size: 128,
             sphere_map: None,
             up: UpAxis::Y,
+            background: false,
         }),
         deformations: Vec::new(),
     }

@@ -16,6 +16,7 @@ use super::passes::mips::MipPreference;
 use super::passes::post::HDR_FORMAT;
 use super::textures::upload_image;
 use crate::error::Result;
+use crate::gpu::GraphicsPipeline;
 use crate::gpu::{
     Access, Buffer, BufferUsage, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage, Sampler,
     ShaderStage, Subresources, SyncState,
@@ -45,6 +46,8 @@ pub struct EnvironmentGpu {
     pipelines: Option<EnvironmentPipelines>,
     /// Image-based lighting made from the cube (stand-ins without PBR materials).
     pub(crate) ibl: IblImages,
+    /// The pipeline drawing the cube as the background, when the scene asks for it.
+    background: Option<GraphicsPipeline>,
 }
 
 /// Every face of one mip level.
@@ -203,6 +206,11 @@ impl EnvironmentGpu {
             cached_ibl: Cell::new(false),
             compute_mips,
             pipelines,
+            background: if environment.background {
+                Some(super::passes::background::background_pipeline(ctx)?)
+            } else {
+                None
+            },
             ibl: if uses_pbr(scene) {
                 IblImages::new(ctx)?
             } else {
@@ -312,7 +320,14 @@ impl EnvironmentGpu {
             compute_mips: false,
             pipelines: None,
             ibl: IblImages::stand_ins(ctx)?,
+            background: None,
         })
+    }
+
+    /// The pipeline drawing the cube behind everything, when the environment is the
+    /// background.
+    pub(crate) fn background_pipeline(&self) -> Option<&GraphicsPipeline> {
+        self.background.as_ref()
     }
 
     /// The cube (RGBA16F, six layers).

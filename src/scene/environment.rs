@@ -40,6 +40,9 @@ pub struct Environment {
     /// for. An equirectangular source is resampled turned that way; cube faces are taken as
     /// they are, so they must be +Y up, and a captured environment is in world space already.
     pub up: UpAxis,
+    /// Also draw it behind everything, as the background (instead of the scene's background
+    /// colour wherever nothing is drawn), in every view but an environment capture's.
+    pub background: bool,
 }
 
 /// The classic sphere map made from the cube, as seen looking down −Z.
@@ -187,6 +190,7 @@ mod tests {
                 size: 32,
                 sphere_map: None,
                 up: UpAxis::Y,
+                background: false,
             }),
             deformations: Vec::new(),
         }

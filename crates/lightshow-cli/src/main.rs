@@ -495,6 +495,9 @@ impl Settings {
         }
         if self.transparent {
             scene.background = [0.0; 4];
+            if let Some(environment) = &mut scene.environment {
+                environment.background = false;
+            }
         }
     }
 }

@@ -38,8 +38,9 @@ pub struct PeerArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub background: Option<String>,
     /// An equirectangular environment (`.hdr`, `.png`, `.jpg`) lighting the scene (glTF's
-    /// image-based lighting) and seen in reflections and refractions (F3D's `--hdri`). It is
-    /// not drawn as the background: `--background` sets that.
+    /// image-based lighting), seen in reflections and refractions, and drawn as the
+    /// background unless `--background` or `--transparent` is given (F3D's `--hdri` with
+    /// its skybox).
     #[arg(long, value_name = "FILE")]
     pub hdri: Option<PathBuf>,
     /// The world's up axis, `+Y` (glTF's) or `+Z` (F3D's `--up`). It turns the framing,
@@ -168,6 +169,8 @@ impl PeerSettings {
                 size: 256,
                 sphere_map: None,
                 up: UpAxis::Y,
+                // Drawn behind the model too, as F3D's skybox, unless a colour is asked for.
+                background: self.background.is_none(),
             });
         }
         // Every environment but a captured one (world space already) turns with the world;

@@ -1316,9 +1316,28 @@ fn peer_flags_match_their_lightshow_equivalents() {
     })
     .save(&hdri)
     .unwrap();
-    let lit = render("h.png", &at(&size, &["--hdri", hdri.to_str().unwrap()]));
+    let hdri = hdri.to_str().unwrap();
+    let lit = render("h.png", &at(&size, &["--hdri", hdri]));
     let changed = lit.pixels().zip(sized.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 200, "--hdri changed {changed} pixels");
+    // It is the background too: the top corner is the warm sky, the bottom one the ground
+    // (tone mapping off, so the codes are the image's own).
+    let sky = render("i.png", &at(&size, &["--hdri", hdri, "--tonemap", "none"]));
+    let (top, bottom) = (sky.get_pixel(0, 0).0, sky.get_pixel(0, 47).0);
+    let near = |a: [u8; 4], b: [u8; 3]| a.iter().zip(b).all(|(&x, y)| x.abs_diff(y) <= 3);
+    assert!(near(top, [255, 200, 120]), "--hdri top corner {top:?}");
+    assert!(near(bottom, [20, 60, 20]), "--hdri bottom corner {bottom:?}");
+    // Unless a background colour is asked for, or none at all.
+    let coloured = render(
+        "j.png",
+        &at(
+            &size,
+            &["--hdri", hdri, "--background", "#ff4000", "--tonemap", "none"],
+        ),
+    );
+    assert_eq!(coloured.get_pixel(0, 0).0, [255, 64, 0, 255]);
+    let clear = render("k.png", &at(&size, &["--hdri", hdri, "--transparent"]));
+    assert_eq!(clear.get_pixel(0, 0).0[3], 0, "--transparent with --hdri");
     let out = dir.join("x.png");
     assert_fails_with(
         &lightshow(

@@ -609,6 +609,13 @@ static CASES: &[Case] = &[
         run: super::environment_cases::equirect_to_cube,
     },
     Case {
+        name: "environment_background",
+        summary: "the environment drawn behind everything (`--hdri`): an equirectangular image holding each direction as its colour, and every pixel against the colour of its own ray, the rays made from the camera's eye, target, up and field of view alone",
+        tolerance_reason: "2 codes: the image is resampled into a 128² half-float cube and looked up bilinearly; over a texel the direction colour departs from linear by about 1e-4, under a code even where sRGB is steepest",
+        measured: Measured::codes(2),
+        run: super::background_cases::environment_background,
+    },
+    Case {
         name: "environment_equirect_to_cube_z_up",
         summary: "the same resampling in a +Z-up world (`--up +Z`): the image's +Y stands for world +Z and its +Z for the front (world −Y); every texel against the twin's turned lookup, and the up and front faces' centres against the image's top and front directly",
         tolerance_reason: "as environment_equirect_to_cube; a face's central texel lies within half a texel of its axis, 0.1 in the direction colours",

@@ -131,6 +131,7 @@ fn faces_environment() -> Environment {
         size: FACE_SIDE,
         sphere_map: None,
         up: UpAxis::Y,
+        background: false,
     }
 }
 
@@ -186,7 +187,7 @@ pub(super) fn render(ctx: &GpuContext, scene: &Scene) -> Result<(RgbaImage, Vec<
     Ok((image, target.hdr_pixels().expect("HDR readback"), renderer))
 }
 
-fn to_display(c: Vec4) -> [u8; 4] {
+pub(super) fn to_display(c: Vec4) -> [u8; 4] {
     display(Tonemap::None, c)
 }
 
@@ -385,6 +386,7 @@ fn equirect_to_cube_up(ctx: &GpuContext, up: UpAxis) -> Result<CaseOutput> {
             size: side,
             sphere_map: None,
             up,
+            background: false,
         },
         vec![Material::coloured(Vec4::ONE)],
         vec![Object {
@@ -553,6 +555,7 @@ fn capture_scene(centre: Vec3) -> Scene {
             size: 32,
             sphere_map: None,
             up: UpAxis::Y,
+            background: false,
         }),
         deformations: Vec::new(),
     }

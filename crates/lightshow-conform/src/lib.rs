@@ -4,6 +4,7 @@
 //! `lightshow conform`.
 
 mod anisotropy_quality;
+mod background_cases;
 mod bounds_cases;
 mod cases;
 pub mod compare;

@@ -54,6 +54,7 @@ fn sphere_scene(material: Material, textures: Vec<Texture>, environment: Option<
             size: 1,
             sphere_map: None,
             up: UpAxis::Y,
+            background: false,
         }),
         vec![material],
         unit_sphere(),
@@ -228,6 +229,7 @@ fn faces(size: u32) -> Environment {
         size,
         sphere_map: None,
         up: UpAxis::Y,
+        background: false,
     }
 }
 

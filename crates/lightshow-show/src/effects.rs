@@ -268,5 +268,6 @@ pub(super) fn environment(
             }),
         }),
         up: UpAxis::Y,
+        background: spec.background,
     })
 }

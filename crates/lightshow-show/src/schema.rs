@@ -240,6 +240,9 @@ pub struct EnvironmentSpec {
     pub every_frame: bool,
     pub size: Option<u32>,
     pub sphere_map: Option<SphereMapSpec>,
+    /// Drawn behind everything, instead of the background colour.
+    #[serde(default)]
+    pub background: bool,
 }
 
 /// A classic sphere map made from the cube.

@@ -540,3 +540,17 @@ fn suggestions_come_within_a_third_of_the_word() {
     assert_eq!(closest("ab", ["xy"]), Some("xy"));
     assert_eq!(closest("abc", ["xyz"]), None);
 }
+
+#[test]
+fn an_environment_is_the_background_only_when_asked() {
+    let capture = |extra: &str| {
+        let s = show(&format!("[environment]\ncapture = [0, 1, 0]\n{extra}"));
+        s.pose(0.0)
+            .environment
+            .expect("the show has an environment")
+            .background
+    };
+    assert!(!capture(""));
+    assert!(capture("background = true\n"));
+    assert!(!capture("background = false\n"));
+}

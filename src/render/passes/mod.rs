@@ -2,6 +2,7 @@
 //! is given and returns the nodes it produced, so a frame plan composes them; a new kind of
 //! pass is a new file here.
 
+pub(crate) mod background;
 pub mod environment;
 pub mod ibl;
 pub mod mips;

@@ -206,6 +206,11 @@ pub fn add_named_opaque_pass<'a>(
             .into_iter()
             .chain(blended.into_iter().map(|(_, d)| d))
             .collect();
+        // The environment behind everything, first: what follows is nearer than the far plane.
+        if let Some(background) = scene.environment.background_pipeline().filter(|_| !capturing) {
+            super::background::record_background(rec, background, frame_set, view_index, raster);
+            rec.set_raster_state(&raster);
+        }
         let mut state = raster;
         for run in instance_runs(&ordered) {
             let draw = run[0];

@@ -389,6 +389,7 @@ pub(super) fn build(
             size: 128,
             sphere_map: None,
             up: UpAxis::Y,
+            background: false,
         });
         lights.push(Light {
             name: "headlight".into(),
