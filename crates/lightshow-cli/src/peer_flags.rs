@@ -37,12 +37,12 @@ pub struct PeerArgs {
     /// The background colour: `#RRGGBB` or `R,G,B` from 0 to 1, in sRGB as F3D takes it.
     #[arg(long, allow_hyphen_values = true)]
     pub background: Option<String>,
-    /// An equirectangular environment (`.hdr`, `.png`, `.jpg`) lighting the scene (glTF's
-    /// image-based lighting), seen in reflections and refractions, and drawn as the
-    /// background unless `--background` or `--transparent` is given (F3D's `--hdri` with
-    /// its skybox).
-    #[arg(long, value_name = "FILE")]
-    pub hdri: Option<PathBuf>,
+    /// An environment lighting the scene (glTF's image-based lighting), seen in reflections
+    /// and refractions, and drawn as the background unless `--background` or
+    /// `--transparent` is given (F3D's `--hdri` with its skybox): one equirectangular 2:1
+    /// image (`.hdr`, `.png`, `.jpg`), or six square cube faces `PX,NX,PY,NY,PZ,NZ`.
+    #[arg(long, value_name = "FILE|PX,NX,PY,NY,PZ,NZ", value_delimiter = ',')]
+    pub hdri: Option<Vec<PathBuf>>,
     /// The world's up axis, `+Y` (glTF's) or `+Z` (F3D's `--up`). It turns the framing,
     /// `--orbit` and `--turntable` views, the default of `--camera-view-up` and of
     /// `--look-at`'s UP, and the environment (`--hdri`, a show's equirectangular one, the
@@ -103,7 +103,8 @@ pub struct PeerSettings {
     up: UpAxis,
     camera: Option<(Vec3, Vec3, Vec3)>,
     background: Option<[f32; 4]>,
-    hdri: Option<Texture>,
+    /// The --hdri images: none, one equirectangular, or six faces.
+    hdri: Vec<Texture>,
 }
 
 impl PeerArgs {
@@ -136,14 +137,20 @@ impl PeerArgs {
             }
             _ => None,
         };
-        let hdri = self
-            .hdri
-            .as_deref()
-            .map(|path| {
-                lightshow::scene::load_texture_with(path, TextureRole::Colour, load)
-                    .with_context(|| format!("--hdri {}", path.display()))
-            })
-            .transpose()?;
+        let hdri = match self.hdri.as_deref() {
+            None => Vec::new(),
+            Some(paths) if paths.len() == 1 || paths.len() == 6 => paths
+                .iter()
+                .map(|path| {
+                    lightshow::scene::load_texture_with(path, TextureRole::Colour, load)
+                        .with_context(|| format!("--hdri {}", path.display()))
+                })
+                .collect::<Result<_>>()?,
+            Some(paths) => bail!(
+                "--hdri takes one equirectangular image or six cube faces PX,NX,PY,NY,PZ,NZ, not {} files",
+                paths.len()
+            ),
+        };
         Ok(PeerSettings {
             up: self.up.unwrap_or_default(),
             camera,
@@ -162,10 +169,15 @@ impl PeerSettings {
         if let Some(background) = self.background {
             scene.background = background;
         }
-        if let Some(texture) = &self.hdri {
-            scene.textures.push(texture.clone());
+        if !self.hdri.is_empty() {
+            let first = scene.textures.len();
+            scene.textures.extend(self.hdri.iter().cloned());
+            let source = match self.hdri.len() {
+                1 => EnvironmentSource::Equirect(first),
+                _ => EnvironmentSource::Faces(std::array::from_fn(|k| first + k)),
+            };
             scene.environment = Some(Environment {
-                source: EnvironmentSource::Equirect(scene.textures.len() - 1),
+                source,
                 size: 256,
                 sphere_map: None,
                 up: UpAxis::Y,

@@ -1338,6 +1338,48 @@ fn peer_flags_match_their_lightshow_equivalents() {
     assert_eq!(coloured.get_pixel(0, 0).0, [255, 64, 0, 255]);
     let clear = render("k.png", &at(&size, &["--hdri", hdri, "--transparent"]));
     assert_eq!(clear.get_pixel(0, 0).0[3], 0, "--transparent with --hdri");
+    // Six cube faces instead: the camera looks down −Z, so the corner shows the NZ face.
+    let colours = [
+        [200, 0, 0],
+        [0, 200, 0],
+        [0, 0, 200],
+        [200, 200, 0],
+        [0, 200, 200],
+        [10, 200, 30],
+    ];
+    let faces: Vec<String> = ["px", "nx", "py", "ny", "pz", "nz"]
+        .iter()
+        .zip(colours)
+        .map(|(name, [r, g, b])| {
+            let path = dir.join(format!("{name}.png"));
+            image::RgbaImage::from_pixel(8, 8, image::Rgba([r, g, b, 255]))
+                .save(&path)
+                .unwrap();
+            path.to_str().unwrap().to_string()
+        })
+        .collect();
+    let faces = faces.join(",");
+    let cube = render("l.png", &at(&size, &["--hdri", &faces, "--tonemap", "none"]));
+    assert!(
+        near(cube.get_pixel(0, 0).0, [10, 200, 30]),
+        "--hdri faces corner {:?}",
+        cube.get_pixel(0, 0).0
+    );
+    let two = format!("{hdri},{hdri}");
+    assert_fails_with(
+        &lightshow(
+            &[
+                "render",
+                model,
+                "-o",
+                dir.join("y.png").to_str().unwrap(),
+                "--hdri",
+                &two,
+            ],
+            &[],
+        ),
+        "six cube faces",
+    );
     let out = dir.join("x.png");
     assert_fails_with(
         &lightshow(
