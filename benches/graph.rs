@@ -66,23 +66,29 @@ fn bench_execute(runs: usize) {
     let colour = [0.2, 0.4, 0.6, 1.0];
     let by_hand = || {
         ctx.submit_and_wait("by hand", |rec| {
-            rec.transition(
-                &target.colour,
-                ImageState::Undefined,
-                ImageState::ColourAttachment,
-            );
-            rec.begin_rendering(&target.colour, ColourLoad::Clear(colour), None);
+            // SAFETY: the layouts the graph would track, by hand: undefined to attachment,
+            // rendered, attachment to transfer source, then copied.
+            unsafe {
+                rec.transition(
+                    &target.colour,
+                    ImageState::Undefined,
+                    ImageState::ColourAttachment,
+                );
+                rec.begin_rendering(&target.colour, ColourLoad::Clear(colour), None);
+            }
             rec.end_rendering();
-            rec.transition(
-                &target.colour,
-                ImageState::ColourAttachment,
-                ImageState::TransferSrc,
-            );
-            target
-                .readback
-                .as_ref()
-                .expect("an owned target")
-                .record(rec, &target.colour);
+            unsafe {
+                rec.transition(
+                    &target.colour,
+                    ImageState::ColourAttachment,
+                    ImageState::TransferSrc,
+                );
+                target
+                    .readback
+                    .as_ref()
+                    .expect("an owned target")
+                    .record(rec, &target.colour);
+            }
             Ok(())
         })
         .expect("submit");

@@ -79,8 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .read(grey, Access::TransferSrc)
             .write(&mut our_buffer, Access::TransferDst)
             .record(move |pass| {
-                let image = pass.image(grey);
-                pass.recorder().copy_image_to_buffer(image, buffer);
+                pass.copy_image_to_buffer(grey, buffer);
                 Ok(())
             });
 

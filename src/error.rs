@@ -108,10 +108,6 @@ pub enum Error {
     #[error("frame graph: {0}")]
     Graph(#[from] crate::graph::GraphError),
 
-    /// A conformance check beyond image comparison failed.
-    #[error("check failed: {0}")]
-    CheckFailed(String),
-
     /// A file named by an input cannot be read: confined, not regular, too large, over the
     /// load's memory budget, or missing.
     #[error(transparent)]

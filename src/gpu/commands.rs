@@ -181,23 +181,38 @@ impl<'a> Recorder<'a> {
 
     /// Moves every subresource of `image` from one state to another, with one
     /// synchronization2 barrier whose masks are exactly those of the two states.
-    pub fn transition(&mut self, image: &Image, from: ImageState, to: ImageState) {
+    ///
+    /// # Safety
+    /// Every subresource of `image` must be in `from` (its layout and last access) when the
+    /// barrier runs. In a frame-graph pass the graph makes every transition instead.
+    pub unsafe fn transition(&mut self, image: &Image, from: ImageState, to: ImageState) {
         let range = Subresources::all(image.mip_levels(), image.layers());
-        self.barriers(
-            &[(
-                image,
-                ImageBarrier {
-                    src: from.sync(),
-                    dst: to.sync(),
-                    range,
-                },
-            )],
-            &[],
-        );
+        // SAFETY: the caller's precondition is this barrier's.
+        unsafe {
+            self.barriers(
+                &[(
+                    image,
+                    ImageBarrier {
+                        src: from.sync(),
+                        dst: to.sync(),
+                        range,
+                    },
+                )],
+                &[],
+            )
+        };
     }
 
     /// Records one `vkCmdPipelineBarrier2` holding every given barrier.
-    pub fn barriers(&mut self, images: &[(&Image, ImageBarrier)], buffers: &[(&Buffer, BufferBarrier)]) {
+    ///
+    /// # Safety
+    /// Each image barrier's `src` layout must be the layout its subresources are in when it
+    /// runs (buffers have no layout: a buffer-only call has no precondition).
+    pub unsafe fn barriers(
+        &mut self,
+        images: &[(&Image, ImageBarrier)],
+        buffers: &[(&Buffer, BufferBarrier)],
+    ) {
         if images.is_empty() && buffers.is_empty() {
             return;
         }
@@ -251,13 +266,19 @@ impl<'a> Recorder<'a> {
             src: Access::TransferDst.state().write_part(),
             dst: Access::HostRead.state(),
         };
-        self.barriers(&[], &[(buffer, barrier)]);
+        // SAFETY: buffers only; they have no layout.
+        unsafe { self.barriers(&[], &[(buffer, barrier)]) };
     }
 
     /// Copies all of `src` (level 0, layer 0, in `TRANSFER_SRC_OPTIMAL`) into all of `dst`
     /// (in `TRANSFER_DST_OPTIMAL`), scaled with a linear filter and converted between their
     /// formats (RGBA into a BGRA swapchain image, say).
-    pub fn blit_image(&mut self, src: &Image, dst: &Image) {
+    ///
+    /// # Safety
+    /// `src` must be in `TRANSFER_SRC_OPTIMAL` and `dst` in `TRANSFER_DST_OPTIMAL`; a
+    /// frame-graph pass gets that by declaring them `TransferSrc` and `TransferDst` and
+    /// calling [`PassContext::blit_image`](crate::graph::PassContext::blit_image).
+    pub unsafe fn blit_image(&mut self, src: &Image, dst: &Image) {
         let layers = |image: &Image| vk::ImageSubresourceLayers {
             aspect_mask: image.aspect,
             mip_level: 0,
@@ -287,7 +308,11 @@ impl<'a> Recorder<'a> {
 
     /// Blits mip `level - 1` (in TRANSFER_SRC_OPTIMAL) to `level` (in TRANSFER_DST_OPTIMAL)
     /// of a colour image, halving it with linear filtering.
-    pub fn blit_mip(&mut self, image: &Image, level: u32) {
+    ///
+    /// # Safety
+    /// The two levels must be in those layouts, and the format must support linear blits
+    /// (see [`PassContext::blit_mip`](crate::graph::PassContext::blit_mip)).
+    pub unsafe fn blit_mip(&mut self, image: &Image, level: u32) {
         let size = |l: u32| vk::Offset3D {
             x: (image.width() >> l).max(1) as i32,
             y: (image.height() >> l).max(1) as i32,
@@ -342,7 +367,12 @@ impl<'a> Recorder<'a> {
 
     /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`
     /// (every layer and slice), which must be in TRANSFER_DST_OPTIMAL.
-    pub fn copy_buffer_to_image(&mut self, buffer: &Buffer, offset: u64, image: &Image, level: u32) {
+    ///
+    /// # Safety
+    /// That level of `image` must be in `TRANSFER_DST_OPTIMAL` when the copy runs (see
+    /// [`PassContext::copy_buffer_to_image`](crate::graph::PassContext::copy_buffer_to_image)),
+    /// and `buffer` must hold the level's texels from `offset`.
+    pub unsafe fn copy_buffer_to_image(&mut self, buffer: &Buffer, offset: u64, image: &Image, level: u32) {
         let region = [level_region(image, level).buffer_offset(offset)];
         // SAFETY: recording command buffer; the caller put the image in TRANSFER_DST_OPTIMAL.
         unsafe {
@@ -358,13 +388,24 @@ impl<'a> Recorder<'a> {
 
     /// Copies mip 0 of a colour `image` (in TRANSFER_SRC_OPTIMAL) into `buffer`, tightly
     /// packed.
-    pub fn copy_image_to_buffer(&mut self, image: &Image, buffer: &Buffer) {
-        self.copy_level_to_buffer(image, 0, buffer);
+    ///
+    /// # Safety
+    /// Level 0 of `image` must be in `TRANSFER_SRC_OPTIMAL` when the copy runs (see
+    /// [`PassContext::copy_image_to_buffer`](crate::graph::PassContext::copy_image_to_buffer)),
+    /// and `buffer` must be large enough.
+    pub unsafe fn copy_image_to_buffer(&mut self, image: &Image, buffer: &Buffer) {
+        // SAFETY: the caller's precondition.
+        unsafe { self.copy_level_to_buffer(image, 0, buffer) };
     }
 
     /// Copies mip `level` (every layer and slice) of a colour `image` (in
     /// TRANSFER_SRC_OPTIMAL) into `buffer`, tightly packed.
-    pub fn copy_level_to_buffer(&mut self, image: &Image, level: u32, buffer: &Buffer) {
+    ///
+    /// # Safety
+    /// That level must be in `TRANSFER_SRC_OPTIMAL` when the copy runs (see
+    /// [`PassContext::copy_level_to_buffer`](crate::graph::PassContext::copy_level_to_buffer)),
+    /// and `buffer` must be large enough.
+    pub unsafe fn copy_level_to_buffer(&mut self, image: &Image, level: u32, buffer: &Buffer) {
         let region = [level_region(image, level)];
         // SAFETY: recording command buffer; the caller put the level in TRANSFER_SRC_OPTIMAL.
         unsafe {
@@ -381,7 +422,11 @@ impl<'a> Recorder<'a> {
     /// Begins dynamic rendering into `colour` (in [`ImageState::ColourAttachment`]) and
     /// optionally `depth` (in [`ImageState::DepthStencilAttachment`], cleared to the given
     /// depth and stencil 0, not stored), and sets a full-target viewport and scissor.
-    pub fn begin_rendering(&mut self, colour: &Image, load: ColourLoad, depth: Option<(&Image, f32)>) {
+    ///
+    /// # Safety
+    /// The images must be in those layouts when rendering begins. A frame-graph pass with
+    /// attachments is begun by the graph instead.
+    pub unsafe fn begin_rendering(&mut self, colour: &Image, load: ColourLoad, depth: Option<(&Image, f32)>) {
         let colour = Attachment {
             image: colour,
             level: 0,
@@ -405,7 +450,8 @@ impl<'a> Recorder<'a> {
             stencil_store: StoreOp::DontCare,
             read_only: false,
         });
-        self.begin_rendering_with(&[colour], depth);
+        // SAFETY: the caller's precondition.
+        unsafe { self.begin_rendering_with(&[colour], depth) };
     }
 
     /// Begins dynamic rendering with the given attachments (all the same size, each already
@@ -414,7 +460,11 @@ impl<'a> Recorder<'a> {
     ///
     /// # Panics
     /// With no attachment at all.
-    pub fn begin_rendering_with(&mut self, colour: &[Attachment<'_>], depth: Option<Attachment<'_>>) {
+    ///
+    /// # Safety
+    /// Each attachment's image level must be in its attachment layout (read-only depth in
+    /// the read-only one) when rendering begins.
+    pub unsafe fn begin_rendering_with(&mut self, colour: &[Attachment<'_>], depth: Option<Attachment<'_>>) {
         let info = |a: &Attachment<'_>, layout, load: LoadOp, store: StoreOp| {
             let (load_op, clear) = match load {
                 LoadOp::Clear(value) => (vk::AttachmentLoadOp::CLEAR, value),

@@ -49,15 +49,19 @@ impl Readback {
         &self.buffer
     }
 
-    /// Records the copy of `image` (which must be in TRANSFER_SRC_OPTIMAL) and the
-    /// barrier that makes it visible to the host.
-    pub fn record(&self, rec: &mut Recorder<'_>, image: &Image) {
+    /// Records the copy of `image` and the barrier that makes it visible to the host.
+    ///
+    /// # Safety
+    /// `image` must be in `TRANSFER_SRC_OPTIMAL` when the copy runs. A frame graph's
+    /// readback pass ([`crate::render::passes::readback`]) declares it and copies safely.
+    pub unsafe fn record(&self, rec: &mut Recorder<'_>, image: &Image) {
         assert_eq!(
             (image.width(), image.height()),
             (self.width, self.height),
             "readback size mismatch"
         );
-        rec.copy_image_to_buffer(image, &self.buffer);
+        // SAFETY: the caller's precondition; the buffer is this readback's, of the image's size.
+        unsafe { rec.copy_image_to_buffer(image, &self.buffer) };
         rec.buffer_to_host(&self.buffer);
     }
 

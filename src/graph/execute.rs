@@ -11,13 +11,17 @@ use super::compile::{CompiledGraph, DeviceFormats, PlannedBarrier, clear_bits};
 use super::{BufferNode, FrameGraph, ImageNode, ImageSize, RecordFn, ResourceKind};
 use crate::error::Result;
 use crate::gpu::{
-    Attachment, Buffer, BufferBarrier, BufferMemory, Descriptor, DescriptorArena, FrameSet, GpuContext,
-    Image, ImageBarrier, ImageDesc, MemoryBlock, Pipeline, Recorder, TimestampQueries,
+    Access, Attachment, Buffer, BufferBarrier, BufferMemory, Descriptor, DescriptorArena, FrameSet,
+    GpuContext, Image, ImageBarrier, ImageDesc, MemoryBlock, Pipeline, Recorder, Subresources,
+    TimestampQueries,
 };
 
 /// What a pass's record closure works with.
 pub struct PassContext<'a, 'r> {
     rec: &'a mut Recorder<'r>,
+    name: &'a str,
+    /// The pass's declared accesses: (image or buffer index, access, levels and layers).
+    accesses: &'a [(usize, Access, Option<Subresources>)],
     images: &'a [Option<&'a Image>],
     buffers: &'a [Option<&'a Buffer>],
     descriptors: &'a DescriptorArena,
@@ -37,6 +41,83 @@ impl<'a, 'r> PassContext<'a, 'r> {
     /// The physical buffer behind `node`.
     pub fn buffer(&self, node: BufferNode) -> &'a Buffer {
         self.buffers[node.0.resource].expect("a BufferNode always names a buffer of its graph")
+    }
+
+    /// Whether this pass declared `node` with `access` on mip `level` (every level when the
+    /// declaration names no range).
+    fn declared(&self, node: ImageNode, access: Access, level: u32) -> bool {
+        self.accesses.iter().any(|&(resource, a, range)| {
+            resource == node.0.resource
+                && a == access
+                && range.is_none_or(|r| (r.base_level..r.base_level + r.level_count).contains(&level))
+        })
+    }
+
+    fn require(&self, node: ImageNode, access: Access, level: u32, command: &str) {
+        assert!(
+            self.declared(node, access, level),
+            "pass `{}`: {command} needs image node {:?} declared {access:?} at level {level} \
+             (the graph sets layouts only for what a pass declares)",
+            self.name,
+            node.0,
+        );
+    }
+
+    /// Copies tightly packed texels from `buffer` (at `offset`) into mip `level` of `image`
+    /// (every layer), which this pass wrote as `Access::TransferDst`.
+    ///
+    /// # Panics
+    /// When the pass did not declare `image` `TransferDst` at that level.
+    pub fn copy_buffer_to_image(&mut self, buffer: &Buffer, offset: u64, image: ImageNode, level: u32) {
+        self.require(image, Access::TransferDst, level, "copy_buffer_to_image");
+        let target = self.image(image);
+        // SAFETY: declared TransferDst at this level, so the graph put it in
+        // TRANSFER_DST_OPTIMAL before this pass.
+        unsafe { self.rec.copy_buffer_to_image(buffer, offset, target, level) };
+    }
+
+    /// Copies mip `level` of `image` (every layer), which this pass read as
+    /// `Access::TransferSrc`, into `buffer`, tightly packed.
+    ///
+    /// # Panics
+    /// When the pass did not declare `image` `TransferSrc` at that level.
+    pub fn copy_level_to_buffer(&mut self, image: ImageNode, level: u32, buffer: &Buffer) {
+        self.require(image, Access::TransferSrc, level, "copy_level_to_buffer");
+        let source = self.image(image);
+        // SAFETY: declared TransferSrc at this level: the graph put it in TRANSFER_SRC_OPTIMAL.
+        unsafe { self.rec.copy_level_to_buffer(source, level, buffer) };
+    }
+
+    /// [`copy_level_to_buffer`](Self::copy_level_to_buffer) of mip 0.
+    pub fn copy_image_to_buffer(&mut self, image: ImageNode, buffer: &Buffer) {
+        self.copy_level_to_buffer(image, 0, buffer);
+    }
+
+    /// Blits all of `src` (read as `TransferSrc`) into all of `dst` (written as
+    /// `TransferDst`), scaled linearly and converted between their formats.
+    ///
+    /// # Panics
+    /// When the pass did not declare them so.
+    pub fn blit_image(&mut self, src: ImageNode, dst: ImageNode) {
+        self.require(src, Access::TransferSrc, 0, "blit_image");
+        self.require(dst, Access::TransferDst, 0, "blit_image");
+        let (from, to) = (self.image(src), self.image(dst));
+        // SAFETY: declared, so the graph put them in TRANSFER_SRC and TRANSFER_DST_OPTIMAL.
+        unsafe { self.rec.blit_image(from, to) };
+    }
+
+    /// Blits mip `level - 1` of `image` (read as `TransferSrc` at that level) into `level`
+    /// (written as `TransferDst`), halving it linearly. The format must support linear blits.
+    ///
+    /// # Panics
+    /// When the pass did not declare the two levels so.
+    pub fn blit_mip(&mut self, image: ImageNode, level: u32) {
+        self.require(image, Access::TransferSrc, level - 1, "blit_mip");
+        self.require(image, Access::TransferDst, level, "blit_mip");
+        let target = self.image(image);
+        // SAFETY: both levels declared, so the graph put them in the blit's layouts; the
+        // callers check linear-blit support when they choose blits.
+        unsafe { self.rec.blit_mip(target, level) };
     }
 
     /// A descriptor set `index` of `pipeline` for this frame, from the graph cache's arena:
@@ -426,6 +507,16 @@ impl FrameGraph<'_> {
             })
             .collect();
         let names: Vec<String> = passes.iter().map(|p| p.name.clone()).collect();
+        // What each pass declared on each image: the safe transfer commands check it.
+        let accesses: Vec<Vec<(usize, Access, Option<Subresources>)>> = passes
+            .iter()
+            .map(|p| {
+                p.accesses
+                    .iter()
+                    .map(|a| (a.handle.resource, a.access, a.range))
+                    .collect()
+            })
+            .collect();
         let mut records: Vec<Option<RecordFn<'_>>> = passes.into_iter().map(|p| Some(p.record)).collect();
         let descriptors = match &mut cache.descriptors {
             Some(arena) => {
@@ -465,11 +556,15 @@ impl FrameGraph<'_> {
                     .map(attachment)
                     .collect();
                 let depth = plan.attachments.iter().find(|a| a.depth).map(attachment);
-                rec.begin_rendering_with(&colour, depth);
+                // SAFETY: the plan's barriers, recorded just before, put every attachment in
+                // its attachment layout.
+                unsafe { rec.begin_rendering_with(&colour, depth) };
             }
             if let Some(record) = records[plan.pass].take() {
                 let mut pass = PassContext {
                     rec: &mut *rec,
+                    name: &names[plan.pass],
+                    accesses: &accesses[plan.pass],
                     images: &images,
                     buffers: &buffers,
                     descriptors,
@@ -577,5 +672,7 @@ fn record_barriers(
             ))
         })
         .collect();
-    rec.barriers(&image_barriers, &buffer_barriers);
+    // SAFETY: each barrier's source is the state the compiled plan tracked for that
+    // subresource since its import (or its undefined start as a transient).
+    unsafe { rec.barriers(&image_barriers, &buffer_barriers) };
 }

@@ -38,8 +38,8 @@
 //!     .read(colour, Access::TransferSrc)
 //!     .write(&mut target, Access::TransferDst)
 //!     .record(move |pass| {
-//!         let (image, buffer) = (pass.image(colour), pass.buffer(target));
-//!         pass.recorder().copy_image_to_buffer(image, buffer);
+//!         let buffer = pass.buffer(target);
+//!         pass.copy_image_to_buffer(colour, buffer);
 //!         Ok(())
 //!     });
 //!

@@ -252,8 +252,8 @@ impl EnvironmentGpu {
                     .read(staged, Access::TransferSrc)
                     .write_range(&mut cube, Access::TransferDst, faces_of_level(0))
                     .record(move |pass| {
-                        let (buffer, image) = (pass.buffer(staged), pass.image(target));
-                        pass.recorder().copy_buffer_to_image(buffer, 0, image, 0);
+                        let buffer = pass.buffer(staged);
+                        pass.copy_buffer_to_image(buffer, 0, target, 0);
                         Ok(())
                     });
             }

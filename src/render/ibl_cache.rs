@@ -292,8 +292,7 @@ fn read_levels(ctx: &GpuContext, images: &[&Image], mut each: impl FnMut(&[u8]))
             .read(source, Access::TransferSrc)
             .write(&mut target, Access::TransferDst)
             .record(move |pass| {
-                let image = pass.image(source);
-                pass.recorder().copy_level_to_buffer(image, *level, buffer);
+                pass.copy_level_to_buffer(source, *level, buffer);
                 Ok(())
             });
     }
@@ -332,10 +331,9 @@ fn upload_levels(ctx: &GpuContext, ibl: &IblImages, payload: &[u8]) -> Result<()
             .read(staged, Access::TransferSrc)
             .write(&mut written, Access::TransferDst)
             .record(move |pass| {
-                let (buffer, image) = (pass.buffer(staged), pass.image(target));
+                let buffer = pass.buffer(staged);
                 for (level, &at) in offsets.iter().enumerate() {
-                    pass.recorder()
-                        .copy_buffer_to_image(buffer, at, image, level as u32);
+                    pass.copy_buffer_to_image(buffer, at, target, level as u32);
                 }
                 Ok(())
             });

@@ -349,10 +349,9 @@ impl TextureUploader {
                 },
             )
             .record(move |pass| {
-                let (buffer, image) = (pass.buffer(staged), pass.image(target));
+                let buffer = pass.buffer(staged);
                 for (level, &offset) in offsets.iter().enumerate() {
-                    pass.recorder()
-                        .copy_buffer_to_image(buffer, offset, image, level as u32);
+                    pass.copy_buffer_to_image(buffer, offset, target, level as u32);
                 }
                 Ok(())
             });
@@ -405,8 +404,8 @@ pub fn upload_image(ctx: &GpuContext, desc: &ImageDesc<'_>, texels: &[u8]) -> Re
         .read(staged, Access::TransferSrc)
         .write(&mut written, Access::TransferDst)
         .record(move |pass| {
-            let (buffer, image) = (pass.buffer(staged), pass.image(target));
-            pass.recorder().copy_buffer_to_image(buffer, 0, image, 0);
+            let buffer = pass.buffer(staged);
+            pass.copy_buffer_to_image(buffer, 0, target, 0);
             Ok(())
         });
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;

@@ -9,7 +9,7 @@ use image::RgbaImage;
 use super::compare::Tolerance;
 use super::texture_cases::{CLEAR, TILE, anisotropy_run, difference_stats, test_chain, tilted_plane};
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::unorm8;
 use lightshow::reference::texture::{TextureLevel, sample};

@@ -10,7 +10,7 @@ use image::RgbaImage;
 use super::compare::Tolerance;
 use super::environment_cases::{direction_colour, env_scene, float_texture, to_display};
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Camera, Environment, EnvironmentSource, Material, Object, UpAxis};

@@ -15,7 +15,7 @@ use super::lighting_cases::{
     TILE, floor_point, floor_quad, floor_reference, floor_scene, render_tile, side_by_side,
 };
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::scene::{
     Attenuation, Fog, FogDistance, FogMode, HeightFog, Light, LightKind, Material, SpotFalloff,

@@ -5,7 +5,7 @@ use glam::Vec3;
 use super::compare::Tolerance;
 use super::renderers::FlatRenderer;
 use super::{Case, CaseOutput, Measured};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::{Access, ClearValue, GpuContext};
 use lightshow::graph::{FrameGraph, GraphCache, QueueType};
 use lightshow::reference::colour::rgba8;

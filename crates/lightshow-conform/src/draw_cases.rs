@@ -7,7 +7,7 @@ use image::RgbaImage;
 
 use super::CaseOutput;
 use super::compare::Tolerance;
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::tonemap::display;
 use lightshow::render::{OffscreenTarget, SceneRenderer};

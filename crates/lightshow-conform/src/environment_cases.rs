@@ -8,7 +8,7 @@ use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::{Access, GpuContext, Image, Readback, SyncState};
 use lightshow::graph::{FrameGraph, GraphCache, QueueType};
 use lightshow::reference::environment::{
@@ -332,8 +332,7 @@ fn read_layers(ctx: &GpuContext, image: &Image) -> Result<Vec<[f32; 4]>> {
         .read(node, Access::TransferSrc)
         .write(&mut target, Access::TransferDst)
         .record(move |pass| {
-            let img = pass.image(node);
-            pass.recorder().copy_image_to_buffer(img, buffer);
+            pass.copy_image_to_buffer(node, buffer);
             Ok(())
         });
     graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;

@@ -9,7 +9,7 @@ use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::graph::FrameReport;
 use lightshow::reference::fog::{apply_fog, fog_factor};
@@ -196,13 +196,13 @@ fn render(
 ) -> Result<(RgbaImage, FrameReport)> {
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
     let plan = FramePlan::camera().at_time(time);
-    renderer.render_plan(
+    Ok(renderer.render_plan(
         ctx,
         scene,
         &target,
         &plan,
         &mut lightshow::graph::GraphCache::default(),
-    )
+    )?)
 }
 
 /// The case's output for `fog` seen from `eye` at each of `times` (side by side), with the

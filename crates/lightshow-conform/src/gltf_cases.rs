@@ -10,7 +10,7 @@ use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
 use lightshow::scene::gltf::GltfModel;
@@ -20,7 +20,7 @@ const HEIGHT: u32 = 240;
 
 /// The model framed from the front (its own camera when it has one) at 320×240.
 fn render(ctx: &GpuContext, glb: &[u8], name: &str) -> Result<RgbaImage> {
-    let mut model = GltfModel::from_bytes(glb, None, name)?;
+    let mut model = GltfModel::from_bytes(glb, None, name).map_err(lightshow::Error::from)?;
     if !model.has_camera() {
         model.frame(WIDTH as f32 / HEIGHT as f32, 0.0, 0.0);
     }

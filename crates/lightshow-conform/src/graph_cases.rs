@@ -5,7 +5,7 @@ use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::{Error, Result};
+use crate::{CaseError, Result};
 use lightshow::gpu::Format;
 use lightshow::gpu::{
     Access, Buffer, BufferMemory, BufferUsage, GpuContext, Readback, Subresources, SyncState,
@@ -50,7 +50,7 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
     if passes.first() != Some(&"opaque view 0")
         || passes[scene_passes..] != ["post Grayscale", "readback hdr", "output", "readback"]
     {
-        return Err(Error::CheckFailed(format!("unexpected passes {passes:?}")));
+        return Err(CaseError::CheckFailed(format!("unexpected passes {passes:?}")));
     }
     let expected = RgbaImage::from_fn(SIZE.0, SIZE.1, |x, y| {
         let linear = glam::Vec4::from_array(hdr[(y * SIZE.0 + x) as usize]);
@@ -112,10 +112,11 @@ impl Claim {
             Self::Compute => compute_mips_unsupported(ctx, format, volume),
         };
         match missing {
-            Some(what) => Err(Error::Unsupported {
+            Some(what) => Err(lightshow::Error::Unsupported {
                 device: ctx.device_info().name.clone(),
                 what,
-            }),
+            }
+            .into()),
             None => Ok(()),
         }
     }
@@ -195,7 +196,7 @@ fn check_mip_chain(ctx: &GpuContext, texture: &Texture, claim: Claim) -> Result<
     let readbacks: Vec<Readback> = sizes
         .iter()
         .map(|&(w, h)| Readback::new(ctx, w, h))
-        .collect::<Result<_>>()?;
+        .collect::<lightshow::Result<_>>()?;
     read_levels(ctx, &image, &readbacks)?;
     let actual: Vec<_> = readbacks.iter().map(Readback::rgba8).collect();
     // Each level against the box filter of the level the device made before it: one
@@ -266,7 +267,7 @@ fn check_volume_chain(ctx: &GpuContext, (w, h, d): (u32, u32, u32)) -> Result<Ca
     let readbacks: Vec<Readback> = sizes
         .iter()
         .map(|&(lw, lh, ld)| Readback::new(ctx, lw, lh * ld))
-        .collect::<Result<_>>()?;
+        .collect::<lightshow::Result<_>>()?;
     read_levels(ctx, &image, &readbacks)?;
     let actual: Vec<RgbaImage> = readbacks.iter().map(Readback::rgba8).collect();
     let as_volume = |img: &RgbaImage, (lw, lh, ld): (u32, u32, u32)| VolumeLevel {
@@ -312,8 +313,7 @@ fn read_levels_into(ctx: &GpuContext, image: &lightshow::gpu::Image, buffers: &[
             .read_range(texture, Access::TransferSrc, Subresources::level(level))
             .write(&mut target, Access::TransferDst)
             .record(move |pass| {
-                let image = pass.image(texture);
-                pass.recorder().copy_level_to_buffer(image, level, buffer);
+                pass.copy_level_to_buffer(texture, level, buffer);
                 Ok(())
             });
     }
@@ -378,7 +378,7 @@ pub(super) fn mip_chain_wide(ctx: &GpuContext) -> Result<CaseOutput> {
                     BufferMemory::Readback,
                 )
             })
-            .collect::<Result<_>>()?;
+            .collect::<lightshow::Result<_>>()?;
         read_levels_into(ctx, &image, &buffers.iter().collect::<Vec<_>>())?;
         let values: Vec<Vec<f64>> = buffers
             .iter()
@@ -511,8 +511,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
                 .read(source, Access::TransferSrc)
                 .write(&mut copy, Access::TransferDst)
                 .record(move |pass| {
-                    let (src, dst) = (pass.image(source), pass.image(destination));
-                    pass.recorder().blit_image(src, dst);
+                    pass.blit_image(source, destination);
                     Ok(())
                 });
             colour = copy;
@@ -535,7 +534,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
     let (actual, aliased) = frame(&mut aliased_cache)?;
     let saved = aliased.transient_bytes_requested - aliased.transient_bytes_allocated;
     if saved == 0 || plain.transient_bytes_allocated != plain.transient_bytes_requested {
-        return Err(Error::CheckFailed(format!(
+        return Err(CaseError::CheckFailed(format!(
             "aliasing saved nothing: {} of {} bytes allocated",
             aliased.transient_bytes_allocated, aliased.transient_bytes_requested
         )));
@@ -543,7 +542,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
     // A second frame through the same cache reuses the compiled graph and its memory.
     let (again, second) = frame(&mut aliased_cache)?;
     if second.recompiled || aliased_cache.compiles() != 1 || again != actual {
-        return Err(Error::CheckFailed(
+        return Err(CaseError::CheckFailed(
             "the cached graph was recompiled or rendered differently".into(),
         ));
     }

@@ -43,8 +43,24 @@ use compare::{
 };
 use defects::{Failure, KnownDefect};
 
-use lightshow::error::{Error, Result};
 use lightshow::gpu::{ContextOptions, DeviceInfo, GpuContext};
+
+/// Why a case could not produce its images: an error of lightshow's (a device that lacks
+/// what the case needs is a `lightshow::Error::Unsupported`, reported as a skip), or a check
+/// the case makes beyond its images that failed before it could finish.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CaseError {
+    /// lightshow failed: a device, a resource, a scene.
+    #[error(transparent)]
+    Lightshow(#[from] lightshow::Error),
+    /// A conformance check beyond the image comparison failed.
+    #[error("check failed: {0}")]
+    CheckFailed(String),
+}
+
+/// A case's result.
+pub type Result<T, E = CaseError> = std::result::Result<T, E>;
 
 /// What a case produced: the two images, how they may differ, and any checks beyond the
 /// image comparison.
@@ -375,7 +391,7 @@ pub fn run_case_with(case: &Case, options: &RunOptions, alter: impl FnOnce(&mut 
     let mut unsupported = None;
     let mut failed_checks: Vec<(&str, f64)> = Vec::new();
     match output {
-        Err(Error::Unsupported { device, what }) => {
+        Err(CaseError::Lightshow(lightshow::Error::Unsupported { device, what })) => {
             unsupported = Some(format!("{what} (on `{device}`)"));
         }
         Err(e) => hard.push(format!("case error: {e}")),

@@ -7,7 +7,7 @@ use image::RgbaImage;
 
 use super::CaseOutput;
 use super::compare::Tolerance;
-use lightshow::error::{Error, Result};
+use crate::{CaseError, Result};
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::linear_of_display;
 use lightshow::reference::lighting::{SurfaceLight, light_surface};
@@ -399,7 +399,7 @@ pub(super) fn spot_falloff(ctx: &GpuContext) -> Result<CaseOutput> {
                 let p = floor_point(x, y);
                 if direction.normalize().dot((p - position).normalize()) < outer.cos() - 1e-3 {
                     if actual.get_pixel(x, y).0[..3] != [0, 0, 0] {
-                        return Err(Error::CheckFailed(format!(
+                        return Err(CaseError::CheckFailed(format!(
                             "light outside the spot's outer cone at pixel ({x}, {y})"
                         )));
                     }
@@ -452,7 +452,7 @@ pub(super) fn phong_against_gouraud(ctx: &GpuContext) -> Result<CaseOutput> {
     let peak = |image: &RgbaImage| image.pixels().map(|p| p[0]).max().unwrap_or(0);
     let (phong_peak, gouraud_peak) = (peak(&phong), peak(&gouraud));
     if phong_peak < 150 || gouraud_peak > 120 {
-        return Err(Error::CheckFailed(format!(
+        return Err(CaseError::CheckFailed(format!(
             "expected a highlight with Phong and none with Gouraud; peak red {phong_peak} and {gouraud_peak}"
         )));
     }

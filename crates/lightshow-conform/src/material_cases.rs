@@ -10,7 +10,7 @@ use super::lighting_cases::{
     BACKGROUND, LinearMargin, TILE, floor_bounds, floor_image, floor_scene, grey, shade, side_by_side,
     side_by_side_bounded,
 };
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::{unorm8, unorm8_to_f32};
 use lightshow::reference::lighting::{SurfaceLight, light_surface};

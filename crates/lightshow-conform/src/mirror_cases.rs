@@ -8,7 +8,7 @@ use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::graph::GraphCache;
 use lightshow::reference::raster::{FlatTriangle, rasterize};
@@ -353,7 +353,8 @@ pub(super) fn clip_behind_by_clip_distance(ctx: &GpuContext) -> Result<CaseOutpu
         return Err(lightshow::Error::Unsupported {
             device: ctx.device_info().name.clone(),
             what: "shaderClipDistance".into(),
-        });
+        }
+        .into());
     }
     clip_behind(ctx, MirrorClipping::Auto)
 }

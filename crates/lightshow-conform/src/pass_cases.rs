@@ -9,7 +9,7 @@ use image::RgbaImage;
 use super::compare::Tolerance;
 use super::renderers::FlatRenderer;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
     Access, BindingKind, ComputePipeline, Descriptor, Format, FrameSet, GpuContext, LoadOp, ShaderStage,

@@ -12,7 +12,7 @@ use super::environment_cases::{
     SIZE, direction_colour, direction_faces, env_scene, float_texture, render, sphere_hit, unit_sphere,
 };
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::lighting::light_arriving;
 use lightshow::reference::pbr::{

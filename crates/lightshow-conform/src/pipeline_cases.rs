@@ -10,7 +10,7 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::render::{
     LightKinds, MaterialFeatures, MaterialPipelines, MeshFeatures, OffscreenTarget, SceneRenderer,

@@ -8,7 +8,7 @@ use super::lighting_cases::{
     BACKGROUND, TILE, camera, floor_image, floor_scene, render_tile, shade, side_by_side, view_proj,
 };
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::lighting::{SurfaceLight, light_surface, reflect};
 use lightshow::reference::raster::{FlatTriangle, Raster, rasterize};

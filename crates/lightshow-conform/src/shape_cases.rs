@@ -9,7 +9,7 @@ use image::RgbaImage;
 use super::CaseOutput;
 use super::compare::Tolerance;
 use super::renderers::{LookupRenderer, LookupShape};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::{Format, GpuContext, ImageDesc, ImageDimension, ImageUsage, Sampler};
 use lightshow::reference::colour::unorm8;
 use lightshow::reference::texture::{

@@ -9,7 +9,7 @@ use super::CaseOutput;
 use super::compare::Tolerance;
 use super::renderers::{TexturedDraw, TexturedQuadRenderer, UvMapping};
 use super::texture_verify::{LookupBounds, LookupOutput, LookupPrecision, QuadScene, textured_quad_bounds};
-use lightshow::error::{Error, Result};
+use crate::{CaseError, Result};
 use lightshow::gpu::{Format, GpuContext, SamplerCache};
 use lightshow::reference::colour::unorm8_to_f32;
 use lightshow::reference::mip::mip_chain;
@@ -346,7 +346,7 @@ pub(super) fn affine_vs_perspective(ctx: &GpuContext) -> Result<CaseOutput> {
         }
     }
     if differing * 4 < covered {
-        return Err(Error::CheckFailed(format!(
+        return Err(CaseError::CheckFailed(format!(
             "affine and perspective mapping differ on only {differing} of {covered} covered pixels"
         )));
     }
@@ -582,10 +582,11 @@ fn grazing_references(mask: &[bool]) -> (RgbaImage, RgbaImage, Vec<bool>) {
 
 pub(super) fn anisotropy_grazing(ctx: &GpuContext) -> Result<CaseOutput> {
     if !ctx.capabilities().sampler_anisotropy {
-        return Err(Error::Unsupported {
+        return Err(lightshow::Error::Unsupported {
             device: ctx.device_info().name.clone(),
             what: "samplerAnisotropy".into(),
-        });
+        }
+        .into());
     }
     let run = anisotropy_run(ctx)?;
     let actual = &run.aniso[2].1[1];

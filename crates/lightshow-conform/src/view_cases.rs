@@ -11,7 +11,7 @@ use image::RgbaImage;
 
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::{Format, GpuContext, ImageDesc, ImageDimension, ImageUsage, Readback, StencilState};
 use lightshow::graph::{FrameGraph, GraphCache, ImageNode, ImageSize, TransientImageDesc};
 use lightshow::reference::tonemap::display;

@@ -165,19 +165,26 @@ fn canary_fires() -> Result<(), Failed> {
     eprintln!("validation_canary_fires: the validation errors logged next are provoked on purpose");
     let target = OffscreenTarget::new(&ctx, 16, 16)?;
     ctx.submit_and_wait("missing transition", |rec| {
-        rec.transition(
-            &target.colour,
-            ImageState::Undefined,
-            ImageState::ColourAttachment,
-        );
-        rec.begin_rendering(&target.colour, ColourLoad::Clear([1.0, 0.0, 0.0, 1.0]), None);
+        // SAFETY: the transition starts from Undefined, and rendering begins in the layout
+        // it moves to. The copy below breaks its precondition on purpose, so that the
+        // validation layer has something to say; lavapipe copies whatever the layout.
+        unsafe {
+            rec.transition(
+                &target.colour,
+                ImageState::Undefined,
+                ImageState::ColourAttachment,
+            );
+            rec.begin_rendering(&target.colour, ColourLoad::Clear([1.0, 0.0, 0.0, 1.0]), None);
+        }
         rec.end_rendering();
         // Deliberately no ColourAttachment -> TransferSrc transition here.
-        target
-            .readback
-            .as_ref()
-            .expect("an owned target")
-            .record(rec, &target.colour);
+        unsafe {
+            target
+                .readback
+                .as_ref()
+                .expect("an owned target")
+                .record(rec, &target.colour)
+        };
         Ok(())
     })?;
     drop(target);

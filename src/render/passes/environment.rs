@@ -156,8 +156,7 @@ pub fn add_cube_mip_passes<'a>(
                     .read_range(*cube, Access::TransferSrc, faces(level - 1))
                     .write_range(cube, Access::TransferDst, faces(level))
                     .record(move |pass| {
-                        let img = pass.image(image);
-                        pass.recorder().blit_mip(img, level);
+                        pass.blit_mip(image, level);
                         Ok(())
                     });
             }

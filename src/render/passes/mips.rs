@@ -234,8 +234,7 @@ pub fn add_mip_passes<'a>(
                     .read_range(current, Access::TransferSrc, Subresources::level(level - 1))
                     .write_range(&mut current, Access::TransferDst, Subresources::level(level))
                     .record(move |pass| {
-                        let image = pass.image(image);
-                        pass.recorder().blit_mip(image, level);
+                        pass.blit_mip(image, level);
                         Ok(())
                     });
             }

@@ -13,8 +13,7 @@ pub fn add_present_pass(graph: &mut FrameGraph<'_>, frame: ImageNode, swapchain_
         .read(frame, Access::TransferSrc)
         .write(swapchain_image, Access::TransferDst)
         .record(move |pass| {
-            let (src, dst) = (pass.image(frame), pass.image(destination));
-            pass.recorder().blit_image(src, dst);
+            pass.blit_image(frame, destination);
             Ok(())
         });
 }

@@ -24,8 +24,7 @@ pub fn add_readback_pass<'a>(graph: &mut FrameGraph<'a>, colour: ImageNode, read
         .read(colour, Access::TransferSrc)
         .write(&mut target, Access::TransferDst)
         .record(move |pass| {
-            let image = pass.image(colour);
-            pass.recorder().copy_image_to_buffer(image, buffer);
+            pass.copy_image_to_buffer(colour, buffer);
             Ok(())
         });
 }

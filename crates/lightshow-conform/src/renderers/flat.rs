@@ -1,7 +1,7 @@
 //! Flat-coloured triangles given in NDC, as a frame graph: the GPU side of the analytic raster
 //! tests.
 
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
     Access, Buffer, BufferUsage, ClearValue, ColourOutput, DepthState, Format, GpuContext, GraphicsPipeline,

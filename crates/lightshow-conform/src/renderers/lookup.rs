@@ -1,6 +1,6 @@
 //! Full-screen lookups of 1D, 3D, cube and array textures, for the texture-shape cases.
 
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
     Access, BindingKind, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,

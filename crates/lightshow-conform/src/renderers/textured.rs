@@ -1,7 +1,7 @@
 //! A textured quad in clip space, perspective-correct or affine, with any sampler: the GPU
 //! side of the texture-sampling conformance cases.
 
-use lightshow::error::Result;
+use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
     Access, BindingKind, Buffer, BufferUsage, ClearValue, ColourOutput, Descriptor, Format, GpuContext,

@@ -1,0 +1,59 @@
+//! The frame graph's safe transfer commands: a pass copies or blits only images it declared
+//! for that transfer (the graph sets layouts only for declarations), so a copy out of an
+//! image the pass declared otherwise panics, naming the pass, before any Vulkan call.
+
+mod one_device;
+
+use lightshow::gpu::{Access, ClearValue, ContextOptions, GpuContext, Readback, ShaderStage, SyncState};
+use lightshow::graph::{FrameGraph, GraphCache, ImageSize, QueueType, TransientImageDesc};
+
+#[test]
+fn copies_need_their_transfer_declared() {
+    let _device = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
+    let canary = ctx.canary();
+    let readback = Readback::new(&ctx, 8, 8).unwrap();
+    let run = |queue: QueueType, declared: Access| {
+        let mut graph = FrameGraph::new(8, 8);
+        let mut colour = graph.create_image(
+            "colour",
+            TransientImageDesc::new(ImageSize::Output, lightshow::gpu::Format::Rgba8Unorm),
+        );
+        let mut target = graph.import_buffer(
+            "readback",
+            readback.buffer(),
+            SyncState::UNDEFINED,
+            Some(Access::HostRead.state()),
+        );
+        graph
+            .pass("clear", QueueType::Graphics)
+            .clear(
+                &mut colour,
+                Access::ColourAttachment,
+                ClearValue::Colour([1.0, 0.5, 0.25, 1.0]),
+            )
+            .record(|_| Ok(()));
+        graph
+            .pass("copy out", queue)
+            .read(colour, declared)
+            .write(&mut target, Access::TransferDst)
+            .record(move |pass| {
+                let buffer = pass.buffer(target);
+                pass.copy_image_to_buffer(colour, buffer);
+                Ok(())
+            });
+        graph.execute(&ctx, &mut GraphCache::default()).map(|_| ())
+    };
+    run(QueueType::Transfer, Access::TransferSrc).unwrap();
+    assert_eq!(readback.rgba8().get_pixel(0, 0).0, [255, 128, 64, 255]);
+    assert_eq!(canary.count(), 0, "{:?}", canary.messages());
+    let refused = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        run(QueueType::Compute, Access::SampledRead(ShaderStage::Compute))
+    }))
+    .expect_err("a copy from an image declared SampledRead must be refused");
+    let message = refused.downcast_ref::<String>().cloned().unwrap_or_default();
+    assert!(
+        message.contains("pass `copy out`") && message.contains("TransferSrc"),
+        "{message}"
+    );
+}
