@@ -1,7 +1,9 @@
 //! Uploaded assets against the frame's state: a material edited between frames takes effect
 //! through `SceneRenderer::update_materials` (the pixels follow its CPU twin), a frame whose
 //! materials were edited without it is refused, and changes the upload fixed (textures, the
-//! objects' meshes and materials) are refused with what to do.
+//! objects' meshes and materials until applied) are refused with what to do. Instances added,
+//! removed or changed between frames take effect through `SceneRenderer::update_instances`,
+//! and draw exactly as a renderer made for the new scene does.
 
 mod one_device;
 
@@ -130,12 +132,91 @@ fn materials_edited_between_frames() {
     let mut moved = scene.clone();
     moved.objects[0].material = 1;
     let e = renderer.render(&ctx, &moved, &target).unwrap_err().to_string();
-    assert!(e.contains("object 0") && e.contains("make a new renderer"), "{e}");
+    assert!(e.contains("object 0") && e.contains("update_instances"), "{e}");
     // The renderer still draws the applied state.
     assert!(
         renderer.render(&ctx, &scene, &target).unwrap().0 == second,
         "the applied state"
     );
+    drop((renderer, target));
+    drop(ctx);
+    assert_eq!(
+        canary.count(),
+        0,
+        "validation reported {} message(s)",
+        canary.count()
+    );
+}
+
+/// Instances added, moved to another material and removed between frames, applied with
+/// `update_instances`: each frame equals, pixel for pixel, a renderer made afresh for that
+/// scene, and each change is refused until applied.
+#[test]
+fn instances_added_and_removed_between_frames() {
+    let _one_device = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    let canary = ctx.canary();
+    let target = OffscreenTarget::new(&ctx, SIZE, SIZE).unwrap();
+    let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
+    // A second material, and a small cube mesh the first frame does not draw.
+    scene.materials[1] = Material::coloured(Vec4::new(0.1, 0.6, 0.9, 1.0));
+    scene.meshes.push(Mesh::cube(1.0));
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let fresh = |scene: &Scene| {
+        SceneRenderer::new(&ctx, scene)
+            .unwrap()
+            .render(&ctx, scene, &target)
+            .unwrap()
+            .0
+    };
+    let floor_only = renderer.render(&ctx, &scene, &target).unwrap().0;
+
+    // Two cubes added: refused, then applied.
+    let mut grown = scene.clone();
+    for x in [-0.6, 0.6] {
+        grown.objects.push(Object {
+            mesh: 1,
+            material: 1,
+            transform: Mat4::from_translation(Vec3::new(x, 0.5, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+        });
+    }
+    let refused = renderer.render(&ctx, &grown, &target).unwrap_err().to_string();
+    assert!(
+        refused.contains("3 objects") && refused.contains("update_instances"),
+        "{refused}"
+    );
+    renderer.update_instances(&ctx, &grown).unwrap();
+    let with_cubes = renderer.render(&ctx, &grown, &target).unwrap().0;
+    assert!(
+        with_cubes == fresh(&grown),
+        "two cubes added: not as a fresh renderer draws them"
+    );
+    let covered = with_cubes
+        .pixels()
+        .zip(floor_only.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(covered > 100, "the cubes cover only {covered} pixels");
+
+    // One cube drawn with the floor's material instead.
+    grown.objects[1].material = 0;
+    renderer.update_instances(&ctx, &grown).unwrap();
+    assert!(
+        renderer.render(&ctx, &grown, &target).unwrap().0 == fresh(&grown),
+        "a cube given another material"
+    );
+
+    // Both removed: the first frame again.
+    renderer.update_instances(&ctx, &scene).unwrap();
+    assert!(
+        renderer.render(&ctx, &scene, &target).unwrap().0 == floor_only,
+        "cubes removed: not the floor alone"
+    );
+    // Assets are not instances: a mesh more is refused.
+    let mut more = scene.clone();
+    more.meshes.push(Mesh::sphere(1.0, 8, 4));
+    let e = renderer.update_instances(&ctx, &more).unwrap_err().to_string();
+    assert!(e.contains("make a new renderer"), "{e}");
     drop((renderer, target));
     drop(ctx);
     assert_eq!(

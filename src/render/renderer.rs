@@ -125,6 +125,21 @@ impl SceneRenderer {
         self.scene.update_materials(ctx, scene)
     }
 
+    /// Applies `scene`'s objects (instances added, removed, or drawing another uploaded mesh
+    /// or material) to this renderer, which keeps its meshes, textures, materials,
+    /// environment and pipelines: the draw list and every frame slot's per-object buffers
+    /// are made again. The assets must be as uploaded (materials as last updated); anything
+    /// else is refused. Waits for the frames in flight first. A frame whose objects differ in
+    /// number, mesh or material from the applied ones is refused, never drawn stale.
+    pub fn update_instances(&mut self, ctx: &GpuContext, scene: &Scene) -> Result<()> {
+        self.scene.update_instances(ctx, scene)?;
+        let objects = self.scene.object_count();
+        self.frames = (0..self.frames.len())
+            .map(|_| FrameData::new(ctx, &self.scene, objects))
+            .collect::<Result<_>>()?;
+        Ok(())
+    }
+
     /// Draws `scene` (the one this renderer was built from, possibly with a moved camera,
     /// lights or transforms) through its camera into `target` and reads the colour back.
     pub fn render(

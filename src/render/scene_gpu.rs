@@ -303,52 +303,13 @@ impl SceneGpu {
                 DescriptorSet::new(ctx, any, 1, &descriptors)
             })
             .collect::<Result<Vec<_>>>()?;
-        let mut draws: Vec<DrawItem> = scene
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(i, object)| {
-                let material = &scene.materials[object.material];
-                DrawItem {
-                    object: i as u32,
-                    slot: 0,
-                    material: object.material as u32,
-                    mesh: if material.shading == ShadingModel::Flat {
-                        MeshRef::Faceted(object.mesh)
-                    } else {
-                        MeshRef::Plain(object.mesh)
-                    },
-                    shaders: object_shaders(object),
-                    uses_environment: material.reflectivity > 0.0 || material.ior.is_some(),
-                    double_sided: material.double_sided,
-                }
-            })
-            .collect();
-        // Opaque surfaces first, blended ones after (sorted back to front per view when
-        // drawn); then by pipeline, material and mesh, so that binds are few and the objects
-        // of one mesh and material are one instanced draw; otherwise the scene's order
-        // (stable). Opaque surfaces at exactly equal depth therefore resolve in this order.
-        draws.sort_by_key(|d| (d.shaders.blend, d.shaders, d.material, mesh_order(d.mesh)));
-        let mut object_draws = vec![0; draws.len()];
-        for (slot, draw) in draws.iter_mut().enumerate() {
-            draw.slot = slot as u32;
-            object_draws[draw.object as usize] = slot as u32;
-        }
-        let mut draw_shaders: Vec<MeshShaders> = draws.iter().map(|d| d.shaders).collect();
-        draw_shaders.sort();
-        draw_shaders.dedup();
-        let draw_object_bytes: Vec<u8> = draws.iter().flat_map(|d| d.object.to_le_bytes()).collect();
-        let draw_objects = Buffer::with_data(
-            ctx,
-            "draw objects",
-            // Vulkan has no empty buffers.
-            if draw_object_bytes.is_empty() {
-                &[0; 4][..]
-            } else {
-                &draw_object_bytes
-            },
-            BufferUsage::STORAGE,
-        )?;
+        let DrawList {
+            draws,
+            object_draws,
+            draw_shaders,
+        } = draw_list(scene, object_shaders);
+        let draw_object_bytes = draw_objects_bytes(&draws);
+        let draw_objects = Buffer::with_data(ctx, "draw objects", &draw_object_bytes, BufferUsage::STORAGE)?;
         Ok(Self {
             meshes,
             faceted,
@@ -464,6 +425,11 @@ impl SceneGpu {
     pub(crate) fn check_scene(&self, scene: &Scene) -> Result<()> {
         scene.validate()?;
         self.check_shape(scene)?;
+        self.check_materials_applied(scene)
+    }
+
+    /// Every material of `scene` is the uploaded (or last updated) one.
+    fn check_materials_applied(&self, scene: &Scene) -> Result<()> {
         if let Some(i) =
             (0..scene.materials.len()).find(|&i| scene.materials[i] != self.uploaded_materials[i])
         {
@@ -487,11 +453,18 @@ impl SceneGpu {
         if scene.meshes.len() != self.meshes.len()
             || scene.textures.len() != self.textures.len()
             || scene.materials.len() != self.uploaded_materials.len()
-            || scene.objects.len() != self.draws.len()
         {
             return Err(changed(
-                "its meshes, textures, materials or objects changed in number since upload; make a new renderer".into(),
+                "its meshes, textures or materials changed in number since upload; make a new renderer"
+                    .into(),
             ));
+        }
+        if scene.objects.len() != self.draws.len() {
+            return Err(changed(format!(
+                "it has {} objects, {} when last uploaded; apply the change with SceneRenderer::update_instances",
+                scene.objects.len(),
+                self.draws.len()
+            )));
         }
         for (i, object) in scene.objects.iter().enumerate() {
             let draw = &self.draws[self.object_draws[i] as usize];
@@ -500,7 +473,7 @@ impl SceneGpu {
             };
             if draw.material as usize != object.material || mesh != object.mesh {
                 return Err(changed(format!(
-                    "object {i} now draws mesh {} with material {} (uploaded: mesh {mesh}, material {}); make a new renderer",
+                    "object {i} now draws mesh {} with material {} (uploaded: mesh {mesh}, material {}); apply the change with SceneRenderer::update_instances",
                     object.mesh, object.material, draw.material
                 )));
             }
@@ -544,6 +517,52 @@ impl SceneGpu {
         self.materials.write(0, &bytes);
         self.uploaded_materials.clone_from(&scene.materials);
         Ok(changed.len())
+    }
+
+    /// Replaces the objects drawn with `scene`'s: instances added, removed or given other
+    /// meshes and materials, over the uploaded meshes, textures and materials (which must
+    /// be as uploaded, or as last updated). Makes faceted copies for meshes that newly get a
+    /// flat material; pipelines new shaders need are made by the next frame's
+    /// `prepare_pipelines`. Waits for the device to go idle first, since every frame in
+    /// flight reads the draw list.
+    pub(crate) fn update_instances(&mut self, ctx: &GpuContext, scene: &Scene) -> Result<()> {
+        scene.validate()?;
+        if scene.meshes.len() != self.meshes.len()
+            || scene.textures.len() != self.textures.len()
+            || scene.materials.len() != self.uploaded_materials.len()
+        {
+            return Err(Error::InvalidInput {
+                what: "scene".into(),
+                message: "its meshes, textures or materials changed in number since upload: instances can \
+                          change, assets cannot; make a new renderer"
+                    .into(),
+            });
+        }
+        self.check_materials_applied(scene)?;
+        ctx.wait_idle()?;
+        for object in &scene.objects {
+            if scene.materials[object.material].shading == ShadingModel::Flat
+                && !self.faceted.contains_key(&object.mesh)
+            {
+                let mesh = scene.meshes[object.mesh].faceted();
+                let name = format!("mesh {} faceted", object.mesh);
+                self.faceted
+                    .insert(object.mesh, GpuMesh::upload(ctx, &name, &mesh)?);
+            }
+        }
+        let list = draw_list(scene, |o| {
+            self.shaders_for(&scene.materials[o.material], &scene.meshes[o.mesh])
+        });
+        self.draw_objects = Buffer::with_data(
+            ctx,
+            "draw objects",
+            &draw_objects_bytes(&list.draws),
+            BufferUsage::STORAGE,
+        )?;
+        self.draws = list.draws;
+        self.object_draws = list.object_draws;
+        self.draw_shaders = list.draw_shaders;
+        Ok(())
     }
 
     /// The shaders a draw of `mesh` with `material` gets, as at upload.
@@ -668,4 +687,63 @@ fn light_kinds_of(specialised: bool, lights: &[crate::scene::Light]) -> LightKin
     } else {
         LightKinds::ALL
     }
+}
+
+/// A scene's draws in drawing order, where each object's draw lies, and the shaders they use.
+struct DrawList {
+    draws: Vec<DrawItem>,
+    object_draws: Vec<u32>,
+    draw_shaders: Vec<MeshShaders>,
+}
+
+/// One draw per object of `scene`, with the shaders `shaders` gives it.
+fn draw_list(scene: &Scene, shaders: impl Fn(&crate::scene::Object) -> MeshShaders) -> DrawList {
+    let mut draws: Vec<DrawItem> = scene
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, object)| {
+            let material = &scene.materials[object.material];
+            DrawItem {
+                object: i as u32,
+                slot: 0,
+                material: object.material as u32,
+                mesh: if material.shading == ShadingModel::Flat {
+                    MeshRef::Faceted(object.mesh)
+                } else {
+                    MeshRef::Plain(object.mesh)
+                },
+                shaders: shaders(object),
+                uses_environment: material.reflectivity > 0.0 || material.ior.is_some(),
+                double_sided: material.double_sided,
+            }
+        })
+        .collect();
+    // Opaque surfaces first, blended ones after (sorted back to front per view when
+    // drawn); then by pipeline, material and mesh, so that binds are few and the objects
+    // of one mesh and material are one instanced draw; otherwise the scene's order
+    // (stable). Opaque surfaces at exactly equal depth therefore resolve in this order.
+    draws.sort_by_key(|d| (d.shaders.blend, d.shaders, d.material, mesh_order(d.mesh)));
+    let mut object_draws = vec![0; draws.len()];
+    for (slot, draw) in draws.iter_mut().enumerate() {
+        draw.slot = slot as u32;
+        object_draws[draw.object as usize] = slot as u32;
+    }
+    let mut draw_shaders: Vec<MeshShaders> = draws.iter().map(|d| d.shaders).collect();
+    draw_shaders.sort();
+    draw_shaders.dedup();
+    DrawList {
+        draws,
+        object_draws,
+        draw_shaders,
+    }
+}
+
+/// The draw-objects buffer's bytes: each draw's object, in drawing order (Vulkan has no
+/// empty buffers: one 0 when there are none).
+fn draw_objects_bytes(draws: &[DrawItem]) -> Vec<u8> {
+    if draws.is_empty() {
+        return vec![0; 4];
+    }
+    draws.iter().flat_map(|d| d.object.to_le_bytes()).collect()
 }
