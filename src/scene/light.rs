@@ -160,12 +160,6 @@ impl Light {
             if a.constant < 0.0 || a.linear < 0.0 || a.quadratic < 0.0 {
                 return bad("attenuation coefficients must not be negative");
             }
-            if a.constant < 1.0 {
-                log::warn!(
-                    "light `{name}`: attenuation a = {} < 1, so intensity exceeds 1 near the light",
-                    a.constant
-                );
-            }
         }
         Ok(())
     }

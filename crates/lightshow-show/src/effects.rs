@@ -79,6 +79,14 @@ pub(super) fn light(spec: &LightSpec) -> Result<Light, String> {
         refuse(spec.spot_exponent.is_some(), "spot_exponent")?;
         refuse(spec.cone.is_some(), "cone")?;
     }
+    // The chapter's lights are meant to stay within 1 (a ≥ 1); said once, when the show
+    // loads, and only for the lights it writes (a glTF light falls off by 1/d² by design).
+    if spec.attenuation.is_some() && attenuation.constant < 1.0 {
+        log::warn!(
+            "light `{name}`: attenuation a = {} < 1, so intensity exceeds 1 near the light",
+            attenuation.constant
+        );
+    }
     let colour = spec.colour.map_or(Vec3::ONE, |c| Vec4::from(c.0).truncate());
     Ok(Light {
         name,
