@@ -2,6 +2,7 @@
 //! validation ([`Scene::validate`]). It knows nothing of Vulkan; `render` turns it into GPU
 //! work, and importers make it.
 
+mod bounds;
 mod camera;
 pub(crate) mod decode;
 mod environment;

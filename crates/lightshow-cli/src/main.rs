@@ -758,7 +758,9 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     phase("device creation (after the load)", started);
     ctx.check_image_size(width, height)?;
 
-    let mut scene = source.scene(settings.poses[0], time, width as f32 / height as f32);
+    // Framed as posed at this time, not at rest.
+    let framing = source.show.posed_bounds(&[time]);
+    let mut scene = source.scene(settings.poses[0], time, width as f32 / height as f32, framing);
     settings.prepare(args, &camera, &source, &mut scene);
     let started = Instant::now();
     let target = OffscreenTarget::new(&ctx, width, height)?;

@@ -276,8 +276,14 @@ pub fn run(
     let ctx = GpuContext::new(options)?;
     ctx.check_image_size(plan.width, plan.height)?;
     let aspect = plan.width as f32 / plan.height as f32;
+    // One framing for the whole sequence (every shard's frames, not just this one's): the
+    // model as posed at any of its times fits, and the camera stays still.
+    let mut times: Vec<f32> = all.iter().map(|j| j.time).collect();
+    times.sort_by(f32::total_cmp);
+    times.dedup();
+    let framing = plan.source.show.posed_bounds(&times);
     let mut scene_for = |job: &Job| -> Scene {
-        let mut scene = plan.source.scene(job.pose, job.time, aspect);
+        let mut scene = plan.source.scene(job.pose, job.time, aspect, framing);
         prepare(&mut scene);
         scene
     };

@@ -73,11 +73,12 @@ impl Source {
         }
     }
 
-    /// The scene at `time` from `pose`, for an image of `aspect` (width / height).
-    pub fn scene(&self, pose: Pose, time: f32, aspect: f32) -> Scene {
+    /// The scene at `time` from `pose`, for an image of `aspect` (width / height); framed
+    /// poses frame `framing` (see [`Show::posed_bounds`]).
+    pub fn scene(&self, pose: Pose, time: f32, aspect: f32, framing: (glam::Vec3, glam::Vec3)) -> Scene {
         let show = &self.show;
         let framed = |yaw, pitch| {
-            let (lo, hi) = show.bounds;
+            let (lo, hi) = framing;
             show.pose_camera(time, framing_camera(lo, hi, aspect, yaw, pitch, show.up))
         };
         match pose {

@@ -746,6 +746,10 @@ fn render_sequence_frames_match_single_renders() {
             "96",
             "--height",
             "72",
+            // One camera for both (a default framing holds a sequence's every pose, a single
+            // image's own pose: tests/framing.rs).
+            "--orbit",
+            "0,0,3",
         ],
         &[],
     );
@@ -754,7 +758,12 @@ fn render_sequence_frames_match_single_renders() {
     for frame in 0..3 {
         let single = dir.join(format!("single_{frame}.png"));
         let time = format!("{}", frame as f32 / 8.0);
-        let image = render_with_validation_and(&single, 96, 72, &[model.to_str().unwrap(), "--time", &time]);
+        let image = render_with_validation_and(
+            &single,
+            96,
+            72,
+            &[model.to_str().unwrap(), "--time", &time, "--orbit", "0,0,3"],
+        );
         let sequenced = image::open(dir.join(format!("tri_{frame:03}.png")))
             .unwrap()
             .to_rgba8();

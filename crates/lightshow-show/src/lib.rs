@@ -267,6 +267,17 @@ impl Show {
         }
     }
 
+    /// The bounds of the scene as posed at each of `times`, together: what a framing that
+    /// must hold the model at all of them (a sequence's frames, or one `--time`) looks at.
+    /// The rest bounds when nothing is drawn.
+    pub fn posed_bounds(&self, times: &[f32]) -> (Vec3, Vec3) {
+        times
+            .iter()
+            .filter_map(|&t| self.base_pose(t, None).world_bounds())
+            .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+            .unwrap_or(self.bounds)
+    }
+
     /// A show of a glTF model as it is: no additions, its own cameras and animation.
     pub fn of_model(model: GltfModel, animation: Option<usize>, path: &Path) -> Self {
         let headlight = model.headlight();
