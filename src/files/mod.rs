@@ -170,6 +170,26 @@ pub struct LoadOptions {
     /// Decode truncated or corrupt images as far as they go, with a warning, instead of
     /// refusing them. Off by default.
     pub lenient_images: bool,
+    /// Which of a glTF file's scenes a model shows (`None`: its default scene, else its
+    /// first).
+    pub scene: Option<SceneChoice>,
+}
+
+/// A glTF scene by its index in the file or by its name.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SceneChoice {
+    /// `scenes[i]`.
+    Index(usize),
+    /// The scene with this `name`.
+    Name(String),
+}
+
+impl SceneChoice {
+    /// A number is an index, anything else a name (as `lightshow render --scene` takes it).
+    pub fn parse(text: &str) -> Self {
+        text.parse()
+            .map_or_else(|_| Self::Name(text.to_string()), Self::Index)
+    }
 }
 
 impl Default for LoadOptions {
@@ -178,6 +198,7 @@ impl Default for LoadOptions {
             allow_paths: Vec::new(),
             max_memory: default_memory_budget(),
             lenient_images: false,
+            scene: None,
         }
     }
 }
@@ -192,6 +213,12 @@ impl LoadOptions {
     /// These options with a budget of `bytes`.
     pub fn with_max_memory(mut self, bytes: u64) -> Self {
         self.max_memory = bytes;
+        self
+    }
+
+    /// These options showing scene `choice` of a glTF file instead of its default.
+    pub fn with_scene(mut self, choice: SceneChoice) -> Self {
+        self.scene = Some(choice);
         self
     }
 

@@ -185,6 +185,10 @@ struct LoadArgs {
     /// refusing the file.
     #[arg(long)]
     lenient_images: bool,
+    /// Which of a glTF file's scenes to show, by index or name (default: the file's
+    /// default scene).
+    #[arg(long, value_name = "N|NAME")]
+    scene: Option<String>,
 }
 
 impl LoadArgs {
@@ -195,6 +199,9 @@ impl LoadArgs {
         }
         if let Some(bytes) = self.max_memory {
             options = options.with_max_memory(bytes);
+        }
+        if let Some(scene) = &self.scene {
+            options = options.with_scene(lightshow::files::SceneChoice::parse(scene));
         }
         options
     }

@@ -1412,3 +1412,71 @@ fn peer_flags_match_their_lightshow_equivalents() {
         "#RRGGBB",
     );
 }
+
+/// `--scene N|NAME` shows another of a file's scenes; the default is the file's `scene`, and
+/// a scene the file lacks is refused with the ones it has.
+#[test]
+fn render_picks_a_scene() {
+    let dir = scratch("scenes");
+    let model = sample("MultipleScenes/glTF/MultipleScenes.gltf");
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "--validate",
+            "render",
+            model.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(&["--width", "64", "--height", "48", "--transparent"]);
+        args.extend_from_slice(extra);
+        let output = lightshow(&args, &[]);
+        assert!(output.status.success(), "{extra:?}: {}", stderr(&output));
+        image::open(&out).unwrap().to_rgba8()
+    };
+    let drawn = |image: &image::RgbaImage| image.pixels().filter(|p| p.0[3] > 0).count();
+    let default = render("default.png", &[]);
+    let one = render("one.png", &["--scene", "1"]);
+    let zero = render("zero.png", &["--scene", "0"]);
+    // The default scene is 1 (a square); scene 0 is a triangle, about half its area.
+    assert!(default == one, "the default scene is not scene 1");
+    assert!(zero != one, "scene 0 renders as scene 1");
+    let (square, triangle) = (drawn(&one), drawn(&zero));
+    assert!(
+        square > 200 && triangle > 100,
+        "{square} and {triangle} pixels drawn"
+    );
+    assert!(
+        triangle < square,
+        "the triangle ({triangle}) covers no less than the square ({square})"
+    );
+    let out = dir.join("none.png");
+    assert_fails_with(
+        &lightshow(
+            &[
+                "render",
+                model.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--scene",
+                "7",
+            ],
+            &[],
+        ),
+        "its scenes: 0, 1",
+    );
+    assert_fails_with(
+        &lightshow(
+            &[
+                "render",
+                model.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--scene",
+                "garden",
+            ],
+            &[],
+        ),
+        "scene `garden`",
+    );
+}

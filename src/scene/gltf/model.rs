@@ -124,10 +124,35 @@ pub(super) fn build(
     let default_material_index = materials.len();
     materials.push(default_material());
 
-    let gltf_scene = document
-        .default_scene()
-        .or_else(|| document.scenes().next())
-        .ok_or_else(|| invalid("the file".into(), "it holds no scene".into()))?;
+    let gltf_scene = match &ctx.options.scene {
+        None => document
+            .default_scene()
+            .or_else(|| document.scenes().next())
+            .ok_or_else(|| invalid("the file".into(), "it holds no scene".into()))?,
+        Some(choice) => {
+            let found = document.scenes().find(|s| match choice {
+                crate::files::SceneChoice::Index(i) => s.index() == *i,
+                crate::files::SceneChoice::Name(name) => s.name() == Some(name.as_str()),
+            });
+            found.ok_or_else(|| {
+                let scenes: Vec<String> = document
+                    .scenes()
+                    .map(|s| match s.name() {
+                        Some(name) => format!("{} `{name}`", s.index()),
+                        None => s.index().to_string(),
+                    })
+                    .collect();
+                let wanted = match choice {
+                    crate::files::SceneChoice::Index(i) => format!("scene {i}"),
+                    crate::files::SceneChoice::Name(name) => format!("scene `{name}`"),
+                };
+                invalid(
+                    wanted,
+                    format!("the file has no such scene; its scenes: {}", scenes.join(", ")),
+                )
+            })?
+        }
+    };
 
     // Nodes of the default scene, parents first.
     let mut order: Vec<(gltf::Node<'_>, Option<usize>)> = Vec::new();
