@@ -735,3 +735,60 @@ fn alpha_exactly_at_the_cutoff_is_opaque_and_below_it_discarded() {
         );
     }
 }
+
+/// KHR_texture_transform on the normal and occlusion textures, which the gltf crate gives no
+/// accessor for: read from the extension's JSON, each property with the specification's
+/// default when left out, `texCoord` overriding the texture's set, and a property of the
+/// wrong type refused with the material named.
+#[test]
+fn normal_and_occlusion_textures_take_their_transforms() {
+    let texture = image::RgbaImage::from_pixel(2, 2, image::Rgba([128, 128, 255, 255]));
+    let material = json!({
+        "normalTexture": { "index": 0, "extensions": { "KHR_texture_transform": {
+            "offset": [0.25, -0.5], "rotation": 0.75, "scale": [2.0, 0.5], "texCoord": 1 } } },
+        "occlusionTexture": { "index": 0, "texCoord": 1, "extensions": { "KHR_texture_transform": {
+            "scale": [3.0, 3.0] } } }
+    });
+    let model = import(&quad_file(material, Some(&texture)));
+    let scene = model.pose(None, 0.0);
+    let transforms = &scene.materials[0].uv_transforms;
+    let normal = transforms.normal;
+    assert_eq!(
+        (normal.offset, normal.rotation, normal.scale, normal.uv_set),
+        (Vec2::new(0.25, -0.5), 0.75, Vec2::new(2.0, 0.5), 1),
+        "normal: {normal:?}"
+    );
+    let occlusion = transforms.occlusion;
+    assert_eq!(
+        (
+            occlusion.offset,
+            occlusion.rotation,
+            occlusion.scale,
+            occlusion.uv_set
+        ),
+        (Vec2::ZERO, 0.0, Vec2::splat(3.0), 1),
+        "occlusion (offset and rotation by default, the texture's own set): {occlusion:?}"
+    );
+    // Without the extension, the identity on the texture's set.
+    let plain = import(&quad_file(
+        json!({ "normalTexture": { "index": 0 } }),
+        Some(&texture),
+    ));
+    let normal = plain.pose(None, 0.0).materials[0].uv_transforms.normal;
+    assert_eq!(
+        (normal.offset, normal.rotation, normal.scale, normal.uv_set),
+        (Vec2::ZERO, 0.0, Vec2::ONE, 0)
+    );
+    // A rotation that is not a number is refused, naming where.
+    let bad = json!({ "occlusionTexture": { "index": 0, "extensions": { "KHR_texture_transform": {
+        "rotation": "quarter" } } } });
+    let e = GltfModel::from_bytes(
+        quad_file(bad, Some(&texture)).to_string().as_bytes(),
+        None,
+        "spec.gltf",
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("occlusionTexture") && e.contains("rotation"), "{e}");
+}

@@ -44,7 +44,7 @@ impl<'a> TextureMaker<'a> {
         texture: gltf::Texture<'_>,
         srgb: bool,
         tex_coord: u32,
-        transform: Option<gltf::texture::TextureTransform<'_>>,
+        transform: Option<Transform>,
     ) -> Result<(usize, UvTransform), GltfError> {
         let image = texture.source().index();
         let sampler = texture.sampler();
@@ -93,10 +93,10 @@ impl<'a> TextureMaker<'a> {
         };
         let uv = match transform {
             Some(t) => UvTransform {
-                offset: Vec2::from(t.offset()),
-                rotation: t.rotation(),
-                scale: Vec2::from(t.scale()),
-                uv_set: t.tex_coord().unwrap_or(tex_coord).min(1) as u8,
+                offset: t.offset,
+                rotation: t.rotation,
+                scale: t.scale,
+                uv_set: t.tex_coord.unwrap_or(tex_coord).min(1) as u8,
             },
             None => UvTransform {
                 uv_set: tex_coord.min(1) as u8,
@@ -104,6 +104,75 @@ impl<'a> TextureMaker<'a> {
             },
         };
         Ok((index, uv))
+    }
+}
+
+/// A texture's KHR_texture_transform: `offset`, `rotation` (radians), `scale`, and the UV
+/// set it overrides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Transform {
+    offset: Vec2,
+    rotation: f32,
+    scale: Vec2,
+    tex_coord: Option<u32>,
+}
+
+impl Transform {
+    /// From the gltf crate's accessor (base colour, metallic-roughness, emissive).
+    fn of(t: gltf::texture::TextureTransform<'_>) -> Self {
+        Self {
+            offset: Vec2::from(t.offset()),
+            rotation: t.rotation(),
+            scale: Vec2::from(t.scale()),
+            tex_coord: t.tex_coord(),
+        }
+    }
+
+    /// From the extension's JSON, for the textures the gltf crate has no accessor for
+    /// (normal, occlusion): each property optional with the specification's default
+    /// (offset [0, 0], rotation 0, scale [1, 1]); a property of the wrong type is refused.
+    fn from_json(value: &serde_json::Value, file: &str, object: &str) -> Result<Self, GltfError> {
+        let bad = |problem: String| GltfError::Invalid {
+            file: file.to_string(),
+            object: format!("{object}'s KHR_texture_transform"),
+            problem,
+        };
+        let pair = |key: &str, default: [f32; 2]| -> Result<Vec2, GltfError> {
+            match value.get(key) {
+                None => Ok(Vec2::from(default)),
+                Some(v) => match v
+                    .as_array()
+                    .map(|a| a.iter().map(serde_json::Value::as_f64).collect::<Vec<_>>())
+                {
+                    Some(n) if n.len() == 2 && n.iter().all(|x| x.is_some_and(f64::is_finite)) => {
+                        Ok(Vec2::new(n[0].unwrap_or(0.0) as f32, n[1].unwrap_or(0.0) as f32))
+                    }
+                    _ => Err(bad(format!("`{key}` must be two finite numbers, not {v}"))),
+                },
+            }
+        };
+        let rotation = match value.get("rotation") {
+            None => 0.0,
+            Some(v) => v
+                .as_f64()
+                .filter(|r| r.is_finite())
+                .ok_or_else(|| bad(format!("`rotation` must be a finite number, not {v}")))?
+                as f32,
+        };
+        let tex_coord = match value.get("texCoord") {
+            None => None,
+            Some(v) => Some(
+                v.as_u64()
+                    .and_then(|t| u32::try_from(t).ok())
+                    .ok_or_else(|| bad(format!("`texCoord` must be a UV set index, not {v}")))?,
+            ),
+        };
+        Ok(Self {
+            offset: pair("offset", [0.0, 0.0])?,
+            rotation,
+            scale: pair("scale", [1.0, 1.0])?,
+            tex_coord,
+        })
     }
 }
 
@@ -162,8 +231,12 @@ pub(super) fn material(
     let mut transforms = MapTransforms::default();
     let base_texture = match pbr.base_color_texture() {
         Some(info) => {
-            let (t, uv) =
-                textures.texture(info.texture(), true, info.tex_coord(), info.texture_transform())?;
+            let (t, uv) = textures.texture(
+                info.texture(),
+                true,
+                info.tex_coord(),
+                info.texture_transform().map(Transform::of),
+            )?;
             transforms.base = uv;
             Some(t)
         }
@@ -171,8 +244,12 @@ pub(super) fn material(
     };
     let metallic_roughness_map = match pbr.metallic_roughness_texture() {
         Some(info) => {
-            let (t, uv) =
-                textures.texture(info.texture(), false, info.tex_coord(), info.texture_transform())?;
+            let (t, uv) = textures.texture(
+                info.texture(),
+                false,
+                info.tex_coord(),
+                info.texture_transform().map(Transform::of),
+            )?;
             transforms.metallic_roughness = uv;
             Some(t)
         }
@@ -180,7 +257,20 @@ pub(super) fn material(
     };
     let (normal_map, normal_scale) = match m.normal_texture() {
         Some(n) => {
-            let (t, uv) = textures.texture(n.texture(), false, n.tex_coord(), None)?;
+            let transform = n
+                .extension_value("KHR_texture_transform")
+                .map(|v| {
+                    Transform::from_json(
+                        v,
+                        textures.file,
+                        &format!(
+                            "material {}'s normalTexture",
+                            m.index().map_or("default".into(), |i| i.to_string())
+                        ),
+                    )
+                })
+                .transpose()?;
+            let (t, uv) = textures.texture(n.texture(), false, n.tex_coord(), transform)?;
             transforms.normal = uv;
             (Some(t), n.scale())
         }
@@ -188,7 +278,20 @@ pub(super) fn material(
     };
     let (occlusion_map, occlusion_strength) = match m.occlusion_texture() {
         Some(o) => {
-            let (t, uv) = textures.texture(o.texture(), false, o.tex_coord(), None)?;
+            let transform = o
+                .extension_value("KHR_texture_transform")
+                .map(|v| {
+                    Transform::from_json(
+                        v,
+                        textures.file,
+                        &format!(
+                            "material {}'s occlusionTexture",
+                            m.index().map_or("default".into(), |i| i.to_string())
+                        ),
+                    )
+                })
+                .transpose()?;
+            let (t, uv) = textures.texture(o.texture(), false, o.tex_coord(), transform)?;
             transforms.occlusion = uv;
             (Some(t), o.strength())
         }
@@ -196,8 +299,12 @@ pub(super) fn material(
     };
     let emission_map = match m.emissive_texture() {
         Some(info) => {
-            let (t, uv) =
-                textures.texture(info.texture(), true, info.tex_coord(), info.texture_transform())?;
+            let (t, uv) = textures.texture(
+                info.texture(),
+                true,
+                info.tex_coord(),
+                info.texture_transform().map(Transform::of),
+            )?;
             transforms.emission = uv;
             Some(t)
         }
