@@ -792,3 +792,136 @@ fn normal_and_occlusion_textures_take_their_transforms() {
     .to_string();
     assert!(e.contains("occlusionTexture") && e.contains("rotation"), "{e}");
 }
+
+/// A 4×4 map (nearest, clamped) whose texel (i, j) is `texel(i, j)`.
+fn map_4x4(texel: impl Fn(u32, u32) -> [u8; 4]) -> image::RgbaImage {
+    image::RgbaImage::from_fn(4, 4, |i, j| image::Rgba(texel(i, j)))
+}
+
+/// `map` as the file's texture transform shows it: each texel of the result is `map`'s at
+/// the transformed UV of its centre (the specification's formula, `spec_uv`): the "Sample"
+/// column of TextureTransformMultiTest, made without lightshow.
+fn baked(map: &image::RgbaImage, offset: Vec2, rotation: f32, scale: Vec2) -> image::RgbaImage {
+    image::RgbaImage::from_fn(4, 4, |i, j| {
+        let uv = Vec2::new((i as f32 + 0.5) / 4.0, (j as f32 + 0.5) / 4.0);
+        let t = (spec_uv(uv, offset, rotation, scale) * 4.0)
+            .floor()
+            .clamp(Vec2::ZERO, Vec2::splat(3.0));
+        *map.get_pixel(t.x as u32, t.y as u32)
+    })
+}
+
+/// The quad of `json` rendered lit: by a slanted sun only (`sun`), or by the file's default
+/// sky only (its image-based lighting: what occlusion darkens).
+fn render_lit(json: &Value, sun: bool) -> image::RgbaImage {
+    let _one = one_device::one_at_a_time();
+    let mut scene = import(json).pose(None, 0.0);
+    scene.camera = Camera {
+        eye: Vec3::new(0.0, 0.0, 2.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y: 1.0,
+        near: 0.1,
+        far: 10.0,
+        orthographic: Some(1.0),
+    };
+    scene.tonemap = Tonemap::None;
+    if sun {
+        scene.environment = None;
+        scene.lights = vec![lightshow::scene::Light {
+            name: "sun".into(),
+            colour: Vec3::splat(2.0),
+            kind: lightshow::scene::LightKind::Directional {
+                direction: Vec3::new(0.5, 0.3, 1.0).normalize(),
+            },
+            range: None,
+        }];
+    } else {
+        scene.lights.clear();
+    }
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    let canary = ctx.canary();
+    let target = OffscreenTarget::new(&ctx, SIDE, SIDE).unwrap();
+    let (image, _) = SceneRenderer::new(&ctx, &scene)
+        .unwrap()
+        .render(&ctx, &scene, &target)
+        .unwrap();
+    drop(target);
+    drop(ctx);
+    assert_eq!(canary.count(), 0, "validation: {:#?}", canary.messages());
+    image
+}
+
+/// Pixels that differ by more than 2 codes, away from the 4×4 maps' texel edges (within 2
+/// pixels of one, rasterisation and filtering precision decide).
+fn differing_inside_texels(a: &image::RgbaImage, b: &image::RgbaImage) -> (usize, usize) {
+    let texel = SIDE / 4;
+    let (mut compared, mut off) = (0, 0);
+    for (x, y, p) in a.enumerate_pixels() {
+        let (fx, fy) = (x % texel, y % texel);
+        if fx < 2 || fy < 2 || fx >= texel - 2 || fy >= texel - 2 {
+            continue;
+        }
+        compared += 1;
+        if p.0
+            .iter()
+            .zip(b.get_pixel(x, y).0)
+            .any(|(&u, v)| u.abs_diff(v) > 2)
+        {
+            off += 1;
+        }
+    }
+    (compared, off)
+}
+
+/// TextureTransformMultiTest's Normal and Occlusion rows, in a file of our own: a quad whose
+/// map carries a transform draws as the same quad with the map baked by the specification's
+/// formula and no transform; and differently from the map untransformed.
+#[test]
+fn transformed_normal_and_occlusion_maps_draw_as_their_baked_maps() {
+    let (offset, rotation, scale) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
+    let transform = json!({ "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() });
+    // Normals tilted differently in every texel; occlusion falling across the map.
+    let normals = map_4x4(|i, j| {
+        let n = Vec3::new((i as f32 - 1.5) * 0.4, (j as f32 - 1.5) * 0.4, 1.0).normalize() * 0.5 + 0.5;
+        [(n.x * 255.0) as u8, (n.y * 255.0) as u8, (n.z * 255.0) as u8, 255]
+    });
+    let occlusion = map_4x4(|i, j| [30 + 50 * i as u8 + 10 * j as u8, 0, 0, 255]);
+    for (slot, map, sun) in [
+        ("normalTexture", &normals, true),
+        ("occlusionTexture", &occlusion, false),
+    ] {
+        let base = json!({ "pbrMetallicRoughness": { "metallicFactor": 0.0, "roughnessFactor": 0.6 } });
+        let with = |texture: Value| {
+            let mut m = base.clone();
+            m[slot] = texture;
+            m
+        };
+        let transformed = render_lit(
+            &quad_file(
+                with(json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } })),
+                Some(map),
+            ),
+            sun,
+        );
+        let sample = render_lit(
+            &quad_file(
+                with(json!({ "index": 0 })),
+                Some(&baked(map, offset, rotation, scale)),
+            ),
+            sun,
+        );
+        let untransformed = render_lit(&quad_file(with(json!({ "index": 0 })), Some(map)), sun);
+        let (compared, off) = differing_inside_texels(&transformed, &sample);
+        assert!(compared > 1000, "{slot}: {compared} pixels compared");
+        assert_eq!(
+            off, 0,
+            "{slot}: {off} of {compared} pixels differ from the baked map's"
+        );
+        let (_, moved) = differing_inside_texels(&transformed, &untransformed);
+        assert!(
+            moved > compared / 4,
+            "{slot}: the transform changed only {moved} pixels"
+        );
+    }
+}
