@@ -925,3 +925,70 @@ fn transformed_normal_and_occlusion_maps_draw_as_their_baked_maps() {
         );
     }
 }
+
+/// The JSON and binary chunks of a GLB (§4.4).
+fn glb_chunks(bytes: &[u8]) -> (Value, Vec<u8>) {
+    let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+    let json_length = word(12);
+    let json = serde_json::from_slice(&bytes[20..20 + json_length]).unwrap();
+    let bin_at = 20 + json_length;
+    (json, bytes[bin_at + 8..bin_at + 8 + word(bin_at)].to_vec())
+}
+
+/// A unit quaternion (x, y, z, w) as a rotation matrix, written out.
+fn spec_rotation(q: &[f32]) -> Mat4 {
+    let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
+    Mat4::from_cols_array(&[
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y + z * w),
+        2.0 * (x * z - y * w),
+        0.0,
+        2.0 * (x * y - z * w),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z + x * w),
+        0.0,
+        2.0 * (x * z + y * w),
+        2.0 * (y * z - x * w),
+        1.0 - 2.0 * (x * x + y * y),
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    ])
+}
+
+/// EXT_mesh_gpu_instancing on SimpleInstancing: one object per instance, each placed by
+/// `T · R · S` from the extension's accessors (read here by the specification, the matrix
+/// written out), and all of them one instanced draw.
+#[test]
+fn gpu_instancing_places_every_instance_and_draws_them_once() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf/SimpleInstancing/glTF-Binary/SimpleInstancing.glb");
+    let bytes = std::fs::read(&path).unwrap();
+    let (json, bin) = glb_chunks(&bytes);
+    let attributes = &json["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"];
+    let read = |name: &str| spec_floats(&json, &bin, attributes[name].as_u64().unwrap() as usize);
+    let (t, r, s) = (read("TRANSLATION"), read("ROTATION"), read("SCALE"));
+    let model = GltfModel::load(&path).unwrap();
+    let scene = model.pose(None, 0.0);
+    assert_eq!(scene.objects.len(), t.len(), "one object per instance");
+    for (k, object) in scene.objects.iter().enumerate() {
+        let expected = Mat4::from_translation(Vec3::new(t[k][0], t[k][1], t[k][2]))
+            * spec_rotation(&r[k])
+            * Mat4::from_scale(Vec3::new(s[k][0], s[k][1], s[k][2]));
+        assert!(
+            object.transform.abs_diff_eq(expected, 1e-5),
+            "instance {k}: {:?} where the specification gives {expected:?}",
+            object.transform
+        );
+    }
+    let _one = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    let renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    assert_eq!(
+        renderer.scene_gpu().draw_calls(),
+        1,
+        "125 instances of one mesh and material"
+    );
+}

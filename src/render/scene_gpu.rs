@@ -182,6 +182,14 @@ pub struct SceneGpu {
 }
 
 impl SceneGpu {
+    /// How many draw calls the scene's objects take, in the draw list's order: the objects
+    /// of one mesh and material in consecutive places are one instanced draw (blended
+    /// draws, sorted per view, may split further).
+    pub fn draw_calls(&self) -> usize {
+        let ordered: Vec<&DrawItem> = self.draws.iter().collect();
+        super::passes::opaque::instance_runs(&ordered).count()
+    }
+
     /// The shader variants this upload made a pipeline for, one each: what material (and,
     /// when specialised, light-kind) specialisation produced.
     pub fn pipeline_keys(&self) -> impl ExactSizeIterator<Item = &MeshShaders> {

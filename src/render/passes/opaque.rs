@@ -269,7 +269,7 @@ pub fn add_named_opaque_pass<'a>(
 /// `draws` split into runs that one instanced draw can make: consecutive places in the draw
 /// list (the instance index is the place) with the same mesh, material and shaders.
 /// Instances are drawn in order, so a run keeps the draws' order, blended ones included.
-fn instance_runs<'d, 'a>(draws: &'d [&'a DrawItem]) -> impl Iterator<Item = &'d [&'a DrawItem]> {
+pub(crate) fn instance_runs<'d, 'a>(draws: &'d [&'a DrawItem]) -> impl Iterator<Item = &'d [&'a DrawItem]> {
     draws.chunk_by(|a, b| {
         b.slot == a.slot + 1
             && b.mesh == a.mesh

@@ -40,7 +40,8 @@ use super::MAX_JOINTS;
 use crate::files::{FileError, LoadOptions, MemoryBudget, ReadScope, read_regular};
 
 /// The extensions lightshow implements (a file may require these).
-pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
+pub const SUPPORTED_EXTENSIONS: [&str; 6] = [
+    "EXT_mesh_gpu_instancing",
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
     "KHR_materials_unlit",

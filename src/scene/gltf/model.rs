@@ -27,8 +27,12 @@ pub struct Node {
     pub rest: Trs,
     /// A matrix instead of TRS (not animatable).
     pub matrix: Option<Mat4>,
-    /// The scene objects it places (one per primitive of its mesh).
+    /// The scene objects it places (one per primitive of its mesh, and per instance under
+    /// `EXT_mesh_gpu_instancing`).
     pub objects: Vec<usize>,
+    /// Each object's transform within the node (beside `objects`): the identity, or its
+    /// instance's translation · rotation · scale under `EXT_mesh_gpu_instancing`.
+    pub object_offsets: Vec<Mat4>,
     /// The skin its mesh is bound to, as (skin index into the model's skins).
     pub skin: Option<usize>,
     /// Its mesh's rest morph weights.
@@ -106,6 +110,8 @@ pub(super) fn build(
     ctx: &LoadContext<'_>,
 ) -> Result<GltfModel, GltfError> {
     let file = ctx.file;
+    // By index, for extensions that name accessors in their JSON (EXT_mesh_gpu_instancing).
+    let document_accessors: Vec<gltf::Accessor<'_>> = document.accessors().collect();
     let buffers = Buffers {
         data: buffers,
         file,
@@ -197,6 +203,7 @@ pub(super) fn build(
             rest,
             matrix,
             objects: Vec::new(),
+            object_offsets: Vec::new(),
             skin: None,
             weights: node
                 .weights()
@@ -263,66 +270,70 @@ pub(super) fn build(
             };
             nodes[slot].skin = Some(index);
         }
-        // A negative determinant mirrors the mesh: its windings flip.
-        let flipped = world[slot].determinant() < 0.0;
-        for primitive in mesh.primitives() {
-            let material_index = primitive.material().index().unwrap_or(default_material_index);
-            let key = (mesh.index(), primitive.index(), flipped);
-            let mesh_index = match mesh_of.get(&key) {
-                Some(&m) => m,
-                None => {
-                    let wants_tangents = materials[material_index].normal_map.is_some();
-                    let mut m =
-                        primitive_mesh(&primitive, &buffers, wants_tangents).map_err(|e| match e {
-                            GltfError::Primitive {
-                                file,
-                                primitive,
-                                problem,
-                            } => GltfError::Primitive {
-                                file,
-                                primitive,
-                                problem: format!("(mesh {}) {problem}", mesh.index()),
-                            },
-                            other => other,
-                        })?;
-                    if let Some(skin) = &m.skin {
-                        if nodes[slot].skin.is_none() {
-                            log::warn!(
-                                "{file}: mesh {} has joints but its node no skin: drawn unskinned",
-                                mesh.index()
-                            );
+        for instance in instance_transforms(node, &document_accessors, &buffers, file)? {
+            let placed = world[slot] * instance;
+            // A negative determinant mirrors the mesh: its windings flip.
+            let flipped = placed.determinant() < 0.0;
+            for primitive in mesh.primitives() {
+                let material_index = primitive.material().index().unwrap_or(default_material_index);
+                let key = (mesh.index(), primitive.index(), flipped);
+                let mesh_index = match mesh_of.get(&key) {
+                    Some(&m) => m,
+                    None => {
+                        let wants_tangents = materials[material_index].normal_map.is_some();
+                        let mut m =
+                            primitive_mesh(&primitive, &buffers, wants_tangents).map_err(|e| match e {
+                                GltfError::Primitive {
+                                    file,
+                                    primitive,
+                                    problem,
+                                } => GltfError::Primitive {
+                                    file,
+                                    primitive,
+                                    problem: format!("(mesh {}) {problem}", mesh.index()),
+                                },
+                                other => other,
+                            })?;
+                        if let Some(skin) = &m.skin {
+                            if nodes[slot].skin.is_none() {
+                                log::warn!(
+                                    "{file}: mesh {} has joints but its node no skin: drawn unskinned",
+                                    mesh.index()
+                                );
+                            }
+                            let joints = nodes[slot].skin.map_or(0, |s| skins[s].joints.len());
+                            if nodes[slot].skin.is_some()
+                                && skin.joints.iter().flatten().any(|&j| usize::from(j) >= joints)
+                            {
+                                return Err(invalid(
+                                    format!("mesh {}", mesh.index()),
+                                    format!("a vertex names a joint past its skin's {joints}"),
+                                ));
+                            }
                         }
-                        let joints = nodes[slot].skin.map_or(0, |s| skins[s].joints.len());
-                        if nodes[slot].skin.is_some()
-                            && skin.joints.iter().flatten().any(|&j| usize::from(j) >= joints)
-                        {
-                            return Err(invalid(
-                                format!("mesh {}", mesh.index()),
-                                format!("a vertex names a joint past its skin's {joints}"),
-                            ));
+                        if flipped && m.topology == crate::scene::Topology::Triangles {
+                            for tri in m.indices.chunks_exact_mut(3) {
+                                tri.swap(1, 2);
+                            }
                         }
+                        meshes.push(m);
+                        mesh_of.insert(key, meshes.len() - 1);
+                        meshes.len() - 1
                     }
-                    if flipped && m.topology == crate::scene::Topology::Triangles {
-                        for tri in m.indices.chunks_exact_mut(3) {
-                            tri.swap(1, 2);
-                        }
-                    }
-                    meshes.push(m);
-                    mesh_of.insert(key, meshes.len() - 1);
-                    meshes.len() - 1
+                };
+                for v in &meshes[mesh_index].vertices {
+                    let p = placed.transform_point3(v.position);
+                    lo = lo.min(p);
+                    hi = hi.max(p);
                 }
-            };
-            for v in &meshes[mesh_index].vertices {
-                let p = world[slot].transform_point3(v.position);
-                lo = lo.min(p);
-                hi = hi.max(p);
+                objects.push(Object {
+                    mesh: mesh_index,
+                    material: material_index,
+                    transform: placed,
+                });
+                nodes[slot].objects.push(objects.len() - 1);
+                nodes[slot].object_offsets.push(instance);
             }
-            objects.push(Object {
-                mesh: mesh_index,
-                material: material_index,
-                transform: world[slot],
-            });
-            nodes[slot].objects.push(objects.len() - 1);
         }
     }
     let mut animations = Vec::new();
@@ -625,8 +636,8 @@ impl GltfModel {
         let mut scene = self.scene.clone();
         scene.deformations.clear();
         for (i, node) in self.nodes.iter().enumerate() {
-            for &o in &node.objects {
-                scene.objects[o].transform = world[i];
+            for (&o, offset) in node.objects.iter().zip(&node.object_offsets) {
+                scene.objects[o].transform = world[i] * *offset;
                 let targets = scene.meshes[scene.objects[o].mesh].morph_targets.len();
                 let joint_matrices = match node.skin {
                     Some(s) => {
@@ -725,4 +736,78 @@ impl GltfModel {
     pub fn duration(&self, index: usize) -> f32 {
         self.animations.get(index).map_or(0.0, Animation::duration)
     }
+}
+
+/// A node's instances under `EXT_mesh_gpu_instancing`, each `T · R · S` from its
+/// `TRANSLATION`, `ROTATION` and `SCALE` accessors (each optional, all of one count); one
+/// identity for a node without the extension.
+fn instance_transforms(
+    node: &gltf::Node<'_>,
+    accessors: &[gltf::Accessor<'_>],
+    buffers: &Buffers<'_>,
+    file: &str,
+) -> Result<Vec<Mat4>, GltfError> {
+    let Some(extension) = node.extension_value("EXT_mesh_gpu_instancing") else {
+        return Ok(vec![Mat4::IDENTITY]);
+    };
+    let invalid = |problem: String| GltfError::Invalid {
+        file: file.to_string(),
+        object: format!("node {}'s EXT_mesh_gpu_instancing", node.index()),
+        problem,
+    };
+    let accessor = |name: &str| -> Result<Option<&gltf::Accessor<'_>>, GltfError> {
+        match extension.get("attributes").and_then(|a| a.get(name)) {
+            None => Ok(None),
+            Some(v) => {
+                let index = v
+                    .as_u64()
+                    .ok_or_else(|| invalid(format!("attribute {name} is not an accessor index: {v}")))?;
+                accessors.get(index as usize).map(Some).ok_or_else(|| {
+                    invalid(format!(
+                        "attribute {name} names accessor {index}, which the file lacks"
+                    ))
+                })
+            }
+        }
+    };
+    let translations = accessor("TRANSLATION")?
+        .map(|a| read_vectors::<3>(a, buffers, "TRANSLATION"))
+        .transpose()?;
+    let rotations = accessor("ROTATION")?
+        .map(|a| read_vectors::<4>(a, buffers, "ROTATION"))
+        .transpose()?;
+    let scales = accessor("SCALE")?
+        .map(|a| read_vectors::<3>(a, buffers, "SCALE"))
+        .transpose()?;
+    let counts: Vec<usize> = [
+        translations.as_ref().map(Vec::len),
+        rotations.as_ref().map(Vec::len),
+        scales.as_ref().map(Vec::len),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let Some(&count) = counts.first() else {
+        return Err(invalid("it names none of TRANSLATION, ROTATION and SCALE".into()));
+    };
+    if counts.iter().any(|&c| c != count) {
+        return Err(invalid(format!(
+            "its attributes have different counts: {counts:?}"
+        )));
+    }
+    (0..count)
+        .map(|k| {
+            let t = translations.as_ref().map_or(Vec3::ZERO, |v| Vec3::from(v[k]));
+            let r = rotations
+                .as_ref()
+                .map_or(Quat::IDENTITY, |v| Quat::from_array(v[k]).normalize());
+            let s = scales.as_ref().map_or(Vec3::ONE, |v| Vec3::from(v[k]));
+            let m = Mat4::from_scale_rotation_translation(s, r, t);
+            if m.is_finite() {
+                Ok(m)
+            } else {
+                Err(invalid(format!("instance {k}'s transform is not finite")))
+            }
+        })
+        .collect()
 }
