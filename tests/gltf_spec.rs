@@ -992,3 +992,55 @@ fn gpu_instancing_places_every_instance_and_draws_them_once() {
         "125 instances of one mesh and material"
     );
 }
+
+/// KHR_materials_variants: a variant named in the load options draws the material its
+/// mappings give each primitive (the primitive's own where none maps it); without one, the
+/// primitives' own; a variant the file lacks is refused with the ones it has.
+#[test]
+fn material_variants_pick_their_mapped_materials() {
+    let mut json = quad_file(
+        json!({ "name": "red", "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.0, 0.0, 1.0] } }),
+        None,
+    );
+    json["materials"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "name": "blue", "pbrMetallicRoughness": { "baseColorFactor": [0.0, 0.0, 1.0, 1.0] } }));
+    json["extensionsUsed"] = json!(["KHR_materials_variants"]);
+    json["extensions"] =
+        json!({ "KHR_materials_variants": { "variants": [{ "name": "night" }, { "name": "day" }] } });
+    json["meshes"][0]["primitives"][0]["extensions"] =
+        json!({ "KHR_materials_variants": { "mappings": [{ "material": 1, "variants": [0] }] } });
+    let base_colour = |options: &lightshow::files::LoadOptions| {
+        let model = GltfModel::from_bytes_with(json.to_string().as_bytes(), None, "variants.gltf", options)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let scene = model.pose(None, 0.0);
+        scene.materials[scene.objects[0].material].base_colour
+    };
+    let options = lightshow::files::LoadOptions::default();
+    assert_eq!(
+        base_colour(&options),
+        glam::Vec4::new(1.0, 0.0, 0.0, 1.0),
+        "no variant: the primitive's own"
+    );
+    assert_eq!(
+        base_colour(&options.clone().with_variant("night")),
+        glam::Vec4::new(0.0, 0.0, 1.0, 1.0),
+        "`night` maps the blue material"
+    );
+    assert_eq!(
+        base_colour(&options.clone().with_variant("day")),
+        glam::Vec4::new(1.0, 0.0, 0.0, 1.0),
+        "`day` maps nothing here: the primitive's own"
+    );
+    let e = GltfModel::from_bytes_with(
+        json.to_string().as_bytes(),
+        None,
+        "variants.gltf",
+        &options.with_variant("dusk"),
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("`dusk`") && e.contains("night, day"), "{e}");
+}

@@ -173,6 +173,9 @@ pub struct LoadOptions {
     /// Which of a glTF file's scenes a model shows (`None`: its default scene, else its
     /// first).
     pub scene: Option<SceneChoice>,
+    /// The `KHR_materials_variants` variant a glTF model shows, by name (`None`: the
+    /// primitives' own materials).
+    pub variant: Option<String>,
 }
 
 /// A glTF scene by its index in the file or by its name.
@@ -199,6 +202,7 @@ impl Default for LoadOptions {
             max_memory: default_memory_budget(),
             lenient_images: false,
             scene: None,
+            variant: None,
         }
     }
 }
@@ -219,6 +223,12 @@ impl LoadOptions {
     /// These options showing scene `choice` of a glTF file instead of its default.
     pub fn with_scene(mut self, choice: SceneChoice) -> Self {
         self.scene = Some(choice);
+        self
+    }
+
+    /// These options showing a glTF file's material variant `name`.
+    pub fn with_variant(mut self, name: impl Into<String>) -> Self {
+        self.variant = Some(name.into());
         self
     }
 

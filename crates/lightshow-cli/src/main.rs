@@ -189,6 +189,10 @@ struct LoadArgs {
     /// default scene).
     #[arg(long, value_name = "N|NAME")]
     scene: Option<String>,
+    /// Show a glTF file's KHR_materials_variants variant by name (default: the primitives'
+    /// own materials).
+    #[arg(long, value_name = "NAME")]
+    variant: Option<String>,
 }
 
 impl LoadArgs {
@@ -202,6 +206,9 @@ impl LoadArgs {
         }
         if let Some(scene) = &self.scene {
             options = options.with_scene(lightshow::files::SceneChoice::parse(scene));
+        }
+        if let Some(variant) = &self.variant {
+            options = options.with_variant(variant);
         }
         options
     }

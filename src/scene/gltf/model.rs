@@ -214,6 +214,29 @@ pub(super) fn build(
         });
     }
 
+    // KHR_materials_variants: the variant asked for, by its index among the file's.
+    let variant = match &ctx.options.variant {
+        None => None,
+        Some(name) => {
+            let names: Vec<String> = document
+                .variants()
+                .into_iter()
+                .flatten()
+                .map(|v| v.name().to_string())
+                .collect();
+            let index = names.iter().position(|n| n == name).ok_or_else(|| {
+                invalid(
+                    format!("material variant `{name}`"),
+                    if names.is_empty() {
+                        "the file has no KHR_materials_variants".into()
+                    } else {
+                        format!("the file has no such variant; its variants: {}", names.join(", "))
+                    },
+                )
+            })?;
+            Some(index as u32)
+        }
+    };
     let mut meshes: Vec<Mesh> = Vec::new();
     let mut mesh_of: HashMap<(usize, usize, bool), usize> = HashMap::new();
     let mut objects = Vec::new();
@@ -275,7 +298,16 @@ pub(super) fn build(
             // A negative determinant mirrors the mesh: its windings flip.
             let flipped = placed.determinant() < 0.0;
             for primitive in mesh.primitives() {
-                let material_index = primitive.material().index().unwrap_or(default_material_index);
+                // The variant's material where the primitive maps one, else its own.
+                let chosen = variant.and_then(|v| {
+                    primitive
+                        .mappings()
+                        .find(|m| m.variants().contains(&v))
+                        .map(|m| m.material().index())
+                });
+                let material_index = chosen
+                    .unwrap_or_else(|| primitive.material().index())
+                    .unwrap_or(default_material_index);
                 let key = (mesh.index(), primitive.index(), flipped);
                 let mesh_index = match mesh_of.get(&key) {
                     Some(&m) => m,
