@@ -157,7 +157,7 @@ void main() {
         vec3 l;
         vec3 radiance;
         if (light_arriving(lights[i], in_world_position, l, radiance)) {
-            colour += pbr_direct(n, v, l, radiance, albedo.rgb, metallic, roughness);
+            colour += pbr_direct(n, v, l, radiance, albedo.rgb, metallic, roughness, material.dielectric_f0);
         } else {
             // An ambient light: uniform irradiance on the diffuse lobe.
             colour += radiance * mix(albedo.rgb, vec3(0.0), metallic) * occlusion;
@@ -167,7 +167,7 @@ void main() {
     vec2 ab = textureLod(brdf_table, vec2(n_dot_v, roughness), 0.0).rg;
     vec3 specular_weight;
     vec3 diffuse_weight;
-    pbr_ibl_weights(n_dot_v, ab, albedo.rgb, metallic, roughness, specular_weight, diffuse_weight);
+    pbr_ibl_weights(n_dot_v, ab, albedo.rgb, metallic, roughness, material.dielectric_f0, specular_weight, diffuse_weight);
     float levels = float(textureQueryLevels(prefiltered_map));
     vec3 prefiltered = textureLod(prefiltered_map, reflect(incident, n), roughness * (levels - 1.0)).rgb;
     vec3 irradiance = textureLod(irradiance_map, n, 0.0).rgb;

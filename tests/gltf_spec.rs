@@ -1044,3 +1044,47 @@ fn material_variants_pick_their_mapped_materials() {
     .to_string();
     assert!(e.contains("`dusk`") && e.contains("night, day"), "{e}");
 }
+
+/// KHR_materials_ior: the index sets the dielectric F0 as `((ior − 1)/(ior + 1))²` (worked
+/// here by hand), 1.5 (F0 0.04) when the extension is absent; an index that gives no valid
+/// F0 (a negative one) is refused.
+#[test]
+fn material_ior_sets_the_dielectric_f0() {
+    let f0 = |material: Value| {
+        let mut json = quad_file(material, None);
+        json["extensionsUsed"] = json!(["KHR_materials_ior"]);
+        let model = GltfModel::from_bytes(json.to_string().as_bytes(), None, "ior.gltf")?;
+        let scene = model.pose(None, 0.0);
+        Ok::<f32, lightshow::scene::gltf::GltfError>(scene.materials[scene.objects[0].material].dielectric_f0)
+    };
+    let with = |ior: f32| json!({ "extensions": { "KHR_materials_ior": { "ior": ior } } });
+    // (2.5 − 1)/(2.5 + 1) = 3/7; squared 9/49.
+    assert!((f0(with(2.5)).unwrap() - 9.0 / 49.0).abs() < 1e-6);
+    assert!(
+        f0(with(1.0)).unwrap().abs() < 1e-7,
+        "ior 1: no reflection at normal incidence"
+    );
+    assert!(
+        (f0(with(0.0)).unwrap() - 1.0).abs() < 1e-7,
+        "ior 0: the extension's F0 of 1"
+    );
+    assert!(
+        (f0(json!({})).unwrap() - 0.04).abs() < 1e-7,
+        "absent: 1.5, so 0.04"
+    );
+    let model = GltfModel::from_bytes(
+        {
+            let mut json = quad_file(with(-3.0), None);
+            json["extensionsUsed"] = json!(["KHR_materials_ior"]);
+            json.to_string()
+        }
+        .as_bytes(),
+        None,
+        "ior.gltf",
+    );
+    // (−3 − 1)/(−3 + 1) = 2; F0 4 is no reflectance: the scene refuses it.
+    let refused = model
+        .map(|m| m.pose(None, 0.0).validate().is_err())
+        .unwrap_or(true);
+    assert!(refused, "a negative index of refraction accepted");
+}

@@ -61,7 +61,7 @@ struct Material {
     float occlusion_strength;
     float normal_scale;     // scales the normal map's x and y
     uint double_sided;      // 1: back faces are drawn, lit from their side
-    uint pad0;
+    float dielectric_f0;    // PBR: the dielectric part's F0 (KHR_materials_ior; 0.04 for 1.5)
     UvTransform base_uv;
     UvTransform metallic_roughness_uv;
     UvTransform normal_uv;

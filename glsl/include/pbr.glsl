@@ -38,7 +38,7 @@ vec3 fresnel_schlick(vec3 f0, float v_dot_h) {
 
 // Radiance leaving towards v from light of `radiance` arriving along l, at a surface of
 // base colour `base`, metalness and perceptual roughness. Twin: reference::pbr::direct.
-vec3 pbr_direct(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 base, float metallic, float roughness) {
+vec3 pbr_direct(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 base, float metallic, float roughness, float dielectric_f0) {
     float n_dot_l = clamp(dot(n, l), 0.0, 1.0);
     if (n_dot_l <= 0.0) {
         return vec3(0.0);
@@ -46,7 +46,7 @@ vec3 pbr_direct(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 base, float metallic
     float alpha = roughness * roughness;
     vec3 h = normalize(l + v);
     float n_dot_v = clamp(dot(n, v), 0.0, 1.0);
-    vec3 f0 = mix(vec3(0.04), base, metallic);
+    vec3 f0 = mix(vec3(dielectric_f0), base, metallic);
     vec3 c_diff = mix(base, vec3(0.0), metallic);
     vec3 f = fresnel_schlick(f0, clamp(dot(v, h), 0.0, 1.0));
     vec3 diffuse = (1.0 - f) * c_diff / PI;
@@ -57,8 +57,8 @@ vec3 pbr_direct(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 base, float metallic
 // The split-sum terms of image-based lighting: with `ab` the BRDF table at (n.v, roughness),
 // the specular weight applied to the prefiltered radiance and the diffuse weight applied to
 // the irradiance. Twin: reference::pbr::ibl_weights.
-void pbr_ibl_weights(float n_dot_v, vec2 ab, vec3 base, float metallic, float roughness, out vec3 specular, out vec3 diffuse) {
-    vec3 f0 = mix(vec3(0.04), base, metallic);
+void pbr_ibl_weights(float n_dot_v, vec2 ab, vec3 base, float metallic, float roughness, float dielectric_f0, out vec3 specular, out vec3 diffuse) {
+    vec3 f0 = mix(vec3(dielectric_f0), base, metallic);
     vec3 c_diff = mix(base, vec3(0.0), metallic);
     vec3 fr = max(vec3(1.0 - roughness), f0) - f0;
     vec3 k_s = f0 + fr * pow5(1.0 - n_dot_v);

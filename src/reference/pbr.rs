@@ -40,12 +40,16 @@ pub struct Surface {
     pub metallic: f32,
     /// Perceptual roughness, 0 to 1 (clamped to [`MIN_ROUGHNESS`] as the shader does).
     pub roughness: f32,
+    /// The dielectric part's reflectance at normal incidence (0.04 for an index of
+    /// refraction of 1.5; `KHR_materials_ior`).
+    pub dielectric_f0: f32,
 }
 
 impl Surface {
-    /// Reflectance at normal incidence: 4% for dielectrics, the base colour for metals.
+    /// Reflectance at normal incidence: `dielectric_f0` (4% by default) for dielectrics,
+    /// the base colour for metals.
     pub fn f0(&self) -> Vec3 {
-        Vec3::splat(0.04).lerp(self.base, self.metallic)
+        Vec3::splat(self.dielectric_f0).lerp(self.base, self.metallic)
     }
 
     /// The diffuse colour: the base colour for dielectrics, black for metals.
@@ -219,6 +223,7 @@ mod tests {
             base: Vec3::splat(base),
             metallic,
             roughness,
+            dielectric_f0: crate::scene::DIELECTRIC_F0,
         }
     }
 
@@ -352,6 +357,7 @@ mod tests {
             base: Vec3::new(1.0, 0.78, 0.34),
             metallic: 1.0,
             roughness: 0.3,
+            dielectric_f0: crate::scene::DIELECTRIC_F0,
         };
         let (specular, diffuse) = ibl_weights(0.5, Vec2::ZERO, s);
         assert!(

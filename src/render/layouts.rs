@@ -252,7 +252,8 @@ impl GpuMaterial {
             ])
             .at(128)
             .f32s([material.occlusion_strength, material.normal_scale])
-            .u32s([u32::from(material.double_sided), 0])
+            .u32s([u32::from(material.double_sided)])
+            .f32s([material.dielectric_f0])
             .at(144);
         for uv in [
             &t.base,

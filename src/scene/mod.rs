@@ -33,6 +33,17 @@ pub use validate::SceneError;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
+/// The dielectric reflectance at normal incidence of glTF's default index of refraction,
+/// 1.5: `((1.5 − 1)/(1.5 + 1))² = 0.04`.
+pub const DIELECTRIC_F0: f32 = 0.04;
+
+/// The dielectric reflectance at normal incidence for an index of refraction `ior` against
+/// air (`KHR_materials_ior`): `((ior − 1)/(ior + 1))²` (0 gives 1, the extension's
+/// specular-glossiness case).
+pub fn dielectric_f0_of(ior: f32) -> f32 {
+    ((ior - 1.0) / (ior + 1.0)).powi(2)
+}
+
 /// How a texture stage combines with the colour so far (the chapter's multitexturing).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum CombineOp {
@@ -108,6 +119,10 @@ pub struct Material {
     pub metallic: f32,
     /// Perceptual roughness for PBR, 0 (mirror-smooth) to 1; times the map's green channel.
     pub roughness: f32,
+    /// For PBR, the dielectric part's reflectance at normal incidence: 0.04 (an index of
+    /// refraction of 1.5) unless glTF's `KHR_materials_ior` gives `((ior − 1)/(ior + 1))²`.
+    /// Fresnel only: it does not refract (that is [`ior`](Self::ior)).
+    pub dielectric_f0: f32,
     /// glTF's metallic-roughness texture (roughness in green, metalness in blue; linear).
     pub metallic_roughness_map: Option<usize>,
     /// Ambient occlusion in the red channel of this texture (linear), for PBR.
@@ -208,6 +223,7 @@ impl Material {
             fogged: true,
             reflectivity: 0.0,
             ior: None,
+            dielectric_f0: DIELECTRIC_F0,
             environment_lookup: EnvironmentLookup::Cube,
             environment_blur: 0.0,
             metallic: 0.0,

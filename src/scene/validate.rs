@@ -224,6 +224,12 @@ impl Scene {
             if let Some(ior) = material.ior.filter(|i| !i.is_finite() || *i <= 0.0) {
                 return bad(format!("index of refraction {ior} must be finite and > 0"));
             }
+            if !(0.0..=1.0).contains(&material.dielectric_f0) {
+                return bad(format!(
+                    "dielectric F0 {} must lie in 0..=1 (an index of refraction of 0 or at least 1 gives one)",
+                    material.dielectric_f0
+                ));
+            }
             if !material.environment_blur.is_finite() || material.environment_blur < 0.0 {
                 return bad(format!(
                     "environment blur {} must be finite and ≥ 0",

@@ -637,6 +637,13 @@ static CASES: &[Case] = &[
         run: super::environment_cases::refraction_slabs,
     },
     Case {
+        name: "pbr_dielectric_ior",
+        summary: "KHR_materials_ior: dielectric spheres of ior 1, 1.33, 1.5 and 2.5, whose Fresnel F0 is ((ior − 1)/(ior + 1))², under direct lights and in a uniform environment (the split sum), pixel by pixel against the twin",
+        tolerance_reason: "as pbr_direct_lights and pbr_white_furnace: 2 codes and 2% of HDR radiance, from the tessellated sphere's normals on the highlight's flank; silhouettes and grazing views skipped",
+        measured: Measured::codes(1),
+        run: super::pbr_cases::dielectric_ior,
+    },
+    Case {
         name: "pbr_direct_lights",
         summary: "glTF metallic-roughness spheres (a smooth and a rough dielectric, gold, copper) under two directional lights (one a rim light from behind, where Fresnel dominates) and an attenuated point light, pixel by pixel against the twin of the BRDF (GGX, Smith height-correlated visibility, Schlick)",
         tolerance_reason: "2 codes and 2% of HDR radiance: the tessellated sphere's (192×96) interpolated normals lie within 1.5e-4 rad of the analytic sphere's, and on the flank of the tightest highlight (roughness 0.3, GGX falls by 20× per rad there) that moves radiance by up to 0.8% (measured); the silhouette and grazing views (n·v < 0.2) are skipped",

@@ -42,6 +42,7 @@ fn surface(m: &Material) -> Surface {
         base: m.base_colour.truncate(),
         metallic: m.metallic,
         roughness: m.roughness,
+        dielectric_f0: m.dielectric_f0,
     }
 }
 
@@ -335,5 +336,74 @@ pub(super) fn smooth_environment(ctx: &GpuContext) -> Result<CaseOutput> {
     out.checks
         .push(Check::at_most("worst_relative_hdr_error", worst, 0.03));
     out.notes.push(at);
+    Ok(out)
+}
+
+/// KHR_materials_ior: dielectric spheres whose index of refraction sets Fresnel's F0 as
+/// `((ior − 1)/(ior + 1))²`: ior 1 (no specular reflection at normal incidence), 1.33
+/// (water), 1.5 (the default, 0.04) and 2.5 (0.184), under the direct lights of
+/// `direct_lights` and then in a uniform environment (the split sum's F0 too), each pixel
+/// against the twin.
+pub(super) fn dielectric_ior(ctx: &GpuContext) -> Result<CaseOutput> {
+    let table = brdf_table(BRDF_TABLE_SIZE, BRDF_TABLE_SAMPLES);
+    let lights = vec![
+        Light {
+            name: "sun".into(),
+            colour: Vec3::splat(1.2),
+            kind: LightKind::Directional {
+                direction: Vec3::new(0.5, 0.6, 0.8).normalize(),
+            },
+            range: None,
+        },
+        Light {
+            name: "rim".into(),
+            colour: Vec3::splat(1.5),
+            kind: LightKind::Directional {
+                direction: Vec3::new(0.0, 0.9, -0.45).normalize(),
+            },
+            range: None,
+        },
+    ];
+    let mut tiles = Vec::new();
+    let mut f0s = Vec::new();
+    for ior in [1.0, 1.33, 1.5, 2.5] {
+        let m = Material {
+            dielectric_f0: lightshow::scene::dielectric_f0_of(ior),
+            ..pbr(Vec3::new(0.2, 0.35, 0.8), 0.0, 0.3)
+        };
+        f0s.push(format!("{ior}: {:.4}", m.dielectric_f0));
+        let s = surface(&m);
+        // Direct light only.
+        let mut lit = sphere_scene(m.clone(), Vec::new(), None);
+        lit.lights = lights.clone();
+        let arriving = &lit.lights;
+        tiles.push(tile(ctx, &lit, |n, v| {
+            arriving
+                .iter()
+                .filter_map(|light| light_arriving(light, n))
+                .map(|(l, radiance)| direct(n, v, l, radiance, s))
+                .sum()
+        })?);
+        // A uniform environment of radiance 1 only.
+        let mut ambient = sphere_scene(m.clone(), uniform_faces(1.0), Some(faces(16)));
+        ambient.lights.clear();
+        tiles.push(tile(ctx, &ambient, |n, v| {
+            let n_dot_v = n.dot(v).clamp(0.0, 1.0);
+            let ab = brdf_lookup(&table, BRDF_TABLE_SIZE, n_dot_v, 0.3);
+            let (specular, diffuse) = ibl_weights(n_dot_v, ab, s);
+            specular + diffuse
+        })?);
+    }
+    let (worst, at) = worst_relative(&tiles, 0.05);
+    let (expected, actual, certain) = join(&tiles);
+    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
+    out.certain = Some(certain);
+    out.checks
+        .push(Check::at_most("worst_relative_hdr_error", worst, 0.02));
+    out.notes.push(at);
+    out.notes.push(format!(
+        "tiles in pairs (direct lights, uniform environment) per ior; F0 per ior: {}",
+        f0s.join(", ")
+    ));
     Ok(out)
 }

@@ -332,6 +332,10 @@ pub(super) fn material(
         normal_scale,
         metallic: pbr.metallic_factor(),
         roughness: pbr.roughness_factor(),
+        // KHR_materials_ior: Fresnel's F0 from the index (1.5, so 0.04, when absent).
+        dielectric_f0: m
+            .ior()
+            .map_or(crate::scene::DIELECTRIC_F0, crate::scene::dielectric_f0_of),
         metallic_roughness_map,
         occlusion_map,
         occlusion_strength,
