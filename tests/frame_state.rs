@@ -160,6 +160,11 @@ fn instances_added_and_removed_between_frames() {
     let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
     // A second material, and a small cube mesh the first frame does not draw.
     scene.materials[1] = Material::coloured(Vec4::new(0.1, 0.6, 0.9, 1.0));
+    // And a flat-shaded one no object draws yet.
+    scene.materials.push(Material {
+        shading: ShadingModel::Flat,
+        ..Material::coloured(Vec4::new(0.9, 0.8, 0.2, 1.0))
+    });
     scene.meshes.push(Mesh::cube(1.0));
     let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
     let fresh = |scene: &Scene| {
@@ -204,6 +209,13 @@ fn instances_added_and_removed_between_frames() {
     assert!(
         renderer.render(&ctx, &grown, &target).unwrap().0 == fresh(&grown),
         "a cube given another material"
+    );
+    // The other cube flat-shaded: a faceted copy of a mesh no flat material drew before.
+    grown.objects[2].material = 2;
+    renderer.update_instances(&ctx, &grown).unwrap();
+    assert!(
+        renderer.render(&ctx, &grown, &target).unwrap().0 == fresh(&grown),
+        "a cube newly flat-shaded"
     );
 
     // Both removed: the first frame again.

@@ -935,6 +935,24 @@ fn glb_chunks(bytes: &[u8]) -> (Value, Vec<u8>) {
     (json, bytes[bin_at + 8..bin_at + 8 + word(bin_at)].to_vec())
 }
 
+/// A GLB of `json` and `bin` (§4.4), chunks padded to 4 bytes.
+fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
+    let mut text = serde_json::to_vec(json).unwrap();
+    text.resize(text.len().next_multiple_of(4), b' ');
+    let mut data = bin.to_vec();
+    data.resize(data.len().next_multiple_of(4), 0);
+    let total = 12 + 8 + text.len() + 8 + data.len();
+    let mut out = Vec::with_capacity(total);
+    for word in [0x4654_6c67, 2, total as u32, text.len() as u32, 0x4e4f_534a] {
+        out.extend(u32::to_le_bytes(word));
+    }
+    out.extend(&text);
+    out.extend(u32::to_le_bytes(data.len() as u32));
+    out.extend(b"BIN\0");
+    out.extend(&data);
+    out
+}
+
 /// A unit quaternion (x, y, z, w) as a rotation matrix, written out.
 fn spec_rotation(q: &[f32]) -> Mat4 {
     let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
@@ -980,6 +998,39 @@ fn gpu_instancing_places_every_instance_and_draws_them_once() {
         assert!(
             object.transform.abs_diff_eq(expected, 1e-5),
             "instance {k}: {:?} where the specification gives {expected:?}",
+            object.transform
+        );
+    }
+    // Under a node of its own placement: the node's transform, then the instance's.
+    let mut placed = json.clone();
+    placed["nodes"][0]["translation"] = json!([2.0, -1.0, 0.5]);
+    placed["nodes"][0]["rotation"] = json!([
+        0.0,
+        std::f32::consts::FRAC_1_SQRT_2,
+        0.0,
+        std::f32::consts::FRAC_1_SQRT_2
+    ]);
+    placed["nodes"][0]["scale"] = json!([1.0, 2.0, 1.0]);
+    let node = spec_local(&placed["nodes"][0]);
+    let model = GltfModel::from_bytes(&glb(&placed, &bin), None, "placed.glb").unwrap();
+    // At rest and posed; and the rest bounds (framing's) are the placed instances' bounds.
+    let posed = model.pose(None, 0.0);
+    let (lo, hi) = posed.world_bounds().unwrap();
+    assert!(
+        (model.bounds.0 - lo).length() < 1e-3 && (model.bounds.1 - hi).length() < 1e-3,
+        "rest bounds {:?}, the placed instances' {:?}",
+        model.bounds,
+        (lo, hi)
+    );
+    for (k, object) in model.scene.objects.iter().chain(&posed.objects).enumerate() {
+        let k = k % t.len();
+        let instance = Mat4::from_translation(Vec3::new(t[k][0], t[k][1], t[k][2]))
+            * spec_rotation(&r[k])
+            * Mat4::from_scale(Vec3::new(s[k][0], s[k][1], s[k][2]));
+        let expected = node * instance;
+        assert!(
+            object.transform.abs_diff_eq(expected, 1e-4),
+            "placed instance {k}: {:?} where the specification gives {expected:?}",
             object.transform
         );
     }

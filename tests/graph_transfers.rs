@@ -57,3 +57,51 @@ fn copies_need_their_transfer_declared() {
         "{message}"
     );
 }
+
+/// A pass declares the levels it transfers: a copy into mip 1 of an image the pass declared
+/// `TransferDst` at mip 0 alone is refused, naming the pass.
+#[test]
+fn copies_need_their_level_declared() {
+    let _device = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::default()).unwrap();
+    let staging = lightshow::gpu::Buffer::new(
+        &ctx,
+        "texels",
+        8 * 8 * 4,
+        lightshow::gpu::BufferUsage::TRANSFER_SRC,
+        lightshow::gpu::BufferMemory::Upload,
+    )
+    .unwrap();
+    let run = |level: u32| {
+        let mut graph = FrameGraph::new(8, 8);
+        let mut image = graph.create_image(
+            "mipped",
+            TransientImageDesc::new(ImageSize::Output, lightshow::gpu::Format::Rgba8Unorm).with_mips(2),
+        );
+        let staged = graph.import_buffer("texels", &staging, SyncState::UNDEFINED, None);
+        let target = image;
+        graph
+            .pass("upload", QueueType::Transfer)
+            .read(staged, Access::TransferSrc)
+            .write_range(
+                &mut image,
+                Access::TransferDst,
+                lightshow::gpu::Subresources::level(0),
+            )
+            .side_effect()
+            .record(move |pass| {
+                let buffer = pass.buffer(staged);
+                pass.copy_buffer_to_image(buffer, 0, target, level);
+                Ok(())
+            });
+        graph.execute(&ctx, &mut GraphCache::default()).map(|_| ())
+    };
+    run(0).unwrap();
+    let refused = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(1)))
+        .expect_err("a copy into an undeclared level must be refused");
+    let message = refused.downcast_ref::<String>().cloned().unwrap_or_default();
+    assert!(
+        message.contains("pass `upload`") && message.contains("level 1"),
+        "{message}"
+    );
+}

@@ -74,6 +74,11 @@ mod tests {
             (lo.y - 0.5).abs() < 1e-6 && (hi.y - 2.5).abs() < 1e-6,
             "{lo} {hi}"
         );
+        // A flat mesh: zero extent along an axis is still bounds.
+        scene.deformations.clear();
+        scene.objects[0].transform = Mat4::from_scale(Vec3::new(0.0, 1.0, 1.0));
+        let (lo, hi) = scene.world_bounds().expect("a flattened cube has bounds");
+        assert!(lo.x == 0.0 && hi.x == 0.0 && hi.y - lo.y > 1.9, "{lo} {hi}");
         scene.objects.clear();
         assert_eq!(scene.world_bounds(), None);
     }

@@ -61,7 +61,8 @@ fn gltf_lights_never_warn_and_classic_ones_once() {
     let show = dir.join("classic.toml");
     std::fs::write(
         &show,
-        "[[light]]\nname = \"lamp\"\ntype = \"point\"\nposition = [0, 2, 0]\nattenuation = [0.5, 0, 0.1]\n",
+        "[[light]]\nname = \"lamp\"\ntype = \"point\"\nposition = [0, 2, 0]\nattenuation = [0.5, 0, 0.1]\n\n\
+         [[light]]\nname = \"bulb\"\ntype = \"point\"\nposition = [1, 2, 0]\nattenuation = [1, 0, 0.1]\n",
     )
     .unwrap();
     let out = dir.join("classic_{frame}.png");
@@ -89,4 +90,6 @@ fn gltf_lights_never_warn_and_classic_ones_once() {
         stderr(&classic)
     );
     assert!(stderr(&classic).contains("light `lamp`"), "{}", stderr(&classic));
+    // a = 1 stays within 1 at the light: no warning for `bulb`.
+    assert!(!stderr(&classic).contains("light `bulb`"), "{}", stderr(&classic));
 }

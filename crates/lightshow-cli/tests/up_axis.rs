@@ -152,6 +152,30 @@ fn z_up_files_with_up_z_render_as_y_up_files_do() {
             );
         }
     }
+    // A placed camera: the turned file's coordinates are the original's turned (x, y, z) →
+    // (x, −z, y), and its view up defaults to the up axis, +Z, the original's +Y turned.
+    let y = &render(
+        &original,
+        &dir.join("y-placed.png"),
+        &["--camera-position", "3,2,4", "--camera-focal-point", "0,0.5,0"],
+    )[0];
+    let z = &render(
+        &turned,
+        &dir.join("z-placed.png"),
+        &[
+            "--camera-position",
+            "3,-4,2",
+            "--camera-focal-point",
+            "0,0,0.5",
+            "--up",
+            "+Z",
+        ],
+    )[0];
+    let off = differing(y, z);
+    assert!(
+        off <= 40,
+        "a placed camera: {off} pixels differ (--camera-view-up's default)"
+    );
     // Without --up the turned file is seen from the side: the flag is what makes them agree.
     let y = &render(&original, &dir.join("y-plain.png"), &[])[0];
     let z = &render(&turned, &dir.join("z-plain.png"), &[])[0];

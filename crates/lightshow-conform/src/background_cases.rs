@@ -40,7 +40,7 @@ pub(super) fn environment_background(ctx: &GpuContext) -> Result<CaseOutput> {
         ));
         direction_colour(d).to_array()
     });
-    // Nothing in view (the one object lies behind the camera): every pixel is background,
+    // Nothing in view (the one object lies well behind the camera): every pixel is background,
     // looking up and to the side so that all three channels vary.
     let mut scene = env_scene(
         vec![equirect],
@@ -55,12 +55,13 @@ pub(super) fn environment_background(ctx: &GpuContext) -> Result<CaseOutput> {
         vec![Object {
             mesh: 1,
             material: 0,
-            transform: Mat4::from_translation(Vec3::new(0.0, 0.0, 40.0)),
+            transform: Mat4::from_translation(Vec3::new(3.0, -1.5, 40.0)),
         }],
     );
+    // The eye away from the origin: the background depends on the ray's direction only.
     scene.camera = Camera {
-        eye: Vec3::ZERO,
-        target: Vec3::new(0.6, 0.35, -1.0),
+        eye: Vec3::new(3.0, -1.5, 2.0),
+        target: Vec3::new(3.6, -1.15, 1.0),
         up: Vec3::Y,
         fov_y: 70f32.to_radians(),
         near: 0.1,
