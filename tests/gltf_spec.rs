@@ -14,6 +14,9 @@ use glam::{Mat4, Quat, Vec2, Vec3};
 use lightshow::scene::gltf::GltfModel;
 use serde_json::{Value, json};
 
+mod glb;
+use glb::{glb, glb_chunks};
+
 // ---------------------------------------------------------------------------------------
 // Making files
 
@@ -924,33 +927,6 @@ fn transformed_normal_and_occlusion_maps_draw_as_their_baked_maps() {
             "{slot}: the transform changed only {moved} pixels"
         );
     }
-}
-
-/// The JSON and binary chunks of a GLB (§4.4).
-fn glb_chunks(bytes: &[u8]) -> (Value, Vec<u8>) {
-    let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
-    let json_length = word(12);
-    let json = serde_json::from_slice(&bytes[20..20 + json_length]).unwrap();
-    let bin_at = 20 + json_length;
-    (json, bytes[bin_at + 8..bin_at + 8 + word(bin_at)].to_vec())
-}
-
-/// A GLB of `json` and `bin` (§4.4), chunks padded to 4 bytes.
-fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut text = serde_json::to_vec(json).unwrap();
-    text.resize(text.len().next_multiple_of(4), b' ');
-    let mut data = bin.to_vec();
-    data.resize(data.len().next_multiple_of(4), 0);
-    let total = 12 + 8 + text.len() + 8 + data.len();
-    let mut out = Vec::with_capacity(total);
-    for word in [0x4654_6c67, 2, total as u32, text.len() as u32, 0x4e4f_534a] {
-        out.extend(u32::to_le_bytes(word));
-    }
-    out.extend(&text);
-    out.extend(u32::to_le_bytes(data.len() as u32));
-    out.extend(b"BIN\0");
-    out.extend(&data);
-    out
 }
 
 /// A unit quaternion (x, y, z, w) as a rotation matrix, written out.

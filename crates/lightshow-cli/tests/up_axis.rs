@@ -3,10 +3,14 @@
 //! the original rendered as it is, framing, orbits, turntables, headlight and sky included.
 
 mod bin_support;
+// GLB reading and writing, shared with the core crate's glTF tests.
+#[path = "../../../tests/glb/mod.rs"]
+mod glb;
 
 use std::path::{Path, PathBuf};
 
 use bin_support::{lightshow, scratch, stderr};
+use glb::{glb, glb_chunks};
 
 fn model(name: &str) -> PathBuf {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
@@ -14,36 +18,6 @@ fn model(name: &str) -> PathBuf {
         .join(name)
         .join("glTF-Binary")
         .join(format!("{name}.glb"))
-}
-
-/// The chunks of a GLB file (glTF 2.0 §4.4): the JSON and the binary buffer.
-fn glb_chunks(bytes: &[u8]) -> (serde_json::Value, Vec<u8>) {
-    assert_eq!(&bytes[0..4], b"glTF");
-    let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
-    let json_length = word(12);
-    let json = serde_json::from_slice(&bytes[20..20 + json_length]).unwrap();
-    let bin_at = 20 + json_length;
-    let bin_length = word(bin_at);
-    assert_eq!(&bytes[bin_at + 4..bin_at + 8], b"BIN\0");
-    (json, bytes[bin_at + 8..bin_at + 8 + bin_length].to_vec())
-}
-
-/// A GLB of `json` and `bin`, each chunk padded to 4 bytes (JSON with spaces, binary with 0).
-fn glb(json: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
-    let mut text = serde_json::to_vec(json).unwrap();
-    text.resize(text.len().next_multiple_of(4), b' ');
-    let mut data = bin.to_vec();
-    data.resize(data.len().next_multiple_of(4), 0);
-    let total = 12 + 8 + text.len() + 8 + data.len();
-    let mut out = Vec::with_capacity(total);
-    for word in [0x4654_6c67, 2, total as u32, text.len() as u32, 0x4e4f_534a] {
-        out.extend(u32::to_le_bytes(word));
-    }
-    out.extend(&text);
-    out.extend(u32::to_le_bytes(data.len() as u32));
-    out.extend(b"BIN\0");
-    out.extend(&data);
-    out
 }
 
 /// `name` made +Z up: its scene's roots under a new root node turned +90° about X, which
