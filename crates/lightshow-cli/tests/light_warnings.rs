@@ -10,6 +10,17 @@ use bin_support::{lightshow, scratch, stderr};
 
 const WARNING: &str = "so intensity exceeds 1 near the light";
 
+/// Renders three small frames of `source` to `out` (a template), which must succeed.
+fn three_frames(source: &Path, out: &Path) -> std::process::Output {
+    let (source, out) = (source.to_str().unwrap(), out.to_str().unwrap());
+    let args = [
+        "render", source, "-o", out, "--frames", "0..3", "--width", "32", "--height", "24",
+    ];
+    let output = lightshow(&args, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    output
+}
+
 #[test]
 fn gltf_lights_never_warn_and_classic_ones_once() {
     let dir = scratch("light-warnings");
@@ -34,23 +45,7 @@ fn gltf_lights_never_warn_and_classic_ones_once() {
     });
     let model = dir.join("lit-box.gltf");
     std::fs::write(&model, serde_json::to_vec(&json).unwrap()).unwrap();
-    let out = dir.join("box_{frame}.png");
-    let gltf = lightshow(
-        &[
-            "render",
-            model.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--frames",
-            "0..3",
-            "--width",
-            "32",
-            "--height",
-            "24",
-        ],
-        &[],
-    );
-    assert!(gltf.status.success(), "{}", stderr(&gltf));
+    let gltf = three_frames(&model, &dir.join("box_{frame}.png"));
     assert!(
         !stderr(&gltf).contains(WARNING),
         "a glTF light warned:\n{}",
@@ -65,23 +60,7 @@ fn gltf_lights_never_warn_and_classic_ones_once() {
          [[light]]\nname = \"bulb\"\ntype = \"point\"\nposition = [1, 2, 0]\nattenuation = [1, 0, 0.1]\n",
     )
     .unwrap();
-    let out = dir.join("classic_{frame}.png");
-    let classic = lightshow(
-        &[
-            "render",
-            show.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--frames",
-            "0..3",
-            "--width",
-            "32",
-            "--height",
-            "24",
-        ],
-        &[],
-    );
-    assert!(classic.status.success(), "{}", stderr(&classic));
+    let classic = three_frames(&show, &dir.join("classic_{frame}.png"));
     let said = stderr(&classic).matches(WARNING).count();
     assert_eq!(
         said,

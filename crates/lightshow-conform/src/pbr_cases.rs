@@ -147,6 +147,29 @@ fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
     (f64::from(worst), at)
 }
 
+/// Two directional lights: a sun from the upper right, and a rim light from behind and
+/// above, where v·h is small and Schlick's Fresnel dominates.
+fn sun_and_rim() -> Vec<Light> {
+    vec![
+        Light {
+            name: "sun".into(),
+            colour: Vec3::splat(1.2),
+            kind: LightKind::Directional {
+                direction: Vec3::new(0.5, 0.6, 0.8).normalize(),
+            },
+            range: None,
+        },
+        Light {
+            name: "rim".into(),
+            colour: Vec3::splat(1.5),
+            kind: LightKind::Directional {
+                direction: Vec3::new(0.0, 0.9, -0.45).normalize(),
+            },
+            range: None,
+        },
+    ]
+}
+
 pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
     // Four materials spanning the model (a rough and a smooth dielectric, two metals) lit
     // only by punctual lights: a directional light from the upper right, a rim light from
@@ -157,38 +180,20 @@ pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
         pbr(Vec3::new(0.9, 0.9, 0.9), 0.0, 0.9),
         pbr(Vec3::new(0.95, 0.64, 0.54), 1.0, 0.6),
     ];
-    let lights = vec![
-        Light {
-            name: "sun".into(),
-            colour: Vec3::splat(1.2),
-            kind: LightKind::Directional {
-                direction: Vec3::new(0.5, 0.6, 0.8).normalize(),
+    let mut lights = sun_and_rim();
+    lights.extend([Light {
+        name: "lamp".into(),
+        colour: Vec3::new(1.2, 1.4, 2.0),
+        kind: LightKind::Point {
+            position: Vec3::new(-2.0, -0.5, 2.0),
+            attenuation: Attenuation {
+                constant: 1.0,
+                linear: 0.1,
+                quadratic: 0.05,
             },
-            range: None,
         },
-        // From behind and above: at the rim, v·h is small and Schlick's Fresnel dominates.
-        Light {
-            name: "rim".into(),
-            colour: Vec3::splat(1.5),
-            kind: LightKind::Directional {
-                direction: Vec3::new(0.0, 0.9, -0.45).normalize(),
-            },
-            range: None,
-        },
-        Light {
-            name: "lamp".into(),
-            colour: Vec3::new(1.2, 1.4, 2.0),
-            kind: LightKind::Point {
-                position: Vec3::new(-2.0, -0.5, 2.0),
-                attenuation: Attenuation {
-                    constant: 1.0,
-                    linear: 0.1,
-                    quadratic: 0.05,
-                },
-            },
-            range: None,
-        },
-    ];
+        range: None,
+    }]);
     let mut tiles = Vec::new();
     for m in materials {
         let mut scene = sphere_scene(m.clone(), Vec::new(), None);
@@ -346,24 +351,7 @@ pub(super) fn smooth_environment(ctx: &GpuContext) -> Result<CaseOutput> {
 /// against the twin.
 pub(super) fn dielectric_ior(ctx: &GpuContext) -> Result<CaseOutput> {
     let table = brdf_table(BRDF_TABLE_SIZE, BRDF_TABLE_SAMPLES);
-    let lights = vec![
-        Light {
-            name: "sun".into(),
-            colour: Vec3::splat(1.2),
-            kind: LightKind::Directional {
-                direction: Vec3::new(0.5, 0.6, 0.8).normalize(),
-            },
-            range: None,
-        },
-        Light {
-            name: "rim".into(),
-            colour: Vec3::splat(1.5),
-            kind: LightKind::Directional {
-                direction: Vec3::new(0.0, 0.9, -0.45).normalize(),
-            },
-            range: None,
-        },
-    ];
+    let lights = sun_and_rim();
     let mut tiles = Vec::new();
     let mut f0s = Vec::new();
     for ior in [1.0, 1.33, 1.5, 2.5] {
