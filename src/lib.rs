@@ -59,6 +59,7 @@
 
 #![warn(missing_docs)]
 
+pub mod blending;
 pub mod error;
 pub mod files;
 pub mod gpu;

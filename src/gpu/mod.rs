@@ -3,6 +3,7 @@
 //! uploads and readback. The rest of lightshow uses the typed wrappers here.
 
 mod adopt;
+mod blend;
 mod buffer;
 mod capabilities;
 mod commands;

@@ -89,6 +89,8 @@ pub enum ColourOutput {
     Multiply,
     /// Blends over it by the fragment's alpha: `src·a + dst·(1 − a)`.
     AlphaBlend,
+    /// Blends by any equations of factors and operations.
+    Blend(crate::blending::BlendState),
 }
 
 /// The dynamic states every graphics pipeline takes from the command buffer.
@@ -264,6 +266,7 @@ fn build_pipeline(
             .src_alpha_blend_factor(vk::BlendFactor::ONE)
             .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
             .alpha_blend_op(vk::BlendOp::ADD),
+        ColourOutput::Blend(state) => super::blend::attachment(&state),
     }];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&DYNAMIC_STATES);

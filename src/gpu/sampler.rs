@@ -44,12 +44,21 @@ impl Sampler {
             AddressMode::ClampToBorder => vk::SamplerAddressMode::CLAMP_TO_BORDER,
         };
         // "No mips" is NEAREST with maxLod 0.25, so level 0 is always chosen (Vulkan spec,
-        // the note on emulating OpenGL's non-mipmapped minification).
-        let (mipmap_mode, max_lod) = match desc.mip_mode {
-            MipMode::None => (vk::SamplerMipmapMode::NEAREST, desc.max_lod.min(0.25)),
-            MipMode::Nearest => (vk::SamplerMipmapMode::NEAREST, desc.max_lod),
-            MipMode::Linear => (vk::SamplerMipmapMode::LINEAR, desc.max_lod),
+        // the note on emulating OpenGL's non-mipmapped minification). A minLod above 0.25
+        // comes down to it: λ stays above 0 (minification) either way, and maxLod may not
+        // be below minLod (VUID-VkSamplerCreateInfo-maxLod-01973), found by a random case.
+        let (mipmap_mode, min_lod, max_lod) = match desc.mip_mode {
+            MipMode::None => (
+                vk::SamplerMipmapMode::NEAREST,
+                desc.min_lod.min(0.25),
+                desc.max_lod.min(0.25),
+            ),
+            MipMode::Nearest => (vk::SamplerMipmapMode::NEAREST, desc.min_lod, desc.max_lod),
+            MipMode::Linear => (vk::SamplerMipmapMode::LINEAR, desc.min_lod, desc.max_lod),
         };
+        // As the twin clamps (`reference::texture::clamp_lod`): the upper clamp never below
+        // the lower.
+        let max_lod = max_lod.max(min_lod);
         let info = vk::SamplerCreateInfo::default()
             .mag_filter(filter(desc.mag_filter))
             .min_filter(filter(desc.min_filter))
@@ -65,7 +74,7 @@ impl Sampler {
             .anisotropy_enable(anisotropy > 1.0)
             .max_anisotropy(anisotropy)
             .mip_lod_bias(desc.lod_bias)
-            .min_lod(desc.min_lod)
+            .min_lod(min_lod)
             .max_lod(if max_lod == f32::MAX {
                 vk::LOD_CLAMP_NONE
             } else {

@@ -3,6 +3,7 @@
 //! paths (mip chains for uploads) use them too, so there is one definition of each.
 
 pub mod anisotropy;
+pub mod blend;
 pub mod colour;
 pub mod combine;
 pub mod deform;

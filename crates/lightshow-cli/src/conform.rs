@@ -62,6 +62,32 @@ pub struct ConformArgs {
     /// Which of the `--fraction` parts, from 1 (deqp-runner's `--fraction-start`).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     fraction_start: u32,
+    /// Run N randomized differential cases instead of the registry: parameters drawn at
+    /// random (from `--seed`) in the areas the CPU oracle covers, each checked against it.
+    /// A disagreement is shrunk and written as a reproducer under the report's `random/`.
+    #[arg(
+        long,
+        value_name = "N",
+        conflicts_with_all = ["case_from", "list", "isolate", "filter", "include_tests", "baseline", "flakes", "skips", "jobs"]
+    )]
+    random: Option<u64>,
+    /// The seed of `--random`: case i of a seed is the same on every machine.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// The areas `--random` draws from, taking turns (sampler, raster, fog, blend, lights).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "sampler,raster,fog,blend,lights"
+    )]
+    random_areas: Vec<lightshow_conform::random::Area>,
+    /// Rerun one random case from the reproducer file `--random` wrote.
+    #[arg(
+        long,
+        value_name = "FILE",
+        conflicts_with_all = ["list", "isolate", "filter", "include_tests", "baseline", "flakes", "skips", "jobs"]
+    )]
+    case_from: Option<PathBuf>,
     /// (Internal: the child of `--isolate`.) Run this one case and write its result.
     #[arg(long, hide = true, requires = "result_file")]
     run_one: Option<String>,
@@ -111,7 +137,30 @@ fn select(args: &ConformArgs) -> Result<Vec<&'static Case>> {
         .collect())
 }
 
+/// `options` with validation required: it is what makes a verdict count, in release builds
+/// too, unless `--no-validate` turns it off (and then every report says so).
+pub fn validated(options: &ContextOptions, no_validate: bool) -> ContextOptions {
+    let mut context = options.clone();
+    context.validation = if no_validate {
+        log::warn!("--no-validate: verdicts will not count validation messages; the report says so");
+        Validation::Off
+    } else {
+        Validation::Required
+    };
+    context
+}
+
 pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) -> Result<()> {
+    if args.random.is_some() || args.case_from.is_some() {
+        let random = crate::random::RandomArgs {
+            count: args.random,
+            seed: args.seed,
+            areas: &args.random_areas,
+            case_from: args.case_from.as_deref(),
+            report: &args.report,
+        };
+        return crate::random::random(options, no_validate, &random);
+    }
     let started = (std::time::SystemTime::now(), std::time::Instant::now());
     let cases = select(args)?;
     if cases.is_empty() {
@@ -144,15 +193,7 @@ pub fn conform(options: &ContextOptions, no_validate: bool, args: &ConformArgs) 
         bail!("--jobs must be at least 1");
     }
     let expectations = Expectations::load(args.baseline.as_deref(), &args.flakes, &args.skips)?;
-    // Validation is what makes a verdict count: required, in release builds too, unless
-    // --no-validate turns it off (and then every report says so).
-    let mut context = options.clone();
-    context.validation = if no_validate {
-        log::warn!("--no-validate: verdicts will not count validation messages; the report says so");
-        Validation::Off
-    } else {
-        Validation::Required
-    };
+    let context = validated(options, no_validate);
     // Children are processes of their own: the layer's race between devices of one process
     // cannot happen there.
     if args.jobs > 1 && context.validation == Validation::Required && !args.isolate {

@@ -5,6 +5,7 @@ mod inputs;
 mod isolate;
 mod outputs;
 mod peer_flags;
+mod random;
 mod sequence;
 mod signals;
 mod source;
@@ -371,7 +372,7 @@ struct NormalmapArgs {
 #[derive(Subcommand)]
 enum Command {
     /// Run the conformance cases on a device and write a report (HTML, JSON, JUnit, CSV).
-    Conform(conform::ConformArgs),
+    Conform(Box<conform::ConformArgs>),
     /// Render the built-in scene, or a glTF model, to a PNG, offscreen.
     Render(Box<RenderArgs>),
     /// Build a normal map from a height map (its intensity is the height): central

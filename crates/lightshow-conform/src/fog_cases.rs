@@ -153,7 +153,7 @@ pub(super) fn cast(scene: &Scene, x: f32, y: f32) -> Option<(Vec3, usize)> {
 /// The twin's image of `scene` at `time`, and the pixels whose centre rays moved by a tenth
 /// of a pixel each way hit one surface (the others, whose centre lies within that of an
 /// edge, may be covered either way after vertex snapping and are not compared).
-fn reference_image(scene: &Scene, time: f32) -> (RgbaImage, Vec<bool>) {
+pub(crate) fn reference_image(scene: &Scene, time: f32) -> (RgbaImage, Vec<bool>) {
     let view = scene.camera.view();
     let colour_of = |id: usize| if id == 0 { GROUND } else { blocks()[id - 1].colour };
     let fogged = |id: usize| id == 0 || blocks()[id - 1].fogged;

@@ -20,6 +20,7 @@ mod mirror_cases;
 mod pass_cases;
 mod pbr_cases;
 mod pipeline_cases;
+pub mod random;
 pub mod renderers;
 pub mod report;
 pub mod run_info;

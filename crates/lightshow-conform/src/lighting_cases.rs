@@ -98,13 +98,15 @@ pub(super) fn floor_quad() -> TexturedQuad {
     }
 }
 
-/// Where the ray through pixel (x, y) meets the floor plane.
+/// Where the ray through pixel (x, y)'s centre meets the floor plane.
 pub(super) fn floor_point(x: u32, y: u32) -> Vec3 {
+    floor_point_at(x as f32 + 0.5, y as f32 + 0.5)
+}
+
+/// Where the ray through screen point (x, y), in pixels, meets the floor plane.
+pub(super) fn floor_point_at(x: f32, y: f32) -> Vec3 {
     let inverse = view_proj().inverse();
-    let ndc = Vec2::new(
-        (x as f32 + 0.5) / TILE.0 as f32 * 2.0 - 1.0,
-        (y as f32 + 0.5) / TILE.1 as f32 * 2.0 - 1.0,
-    );
+    let ndc = Vec2::new(x / TILE.0 as f32 * 2.0 - 1.0, y / TILE.1 as f32 * 2.0 - 1.0);
     let near = inverse.project_point3(ndc.extend(0.0));
     let far = inverse.project_point3(ndc.extend(1.0));
     near + (far - near) * (near.y / (near.y - far.y))

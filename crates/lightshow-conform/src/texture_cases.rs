@@ -30,11 +30,11 @@ pub(super) const LOOKUP_TOLERANCE: &str = "2 codes beyond per-pixel bounds: the 
     by a sub-texel step; the 2 codes are the 8-bit rounding of the result plus the 2^-subTexelPrecisionBits error of \
     the filter weights";
 
+/// The codes [`LOOKUP_TOLERANCE`] allows beyond the bounds.
+pub(crate) const LOOKUP_TOLERANCE_CODES: u8 = 2;
+
 fn tolerance() -> Tolerance {
-    Tolerance {
-        max_channel_error: 2,
-        max_outliers: 0,
-    }
+    Tolerance::within(LOOKUP_TOLERANCE_CODES)
 }
 
 /// A floor plane receding to the horizon, for a 96×72 target, with coordinates running past

@@ -164,16 +164,24 @@ fn lod_range(
     precision: LookupPrecision,
 ) -> (f32, f32) {
     let (mut rho_lo, mut rho_hi) = (f32::MAX, 0.0f32);
-    for dx in [f.right - f.centre, f.centre - f.left] {
-        for dy in [f.down - f.centre, f.centre - f.up] {
+    // Fine derivatives (the pixel's own row and column, either side) and coarse ones (either
+    // row or column of its 2×2 quad, which a random case found lavapipe using).
+    let [qx0, qx1] = f.quad_dx;
+    let [qy0, qy1] = f.quad_dy;
+    for dx in [f.right - f.centre, f.centre - f.left, qx0, qx1] {
+        for dy in [f.down - f.centre, f.centre - f.up, qy0, qy1] {
             let (a, b) = scale_factor_bounds(dx.x, dx.y, dy.x, dy.y, width, height);
             rho_lo = rho_lo.min(a);
             rho_hi = rho_hi.max(b);
         }
     }
     let error = 2f32.powi(-(precision.mipmap_bits as i32));
-    let lo = clamp_lod(rho_lo.max(1e-12).log2() + desc.lod_bias - error, desc);
-    let hi = clamp_lod(rho_hi.max(1e-12).log2() + desc.lod_bias + error, desc);
+    // The clamp is widened by the same error, as VK-GL-CTS's `clampLodBounds` does: a λ
+    // clamped to maxLod = 1.5 may come out a step above it and round to level 2 (a random
+    // case found the verifier stricter than that).
+    let (min, max) = (clamp_lod(f32::MIN, desc), clamp_lod(f32::MAX, desc));
+    let lo = (rho_lo.max(1e-12).log2() + desc.lod_bias - error).clamp(min - error, max - error);
+    let hi = (rho_hi.max(1e-12).log2() + desc.lod_bias + error).clamp(min + error, max + error);
     (lo, hi)
 }
 

@@ -2,6 +2,7 @@
 //! tests.
 
 use crate::Result;
+use lightshow::blending::BlendState;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
     Access, Buffer, BufferUsage, ClearValue, ColourOutput, DepthState, Format, GpuContext, GraphicsPipeline,
@@ -19,36 +20,99 @@ pub struct FlatRenderer {
     untested: GraphicsPipeline,
 }
 
+/// The flat pipeline with or without a depth buffer, writing its colour as `output` says.
+fn flat_pipeline(ctx: &GpuContext, depth: bool, output: ColourOutput) -> Result<GraphicsPipeline> {
+    Ok(GraphicsPipeline::new(
+        ctx,
+        &GraphicsPipelineDesc {
+            name: "flat",
+            vertex: &shaders::FLAT_VERT,
+            fragment: &shaders::FLAT_FRAG,
+            vertex_stride: 12,
+            attributes: &[VertexAttribute {
+                location: 0,
+                format: VertexFormat::Float3,
+                offset: 0,
+            }],
+            sets: &[],
+            push_constant_size: 16,
+            colour_format: Format::Rgba8Unorm,
+            depth_stencil: depth,
+            constants: &[],
+            colour_output: output,
+            topology: lightshow::gpu::PrimitiveTopology::Triangles,
+        },
+    )?)
+}
+
 impl FlatRenderer {
     /// Creates both pipelines.
     pub fn new(ctx: &GpuContext) -> Result<Self> {
-        let pipeline = |depth| {
-            GraphicsPipeline::new(
-                ctx,
-                &GraphicsPipelineDesc {
-                    name: "flat",
-                    vertex: &shaders::FLAT_VERT,
-                    fragment: &shaders::FLAT_FRAG,
-                    vertex_stride: 12,
-                    attributes: &[VertexAttribute {
-                        location: 0,
-                        format: VertexFormat::Float3,
-                        offset: 0,
-                    }],
-                    sets: &[],
-                    push_constant_size: 16,
-                    colour_format: Format::Rgba8Unorm,
-                    depth_stencil: depth,
-                    constants: &[],
-                    colour_output: ColourOutput::Write,
-                    topology: lightshow::gpu::PrimitiveTopology::Triangles,
-                },
-            )
-        };
         Ok(Self {
-            depth_tested: pipeline(true)?,
-            untested: pipeline(false)?,
+            depth_tested: flat_pipeline(ctx, true, ColourOutput::Write)?,
+            untested: flat_pipeline(ctx, false, ColourOutput::Write)?,
         })
+    }
+
+    /// A pipeline that blends flat triangles by `state`, for [`Self::render_blended`].
+    pub fn blend_pipeline(ctx: &GpuContext, state: BlendState) -> Result<GraphicsPipeline> {
+        flat_pipeline(ctx, false, ColourOutput::Blend(state))
+    }
+
+    /// Clears `target` to `clear`, draws `under` (written, no depth test), then `over`
+    /// through `blended` (a [`Self::blend_pipeline`]) in a second pass, and reads the result
+    /// back.
+    pub fn render_blended(
+        &self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        clear: [u8; 4],
+        under: &[FlatTriangle],
+        over: &[FlatTriangle],
+        blended: &GraphicsPipeline,
+    ) -> Result<image::RgbaImage> {
+        let vertices = Buffer::with_data(
+            ctx,
+            "flat triangles",
+            &vec3_bytes(under.iter().chain(over).flat_map(|t| t.positions)),
+            BufferUsage::VERTEX,
+        )?;
+        let mut graph = FrameGraph::new(target.width(), target.height());
+        let mut colour = target.import_colour(&mut graph);
+        let vertex_input = graph.import_buffer("flat triangles", &vertices, SyncState::UNDEFINED, None);
+        let written = &self.untested;
+        graph
+            .pass("flat triangles under", QueueType::Graphics)
+            .clear(
+                &mut colour,
+                Access::ColourAttachment,
+                ClearValue::Colour(clear.map(unorm8_to_f32)),
+            )
+            .read(vertex_input, Access::VertexBuffer)
+            .record(move |pass| {
+                let vertices = pass.buffer(vertex_input);
+                let rec = pass.recorder();
+                rec.bind_pipeline(written);
+                rec.bind_vertex_buffer(vertices);
+                record_triangles(rec, written, under, 0);
+                Ok(())
+            });
+        let first = 3 * under.len() as u32;
+        graph
+            .pass("flat triangles blended over", QueueType::Graphics)
+            .write(&mut colour, Access::ColourAttachment)
+            .read(vertex_input, Access::VertexBuffer)
+            .record(move |pass| {
+                let vertices = pass.buffer(vertex_input);
+                let rec = pass.recorder();
+                rec.bind_pipeline(blended);
+                rec.bind_vertex_buffer(vertices);
+                record_triangles(rec, blended, over, first);
+                Ok(())
+            });
+        target.add_readback_pass(&mut graph, colour);
+        graph.execute(ctx, &mut GraphCache::default())?;
+        Ok(target.rgba8())
     }
 
     /// Clears `target` to `clear` in a first pass drawing `passes[0]`, then draws each later
