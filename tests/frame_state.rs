@@ -70,75 +70,15 @@ fn assert_near(got: [u8; 4], want: [u8; 4], what: &str) {
     assert!(off <= 2, "{what}: rendered {got:?}, the twin says {want:?}");
 }
 
-#[test]
-fn materials_edited_between_frames() {
+/// Runs `test` on a validated device with a SIZE² target, one test at a time, and fails on
+/// any validation message once everything it made is dropped.
+fn on_validated_device(test: impl FnOnce(&GpuContext, &OffscreenTarget)) {
     let _one_device = one_device::one_at_a_time();
     let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
     let canary = ctx.canary();
     let target = OffscreenTarget::new(&ctx, SIZE, SIZE).unwrap();
-    let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
-    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-    let first = renderer.render(&ctx, &scene, &target).unwrap().0;
-    let centre = |image: &image::RgbaImage| image.get_pixel(SIZE / 2, SIZE / 2).0;
-    assert_near(centre(&first), twin_centre(&scene), "before the edit");
-
-    // Another colour and a highlight: refused until applied, then drawn as the twin says.
-    scene.materials[0].name = "floor".into();
-    scene.materials[0].base_colour = Vec4::new(0.1, 0.3, 0.7, 1.0);
-    scene.materials[0].specular = Vec3::splat(0.25);
-    scene.materials[0].shininess = 8.0;
-    let refused = renderer.render(&ctx, &scene, &target).unwrap_err().to_string();
-    assert!(
-        refused.contains("material 0 `floor`") && refused.contains("update_materials"),
-        "{refused}"
-    );
-    assert_eq!(renderer.update_materials(&ctx, &scene).unwrap(), 1);
-    let second = renderer.render(&ctx, &scene, &target).unwrap().0;
-    assert_near(centre(&second), twin_centre(&scene), "after the edit");
-    let changed = first
-        .pixels()
-        .zip(second.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    assert_eq!(
-        changed,
-        (SIZE * SIZE) as usize,
-        "every pixel of the floor changes"
-    );
-    assert_eq!(
-        renderer.update_materials(&ctx, &scene).unwrap(),
-        0,
-        "nothing left to apply"
-    );
-
-    // What the upload fixed is refused, saying to make a new renderer.
-    let mut unlit = scene.clone();
-    unlit.materials[0].shading = ShadingModel::Unlit;
-    let e = renderer.update_materials(&ctx, &unlit).unwrap_err().to_string();
-    assert!(
-        e.contains("material 0 `floor`") && e.contains("make a new renderer"),
-        "{e}"
-    );
-    let mut textured = scene.clone();
-    textured.textures = vec![lightshow::scene::checker_texture(
-        "checker",
-        8,
-        2,
-        [255; 4],
-        [0, 0, 0, 255],
-    )];
-    let e = renderer.render(&ctx, &textured, &target).unwrap_err().to_string();
-    assert!(e.contains("textures") && e.contains("make a new renderer"), "{e}");
-    let mut moved = scene.clone();
-    moved.objects[0].material = 1;
-    let e = renderer.render(&ctx, &moved, &target).unwrap_err().to_string();
-    assert!(e.contains("object 0") && e.contains("update_instances"), "{e}");
-    // The renderer still draws the applied state.
-    assert!(
-        renderer.render(&ctx, &scene, &target).unwrap().0 == second,
-        "the applied state"
-    );
-    drop((renderer, target));
+    test(&ctx, &target);
+    drop(target);
     drop(ctx);
     assert_eq!(
         canary.count(),
@@ -148,93 +88,192 @@ fn materials_edited_between_frames() {
     );
 }
 
+#[test]
+fn materials_edited_between_frames() {
+    on_validated_device(|ctx, target| {
+        let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
+        let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let first = renderer.render(ctx, &scene, target).unwrap().0;
+        let centre = |image: &image::RgbaImage| image.get_pixel(SIZE / 2, SIZE / 2).0;
+        assert_near(centre(&first), twin_centre(&scene), "before the edit");
+
+        // Another colour and a highlight: refused until applied, then drawn as the twin says.
+        scene.materials[0].name = "floor".into();
+        scene.materials[0].base_colour = Vec4::new(0.1, 0.3, 0.7, 1.0);
+        scene.materials[0].specular = Vec3::splat(0.25);
+        scene.materials[0].shininess = 8.0;
+        let refused = renderer.render(ctx, &scene, target).unwrap_err().to_string();
+        assert!(
+            refused.contains("material 0 `floor`") && refused.contains("update_materials"),
+            "{refused}"
+        );
+        assert_eq!(renderer.update_materials(ctx, &scene).unwrap(), 1);
+        let second = renderer.render(ctx, &scene, target).unwrap().0;
+        assert_near(centre(&second), twin_centre(&scene), "after the edit");
+        let changed = first
+            .pixels()
+            .zip(second.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            changed,
+            (SIZE * SIZE) as usize,
+            "every pixel of the floor changes"
+        );
+        assert_eq!(
+            renderer.update_materials(ctx, &scene).unwrap(),
+            0,
+            "nothing left to apply"
+        );
+
+        // What the upload fixed is refused, saying to make a new renderer.
+        let mut unlit = scene.clone();
+        unlit.materials[0].shading = ShadingModel::Unlit;
+        let e = renderer.update_materials(ctx, &unlit).unwrap_err().to_string();
+        assert!(
+            e.contains("material 0 `floor`") && e.contains("make a new renderer"),
+            "{e}"
+        );
+        let mut textured = scene.clone();
+        textured.textures = vec![lightshow::scene::checker_texture(
+            "checker",
+            8,
+            2,
+            [255; 4],
+            [0, 0, 0, 255],
+        )];
+        let e = renderer.render(ctx, &textured, target).unwrap_err().to_string();
+        assert!(e.contains("textures") && e.contains("make a new renderer"), "{e}");
+        let mut moved = scene.clone();
+        moved.objects[0].material = 1;
+        let e = renderer.render(ctx, &moved, target).unwrap_err().to_string();
+        assert!(e.contains("object 0") && e.contains("update_instances"), "{e}");
+        // The renderer still draws the applied state.
+        assert!(
+            renderer.render(ctx, &scene, target).unwrap().0 == second,
+            "the applied state"
+        );
+    });
+}
+
 /// Instances added, moved to another material and removed between frames, applied with
 /// `update_instances`: each frame equals, pixel for pixel, a renderer made afresh for that
 /// scene, and each change is refused until applied.
 #[test]
 fn instances_added_and_removed_between_frames() {
-    let _one_device = one_device::one_at_a_time();
-    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
-    let canary = ctx.canary();
-    let target = OffscreenTarget::new(&ctx, SIZE, SIZE).unwrap();
-    let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
-    // A second material, and a small cube mesh the first frame does not draw.
-    scene.materials[1] = Material::coloured(Vec4::new(0.1, 0.6, 0.9, 1.0));
-    // And a flat-shaded one no object draws yet.
-    scene.materials.push(Material {
-        shading: ShadingModel::Flat,
-        ..Material::coloured(Vec4::new(0.9, 0.8, 0.2, 1.0))
-    });
-    scene.meshes.push(Mesh::cube(1.0));
-    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-    let fresh = |scene: &Scene| {
-        SceneRenderer::new(&ctx, scene)
-            .unwrap()
-            .render(&ctx, scene, &target)
-            .unwrap()
-            .0
-    };
-    let floor_only = renderer.render(&ctx, &scene, &target).unwrap().0;
-
-    // Two cubes added: refused, then applied.
-    let mut grown = scene.clone();
-    for x in [-0.6, 0.6] {
-        grown.objects.push(Object {
-            mesh: 1,
-            material: 1,
-            transform: Mat4::from_translation(Vec3::new(x, 0.5, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+    on_validated_device(|ctx, target| {
+        let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
+        // A second material, and a small cube mesh the first frame does not draw.
+        scene.materials[1] = Material::coloured(Vec4::new(0.1, 0.6, 0.9, 1.0));
+        // And a flat-shaded one no object draws yet.
+        scene.materials.push(Material {
+            shading: ShadingModel::Flat,
+            ..Material::coloured(Vec4::new(0.9, 0.8, 0.2, 1.0))
         });
-    }
-    let refused = renderer.render(&ctx, &grown, &target).unwrap_err().to_string();
-    assert!(
-        refused.contains("3 objects") && refused.contains("update_instances"),
-        "{refused}"
-    );
-    renderer.update_instances(&ctx, &grown).unwrap();
-    let with_cubes = renderer.render(&ctx, &grown, &target).unwrap().0;
-    assert!(
-        with_cubes == fresh(&grown),
-        "two cubes added: not as a fresh renderer draws them"
-    );
-    let covered = with_cubes
-        .pixels()
-        .zip(floor_only.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    assert!(covered > 100, "the cubes cover only {covered} pixels");
+        scene.meshes.push(Mesh::cube(1.0));
+        let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let fresh = |scene: &Scene| {
+            SceneRenderer::new(ctx, scene)
+                .unwrap()
+                .render(ctx, scene, target)
+                .unwrap()
+                .0
+        };
+        let floor_only = renderer.render(ctx, &scene, target).unwrap().0;
 
-    // One cube drawn with the floor's material instead.
-    grown.objects[1].material = 0;
-    renderer.update_instances(&ctx, &grown).unwrap();
-    assert!(
-        renderer.render(&ctx, &grown, &target).unwrap().0 == fresh(&grown),
-        "a cube given another material"
-    );
-    // The other cube flat-shaded: a faceted copy of a mesh no flat material drew before.
-    grown.objects[2].material = 2;
-    renderer.update_instances(&ctx, &grown).unwrap();
-    assert!(
-        renderer.render(&ctx, &grown, &target).unwrap().0 == fresh(&grown),
-        "a cube newly flat-shaded"
-    );
+        // Two cubes added: refused, then applied.
+        let mut grown = scene.clone();
+        for x in [-0.6, 0.6] {
+            grown.objects.push(Object {
+                mesh: 1,
+                material: 1,
+                transform: Mat4::from_translation(Vec3::new(x, 0.5, 0.0))
+                    * Mat4::from_scale(Vec3::splat(0.5)),
+            });
+        }
+        let refused = renderer.render(ctx, &grown, target).unwrap_err().to_string();
+        assert!(
+            refused.contains("3 objects") && refused.contains("update_instances"),
+            "{refused}"
+        );
+        renderer.update_instances(ctx, &grown).unwrap();
+        let with_cubes = renderer.render(ctx, &grown, target).unwrap().0;
+        assert!(
+            with_cubes == fresh(&grown),
+            "two cubes added: not as a fresh renderer draws them"
+        );
+        let covered = with_cubes
+            .pixels()
+            .zip(floor_only.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(covered > 100, "the cubes cover only {covered} pixels");
 
-    // Both removed: the first frame again.
-    renderer.update_instances(&ctx, &scene).unwrap();
-    assert!(
-        renderer.render(&ctx, &scene, &target).unwrap().0 == floor_only,
-        "cubes removed: not the floor alone"
-    );
-    // Assets are not instances: a mesh more is refused.
-    let mut more = scene.clone();
-    more.meshes.push(Mesh::sphere(1.0, 8, 4));
-    let e = renderer.update_instances(&ctx, &more).unwrap_err().to_string();
-    assert!(e.contains("make a new renderer"), "{e}");
-    drop((renderer, target));
-    drop(ctx);
-    assert_eq!(
-        canary.count(),
-        0,
-        "validation reported {} message(s)",
-        canary.count()
-    );
+        // One cube drawn with the floor's material instead.
+        grown.objects[1].material = 0;
+        renderer.update_instances(ctx, &grown).unwrap();
+        assert!(
+            renderer.render(ctx, &grown, target).unwrap().0 == fresh(&grown),
+            "a cube given another material"
+        );
+        // The other cube flat-shaded: a faceted copy of a mesh no flat material drew before.
+        grown.objects[2].material = 2;
+        renderer.update_instances(ctx, &grown).unwrap();
+        assert!(
+            renderer.render(ctx, &grown, target).unwrap().0 == fresh(&grown),
+            "a cube newly flat-shaded"
+        );
+
+        // Both removed: the first frame again.
+        renderer.update_instances(ctx, &scene).unwrap();
+        assert!(
+            renderer.render(ctx, &scene, target).unwrap().0 == floor_only,
+            "cubes removed: not the floor alone"
+        );
+        // Assets are not instances: a mesh more is refused.
+        let mut more = scene.clone();
+        more.meshes.push(Mesh::sphere(1.0, 8, 4));
+        let e = renderer.update_instances(ctx, &more).unwrap_err().to_string();
+        assert!(e.contains("make a new renderer"), "{e}");
+    });
+}
+
+/// The draw list batches by mesh as well as by material: objects given in the order floor,
+/// cube, floor, cube (one material) are two instanced draws, before and after an update that
+/// interleaves them again, and the frame still equals a fresh renderer's.
+#[test]
+fn interleaved_meshes_draw_as_one_instanced_draw_each() {
+    on_validated_device(|ctx, target| {
+        let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
+        scene.meshes.push(Mesh::cube(1.0));
+        let at = |mesh: usize, x: f32| Object {
+            mesh,
+            material: 0,
+            transform: Mat4::from_translation(Vec3::new(x, 0.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.3)),
+        };
+        scene.objects = vec![at(0, -0.9), at(1, -0.3), at(0, 0.3), at(1, 0.9)];
+        let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        assert_eq!(
+            renderer.scene_gpu().draw_calls(),
+            2,
+            "4 objects of 2 meshes and 1 material"
+        );
+        scene.objects.push(at(0, 1.5));
+        scene.objects.push(at(1, -1.5));
+        renderer.update_instances(ctx, &scene).unwrap();
+        assert_eq!(
+            renderer.scene_gpu().draw_calls(),
+            2,
+            "6 objects of 2 meshes and 1 material, after update_instances"
+        );
+        let (image, _) = renderer.render(ctx, &scene, target).unwrap();
+        let (fresh, _) = SceneRenderer::new(ctx, &scene)
+            .unwrap()
+            .render(ctx, &scene, target)
+            .unwrap();
+        assert!(
+            image == fresh,
+            "the batched frame differs from a fresh renderer's"
+        );
+    });
 }

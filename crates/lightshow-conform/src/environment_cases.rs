@@ -591,6 +591,21 @@ pub(super) fn dynamic_capture(ctx: &GpuContext) -> Result<CaseOutput> {
     }
     let (_, second) = renderer.render(ctx, &scene, &camera_target)?;
     let differing = captured.iter().zip(&direct).filter(|(a, b)| a != b).count();
+    // The environment drawn as the camera's background is drawn in no capture view (it
+    // would be the black stand-in there): the cube captured with `background` on is the
+    // cube captured without it, texel for texel.
+    let mut with_background = scene.clone();
+    if let Some(environment) = with_background.environment.as_mut() {
+        environment.background = true;
+    }
+    let mut background_renderer = SceneRenderer::new(ctx, &with_background)?;
+    background_renderer.render(ctx, &with_background, &camera_target)?;
+    let captured_with_background = read_layers(ctx, background_renderer.scene_gpu().environment().cube())?;
+    let differing_with_background = captured
+        .iter()
+        .zip(&captured_with_background)
+        .filter(|(a, b)| a != b)
+        .count();
     let mut out = CaseOutput::images(
         faces_image(&direct, side),
         faces_image(&captured, side),
@@ -598,6 +613,11 @@ pub(super) fn dynamic_capture(ctx: &GpuContext) -> Result<CaseOutput> {
     );
     out.checks.extend([
         Check::equals("hdr_texels_differing_from_direct_renders", differing as f64, 0.0),
+        Check::equals(
+            "hdr_texels_differing_with_the_environment_as_background",
+            differing_with_background as f64,
+            0.0,
+        ),
         Check::equals("capture_passes_on_the_first_frame", captures as f64, 6.0),
         Check::equals(
             "capture_passes_on_the_second_frame",
