@@ -47,6 +47,8 @@ layout(set = 1, binding = 5) uniform sampler2D emission_map;
 layout(set = 1, binding = 6) uniform sampler2D normal_map;
 layout(set = 1, binding = 7) uniform sampler2D metallic_roughness_map;
 layout(set = 1, binding = 8) uniform sampler2D occlusion_map;
+layout(set = 1, binding = 9) uniform sampler2D specular_map;
+layout(set = 1, binding = 10) uniform sampler2D specular_colour_map;
 
 layout(location = 0) out vec4 out_colour;
 
@@ -152,12 +154,31 @@ void main() {
     }
     vec3 v = -incident;
     vec3 n = surface_normal;
+    // KHR_materials_specular: the dielectric reflectance, tinted at normal incidence and
+    // clamped before its weight scales it, each factor times its map (the weight by the
+    // specular map's alpha, the tint by the colour map's RGB). The maps' transforms are
+    // applied here, to uv or uv1 and their derivatives, which is exact: the transform is
+    // affine. Twin: reference::pbr::Surface::dielectric_f0_colour.
+    float lobe_weight = material.specular_weight;
+    vec3 lobe_tint = material.specular_colour;
+    if (SPECULAR_MAPS && material.specular_weight_mapped != 0u) {
+        UvTransform t = material.specular_uv;
+        lobe_weight *= textureGrad(specular_map, uv_transform_point(t, uv, uv1),
+            uv_transform_vector(t, uv_dx, uv1_dx), uv_transform_vector(t, uv_dy, uv1_dy)).a;
+    }
+    if (SPECULAR_MAPS && material.specular_colour_mapped != 0u) {
+        UvTransform t = material.specular_colour_uv;
+        lobe_tint *= textureGrad(specular_colour_map, uv_transform_point(t, uv, uv1),
+            uv_transform_vector(t, uv_dx, uv1_dx), uv_transform_vector(t, uv_dy, uv1_dy)).rgb;
+    }
+    vec3 dielectric_f0 = min(material.dielectric_f0 * lobe_tint, vec3(1.0)) * lobe_weight;
+    float dielectric_f90 = lobe_weight;
     colour = vec3(0.0);
     for (uint i = 0u; i < light_count; ++i) {
         vec3 l;
         vec3 radiance;
         if (light_arriving(lights[i], in_world_position, l, radiance)) {
-            colour += pbr_direct(n, v, l, radiance, albedo.rgb, metallic, roughness, material.dielectric_f0);
+            colour += pbr_direct(n, v, l, radiance, albedo.rgb, metallic, roughness, dielectric_f0, dielectric_f90);
         } else {
             // An ambient light: uniform irradiance on the diffuse lobe.
             colour += radiance * mix(albedo.rgb, vec3(0.0), metallic) * occlusion;
@@ -167,7 +188,7 @@ void main() {
     vec2 ab = textureLod(brdf_table, vec2(n_dot_v, roughness), 0.0).rg;
     vec3 specular_weight;
     vec3 diffuse_weight;
-    pbr_ibl_weights(n_dot_v, ab, albedo.rgb, metallic, roughness, material.dielectric_f0, specular_weight, diffuse_weight);
+    pbr_ibl_weights(n_dot_v, ab, albedo.rgb, metallic, roughness, dielectric_f0, dielectric_f90, specular_weight, diffuse_weight);
     float levels = float(textureQueryLevels(prefiltered_map));
     vec3 prefiltered = textureLod(prefiltered_map, reflect(incident, n), roughness * (levels - 1.0)).rgb;
     vec3 irradiance = textureLod(irradiance_map, n, 0.0).rgb;

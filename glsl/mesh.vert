@@ -60,8 +60,7 @@ out gl_PerVertex {
 
 // A texture transform applied to the UV set it names.
 vec2 transformed(UvTransform t) {
-    vec2 uv = uint(t.row0.w) == 1u ? in_uv1 : in_uv;
-    return vec2(dot(t.row0.xy, uv) + t.row0.z, dot(t.row1.xy, uv) + t.row1.z);
+    return uv_transform_point(t, in_uv, in_uv1);
 }
 
 void main() {
@@ -115,9 +114,10 @@ void main() {
         NORMAL_MAP ? transformed(material.normal_uv) : unused,
         OCCLUSION_MAP ? transformed(material.occlusion_uv) : unused);
     vec2 maps2 = EMISSION_MAP ? transformed(material.emission_uv) : unused;
-    // uv and uv1 themselves are read by the combiner stages and the gloss map only.
-    vec2 uv = STAGES || GLOSS_MAP ? in_uv : unused;
-    vec2 uv1 = STAGES ? in_uv1 : unused;
+    // uv and uv1 themselves are read by the combiner stages, the gloss map and the specular
+    // maps (whose transforms the fragment shader applies) only.
+    vec2 uv = STAGES || GLOSS_MAP || SPECULAR_MAPS ? in_uv : unused;
+    vec2 uv1 = STAGES || SPECULAR_MAPS ? in_uv1 : unused;
 #ifdef MAPPING_AFFINE
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).

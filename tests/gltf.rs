@@ -62,11 +62,24 @@ fn render(file: &str, shot: Shot, label: &str) -> RgbaImage {
 }
 
 fn render_scene(file: &str, scene: &Scene, time: f32, label: &str) -> RgbaImage {
+    render_scene_sized(file, scene, time, label, (WIDTH, HEIGHT), 16.0)
+}
+
+/// [`render_scene`] at `size` with `max_anisotropy` (16: `SceneRenderer::new`'s).
+fn render_scene_sized(
+    file: &str,
+    scene: &Scene,
+    time: f32,
+    label: &str,
+    size: (u32, u32),
+    max_anisotropy: f32,
+) -> RgbaImage {
     let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
     assert!(ctx.validation_enabled(), "validation layer missing");
     let canary = ctx.canary();
-    let target = OffscreenTarget::new(&ctx, WIDTH, HEIGHT).unwrap();
-    let mut renderer = SceneRenderer::new(&ctx, scene).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let target = OffscreenTarget::new(&ctx, size.0, size.1).unwrap();
+    let mut renderer =
+        SceneRenderer::with_anisotropy(&ctx, scene, max_anisotropy).unwrap_or_else(|e| panic!("{file}: {e}"));
     let plan = FramePlan::camera().at_time(time);
     let (image, _) = renderer
         .render_plan(&ctx, scene, &target, &plan, &mut GraphCache::default())
@@ -487,4 +500,95 @@ fn models_without_a_sign_match_their_goldens() {
         }
     }
     assert!(failures.is_empty(), "goldens differ:\n{}", failures.join("\n"));
+}
+
+/// SpecularTest as its README says it must look: each texture row draws as the factor row
+/// above it (row 2 as 1, 4 as 3, 6 as 5: the textures hold the factors' values, and row 2's
+/// purple RGB must not be read), and the first row's first sphere is perfectly black. The
+/// spheres lie on the file's grid: row 1's nodes give the columns, rows are 0.11 apart.
+#[test]
+fn specular_test_texture_rows_match_their_factor_rows() {
+    let _one_device = one_device::one_at_a_time();
+    let file = "SpecularTest/glTF-Binary/SpecularTest.glb";
+    let scene = posed(file, REST);
+    // Large enough that each sphere's cell of the maps' grid is sampled at full resolution
+    // (at 320×240 the mip chain blends neighbouring cells into a sphere), and isotropic, as
+    // `lightshow render` filters on lavapipe: its anisotropic filtering speckles these
+    // spheres (the known defects behind `render::default_anisotropy`).
+    let image = render_scene_sized(file, &scene, 0.0, "specular_test", (4 * WIDTH, 4 * HEIGHT), 1.0);
+    let at = artifact("specular_test");
+    let place = |prefix: &str| -> Vec<glam::Vec3> {
+        let mut p: Vec<glam::Vec3> = scene
+            .objects
+            .iter()
+            .filter(|o| scene.materials[o.material].name.starts_with(prefix))
+            .map(|o| o.transform.w_axis.truncate())
+            .collect();
+        p.sort_by(|a, b| a.x.total_cmp(&b.x));
+        p
+    };
+    let (row1, row3) = (place("M1."), place("M3."));
+    assert_eq!((row1.len(), row3.len()), (5, 5), "five spheres a row");
+    for (a, b) in row1.iter().zip(&row3) {
+        assert!(
+            (*a - *b - glam::Vec3::new(0.0, 0.22, 0.0)).length() < 1e-5,
+            "the grid"
+        );
+    }
+    let view_proj = scene.camera.projection(WIDTH as f32 / HEIGHT as f32) * scene.camera.view();
+    let pixel = |p: glam::Vec3| {
+        let ndc = view_proj.project_point3(p);
+        ((ndc.x + 1.0) / 2.0, (ndc.y + 1.0) / 2.0)
+    };
+    let radius = (
+        pixel(row1[0] + glam::Vec3::new(0.04, 0.0, 0.0)).0 - pixel(row1[0]).0,
+        pixel(row1[0]).1 - pixel(row1[0] + glam::Vec3::new(0.0, 0.04, 0.0)).1,
+    );
+    // Near normal incidence (0.35 of a radius up and left of the centre, where the sky is
+    // reflected: the centre holds the headlight's highlight, which lands on another pixel
+    // of each row's tessellation) and near grazing (0.8 of a radius to the left), as mean
+    // colours of 3×3 windows.
+    let samples = |row: usize, column: usize| {
+        let centre = row1[column] - glam::Vec3::new(0.0, 0.11 * (row - 1) as f32, 0.0);
+        let (fx, fy) = pixel(centre);
+        [
+            mean_at(&image, fx - 0.35 * radius.0, fy - 0.35 * radius.1, 1),
+            mean_at(&image, fx - 0.8 * radius.0, fy, 1),
+        ]
+    };
+    let mut worst = 0.0f32;
+    // The colour rows near normal incidence only: towards the silhouette the maps' UVs
+    // change fast and trilinear filtering blends in the grid's neighbouring cells (row 6's
+    // fourth sphere then differs by 3.1 codes). The weight row near grazing too, where its
+    // weight is f90. 3 codes: the maps hold the factors as 8-bit texels (13/255 for
+    // 0.051269), and the rows are different meshes, so their normals differ slightly.
+    for (texture_row, factor_row, points) in [(2, 1, 2), (4, 3, 1), (6, 5, 1)] {
+        for column in 0..5 {
+            let (t, f) = (samples(texture_row, column), samples(factor_row, column));
+            let (t, f) = (&t[..points], &f[..points]);
+            for (a, b) in t.iter().zip(f) {
+                for c in 0..3 {
+                    worst = worst.max((a[c] - b[c]).abs());
+                }
+            }
+            assert!(
+                t.iter()
+                    .zip(f)
+                    .all(|(a, b)| (0..3).all(|c| (a[c] - b[c]).abs() <= 3.0)),
+                "row {texture_row} sphere {column} {t:?}, row {factor_row}'s {f:?} ({at})"
+            );
+        }
+    }
+    eprintln!("largest row difference: {worst} codes");
+    let black = samples(1, 0);
+    assert!(
+        black.iter().all(|m| m.iter().all(|&c| c == 0.0)),
+        "the first sphere is not black: {black:?} ({at})"
+    );
+    // And the rows differ along their length (the maps are read at all).
+    let (first, last) = (samples(2, 0)[1], samples(2, 4)[1]);
+    assert!(
+        last.iter().sum::<f32>() > first.iter().sum::<f32>() + 30.0,
+        "row 2 does not brighten: {first:?} to {last:?} ({at})"
+    );
 }

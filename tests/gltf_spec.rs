@@ -1115,3 +1115,262 @@ fn material_ior_sets_the_dielectric_f0() {
         .unwrap_or(true);
     assert!(refused, "a negative index of refraction accepted");
 }
+
+/// KHR_materials_specular: `specularFactor` and `specularColorFactor` become the dielectric
+/// lobe's weight and tint (a tint above 1 is allowed), the specification's defaults (1 and
+/// white) when the extension or a factor is absent; a factor out of its range or of the
+/// wrong shape is refused naming the material and the extension.
+#[test]
+fn material_specular_sets_the_dielectric_lobe() {
+    let specular = |extension: Value| {
+        let mut json = quad_file(
+            json!({ "extensions": { "KHR_materials_specular": extension } }),
+            None,
+        );
+        json["extensionsUsed"] = json!(["KHR_materials_specular"]);
+        let model = GltfModel::from_bytes(json.to_string().as_bytes(), None, "specular.gltf")?;
+        let scene = model.pose(None, 0.0);
+        Ok::<_, lightshow::scene::gltf::GltfError>(
+            scene.materials[scene.objects[0].material].dielectric_specular,
+        )
+    };
+    let s = specular(json!({ "specularFactor": 0.25, "specularColorFactor": [2.0, 0.5, 0.0] })).unwrap();
+    assert_eq!((s.weight, s.colour), (0.25, glam::Vec3::new(2.0, 0.5, 0.0)));
+    let s = specular(json!({})).unwrap();
+    assert_eq!((s.weight, s.colour), (1.0, glam::Vec3::ONE), "the defaults");
+    let s = specular(json!({ "specularFactor": 0.0 })).unwrap();
+    assert_eq!(
+        (s.weight, s.colour),
+        (0.0, glam::Vec3::ONE),
+        "the colour's default"
+    );
+    for bad in [
+        json!({ "specularFactor": 1.5 }),
+        json!({ "specularFactor": -0.1 }),
+        json!({ "specularFactor": "half" }),
+        json!({ "specularColorFactor": [1.0, 1.0] }),
+        json!({ "specularColorFactor": [1.0, -1.0, 1.0] }),
+        json!(7),
+    ] {
+        let e = specular(bad.clone()).map(|_| ()).unwrap_err().to_string();
+        assert!(
+            e.contains("material 0") && e.contains("KHR_materials_specular"),
+            "{bad}: {e}"
+        );
+    }
+    // Without the extension the core material: weight 1, untinted.
+    let json = quad_file(json!({}), None);
+    let model = GltfModel::from_bytes(json.to_string().as_bytes(), None, "plain.gltf").unwrap();
+    let scene = model.pose(None, 0.0);
+    assert_eq!(
+        scene.materials[scene.objects[0].material].dielectric_specular,
+        lightshow::scene::DielectricSpecular::DEFAULT
+    );
+}
+
+/// A black, smooth dielectric quad whose only light is the default sky's reflection, with
+/// `KHR_materials_specular` holding `extension`: what the dielectric lobe's weight and tint
+/// change, and nothing else.
+fn specular_quad(extension: Value, map: Option<&image::RgbaImage>) -> Value {
+    let mut json = quad_file(
+        json!({
+            "pbrMetallicRoughness": { "baseColorFactor": [0.0, 0.0, 0.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.3 },
+            "extensions": { "KHR_materials_specular": extension }
+        }),
+        map,
+    );
+    json["extensionsUsed"] = json!(["KHR_materials_specular", "KHR_texture_transform"]);
+    json
+}
+
+/// `json` with a second UV set, TEXCOORD_1, mirroring the first left to right (u' = 1 − u).
+fn with_mirrored_uv1(mut json: Value) -> Value {
+    let mut b = Bytes::default();
+    b.floats(&[1.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0]);
+    json["buffers"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "uri": b.uri(), "byteLength": 32 }));
+    json["bufferViews"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "buffer": 1, "byteOffset": 0, "byteLength": 32 }));
+    json["accessors"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2" }));
+    json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = json!(3);
+    json
+}
+
+/// KHR_materials_specular's maps, read: the weight map linear and the colour map sRGB, each
+/// with its texCoord and KHR_texture_transform; a texture the file lacks, or a texture info
+/// without an index, is refused naming the material and the property.
+#[test]
+fn specular_maps_are_read_with_their_encodings_and_transforms() {
+    let map = map_4x4(|i, j| [200, 40, 200, 40 + 50 * i as u8 + 5 * j as u8]);
+    let json = specular_quad(
+        json!({
+            "specularTexture": { "index": 0, "texCoord": 1 },
+            "specularColorTexture": { "index": 0, "extensions": { "KHR_texture_transform": {
+                "offset": [0.5, 0.25], "rotation": 0.5, "scale": [2.0, 3.0], "texCoord": 1 } } }
+        }),
+        Some(&map),
+    );
+    let scene = import(&with_mirrored_uv1(json.clone())).pose(None, 0.0);
+    let m = &scene.materials[scene.objects[0].material];
+    let (weight, colour) = (
+        m.dielectric_specular.weight_map.expect("a weight map"),
+        m.dielectric_specular.colour_map.expect("a colour map"),
+    );
+    use lightshow::scene::TextureEncoding;
+    assert_eq!(scene.textures[weight].encoding, TextureEncoding::Linear);
+    assert_eq!(scene.textures[colour].encoding, TextureEncoding::Srgb);
+    let t = m.uv_transforms;
+    assert_eq!(t.specular.uv_set, 1, "the weight map's texCoord");
+    assert_eq!(
+        (
+            t.specular_colour.offset,
+            t.specular_colour.rotation,
+            t.specular_colour.scale,
+            t.specular_colour.uv_set
+        ),
+        (Vec2::new(0.5, 0.25), 0.5, Vec2::new(2.0, 3.0), 1),
+        "the colour map's transform, its texCoord overriding"
+    );
+    for (bad, what) in [
+        (json!({ "specularTexture": { "index": 3 } }), "specularTexture"),
+        (
+            json!({ "specularColorTexture": { "texCoord": 0 } }),
+            "specularColorTexture",
+        ),
+        (
+            json!({ "specularTexture": { "index": 0, "texCoord": -1 } }),
+            "specularTexture.texCoord",
+        ),
+    ] {
+        let e = GltfModel::from_bytes(
+            specular_quad(bad, Some(&map)).to_string().as_bytes(),
+            None,
+            "bad.gltf",
+        )
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("material 0") && e.contains(what), "{what}: {e}");
+    }
+}
+
+/// The specification's `sRGB → linear`, written here.
+fn srgb_decoded(code: u8) -> f32 {
+    let c = f32::from(code) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// KHR_materials_specular's maps drawn: a uniform weight map (alpha 128, purple RGB that
+/// must not be read) draws as the factor 128/255, a uniform colour map (sRGB 188) as the
+/// factor its decoded value gives; a transformed map draws as the map baked by the
+/// specification's formula; texCoord 1 (mirrored here) draws as the mirrored map on set 0.
+#[test]
+fn specular_maps_draw_as_their_factors_and_baked_maps() {
+    let uniform = |texel: [u8; 4]| map_4x4(|_, _| texel);
+    let pairs = [
+        (
+            json!({ "specularTexture": { "index": 0 } }),
+            uniform([180, 20, 200, 128]),
+            json!({ "specularFactor": 128.0 / 255.0 }),
+        ),
+        (
+            json!({ "specularColorTexture": { "index": 0 }, "specularColorFactor": [10.0, 10.0, 10.0] }),
+            uniform([188, 188, 188, 9]),
+            json!({ "specularColorFactor": [10.0 * srgb_decoded(188), 10.0 * srgb_decoded(188), 10.0 * srgb_decoded(188)] }),
+        ),
+    ];
+    for (mapped, map, factor) in pairs {
+        let a = render_lit(&specular_quad(mapped.clone(), Some(&map)), false);
+        let b = render_lit(&specular_quad(factor, None), false);
+        let (compared, off) = differing_inside_texels(&a, &b);
+        assert!(
+            compared > 1000 && off == 0,
+            "{mapped}: {off} of {compared} pixels differ from the factor's"
+        );
+        let lit = a.pixels().filter(|p| p.0[..3].iter().any(|&c| c > 20)).count();
+        assert!(
+            lit > compared / 2,
+            "{mapped}: the reflection shows in only {lit} pixels"
+        );
+    }
+
+    let (offset, rotation, scale) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
+    let transform = json!({ "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() });
+    let weights = map_4x4(|i, j| [180, 20, 200, 20 + 60 * i as u8 + 8 * j as u8]);
+    let colours = map_4x4(|i, j| [40 + 60 * i as u8, 200 - 40 * j as u8, 90, 255]);
+    for (slot, map, extra) in [
+        ("specularTexture", &weights, json!({})),
+        (
+            "specularColorTexture",
+            &colours,
+            json!({ "specularColorFactor": [8.0, 8.0, 8.0] }),
+        ),
+    ] {
+        let with = |texture: Value| {
+            let mut e = extra.clone();
+            e[slot] = texture;
+            e
+        };
+        let transformed = render_lit(
+            &specular_quad(
+                with(json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } })),
+                Some(map),
+            ),
+            false,
+        );
+        let sample = render_lit(
+            &specular_quad(
+                with(json!({ "index": 0 })),
+                Some(&baked(map, offset, rotation, scale)),
+            ),
+            false,
+        );
+        let untransformed = render_lit(&specular_quad(with(json!({ "index": 0 })), Some(map)), false);
+        let (compared, off) = differing_inside_texels(&transformed, &sample);
+        assert!(compared > 1000, "{slot}: {compared} pixels compared");
+        assert_eq!(
+            off, 0,
+            "{slot}: {off} of {compared} pixels differ from the baked map's"
+        );
+        let (_, moved) = differing_inside_texels(&transformed, &untransformed);
+        assert!(
+            moved > compared / 4,
+            "{slot}: the transform changed only {moved} pixels"
+        );
+
+        // The second UV set, u mirrored: as the mirrored map on the first.
+        let on_uv1 = render_lit(
+            &with_mirrored_uv1(specular_quad(
+                with(json!({ "index": 0, "texCoord": 1 })),
+                Some(map),
+            )),
+            false,
+        );
+        let mirrored = image::imageops::flip_horizontal(map);
+        let on_uv0 = render_lit(
+            &specular_quad(with(json!({ "index": 0 })), Some(&mirrored)),
+            false,
+        );
+        let (compared, off) = differing_inside_texels(&on_uv1, &on_uv0);
+        assert!(
+            compared > 1000 && off == 0,
+            "{slot} on texCoord 1: {off} of {compared} pixels differ"
+        );
+        let (_, moved) = differing_inside_texels(&on_uv1, &untransformed);
+        assert!(
+            moved > compared / 4,
+            "{slot}: texCoord 1 changed only {moved} pixels"
+        );
+    }
+}

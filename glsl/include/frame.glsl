@@ -34,6 +34,19 @@ struct UvTransform {
     vec4 row1;
 };
 
+// The transformed coordinate of a point on UV set 0 (`uv`) or 1 (`uv1`), as the transform
+// picks. Twin: scene::UvTransform::apply.
+vec2 uv_transform_point(UvTransform t, vec2 uv, vec2 uv1) {
+    vec2 p = uint(t.row0.w) == 1u ? uv1 : uv;
+    return vec2(dot(t.row0.xy, p) + t.row0.z, dot(t.row1.xy, p) + t.row1.z);
+}
+
+// The same for a derivative of the coordinate (no offset).
+vec2 uv_transform_vector(UvTransform t, vec2 d_uv, vec2 d_uv1) {
+    vec2 d = uint(t.row0.w) == 1u ? d_uv1 : d_uv;
+    return vec2(dot(t.row0.xy, d), dot(t.row1.xy, d));
+}
+
 // One material, named fields only. Twin: render::layouts::GpuMaterial. (Mirrors carry their
 // tint and absorption themselves: they are not materials.)
 struct Material {
@@ -62,11 +75,18 @@ struct Material {
     float normal_scale;     // scales the normal map's x and y
     uint double_sided;      // 1: back faces are drawn, lit from their side
     float dielectric_f0;    // PBR: the dielectric part's F0 (KHR_materials_ior; 0.04 for 1.5)
+    vec3 specular_colour;   // PBR: the dielectric F0's tint (KHR_materials_specular's colour)
+    float specular_weight;  // PBR: the dielectric lobe's strength (its specularFactor)
+    uint specular_weight_mapped; // 1: the specular map's alpha scales specular_weight
+    uint specular_colour_mapped; // 1: the specular colour map's RGB scales specular_colour
+    uint specular_pad[2];
     UvTransform base_uv;
     UvTransform metallic_roughness_uv;
     UvTransform normal_uv;
     UvTransform occlusion_uv;
     UvTransform emission_uv;
+    UvTransform specular_uv;
+    UvTransform specular_colour_uv;
 };
 
 const uint ALPHA_OPAQUE = 0u;

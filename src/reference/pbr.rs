@@ -28,7 +28,12 @@ pub fn visibility(n_dot_l: f32, n_dot_v: f32, alpha: f32) -> f32 {
 
 /// Schlick's Fresnel.
 pub fn fresnel(f0: Vec3, v_dot_h: f32) -> Vec3 {
-    f0 + (Vec3::ONE - f0) * (1.0 - v_dot_h).clamp(0.0, 1.0).powi(5)
+    fresnel_to(f0, 1.0, v_dot_h)
+}
+
+/// Schlick's Fresnel from `f0` at normal incidence to `f90` at grazing incidence.
+pub fn fresnel_to(f0: Vec3, f90: f32, v_dot_h: f32) -> Vec3 {
+    f0 + (Vec3::splat(f90) - f0) * (1.0 - v_dot_h).clamp(0.0, 1.0).powi(5)
 }
 
 /// A metallic-roughness surface's parameters.
@@ -40,16 +45,34 @@ pub struct Surface {
     pub metallic: f32,
     /// Perceptual roughness, 0 to 1 (clamped to [`MIN_ROUGHNESS`] as the shader does).
     pub roughness: f32,
-    /// The dielectric part's reflectance at normal incidence (0.04 for an index of
-    /// refraction of 1.5; `KHR_materials_ior`).
+    /// The dielectric part's reflectance at normal incidence from its index of refraction
+    /// (0.04 for 1.5; `KHR_materials_ior`).
     pub dielectric_f0: f32,
+    /// The dielectric lobe's strength, 0 to 1 (`KHR_materials_specular`'s `specularFactor`):
+    /// it scales the dielectric reflectance at every angle.
+    pub specular_weight: f32,
+    /// The tint of the dielectric reflectance at normal incidence (`specularColorFactor`).
+    pub specular_colour: Vec3,
 }
 
 impl Surface {
-    /// Reflectance at normal incidence: `dielectric_f0` (4% by default) for dielectrics,
-    /// the base colour for metals.
-    pub fn f0(&self) -> Vec3 {
-        Vec3::splat(self.dielectric_f0).lerp(self.base, self.metallic)
+    /// A surface with the default dielectric lobe (weight 1, untinted).
+    pub fn new(base: Vec3, metallic: f32, roughness: f32, dielectric_f0: f32) -> Self {
+        Self {
+            base,
+            metallic,
+            roughness,
+            dielectric_f0,
+            specular_weight: 1.0,
+            specular_colour: Vec3::ONE,
+        }
+    }
+
+    /// The dielectric lobe's reflectance at normal incidence, as `KHR_materials_specular`
+    /// gives it: `min(F0(ior) · specularColor, 1) · specular`. At grazing incidence it is
+    /// `specular` ([`specular_weight`](Self::specular_weight)).
+    pub fn dielectric_f0_colour(&self) -> Vec3 {
+        (self.dielectric_f0 * self.specular_colour).min(Vec3::ONE) * self.specular_weight
     }
 
     /// The diffuse colour: the base colour for dielectrics, black for metals.
@@ -67,7 +90,11 @@ impl Surface {
 }
 
 /// Radiance leaving towards `v` from light of `radiance` arriving along `l` (unit, towards
-/// the light) at normal `n`.
+/// the light) at normal `n`: the specification's `mix(dielectric_brdf, metal_brdf,
+/// metallic)`, where the dielectric's Fresnel `F_d` runs from
+/// [`Surface::dielectric_f0_colour`] to the specular weight and weights the diffuse lobe by
+/// `1 − max(F_d)` (`fresnel_mix` of `KHR_materials_specular`), and the metal's runs from the
+/// base colour to 1.
 pub fn direct(n: Vec3, v: Vec3, l: Vec3, radiance: Vec3, surface: Surface) -> Vec3 {
     let s = surface.clamped();
     let n_dot_l = n.dot(l).clamp(0.0, 1.0);
@@ -77,29 +104,47 @@ pub fn direct(n: Vec3, v: Vec3, l: Vec3, radiance: Vec3, surface: Surface) -> Ve
     let alpha = s.roughness * s.roughness;
     let h = (l + v).normalize();
     let n_dot_v = n.dot(v).clamp(0.0, 1.0);
-    let f = fresnel(s.f0(), v.dot(h).clamp(0.0, 1.0));
-    let diffuse = (Vec3::ONE - f) * s.c_diff() / PI;
+    let v_dot_h = v.dot(h).clamp(0.0, 1.0);
+    let f_dielectric = fresnel_to(s.dielectric_f0_colour(), s.specular_weight, v_dot_h);
+    let f_metal = fresnel(s.base, v_dot_h);
+    let f = f_dielectric.lerp(f_metal, s.metallic);
+    let diffuse = (1.0 - f_dielectric.max_element()) * s.c_diff() / PI;
     let specular =
         f * visibility(n_dot_l, n_dot_v, alpha) * distribution_ggx(n.dot(h).clamp(0.0, 1.0), alpha);
     (diffuse + specular) * radiance * n_dot_l
 }
 
-/// The split sum's weights for a BRDF table entry `ab` at `n_dot_v`: (the weight of the
-/// prefiltered radiance, the weight of the irradiance), with Fdez-Agüera's multiple
-/// scattering (single-scattered energy FssEss, multiple FmsEms, and the diffuse lobe given
-/// what both leave).
-pub fn ibl_weights(n_dot_v: f32, ab: Vec2, surface: Surface) -> (Vec3, Vec3) {
-    let s = surface.clamped();
-    let f0 = s.f0();
-    let fr = Vec3::splat(1.0 - s.roughness).max(f0) - f0;
+/// One lobe's split-sum energy for a BRDF table entry `ab`, Fresnel from `f0` to `f90`:
+/// (single-scattered FssEss, multiple-scattered FmsEms), after Fdez-Agüera.
+pub fn split_sum(n_dot_v: f32, ab: Vec2, roughness: f32, f0: Vec3, f90: f32) -> (Vec3, Vec3) {
+    let fr = Vec3::splat(f90 * (1.0 - roughness)).max(f0) - f0;
     let k_s = f0 + fr * (1.0 - n_dot_v).powi(5);
-    let fss_ess = k_s * ab.x + Vec3::splat(ab.y);
+    let fss_ess = k_s * ab.x + Vec3::splat(f90 * ab.y);
     let ems = 1.0 - (ab.x + ab.y);
-    let f_avg = f0 + (Vec3::ONE - f0) / 21.0;
+    let f_avg = f0 + (Vec3::splat(f90) - f0) / 21.0;
     // Guarded as the shader is: a white metal channel with no energy in the table is 0/0.
     let fms_ems = ems * fss_ess * f_avg / (Vec3::ONE - f_avg * ems).max(Vec3::splat(1e-4));
-    let diffuse = fms_ems + s.c_diff() * (Vec3::ONE - (fss_ess + fms_ems));
-    (fss_ess, diffuse)
+    (fss_ess, fms_ems)
+}
+
+/// The split sum's weights for a BRDF table entry `ab` at `n_dot_v`: (the weight of the
+/// prefiltered radiance, the weight of the irradiance). Each lobe's energy is
+/// [`split_sum`]'s (Fdez-Agüera's multiple scattering, its FmsEms on the irradiance); the
+/// lobes mix by metalness, and the dielectric's diffuse keeps what its lobe leaves,
+/// `1 − max(FssEss + FmsEms)`, as in [`direct`].
+pub fn ibl_weights(n_dot_v: f32, ab: Vec2, surface: Surface) -> (Vec3, Vec3) {
+    let s = surface.clamped();
+    let (fss_d, fms_d) = split_sum(
+        n_dot_v,
+        ab,
+        s.roughness,
+        s.dielectric_f0_colour(),
+        s.specular_weight,
+    );
+    let (fss_m, fms_m) = split_sum(n_dot_v, ab, s.roughness, s.base, 1.0);
+    let specular = fss_d.lerp(fss_m, s.metallic);
+    let diffuse = fms_d.lerp(fms_m, s.metallic) + s.c_diff() * (1.0 - (fss_d + fms_d).max_element());
+    (specular, diffuse)
 }
 
 /// The `i`-th of `n` Hammersley points: (i/n, the radical inverse of i in base 2).
@@ -219,12 +264,12 @@ mod tests {
     use super::*;
 
     fn surface(base: f32, metallic: f32, roughness: f32) -> Surface {
-        Surface {
-            base: Vec3::splat(base),
+        Surface::new(
+            Vec3::splat(base),
             metallic,
             roughness,
-            dielectric_f0: crate::scene::DIELECTRIC_F0,
-        }
+            crate::scene::DIELECTRIC_F0,
+        )
     }
 
     #[test]
@@ -353,12 +398,7 @@ mod tests {
 
     #[test]
     fn white_metal_with_an_empty_table_stays_finite() {
-        let s = Surface {
-            base: Vec3::new(1.0, 0.78, 0.34),
-            metallic: 1.0,
-            roughness: 0.3,
-            dielectric_f0: crate::scene::DIELECTRIC_F0,
-        };
+        let s = Surface::new(Vec3::new(1.0, 0.78, 0.34), 1.0, 0.3, crate::scene::DIELECTRIC_F0);
         let (specular, diffuse) = ibl_weights(0.5, Vec2::ZERO, s);
         assert!(
             specular.is_finite() && diffuse.is_finite(),

@@ -164,7 +164,7 @@ fn op_code(op: CombineOp) -> u32 {
     }
 }
 
-/// One material as the shaders read it (`Material` in frame.glsl, std430): 304 bytes of
+/// One material as the shaders read it (`Material` in frame.glsl, std430): 400 bytes of
 /// named fields.
 pub struct GpuMaterial;
 
@@ -185,7 +185,7 @@ fn uv_rows(t: &UvTransform) -> [f32; 8] {
 
 impl GpuMaterial {
     /// Bytes of one material.
-    pub const SIZE: u64 = 304;
+    pub const SIZE: u64 = 400;
 
     /// The shader's code for an alpha mode (`ALPHA_*` in frame.glsl) and its cutoff.
     fn alpha(mode: AlphaMode) -> (u32, f32) {
@@ -254,13 +254,24 @@ impl GpuMaterial {
             .f32s([material.occlusion_strength, material.normal_scale])
             .u32s([u32::from(material.double_sided)])
             .f32s([material.dielectric_f0])
-            .at(144);
+            .at(144)
+            .f32s(material.dielectric_specular.colour.to_array())
+            .f32s([material.dielectric_specular.weight])
+            .u32s([
+                u32::from(material.dielectric_specular.weight_map.is_some()),
+                u32::from(material.dielectric_specular.colour_map.is_some()),
+                0,
+                0,
+            ])
+            .at(176);
         for uv in [
             &t.base,
             &t.metallic_roughness,
             &t.normal,
             &t.occlusion,
             &t.emission,
+            &t.specular,
+            &t.specular_colour,
         ] {
             block.f32s(uv_rows(uv));
         }

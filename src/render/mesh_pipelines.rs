@@ -72,15 +72,16 @@ pub(crate) const FRAME_BINDINGS: [BindingKind; 15] = [
     BindingKind::StorageBuffer,
 ];
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
-/// normal maps, the metallic-roughness and occlusion maps.
-pub(crate) const MATERIAL_BINDINGS: [BindingKind; 9] = [BindingKind::SampledTexture; 9];
+/// normal maps, the metallic-roughness and occlusion maps, the specular weight and colour maps.
+pub(crate) const MATERIAL_BINDINGS: [BindingKind; 11] = [BindingKind::SampledTexture; 11];
 const MESH_SETS: [&[BindingKind]; 2] = [&FRAME_BINDINGS, &MATERIAL_BINDINGS];
 
 /// `constant_id` of `FOG` in `glsl/mesh.frag`.
 const FOG_CONSTANT_ID: u32 = 0;
 
 /// The parts of the mesh shaders' material code a pipeline compiles: specialization constants
-/// 1 to 10 of `glsl/include/features.glsl`, in field order. A feature left out is not compiled
+/// 1 to 10 and 18 of `glsl/include/features.glsl`, in field order. A feature left out is not
+/// compiled
 /// at all; one kept in still checks the material's own field, or multiplies by a missing base
 /// texture's white stand-in, exactly 1 (the vertex shader writes constants to the outputs only
 /// such code reads), so a pipeline with a feature draws a material without it exactly as one
@@ -113,6 +114,9 @@ pub struct MaterialFeatures {
     /// A base-colour texture (`BASE_TEXTURE`); without one the material's colour is not
     /// multiplied by a white stand-in's texel, which is exact, but costs a lookup per pixel.
     pub base_texture: bool,
+    /// Either map of `KHR_materials_specular` (`SPECULAR_MAPS`, constant 18: 11 to 17 were
+    /// taken when it came).
+    pub specular_maps: bool,
 }
 
 impl MaterialFeatures {
@@ -128,6 +132,7 @@ impl MaterialFeatures {
         environment: true,
         refraction: true,
         base_texture: true,
+        specular_maps: true,
     };
 
     /// What `material` uses, decided as the material buffer decides it
@@ -145,6 +150,8 @@ impl MaterialFeatures {
             environment,
             refraction: environment && material.ior.is_some(),
             base_texture: material.base_texture.is_some(),
+            specular_maps: material.dielectric_specular.weight_map.is_some()
+                || material.dielectric_specular.colour_map.is_some(),
         }
     }
 
@@ -161,6 +168,7 @@ impl MaterialFeatures {
             normal_map: self.normal_map && per_pixel,
             metallic_roughness_map: self.metallic_roughness_map && pbr,
             occlusion_map: self.occlusion_map && pbr,
+            specular_maps: self.specular_maps && pbr,
             gloss_map: self.gloss_map
                 && matches!(shading, Shading::Gouraud | Shading::Phong | Shading::Blinn),
             ..self
@@ -168,25 +176,21 @@ impl MaterialFeatures {
     }
 
     /// The features as `(constant_id, value)` pairs.
-    pub fn constants(self) -> [(u32, u32); 10] {
+    pub fn constants(self) -> [(u32, u32); 11] {
         [
-            self.stages,
-            self.alpha_test,
-            self.normal_map,
-            self.emission_map,
-            self.gloss_map,
-            self.metallic_roughness_map,
-            self.occlusion_map,
-            self.environment,
-            self.refraction,
-            self.base_texture,
+            (1, self.stages),
+            (2, self.alpha_test),
+            (3, self.normal_map),
+            (4, self.emission_map),
+            (5, self.gloss_map),
+            (6, self.metallic_roughness_map),
+            (7, self.occlusion_map),
+            (8, self.environment),
+            (9, self.refraction),
+            (10, self.base_texture),
+            (18, self.specular_maps),
         ]
-        .into_iter()
-        .enumerate()
-        .map(|(i, on)| (i as u32 + 1, u32::from(on)))
-        .collect::<Vec<_>>()
-        .try_into()
-        .expect("ten features")
+        .map(|(id, on)| (id, u32::from(on)))
     }
 
     /// The names of the features it has, for pipeline names ("none" without any).
@@ -202,6 +206,7 @@ impl MaterialFeatures {
             (self.environment, "environment"),
             (self.refraction, "refraction"),
             (self.base_texture, "base texture"),
+            (self.specular_maps, "specular maps"),
         ];
         names_joined(&names).unwrap_or_else(|| "none".into())
     }
@@ -487,15 +492,15 @@ mod tests {
     }
 
     #[test]
-    fn the_constants_are_ids_one_to_twelve_in_field_order() {
+    fn the_constants_are_their_ids_in_field_order() {
         let only_normal_map = MaterialFeatures {
             normal_map: true,
             ..MaterialFeatures::of(&Material::coloured(glam::Vec4::ONE))
         };
         let constants = only_normal_map.constants();
-        assert_eq!(constants.map(|(id, _)| id), [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]);
-        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0, 0]);
-        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 10]);
+        assert_eq!(constants.map(|(id, _)| id), [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18]);
+        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 11]);
         let morphed = MeshFeatures {
             skin: false,
             morph: true,

@@ -302,6 +302,8 @@ impl SceneGpu {
                     },
                     texture(material.metallic_roughness_map),
                     texture(material.occlusion_map),
+                    texture(material.dielectric_specular.weight_map),
+                    texture(material.dielectric_specular.colour_map),
                 ];
                 // Every mesh pipeline has the same set layouts, so any of them allocates it.
                 let any = pipelines
@@ -634,7 +636,7 @@ impl SceneGpu {
 /// sidedness.
 #[derive(PartialEq)]
 struct MaterialBindings {
-    textures: [Option<usize>; 9],
+    textures: [Option<usize>; 11],
     flat: bool,
     uses_environment: bool,
     double_sided: bool,
@@ -654,6 +656,8 @@ impl MaterialBindings {
                 m.normal_map,
                 m.metallic_roughness_map,
                 m.occlusion_map,
+                m.dielectric_specular.weight_map,
+                m.dielectric_specular.colour_map,
             ],
             flat: m.shading == ShadingModel::Flat,
             uses_environment: m.reflectivity > 0.0 || m.ior.is_some(),

@@ -13,6 +13,7 @@ mod light;
 mod mesh;
 mod mirror;
 mod sky;
+mod specular;
 mod tangents;
 pub(crate) mod texture;
 mod validate;
@@ -24,6 +25,7 @@ pub use light::{Attenuation, Light, LightKind, SpotFalloff};
 pub use mesh::{MAX_JOINTS, Mesh, MeshSkin, MorphTarget, Topology, Vertex};
 pub use mirror::{MAX_MIRROR_DEPTH, Mirror, Reflections};
 pub use sky::{preetham, preetham_sky};
+pub use specular::DielectricSpecular;
 pub use tangents::{chapter_tangents, mikktspace_tangents};
 pub use texture::{
     DEFAULT_SAMPLER, Texture, TextureEncoding, TexturePixels, TextureRole, checker_texture, load_texture,
@@ -123,6 +125,8 @@ pub struct Material {
     /// refraction of 1.5) unless glTF's `KHR_materials_ior` gives `((ior − 1)/(ior + 1))²`.
     /// Fresnel only: it does not refract (that is [`ior`](Self::ior)).
     pub dielectric_f0: f32,
+    /// For PBR, the dielectric reflection's strength and tint (`KHR_materials_specular`).
+    pub dielectric_specular: DielectricSpecular,
     /// glTF's metallic-roughness texture (roughness in green, metalness in blue; linear).
     pub metallic_roughness_map: Option<usize>,
     /// Ambient occlusion in the red channel of this texture (linear), for PBR.
@@ -202,6 +206,10 @@ pub struct MapTransforms {
     pub occlusion: UvTransform,
     /// The emission map.
     pub emission: UvTransform,
+    /// The specular weight map ([`DielectricSpecular::weight_map`]).
+    pub specular: UvTransform,
+    /// The specular colour map ([`DielectricSpecular::colour_map`]).
+    pub specular_colour: UvTransform,
 }
 
 impl Material {
@@ -224,6 +232,7 @@ impl Material {
             reflectivity: 0.0,
             ior: None,
             dielectric_f0: DIELECTRIC_F0,
+            dielectric_specular: DielectricSpecular::DEFAULT,
             environment_lookup: EnvironmentLookup::Cube,
             environment_blur: 0.0,
             metallic: 0.0,

@@ -1,7 +1,7 @@
 //! Scene validation, with no GPU: every index in range, every number usable, every light
 //! sane. Renderers call it before uploading anything; importers call it on what they made.
 
-use glam::Vec4;
+use glam::{Vec3, Vec4};
 
 use super::{MAX_LIGHTS, MAX_STAGES, Scene};
 
@@ -179,6 +179,10 @@ impl Scene {
                 ("gloss map", material.gloss_map),
                 ("emission map", material.emission_map),
                 ("normal map", material.normal_map),
+                ("metallic-roughness map", material.metallic_roughness_map),
+                ("occlusion map", material.occlusion_map),
+                ("specular weight map", material.dielectric_specular.weight_map),
+                ("specular colour map", material.dielectric_specular.colour_map),
             ]
             .into_iter()
             .chain(material.stages.iter().enumerate().map(|(k, st)| {
@@ -228,6 +232,19 @@ impl Scene {
                 return bad(format!(
                     "dielectric F0 {} must lie in 0..=1 (an index of refraction of 0 or at least 1 gives one)",
                     material.dielectric_f0
+                ));
+            }
+            let specular = material.dielectric_specular;
+            if !(0.0..=1.0).contains(&specular.weight) {
+                return bad(format!(
+                    "specular weight {} must lie in 0..=1 (KHR_materials_specular's specularFactor)",
+                    specular.weight
+                ));
+            }
+            if !specular.colour.is_finite() || specular.colour.cmplt(Vec3::ZERO).any() {
+                return bad(format!(
+                    "specular colour {} must be finite and ≥ 0 in each channel",
+                    specular.colour
                 ));
             }
             if !material.environment_blur.is_finite() || material.environment_blur < 0.0 {
@@ -307,6 +324,24 @@ mod tests {
         s.materials[0].emission_map = Some(98);
         let e = s.validate().unwrap_err().to_string();
         assert!(e.contains("material 0") && e.contains("emission map"), "{e}");
+        // Every map a material can name is checked, the PBR ones too.
+        type Edit = fn(&mut crate::scene::Material);
+        let edits: [(&str, Edit); 4] = [
+            ("metallic-roughness map", |m| m.metallic_roughness_map = Some(97)),
+            ("occlusion map", |m| m.occlusion_map = Some(97)),
+            ("specular weight map", |m| {
+                m.dielectric_specular.weight_map = Some(97)
+            }),
+            ("specular colour map", |m| {
+                m.dielectric_specular.colour_map = Some(97)
+            }),
+        ];
+        for (map, edit) in edits {
+            let mut s = scene();
+            edit(&mut s.materials[0]);
+            let e = s.validate().unwrap_err().to_string();
+            assert!(e.contains(map) && e.contains("texture 97"), "{map}: {e}");
+        }
     }
 
     #[test]

@@ -10,7 +10,7 @@ pub fn data(relative: &str) -> PathBuf {
 }
 
 /// Every sample file, in every form it ships in.
-pub const SAMPLE_FILES: [&str; 25] = [
+pub const SAMPLE_FILES: [&str; 26] = [
     "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
     "Box With Spaces/glTF/Box With Spaces.gltf",
     "AnimatedCube/glTF/AnimatedCube.gltf",
@@ -30,6 +30,7 @@ pub const SAMPLE_FILES: [&str; 25] = [
     "SimpleSkin/glTF-Embedded/SimpleSkin.gltf",
     "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
     "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
+    "SpecularTest/glTF-Binary/SpecularTest.glb",
     "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
     "TextureEncodingTest/glTF-Binary/TextureEncodingTest.glb",
     "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",

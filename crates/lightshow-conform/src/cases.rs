@@ -644,6 +644,13 @@ static CASES: &[Case] = &[
         run: super::pbr_cases::dielectric_ior,
     },
     Case {
+        name: "pbr_dielectric_specular",
+        summary: "KHR_materials_specular: spheres whose dielectric lobe has weight 0 (over black: every pixel exactly 0), weight 0.5, a yellow tint, a tint of 30 (0.04 · 30 = 1.2, clamped to 1: it must render as a white metal does, within two RGBA16F steps), and a half-metal with weight and tint, under direct lights and in a uniform environment, pixel by pixel against the twin",
+        tolerance_reason: "as pbr_dielectric_ior: 2 codes and 2% of HDR radiance, from the tessellated sphere's normals on the highlight's flank; silhouettes and grazing views skipped",
+        measured: Measured::codes(1),
+        run: super::specular_cases::dielectric_specular,
+    },
+    Case {
         name: "pbr_direct_lights",
         summary: "glTF metallic-roughness spheres (a smooth and a rough dielectric, gold, copper) under two directional lights (one a rim light from behind, where Fresnel dominates) and an attenuated point light, pixel by pixel against the twin of the BRDF (GGX, Smith height-correlated visibility, Schlick)",
         tolerance_reason: "2 codes and 2% of HDR radiance: the tessellated sphere's (192×96) interpolated normals lie within 1.5e-4 rad of the analytic sphere's, and on the flank of the tightest highlight (roughness 0.3, GGX falls by 20× per rad there) that moves radiance by up to 0.8% (measured); the silhouette and grazing views (n·v < 0.2) are skipped",

@@ -26,6 +26,7 @@ pub mod report;
 pub mod run_info;
 mod shading_cases;
 pub mod shape_cases;
+mod specular_cases;
 pub mod status;
 pub mod texture_cases;
 pub mod texture_verify;

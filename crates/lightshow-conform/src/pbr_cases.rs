@@ -28,7 +28,7 @@ use lightshow::scene::{
 };
 
 /// A PBR material of `base` colour, metalness and roughness.
-fn pbr(base: Vec3, metallic: f32, roughness: f32) -> Material {
+pub(super) fn pbr(base: Vec3, metallic: f32, roughness: f32) -> Material {
     Material {
         shading: ShadingModel::Pbr,
         metallic,
@@ -43,6 +43,8 @@ fn surface(m: &Material) -> Surface {
         metallic: m.metallic,
         roughness: m.roughness,
         dielectric_f0: m.dielectric_f0,
+        specular_weight: m.dielectric_specular.weight,
+        specular_colour: m.dielectric_specular.colour,
     }
 }
 
@@ -70,10 +72,10 @@ fn sphere_scene(material: Material, textures: Vec<Texture>, environment: Option<
 /// Expected and actual HDR colours of one sphere render, with the pixels both sides agree
 /// are certain: on the sphere with all four neighbours on it too and not seen at a grazing
 /// angle, or off it with all four off (the silhouette is skipped).
-struct Tile {
-    expected: Vec<Vec3>,
-    actual: Vec<Vec3>,
-    certain: Vec<bool>,
+pub(super) struct Tile {
+    pub(super) expected: Vec<Vec3>,
+    pub(super) actual: Vec<Vec3>,
+    pub(super) certain: Vec<bool>,
 }
 
 fn tile(ctx: &GpuContext, scene: &Scene, shade: impl Fn(Vec3, Vec3) -> Vec3) -> Result<Tile> {
@@ -106,7 +108,7 @@ fn tile(ctx: &GpuContext, scene: &Scene, shade: impl Fn(Vec3, Vec3) -> Vec3) -> 
 }
 
 /// The tiles side by side as displayed images (expected, actual), certain masks joined.
-fn join(tiles: &[Tile]) -> (RgbaImage, RgbaImage, Vec<bool>) {
+pub(super) fn join(tiles: &[Tile]) -> (RgbaImage, RgbaImage, Vec<bool>) {
     let width = SIZE * tiles.len() as u32;
     let pick = |f: &dyn Fn(&Tile, usize) -> Vec3| {
         RgbaImage::from_fn(width, SIZE, |x, y| {
@@ -127,7 +129,7 @@ fn join(tiles: &[Tile]) -> (RgbaImage, RgbaImage, Vec<bool>) {
 
 /// The largest HDR error over certain pixels, relative to max(expected, `floor`) per
 /// channel, and where it is.
-fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
+pub(super) fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
     let (mut worst, mut at) = (0.0f32, String::new());
     for (k, t) in tiles.iter().enumerate() {
         for i in 0..t.expected.len() {
@@ -149,7 +151,7 @@ fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
 
 /// Two directional lights: a sun from the upper right, and a rim light from behind and
 /// above, where v·h is small and Schlick's Fresnel dominates.
-fn sun_and_rim() -> Vec<Light> {
+pub(super) fn sun_and_rim() -> Vec<Light> {
     vec![
         Light {
             name: "sun".into(),
@@ -344,6 +346,36 @@ pub(super) fn smooth_environment(ctx: &GpuContext) -> Result<CaseOutput> {
     Ok(out)
 }
 
+/// Two tiles of a sphere of `m`, each against the twin: under `lights` alone, then in a
+/// uniform environment of radiance 1 alone (the split sum, with the BRDF `table`).
+pub(super) fn lit_and_ambient_tiles(
+    ctx: &GpuContext,
+    m: &Material,
+    table: &[glam::Vec2],
+    lights: &[Light],
+) -> Result<[Tile; 2]> {
+    let s = surface(m);
+    let mut lit = sphere_scene(m.clone(), Vec::new(), None);
+    lit.lights = lights.to_vec();
+    let arriving = &lit.lights;
+    let lit_tile = tile(ctx, &lit, |n, v| {
+        arriving
+            .iter()
+            .filter_map(|light| light_arriving(light, n))
+            .map(|(l, radiance)| direct(n, v, l, radiance, s))
+            .sum()
+    })?;
+    let mut ambient = sphere_scene(m.clone(), uniform_faces(1.0), Some(faces(16)));
+    ambient.lights.clear();
+    let ambient_tile = tile(ctx, &ambient, |n, v| {
+        let n_dot_v = n.dot(v).clamp(0.0, 1.0);
+        let ab = brdf_lookup(table, BRDF_TABLE_SIZE, n_dot_v, m.roughness);
+        let (specular, diffuse) = ibl_weights(n_dot_v, ab, s);
+        specular + diffuse
+    })?;
+    Ok([lit_tile, ambient_tile])
+}
+
 /// KHR_materials_ior: dielectric spheres whose index of refraction sets Fresnel's F0 as
 /// `((ior − 1)/(ior + 1))²`: ior 1 (no specular reflection at normal incidence), 1.33
 /// (water), 1.5 (the default, 0.04) and 2.5 (0.184), under the direct lights of
@@ -360,27 +392,7 @@ pub(super) fn dielectric_ior(ctx: &GpuContext) -> Result<CaseOutput> {
             ..pbr(Vec3::new(0.2, 0.35, 0.8), 0.0, 0.3)
         };
         f0s.push(format!("{ior}: {:.4}", m.dielectric_f0));
-        let s = surface(&m);
-        // Direct light only.
-        let mut lit = sphere_scene(m.clone(), Vec::new(), None);
-        lit.lights = lights.clone();
-        let arriving = &lit.lights;
-        tiles.push(tile(ctx, &lit, |n, v| {
-            arriving
-                .iter()
-                .filter_map(|light| light_arriving(light, n))
-                .map(|(l, radiance)| direct(n, v, l, radiance, s))
-                .sum()
-        })?);
-        // A uniform environment of radiance 1 only.
-        let mut ambient = sphere_scene(m.clone(), uniform_faces(1.0), Some(faces(16)));
-        ambient.lights.clear();
-        tiles.push(tile(ctx, &ambient, |n, v| {
-            let n_dot_v = n.dot(v).clamp(0.0, 1.0);
-            let ab = brdf_lookup(&table, BRDF_TABLE_SIZE, n_dot_v, 0.3);
-            let (specular, diffuse) = ibl_weights(n_dot_v, ab, s);
-            specular + diffuse
-        })?);
+        tiles.extend(lit_and_ambient_tiles(ctx, &m, &table, &lights)?);
     }
     let (worst, at) = worst_relative(&tiles, 0.05);
     let (expected, actual, certain) = join(&tiles);

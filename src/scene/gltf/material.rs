@@ -39,7 +39,7 @@ impl<'a> TextureMaker<'a> {
     }
 
     /// The scene texture for `info`'s texture in `encoding`, and its UV transform.
-    fn texture(
+    pub(super) fn texture(
         &mut self,
         texture: gltf::Texture<'_>,
         srgb: bool,
@@ -110,7 +110,7 @@ impl<'a> TextureMaker<'a> {
 /// A texture's KHR_texture_transform: `offset`, `rotation` (radians), `scale`, and the UV
 /// set it overrides.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Transform {
+pub(super) struct Transform {
     offset: Vec2,
     rotation: f32,
     scale: Vec2,
@@ -131,7 +131,7 @@ impl Transform {
     /// From the extension's JSON, for the textures the gltf crate has no accessor for
     /// (normal, occlusion): each property optional with the specification's default
     /// (offset [0, 0], rotation 0, scale [1, 1]); a property of the wrong type is refused.
-    fn from_json(value: &serde_json::Value, file: &str, object: &str) -> Result<Self, GltfError> {
+    pub(super) fn from_json(value: &serde_json::Value, file: &str, object: &str) -> Result<Self, GltfError> {
         let bad = |problem: String| GltfError::Invalid {
             file: file.to_string(),
             object: format!("{object}'s KHR_texture_transform"),
@@ -224,6 +224,7 @@ fn linear(v: [f32; 3]) -> Vec3 {
 
 /// One glTF material.
 pub(super) fn material(
+    document: &gltf::Document,
     m: &gltf::Material<'_>,
     textures: &mut TextureMaker<'_>,
 ) -> Result<Material, GltfError> {
@@ -316,6 +317,7 @@ pub(super) fn material(
         gltf::material::AlphaMode::Blend => AlphaMode::Blend,
     };
     let emission = linear(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    let dielectric_specular = super::specular::dielectric_specular(document, m, textures, &mut transforms)?;
     Ok(Material {
         name: m.name().unwrap_or_default().to_string(),
         base_colour: Vec4::from(pbr.base_color_factor()),
@@ -336,6 +338,7 @@ pub(super) fn material(
         dielectric_f0: m
             .ior()
             .map_or(crate::scene::DIELECTRIC_F0, crate::scene::dielectric_f0_of),
+        dielectric_specular,
         metallic_roughness_map,
         occlusion_map,
         occlusion_strength,

@@ -27,6 +27,7 @@ mod mesh;
 mod model;
 mod precount;
 mod resources;
+mod specular;
 mod values;
 
 use std::path::Path;
@@ -40,11 +41,12 @@ use super::MAX_JOINTS;
 use crate::files::{FileError, LoadOptions, MemoryBudget, ReadScope, read_regular};
 
 /// The extensions lightshow implements (a file may require these).
-pub const SUPPORTED_EXTENSIONS: [&str; 8] = [
+pub const SUPPORTED_EXTENSIONS: [&str; 9] = [
     "EXT_mesh_gpu_instancing",
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
+    "KHR_materials_specular",
     "KHR_materials_unlit",
     "KHR_materials_variants",
     "KHR_mesh_quantization",

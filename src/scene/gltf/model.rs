@@ -125,7 +125,7 @@ pub(super) fn build(
     let mut textures = TextureMaker::new(images, file, ctx.budget);
     let mut materials = Vec::new();
     for m in document.materials() {
-        materials.push(material(&m, &mut textures)?);
+        materials.push(material(document, &m, &mut textures)?);
     }
     let default_material_index = materials.len();
     materials.push(default_material());

@@ -1,0 +1,111 @@
+//! `KHR_materials_specular`, read from the material's extension JSON (the gltf crate is
+//! built without its accessor): `specularFactor` and `specularColorFactor` with the
+//! specification's defaults and ranges, and `specularTexture` (its alpha, linear) and
+//! `specularColorTexture` (its RGB, sRGB), each with its `texCoord` and
+//! `KHR_texture_transform`.
+
+use glam::Vec3;
+use serde_json::Value;
+
+use super::GltfError;
+use super::material::{TextureMaker, Transform};
+use crate::scene::{DielectricSpecular, MapTransforms, UvTransform};
+
+/// The extension's name.
+pub(super) const EXTENSION: &str = "KHR_materials_specular";
+
+/// `m`'s dielectric specular: the extension's factors and maps (their UV transforms set in
+/// `transforms`), or the default without it. A property of the wrong type or out of range,
+/// or a texture the file lacks, is refused, naming the material.
+pub(super) fn dielectric_specular(
+    document: &gltf::Document,
+    m: &gltf::Material<'_>,
+    textures: &mut TextureMaker<'_>,
+    transforms: &mut MapTransforms,
+) -> Result<DielectricSpecular, GltfError> {
+    let Some(value) = m.extension_value(EXTENSION) else {
+        return Ok(DielectricSpecular::DEFAULT);
+    };
+    let file = textures.file;
+    let object = format!(
+        "material {}'s {EXTENSION}",
+        m.index().map_or("default".into(), |i| i.to_string())
+    );
+    let bad = |problem: String| GltfError::Invalid {
+        file: file.to_string(),
+        object: object.clone(),
+        problem,
+    };
+    if !value.is_object() {
+        return Err(bad(format!("it must be an object, not {value}")));
+    }
+    let weight = match value.get("specularFactor") {
+        None => 1.0,
+        Some(v) => v
+            .as_f64()
+            .filter(|f| (0.0..=1.0).contains(f))
+            .ok_or_else(|| bad(format!("`specularFactor` must be a number in [0, 1], not {v}")))?
+            as f32,
+    };
+    let colour = match value.get("specularColorFactor") {
+        None => Vec3::ONE,
+        Some(v) => {
+            let channels: Option<Vec<f64>> = v
+                .as_array()
+                .filter(|a| a.len() == 3)
+                .and_then(|a| a.iter().map(Value::as_f64).collect());
+            match channels {
+                Some(c) if c.iter().all(|x| x.is_finite() && *x >= 0.0) => {
+                    Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32)
+                }
+                _ => {
+                    return Err(bad(format!(
+                        "`specularColorFactor` must be three finite numbers ≥ 0, not {v}"
+                    )));
+                }
+            }
+        }
+    };
+    let mut map = |key: &str, srgb: bool| -> Result<Option<(usize, UvTransform)>, GltfError> {
+        let Some(info) = value.get(key) else {
+            return Ok(None);
+        };
+        let index = info.get("index").and_then(Value::as_u64).ok_or_else(|| {
+            bad(format!(
+                "`{key}` must be a texture info with an `index`, not {info}"
+            ))
+        })?;
+        let count = document.textures().len();
+        let texture = usize::try_from(index)
+            .ok()
+            .and_then(|i| document.textures().nth(i))
+            .ok_or_else(|| bad(format!("`{key}` names texture {index}, but the file has {count}")))?;
+        let tex_coord = match info.get("texCoord") {
+            None => 0,
+            Some(v) => v
+                .as_u64()
+                .and_then(|t| u32::try_from(t).ok())
+                .ok_or_else(|| bad(format!("`{key}.texCoord` must be a UV set index, not {v}")))?,
+        };
+        let transform = info
+            .get("extensions")
+            .and_then(|e| e.get("KHR_texture_transform"))
+            .map(|t| Transform::from_json(t, file, &format!("{object}'s {key}")))
+            .transpose()?;
+        textures.texture(texture, srgb, tex_coord, transform).map(Some)
+    };
+    let weight_map = map("specularTexture", false)?;
+    let colour_map = map("specularColorTexture", true)?;
+    if let Some((_, uv)) = weight_map {
+        transforms.specular = uv;
+    }
+    if let Some((_, uv)) = colour_map {
+        transforms.specular_colour = uv;
+    }
+    Ok(DielectricSpecular {
+        weight,
+        colour,
+        weight_map: weight_map.map(|(t, _)| t),
+        colour_map: colour_map.map(|(t, _)| t),
+    })
+}
