@@ -13,6 +13,7 @@
 #include "fog.glsl"
 #include "environment.glsl"
 #include "pbr.glsl"
+#include "clearcoat.glsl"
 
 layout(location = 0) in vec3 in_world_normal;
 layout(location = 1) in vec2 in_uv;
@@ -49,6 +50,9 @@ layout(set = 1, binding = 7) uniform sampler2D metallic_roughness_map;
 layout(set = 1, binding = 8) uniform sampler2D occlusion_map;
 layout(set = 1, binding = 9) uniform sampler2D specular_map;
 layout(set = 1, binding = 10) uniform sampler2D specular_colour_map;
+layout(set = 1, binding = 11) uniform sampler2D clearcoat_map;
+layout(set = 1, binding = 12) uniform sampler2D clearcoat_roughness_map;
+layout(set = 1, binding = 13) uniform sampler2D clearcoat_normal_map;
 
 layout(location = 0) out vec4 out_colour;
 
@@ -68,6 +72,17 @@ vec4 stage_texel(uint index, vec2 uv, vec2 dx, vec2 dy) {
         return textureGrad(stage1, uv, dx, dy);
     }
     return textureGrad(stage2, uv, dx, dy);
+}
+
+// Dot3 bump mapping: `map`'s normal at `uv` (with its gradients), x and y times `scale`,
+// from tangent space (t, n x t * w, n) about the normal n to world. Twin: the analytic
+// normals of conform::material_cases::normal_mapped_bump.
+vec3 mapped_normal(sampler2D map, vec2 map_uv, vec2 dx, vec2 dy, float scale, vec3 n, float facing) {
+    vec3 t = normalize(in_world_tangent.xyz - n * dot(n, in_world_tangent.xyz));
+    vec3 b = cross(n, t) * in_world_tangent.w * facing;
+    vec3 m = textureGrad(map, map_uv, dx, dy).xyz * 2.0 - 1.0;
+    m.xy *= scale;
+    return normalize(t * m.x + b * m.y + n * m.z);
 }
 
 void main() {
@@ -119,14 +134,7 @@ void main() {
     vec3 surface_normal = normalize(in_world_normal) * facing;
 #if defined(SHADING_PHONG) || defined(SHADING_BLINN) || defined(SHADING_PBR)
     if (NORMAL_MAP && material.normal_mapped != 0u) {
-        // Dot3 bump mapping: the map's normal, from tangent space (t, n x t * w, n) to world.
-        // Twin: the analytic normals of conform::material_cases::normal_mapped_bump.
-        vec3 n = surface_normal;
-        vec3 t = normalize(in_world_tangent.xyz - n * dot(n, in_world_tangent.xyz));
-        vec3 b = cross(n, t) * in_world_tangent.w * facing;
-        vec3 m = textureGrad(normal_map, normal_uv, normal_dx, normal_dy).xyz * 2.0 - 1.0;
-        m.xy *= material.normal_scale;
-        surface_normal = normalize(t * m.x + b * m.y + n * m.z);
+        surface_normal = mapped_normal(normal_map, normal_uv, normal_dx, normal_dy, material.normal_scale, surface_normal, facing);
     }
 #endif
     vec3 incident = normalize(in_view_vector);
@@ -173,12 +181,45 @@ void main() {
     }
     vec3 dielectric_f0 = min(material.dielectric_f0 * lobe_tint, vec3(1.0)) * lobe_weight;
     float dielectric_f90 = lobe_weight;
+    // KHR_materials_clearcoat: the coat's factor and roughness, each times its map, and its
+    // normal: the geometry's (not the base's normal map), or its own map's. What it replaces
+    // of the light under it, coat_weight, is its factor times its Fresnel.
+    float coat_weight = 0.0;
+    float coat_roughness = 0.03;
+    vec3 coat_normal = n;
+    vec3 coat_light = vec3(0.0);
+    if (CLEARCOAT && material.clearcoat_factor > 0.0) {
+        float coat_factor = material.clearcoat_factor;
+        if (material.clearcoat_factor_mapped != 0u) {
+            UvTransform t = material.clearcoat_uv;
+            coat_factor *= textureGrad(clearcoat_map, uv_transform_point(t, uv, uv1),
+                uv_transform_vector(t, uv_dx, uv1_dx), uv_transform_vector(t, uv_dy, uv1_dy)).r;
+        }
+        coat_roughness = material.clearcoat_roughness;
+        if (material.clearcoat_roughness_mapped != 0u) {
+            UvTransform t = material.clearcoat_roughness_uv;
+            coat_roughness *= textureGrad(clearcoat_roughness_map, uv_transform_point(t, uv, uv1),
+                uv_transform_vector(t, uv_dx, uv1_dx), uv_transform_vector(t, uv_dy, uv1_dy)).g;
+        }
+        coat_roughness = clamp(coat_roughness, 0.03, 1.0);
+        coat_normal = normalize(in_world_normal) * facing;
+        if (material.clearcoat_normal_mapped != 0u) {
+            UvTransform t = material.clearcoat_normal_uv;
+            coat_normal = mapped_normal(clearcoat_normal_map, uv_transform_point(t, uv, uv1),
+                uv_transform_vector(t, uv_dx, uv1_dx), uv_transform_vector(t, uv_dy, uv1_dy),
+                material.clearcoat_normal_scale, coat_normal, facing);
+        }
+        coat_weight = coat_factor * coat_fresnel(coat_normal, v);
+    }
     colour = vec3(0.0);
     for (uint i = 0u; i < light_count; ++i) {
         vec3 l;
         vec3 radiance;
         if (light_arriving(lights[i], in_world_position, l, radiance)) {
             colour += pbr_direct(n, v, l, radiance, albedo.rgb, metallic, roughness, dielectric_f0, dielectric_f90);
+            if (CLEARCOAT && coat_weight > 0.0) {
+                coat_light += coat_direct(coat_normal, v, l, radiance, coat_roughness);
+            }
         } else {
             // An ambient light: uniform irradiance on the diffuse lobe.
             colour += radiance * mix(albedo.rgb, vec3(0.0), metallic) * occlusion;
@@ -194,6 +235,16 @@ void main() {
     vec3 irradiance = textureLod(irradiance_map, n, 0.0).rgb;
     colour += (prefiltered * specular_weight + irradiance * diffuse_weight) * occlusion;
     colour += emitted;
+    if (CLEARCOAT && coat_weight > 0.0) {
+        // The coat's lobe in the environment: its prefiltered radiance times its albedo
+        // A + B (the split sum with F = 1). Twin: reference::clearcoat::coat_ibl_weight.
+        vec2 coat_ab = textureLod(brdf_table, vec2(clamp(dot(coat_normal, v), 0.0, 1.0), coat_roughness), 0.0).rg;
+        vec3 coat_prefiltered = textureLod(prefiltered_map, reflect(incident, coat_normal), coat_roughness * (levels - 1.0)).rgb;
+        coat_light += coat_prefiltered * (coat_ab.x + coat_ab.y) * occlusion;
+        // fresnel_coat: the coat replaces coat_weight of everything under it, emission too.
+        // Twin: reference::clearcoat::coated.
+        colour = mix(colour, coat_light, coat_weight);
+    }
 #else
     vec3 diffuse;
     vec3 specular;

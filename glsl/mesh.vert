@@ -95,7 +95,7 @@ void main() {
     vec4 world = object.model * (skin * vec4(position, 1.0));
     out_world_position = world.xyz;
     out_world_normal = mat3(object.normal_matrix) * (mat3(skin) * normal);
-    out_world_tangent = NORMAL_MAP ? vec4(mat3(object.model) * (mat3(skin) * tangent), in_tangent.w) : vec4(0.0);
+    out_world_tangent = NORMAL_MAP || CLEARCOAT ? vec4(mat3(object.model) * (mat3(skin) * tangent), in_tangent.w) : vec4(0.0);
     gl_Position = view.view_proj * world;
     // Read only when the mesh is points (glTF's POINTS: one pixel each).
     gl_PointSize = 1.0;
@@ -114,10 +114,10 @@ void main() {
         NORMAL_MAP ? transformed(material.normal_uv) : unused,
         OCCLUSION_MAP ? transformed(material.occlusion_uv) : unused);
     vec2 maps2 = EMISSION_MAP ? transformed(material.emission_uv) : unused;
-    // uv and uv1 themselves are read by the combiner stages, the gloss map and the specular
-    // maps (whose transforms the fragment shader applies) only.
-    vec2 uv = STAGES || GLOSS_MAP || SPECULAR_MAPS ? in_uv : unused;
-    vec2 uv1 = STAGES || SPECULAR_MAPS ? in_uv1 : unused;
+    // uv and uv1 themselves are read by the combiner stages, the gloss map, and the specular
+    // and clear coat maps (whose transforms the fragment shader applies) only.
+    vec2 uv = STAGES || GLOSS_MAP || SPECULAR_MAPS || CLEARCOAT ? in_uv : unused;
+    vec2 uv1 = STAGES || SPECULAR_MAPS || CLEARCOAT ? in_uv1 : unused;
 #ifdef MAPPING_AFFINE
     // Affine mapping without `noperspective`: interpolate uv*w; the fragment multiplies by
     // gl_FragCoord.w. Twin: reference::raster::TexturedQuad::footprints (affine).

@@ -592,3 +592,68 @@ fn specular_test_texture_rows_match_their_factor_rows() {
         "row 2 does not brighten: {first:?} to {last:?} ({at})"
     );
 }
+
+/// ClearCoatTest as its README reads: the middle column is the outer two combined, and "if
+/// the center column appears to have exactly the same reflections as the left column" the
+/// coat is not applied. With every coat's factor set to 0 (as a viewer without the
+/// extension draws it), each row's coated sample must change markedly, and nothing else may
+/// change at all: the coat is applied exactly where the file puts one.
+#[test]
+fn clear_coat_test_coats_exactly_its_coated_column() {
+    let _one_device = one_device::one_at_a_time();
+    let file = "ClearCoatTest/glTF-Binary/ClearCoatTest.glb";
+    let size = (2 * WIDTH, 2 * HEIGHT);
+    let scene = posed(file, REST);
+    let coated = render_scene_sized(file, &scene, 0.0, "clear_coat_test", size, 1.0);
+    let mut uncoated_scene = scene.clone();
+    for m in &mut uncoated_scene.materials {
+        m.clearcoat.factor = 0.0;
+    }
+    let uncoated = render_scene_sized(file, &uncoated_scene, 0.0, "clear_coat_test_off", size, 1.0);
+    let at = artifact("clear_coat_test");
+    let view_proj = scene.camera.projection(size.0 as f32 / size.1 as f32) * scene.camera.view();
+    let mut rows = 0;
+    for object in &scene.objects {
+        let name = &scene.materials[object.material].name;
+        let centre = object.transform.w_axis.truncate();
+        let ndc = view_proj.project_point3(centre);
+        let (fx, fy) = ((ndc.x + 1.0) / 2.0, (ndc.y + 1.0) / 2.0);
+        let a = mean_at(&coated, fx, fy, 12);
+        let b = mean_at(&uncoated, fx, fy, 12);
+        let change: f32 = (0..3).map(|c| (a[c] - b[c]).abs()).sum();
+        if name.ends_with("_Coated") {
+            eprintln!("{name}: {change:.1} codes");
+            rows += 1;
+            assert!(
+                change > 6.0,
+                "{name}: the coat changes its sample by only {change} codes ({at})"
+            );
+        }
+    }
+    assert_eq!(rows, 6, "six rows of coated samples");
+    // Every pixel outside the coated samples is untouched.
+    let coated_only: Vec<(u32, u32)> = coated
+        .enumerate_pixels()
+        .zip(uncoated.pixels())
+        .filter(|((_, _, a), b)| a != b)
+        .map(|((x, y, _), _)| (x, y))
+        .collect();
+    let columns: Vec<f32> = scene
+        .objects
+        .iter()
+        .filter(|o| scene.materials[o.material].name.ends_with("_Coated"))
+        .map(|o| (view_proj.project_point3(o.transform.w_axis.truncate()).x + 1.0) / 2.0 * size.0 as f32)
+        .collect();
+    let (left, right) = columns
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(l, r), &x| (l.min(x), r.max(x)));
+    let half_width = size.0 as f32 / 10.0;
+    let stray = coated_only
+        .iter()
+        .filter(|&&(x, _)| (x as f32) < left - half_width || (x as f32) > right + half_width)
+        .count();
+    assert_eq!(
+        stray, 0,
+        "{stray} pixels changed outside the coated column ({at})"
+    );
+}

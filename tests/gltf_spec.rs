@@ -1374,3 +1374,184 @@ fn specular_maps_draw_as_their_factors_and_baked_maps() {
         );
     }
 }
+
+/// A quad with no light of its own under `KHR_materials_clearcoat` holding `extension`: a
+/// black base with no dielectric reflection (`KHR_materials_specular` weight 0), so that all
+/// it sends is the coat's; seen by the default sky.
+fn coat_quad(extension: Value, map: Option<&image::RgbaImage>) -> Value {
+    let mut json = quad_file(
+        json!({
+            "pbrMetallicRoughness": { "baseColorFactor": [0.0, 0.0, 0.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.5 },
+            "extensions": {
+                "KHR_materials_clearcoat": extension,
+                "KHR_materials_specular": { "specularFactor": 0.0 }
+            }
+        }),
+        map,
+    );
+    json["extensionsUsed"] = json!([
+        "KHR_materials_clearcoat",
+        "KHR_materials_specular",
+        "KHR_texture_transform"
+    ]);
+    json
+}
+
+/// KHR_materials_clearcoat, read: the factors with the specification's defaults (no coat),
+/// the three maps linear with their texCoord, transform and the normal map's scale; a
+/// factor out of range or a texture the file lacks is refused naming the material.
+#[test]
+fn material_clearcoat_is_read_with_its_defaults_and_maps() {
+    let map = map_4x4(|i, j| [40 * i as u8, 40 * j as u8, 200, 255]);
+    let coat = |extension: Value| {
+        let json = coat_quad(extension, Some(&map));
+        let scene = GltfModel::from_bytes(json.to_string().as_bytes(), None, "coat.gltf")?.pose(None, 0.0);
+        let m = &scene.materials[scene.objects[0].material];
+        Ok::<_, lightshow::scene::gltf::GltfError>((m.clearcoat, m.uv_transforms, scene.textures.clone()))
+    };
+    let (c, _, _) = coat(json!({})).unwrap();
+    assert_eq!(c, lightshow::scene::Clearcoat::NONE, "the defaults: no coat");
+    let (c, t, textures) = coat(json!({
+        "clearcoatFactor": 0.75, "clearcoatRoughnessFactor": 0.25,
+        "clearcoatTexture": { "index": 0 },
+        "clearcoatRoughnessTexture": { "index": 0, "texCoord": 1 },
+        "clearcoatNormalTexture": { "index": 0, "scale": 0.5, "extensions": { "KHR_texture_transform": { "rotation": 0.5 } } }
+    }))
+    .unwrap();
+    assert_eq!((c.factor, c.roughness, c.normal_scale), (0.75, 0.25, 0.5));
+    for map in [c.factor_map, c.roughness_map, c.normal_map] {
+        let index = map.expect("each map read");
+        assert_eq!(
+            textures[index].encoding,
+            lightshow::scene::TextureEncoding::Linear,
+            "every coat map is linear"
+        );
+    }
+    assert_eq!(t.clearcoat_roughness.uv_set, 1);
+    assert_eq!(t.clearcoat_normal.rotation, 0.5);
+    for (bad, what) in [
+        (json!({ "clearcoatFactor": 2.0 }), "clearcoatFactor"),
+        (
+            json!({ "clearcoatRoughnessFactor": -1.0 }),
+            "clearcoatRoughnessFactor",
+        ),
+        (json!({ "clearcoatTexture": { "index": 9 } }), "clearcoatTexture"),
+        (
+            json!({ "clearcoatNormalTexture": { "index": 0, "scale": "big" } }),
+            "scale",
+        ),
+    ] {
+        let e = coat(bad.clone()).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains("material 0") && e.contains(what), "{bad}: {e}");
+    }
+}
+
+/// KHR_materials_clearcoat's maps drawn: a uniform factor map (red 128) draws as the factor
+/// 128/255 and a uniform roughness map (green 128) as the roughness 128/255, whatever their
+/// other channels; a transformed factor map as the map baked by the specification's formula;
+/// and a uniform coat normal map tilted 30° about the tangent as the quad turned 30° the
+/// same way (all the quad sends is the coat's, lit by the sky; orthographic, so the view is
+/// the same): the coat takes that normal.
+#[test]
+fn clearcoat_maps_draw_as_their_factors_baked_maps_and_turned_geometry() {
+    let uniform = |texel: [u8; 4]| map_4x4(|_, _| texel);
+    for (mapped, map, factor) in [
+        (
+            json!({ "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.2, "clearcoatTexture": { "index": 0 } }),
+            uniform([128, 250, 7, 30]),
+            json!({ "clearcoatFactor": 128.0 / 255.0, "clearcoatRoughnessFactor": 0.2 }),
+        ),
+        (
+            json!({ "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 1.0, "clearcoatRoughnessTexture": { "index": 0 } }),
+            uniform([250, 128, 7, 30]),
+            json!({ "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 128.0 / 255.0 }),
+        ),
+    ] {
+        let a = render_lit(&coat_quad(mapped.clone(), Some(&map)), false);
+        let b = render_lit(&coat_quad(factor, None), false);
+        let (compared, off) = differing_inside_texels(&a, &b);
+        assert!(
+            compared > 1000 && off == 0,
+            "{mapped}: {off} of {compared} pixels differ from the factor's"
+        );
+        let lit = a.pixels().filter(|p| p.0[..3].iter().any(|&c| c > 20)).count();
+        assert!(
+            lit > compared / 2,
+            "{mapped}: the coat shows in only {lit} pixels"
+        );
+    }
+
+    let (offset, rotation, scale) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
+    let factors = map_4x4(|i, j| [30 + 60 * i as u8 + 8 * j as u8, 0, 0, 255]);
+    let with = |texture: Value| json!({ "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.2, "clearcoatTexture": texture });
+    let transformed = render_lit(
+        &coat_quad(
+            with(json!({ "index": 0, "extensions": { "KHR_texture_transform": {
+                "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() } } })),
+            Some(&factors),
+        ),
+        false,
+    );
+    let sample = render_lit(
+        &coat_quad(
+            with(json!({ "index": 0 })),
+            Some(&baked(&factors, offset, rotation, scale)),
+        ),
+        false,
+    );
+    let untransformed = render_lit(&coat_quad(with(json!({ "index": 0 })), Some(&factors)), false);
+    let (compared, off) = differing_inside_texels(&transformed, &sample);
+    assert!(
+        compared > 1000 && off == 0,
+        "the factor map: {off} of {compared} pixels differ from the baked map's"
+    );
+    let (_, moved) = differing_inside_texels(&transformed, &untransformed);
+    assert!(moved > compared / 4, "the transform changed only {moved} pixels");
+
+    // The coat's own normal, tilted 30° towards the tangent (+x here: u grows with x).
+    let (s, c) = 30f32.to_radians().sin_cos();
+    let code = |x: f32| ((x + 1.0) / 2.0 * 255.0).round() as u8;
+    let normals = uniform([code(s), 128, code(c), 255]);
+    let coat = json!({ "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.4 });
+    let mut mapped = coat.clone();
+    mapped["clearcoatNormalTexture"] = json!({ "index": 0 });
+    let tilted_map = render_lit(&coat_quad(mapped, Some(&normals)), false);
+    let mut turned = coat_quad(coat.clone(), None);
+    // The quad turned 30° about +y, which takes its normal +z to (sin 30°, 0, cos 30°).
+    turned["nodes"][0]["rotation"] =
+        json!([0.0, (15f32).to_radians().sin(), 0.0, (15f32).to_radians().cos()]);
+    let tilted_geometry = render_lit(&turned, false);
+    let flat = render_lit(&coat_quad(coat.clone(), None), false);
+    // The middle of the view, which both quads cover (the turned one is cos 30° as wide).
+    let middle = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        let (mut compared, mut off) = (0, 0);
+        for y in SIDE / 4..3 * SIDE / 4 {
+            for x in SIDE / 4..3 * SIDE / 4 {
+                compared += 1;
+                let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+                if (0..3).any(|k| p[k].abs_diff(q[k]) > 2) {
+                    off += 1;
+                }
+            }
+        }
+        (compared, off)
+    };
+    let (compared, off) = middle(&tilted_map, &tilted_geometry);
+    assert_eq!(
+        off, 0,
+        "the coat normal map: {off} of {compared} pixels differ from the turned quad"
+    );
+    // Without a map of its own the coat takes the geometry's normal, not the base's map.
+    let mut base_mapped = coat_quad(coat.clone(), Some(&normals));
+    base_mapped["materials"][0]["normalTexture"] = json!({ "index": 0 });
+    let (compared, off) = middle(&render_lit(&base_mapped, false), &flat);
+    assert_eq!(
+        off, 0,
+        "the base's normal map moved the coat: {off} of {compared} pixels"
+    );
+    let (_, changed) = middle(&tilted_map, &flat);
+    assert!(
+        changed > compared / 4,
+        "the coat normal map changed only {changed} of {compared} pixels"
+    );
+}

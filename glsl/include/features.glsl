@@ -7,7 +7,7 @@
 // or the object's own counts, or (BASE_TEXTURE) a multiply by the white stand-in's texel,
 // exactly 1; the vertex shader writes constants to the outputs that only such code reads. So
 // a pipeline with more features than its material draws it exactly as one with fewer. Twins:
-// render::mesh_pipelines::MaterialFeatures (ids 1-10 and 18) and MeshFeatures (11, 12). The frame's
+// render::mesh_pipelines::MaterialFeatures (ids 1-10, 18 and 19) and MeshFeatures (11, 12). The frame's
 // own constants are declared where they are used: FOG, id 0, in mesh.frag, and the kinds of
 // light, 13-17, in lighting.glsl.
 #ifndef LIGHTSHOW_FEATURES_GLSL
@@ -27,5 +27,6 @@ layout(constant_id = 11) const bool SKIN = true;
 layout(constant_id = 12) const bool MORPH = true;
 // After the kinds of light (13-17, lighting.glsl), which were there first.
 layout(constant_id = 18) const bool SPECULAR_MAPS = true;
+layout(constant_id = 19) const bool CLEARCOAT = true;
 
 #endif

@@ -80,6 +80,13 @@ struct Material {
     uint specular_weight_mapped; // 1: the specular map's alpha scales specular_weight
     uint specular_colour_mapped; // 1: the specular colour map's RGB scales specular_colour
     uint specular_pad[2];
+    float clearcoat_factor;      // PBR: the clear coat's factor (0: no coat)
+    float clearcoat_roughness;   // PBR: its perceptual roughness
+    float clearcoat_normal_scale; // scales its normal map's x and y
+    uint clearcoat_factor_mapped; // 1: the coat map's red scales clearcoat_factor
+    uint clearcoat_roughness_mapped; // 1: the coat roughness map's green scales clearcoat_roughness
+    uint clearcoat_normal_mapped; // 1: the coat has a normal map of its own
+    uint clearcoat_pad[2];
     UvTransform base_uv;
     UvTransform metallic_roughness_uv;
     UvTransform normal_uv;
@@ -87,6 +94,9 @@ struct Material {
     UvTransform emission_uv;
     UvTransform specular_uv;
     UvTransform specular_colour_uv;
+    UvTransform clearcoat_uv;
+    UvTransform clearcoat_roughness_uv;
+    UvTransform clearcoat_normal_uv;
 };
 
 const uint ALPHA_OPAQUE = 0u;

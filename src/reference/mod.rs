@@ -4,6 +4,7 @@
 
 pub mod anisotropy;
 pub mod blend;
+pub mod clearcoat;
 pub mod colour;
 pub mod combine;
 pub mod deform;

@@ -164,7 +164,7 @@ fn op_code(op: CombineOp) -> u32 {
     }
 }
 
-/// One material as the shaders read it (`Material` in frame.glsl, std430): 400 bytes of
+/// One material as the shaders read it (`Material` in frame.glsl, std430): 528 bytes of
 /// named fields.
 pub struct GpuMaterial;
 
@@ -185,7 +185,7 @@ fn uv_rows(t: &UvTransform) -> [f32; 8] {
 
 impl GpuMaterial {
     /// Bytes of one material.
-    pub const SIZE: u64 = 400;
+    pub const SIZE: u64 = 528;
 
     /// The shader's code for an alpha mode (`ALPHA_*` in frame.glsl) and its cutoff.
     fn alpha(mode: AlphaMode) -> (u32, f32) {
@@ -214,6 +214,7 @@ impl GpuMaterial {
         };
         let (alpha_mode, alpha_cutoff) = Self::alpha(material.alpha);
         let t = &material.uv_transforms;
+        let coat = &material.clearcoat;
         let mut block = Std430::new();
         block
             .at(0)
@@ -263,7 +264,16 @@ impl GpuMaterial {
                 0,
                 0,
             ])
-            .at(176);
+            .at(176)
+            .f32s([coat.factor, coat.roughness, coat.normal_scale])
+            .u32s([
+                u32::from(coat.factor_map.is_some()),
+                u32::from(coat.roughness_map.is_some()),
+                u32::from(coat.normal_map.is_some()),
+                0,
+                0,
+            ])
+            .at(208);
         for uv in [
             &t.base,
             &t.metallic_roughness,
@@ -272,6 +282,9 @@ impl GpuMaterial {
             &t.emission,
             &t.specular,
             &t.specular_colour,
+            &t.clearcoat,
+            &t.clearcoat_roughness,
+            &t.clearcoat_normal,
         ] {
             block.f32s(uv_rows(uv));
         }

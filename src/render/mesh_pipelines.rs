@@ -72,15 +72,16 @@ pub(crate) const FRAME_BINDINGS: [BindingKind; 15] = [
     BindingKind::StorageBuffer,
 ];
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
-/// normal maps, the metallic-roughness and occlusion maps, the specular weight and colour maps.
-pub(crate) const MATERIAL_BINDINGS: [BindingKind; 11] = [BindingKind::SampledTexture; 11];
+/// normal maps, the metallic-roughness and occlusion maps, the specular weight and colour maps,
+/// the clear coat's factor, roughness and normal maps.
+pub(crate) const MATERIAL_BINDINGS: [BindingKind; 14] = [BindingKind::SampledTexture; 14];
 const MESH_SETS: [&[BindingKind]; 2] = [&FRAME_BINDINGS, &MATERIAL_BINDINGS];
 
 /// `constant_id` of `FOG` in `glsl/mesh.frag`.
 const FOG_CONSTANT_ID: u32 = 0;
 
 /// The parts of the mesh shaders' material code a pipeline compiles: specialization constants
-/// 1 to 10 and 18 of `glsl/include/features.glsl`, in field order. A feature left out is not
+/// 1 to 10, 18 and 19 of `glsl/include/features.glsl`, in field order. A feature left out is not
 /// compiled
 /// at all; one kept in still checks the material's own field, or multiplies by a missing base
 /// texture's white stand-in, exactly 1 (the vertex shader writes constants to the outputs only
@@ -117,6 +118,8 @@ pub struct MaterialFeatures {
     /// Either map of `KHR_materials_specular` (`SPECULAR_MAPS`, constant 18: 11 to 17 were
     /// taken when it came).
     pub specular_maps: bool,
+    /// A clear coat (`CLEARCOAT`, constant 19), with its maps.
+    pub clearcoat: bool,
 }
 
 impl MaterialFeatures {
@@ -133,6 +136,7 @@ impl MaterialFeatures {
         refraction: true,
         base_texture: true,
         specular_maps: true,
+        clearcoat: true,
     };
 
     /// What `material` uses, decided as the material buffer decides it
@@ -152,6 +156,7 @@ impl MaterialFeatures {
             base_texture: material.base_texture.is_some(),
             specular_maps: material.dielectric_specular.weight_map.is_some()
                 || material.dielectric_specular.colour_map.is_some(),
+            clearcoat: material.clearcoat.factor > 0.0,
         }
     }
 
@@ -169,6 +174,7 @@ impl MaterialFeatures {
             metallic_roughness_map: self.metallic_roughness_map && pbr,
             occlusion_map: self.occlusion_map && pbr,
             specular_maps: self.specular_maps && pbr,
+            clearcoat: self.clearcoat && pbr,
             gloss_map: self.gloss_map
                 && matches!(shading, Shading::Gouraud | Shading::Phong | Shading::Blinn),
             ..self
@@ -176,7 +182,7 @@ impl MaterialFeatures {
     }
 
     /// The features as `(constant_id, value)` pairs.
-    pub fn constants(self) -> [(u32, u32); 11] {
+    pub fn constants(self) -> [(u32, u32); 12] {
         [
             (1, self.stages),
             (2, self.alpha_test),
@@ -189,6 +195,7 @@ impl MaterialFeatures {
             (9, self.refraction),
             (10, self.base_texture),
             (18, self.specular_maps),
+            (19, self.clearcoat),
         ]
         .map(|(id, on)| (id, u32::from(on)))
     }
@@ -207,6 +214,7 @@ impl MaterialFeatures {
             (self.refraction, "refraction"),
             (self.base_texture, "base texture"),
             (self.specular_maps, "specular maps"),
+            (self.clearcoat, "clear coat"),
         ];
         names_joined(&names).unwrap_or_else(|| "none".into())
     }
@@ -498,9 +506,12 @@ mod tests {
             ..MaterialFeatures::of(&Material::coloured(glam::Vec4::ONE))
         };
         let constants = only_normal_map.constants();
-        assert_eq!(constants.map(|(id, _)| id), [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18]);
-        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0]);
-        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 11]);
+        assert_eq!(
+            constants.map(|(id, _)| id),
+            [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18, 19]
+        );
+        assert_eq!(constants.map(|(_, on)| on), [0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(MaterialFeatures::ALL.constants().map(|(_, on)| on), [1; 12]);
         let morphed = MeshFeatures {
             skin: false,
             morph: true,

@@ -304,6 +304,12 @@ impl SceneGpu {
                     texture(material.occlusion_map),
                     texture(material.dielectric_specular.weight_map),
                     texture(material.dielectric_specular.colour_map),
+                    texture(material.clearcoat.factor_map),
+                    texture(material.clearcoat.roughness_map),
+                    match material.clearcoat.normal_map {
+                        Some(t) => Descriptor::Texture(&textures[t], &samplers[t]),
+                        None => Descriptor::Texture(&flat_normal, &stand_in_sampler),
+                    },
                 ];
                 // Every mesh pipeline has the same set layouts, so any of them allocates it.
                 let any = pipelines
@@ -636,7 +642,7 @@ impl SceneGpu {
 /// sidedness.
 #[derive(PartialEq)]
 struct MaterialBindings {
-    textures: [Option<usize>; 11],
+    textures: [Option<usize>; 14],
     flat: bool,
     uses_environment: bool,
     double_sided: bool,
@@ -658,6 +664,9 @@ impl MaterialBindings {
                 m.occlusion_map,
                 m.dielectric_specular.weight_map,
                 m.dielectric_specular.colour_map,
+                m.clearcoat.factor_map,
+                m.clearcoat.roughness_map,
+                m.clearcoat.normal_map,
             ],
             flat: m.shading == ShadingModel::Flat,
             uses_environment: m.reflectivity > 0.0 || m.ior.is_some(),

@@ -4,6 +4,7 @@
 
 mod bounds;
 mod camera;
+mod clearcoat;
 pub(crate) mod decode;
 mod environment;
 mod fog;
@@ -19,6 +20,7 @@ pub(crate) mod texture;
 mod validate;
 
 pub use camera::{Camera, UpAxis};
+pub use clearcoat::Clearcoat;
 pub use environment::{Environment, EnvironmentLookup, EnvironmentSource, SphereMap};
 pub use fog::{Fog, FogDistance, FogDrift, FogMode, FogShape, FogVolume, HeightFog, MAX_FOG_VOLUMES};
 pub use light::{Attenuation, Light, LightKind, SpotFalloff};
@@ -127,6 +129,8 @@ pub struct Material {
     pub dielectric_f0: f32,
     /// For PBR, the dielectric reflection's strength and tint (`KHR_materials_specular`).
     pub dielectric_specular: DielectricSpecular,
+    /// For PBR, a clear coat over it (`KHR_materials_clearcoat`; none by default).
+    pub clearcoat: Clearcoat,
     /// glTF's metallic-roughness texture (roughness in green, metalness in blue; linear).
     pub metallic_roughness_map: Option<usize>,
     /// Ambient occlusion in the red channel of this texture (linear), for PBR.
@@ -210,6 +214,12 @@ pub struct MapTransforms {
     pub specular: UvTransform,
     /// The specular colour map ([`DielectricSpecular::colour_map`]).
     pub specular_colour: UvTransform,
+    /// The clear coat's factor map ([`Clearcoat::factor_map`]).
+    pub clearcoat: UvTransform,
+    /// The clear coat's roughness map ([`Clearcoat::roughness_map`]).
+    pub clearcoat_roughness: UvTransform,
+    /// The clear coat's normal map ([`Clearcoat::normal_map`]).
+    pub clearcoat_normal: UvTransform,
 }
 
 impl Material {
@@ -233,6 +243,7 @@ impl Material {
             ior: None,
             dielectric_f0: DIELECTRIC_F0,
             dielectric_specular: DielectricSpecular::DEFAULT,
+            clearcoat: Clearcoat::NONE,
             environment_lookup: EnvironmentLookup::Cube,
             environment_blur: 0.0,
             metallic: 0.0,

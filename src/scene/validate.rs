@@ -183,6 +183,9 @@ impl Scene {
                 ("occlusion map", material.occlusion_map),
                 ("specular weight map", material.dielectric_specular.weight_map),
                 ("specular colour map", material.dielectric_specular.colour_map),
+                ("clear coat map", material.clearcoat.factor_map),
+                ("clear coat roughness map", material.clearcoat.roughness_map),
+                ("clear coat normal map", material.clearcoat.normal_map),
             ]
             .into_iter()
             .chain(material.stages.iter().enumerate().map(|(k, st)| {
@@ -232,6 +235,20 @@ impl Scene {
                 return bad(format!(
                     "dielectric F0 {} must lie in 0..=1 (an index of refraction of 0 or at least 1 gives one)",
                     material.dielectric_f0
+                ));
+            }
+            let coat = material.clearcoat;
+            for (what, value) in [("factor", coat.factor), ("roughness", coat.roughness)] {
+                if !(0.0..=1.0).contains(&value) {
+                    return bad(format!(
+                        "clear coat {what} {value} must lie in 0..=1 (KHR_materials_clearcoat)"
+                    ));
+                }
+            }
+            if !coat.normal_scale.is_finite() {
+                return bad(format!(
+                    "clear coat normal scale {} must be finite",
+                    coat.normal_scale
                 ));
             }
             let specular = material.dielectric_specular;
@@ -326,7 +343,7 @@ mod tests {
         assert!(e.contains("material 0") && e.contains("emission map"), "{e}");
         // Every map a material can name is checked, the PBR ones too.
         type Edit = fn(&mut crate::scene::Material);
-        let edits: [(&str, Edit); 4] = [
+        let edits: [(&str, Edit); 7] = [
             ("metallic-roughness map", |m| m.metallic_roughness_map = Some(97)),
             ("occlusion map", |m| m.occlusion_map = Some(97)),
             ("specular weight map", |m| {
@@ -335,6 +352,11 @@ mod tests {
             ("specular colour map", |m| {
                 m.dielectric_specular.colour_map = Some(97)
             }),
+            ("clear coat map", |m| m.clearcoat.factor_map = Some(97)),
+            ("clear coat roughness map", |m| {
+                m.clearcoat.roughness_map = Some(97)
+            }),
+            ("clear coat normal map", |m| m.clearcoat.normal_map = Some(97)),
         ];
         for (map, edit) in edits {
             let mut s = scene();

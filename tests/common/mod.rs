@@ -10,7 +10,7 @@ pub fn data(relative: &str) -> PathBuf {
 }
 
 /// Every sample file, in every form it ships in.
-pub const SAMPLE_FILES: [&str; 26] = [
+pub const SAMPLE_FILES: [&str; 27] = [
     "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb",
     "Box With Spaces/glTF/Box With Spaces.gltf",
     "AnimatedCube/glTF/AnimatedCube.gltf",
@@ -20,6 +20,7 @@ pub const SAMPLE_FILES: [&str; 26] = [
     "Box/glTF-Embedded/Box.gltf",
     "BoxAnimated/glTF-Binary/BoxAnimated.glb",
     "BoxTextured/glTF-Binary/BoxTextured.glb",
+    "ClearCoatTest/glTF-Binary/ClearCoatTest.glb",
     "EmissiveStrengthTest/glTF-Binary/EmissiveStrengthTest.glb",
     "InterpolationTest/glTF-Binary/InterpolationTest.glb",
     "MeshPrimitiveModes/glTF-Embedded/MeshPrimitiveModes.gltf",

@@ -645,7 +645,7 @@ fn conform_lists_at_least_sixty_cases_with_tags() {
     let listing = String::from_utf8_lossy(&output.stdout);
     assert!(listing.lines().count() >= 60, "{listing}");
     let pbr = lightshow(&["conform", "--list", "--filter", "pbr"], &[]);
-    assert_eq!(String::from_utf8_lossy(&pbr.stdout).lines().count(), 5);
+    assert_eq!(String::from_utf8_lossy(&pbr.stdout).lines().count(), 6);
 }
 
 #[test]

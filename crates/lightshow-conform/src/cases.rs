@@ -637,6 +637,13 @@ static CASES: &[Case] = &[
         run: super::environment_cases::refraction_slabs,
     },
     Case {
+        name: "pbr_clearcoat",
+        summary: "KHR_materials_clearcoat: a red dielectric under a coat of factor 0 (which must draw exactly as no coat), then under a glossy coat, an emitting blue one under half a rough coat (the coat darkens the emission too) and gold under a coat of roughness 0.2, under direct lights and in a uniform environment, pixel by pixel against the twin (the coat's GGX lobe replacing factor · F(N·V) of the light under it)",
+        tolerance_reason: "as pbr_dielectric_ior: 2 codes and 2% of HDR radiance, from the tessellated sphere's normals on the highlight's flank; silhouettes and grazing views skipped. Coats are at least 0.2 rough under the lights: smoother, the highlight's peak moves by more than that with the tessellation (8% at 0.03)",
+        measured: Measured::codes(1),
+        run: super::clearcoat_cases::clearcoat,
+    },
+    Case {
         name: "pbr_dielectric_ior",
         summary: "KHR_materials_ior: dielectric spheres of ior 1, 1.33, 1.5 and 2.5, whose Fresnel F0 is ((ior − 1)/(ior + 1))², under direct lights and in a uniform environment (the split sum), pixel by pixel against the twin",
         tolerance_reason: "as pbr_direct_lights and pbr_white_furnace: 2 codes and 2% of HDR radiance, from the tessellated sphere's normals on the highlight's flank; silhouettes and grazing views skipped",

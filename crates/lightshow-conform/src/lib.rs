@@ -7,6 +7,7 @@ mod anisotropy_quality;
 mod background_cases;
 mod bounds_cases;
 mod cases;
+mod clearcoat_cases;
 pub mod compare;
 pub mod defects;
 mod draw_cases;

@@ -14,6 +14,7 @@ use super::environment_cases::{
 use super::{CaseOutput, Check};
 use crate::Result;
 use lightshow::gpu::GpuContext;
+use lightshow::reference::clearcoat::{coat_direct, coat_fresnel, coat_ibl_weight, coat_roughness, coated};
 use lightshow::reference::lighting::light_arriving;
 use lightshow::reference::pbr::{
     Surface, brdf_lookup, brdf_table, direct, ibl_weights, irradiance, prefiltered,
@@ -347,7 +348,8 @@ pub(super) fn smooth_environment(ctx: &GpuContext) -> Result<CaseOutput> {
 }
 
 /// Two tiles of a sphere of `m`, each against the twin: under `lights` alone, then in a
-/// uniform environment of radiance 1 alone (the split sum, with the BRDF `table`).
+/// uniform environment of radiance 1 alone (the split sum, with the BRDF `table`); each with
+/// its emission, and its clear coat over both when it has one (on the sphere's own normal).
 pub(super) fn lit_and_ambient_tiles(
     ctx: &GpuContext,
     m: &Material,
@@ -355,15 +357,17 @@ pub(super) fn lit_and_ambient_tiles(
     lights: &[Light],
 ) -> Result<[Tile; 2]> {
     let s = surface(m);
+    let coat = m.clearcoat;
     let mut lit = sphere_scene(m.clone(), Vec::new(), None);
     lit.lights = lights.to_vec();
     let arriving = &lit.lights;
     let lit_tile = tile(ctx, &lit, |n, v| {
-        arriving
-            .iter()
-            .filter_map(|light| light_arriving(light, n))
-            .map(|(l, radiance)| direct(n, v, l, radiance, s))
-            .sum()
+        let (mut under, mut layer) = (Vec3::ZERO, Vec3::ZERO);
+        for (l, radiance) in arriving.iter().filter_map(|light| light_arriving(light, n)) {
+            under += direct(n, v, l, radiance, s);
+            layer += coat_direct(n, v, l, radiance, coat.roughness);
+        }
+        coated(under + m.emission, layer, coat.factor, coat_fresnel(n, v))
     })?;
     let mut ambient = sphere_scene(m.clone(), uniform_faces(1.0), Some(faces(16)));
     ambient.lights.clear();
@@ -371,7 +375,13 @@ pub(super) fn lit_and_ambient_tiles(
         let n_dot_v = n.dot(v).clamp(0.0, 1.0);
         let ab = brdf_lookup(table, BRDF_TABLE_SIZE, n_dot_v, m.roughness);
         let (specular, diffuse) = ibl_weights(n_dot_v, ab, s);
-        specular + diffuse
+        let coat_ab = brdf_lookup(table, BRDF_TABLE_SIZE, n_dot_v, coat_roughness(coat.roughness));
+        coated(
+            specular + diffuse + m.emission,
+            Vec3::splat(coat_ibl_weight(coat_ab)),
+            coat.factor,
+            coat_fresnel(n, v),
+        )
     })?;
     Ok([lit_tile, ambient_tile])
 }

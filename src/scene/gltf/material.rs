@@ -318,6 +318,7 @@ pub(super) fn material(
     };
     let emission = linear(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
     let dielectric_specular = super::specular::dielectric_specular(document, m, textures, &mut transforms)?;
+    let clearcoat = super::clearcoat::clearcoat(document, m, textures, &mut transforms)?;
     Ok(Material {
         name: m.name().unwrap_or_default().to_string(),
         base_colour: Vec4::from(pbr.base_color_factor()),
@@ -339,6 +340,7 @@ pub(super) fn material(
             .ior()
             .map_or(crate::scene::DIELECTRIC_F0, crate::scene::dielectric_f0_of),
         dielectric_specular,
+        clearcoat,
         metallic_roughness_map,
         occlusion_map,
         occlusion_strength,

@@ -22,6 +22,8 @@
 
 mod accessor;
 mod animation;
+mod clearcoat;
+mod extension_textures;
 mod material;
 mod mesh;
 mod model;
@@ -41,9 +43,10 @@ use super::MAX_JOINTS;
 use crate::files::{FileError, LoadOptions, MemoryBudget, ReadScope, read_regular};
 
 /// The extensions lightshow implements (a file may require these).
-pub const SUPPORTED_EXTENSIONS: [&str; 9] = [
+pub const SUPPORTED_EXTENSIONS: [&str; 10] = [
     "EXT_mesh_gpu_instancing",
     "KHR_lights_punctual",
+    "KHR_materials_clearcoat",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
     "KHR_materials_specular",

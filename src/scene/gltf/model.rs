@@ -312,7 +312,8 @@ pub(super) fn build(
                 let mesh_index = match mesh_of.get(&key) {
                     Some(&m) => m,
                     None => {
-                        let wants_tangents = materials[material_index].normal_map.is_some();
+                        let wants_tangents = materials[material_index].normal_map.is_some()
+                            || materials[material_index].clearcoat.normal_map.is_some();
                         let mut m =
                             primitive_mesh(&primitive, &buffers, wants_tangents).map_err(|e| match e {
                                 GltfError::Primitive {

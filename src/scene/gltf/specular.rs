@@ -8,8 +8,9 @@ use glam::Vec3;
 use serde_json::Value;
 
 use super::GltfError;
-use super::material::{TextureMaker, Transform};
-use crate::scene::{DielectricSpecular, MapTransforms, UvTransform};
+use super::extension_textures::{factor, texture_info};
+use super::material::TextureMaker;
+use crate::scene::{DielectricSpecular, MapTransforms};
 
 /// The extension's name.
 pub(super) const EXTENSION: &str = "KHR_materials_specular";
@@ -26,27 +27,20 @@ pub(super) fn dielectric_specular(
     let Some(value) = m.extension_value(EXTENSION) else {
         return Ok(DielectricSpecular::DEFAULT);
     };
-    let file = textures.file;
+    let file = textures.file.to_string();
     let object = format!(
         "material {}'s {EXTENSION}",
         m.index().map_or("default".into(), |i| i.to_string())
     );
     let bad = |problem: String| GltfError::Invalid {
-        file: file.to_string(),
+        file: file.clone(),
         object: object.clone(),
         problem,
     };
     if !value.is_object() {
         return Err(bad(format!("it must be an object, not {value}")));
     }
-    let weight = match value.get("specularFactor") {
-        None => 1.0,
-        Some(v) => v
-            .as_f64()
-            .filter(|f| (0.0..=1.0).contains(f))
-            .ok_or_else(|| bad(format!("`specularFactor` must be a number in [0, 1], not {v}")))?
-            as f32,
-    };
+    let weight = factor(value, "specularFactor", 1.0, 0.0..=1.0, bad)?;
     let colour = match value.get("specularColorFactor") {
         None => Vec3::ONE,
         Some(v) => {
@@ -66,34 +60,7 @@ pub(super) fn dielectric_specular(
             }
         }
     };
-    let mut map = |key: &str, srgb: bool| -> Result<Option<(usize, UvTransform)>, GltfError> {
-        let Some(info) = value.get(key) else {
-            return Ok(None);
-        };
-        let index = info.get("index").and_then(Value::as_u64).ok_or_else(|| {
-            bad(format!(
-                "`{key}` must be a texture info with an `index`, not {info}"
-            ))
-        })?;
-        let count = document.textures().len();
-        let texture = usize::try_from(index)
-            .ok()
-            .and_then(|i| document.textures().nth(i))
-            .ok_or_else(|| bad(format!("`{key}` names texture {index}, but the file has {count}")))?;
-        let tex_coord = match info.get("texCoord") {
-            None => 0,
-            Some(v) => v
-                .as_u64()
-                .and_then(|t| u32::try_from(t).ok())
-                .ok_or_else(|| bad(format!("`{key}.texCoord` must be a UV set index, not {v}")))?,
-        };
-        let transform = info
-            .get("extensions")
-            .and_then(|e| e.get("KHR_texture_transform"))
-            .map(|t| Transform::from_json(t, file, &format!("{object}'s {key}")))
-            .transpose()?;
-        textures.texture(texture, srgb, tex_coord, transform).map(Some)
-    };
+    let mut map = |key: &str, srgb: bool| texture_info(document, textures, value, key, srgb, &object);
     let weight_map = map("specularTexture", false)?;
     let colour_map = map("specularColorTexture", true)?;
     if let Some((_, uv)) = weight_map {
