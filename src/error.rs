@@ -95,13 +95,92 @@ pub enum Error {
     #[error(transparent)]
     Gltf(#[from] crate::scene::gltf::GltfError),
 
-    /// A file or value given to lightshow cannot be used as it is.
-    #[error("{what}: {message}")]
-    InvalidInput {
-        /// The file or parameter.
-        what: String,
+    /// The scene handed to a frame differs from what the renderer uploaded in a way the frame
+    /// cannot take as it stands; the variant says which update applies it.
+    #[error(transparent)]
+    StaleUpload(#[from] StaleUpload),
+
+    /// A frame needs more of something than its buffers hold.
+    #[error("{what}: {needed} {capacity}, more than the {limit} a frame holds")]
+    OverFrameCapacity {
+        /// What asked for it: "frame plan", "frame" or "scene".
+        what: &'static str,
+        /// What ran out.
+        capacity: FrameCapacity,
+        /// How many the frame needs.
+        needed: usize,
+        /// How many it holds.
+        limit: usize,
+    },
+
+    /// A view's viewport is empty or reaches past the target.
+    #[error(
+        "frame plan: view {view}'s viewport {width}x{height} at ({x}, {y}) is empty or leaves the \
+         {target_width}x{target_height} target"
+    )]
+    ViewportOutsideTarget {
+        /// The view's index in the plan.
+        view: usize,
+        /// The viewport's width.
+        width: u32,
+        /// Its height.
+        height: u32,
+        /// Its left edge.
+        x: u32,
+        /// Its top edge.
+        y: u32,
+        /// The target's width.
+        target_width: u32,
+        /// The target's height.
+        target_height: u32,
+    },
+
+    /// A frame's graph was built before its pipelines were made.
+    #[error(
+        "frame: no mesh pipeline for {pipeline}: prepare the frame (SceneRenderer::prepare) before building \
+         its graph"
+    )]
+    FrameNotPrepared {
+        /// The shader variant that has no pipeline.
+        pipeline: String,
+    },
+
+    /// A scene without materials: no pipeline can be made, so nothing can be drawn.
+    #[error("scene: it has no materials, so nothing can be drawn; give it one")]
+    NoMaterials,
+
+    /// A submitted frame was finished through another graph cache than it was submitted
+    /// through.
+    #[error("PendingFrame::wait: finish a frame with the GraphCache it was submitted through")]
+    WrongGraphCache,
+
+    /// An engine's image handed to `OffscreenTarget::adopt` cannot be drawn into.
+    #[error(
+        "an adopted target is {format} with usage {usage}; lightshow's output pass writes an RGBA8 UNORM \
+         colour attachment: create the image with that format and COLOR_ATTACHMENT usage, or blit from a \
+         target of lightshow's own"
+    )]
+    AdoptedTargetUnsuitable {
+        /// Its format.
+        format: String,
+        /// Its usage flags.
+        usage: String,
+    },
+
+    /// A texture file's contents could not be decoded.
+    #[error("{}: {problem}", path.display())]
+    TextureDecode {
+        /// The file.
+        path: PathBuf,
         /// What is wrong with it, and what would fix it.
-        message: String,
+        problem: String,
+    },
+
+    /// The window handed to the viewer has no handle Vulkan can present to.
+    #[error("the window: {problem}: it has no usable window or display handle")]
+    WindowHandle {
+        /// What the windowing library said.
+        problem: String,
     },
 
     /// A frame graph does not compile.
@@ -141,6 +220,95 @@ pub enum Error {
         /// The codec's reason.
         source: image::ImageError,
     },
+}
+
+/// How the scene given to a frame differs from what the renderer uploaded, and what applies
+/// the change (the error's text says it).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StaleUpload {
+    /// A material changed since upload or its last update.
+    #[error(
+        "material {index} `{name}`: it changed since it was uploaded; apply the change with \
+         SceneRenderer::update_materials before the frame, or make a new renderer"
+    )]
+    MaterialEdited {
+        /// The material's index in the scene.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// A material's change needs textures, pipelines or draws other than the uploaded ones.
+    #[error(
+        "material {index} `{name}`: the change needs other textures, pipelines or draws (its maps, stages, \
+         shading model, alpha mode, sidedness or environment use changed), which are fixed at upload; make a \
+         new renderer"
+    )]
+    MaterialNeedsUpload {
+        /// The material's index in the scene.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// Meshes, textures or materials were added or removed: assets are fixed at upload.
+    #[error(
+        "scene: its meshes, textures or materials changed in number since upload (instances can change \
+         between frames, assets cannot); make a new renderer"
+    )]
+    AssetCount,
+    /// Objects were added or removed.
+    #[error(
+        "scene: it has {objects} objects, {uploaded} when last uploaded; apply the change with \
+         SceneRenderer::update_instances"
+    )]
+    ObjectCount {
+        /// Objects in the scene now.
+        objects: usize,
+        /// Objects uploaded.
+        uploaded: usize,
+    },
+    /// An object draws another mesh or material than uploaded.
+    #[error(
+        "scene: object {object} now draws mesh {mesh} with material {material} (uploaded: mesh \
+         {uploaded_mesh}, material {uploaded_material}); apply the change with SceneRenderer::update_instances"
+    )]
+    ObjectChanged {
+        /// The object's index.
+        object: usize,
+        /// The mesh it draws now.
+        mesh: usize,
+        /// The material it draws now.
+        material: usize,
+        /// The mesh it was uploaded with.
+        uploaded_mesh: usize,
+        /// The material it was uploaded with.
+        uploaded_material: usize,
+    },
+}
+
+/// What a frame's fixed-size buffers hold a limited number of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FrameCapacity {
+    /// Views (cameras, mirror reflections, environment captures).
+    Views,
+    /// Joint matrices of the frame's skins.
+    JointMatrices,
+    /// Morph weights of the frame's morphed objects.
+    MorphWeights,
+    /// Vertices of the mirrors' outlines (16 mirrors of 16 vertices).
+    MirrorVertices,
+}
+
+impl std::fmt::Display for FrameCapacity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Views => "views",
+            Self::JointMatrices => "joint matrices",
+            Self::MorphWeights => "morph weights",
+            Self::MirrorVertices => "mirror outline vertices",
+        })
+    }
 }
 
 /// A `VkResult` error code, as lightshow reports it: its value and name, without exposing

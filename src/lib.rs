@@ -71,7 +71,7 @@ pub mod sampling;
 pub mod scene;
 pub mod showcase;
 
-pub use error::{Error, Result, VulkanResult};
+pub use error::{Error, FrameCapacity, Result, StaleUpload, VulkanResult};
 
 /// lightshow's version, from its `Cargo.toml`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

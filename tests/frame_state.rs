@@ -13,6 +13,7 @@ use lightshow::reference::lighting::light_surface;
 use lightshow::reference::tonemap::display_from_hdr;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, Tonemap};
+use lightshow::{Error, StaleUpload};
 
 const SIZE: u32 = 48;
 
@@ -102,7 +103,12 @@ fn materials_edited_between_frames() {
         scene.materials[0].base_colour = Vec4::new(0.1, 0.3, 0.7, 1.0);
         scene.materials[0].specular = Vec3::splat(0.25);
         scene.materials[0].shininess = 8.0;
-        let refused = renderer.render(ctx, &scene, target).unwrap_err().to_string();
+        let refused = renderer.render(ctx, &scene, target).unwrap_err();
+        assert!(
+            matches!(&refused, Error::StaleUpload(StaleUpload::MaterialEdited { index: 0, name }) if name == "floor"),
+            "{refused:?}"
+        );
+        let refused = refused.to_string();
         assert!(
             refused.contains("material 0 `floor`") && refused.contains("update_materials"),
             "{refused}"
@@ -191,7 +197,19 @@ fn instances_added_and_removed_between_frames() {
                     * Mat4::from_scale(Vec3::splat(0.5)),
             });
         }
-        let refused = renderer.render(ctx, &grown, target).unwrap_err().to_string();
+        let refused = renderer.render(ctx, &grown, target).unwrap_err();
+        // Typed, so that an engine can match on what to do.
+        assert!(
+            matches!(
+                refused,
+                Error::StaleUpload(StaleUpload::ObjectCount {
+                    objects: 3,
+                    uploaded: 1
+                })
+            ),
+            "{refused:?}"
+        );
+        let refused = refused.to_string();
         assert!(
             refused.contains("3 objects") && refused.contains("update_instances"),
             "{refused}"
@@ -233,8 +251,9 @@ fn instances_added_and_removed_between_frames() {
         // Assets are not instances: a mesh more is refused.
         let mut more = scene.clone();
         more.meshes.push(Mesh::sphere(1.0, 8, 4));
-        let e = renderer.update_instances(ctx, &more).unwrap_err().to_string();
-        assert!(e.contains("make a new renderer"), "{e}");
+        let e = renderer.update_instances(ctx, &more).unwrap_err();
+        assert!(matches!(e, Error::StaleUpload(StaleUpload::AssetCount)), "{e:?}");
+        assert!(e.to_string().contains("make a new renderer"), "{e}");
     });
 }
 

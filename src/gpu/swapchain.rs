@@ -29,10 +29,7 @@ pub fn required_extensions(display: &impl HasDisplayHandle) -> Result<Vec<&'stat
 }
 
 fn window_error(message: String) -> Error {
-    Error::InvalidInput {
-        what: "the window".into(),
-        message: format!("{message}: it has no usable window or display handle"),
-    }
+    Error::WindowHandle { problem: message }
 }
 
 /// What [`Swapchain::draw`] did.

@@ -621,10 +621,7 @@ impl PendingFrame<'_> {
     /// submitted through).
     pub fn wait(self, cache: &GraphCache) -> Result<FrameReport> {
         if cache.id != self.cache {
-            return Err(crate::Error::InvalidInput {
-                what: "PendingFrame::wait".into(),
-                message: "finish a frame with the GraphCache it was submitted through".into(),
-            });
+            return Err(crate::Error::WrongGraphCache);
         }
         self.submission.wait()?;
         let mut report = self.report;

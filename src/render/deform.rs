@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::layouts::{ObjectDeform, f32_bytes};
-use crate::error::{Error, Result};
+use crate::error::{Error, FrameCapacity, Result};
 use crate::gpu::{Buffer, BufferMemory, BufferUsage, GpuContext};
 use crate::scene::{MAX_JOINTS, Mesh, Scene};
 
@@ -151,15 +151,18 @@ impl FrameDeform {
                 weights.extend(f32_bytes(w));
             }
         }
-        if joints.len() / 64 > MAX_FRAME_JOINTS || weights.len() / 4 > MAX_FRAME_WEIGHTS {
-            return Err(Error::InvalidInput {
-                what: "scene".into(),
-                message: format!(
-                    "its deformations need {} joint matrices and {} morph weights; a frame holds {MAX_FRAME_JOINTS} and {MAX_FRAME_WEIGHTS}",
-                    joints.len() / 64,
-                    weights.len() / 4
-                ),
-            });
+        for (capacity, needed, limit) in [
+            (FrameCapacity::JointMatrices, joints.len() / 64, MAX_FRAME_JOINTS),
+            (FrameCapacity::MorphWeights, weights.len() / 4, MAX_FRAME_WEIGHTS),
+        ] {
+            if needed > limit {
+                return Err(Error::OverFrameCapacity {
+                    what: "scene",
+                    capacity,
+                    needed,
+                    limit,
+                });
+            }
         }
         self.joints.write(0, &joints);
         self.weights.write(0, &weights);

@@ -144,17 +144,13 @@ impl FramePlan {
         target: &OffscreenTarget,
     ) -> Result<()> {
         let views = &views.all;
-        let bad = |message: String| {
-            Err(Error::InvalidInput {
-                what: "frame plan".into(),
-                message,
-            })
-        };
         if views.len() > MAX_VIEWS {
-            return bad(format!(
-                "{} views, more than the {MAX_VIEWS} a frame may draw",
-                views.len()
-            ));
+            return Err(Error::OverFrameCapacity {
+                what: "frame plan",
+                capacity: crate::FrameCapacity::Views,
+                needed: views.len(),
+                limit: MAX_VIEWS,
+            });
         }
         for (i, view) in views.iter().enumerate() {
             if view.clip_plane.is_some() && !renderer.scene_gpu().clip_planes() {
@@ -169,15 +165,15 @@ impl FramePlan {
                     || v.x + v.width > target.width()
                     || v.y + v.height > target.height()
                 {
-                    return bad(format!(
-                        "view {i}'s viewport {}x{} at ({}, {}) is empty or leaves the {}x{} target",
-                        v.width,
-                        v.height,
-                        v.x,
-                        v.y,
-                        target.width(),
-                        target.height()
-                    ));
+                    return Err(Error::ViewportOutsideTarget {
+                        view: i,
+                        width: v.width,
+                        height: v.height,
+                        x: v.x,
+                        y: v.y,
+                        target_width: target.width(),
+                        target_height: target.height(),
+                    });
                 }
             }
         }

@@ -8,7 +8,7 @@ use super::layouts::{GpuLight, GpuLights, GpuObject, GpuView};
 use super::light_kinds::LightKinds;
 use super::scene_gpu::SceneGpu;
 use super::view::View;
-use crate::error::{Error, Result};
+use crate::error::{Error, FrameCapacity, Result};
 use crate::gpu::{Buffer, BufferMemory, BufferUsage, Descriptor, DescriptorSet, GpuContext, SyncState};
 use crate::graph::{BufferNode, FrameGraph};
 use crate::scene::{MAX_LIGHTS, Scene};
@@ -72,14 +72,7 @@ impl FrameData {
             BufferUsage::VERTEX,
             BufferMemory::Upload,
         )?;
-        let pipeline = scene
-            .pipelines
-            .values()
-            .next()
-            .ok_or_else(|| Error::InvalidInput {
-                what: "scene".into(),
-                message: "it has no materials, so nothing can be drawn".into(),
-            })?;
+        let pipeline = scene.pipelines.values().next().ok_or(Error::NoMaterials)?;
         let deform = FrameDeform::new(ctx)?;
         let frame_set = |environment: &super::environment::EnvironmentGpu| {
             DescriptorSet::new(
@@ -129,12 +122,11 @@ impl FrameData {
     /// and the fog of `scene` at `time` seconds (`gpu` is the scene on the GPU).
     pub fn write(&mut self, scene: &Scene, gpu: &SceneGpu, views: &[View], time: f32) -> Result<()> {
         if views.len() > MAX_VIEWS {
-            return Err(Error::InvalidInput {
-                what: "frame".into(),
-                message: format!(
-                    "{} views, more than the {MAX_VIEWS} a frame may draw",
-                    views.len()
-                ),
+            return Err(Error::OverFrameCapacity {
+                what: "frame",
+                capacity: FrameCapacity::Views,
+                needed: views.len(),
+                limit: MAX_VIEWS,
             });
         }
         let view_bytes: Vec<u8> = views.iter().flat_map(|v| v.gpu().to_bytes()).collect();
@@ -166,12 +158,11 @@ impl FrameData {
         self.light_kinds = gpu.light_kinds(&scene.lights);
         let triangles = super::passes::mirror::mirror_triangles(&scene.mirrors);
         if triangles.len() / 3 > MAX_MIRROR_VERTICES {
-            return Err(Error::InvalidInput {
-                what: "scene".into(),
-                message: format!(
-                    "its mirrors' outlines make {} vertices; at most {MAX_MIRROR_VERTICES} (16 mirrors of 16 vertices)",
-                    triangles.len() / 3
-                ),
+            return Err(Error::OverFrameCapacity {
+                what: "scene",
+                capacity: FrameCapacity::MirrorVertices,
+                needed: triangles.len() / 3,
+                limit: MAX_MIRROR_VERTICES,
             });
         }
         self.mirror_vertices.write(0, &super::f32_bytes(triangles));

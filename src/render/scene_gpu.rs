@@ -12,7 +12,7 @@ use super::light_kinds::LightKinds;
 use super::mesh_pipelines::{MaterialPipelines, MeshShaders, make_pipelines};
 use super::passes::mips::MipSource;
 use super::textures::{TextureUploader, single_texel, upload_image};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, StaleUpload};
 use crate::gpu::IndexWidth;
 use crate::gpu::{Access, ShaderStage, SyncState};
 use crate::gpu::{
@@ -387,12 +387,11 @@ impl SceneGpu {
 
     /// The pipeline for `shaders`, made by [`prepare_pipelines`](Self::prepare_pipelines).
     pub(crate) fn pipeline(&self, shaders: MeshShaders) -> Result<&GraphicsPipeline> {
-        self.pipelines.get(&shaders).ok_or_else(|| Error::InvalidInput {
-            what: "frame".into(),
-            message: format!(
-                "no mesh pipeline for {shaders:?}: prepare the frame (SceneRenderer::prepare) before building its graph"
-            ),
-        })
+        self.pipelines
+            .get(&shaders)
+            .ok_or_else(|| Error::FrameNotPrepared {
+                pipeline: format!("{shaders:?}"),
+            })
     }
 
     /// Which of the scene's meshes object `object` draws with its deformation data (`None`
@@ -449,38 +448,29 @@ impl SceneGpu {
         if let Some(i) =
             (0..scene.materials.len()).find(|&i| scene.materials[i] != self.uploaded_materials[i])
         {
-            return Err(Error::InvalidInput {
-                what: format!("material {i} `{}`", scene.materials[i].name),
-                message:
-                    "it changed since it was uploaded; apply the change with SceneRenderer::update_materials \
-                          before the frame, or make a new renderer"
-                        .into(),
-            });
+            return Err(StaleUpload::MaterialEdited {
+                index: i,
+                name: scene.materials[i].name.clone(),
+            }
+            .into());
         }
         Ok(())
     }
 
     /// The counts of meshes, materials and objects, and each object's mesh and material.
     fn check_shape(&self, scene: &Scene) -> Result<()> {
-        let changed = |message: String| Error::InvalidInput {
-            what: "scene".into(),
-            message,
-        };
         if scene.meshes.len() != self.meshes.len()
             || scene.textures.len() != self.textures.len()
             || scene.materials.len() != self.uploaded_materials.len()
         {
-            return Err(changed(
-                "its meshes, textures or materials changed in number since upload; make a new renderer"
-                    .into(),
-            ));
+            return Err(StaleUpload::AssetCount.into());
         }
         if scene.objects.len() != self.draws.len() {
-            return Err(changed(format!(
-                "it has {} objects, {} when last uploaded; apply the change with SceneRenderer::update_instances",
-                scene.objects.len(),
-                self.draws.len()
-            )));
+            return Err(StaleUpload::ObjectCount {
+                objects: scene.objects.len(),
+                uploaded: self.draws.len(),
+            }
+            .into());
         }
         for (i, object) in scene.objects.iter().enumerate() {
             let draw = &self.draws[self.object_draws[i] as usize];
@@ -488,10 +478,14 @@ impl SceneGpu {
                 MeshRef::Plain(m) | MeshRef::Faceted(m) => m,
             };
             if draw.material as usize != object.material || mesh != object.mesh {
-                return Err(changed(format!(
-                    "object {i} now draws mesh {} with material {} (uploaded: mesh {mesh}, material {}); apply the change with SceneRenderer::update_instances",
-                    object.mesh, object.material, draw.material
-                )));
+                return Err(StaleUpload::ObjectChanged {
+                    object: i,
+                    mesh: object.mesh,
+                    material: object.material,
+                    uploaded_mesh: mesh,
+                    uploaded_material: draw.material as usize,
+                }
+                .into());
             }
         }
         Ok(())
@@ -516,13 +510,11 @@ impl SceneGpu {
                 self.shaders_for(new, &scene.meshes[scene.objects[d.object as usize].mesh]) == d.shaders
             });
             if !same_draws || MaterialBindings::of(new) != MaterialBindings::of(old) {
-                return Err(Error::InvalidInput {
-                    what: format!("material {i} `{}`", new.name),
-                    message: "the change needs other textures, pipelines or draws (its maps, stages, shading \
-                              model, alpha mode, sidedness or environment use changed), which are fixed at upload; \
-                              make a new renderer"
-                        .into(),
-                });
+                return Err(StaleUpload::MaterialNeedsUpload {
+                    index: i,
+                    name: new.name.clone(),
+                }
+                .into());
             }
         }
         if changed.is_empty() {
@@ -547,12 +539,7 @@ impl SceneGpu {
             || scene.textures.len() != self.textures.len()
             || scene.materials.len() != self.uploaded_materials.len()
         {
-            return Err(Error::InvalidInput {
-                what: "scene".into(),
-                message: "its meshes, textures or materials changed in number since upload: instances can \
-                          change, assets cannot; make a new renderer"
-                    .into(),
-            });
+            return Err(StaleUpload::AssetCount.into());
         }
         self.check_materials_applied(scene)?;
         ctx.wait_idle()?;

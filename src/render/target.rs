@@ -77,14 +77,9 @@ impl OffscreenTarget {
     /// next pass, or for presenting). Nothing is read back.
     pub fn adopt(image: Image, initial: SyncState, final_state: SyncState) -> Result<Self> {
         if image.format() != Format::Rgba8Unorm || !image.usage().contains(ImageUsage::COLOUR_ATTACHMENT) {
-            return Err(crate::Error::InvalidInput {
-                what: "an adopted target".into(),
-                message: format!(
-                    "is {:?} with usage {:?}; lightshow's output pass writes an RGBA8 UNORM colour attachment: \
-                     create the image with that format and COLOR_ATTACHMENT usage, or blit from a target of lightshow's own",
-                    image.format(),
-                    image.usage()
-                ),
+            return Err(crate::Error::AdoptedTargetUnsuitable {
+                format: format!("{:?}", image.format()),
+                usage: format!("{:?}", image.usage()),
             });
         }
         Ok(Self {

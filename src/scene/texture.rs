@@ -162,9 +162,9 @@ pub fn load_texture_within(
         budget,
         lenient,
     )
-    .map_err(|message| crate::Error::InvalidInput {
-        what: path.display().to_string(),
-        message,
+    .map_err(|problem| crate::Error::TextureDecode {
+        path: path.to_path_buf(),
+        problem,
     })?;
     let encoding = match pixels {
         TexturePixels::Rgba32F(_) => TextureEncoding::Linear,

@@ -6,7 +6,7 @@
 use serde::Deserialize;
 
 use super::compare::Outlier;
-use lightshow::error::{Error, Result};
+use crate::{CaseError, Result};
 use lightshow::gpu::DeviceInfo;
 
 /// The known defects shipped with lightshow.
@@ -70,9 +70,9 @@ struct DefectFile {
 /// Parses a known-defects file (`source` names it in errors), checking every glob and
 /// version requirement.
 pub fn parse(source: &str, text: &str) -> Result<Vec<KnownDefect>> {
-    let bad = |message: String| Error::InvalidInput {
-        what: source.to_string(),
-        message,
+    let bad = |problem: String| CaseError::InputFile {
+        file: source.to_string(),
+        problem,
     };
     let file: DefectFile = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
     for d in &file.defects {

@@ -60,6 +60,15 @@ pub enum CaseError {
     /// A conformance check beyond the image comparison failed.
     #[error("check failed: {0}")]
     CheckFailed(String),
+    /// A file conform reads (a known-defects list, a random case's reproducer) is not what
+    /// it must be.
+    #[error("{file}: {problem}")]
+    InputFile {
+        /// The file, as its reader names it.
+        file: String,
+        /// What is wrong with it, and what it should be.
+        problem: String,
+    },
 }
 
 /// A case's result.

@@ -287,14 +287,14 @@ pub struct Reproducer {
 
 impl Reproducer {
     /// Reads a reproducer file.
-    pub fn read(path: &Path) -> lightshow::Result<Self> {
+    pub fn read(path: &Path) -> crate::Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|source| lightshow::Error::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        toml::from_str(&text).map_err(|e| lightshow::Error::InvalidInput {
-            what: format!("random-case reproducer {}", path.display()),
-            message: format!(
+        toml::from_str(&text).map_err(|e| crate::CaseError::InputFile {
+            file: format!("random-case reproducer {}", path.display()),
+            problem: format!(
                 "{e}; a reproducer is the TOML file `lightshow conform --random` writes under the report's `random/`"
             ),
         })
