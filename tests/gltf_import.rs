@@ -362,8 +362,26 @@ fn an_unsupported_required_extension_is_refused_by_name() {
             j["extensionsUsed"] = serde_json::json!(["KHR_draco_mesh_compression"]);
             j["extensionsRequired"] = serde_json::json!(["KHR_draco_mesh_compression"]);
         }),
-        &["KHR_draco_mesh_compression", "does not support"],
+        &[
+            "KHR_draco_mesh_compression",
+            "does not support",
+            "without mesh compression",
+        ],
     );
+    // The compression extensions say what to do; others only what is missing.
+    for (extension, hint) in [
+        ("EXT_meshopt_compression", "without mesh compression"),
+        ("KHR_texture_basisu", "PNG or JPEG"),
+        ("KHR_materials_sheen", "does not support"),
+    ] {
+        refused(
+            &triangle(|j| {
+                j["extensionsUsed"] = serde_json::json!([extension]);
+                j["extensionsRequired"] = serde_json::json!([extension]);
+            }),
+            &[extension, hint],
+        );
+    }
 }
 
 #[test]

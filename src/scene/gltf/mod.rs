@@ -56,6 +56,23 @@ pub const SUPPORTED_EXTENSIONS: [&str; 10] = [
     "KHR_texture_transform",
 ];
 
+/// What to do about a required extension lightshow lacks, where something can be done: the
+/// compression extensions that gltfpack, gltf-transform and Blender's exporter write.
+fn unsupported_extension_hint(extension: &str) -> &'static str {
+    match extension {
+        "KHR_draco_mesh_compression" | "EXT_meshopt_compression" => {
+            "; lightshow decodes neither Draco nor meshoptimizer meshes: export the file without mesh \
+             compression (Blender's glTF exporter with compression off), or write it again with a tool that \
+             decodes it, such as gltf-transform"
+        }
+        "KHR_texture_basisu" => {
+            "; lightshow does not transcode KTX2 (Basis Universal) textures: export the file with PNG or JPEG \
+             textures, or convert them with a tool such as gltf-transform"
+        }
+        _ => "",
+    }
+}
+
 /// Why a glTF file cannot be imported.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -89,8 +106,9 @@ pub enum GltfError {
     },
     /// The file requires an extension lightshow does not implement.
     #[error(
-        "{file}: requires the extension {extension}, which lightshow does not support (it supports {})",
-        SUPPORTED_EXTENSIONS.join(", ")
+        "{file}: requires the extension {extension}, which lightshow does not support (it supports {}){}",
+        SUPPORTED_EXTENSIONS.join(", "),
+        unsupported_extension_hint(extension)
     )]
     UnsupportedExtension {
         /// The file.
