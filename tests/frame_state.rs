@@ -296,3 +296,57 @@ fn interleaved_meshes_draw_as_one_instanced_draw_each() {
         );
     });
 }
+
+/// A frame plan whose view reaches past the target is refused before anything is drawn, as
+/// a typed error that says which view, its viewport and the target's size.
+#[test]
+fn a_viewport_outside_the_target_is_refused_with_its_rectangle() {
+    on_validated_device(|ctx, target| {
+        let scene = floor(Material::coloured(Vec4::ONE));
+        let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let inside = lightshow::render::View::in_viewport(
+            &scene.camera,
+            lightshow::render::Viewport {
+                x: 0,
+                y: 0,
+                width: SIZE / 2,
+                height: SIZE / 2,
+            },
+        );
+        let outside = lightshow::render::View::in_viewport(
+            &scene.camera,
+            lightshow::render::Viewport {
+                x: 30,
+                y: 4,
+                width: SIZE - 20,
+                height: 8,
+            },
+        );
+        let plan = lightshow::render::FramePlan::views(vec![inside, outside]);
+        let e = renderer
+            .render_plan(
+                ctx,
+                &scene,
+                target,
+                &plan,
+                &mut lightshow::graph::GraphCache::default(),
+            )
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::ViewportOutsideTarget {
+                    view: 1,
+                    width: 28,
+                    height: 8,
+                    x: 30,
+                    y: 4,
+                    target_width: SIZE,
+                    target_height: SIZE
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("view 1's viewport 28x8 at (30, 4)"), "{e}");
+    });
+}

@@ -328,6 +328,39 @@ mod tests {
     }
 
     #[test]
+    fn specular_and_clear_coat_values_out_of_range_are_refused() {
+        type Edit = fn(&mut crate::scene::Material);
+        let edits: [(&str, Edit); 7] = [
+            ("specular weight 1.5", |m| m.dielectric_specular.weight = 1.5),
+            ("specular weight -0.5", |m| m.dielectric_specular.weight = -0.5),
+            ("specular colour", |m| {
+                m.dielectric_specular.colour = Vec3::new(1.0, -0.1, 1.0)
+            }),
+            ("specular colour", |m| {
+                m.dielectric_specular.colour = Vec3::new(f32::NAN, 1.0, 1.0)
+            }),
+            ("clear coat factor 2", |m| m.clearcoat.factor = 2.0),
+            ("clear coat roughness -1", |m| m.clearcoat.roughness = -1.0),
+            ("clear coat normal scale", |m| {
+                m.clearcoat.normal_scale = f32::INFINITY
+            }),
+        ];
+        for (what, edit) in edits {
+            let mut s = scene();
+            edit(&mut s.materials[1]);
+            let e = s.validate().unwrap_err().to_string();
+            assert!(e.contains("material 1") && e.contains(what), "{what}: {e}");
+        }
+        // A tint above 1 is allowed (the product with F0 is clamped), as are the bounds.
+        let mut s = scene();
+        s.materials[1].dielectric_specular.colour = Vec3::splat(25.0);
+        s.materials[1].dielectric_specular.weight = 0.0;
+        s.materials[1].clearcoat.factor = 1.0;
+        s.materials[1].clearcoat.roughness = 0.0;
+        assert_eq!(s.validate(), Ok(()));
+    }
+
+    #[test]
     fn a_missing_map_names_the_material_and_the_map() {
         let mut s = scene();
         s.materials[1].name = "blue".into();

@@ -652,7 +652,7 @@ static CASES: &[Case] = &[
     },
     Case {
         name: "pbr_dielectric_specular",
-        summary: "KHR_materials_specular: spheres whose dielectric lobe has weight 0 (over black: every pixel exactly 0), weight 0.5, a yellow tint, a tint of 30 (0.04 · 30 = 1.2, clamped to 1: it must render as a white metal does, within two RGBA16F steps), and a half-metal with weight and tint, under direct lights and in a uniform environment, pixel by pixel against the twin",
+        summary: "KHR_materials_specular: spheres whose dielectric lobe has weight 0 (over black: every pixel exactly 0), weight 0.5, a yellow tint, a tint of 30 (0.04 · 30 = 1.2, clamped to 1: it must render as a white metal does, within two RGBA16F steps), the same tint over blue (no light left to the diffuse layer, multiple scattering included), and a half-metal with weight and tint, under direct lights and in a uniform environment, pixel by pixel against the twin",
         tolerance_reason: "as pbr_dielectric_ior: 2 codes and 2% of HDR radiance, from the tessellated sphere's normals on the highlight's flank; silhouettes and grazing views skipped",
         measured: Measured::codes(1),
         run: super::specular_cases::dielectric_specular,

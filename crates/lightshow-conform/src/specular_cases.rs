@@ -59,6 +59,9 @@ pub(super) fn dielectric_specular(ctx: &GpuContext) -> Result<CaseOutput> {
             specular(Vec3::ZERO, 0.0, 1.0, Vec3::splat(30.0)),
         ),
         ("white metal", specular(Vec3::ONE, 1.0, 1.0, Vec3::ONE)),
+        // F0 clamped to 1 over a coloured base: the lobe keeps all the light, multiple
+        // scattering included, and the diffuse layer none of it.
+        ("tint 30 over blue", specular(blue, 0.0, 1.0, Vec3::splat(30.0))),
         (
             "half metal, weight 0.6, cyan tint",
             specular(Vec3::new(0.9, 0.6, 0.2), 0.5, 0.6, Vec3::new(0.5, 1.0, 1.0)),
