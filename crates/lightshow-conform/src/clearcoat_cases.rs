@@ -4,8 +4,7 @@
 
 use glam::Vec3;
 
-use super::compare::Tolerance;
-use super::pbr_cases::{Tile, join, lit_and_ambient_tiles, pbr, sun_and_rim, worst_relative};
+use super::pbr_cases::{Tile, lit_and_ambient_tiles, pairs_note, pbr, sun_and_rim, tiles_output};
 use super::{CaseOutput, Check};
 use crate::Result;
 use lightshow::gpu::GpuContext;
@@ -66,22 +65,13 @@ pub(super) fn clearcoat(ctx: &GpuContext) -> Result<CaseOutput> {
     let uncoated = lit_and_ambient_tiles(ctx, &red, &table, &lights)?;
     let off = differing(&pairs[0], &uncoated);
     let tiles: Vec<Tile> = pairs.into_iter().flatten().collect();
-    let (worst, at) = worst_relative(&tiles, 0.05);
-    let (expected, actual, certain) = join(&tiles);
-    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
-    out.certain = Some(certain);
-    out.checks.extend([
-        Check::at_most("worst_relative_hdr_error", worst, 0.02),
-        Check::equals(
+    Ok(tiles_output(
+        &tiles,
+        vec![Check::equals(
             "hdr_pixels_of_coat_factor_0_differing_from_no_coat",
             off as f64,
             0.0,
-        ),
-    ]);
-    out.notes.push(at);
-    out.notes.push(format!(
-        "tiles in pairs (direct lights, uniform environment): {}",
-        materials.map(|(name, _)| name).join("; ")
-    ));
-    Ok(out)
+        )],
+        vec![pairs_note(&materials.map(|(name, _)| name))],
+    ))
 }

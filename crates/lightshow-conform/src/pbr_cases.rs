@@ -109,7 +109,7 @@ fn tile(ctx: &GpuContext, scene: &Scene, shade: impl Fn(Vec3, Vec3) -> Vec3) -> 
 }
 
 /// The tiles side by side as displayed images (expected, actual), certain masks joined.
-pub(super) fn join(tiles: &[Tile]) -> (RgbaImage, RgbaImage, Vec<bool>) {
+fn join(tiles: &[Tile]) -> (RgbaImage, RgbaImage, Vec<bool>) {
     let width = SIZE * tiles.len() as u32;
     let pick = |f: &dyn Fn(&Tile, usize) -> Vec3| {
         RgbaImage::from_fn(width, SIZE, |x, y| {
@@ -130,7 +130,7 @@ pub(super) fn join(tiles: &[Tile]) -> (RgbaImage, RgbaImage, Vec<bool>) {
 
 /// The largest HDR error over certain pixels, relative to max(expected, `floor`) per
 /// channel, and where it is.
-pub(super) fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
+fn worst_relative(tiles: &[Tile], floor: f32) -> (f64, String) {
     let (mut worst, mut at) = (0.0f32, String::new());
     for (k, t) in tiles.iter().enumerate() {
         for i in 0..t.expected.len() {
@@ -211,14 +211,7 @@ pub(super) fn direct_lights(ctx: &GpuContext) -> Result<CaseOutput> {
                 .sum()
         })?);
     }
-    let (worst, at) = worst_relative(&tiles, 0.05);
-    let (expected, actual, certain) = join(&tiles);
-    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
-    out.certain = Some(certain);
-    out.checks
-        .push(Check::at_most("worst_relative_hdr_error", worst, 0.02));
-    out.notes.push(at);
-    Ok(out)
+    Ok(tiles_output(&tiles, Vec::new(), Vec::new()))
 }
 
 /// Six faces of one radiance.
@@ -386,6 +379,29 @@ pub(super) fn lit_and_ambient_tiles(
     Ok([lit_tile, ambient_tile])
 }
 
+/// The output of a case made of `tiles`: every tile against the twin within 2 codes and 2%
+/// of HDR radiance, then `checks`; where the worst pixel is, then `notes`.
+pub(super) fn tiles_output(tiles: &[Tile], checks: Vec<Check>, notes: Vec<String>) -> CaseOutput {
+    let (worst, at) = worst_relative(tiles, 0.05);
+    let (expected, actual, certain) = join(tiles);
+    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
+    out.certain = Some(certain);
+    out.checks
+        .push(Check::at_most("worst_relative_hdr_error", worst, 0.02));
+    out.checks.extend(checks);
+    out.notes.push(at);
+    out.notes.extend(notes);
+    out
+}
+
+/// The note naming the materials of tiles made in (direct lights, uniform environment) pairs.
+pub(super) fn pairs_note(names: &[&str]) -> String {
+    format!(
+        "tiles in pairs (direct lights, uniform environment): {}",
+        names.join("; ")
+    )
+}
+
 /// KHR_materials_ior: dielectric spheres whose index of refraction sets Fresnel's F0 as
 /// `((ior − 1)/(ior + 1))²`: ior 1 (no specular reflection at normal incidence), 1.33
 /// (water), 1.5 (the default, 0.04) and 2.5 (0.184), under the direct lights of
@@ -404,16 +420,12 @@ pub(super) fn dielectric_ior(ctx: &GpuContext) -> Result<CaseOutput> {
         f0s.push(format!("{ior}: {:.4}", m.dielectric_f0));
         tiles.extend(lit_and_ambient_tiles(ctx, &m, &table, &lights)?);
     }
-    let (worst, at) = worst_relative(&tiles, 0.05);
-    let (expected, actual, certain) = join(&tiles);
-    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
-    out.certain = Some(certain);
-    out.checks
-        .push(Check::at_most("worst_relative_hdr_error", worst, 0.02));
-    out.notes.push(at);
-    out.notes.push(format!(
-        "tiles in pairs (direct lights, uniform environment) per ior; F0 per ior: {}",
-        f0s.join(", ")
-    ));
-    Ok(out)
+    Ok(tiles_output(
+        &tiles,
+        Vec::new(),
+        vec![format!(
+            "tiles in pairs (direct lights, uniform environment) per ior; F0 per ior: {}",
+            f0s.join(", ")
+        )],
+    ))
 }

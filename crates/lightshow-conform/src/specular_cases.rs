@@ -5,8 +5,7 @@
 
 use glam::Vec3;
 
-use super::compare::Tolerance;
-use super::pbr_cases::{Tile, join, lit_and_ambient_tiles, pbr, sun_and_rim, worst_relative};
+use super::pbr_cases::{Tile, lit_and_ambient_tiles, pairs_note, pbr, sun_and_rim, tiles_output};
 use super::{CaseOutput, Check};
 use crate::Result;
 use lightshow::gpu::GpuContext;
@@ -77,29 +76,22 @@ pub(super) fn dielectric_specular(ctx: &GpuContext) -> Result<CaseOutput> {
     let unlit = brightest(&pairs[0]);
     let from_metal = largest_relative_difference(&pairs[3], &pairs[4]);
     let tiles: Vec<Tile> = pairs.into_iter().flatten().collect();
-    let (worst, at) = worst_relative(&tiles, 0.05);
-    let (expected, actual, certain) = join(&tiles);
-    let mut out = CaseOutput::images(expected, actual, Tolerance::within(2));
-    out.certain = Some(certain);
-    out.checks.extend([
-        Check::at_most("worst_relative_hdr_error", worst, 0.02),
-        Check::equals(
-            "brightest_hdr_channel_at_weight_0_over_black",
-            f64::from(unlit),
-            0.0,
-        ),
-        // Two steps of the RGBA16F target (2^-10 of the value each): the same light reaches
-        // both by other roundings.
-        Check::at_most(
-            "largest_relative_hdr_difference_of_the_clamped_tint_from_a_white_metal",
-            f64::from(from_metal),
-            2e-3,
-        ),
-    ]);
-    out.notes.push(at);
-    out.notes.push(format!(
-        "tiles in pairs (direct lights, uniform environment): {}",
-        materials.map(|(name, _)| name).join("; ")
-    ));
-    Ok(out)
+    Ok(tiles_output(
+        &tiles,
+        vec![
+            Check::equals(
+                "brightest_hdr_channel_at_weight_0_over_black",
+                f64::from(unlit),
+                0.0,
+            ),
+            // Two steps of the RGBA16F target (2^-10 of the value each): the same light
+            // reaches both by other roundings.
+            Check::at_most(
+                "largest_relative_hdr_difference_of_the_clamped_tint_from_a_white_metal",
+                f64::from(from_metal),
+                2e-3,
+            ),
+        ],
+        vec![pairs_note(&materials.map(|(name, _)| name))],
+    ))
 }

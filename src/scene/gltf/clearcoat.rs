@@ -4,7 +4,7 @@
 //! each with its texCoord and KHR_texture_transform.
 
 use super::GltfError;
-use super::extension_textures::{factor, texture_info};
+use super::extension_textures::{MaterialExtension, factor, texture_info};
 use super::material::TextureMaker;
 use crate::scene::{Clearcoat, MapTransforms};
 
@@ -20,22 +20,11 @@ pub(super) fn clearcoat(
     textures: &mut TextureMaker<'_>,
     transforms: &mut MapTransforms,
 ) -> Result<Clearcoat, GltfError> {
-    let Some(value) = m.extension_value(EXTENSION) else {
+    let Some(extension) = MaterialExtension::of(m, EXTENSION, textures.file)? else {
         return Ok(Clearcoat::NONE);
     };
-    let file = textures.file.to_string();
-    let object = format!(
-        "material {}'s {EXTENSION}",
-        m.index().map_or("default".into(), |i| i.to_string())
-    );
-    let bad = |problem: String| GltfError::Invalid {
-        file: file.clone(),
-        object: object.clone(),
-        problem,
-    };
-    if !value.is_object() {
-        return Err(bad(format!("it must be an object, not {value}")));
-    }
+    let (value, object) = (extension.value, &extension.object);
+    let bad = |problem: String| extension.invalid(problem);
     let coat_factor = factor(value, "clearcoatFactor", 0.0, 0.0..=1.0, bad)?;
     let roughness = factor(value, "clearcoatRoughnessFactor", 0.0, 0.0..=1.0, bad)?;
     let normal_scale = match value.get("clearcoatNormalTexture").and_then(|t| t.get("scale")) {
@@ -46,7 +35,7 @@ pub(super) fn clearcoat(
             ))
         })? as f32,
     };
-    let mut map = |key: &str| texture_info(document, textures, value, key, false, &object);
+    let mut map = |key: &str| texture_info(document, textures, value, key, false, object);
     let factor_map = map("clearcoatTexture")?;
     let roughness_map = map("clearcoatRoughnessTexture")?;
     let normal_map = map("clearcoatNormalTexture")?;

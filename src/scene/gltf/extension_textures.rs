@@ -8,6 +8,47 @@ use super::GltfError;
 use super::material::{TextureMaker, Transform};
 use crate::scene::UvTransform;
 
+/// A material's extension: its JSON object, and how errors name it ("material 2's
+/// KHR_materials_clearcoat").
+pub(super) struct MaterialExtension<'a> {
+    /// The extension's JSON.
+    pub(super) value: &'a Value,
+    /// What errors call it.
+    pub(super) object: String,
+    file: String,
+}
+
+impl<'a> MaterialExtension<'a> {
+    /// `m`'s extension `name` in `file`, or `None` when it has none; anything but a JSON
+    /// object is refused.
+    pub(super) fn of(m: &'a gltf::Material<'_>, name: &str, file: &str) -> Result<Option<Self>, GltfError> {
+        let Some(value) = m.extension_value(name) else {
+            return Ok(None);
+        };
+        let extension = Self {
+            value,
+            object: format!(
+                "material {}'s {name}",
+                m.index().map_or("default".into(), |i| i.to_string())
+            ),
+            file: file.to_string(),
+        };
+        if !value.is_object() {
+            return Err(extension.invalid(format!("it must be an object, not {value}")));
+        }
+        Ok(Some(extension))
+    }
+
+    /// The error for `problem` with it.
+    pub(super) fn invalid(&self, problem: String) -> GltfError {
+        GltfError::Invalid {
+            file: self.file.clone(),
+            object: self.object.clone(),
+            problem,
+        }
+    }
+}
+
 /// The texture info `key` of `extension` (the JSON of `object`, e.g. "material 2's
 /// KHR_materials_clearcoat"): its scene texture (sRGB when `srgb`) and UV transform, or
 /// `None` when the extension has no such key. An info without a valid `index` or

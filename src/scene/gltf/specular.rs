@@ -8,7 +8,7 @@ use glam::Vec3;
 use serde_json::Value;
 
 use super::GltfError;
-use super::extension_textures::{factor, texture_info};
+use super::extension_textures::{MaterialExtension, factor, texture_info};
 use super::material::TextureMaker;
 use crate::scene::{DielectricSpecular, MapTransforms};
 
@@ -24,22 +24,11 @@ pub(super) fn dielectric_specular(
     textures: &mut TextureMaker<'_>,
     transforms: &mut MapTransforms,
 ) -> Result<DielectricSpecular, GltfError> {
-    let Some(value) = m.extension_value(EXTENSION) else {
+    let Some(extension) = MaterialExtension::of(m, EXTENSION, textures.file)? else {
         return Ok(DielectricSpecular::DEFAULT);
     };
-    let file = textures.file.to_string();
-    let object = format!(
-        "material {}'s {EXTENSION}",
-        m.index().map_or("default".into(), |i| i.to_string())
-    );
-    let bad = |problem: String| GltfError::Invalid {
-        file: file.clone(),
-        object: object.clone(),
-        problem,
-    };
-    if !value.is_object() {
-        return Err(bad(format!("it must be an object, not {value}")));
-    }
+    let (value, object) = (extension.value, &extension.object);
+    let bad = |problem: String| extension.invalid(problem);
     let weight = factor(value, "specularFactor", 1.0, 0.0..=1.0, bad)?;
     let colour = match value.get("specularColorFactor") {
         None => Vec3::ONE,
@@ -60,7 +49,7 @@ pub(super) fn dielectric_specular(
             }
         }
     };
-    let mut map = |key: &str, srgb: bool| texture_info(document, textures, value, key, srgb, &object);
+    let mut map = |key: &str, srgb: bool| texture_info(document, textures, value, key, srgb, object);
     let weight_map = map("specularTexture", false)?;
     let colour_map = map("specularColorTexture", true)?;
     if let Some((_, uv)) = weight_map {
