@@ -26,6 +26,9 @@
 //! an enum per axis, a `Key` of one value per axis, `Key::ALL`, and `Key::shader()`: code picks
 //! a variant by key, so the list of variants is written once, here in the shader.
 
+#[path = "build/interface.rs"]
+mod interface;
+
 // Linked for its link lines: glslang and SPIRV-Tools, which Debian's shaderc needs.
 use libshaderc_link as _;
 use std::fmt::Write as _;
@@ -101,6 +104,7 @@ fn main() {
     let mut errors = Vec::new();
     // Files with axes: their key modules are written once every variant compiled.
     let mut keyed: Vec<KeyedShader> = Vec::new();
+    let mut interface = interface::Interface::default();
 
     for path in &sources {
         let source = std::fs::read_to_string(path)
@@ -148,6 +152,18 @@ fn main() {
                 resolve_include(requested, kind, requester, &requester_dir, &include_dir)
             });
             let display_name = format!("glsl/{file_name}");
+            // The interface is reflected from unoptimised SPIR-V: the optimiser strips the names
+            // and the bindings a variant does not use.
+            options.set_optimization_level(shaderc::OptimizationLevel::Zero);
+            match compiler.compile_into_spirv(&source, stage_kind, &display_name, "main", Some(&options)) {
+                Ok(artifact) => {
+                    if let Err(message) = interface.add(&file_name, artifact.as_binary()) {
+                        errors.push(message);
+                    }
+                }
+                Err(e) => errors.push(format!("{display_name}:\n{e}")),
+            }
+            options.set_optimization_level(shaderc::OptimizationLevel::Performance);
             match compiler.compile_into_spirv(&source, stage_kind, &display_name, "main", Some(&options)) {
                 Ok(artifact) => {
                     let ident = if single {
@@ -204,7 +220,12 @@ fn main() {
     }
     writeln!(registry, "];").unwrap();
 
-    let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("shader_registry.rs");
+    let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
+    let interface_rs = interface.rust().unwrap_or_else(|message| fail(&message));
+    let interface_path = out_dir.join("shader_interface.rs");
+    std::fs::write(&interface_path, interface_rs)
+        .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", interface_path.display())));
+    let out = out_dir.join("shader_registry.rs");
     std::fs::write(&out, registry).unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
 }
 

@@ -8,7 +8,7 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 
 #if defined(SWIZZLE_COPY)
-layout(set = 0, binding = 0, rgba8) uniform readonly image2D source;
+layout(set = 0, binding = 0, rgba8) uniform readonly image2D image; // the source: binding 0 is `image` in every variant
 layout(set = 0, binding = 1, rgba8) uniform writeonly image2D destination;
 #elif defined(FILL)
 layout(set = 0, binding = 0, rgba8) uniform writeonly image2D image;
@@ -31,6 +31,6 @@ void main() {
 #elif defined(ACCUMULATE)
     imageStore(image, p, imageLoad(image, p) + pattern.add);
 #else
-    imageStore(destination, p, imageLoad(source, p).bgra);
+    imageStore(destination, p, imageLoad(image, p).bgra);
 #endif
 }

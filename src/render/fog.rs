@@ -1,17 +1,17 @@
 //! The frame's fog buffer (`FogData` in `glsl/include/fog.glsl`, std430): a scene's fog with
 //! its volumes placed at the frame's time.
 
-use super::layouts::Std430;
+use super::interface::mesh as glsl;
 use crate::scene::{Fog, FogDistance, FogMode, FogShape, MAX_FOG_VOLUMES};
 
-/// The fog block: a 64-byte header, then 32 bytes per volume.
+/// The fog block: a header, then its volumes.
 pub struct GpuFog;
 
 impl GpuFog {
     /// Bytes of the header.
-    pub const HEADER: u64 = 64;
+    pub const HEADER: u64 = glsl::FogData::VOLUMES_OFFSET as u64;
     /// Bytes of one volume.
-    pub const VOLUME: u64 = 32;
+    pub const VOLUME: u64 = glsl::FogData::VOLUMES_STRIDE as u64;
     /// Bytes of a buffer holding [`MAX_FOG_VOLUMES`] volumes.
     pub const CAPACITY: u64 = Self::HEADER + MAX_FOG_VOLUMES as u64 * Self::VOLUME;
 
@@ -29,40 +29,38 @@ impl GpuFog {
         };
         let height = fog.height;
         let volumes = fog.volumes.len().min(MAX_FOG_VOLUMES);
-        let size = Self::HEADER + volumes as u64 * Self::VOLUME;
-        let mut block = Std430::new();
-        block
-            .at(0)
-            .f32s(fog.colour.to_array())
-            .u32s([mode])
-            .at(16)
-            .f32s([start, end, density])
-            .u32s([distance])
-            .at(32)
-            .u32s([u32::from(height.is_some())])
-            .f32s([
-                height.map_or(0.0, |h| h.density),
-                height.map_or(0.0, |h| h.falloff),
-                height.map_or(0.0, |h| h.base),
-            ])
-            .at(48)
-            .u32s([u32::from(height.is_some_and(|h| h.top.is_some()))])
-            .f32s([height.and_then(|h| h.top).unwrap_or(0.0)])
-            .u32s([volumes as u32, u32::from(!fog.is_none())])
-            .at(64);
+        let header = glsl::FogDataHeader {
+            colour: fog.colour.to_array(),
+            mode,
+            start,
+            end,
+            density,
+            distance,
+            height_enabled: u32::from(height.is_some()),
+            height_density: height.map_or(0.0, |h| h.density),
+            height_falloff: height.map_or(0.0, |h| h.falloff),
+            height_base: height.map_or(0.0, |h| h.base),
+            height_topped: u32::from(height.is_some_and(|h| h.top.is_some())),
+            height_top: height.and_then(|h| h.top).unwrap_or(0.0),
+            volume_count: volumes as u32,
+            any: u32::from(!fog.is_none()),
+        };
+        let mut bytes = bytemuck::bytes_of(&header).to_vec();
         for volume in fog.volumes.iter().take(MAX_FOG_VOLUMES) {
             let shape = volume.shape_at(time);
             let code = match shape {
                 FogShape::Box { .. } => 0,
                 FogShape::Ellipsoid { .. } => 1,
             };
-            block
-                .f32s(shape.centre().to_array())
-                .u32s([code])
-                .f32s(shape.size().to_array())
-                .f32s([volume.density]);
+            let block = glsl::FogVolume {
+                centre: shape.centre().to_array(),
+                shape: code,
+                size: shape.size().to_array(),
+                density: volume.density,
+            };
+            bytes.extend_from_slice(bytemuck::bytes_of(&block));
         }
-        block.finish(size as usize)
+        bytes
     }
 }
 

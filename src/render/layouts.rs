@@ -1,62 +1,16 @@
-//! CPU mirrors of the shader blocks in `glsl/include/frame.glsl` and
-//! `glsl/include/lighting.glsl` (std430), each written field by field at the offset the GLSL
-//! layout gives it.
+//! What the CPU writes into the shader blocks of `glsl/include/frame.glsl` and
+//! `glsl/include/lighting.glsl`: each block is the `Pod` struct build.rs generates from the
+//! shaders' SPIR-V ([`interface::mesh`](super::interface::mesh)), so its offsets and size are
+//! the shaders' own, and a field added in GLSL fails to compile here until it is written.
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
+use super::interface::mesh as glsl;
 use crate::scene::{
     AlphaMode, CombineOp, EnvironmentLookup, Light, LightKind, Material, SpotFalloff, UvTransform,
 };
 
-/// Little helper that appends std430 fields and checks offsets as it goes.
-pub(super) struct Std430 {
-    bytes: Vec<u8>,
-    /// Where this block starts in `bytes` (blocks may be appended to earlier ones).
-    base: usize,
-}
-
-impl Std430 {
-    pub(super) fn new() -> Self {
-        Self::appending(Vec::new())
-    }
-
-    /// A block appended to `bytes`, its offsets counted from their end.
-    pub(super) fn appending(bytes: Vec<u8>) -> Self {
-        let base = bytes.len();
-        Self { bytes, base }
-    }
-
-    pub(super) fn at(&mut self, offset: usize) -> &mut Self {
-        assert_eq!(self.bytes.len() - self.base, offset, "std430 field offset");
-        self
-    }
-
-    pub(super) fn f32s(&mut self, values: impl IntoIterator<Item = f32>) -> &mut Self {
-        for v in values {
-            self.bytes.extend(v.to_ne_bytes());
-        }
-        self
-    }
-
-    pub(super) fn u32s(&mut self, values: impl IntoIterator<Item = u32>) -> &mut Self {
-        for v in values {
-            self.bytes.extend(v.to_ne_bytes());
-        }
-        self
-    }
-
-    pub(super) fn mat4(&mut self, m: Mat4) -> &mut Self {
-        self.f32s(m.to_cols_array())
-    }
-
-    /// The bytes, this block's last (`size` of them).
-    pub(super) fn finish(&mut self, size: usize) -> Vec<u8> {
-        assert_eq!(self.bytes.len() - self.base, size, "std430 block size");
-        std::mem::take(&mut self.bytes)
-    }
-}
-
-/// One view (`View` in frame.glsl): 160 bytes.
+/// One view (`View` in frame.glsl).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GpuView {
     /// World to clip.
@@ -71,26 +25,26 @@ pub struct GpuView {
 
 impl GpuView {
     /// Bytes of one view.
-    pub const SIZE: u64 = 160;
+    pub const SIZE: u64 = glsl::View::SIZE as u64;
+
+    /// The block.
+    pub fn block(&self) -> glsl::View {
+        glsl::View {
+            view_proj: self.view_proj.to_cols_array_2d(),
+            view: self.view.to_cols_array_2d(),
+            eye: self.eye.to_array(),
+            clip_enabled: u32::from(self.clip_plane.is_some()),
+            clip_plane: self.clip_plane.unwrap_or(Vec4::ZERO).to_array(),
+        }
+    }
 
     /// The block's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
-        Std430::new()
-            .at(0)
-            .mat4(self.view_proj)
-            .at(64)
-            .mat4(self.view)
-            .at(128)
-            .f32s(self.eye.to_array())
-            .at(140)
-            .u32s([u32::from(self.clip_plane.is_some())])
-            .at(144)
-            .f32s(self.clip_plane.unwrap_or(Vec4::ZERO).to_array())
-            .finish(Self::SIZE as usize)
+        bytemuck::bytes_of(&self.block()).to_vec()
     }
 }
 
-/// One placed object (`Object` in frame.glsl): 160 bytes.
+/// One placed object (`Object` in frame.glsl).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct GpuObject {
     /// Model to world.
@@ -120,7 +74,7 @@ pub struct ObjectDeform {
 
 impl GpuObject {
     /// Bytes of one object.
-    pub const SIZE: u64 = 160;
+    pub const SIZE: u64 = glsl::Object::SIZE as u64;
 
     /// The block's bytes: the model matrix, the inverse transpose of its upper 3×3
     /// (normals stay perpendicular under non-uniform scale; made once here, not per vertex),
@@ -131,26 +85,23 @@ impl GpuObject {
 
     /// `bytes` with this object's block appended: a frame writes all its objects into one
     /// vector, without a vector of each.
-    pub fn append_to(&self, bytes: Vec<u8>) -> Vec<u8> {
+    pub fn append_to(&self, mut bytes: Vec<u8>) -> Vec<u8> {
         let normal = Mat4::from_mat3(Mat3::from_mat4(self.model).inverse().transpose());
         let d = self.deform;
-        Std430::appending(bytes)
-            .at(0)
-            .mat4(self.model)
-            .at(64)
-            .mat4(normal)
-            .at(128)
-            .u32s([
-                d.joint_first,
-                d.joint_count,
-                d.skin_first,
-                d.morph_count,
-                d.morph_first,
-                d.morph_vertices,
-                d.weight_first,
-                0,
-            ])
-            .finish(Self::SIZE as usize)
+        let block = glsl::Object {
+            model: self.model.to_cols_array_2d(),
+            normal_matrix: normal.to_cols_array_2d(),
+            joint_first: d.joint_first,
+            joint_count: d.joint_count,
+            skin_first: d.skin_first,
+            morph_count: d.morph_count,
+            morph_first: d.morph_first,
+            morph_vertices: d.morph_vertices,
+            weight_first: d.weight_first,
+            pad: 0,
+        };
+        bytes.extend_from_slice(bytemuck::bytes_of(&block));
+        bytes
     }
 }
 
@@ -164,28 +115,21 @@ fn op_code(op: CombineOp) -> u32 {
     }
 }
 
-/// One material as the shaders read it (`Material` in frame.glsl, std430): 528 bytes of
-/// named fields.
+/// One material as the shaders read it (`Material` in frame.glsl, std430): named fields.
 pub struct GpuMaterial;
 
 /// A texture transform as two rows of `uv' = M·uv + t`, the UV set in the first row's w.
-fn uv_rows(t: &UvTransform) -> [f32; 8] {
+fn uv_rows(t: &UvTransform) -> glsl::UvTransform {
     let (s, c) = t.rotation.sin_cos();
-    [
-        c * t.scale.x,
-        s * t.scale.y,
-        t.offset.x,
-        f32::from(t.uv_set),
-        -s * t.scale.x,
-        c * t.scale.y,
-        t.offset.y,
-        0.0,
-    ]
+    glsl::UvTransform {
+        row0: [c * t.scale.x, s * t.scale.y, t.offset.x, f32::from(t.uv_set)],
+        row1: [-s * t.scale.x, c * t.scale.y, t.offset.y, 0.0],
+    }
 }
 
 impl GpuMaterial {
     /// Bytes of one material.
-    pub const SIZE: u64 = 528;
+    pub const SIZE: u64 = glsl::Material::SIZE as u64;
 
     /// The shader's code for an alpha mode (`ALPHA_*` in frame.glsl) and its cutoff.
     fn alpha(mode: AlphaMode) -> (u32, f32) {
@@ -214,81 +158,58 @@ impl GpuMaterial {
         };
         let (alpha_mode, alpha_cutoff) = Self::alpha(material.alpha);
         let t = &material.uv_transforms;
+        let specular = &material.dielectric_specular;
         let coat = &material.clearcoat;
-        let mut block = Std430::new();
-        block
-            .at(0)
-            .f32s(material.base_colour.to_array())
-            .at(16)
-            .f32s(material.specular.to_array())
-            .f32s([material.shininess])
-            .at(32)
-            .f32s(material.emission.to_array())
-            .u32s([material.stages.len().min(3) as u32])
-            .at(48)
-            .u32s(stage_op)
-            .at(60)
-            .u32s(stage_uv_set)
-            .at(72)
-            .u32s([
-                u32::from(material.gloss_map.is_some()),
-                u32::from(material.emission_map.is_some()),
-                u32::from(material.normal_map.is_some()),
-                u32::from(material.fogged),
-                alpha_mode,
-            ])
-            .f32s([
-                alpha_cutoff,
-                material.metallic,
-                material.roughness,
-                material.ior.unwrap_or(0.0),
-                material.reflectivity,
-            ])
-            .at(112)
-            .u32s([environment_lookup])
-            .f32s([material.environment_blur])
-            .u32s([
-                u32::from(material.metallic_roughness_map.is_some()),
-                u32::from(material.occlusion_map.is_some()),
-            ])
-            .at(128)
-            .f32s([material.occlusion_strength, material.normal_scale])
-            .u32s([u32::from(material.double_sided)])
-            .f32s([material.dielectric_f0])
-            .at(144)
-            .f32s(material.dielectric_specular.colour.to_array())
-            .f32s([material.dielectric_specular.weight])
-            .u32s([
-                u32::from(material.dielectric_specular.weight_map.is_some()),
-                u32::from(material.dielectric_specular.colour_map.is_some()),
-                0,
-                0,
-            ])
-            .at(176)
-            .f32s([coat.factor, coat.roughness, coat.normal_scale])
-            .u32s([
-                u32::from(coat.factor_map.is_some()),
-                u32::from(coat.roughness_map.is_some()),
-                u32::from(coat.normal_map.is_some()),
-                0,
-                0,
-            ])
-            .at(208);
-        for uv in [
-            &t.base,
-            &t.metallic_roughness,
-            &t.normal,
-            &t.occlusion,
-            &t.emission,
-            &t.specular,
-            &t.specular_colour,
-            &t.clearcoat,
-            &t.clearcoat_roughness,
-            &t.clearcoat_normal,
-        ] {
-            block.f32s(uv_rows(uv));
-        }
-        block.finish(Self::SIZE as usize)
+        let block = glsl::Material {
+            base_colour: material.base_colour.to_array(),
+            specular: material.specular.to_array(),
+            shininess: material.shininess,
+            emission: material.emission.to_array(),
+            stage_count: material.stages.len().min(3) as u32,
+            stage_op,
+            stage_uv_set,
+            gloss_mapped: u32::from(material.gloss_map.is_some()),
+            emission_mapped: u32::from(material.emission_map.is_some()),
+            normal_mapped: u32::from(material.normal_map.is_some()),
+            fogged: u32::from(material.fogged),
+            alpha_mode,
+            alpha_cutoff,
+            metallic: material.metallic,
+            roughness: material.roughness,
+            ior: material.ior.unwrap_or(0.0),
+            reflectivity: material.reflectivity,
+            environment_lookup,
+            environment_blur: material.environment_blur,
+            metallic_roughness_mapped: u32::from(material.metallic_roughness_map.is_some()),
+            occlusion_mapped: u32::from(material.occlusion_map.is_some()),
+            occlusion_strength: material.occlusion_strength,
+            normal_scale: material.normal_scale,
+            double_sided: u32::from(material.double_sided),
+            dielectric_f0: material.dielectric_f0,
+            specular_colour: specular.colour.to_array(),
+            specular_weight: specular.weight,
+            specular_weight_mapped: u32::from(specular.weight_map.is_some()),
+            specular_colour_mapped: u32::from(specular.colour_map.is_some()),
+            specular_pad: [0; 2],
+            clearcoat_factor: coat.factor,
+            clearcoat_roughness: coat.roughness,
+            clearcoat_normal_scale: coat.normal_scale,
+            clearcoat_factor_mapped: u32::from(coat.factor_map.is_some()),
+            clearcoat_roughness_mapped: u32::from(coat.roughness_map.is_some()),
+            clearcoat_normal_mapped: u32::from(coat.normal_map.is_some()),
+            clearcoat_pad: [0; 2],
+            base_uv: uv_rows(&t.base),
+            metallic_roughness_uv: uv_rows(&t.metallic_roughness),
+            normal_uv: uv_rows(&t.normal),
+            occlusion_uv: uv_rows(&t.occlusion),
+            emission_uv: uv_rows(&t.emission),
+            specular_uv: uv_rows(&t.specular),
+            specular_colour_uv: uv_rows(&t.specular_colour),
+            clearcoat_uv: uv_rows(&t.clearcoat),
+            clearcoat_roughness_uv: uv_rows(&t.clearcoat_roughness),
+            clearcoat_normal_uv: uv_rows(&t.clearcoat_normal),
+        };
+        bytemuck::bytes_of(&block).to_vec()
     }
 }
 
@@ -297,13 +218,15 @@ pub struct GpuLights;
 
 impl GpuLights {
     /// Bytes before the first light.
-    pub const HEADER: u64 = 16;
+    pub const HEADER: u64 = glsl::Lights::LIGHTS_OFFSET as u64;
 
     /// The buffer's bytes for `lights`.
     pub fn bytes(lights: &[Light]) -> Vec<u8> {
-        let mut bytes = Std430::new()
-            .u32s([lights.len() as u32, 0, 0, 0])
-            .finish(Self::HEADER as usize);
+        let header = glsl::LightsHeader {
+            light_count: lights.len() as u32,
+            _pad0: [0; 3],
+        };
+        let mut bytes = bytemuck::bytes_of(&header).to_vec();
         for light in lights {
             bytes.extend(GpuLight::bytes(light));
         }
@@ -311,12 +234,12 @@ impl GpuLights {
     }
 }
 
-/// One light in the light buffer (std430): 80 bytes.
+/// One light in the light buffer (std430).
 pub struct GpuLight;
 
 impl GpuLight {
     /// Size of one light in bytes.
-    pub const SIZE: u64 = 80;
+    pub const SIZE: u64 = glsl::Light::SIZE as u64;
 
     /// The light's bytes, in `glsl/include/lighting.glsl`'s `Light` layout.
     pub fn bytes(light: &Light) -> Vec<u8> {
@@ -348,23 +271,19 @@ impl GpuLight {
                 [inner.cos(), outer.cos()],
             ),
         };
-        Std430::new()
-            .at(0)
-            .f32s(position.extend(kind).to_array())
-            .at(16)
-            .f32s(direction.extend(exponent).to_array())
-            .at(32)
-            .f32s(light.colour.extend(0.0).to_array())
-            .at(48)
-            .f32s([
+        let block = glsl::Light {
+            position_kind: position.extend(kind).to_array(),
+            direction: direction.extend(exponent).to_array(),
+            colour: light.colour.extend(0.0).to_array(),
+            attenuation: [
                 attenuation.constant,
                 attenuation.linear,
                 attenuation.quadratic,
                 0.0,
-            ])
-            .at(64)
-            .f32s([cone[0], cone[1], light.range.unwrap_or(0.0), 0.0])
-            .finish(Self::SIZE as usize)
+            ],
+            cone: [cone[0], cone[1], light.range.unwrap_or(0.0), 0.0],
+        };
+        bytemuck::bytes_of(&block).to_vec()
     }
 }
 
@@ -383,15 +302,17 @@ pub struct DrawIndices {
 
 impl DrawIndices {
     /// Push-constant bytes.
-    pub const SIZE: u32 = 8;
+    pub const SIZE: u32 = glsl::PUSH_CONSTANT_SIZE;
     // Push constants carry indices only: at most 64 bytes.
-    const _FITS: () = assert!(Self::SIZE <= 64);
+    const _FITS: () = assert!(Self::SIZE <= 64 && Self::SIZE as usize == glsl::Draw::SIZE);
 
     /// The block's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
-        Std430::new()
-            .u32s([self.material, self.view])
-            .finish(Self::SIZE as usize)
+        let block = glsl::Draw {
+            material: self.material,
+            view: self.view,
+        };
+        bytemuck::bytes_of(&block).to_vec()
     }
 }
 

@@ -4,6 +4,7 @@
 
 use std::collections::HashMap;
 
+use super::interface;
 use super::light_kinds::LightKinds;
 use super::passes::post::HDR_FORMAT;
 use crate::error::Result;
@@ -53,28 +54,12 @@ const VERTEX_ATTRIBUTES: [VertexAttribute; 6] = [
 /// Descriptor set 0 of the mesh pipelines (per frame): views, objects, materials, lights, fog,
 /// the environment cube and the sphere map, skin vertices, morph deltas, joint matrices,
 /// morph weights, the irradiance cube, the prefiltered cube and the BRDF table, then the
-/// draw list (each draw's object).
-pub(crate) const FRAME_BINDINGS: [BindingKind; 15] = [
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::SampledTexture,
-    BindingKind::SampledTexture,
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::StorageBuffer,
-    BindingKind::SampledTexture,
-    BindingKind::SampledTexture,
-    BindingKind::SampledTexture,
-    BindingKind::StorageBuffer,
-];
+/// draw list (each draw's object), as the shaders declare them.
+pub(crate) const FRAME_BINDINGS: [BindingKind; 15] = interface::mesh::Set0::<()>::KINDS;
 /// Descriptor set 1 (per material): base texture, three stage textures, gloss, emission and
 /// normal maps, the metallic-roughness and occlusion maps, the specular weight and colour maps,
 /// the clear coat's factor, roughness and normal maps.
-pub(crate) const MATERIAL_BINDINGS: [BindingKind; 14] = [BindingKind::SampledTexture; 14];
+pub(crate) const MATERIAL_BINDINGS: [BindingKind; 14] = interface::mesh::Set1::<()>::KINDS;
 const MESH_SETS: [&[BindingKind]; 2] = [&FRAME_BINDINGS, &MATERIAL_BINDINGS];
 
 /// `constant_id` of `FOG` in `glsl/mesh.frag`.
@@ -497,6 +482,25 @@ mod tests {
             .filter(|&&b| b == BindingKind::StorageBuffer)
             .count();
         assert_eq!(storage as u32, crate::gpu::STORAGE_BUFFERS_PER_STAGE);
+    }
+
+    #[test]
+    fn pipelines_binding_the_frame_set_declare_it_as_the_mesh_shaders_do() {
+        // The background and mirror pipelines bind the mesh pipelines' frame set (set 0) and
+        // are made with its layout: each binding their shaders declare must be that binding.
+        let frame = interface::mesh::SET0_BINDINGS;
+        for (program, declared) in [
+            ("background", &interface::background::SET0_BINDINGS[..]),
+            ("mirror", &interface::mirror::SET0_BINDINGS[..]),
+        ] {
+            for binding in declared {
+                assert!(
+                    frame.contains(binding),
+                    "{program} declares set 0 binding {binding:?}, not the mesh frame set's"
+                );
+            }
+        }
+        assert_eq!(FRAME_BINDINGS.len(), frame.len());
     }
 
     #[test]

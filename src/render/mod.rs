@@ -17,6 +17,7 @@ mod frame_data;
 mod ibl;
 mod ibl_cache;
 mod in_flight;
+pub mod interface;
 mod layouts;
 mod light_kinds;
 mod mesh_pipelines;

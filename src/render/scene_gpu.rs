@@ -289,28 +289,27 @@ impl SceneGpu {
                     None => Descriptor::Texture(&white, &stand_in_sampler),
                 };
                 let stage = |i: usize| texture(material.stages.get(i).map(|s| s.texture));
-                let descriptors = [
-                    texture(material.base_texture),
-                    stage(0),
-                    stage(1),
-                    stage(2),
-                    texture(material.gloss_map),
-                    texture(material.emission_map),
-                    match material.normal_map {
-                        Some(t) => Descriptor::Texture(&textures[t], &samplers[t]),
-                        None => Descriptor::Texture(&flat_normal, &stand_in_sampler),
-                    },
-                    texture(material.metallic_roughness_map),
-                    texture(material.occlusion_map),
-                    texture(material.dielectric_specular.weight_map),
-                    texture(material.dielectric_specular.colour_map),
-                    texture(material.clearcoat.factor_map),
-                    texture(material.clearcoat.roughness_map),
-                    match material.clearcoat.normal_map {
-                        Some(t) => Descriptor::Texture(&textures[t], &samplers[t]),
-                        None => Descriptor::Texture(&flat_normal, &stand_in_sampler),
-                    },
-                ];
+                let normal = |index: Option<usize>| match index {
+                    Some(t) => Descriptor::Texture(&textures[t], &samplers[t]),
+                    None => Descriptor::Texture(&flat_normal, &stand_in_sampler),
+                };
+                let descriptors = super::interface::mesh::Set1 {
+                    base_texture: texture(material.base_texture),
+                    stage0: stage(0),
+                    stage1: stage(1),
+                    stage2: stage(2),
+                    gloss_map: texture(material.gloss_map),
+                    emission_map: texture(material.emission_map),
+                    normal_map: normal(material.normal_map),
+                    metallic_roughness_map: texture(material.metallic_roughness_map),
+                    occlusion_map: texture(material.occlusion_map),
+                    specular_map: texture(material.dielectric_specular.weight_map),
+                    specular_colour_map: texture(material.dielectric_specular.colour_map),
+                    clearcoat_map: texture(material.clearcoat.factor_map),
+                    clearcoat_roughness_map: texture(material.clearcoat.roughness_map),
+                    clearcoat_normal_map: normal(material.clearcoat.normal_map),
+                }
+                .into_array();
                 // Every mesh pipeline has the same set layouts, so any of them allocates it.
                 let any = pipelines
                     .values()

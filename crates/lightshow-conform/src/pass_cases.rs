@@ -17,6 +17,7 @@ use lightshow::gpu::{
 use lightshow::graph::{FrameGraph, GraphCache, ImageSize, Node, QueueType, TransientImageDesc};
 use lightshow::reference::raster::{FlatTriangle, rasterize};
 use lightshow::render::OffscreenTarget;
+use lightshow::render::interface::storage_pattern as pattern;
 
 const SIZE: (u32, u32) = (64, 48);
 
@@ -79,31 +80,38 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
     // fill A (compute write) -> accumulate A (compute read-modify-write) -> copy A to B
     // (compute read of A, write of B) -> readback of B. A stays in GENERAL throughout, so no
     // layout transition hides a missing barrier.
-    let one: &[BindingKind] = &[BindingKind::StorageImage];
-    let two: &[BindingKind] = &[BindingKind::StorageImage, BindingKind::StorageImage];
-    let fill = ComputePipeline::new(ctx, "fill", &shaders::STORAGE_PATTERN_COMP_FILL, &[one], 32)?;
+    // `fill` and `accumulate` declare binding 0 (`image`) only; `swizzle_copy` both.
+    let two: &[BindingKind] = &pattern::Set0::<()>::KINDS;
+    let one = &two[..1];
+    let push_size = pattern::PUSH_CONSTANT_SIZE;
+    let fill = ComputePipeline::new(
+        ctx,
+        "fill",
+        &shaders::STORAGE_PATTERN_COMP_FILL,
+        &[one],
+        push_size,
+    )?;
     let accumulate = ComputePipeline::new(
         ctx,
         "accumulate",
         &shaders::STORAGE_PATTERN_COMP_ACCUMULATE,
         &[one],
-        32,
+        push_size,
     )?;
     let copy = ComputePipeline::new(
         ctx,
         "swizzle copy",
         &shaders::STORAGE_PATTERN_COMP_SWIZZLE_COPY,
         &[two],
-        32,
+        push_size,
     )?;
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
-    // std430: ivec2 size, 8 bytes of padding, vec4 add.
-    let push: Vec<u8> = [SIZE.0 as i32, SIZE.1 as i32, 0, 0]
-        .iter()
-        .flat_map(|v| v.to_ne_bytes())
-        .chain(ADD.iter().flat_map(|v| v.to_ne_bytes()))
-        .collect();
-    let push = &push;
+    let push = pattern::Pattern {
+        size: [SIZE.0 as i32, SIZE.1 as i32],
+        _pad0: [0; 2],
+        add: ADD,
+    };
+    let push = bytemuck::bytes_of(&push);
     let mut graph = FrameGraph::new(SIZE.0, SIZE.1);
     let desc = TransientImageDesc::new(ImageSize::Output, Format::Rgba8Unorm);
     let a = graph.create_image("A", desc);
@@ -137,10 +145,11 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
             let set = pass.descriptor_set(
                 copy,
                 0,
-                &[
-                    Descriptor::StorageLevel(pass.image(a), 0),
-                    Descriptor::StorageLevel(pass.image(b), 0),
-                ],
+                &pattern::Set0 {
+                    image: Descriptor::StorageLevel(pass.image(a), 0),
+                    destination: Descriptor::StorageLevel(pass.image(b), 0),
+                }
+                .into_array(),
             )?;
             record_dispatch(pass.recorder(), copy, &set, push);
             Ok(())

@@ -23,7 +23,7 @@ pub(crate) fn background_pipeline(ctx: &GpuContext) -> Result<GraphicsPipeline> 
             vertex_stride: 0,
             attributes: &[],
             sets: &[&crate::render::mesh_pipelines::FRAME_BINDINGS],
-            push_constant_size: DrawIndices::SIZE,
+            push_constant_size: crate::render::interface::background::PUSH_CONSTANT_SIZE,
             colour_format: HDR_FORMAT,
             depth_stencil: true,
             constants: &[],

@@ -10,10 +10,11 @@ use super::post::HDR_FORMAT;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, ColourOutput, ComputePipeline, Descriptor, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Sampler, ShaderStage, Subresources,
+    Access, ColourOutput, ComputePipeline, Descriptor, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
+    Sampler, ShaderStage, Subresources,
 };
 use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::render::interface;
 use crate::scene::{SphereMap, UpAxis};
 
 /// The pipelines that make environment maps.
@@ -31,15 +32,15 @@ impl EnvironmentPipelines {
                 ctx,
                 "equirect to cube",
                 &shaders::EQUIRECT_TO_CUBE_COMP,
-                &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
-                EQUIRECT_PUSH_SIZE,
+                &[&interface::equirect_to_cube::Set0::<()>::KINDS],
+                interface::equirect_to_cube::PUSH_CONSTANT_SIZE,
             )?,
             cube_downsample: ComputePipeline::new(
                 ctx,
                 "cube downsample",
                 &shaders::CUBE_DOWNSAMPLE_COMP,
-                &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
-                4,
+                &[&interface::cube_downsample::Set0::<()>::KINDS],
+                interface::cube_downsample::PUSH_CONSTANT_SIZE,
             )?,
             sphere: GraphicsPipeline::new(
                 ctx,
@@ -49,8 +50,8 @@ impl EnvironmentPipelines {
                     fragment: &shaders::SPHERE_MAP_FRAG,
                     vertex_stride: 0,
                     attributes: &[],
-                    sets: &[&[BindingKind::SampledTexture]],
-                    push_constant_size: 36,
+                    sets: &[&interface::sphere_map::Set0::<()>::KINDS],
+                    push_constant_size: interface::sphere_map::PUSH_CONSTANT_SIZE,
                     colour_format: HDR_FORMAT,
                     depth_stencil: false,
                     constants: &[],
@@ -62,18 +63,19 @@ impl EnvironmentPipelines {
     }
 }
 
-/// `equirect_to_cube.comp`'s push constants: `mat3 world_to_environment` (std430: three
-/// columns, each padded to 16 bytes) at 0, then `uint side` at 48.
-const EQUIRECT_PUSH_SIZE: u32 = 52;
-
+/// `equirect_to_cube.comp`'s push constants.
 fn equirect_push(world_to_environment: glam::Mat3, side: u32) -> Vec<u8> {
-    let mut bytes = Vec::with_capacity(EQUIRECT_PUSH_SIZE as usize);
-    for column in world_to_environment.to_cols_array_2d() {
-        bytes.extend(column.iter().chain(&[0.0]).flat_map(|v| v.to_ne_bytes()));
-    }
-    bytes.extend(side.to_ne_bytes());
-    debug_assert_eq!(bytes.len(), EQUIRECT_PUSH_SIZE as usize);
-    bytes
+    // A mat3's columns are padded to 16 bytes in std430.
+    let column = |c: glam::Vec3| c.extend(0.0).to_array();
+    let block = interface::equirect_to_cube::Resample {
+        world_to_environment: [
+            column(world_to_environment.x_axis),
+            column(world_to_environment.y_axis),
+            column(world_to_environment.z_axis),
+        ],
+        side,
+    };
+    bytemuck::bytes_of(&block).to_vec()
 }
 
 /// Adds the pass resampling the equirectangular `source` (sampled through `sampler`) into
@@ -107,10 +109,11 @@ pub fn add_equirect_pass<'a>(
             let set = pass.descriptor_set(
                 &pipelines.equirect,
                 0,
-                &[
-                    Descriptor::Texture(pass.image(source), sampler),
-                    Descriptor::StorageLevel(pass.image(target), 0),
-                ],
+                &interface::equirect_to_cube::Set0 {
+                    equirect: Descriptor::Texture(pass.image(source), sampler),
+                    cube: Descriptor::StorageLevel(pass.image(target), 0),
+                }
+                .into_array(),
             )?;
             let rec = pass.recorder();
             rec.bind_pipeline(&pipelines.equirect);
@@ -172,15 +175,19 @@ pub fn add_cube_mip_passes<'a>(
                         let set = pass.descriptor_set(
                             pipeline,
                             0,
-                            &[
-                                Descriptor::TextureLevel(img, level - 1, sampler),
-                                Descriptor::StorageLevel(img, level),
-                            ],
+                            &interface::cube_downsample::Set0 {
+                                source: Descriptor::TextureLevel(img, level - 1, sampler),
+                                destination: Descriptor::StorageLevel(img, level),
+                            }
+                            .into_array(),
                         )?;
                         let rec = pass.recorder();
                         rec.bind_pipeline(pipeline);
                         rec.bind_descriptor_set(pipeline, 0, &set);
-                        rec.push_constants(pipeline, &destination_side.to_ne_bytes());
+                        let push = interface::cube_downsample::Size {
+                            side: destination_side,
+                        };
+                        rec.push_constants(pipeline, bytemuck::bytes_of(&push));
                         rec.dispatch(destination_side.div_ceil(8), destination_side.div_ceil(8), 6);
                         Ok(())
                     });
@@ -195,20 +202,12 @@ fn sphere_push(map: &SphereMap) -> Vec<u8> {
         Some((d, c, m)) => (d, c, m, 1.0),
         None => (Vec3::Z, Vec3::ZERO, 1.0, 0.0),
     };
-    [
-        direction.x,
-        direction.y,
-        direction.z,
-        exponent,
-        colour.x,
-        colour.y,
-        colour.z,
-        on,
-        map.size as f32,
-    ]
-    .iter()
-    .flat_map(|v| v.to_ne_bytes())
-    .collect()
+    let block = interface::sphere_map::SphereMap {
+        highlight_direction: direction.extend(exponent).to_array(),
+        highlight_colour: colour.extend(on).to_array(),
+        side: map.size as f32,
+    };
+    bytemuck::bytes_of(&block).to_vec()
 }
 
 /// Adds the pass making the classic sphere map `target` (a `map.size`² HDR image) from
@@ -230,7 +229,10 @@ pub fn add_sphere_map_pass<'a>(
             let set = pass.descriptor_set(
                 &pipelines.sphere,
                 0,
-                &[Descriptor::Texture(pass.image(cube), sampler)],
+                &interface::sphere_map::Set0 {
+                    environment: Descriptor::Texture(pass.image(cube), sampler),
+                }
+                .into_array(),
             )?;
             let rec = pass.recorder();
             rec.bind_pipeline(&pipelines.sphere);

@@ -4,10 +4,9 @@
 
 use crate::error::Result;
 use crate::gpu::shaders;
-use crate::gpu::{
-    Access, BindingKind, ComputePipeline, Descriptor, GpuContext, Sampler, ShaderStage, Subresources,
-};
+use crate::gpu::{Access, ComputePipeline, Descriptor, GpuContext, Sampler, ShaderStage, Subresources};
 use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::render::interface;
 
 /// Texels per side of the BRDF table.
 pub const BRDF_TABLE_SIZE: u32 = 64;
@@ -36,35 +35,30 @@ pub struct IblPipelines {
 impl IblPipelines {
     /// Creates them.
     pub fn new(ctx: &GpuContext) -> Result<Self> {
-        let sampled_to_storage = [BindingKind::SampledTexture, BindingKind::StorageImage];
         Ok(Self {
             brdf: ComputePipeline::new(
                 ctx,
                 "ibl brdf table",
                 &shaders::IBL_BRDF_COMP,
-                &[&[BindingKind::StorageImage]],
-                8,
+                &[&interface::ibl_brdf::Set0::<()>::KINDS],
+                interface::ibl_brdf::PUSH_CONSTANT_SIZE,
             )?,
             irradiance: ComputePipeline::new(
                 ctx,
                 "ibl irradiance",
                 &shaders::IBL_IRRADIANCE_COMP,
-                &[&sampled_to_storage],
-                12,
+                &[&interface::ibl_irradiance::Set0::<()>::KINDS],
+                interface::ibl_irradiance::PUSH_CONSTANT_SIZE,
             )?,
             prefilter: ComputePipeline::new(
                 ctx,
                 "ibl prefilter",
                 &shaders::IBL_PREFILTER_COMP,
-                &[&sampled_to_storage],
-                12,
+                &[&interface::ibl_prefilter::Set0::<()>::KINDS],
+                interface::ibl_prefilter::PUSH_CONSTANT_SIZE,
             )?,
         })
     }
-}
-
-fn words(values: &[u32]) -> Vec<u8> {
-    values.iter().flat_map(|v| v.to_ne_bytes()).collect()
 }
 
 /// Adds the pass writing the BRDF table into `table` (a [`BRDF_TABLE_SIZE`]² RGBA16F image).
@@ -81,12 +75,19 @@ pub fn add_brdf_table_pass<'a>(
             let set = pass.descriptor_set(
                 &pipelines.brdf,
                 0,
-                &[Descriptor::StorageLevel(pass.image(target), 0)],
+                &interface::ibl_brdf::Set0 {
+                    table: Descriptor::StorageLevel(pass.image(target), 0),
+                }
+                .into_array(),
             )?;
             let rec = pass.recorder();
             rec.bind_pipeline(&pipelines.brdf);
             rec.bind_descriptor_set(&pipelines.brdf, 0, &set);
-            rec.push_constants(&pipelines.brdf, &words(&[BRDF_TABLE_SIZE, BRDF_TABLE_SAMPLES]));
+            let push = interface::ibl_brdf::Table {
+                size: BRDF_TABLE_SIZE,
+                samples: BRDF_TABLE_SAMPLES,
+            };
+            rec.push_constants(&pipelines.brdf, bytemuck::bytes_of(&push));
             rec.dispatch(BRDF_TABLE_SIZE.div_ceil(8), BRDF_TABLE_SIZE.div_ceil(8), 1);
             Ok(())
         });
@@ -120,16 +121,22 @@ pub fn add_ibl_cube_passes<'a>(
             let set = pass.descriptor_set(
                 &pipelines.irradiance,
                 0,
-                &[
-                    Descriptor::Texture(pass.image(environment), sampler),
-                    Descriptor::StorageLevel(pass.image(target), 0),
-                ],
+                &interface::ibl_irradiance::Set0 {
+                    environment: Descriptor::Texture(pass.image(environment), sampler),
+                    irradiance: Descriptor::StorageLevel(pass.image(target), 0),
+                }
+                .into_array(),
             )?;
             let rec = pass.recorder();
             rec.bind_pipeline(&pipelines.irradiance);
             rec.bind_descriptor_set(&pipelines.irradiance, 0, &set);
             let (theta, phi) = IRRADIANCE_GRID;
-            rec.push_constants(&pipelines.irradiance, &words(&[IRRADIANCE_SIDE, theta, phi]));
+            let push = interface::ibl_irradiance::Grid {
+                side: IRRADIANCE_SIDE,
+                theta_steps: theta,
+                phi_steps: phi,
+            };
+            rec.push_constants(&pipelines.irradiance, bytemuck::bytes_of(&push));
             rec.dispatch(IRRADIANCE_SIDE.div_ceil(8), IRRADIANCE_SIDE.div_ceil(8), 6);
             Ok(())
         });
@@ -152,17 +159,21 @@ pub fn add_ibl_cube_passes<'a>(
                 let set = pass.descriptor_set(
                     &pipelines.prefilter,
                     0,
-                    &[
-                        Descriptor::Texture(pass.image(environment), sampler),
-                        Descriptor::StorageLevel(pass.image(cube), mip),
-                    ],
+                    &interface::ibl_prefilter::Set0 {
+                        environment: Descriptor::Texture(pass.image(environment), sampler),
+                        prefiltered: Descriptor::StorageLevel(pass.image(cube), mip),
+                    }
+                    .into_array(),
                 )?;
                 let rec = pass.recorder();
                 rec.bind_pipeline(&pipelines.prefilter);
                 rec.bind_descriptor_set(&pipelines.prefilter, 0, &set);
-                let mut push = words(&[side, PREFILTER_SAMPLES]);
-                push.extend(roughness.to_ne_bytes());
-                rec.push_constants(&pipelines.prefilter, &push);
+                let push = interface::ibl_prefilter::Level {
+                    side,
+                    samples: PREFILTER_SAMPLES,
+                    roughness,
+                };
+                rec.push_constants(&pipelines.prefilter, bytemuck::bytes_of(&push));
                 rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
                 Ok(())
             });

@@ -11,10 +11,11 @@ use std::rc::Rc;
 use crate::error::{Error, Result};
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, ComputePipeline, Descriptor, Format, GpuContext, ImageDimension, Sampler,
-    ShaderStage, Subresources,
+    Access, ComputePipeline, Descriptor, Format, GpuContext, ImageDimension, Sampler, ShaderStage,
+    Subresources,
 };
 use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::render::interface;
 use crate::sampling::{AddressMode, SamplerDesc};
 
 /// How one mip level is made.
@@ -156,7 +157,6 @@ impl MipGenerator {
         if let Some((_, p)) = self.pipelines.borrow().iter().find(|(k, _)| *k == key) {
             return Ok(p.clone());
         }
-        let bindings: &[BindingKind] = &[BindingKind::SampledTexture, BindingKind::StorageImage];
         let name = format!(
             "downsample {}{}{}",
             shader.variant,
@@ -168,8 +168,8 @@ impl MipGenerator {
             ctx,
             &name,
             shader,
-            &[bindings],
-            32,
+            &[&interface::downsample::Set0::<()>::KINDS],
+            interface::downsample::PUSH_CONSTANT_SIZE,
             &constants,
         )?);
         self.pipelines.borrow_mut().push((key, pipeline.clone()));
@@ -269,20 +269,21 @@ pub fn add_mip_passes<'a>(
                         let set = pass.descriptor_set(
                             &*pipeline,
                             0,
-                            &[
-                                Descriptor::TextureLevel(img, level - 1, &generator.sampler),
-                                Descriptor::StorageLevel(img, level),
-                            ],
+                            &interface::downsample::Set0 {
+                                source: Descriptor::TextureLevel(img, level - 1, &generator.sampler),
+                                destination: Descriptor::StorageLevel(img, level),
+                            }
+                            .into_array(),
                         )?;
-                        let push: Vec<u8> =
-                            [source[0], source[1], source[2], 0, dest[0], dest[1], dest[2], 0]
-                                .iter()
-                                .flat_map(|v| v.to_ne_bytes())
-                                .collect();
+                        let size = |s: [u32; 3]| [s[0] as i32, s[1] as i32, s[2] as i32, 0];
+                        let push = interface::downsample::Sizes {
+                            source_size: size(source),
+                            destination_size: size(dest),
+                        };
                         let rec = pass.recorder();
                         rec.bind_pipeline(&*pipeline);
                         rec.bind_descriptor_set(&*pipeline, 0, &set);
-                        rec.push_constants(&*pipeline, &push);
+                        rec.push_constants(&*pipeline, bytemuck::bytes_of(&push));
                         let depth_groups = if group == 4 { dest[2].div_ceil(4) } else { 1 };
                         rec.dispatch(dest[0].div_ceil(group), dest[1].div_ceil(group), depth_groups);
                         Ok(())

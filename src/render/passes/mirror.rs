@@ -23,6 +23,7 @@ use crate::gpu::{
     VertexFormat,
 };
 use crate::graph::{FrameGraph, QueueType};
+use crate::render::interface;
 use crate::scene::Mirror;
 
 /// The mirror shaders' push constant (`MirrorDraw` in `glsl/include/mirror_draw.glsl`).
@@ -38,15 +39,17 @@ pub struct MirrorDraw {
 
 impl MirrorDraw {
     /// Bytes of the block.
-    pub const SIZE: u32 = 32;
+    pub const SIZE: u32 = interface::mirror::PUSH_CONSTANT_SIZE;
 
     fn to_bytes(self) -> Vec<u8> {
-        let words = [self.view, u32::from(self.at_far), 0, 0];
-        words
-            .iter()
-            .flat_map(|w| w.to_ne_bytes())
-            .chain(self.colour.to_array().iter().flat_map(|c| c.to_ne_bytes()))
-            .collect()
+        let block = interface::mirror::MirrorDraw {
+            view: self.view,
+            at_far: u32::from(self.at_far),
+            pad0: 0,
+            pad1: 0,
+            colour: self.colour.to_array(),
+        };
+        bytemuck::bytes_of(&block).to_vec()
     }
 }
 

@@ -5,11 +5,12 @@ use super::readback::add_readback_pass;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, BindingKind, ComputePipeline, Descriptor, Format, GpuContext, Image, ImageDesc, ImageDimension,
-    ImageUsage, Readback, Sampler, ShaderStage, SyncState,
+    Access, ComputePipeline, Descriptor, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage,
+    Readback, Sampler, ShaderStage, SyncState,
 };
 use crate::graph::{FrameGraph, GraphCache, ImageNode, QueueType};
 use crate::reference::normal_map::{HeightEdges, NormalMapParams};
+use crate::render::interface;
 use crate::render::upload_image;
 use crate::sampling::{AddressMode, SamplerDesc};
 
@@ -27,8 +28,8 @@ impl NormalMapBuilder {
                 ctx,
                 "normal map",
                 &shaders::NORMAL_MAP_COMP,
-                &[&[BindingKind::SampledTexture, BindingKind::StorageImage]],
-                20,
+                &[&interface::normal_map::Set0::<()>::KINDS],
+                interface::normal_map::PUSH_CONSTANT_SIZE,
             )?,
             sampler: Sampler::new(ctx, &SamplerDesc::NEAREST.with_address(AddressMode::ClampToEdge))?,
         })
@@ -54,21 +55,22 @@ impl NormalMapBuilder {
                 let set = pass.descriptor_set(
                     &self.pipeline,
                     0,
-                    &[
-                        Descriptor::TextureLevel(source, 0, &self.sampler),
-                        Descriptor::StorageLevel(target, 0),
-                    ],
+                    &interface::normal_map::Set0 {
+                        height_map: Descriptor::TextureLevel(source, 0, &self.sampler),
+                        normal_map: Descriptor::StorageLevel(target, 0),
+                    }
+                    .into_array(),
                 )?;
-                let mut push = Vec::with_capacity(20);
-                push.extend((source.width() as i32).to_ne_bytes());
-                push.extend((source.height() as i32).to_ne_bytes());
-                push.extend(params.strength.to_ne_bytes());
-                push.extend(i32::from(params.edges == HeightEdges::Wrap).to_ne_bytes());
-                push.extend(i32::from(params.invert_y).to_ne_bytes());
+                let push = interface::normal_map::Params {
+                    size: [source.width() as i32, source.height() as i32],
+                    strength: params.strength,
+                    wrap: i32::from(params.edges == HeightEdges::Wrap),
+                    invert_y: i32::from(params.invert_y),
+                };
                 let rec = pass.recorder();
                 rec.bind_pipeline(&self.pipeline);
                 rec.bind_descriptor_set(&self.pipeline, 0, &set);
-                rec.push_constants(&self.pipeline, &push);
+                rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push));
                 rec.dispatch(source.width().div_ceil(8), source.height().div_ceil(8), 1);
                 Ok(())
             });

@@ -7,6 +7,7 @@ use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{Access, Descriptor, Format, GpuContext, GraphicsPipeline, Sampler, ShaderStage};
 use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::render::interface;
 use crate::scene::Tonemap;
 
 /// The output pipeline and the sampler it reads the HDR image through.
@@ -19,7 +20,14 @@ impl OutputPipeline {
     /// Creates the pipeline (writing [`Format::Rgba8Unorm`]).
     pub fn new(ctx: &GpuContext) -> Result<Self> {
         Ok(Self {
-            pipeline: fullscreen_pipeline(ctx, "output", &shaders::OUTPUT_FRAG, Format::Rgba8Unorm, 8)?,
+            pipeline: fullscreen_pipeline(
+                ctx,
+                "output",
+                &shaders::OUTPUT_FRAG,
+                Format::Rgba8Unorm,
+                &[&interface::output::Set0::<()>::KINDS],
+                interface::output::PUSH_CONSTANT_SIZE,
+            )?,
             sampler: fullscreen_sampler(ctx)?,
         })
     }
@@ -64,10 +72,10 @@ pub fn add_output_pass<'a>(
     target: &mut ImageNode,
 ) {
     let transform = transform.into();
-    // std430 `Output`: tonemap, straight_alpha.
-    let mut push = [0u8; 8];
-    push[..4].copy_from_slice(&tonemap_code(transform.tonemap).to_ne_bytes());
-    push[4..].copy_from_slice(&u32::from(transform.straight_alpha).to_ne_bytes());
+    let push = interface::output::Output {
+        tonemap: tonemap_code(transform.tonemap),
+        straight_alpha: u32::from(transform.straight_alpha),
+    };
     graph
         .pass("output", QueueType::Graphics)
         .read(hdr, Access::SampledRead(ShaderStage::Fragment))
@@ -76,12 +84,15 @@ pub fn add_output_pass<'a>(
             let set = pass.descriptor_set(
                 &output.pipeline,
                 0,
-                &[Descriptor::Texture(pass.image(hdr), &output.sampler)],
+                &interface::output::Set0 {
+                    hdr: Descriptor::Texture(pass.image(hdr), &output.sampler),
+                }
+                .into_array(),
             )?;
             let rec = pass.recorder();
             rec.bind_pipeline(&output.pipeline);
             rec.bind_descriptor_set(&output.pipeline, 0, &set);
-            rec.push_constants(&output.pipeline, &push);
+            rec.push_constants(&output.pipeline, bytemuck::bytes_of(&push));
             rec.draw_range(3, 0);
             Ok(())
         });

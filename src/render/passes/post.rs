@@ -8,6 +8,7 @@ use crate::gpu::{
     GraphicsPipelineDesc, Sampler, ShaderStage,
 };
 use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::render::interface;
 use crate::sampling::{AddressMode, SamplerDesc};
 
 /// The format of the HDR images shading and post effects write (linear light).
@@ -39,12 +40,14 @@ impl PostEffect {
     }
 }
 
-/// A full-screen pipeline reading one texture (`fragment`) and writing `format`.
+/// A full-screen pipeline of `fragment` (its descriptor `sets` and push constants as the
+/// fragment shader declares them) writing `format`.
 pub(crate) fn fullscreen_pipeline(
     ctx: &GpuContext,
     name: &str,
     fragment: &'static ShaderBinary,
     format: Format,
+    sets: &[&[BindingKind]],
     push_constant_size: u32,
 ) -> Result<GraphicsPipeline> {
     GraphicsPipeline::new(
@@ -55,7 +58,7 @@ pub(crate) fn fullscreen_pipeline(
             fragment,
             vertex_stride: 0,
             attributes: &[],
-            sets: &[&[BindingKind::SampledTexture]],
+            sets,
             push_constant_size,
             colour_format: format,
             depth_stencil: false,
@@ -86,8 +89,8 @@ impl PostPipelines {
                 ctx,
                 &format!("post {effect:?}"),
                 effect.shader(),
-                &[&[BindingKind::StorageImage]],
-                8,
+                &[&interface::post::Set0::<()>::KINDS],
+                interface::post::PUSH_CONSTANT_SIZE,
             )
         };
         Ok(Self {
@@ -122,12 +125,21 @@ pub fn add_post_pass<'a>(
         .record(move |pass| {
             let img = pass.image(image);
             let (width, height) = (img.width(), img.height());
-            let set = pass.descriptor_set(pipeline, 0, &[Descriptor::StorageLevel(img, 0)])?;
-            let size: Vec<u8> = [width, height].iter().flat_map(|v| v.to_ne_bytes()).collect();
+            let set = pass.descriptor_set(
+                pipeline,
+                0,
+                &interface::post::Set0 {
+                    colour: Descriptor::StorageLevel(img, 0),
+                }
+                .into_array(),
+            )?;
+            let size = interface::post::Size {
+                size: [width, height],
+            };
             let rec = pass.recorder();
             rec.bind_pipeline(pipeline);
             rec.bind_descriptor_set(pipeline, 0, &set);
-            rec.push_constants(pipeline, &size);
+            rec.push_constants(pipeline, bytemuck::bytes_of(&size));
             rec.dispatch(width.div_ceil(8), height.div_ceil(8), 1);
             Ok(())
         });

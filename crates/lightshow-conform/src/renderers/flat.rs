@@ -35,7 +35,7 @@ fn flat_pipeline(ctx: &GpuContext, depth: bool, output: ColourOutput) -> Result<
                 offset: 0,
             }],
             sets: &[],
-            push_constant_size: 16,
+            push_constant_size: lightshow::render::interface::flat::PUSH_CONSTANT_SIZE,
             colour_format: Format::Rgba8Unorm,
             depth_stencil: depth,
             constants: &[],
@@ -241,12 +241,10 @@ fn record_triangles(
     first_vertex: u32,
 ) {
     for (i, triangle) in triangles.iter().enumerate() {
-        let colour: Vec<u8> = triangle
-            .colour
-            .iter()
-            .flat_map(|&c| unorm8_to_f32(c).to_ne_bytes())
-            .collect();
-        rec.push_constants(pipeline, &colour);
+        let colour = lightshow::render::interface::flat::Flat {
+            colour: triangle.colour.map(unorm8_to_f32),
+        };
+        rec.push_constants(pipeline, bytemuck::bytes_of(&colour));
         rec.draw_range(3, first_vertex + 3 * i as u32);
     }
 }

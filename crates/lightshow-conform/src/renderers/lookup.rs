@@ -3,8 +3,8 @@
 use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
-    Access, BindingKind, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Image, Sampler, ShaderStage,
+    Access, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
+    Image, Sampler, ShaderStage,
 };
 use lightshow::graph::{FrameGraph, GraphCache, QueueType};
 use lightshow::render::OffscreenTarget;
@@ -46,8 +46,8 @@ impl LookupRenderer {
                     fragment,
                     vertex_stride: 0,
                     attributes: &[],
-                    sets: &[&[BindingKind::SampledTexture]],
-                    push_constant_size: 64,
+                    sets: &[&lightshow::render::interface::lookup::Set0::<()>::KINDS],
+                    push_constant_size: lightshow::render::interface::lookup::PUSH_CONSTANT_SIZE,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
                     constants: &[],
@@ -77,15 +77,18 @@ impl LookupRenderer {
             .find(|(s, _)| *s == shape)
             .expect("one pipeline per shape")
             .1;
-        let mut push: Vec<f32> = params.iter().flatten().copied().collect();
-        push.extend([target.width() as f32, target.height() as f32, 0.0, 0.0]);
-        let push: Vec<u8> = push.iter().flat_map(|v| v.to_ne_bytes()).collect();
+        let push = lightshow::render::interface::lookup::Lookup {
+            a: params[0],
+            b: params[1],
+            c: params[2],
+            size: [target.width() as f32, target.height() as f32, 0.0, 0.0],
+        };
         let sampled = Access::SampledRead(ShaderStage::Fragment);
         let mut graph = FrameGraph::new(target.width(), target.height());
         let mut colour = target.import_colour(&mut graph);
         let texture_node =
             graph.import_image("lookup texture", texture, sampled.state(), Some(sampled.state()));
-        let push = &push;
+        let push = bytemuck::bytes_of(&push);
         graph
             .pass(&format!("lookup {shape:?}"), QueueType::Graphics)
             .clear(
@@ -98,7 +101,10 @@ impl LookupRenderer {
                 let set = pass.descriptor_set(
                     pipeline,
                     0,
-                    &[Descriptor::Texture(pass.image(texture_node), sampler)],
+                    &lightshow::render::interface::lookup::Set0 {
+                        lookup_texture: Descriptor::Texture(pass.image(texture_node), sampler),
+                    }
+                    .into_array(),
                 )?;
                 let rec = pass.recorder();
                 rec.bind_pipeline(pipeline);

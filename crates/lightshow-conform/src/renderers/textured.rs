@@ -4,9 +4,8 @@
 use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
-    Access, BindingKind, Buffer, BufferUsage, ClearValue, ColourOutput, Descriptor, Format, GpuContext,
-    GraphicsPipeline, GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute,
-    VertexFormat,
+    Access, Buffer, BufferUsage, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,
+    GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute, VertexFormat,
 };
 use lightshow::graph::{FrameGraph, GraphCache, QueueType};
 use lightshow::reference::raster::TexturedQuad;
@@ -81,8 +80,8 @@ impl TexturedQuadRenderer {
                             offset: 16,
                         },
                     ],
-                    sets: &[&[BindingKind::SampledTexture]],
-                    push_constant_size: 0,
+                    sets: &[&lightshow::render::interface::textured::Set0::<()>::KINDS],
+                    push_constant_size: lightshow::render::interface::textured::PUSH_CONSTANT_SIZE,
                     colour_format: Format::Rgba8Unorm,
                     depth_stencil: false,
                     constants: &[],
@@ -136,7 +135,10 @@ impl TexturedQuadRenderer {
                 let set = pass.descriptor_set(
                     pipeline,
                     0,
-                    &[Descriptor::Texture(pass.image(texture_node), sampler)],
+                    &lightshow::render::interface::textured::Set0 {
+                        base_texture: Descriptor::Texture(pass.image(texture_node), sampler),
+                    }
+                    .into_array(),
                 )?;
                 let vertices = pass.buffer(vertex_input);
                 let rec = pass.recorder();
