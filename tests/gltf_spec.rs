@@ -855,6 +855,47 @@ fn render_lit(json: &Value, sun: bool) -> image::RgbaImage {
     image
 }
 
+/// TextureTransformMultiTest's transform: offset (1, 1), rotation π, scale (0.5, 1).
+const TRANSFORM: (Vec2, f32, Vec2) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
+
+/// Renders the file `file(texture_info, map)` makes three ways: `map` with [`TRANSFORM`] in
+/// its texture info, the map baked by the specification's formula with none, and `map` with
+/// none. The first must equal the second inside texels, and differ from the third in over a
+/// quarter of them. Returns the third, for further comparisons.
+fn assert_transform_draws_as_baked(
+    what: &str,
+    map: &image::RgbaImage,
+    sun: bool,
+    file: impl Fn(Value, Option<&image::RgbaImage>) -> Value,
+) -> image::RgbaImage {
+    let (offset, rotation, scale) = TRANSFORM;
+    let transform = json!({ "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() });
+    let transformed = render_lit(
+        &file(
+            json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } }),
+            Some(map),
+        ),
+        sun,
+    );
+    let sample = render_lit(
+        &file(json!({ "index": 0 }), Some(&baked(map, offset, rotation, scale))),
+        sun,
+    );
+    let untransformed = render_lit(&file(json!({ "index": 0 }), Some(map)), sun);
+    let (compared, off) = differing_inside_texels(&transformed, &sample);
+    assert!(compared > 1000, "{what}: {compared} pixels compared");
+    assert_eq!(
+        off, 0,
+        "{what}: {off} of {compared} pixels differ from the baked map's"
+    );
+    let (_, moved) = differing_inside_texels(&transformed, &untransformed);
+    assert!(
+        moved > compared / 4,
+        "{what}: the transform changed only {moved} pixels"
+    );
+    untransformed
+}
+
 /// Pixels that differ by more than 2 codes, away from the 4×4 maps' texel edges (within 2
 /// pixels of one, rasterisation and filtering precision decide).
 fn differing_inside_texels(a: &image::RgbaImage, b: &image::RgbaImage) -> (usize, usize) {
@@ -882,8 +923,6 @@ fn differing_inside_texels(a: &image::RgbaImage, b: &image::RgbaImage) -> (usize
 /// formula and no transform; and differently from the map untransformed.
 #[test]
 fn transformed_normal_and_occlusion_maps_draw_as_their_baked_maps() {
-    let (offset, rotation, scale) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
-    let transform = json!({ "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() });
     // Normals tilted differently in every texel; occlusion falling across the map.
     let normals = map_4x4(|i, j| {
         let n = Vec3::new((i as f32 - 1.5) * 0.4, (j as f32 - 1.5) * 0.4, 1.0).normalize() * 0.5 + 0.5;
@@ -900,32 +939,7 @@ fn transformed_normal_and_occlusion_maps_draw_as_their_baked_maps() {
             m[slot] = texture;
             m
         };
-        let transformed = render_lit(
-            &quad_file(
-                with(json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } })),
-                Some(map),
-            ),
-            sun,
-        );
-        let sample = render_lit(
-            &quad_file(
-                with(json!({ "index": 0 })),
-                Some(&baked(map, offset, rotation, scale)),
-            ),
-            sun,
-        );
-        let untransformed = render_lit(&quad_file(with(json!({ "index": 0 })), Some(map)), sun);
-        let (compared, off) = differing_inside_texels(&transformed, &sample);
-        assert!(compared > 1000, "{slot}: {compared} pixels compared");
-        assert_eq!(
-            off, 0,
-            "{slot}: {off} of {compared} pixels differ from the baked map's"
-        );
-        let (_, moved) = differing_inside_texels(&transformed, &untransformed);
-        assert!(
-            moved > compared / 4,
-            "{slot}: the transform changed only {moved} pixels"
-        );
+        assert_transform_draws_as_baked(slot, map, sun, |texture, map| quad_file(with(texture), map));
     }
 }
 
@@ -1305,8 +1319,6 @@ fn specular_maps_draw_as_their_factors_and_baked_maps() {
         );
     }
 
-    let (offset, rotation, scale) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
-    let transform = json!({ "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() });
     let weights = map_4x4(|i, j| [180, 20, 200, 20 + 60 * i as u8 + 8 * j as u8]);
     let colours = map_4x4(|i, j| [40 + 60 * i as u8, 200 - 40 * j as u8, 90, 255]);
     for (slot, map, extra) in [
@@ -1322,32 +1334,9 @@ fn specular_maps_draw_as_their_factors_and_baked_maps() {
             e[slot] = texture;
             e
         };
-        let transformed = render_lit(
-            &specular_quad(
-                with(json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } })),
-                Some(map),
-            ),
-            false,
-        );
-        let sample = render_lit(
-            &specular_quad(
-                with(json!({ "index": 0 })),
-                Some(&baked(map, offset, rotation, scale)),
-            ),
-            false,
-        );
-        let untransformed = render_lit(&specular_quad(with(json!({ "index": 0 })), Some(map)), false);
-        let (compared, off) = differing_inside_texels(&transformed, &sample);
-        assert!(compared > 1000, "{slot}: {compared} pixels compared");
-        assert_eq!(
-            off, 0,
-            "{slot}: {off} of {compared} pixels differ from the baked map's"
-        );
-        let (_, moved) = differing_inside_texels(&transformed, &untransformed);
-        assert!(
-            moved > compared / 4,
-            "{slot}: the transform changed only {moved} pixels"
-        );
+        let untransformed = assert_transform_draws_as_baked(slot, map, false, |texture, map| {
+            specular_quad(with(texture), map)
+        });
 
         // The second UV set, u mirrored: as the mirrored map on the first.
         let on_uv1 = render_lit(
@@ -1481,32 +1470,11 @@ fn clearcoat_maps_draw_as_their_factors_baked_maps_and_turned_geometry() {
         );
     }
 
-    let (offset, rotation, scale) = (Vec2::new(1.0, 1.0), std::f32::consts::PI, Vec2::new(0.5, 1.0));
     let factors = map_4x4(|i, j| [30 + 60 * i as u8 + 8 * j as u8, 0, 0, 255]);
     let with = |texture: Value| json!({ "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.2, "clearcoatTexture": texture });
-    let transformed = render_lit(
-        &coat_quad(
-            with(json!({ "index": 0, "extensions": { "KHR_texture_transform": {
-                "offset": offset.to_array(), "rotation": rotation, "scale": scale.to_array() } } })),
-            Some(&factors),
-        ),
-        false,
-    );
-    let sample = render_lit(
-        &coat_quad(
-            with(json!({ "index": 0 })),
-            Some(&baked(&factors, offset, rotation, scale)),
-        ),
-        false,
-    );
-    let untransformed = render_lit(&coat_quad(with(json!({ "index": 0 })), Some(&factors)), false);
-    let (compared, off) = differing_inside_texels(&transformed, &sample);
-    assert!(
-        compared > 1000 && off == 0,
-        "the factor map: {off} of {compared} pixels differ from the baked map's"
-    );
-    let (_, moved) = differing_inside_texels(&transformed, &untransformed);
-    assert!(moved > compared / 4, "the transform changed only {moved} pixels");
+    assert_transform_draws_as_baked("the factor map", &factors, false, |texture, map| {
+        coat_quad(with(texture), map)
+    });
 
     // The coat's own normal, tilted 30° towards the tangent (+x here: u grows with x).
     let (s, c) = 30f32.to_radians().sin_cos();

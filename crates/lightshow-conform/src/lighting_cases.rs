@@ -137,27 +137,38 @@ fn floor_uv1(p: Vec3) -> Vec2 {
     Vec2::new(0.2 + 0.6 * uv.y, 0.1 + 0.8 * uv.x)
 }
 
-/// A reference image of the floor: `colour_at(point, uv, uv1)` for pixels far enough inside
-/// it (`None` leaves a pixel unchecked), the background far enough outside, and the mask of
-/// the pixels checked.
-pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
+/// The mask of the floor's checked pixels: the background far enough outside the floor, and
+/// each pixel far enough inside it for which `inside(x, y)` says it is checked (having written
+/// its references).
+pub(super) fn floor_mask(mut inside: impl FnMut(u32, u32) -> bool) -> Vec<bool> {
     let quad = floor_quad();
-    let mut image = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
     let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
     for y in 0..TILE.1 {
         for x in 0..TILE.0 {
             let i = (y * TILE.0 + x) as usize;
-            if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
-                certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
-                continue;
-            }
-            let p = floor_point(x, y);
-            if let Some(colour) = colour_at(p, floor_uv(p), floor_uv1(p)) {
-                image.put_pixel(x, y, image::Rgba(colour));
-                certain[i] = true;
-            }
+            certain[i] = if quad.covers(TILE.0, TILE.1, x, y, 1.0) {
+                inside(x, y)
+            } else {
+                !quad.covers(TILE.0, TILE.1, x, y, -1.0)
+            };
         }
     }
+    certain
+}
+
+/// A reference image of the floor: `colour_at(point, uv, uv1)` for pixels far enough inside
+/// it (`None` leaves a pixel unchecked), the background far enough outside, and the mask of
+/// the pixels checked.
+pub(super) fn floor_image(colour_at: impl Fn(Vec3, Vec2, Vec2) -> Option<[u8; 4]>) -> (RgbaImage, Vec<bool>) {
+    let mut image = RgbaImage::from_pixel(TILE.0, TILE.1, image::Rgba(BACKGROUND));
+    let certain = floor_mask(|x, y| {
+        let p = floor_point(x, y);
+        let colour = colour_at(p, floor_uv(p), floor_uv1(p));
+        if let Some(colour) = colour {
+            image.put_pixel(x, y, image::Rgba(colour));
+        }
+        colour.is_some()
+    });
     (image, certain)
 }
 

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::CaseOutput;
 use crate::Result;
 use crate::compare::Tolerance;
-use crate::lighting_cases::{BACKGROUND, TILE, floor_point_at, floor_quad, floor_scene, shade};
+use crate::lighting_cases::{BACKGROUND, TILE, floor_mask, floor_point_at, floor_scene, shade};
 use lightshow::gpu::GpuContext;
 use lightshow::reference::lighting::light_surface;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
@@ -239,7 +239,6 @@ impl LightsCase {
     pub fn bounds(&self, scene: &Scene) -> (RgbaImage, RgbaImage, RgbaImage, Vec<bool>) {
         let material = &scene.materials[0];
         let blinn = self.blinn;
-        let quad = floor_quad();
         let shade_at = |p: Vec3| {
             shade(
                 material,
@@ -256,30 +255,22 @@ impl LightsCase {
         let background = image::Rgba(BACKGROUND);
         let mut nominal = RgbaImage::from_pixel(TILE.0, TILE.1, background);
         let (mut lo, mut hi) = (nominal.clone(), nominal.clone());
-        let mut certain = vec![false; (TILE.0 * TILE.1) as usize];
-        for y in 0..TILE.1 {
-            for x in 0..TILE.0 {
-                let i = (y * TILE.0 + x) as usize;
-                if !quad.covers(TILE.0, TILE.1, x, y, 1.0) {
-                    certain[i] = !quad.covers(TILE.0, TILE.1, x, y, -1.0);
-                    continue;
+        let certain = floor_mask(|x, y| {
+            let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
+            let centre = shade_at(floor_point_at(cx, cy));
+            let (mut min, mut max) = (centre, centre);
+            for (dx, dy) in [(-0.1, 0.0), (0.1, 0.0), (0.0, -0.1), (0.0, 0.1)] {
+                let c = shade_at(floor_point_at(cx + dx, cy + dy));
+                for k in 0..4 {
+                    min[k] = min[k].min(c[k]);
+                    max[k] = max[k].max(c[k]);
                 }
-                let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
-                let centre = shade_at(floor_point_at(cx, cy));
-                let (mut min, mut max) = (centre, centre);
-                for (dx, dy) in [(-0.1, 0.0), (0.1, 0.0), (0.0, -0.1), (0.0, 0.1)] {
-                    let c = shade_at(floor_point_at(cx + dx, cy + dy));
-                    for k in 0..4 {
-                        min[k] = min[k].min(c[k]);
-                        max[k] = max[k].max(c[k]);
-                    }
-                }
-                nominal.put_pixel(x, y, image::Rgba(centre));
-                lo.put_pixel(x, y, image::Rgba(min));
-                hi.put_pixel(x, y, image::Rgba(max));
-                certain[i] = true;
             }
-        }
+            nominal.put_pixel(x, y, image::Rgba(centre));
+            lo.put_pixel(x, y, image::Rgba(min));
+            hi.put_pixel(x, y, image::Rgba(max));
+            true
+        });
         (nominal, lo, hi, certain)
     }
 }
