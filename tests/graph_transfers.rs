@@ -105,3 +105,54 @@ fn copies_need_their_level_declared() {
         "{message}"
     );
 }
+
+/// A set declared with `bind` by one pass and used by another is refused the same way: its
+/// image is not among what the other pass declared.
+#[test]
+fn a_bound_set_is_only_made_by_the_pass_that_declared_it() {
+    use lightshow::gpu::{ComputePipeline, shaders};
+    use lightshow::graph::Bind;
+    use lightshow::render::interface::post;
+    let _device = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
+    let pipeline = ComputePipeline::new(
+        &ctx,
+        "invert",
+        &shaders::POST_COMP_INVERT,
+        &[&post::Set0::<()>::KINDS],
+        post::PUSH_CONSTANT_SIZE,
+    )
+    .unwrap();
+    let desc = TransientImageDesc::new(ImageSize::Output, lightshow::gpu::Format::Rgba16Float);
+    let run = |borrowed: bool| {
+        let mut graph = FrameGraph::new(8, 8);
+        let (mut a, mut b) = (graph.create_image("a", desc), graph.create_image("b", desc));
+        let stage = ShaderStage::Compute;
+        let pipeline = &pipeline;
+        let (first, set_b) = graph.pass("declares b", QueueType::Compute).bind(
+            post::Set0 {
+                colour: Bind::storage(&mut b, stage),
+            }
+            .into_array(),
+        );
+        first.side_effect().record(|_| Ok(()));
+        let (second, set_a) = graph.pass("declares a", QueueType::Compute).bind(
+            post::Set0 {
+                colour: Bind::storage(&mut a, stage),
+            }
+            .into_array(),
+        );
+        let set = if borrowed { set_b } else { set_a };
+        second
+            .side_effect()
+            .record(move |pass| pass.bound_set(pipeline, 0, &set).map(|_| ()));
+        graph.execute(&ctx, &mut GraphCache::default()).map(|_| ())
+    };
+    let canary = ctx.canary();
+    run(false).unwrap();
+    assert_eq!(canary.count(), 0, "{:?}", canary.messages());
+    let refused = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(true)))
+        .expect_err("a set another pass declared must be refused");
+    let message = refused.downcast_ref::<String>().cloned().unwrap_or_default();
+    assert!(message.contains("bound_set"), "{message}");
+}

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use super::alias::{self, AliasPlan, AliasRequest, plan_aliasing};
 use super::compile::{CompiledGraph, DeviceFormats, PlannedBarrier, clear_bits};
-use super::{BufferNode, FrameGraph, ImageNode, ImageSize, RecordFn, ResourceKind};
+use super::{BufferNode, FrameGraph, ImageNode, ImageSize, Node, RecordFn, ResourceKind};
 use crate::error::Result;
 use crate::gpu::{
     Access, Attachment, Buffer, BufferBarrier, BufferMemory, Descriptor, DescriptorArena, FrameSet,
@@ -45,21 +45,21 @@ impl<'a, 'r> PassContext<'a, 'r> {
 
     /// Whether this pass declared `node` with `access` on mip `level` (every level when the
     /// declaration names no range).
-    fn declared(&self, node: ImageNode, access: Access, level: u32) -> bool {
+    fn declared(&self, node: impl Node, access: Access, level: u32) -> bool {
         self.accesses.iter().any(|&(resource, a, range)| {
-            resource == node.0.resource
+            resource == node.handle().resource
                 && a == access
                 && range.is_none_or(|r| (r.base_level..r.base_level + r.level_count).contains(&level))
         })
     }
 
-    fn require(&self, node: ImageNode, access: Access, level: u32, command: &str) {
+    pub(super) fn require(&self, node: impl Node, access: Access, level: u32, command: &str) {
         assert!(
             self.declared(node, access, level),
-            "pass `{}`: {command} needs image node {:?} declared {access:?} at level {level} \
-             (the graph sets layouts only for what a pass declares)",
+            "pass `{}`: {command} needs node {:?} declared {access:?} at level {level} \
+             (the graph synchronises only what a pass declares)",
             self.name,
-            node.0,
+            node.handle(),
         );
     }
 
@@ -121,8 +121,9 @@ impl<'a, 'r> PassContext<'a, 'r> {
     }
 
     /// A descriptor set `index` of `pipeline` for this frame, from the graph cache's arena:
-    /// valid until the cache executes its next frame.
-    pub fn descriptor_set(
+    /// valid until the cache executes its next frame. Passes make their sets through
+    /// [`bound_set`](Self::bound_set), from what they declared.
+    pub(super) fn descriptor_set(
         &self,
         pipeline: &impl Pipeline,
         index: u32,

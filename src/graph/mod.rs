@@ -52,6 +52,7 @@
 
 mod alias;
 mod barriers;
+mod bind;
 mod compile;
 mod dot;
 mod error;
@@ -61,6 +62,7 @@ mod validate;
 use std::fmt;
 
 pub use alias::{AliasPlan, plan_aliasing};
+pub use bind::{Bind, BoundSet};
 pub use compile::{CompiledGraph, DeviceFormats, PassPlan, PlannedBarrier};
 pub use error::GraphError;
 pub use execute::{FrameReport, GraphCache, PassContext, PassTiming, PendingFrame};

@@ -817,3 +817,37 @@ fn nodes_name_their_resource_and_version() {
         "{debug}"
     );
 }
+
+#[test]
+fn a_bound_set_declares_what_the_calls_it_stands_for_would() {
+    let compute = ShaderStage::Compute;
+    let chain = TransientImageDesc::new(ImageSize::Absolute(8, 8), Format::Rgba8Unorm).with_mips(3);
+    let declare = |bound: bool| {
+        let mut graph = FrameGraph::new(8, 8);
+        let source = graph.create_image("source", colour_desc());
+        let mut target = graph.create_image("target", chain);
+        let mut buffer = graph.create_buffer("buffer", TransientBufferDesc { size: 64 });
+        let pass = graph.pass("p", QueueType::Compute);
+        let pass = if bound {
+            pass.bind([
+                Bind::storage_read(source, compute),
+                Bind::storage_range(&mut target, Subresources::level(1), compute),
+                Bind::storage_buffer_write(&mut buffer, compute),
+            ])
+            .0
+        } else {
+            pass.read(source, Access::StorageRead(compute))
+                .write_range(&mut target, Access::StorageWrite(compute), Subresources::level(1))
+                .write(&mut buffer, Access::StorageWrite(compute))
+        };
+        pass.record(nothing);
+        (graph.passes[0].accesses.clone(), target, buffer)
+    };
+    let (bound, bound_target, bound_buffer) = declare(true);
+    let (called, called_target, called_buffer) = declare(false);
+    assert_eq!(bound, called);
+    assert_eq!(bound.len(), 3);
+    // The written nodes moved to the versions the pass produces.
+    assert_eq!((bound_target, bound_buffer), (called_target, called_buffer));
+    assert_eq!(bound_target.handle().version(), 1);
+}

@@ -11,10 +11,8 @@ use super::renderers::FlatRenderer;
 use super::{CaseOutput, Check};
 use crate::Result;
 use lightshow::gpu::shaders;
-use lightshow::gpu::{
-    Access, BindingKind, ComputePipeline, Descriptor, Format, FrameSet, GpuContext, LoadOp, ShaderStage,
-};
-use lightshow::graph::{FrameGraph, GraphCache, ImageSize, Node, QueueType, TransientImageDesc};
+use lightshow::gpu::{BindingKind, ComputePipeline, Format, FrameSet, GpuContext, LoadOp, ShaderStage};
+use lightshow::graph::{Bind, FrameGraph, GraphCache, ImageSize, Node, QueueType, TransientImageDesc};
 use lightshow::reference::raster::{FlatTriangle, rasterize};
 use lightshow::render::OffscreenTarget;
 use lightshow::render::interface::storage_pattern as pattern;
@@ -117,43 +115,39 @@ pub(super) fn storage_same_layout(ctx: &GpuContext) -> Result<CaseOutput> {
     let a = graph.create_image("A", desc);
     let b = graph.create_image("B", desc);
     let (mut a_version, mut b_version) = (a, b);
-    let write = Access::StorageWrite(ShaderStage::Compute);
+    let stage = ShaderStage::Compute;
     let fill = &fill;
-    graph
+    // `fill` and `accumulate` bind `image` only.
+    let (pass, set) = graph
         .pass("fill A", QueueType::Compute)
-        .write(&mut a_version, write)
-        .record(move |pass| {
-            let set = pass.descriptor_set(fill, 0, &[Descriptor::StorageLevel(pass.image(a), 0)])?;
-            record_dispatch(pass.recorder(), fill, &set, push);
-            Ok(())
-        });
+        .bind([Bind::storage(&mut a_version, stage)]);
+    pass.record(move |pass| {
+        let set = pass.bound_set(fill, 0, &set)?;
+        record_dispatch(pass.recorder(), fill, &set, push);
+        Ok(())
+    });
     let accumulate = &accumulate;
-    graph
+    let (pass, set) = graph
         .pass("accumulate A", QueueType::Compute)
-        .write(&mut a_version, write)
-        .record(move |pass| {
-            let set = pass.descriptor_set(accumulate, 0, &[Descriptor::StorageLevel(pass.image(a), 0)])?;
-            record_dispatch(pass.recorder(), accumulate, &set, push);
-            Ok(())
-        });
+        .bind([Bind::storage(&mut a_version, stage)]);
+    pass.record(move |pass| {
+        let set = pass.bound_set(accumulate, 0, &set)?;
+        record_dispatch(pass.recorder(), accumulate, &set, push);
+        Ok(())
+    });
     let copy = &copy;
-    graph
-        .pass("copy A to B", QueueType::Compute)
-        .read(a_version, Access::StorageRead(ShaderStage::Compute))
-        .write(&mut b_version, write)
-        .record(move |pass| {
-            let set = pass.descriptor_set(
-                copy,
-                0,
-                &pattern::Set0 {
-                    image: Descriptor::StorageLevel(pass.image(a), 0),
-                    destination: Descriptor::StorageLevel(pass.image(b), 0),
-                }
-                .into_array(),
-            )?;
-            record_dispatch(pass.recorder(), copy, &set, push);
-            Ok(())
-        });
+    let (pass, set) = graph.pass("copy A to B", QueueType::Compute).bind(
+        pattern::Set0 {
+            image: Bind::storage_read(a_version, stage),
+            destination: Bind::storage(&mut b_version, stage),
+        }
+        .into_array(),
+    );
+    pass.record(move |pass| {
+        let set = pass.bound_set(copy, 0, &set)?;
+        record_dispatch(pass.recorder(), copy, &set, push);
+        Ok(())
+    });
     target.add_readback_pass(&mut graph, b_version);
     let mut cache = GraphCache::default();
     let report = graph.execute(ctx, &mut cache)?;

@@ -10,10 +10,10 @@ use super::post::HDR_FORMAT;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, ColourOutput, ComputePipeline, Descriptor, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
-    Sampler, ShaderStage, Subresources,
+    Access, ColourOutput, ComputePipeline, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Sampler,
+    ShaderStage, Subresources,
 };
-use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::graph::{Bind, FrameGraph, ImageNode, QueueType};
 use crate::render::interface;
 use crate::scene::{SphereMap, UpAxis};
 
@@ -90,38 +90,29 @@ pub fn add_equirect_pass<'a>(
     side: u32,
     up: UpAxis,
 ) {
-    let target = *cube;
     let push = equirect_push(up.to_environment(), side);
-    graph
-        .pass("equirect to cube", QueueType::Compute)
-        .read(source, Access::SampledRead(ShaderStage::Compute))
-        .write_range(
-            cube,
-            Access::StorageWrite(ShaderStage::Compute),
-            Subresources {
-                base_level: 0,
-                level_count: 1,
-                base_layer: 0,
-                layer_count: 6,
-            },
-        )
-        .record(move |pass| {
-            let set = pass.descriptor_set(
-                &pipelines.equirect,
-                0,
-                &interface::equirect_to_cube::Set0 {
-                    equirect: Descriptor::Texture(pass.image(source), sampler),
-                    cube: Descriptor::StorageLevel(pass.image(target), 0),
-                }
-                .into_array(),
-            )?;
-            let rec = pass.recorder();
-            rec.bind_pipeline(&pipelines.equirect);
-            rec.bind_descriptor_set(&pipelines.equirect, 0, &set);
-            rec.push_constants(&pipelines.equirect, &push);
-            rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
-            Ok(())
-        });
+    let faces = Subresources {
+        base_level: 0,
+        level_count: 1,
+        base_layer: 0,
+        layer_count: 6,
+    };
+    let (pass, set) = graph.pass("equirect to cube", QueueType::Compute).bind(
+        interface::equirect_to_cube::Set0 {
+            equirect: Bind::sampled(source, ShaderStage::Compute, sampler),
+            cube: Bind::storage_range(cube, faces, ShaderStage::Compute),
+        }
+        .into_array(),
+    );
+    pass.record(move |pass| {
+        let set = pass.bound_set(&pipelines.equirect, 0, &set)?;
+        let rec = pass.recorder();
+        rec.bind_pipeline(&pipelines.equirect);
+        rec.bind_descriptor_set(&pipelines.equirect, 0, &set);
+        rec.push_constants(&pipelines.equirect, &push);
+        rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
+        Ok(())
+    });
 }
 
 /// How an environment cube's mip chain is made.
@@ -165,32 +156,27 @@ pub fn add_cube_mip_passes<'a>(
             }
             CubeMips::Compute(pipelines, sampler) => {
                 let destination_side = (side >> level).max(1);
-                graph
-                    .pass(&name, QueueType::Compute)
-                    .read_range(*cube, Access::SampledRead(ShaderStage::Compute), faces(level - 1))
-                    .write_range(cube, Access::StorageWrite(ShaderStage::Compute), faces(level))
-                    .record(move |pass| {
-                        let img = pass.image(image);
-                        let pipeline = &pipelines.cube_downsample;
-                        let set = pass.descriptor_set(
-                            pipeline,
-                            0,
-                            &interface::cube_downsample::Set0 {
-                                source: Descriptor::TextureLevel(img, level - 1, sampler),
-                                destination: Descriptor::StorageLevel(img, level),
-                            }
-                            .into_array(),
-                        )?;
-                        let rec = pass.recorder();
-                        rec.bind_pipeline(pipeline);
-                        rec.bind_descriptor_set(pipeline, 0, &set);
-                        let push = interface::cube_downsample::Size {
-                            side: destination_side,
-                        };
-                        rec.push_constants(pipeline, bytemuck::bytes_of(&push));
-                        rec.dispatch(destination_side.div_ceil(8), destination_side.div_ceil(8), 6);
-                        Ok(())
-                    });
+                let source = *cube;
+                let (pass, set) = graph.pass(&name, QueueType::Compute).bind(
+                    interface::cube_downsample::Set0 {
+                        source: Bind::sampled_level(source, faces(level - 1), ShaderStage::Compute, sampler),
+                        destination: Bind::storage_range(cube, faces(level), ShaderStage::Compute),
+                    }
+                    .into_array(),
+                );
+                pass.record(move |pass| {
+                    let pipeline = &pipelines.cube_downsample;
+                    let set = pass.bound_set(pipeline, 0, &set)?;
+                    let rec = pass.recorder();
+                    rec.bind_pipeline(pipeline);
+                    rec.bind_descriptor_set(pipeline, 0, &set);
+                    let push = interface::cube_downsample::Size {
+                        side: destination_side,
+                    };
+                    rec.push_constants(pipeline, bytemuck::bytes_of(&push));
+                    rec.dispatch(destination_side.div_ceil(8), destination_side.div_ceil(8), 6);
+                    Ok(())
+                });
             }
         }
     }
@@ -221,24 +207,19 @@ pub fn add_sphere_map_pass<'a>(
     target: &mut ImageNode,
 ) {
     let push = sphere_push(&map);
-    graph
-        .pass("sphere map", QueueType::Graphics)
-        .read(cube, Access::SampledRead(ShaderStage::Fragment))
-        .write(target, Access::ColourAttachment)
-        .record(move |pass| {
-            let set = pass.descriptor_set(
-                &pipelines.sphere,
-                0,
-                &interface::sphere_map::Set0 {
-                    environment: Descriptor::Texture(pass.image(cube), sampler),
-                }
-                .into_array(),
-            )?;
-            let rec = pass.recorder();
-            rec.bind_pipeline(&pipelines.sphere);
-            rec.bind_descriptor_set(&pipelines.sphere, 0, &set);
-            rec.push_constants(&pipelines.sphere, &push);
-            rec.draw_range(3, 0);
-            Ok(())
-        });
+    let (pass, set) = graph.pass("sphere map", QueueType::Graphics).bind(
+        interface::sphere_map::Set0 {
+            environment: Bind::sampled(cube, ShaderStage::Fragment, sampler),
+        }
+        .into_array(),
+    );
+    pass.write(target, Access::ColourAttachment).record(move |pass| {
+        let set = pass.bound_set(&pipelines.sphere, 0, &set)?;
+        let rec = pass.recorder();
+        rec.bind_pipeline(&pipelines.sphere);
+        rec.bind_descriptor_set(&pipelines.sphere, 0, &set);
+        rec.push_constants(&pipelines.sphere, &push);
+        rec.draw_range(3, 0);
+        Ok(())
+    });
 }

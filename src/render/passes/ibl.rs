@@ -4,8 +4,8 @@
 
 use crate::error::Result;
 use crate::gpu::shaders;
-use crate::gpu::{Access, ComputePipeline, Descriptor, GpuContext, Sampler, ShaderStage, Subresources};
-use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::gpu::{ComputePipeline, GpuContext, Sampler, ShaderStage, Subresources};
+use crate::graph::{Bind, FrameGraph, ImageNode, QueueType};
 use crate::render::interface;
 
 /// Texels per side of the BRDF table.
@@ -67,30 +67,25 @@ pub fn add_brdf_table_pass<'a>(
     pipelines: &'a IblPipelines,
     table: &mut ImageNode,
 ) {
-    let target = *table;
-    graph
-        .pass("ibl brdf table", QueueType::Compute)
-        .write(table, Access::StorageWrite(ShaderStage::Compute))
-        .record(move |pass| {
-            let set = pass.descriptor_set(
-                &pipelines.brdf,
-                0,
-                &interface::ibl_brdf::Set0 {
-                    table: Descriptor::StorageLevel(pass.image(target), 0),
-                }
-                .into_array(),
-            )?;
-            let rec = pass.recorder();
-            rec.bind_pipeline(&pipelines.brdf);
-            rec.bind_descriptor_set(&pipelines.brdf, 0, &set);
-            let push = interface::ibl_brdf::Table {
-                size: BRDF_TABLE_SIZE,
-                samples: BRDF_TABLE_SAMPLES,
-            };
-            rec.push_constants(&pipelines.brdf, bytemuck::bytes_of(&push));
-            rec.dispatch(BRDF_TABLE_SIZE.div_ceil(8), BRDF_TABLE_SIZE.div_ceil(8), 1);
-            Ok(())
-        });
+    let (pass, set) = graph.pass("ibl brdf table", QueueType::Compute).bind(
+        interface::ibl_brdf::Set0 {
+            table: Bind::storage(table, ShaderStage::Compute),
+        }
+        .into_array(),
+    );
+    pass.record(move |pass| {
+        let set = pass.bound_set(&pipelines.brdf, 0, &set)?;
+        let rec = pass.recorder();
+        rec.bind_pipeline(&pipelines.brdf);
+        rec.bind_descriptor_set(&pipelines.brdf, 0, &set);
+        let push = interface::ibl_brdf::Table {
+            size: BRDF_TABLE_SIZE,
+            samples: BRDF_TABLE_SAMPLES,
+        };
+        rec.push_constants(&pipelines.brdf, bytemuck::bytes_of(&push));
+        rec.dispatch(BRDF_TABLE_SIZE.div_ceil(8), BRDF_TABLE_SIZE.div_ceil(8), 1);
+        Ok(())
+    });
 }
 
 fn faces(level: u32) -> Subresources {
@@ -112,70 +107,56 @@ pub fn add_ibl_cube_passes<'a>(
     irradiance: &mut ImageNode,
     prefiltered: &mut ImageNode,
 ) {
-    let target = *irradiance;
-    graph
-        .pass("ibl irradiance", QueueType::Compute)
-        .read(environment, Access::SampledRead(ShaderStage::Compute))
-        .write(irradiance, Access::StorageWrite(ShaderStage::Compute))
-        .record(move |pass| {
-            let set = pass.descriptor_set(
-                &pipelines.irradiance,
-                0,
-                &interface::ibl_irradiance::Set0 {
-                    environment: Descriptor::Texture(pass.image(environment), sampler),
-                    irradiance: Descriptor::StorageLevel(pass.image(target), 0),
-                }
-                .into_array(),
-            )?;
-            let rec = pass.recorder();
-            rec.bind_pipeline(&pipelines.irradiance);
-            rec.bind_descriptor_set(&pipelines.irradiance, 0, &set);
-            let (theta, phi) = IRRADIANCE_GRID;
-            let push = interface::ibl_irradiance::Grid {
-                side: IRRADIANCE_SIDE,
-                theta_steps: theta,
-                phi_steps: phi,
-            };
-            rec.push_constants(&pipelines.irradiance, bytemuck::bytes_of(&push));
-            rec.dispatch(IRRADIANCE_SIDE.div_ceil(8), IRRADIANCE_SIDE.div_ceil(8), 6);
-            Ok(())
-        });
-    let cube = *prefiltered;
+    let (pass, set) = graph.pass("ibl irradiance", QueueType::Compute).bind(
+        interface::ibl_irradiance::Set0 {
+            environment: Bind::sampled(environment, ShaderStage::Compute, sampler),
+            irradiance: Bind::storage(irradiance, ShaderStage::Compute),
+        }
+        .into_array(),
+    );
+    pass.record(move |pass| {
+        let set = pass.bound_set(&pipelines.irradiance, 0, &set)?;
+        let rec = pass.recorder();
+        rec.bind_pipeline(&pipelines.irradiance);
+        rec.bind_descriptor_set(&pipelines.irradiance, 0, &set);
+        let (theta, phi) = IRRADIANCE_GRID;
+        let push = interface::ibl_irradiance::Grid {
+            side: IRRADIANCE_SIDE,
+            theta_steps: theta,
+            phi_steps: phi,
+        };
+        rec.push_constants(&pipelines.irradiance, bytemuck::bytes_of(&push));
+        rec.dispatch(IRRADIANCE_SIDE.div_ceil(8), IRRADIANCE_SIDE.div_ceil(8), 6);
+        Ok(())
+    });
     for mip in 0..PREFILTERED_MIPS {
         let side = (PREFILTERED_SIDE >> mip).max(1);
         let roughness = mip as f32 / (PREFILTERED_MIPS - 1) as f32;
-        graph
+        let (pass, set) = graph
             .pass(
                 &format!("ibl prefilter roughness {roughness}"),
                 QueueType::Compute,
             )
-            .read(environment, Access::SampledRead(ShaderStage::Compute))
-            .write_range(
-                prefiltered,
-                Access::StorageWrite(ShaderStage::Compute),
-                faces(mip),
-            )
-            .record(move |pass| {
-                let set = pass.descriptor_set(
-                    &pipelines.prefilter,
-                    0,
-                    &interface::ibl_prefilter::Set0 {
-                        environment: Descriptor::Texture(pass.image(environment), sampler),
-                        prefiltered: Descriptor::StorageLevel(pass.image(cube), mip),
-                    }
-                    .into_array(),
-                )?;
-                let rec = pass.recorder();
-                rec.bind_pipeline(&pipelines.prefilter);
-                rec.bind_descriptor_set(&pipelines.prefilter, 0, &set);
-                let push = interface::ibl_prefilter::Level {
-                    side,
-                    samples: PREFILTER_SAMPLES,
-                    roughness,
-                };
-                rec.push_constants(&pipelines.prefilter, bytemuck::bytes_of(&push));
-                rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
-                Ok(())
-            });
+            .bind(
+                interface::ibl_prefilter::Set0 {
+                    environment: Bind::sampled(environment, ShaderStage::Compute, sampler),
+                    prefiltered: Bind::storage_range(prefiltered, faces(mip), ShaderStage::Compute),
+                }
+                .into_array(),
+            );
+        pass.record(move |pass| {
+            let set = pass.bound_set(&pipelines.prefilter, 0, &set)?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(&pipelines.prefilter);
+            rec.bind_descriptor_set(&pipelines.prefilter, 0, &set);
+            let push = interface::ibl_prefilter::Level {
+                side,
+                samples: PREFILTER_SAMPLES,
+                roughness,
+            };
+            rec.push_constants(&pipelines.prefilter, bytemuck::bytes_of(&push));
+            rec.dispatch(side.div_ceil(8), side.div_ceil(8), 6);
+            Ok(())
+        });
     }
 }

@@ -11,10 +11,9 @@ use std::rc::Rc;
 use crate::error::{Error, Result};
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, ComputePipeline, Descriptor, Format, GpuContext, ImageDimension, Sampler, ShaderStage,
-    Subresources,
+    Access, ComputePipeline, Format, GpuContext, ImageDimension, Sampler, ShaderStage, Subresources,
 };
-use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::graph::{Bind, FrameGraph, ImageNode, QueueType};
 use crate::render::interface;
 use crate::sampling::{AddressMode, SamplerDesc};
 
@@ -247,47 +246,48 @@ pub fn add_mip_passes<'a>(
                     side(size.2, level - 1),
                 ];
                 let dest = [side(size.0, level), side(size.1, level), side(size.2, level)];
-                graph
+                let read = current;
+                let (pass, set) = graph
                     .pass(&format!("mip {level} (compute)"), QueueType::Compute)
-                    .read_range(
-                        current,
-                        Access::SampledRead(ShaderStage::Compute),
-                        Subresources::level(level - 1),
-                    )
-                    .write_range(
-                        &mut current,
-                        Access::StorageWrite(ShaderStage::Compute),
-                        Subresources::level(level),
-                    )
-                    .record(move |pass| {
-                        let img = pass.image(image);
-                        let volume = img.dimension() == ImageDimension::D3;
-                        let group = if volume { 4 } else { 8 };
-                        // Exact halving in both directions (a side of 1 staying 1 is not).
-                        let halves = !volume && source[0] == 2 * dest[0] && source[1] == 2 * dest[1];
-                        let pipeline = generator.pipeline(ctx, img.format(), volume, halves)?;
-                        let set = pass.descriptor_set(
-                            &*pipeline,
-                            0,
-                            &interface::downsample::Set0 {
-                                source: Descriptor::TextureLevel(img, level - 1, &generator.sampler),
-                                destination: Descriptor::StorageLevel(img, level),
-                            }
-                            .into_array(),
-                        )?;
-                        let size = |s: [u32; 3]| [s[0] as i32, s[1] as i32, s[2] as i32, 0];
-                        let push = interface::downsample::Sizes {
-                            source_size: size(source),
-                            destination_size: size(dest),
-                        };
-                        let rec = pass.recorder();
-                        rec.bind_pipeline(&*pipeline);
-                        rec.bind_descriptor_set(&*pipeline, 0, &set);
-                        rec.push_constants(&*pipeline, bytemuck::bytes_of(&push));
-                        let depth_groups = if group == 4 { dest[2].div_ceil(4) } else { 1 };
-                        rec.dispatch(dest[0].div_ceil(group), dest[1].div_ceil(group), depth_groups);
-                        Ok(())
-                    });
+                    .bind(
+                        interface::downsample::Set0 {
+                            source: Bind::sampled_level(
+                                read,
+                                Subresources::level(level - 1),
+                                ShaderStage::Compute,
+                                &generator.sampler,
+                            ),
+                            destination: Bind::storage_range(
+                                &mut current,
+                                Subresources::level(level),
+                                ShaderStage::Compute,
+                            ),
+                        }
+                        .into_array(),
+                    );
+                pass.record(move |pass| {
+                    let img = pass.image(image);
+                    let volume = img.dimension() == ImageDimension::D3;
+                    let group = if volume { 4 } else { 8 };
+                    // Exact halving in both directions (a side of 1 staying 1 is not).
+                    let halves = !volume && source[0] == 2 * dest[0] && source[1] == 2 * dest[1];
+                    // The pipeline is chosen by the image's format; every variant has the
+                    // same set layout.
+                    let pipeline = generator.pipeline(ctx, img.format(), volume, halves)?;
+                    let set = pass.bound_set(&*pipeline, 0, &set)?;
+                    let size = |s: [u32; 3]| [s[0] as i32, s[1] as i32, s[2] as i32, 0];
+                    let push = interface::downsample::Sizes {
+                        source_size: size(source),
+                        destination_size: size(dest),
+                    };
+                    let rec = pass.recorder();
+                    rec.bind_pipeline(&*pipeline);
+                    rec.bind_descriptor_set(&*pipeline, 0, &set);
+                    rec.push_constants(&*pipeline, bytemuck::bytes_of(&push));
+                    let depth_groups = if group == 4 { dest[2].div_ceil(4) } else { 1 };
+                    rec.dispatch(dest[0].div_ceil(group), dest[1].div_ceil(group), depth_groups);
+                    Ok(())
+                });
             }
         }
     }

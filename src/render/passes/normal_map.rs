@@ -5,10 +5,10 @@ use super::readback::add_readback_pass;
 use crate::error::Result;
 use crate::gpu::shaders;
 use crate::gpu::{
-    Access, ComputePipeline, Descriptor, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage,
-    Readback, Sampler, ShaderStage, SyncState,
+    Access, ComputePipeline, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage, Readback,
+    Sampler, ShaderStage, SyncState,
 };
-use crate::graph::{FrameGraph, GraphCache, ImageNode, QueueType};
+use crate::graph::{Bind, FrameGraph, GraphCache, ImageNode, QueueType};
 use crate::reference::normal_map::{HeightEdges, NormalMapParams};
 use crate::render::interface;
 use crate::render::upload_image;
@@ -45,35 +45,30 @@ impl NormalMapBuilder {
         normals: &mut ImageNode,
         params: NormalMapParams,
     ) {
-        let target = *normals;
-        graph
-            .pass("normal map", QueueType::Compute)
-            .read(heights, Access::SampledRead(ShaderStage::Compute))
-            .write(normals, Access::StorageWrite(ShaderStage::Compute))
-            .record(move |pass| {
-                let (source, target) = (pass.image(heights), pass.image(target));
-                let set = pass.descriptor_set(
-                    &self.pipeline,
-                    0,
-                    &interface::normal_map::Set0 {
-                        height_map: Descriptor::TextureLevel(source, 0, &self.sampler),
-                        normal_map: Descriptor::StorageLevel(target, 0),
-                    }
-                    .into_array(),
-                )?;
-                let push = interface::normal_map::Params {
-                    size: [source.width() as i32, source.height() as i32],
-                    strength: params.strength,
-                    wrap: i32::from(params.edges == HeightEdges::Wrap),
-                    invert_y: i32::from(params.invert_y),
-                };
-                let rec = pass.recorder();
-                rec.bind_pipeline(&self.pipeline);
-                rec.bind_descriptor_set(&self.pipeline, 0, &set);
-                rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push));
-                rec.dispatch(source.width().div_ceil(8), source.height().div_ceil(8), 1);
-                Ok(())
-            });
+        let (pass, set) = graph.pass("normal map", QueueType::Compute).bind(
+            interface::normal_map::Set0 {
+                // The shader fetches level 0.
+                height_map: Bind::sampled(heights, ShaderStage::Compute, &self.sampler),
+                normal_map: Bind::storage(normals, ShaderStage::Compute),
+            }
+            .into_array(),
+        );
+        pass.record(move |pass| {
+            let source = pass.image(heights);
+            let set = pass.bound_set(&self.pipeline, 0, &set)?;
+            let push = interface::normal_map::Params {
+                size: [source.width() as i32, source.height() as i32],
+                strength: params.strength,
+                wrap: i32::from(params.edges == HeightEdges::Wrap),
+                invert_y: i32::from(params.invert_y),
+            };
+            let rec = pass.recorder();
+            rec.bind_pipeline(&self.pipeline);
+            rec.bind_descriptor_set(&self.pipeline, 0, &set);
+            rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push));
+            rec.dispatch(source.width().div_ceil(8), source.height().div_ceil(8), 1);
+            Ok(())
+        });
     }
 
     /// Builds the normal map of `height_map` on the GPU and reads it back.

@@ -5,8 +5,8 @@
 use super::post::{fullscreen_pipeline, fullscreen_sampler};
 use crate::error::Result;
 use crate::gpu::shaders;
-use crate::gpu::{Access, Descriptor, Format, GpuContext, GraphicsPipeline, Sampler, ShaderStage};
-use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::gpu::{Access, Format, GpuContext, GraphicsPipeline, Sampler, ShaderStage};
+use crate::graph::{Bind, FrameGraph, ImageNode, QueueType};
 use crate::render::interface;
 use crate::scene::Tonemap;
 
@@ -76,24 +76,19 @@ pub fn add_output_pass<'a>(
         tonemap: tonemap_code(transform.tonemap),
         straight_alpha: u32::from(transform.straight_alpha),
     };
-    graph
-        .pass("output", QueueType::Graphics)
-        .read(hdr, Access::SampledRead(ShaderStage::Fragment))
-        .write(target, Access::ColourAttachment)
-        .record(move |pass| {
-            let set = pass.descriptor_set(
-                &output.pipeline,
-                0,
-                &interface::output::Set0 {
-                    hdr: Descriptor::Texture(pass.image(hdr), &output.sampler),
-                }
-                .into_array(),
-            )?;
-            let rec = pass.recorder();
-            rec.bind_pipeline(&output.pipeline);
-            rec.bind_descriptor_set(&output.pipeline, 0, &set);
-            rec.push_constants(&output.pipeline, bytemuck::bytes_of(&push));
-            rec.draw_range(3, 0);
-            Ok(())
-        });
+    let (pass, set) = graph.pass("output", QueueType::Graphics).bind(
+        interface::output::Set0 {
+            hdr: Bind::sampled(hdr, ShaderStage::Fragment, &output.sampler),
+        }
+        .into_array(),
+    );
+    pass.write(target, Access::ColourAttachment).record(move |pass| {
+        let set = pass.bound_set(&output.pipeline, 0, &set)?;
+        let rec = pass.recorder();
+        rec.bind_pipeline(&output.pipeline);
+        rec.bind_descriptor_set(&output.pipeline, 0, &set);
+        rec.push_constants(&output.pipeline, bytemuck::bytes_of(&push));
+        rec.draw_range(3, 0);
+        Ok(())
+    });
 }

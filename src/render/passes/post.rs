@@ -4,10 +4,10 @@
 use crate::error::Result;
 use crate::gpu::shaders::{self, ShaderBinary};
 use crate::gpu::{
-    Access, BindingKind, ColourOutput, ComputePipeline, Descriptor, Format, GpuContext, GraphicsPipeline,
-    GraphicsPipelineDesc, Sampler, ShaderStage,
+    BindingKind, ColourOutput, ComputePipeline, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
+    Sampler, ShaderStage,
 };
-use crate::graph::{FrameGraph, ImageNode, QueueType};
+use crate::graph::{Bind, FrameGraph, ImageNode, QueueType};
 use crate::render::interface;
 use crate::sampling::{AddressMode, SamplerDesc};
 
@@ -118,29 +118,25 @@ pub fn add_post_pass<'a>(
     colour: &mut ImageNode,
 ) {
     let pipeline = pipelines.pipeline(effect);
+    let (pass, set) = graph.pass(&format!("post {effect:?}"), QueueType::Compute).bind(
+        interface::post::Set0 {
+            colour: Bind::storage(colour, ShaderStage::Compute),
+        }
+        .into_array(),
+    );
     let image = *colour;
-    graph
-        .pass(&format!("post {effect:?}"), QueueType::Compute)
-        .write(colour, Access::StorageWrite(ShaderStage::Compute))
-        .record(move |pass| {
-            let img = pass.image(image);
-            let (width, height) = (img.width(), img.height());
-            let set = pass.descriptor_set(
-                pipeline,
-                0,
-                &interface::post::Set0 {
-                    colour: Descriptor::StorageLevel(img, 0),
-                }
-                .into_array(),
-            )?;
-            let size = interface::post::Size {
-                size: [width, height],
-            };
-            let rec = pass.recorder();
-            rec.bind_pipeline(pipeline);
-            rec.bind_descriptor_set(pipeline, 0, &set);
-            rec.push_constants(pipeline, bytemuck::bytes_of(&size));
-            rec.dispatch(width.div_ceil(8), height.div_ceil(8), 1);
-            Ok(())
-        });
+    pass.record(move |pass| {
+        let img = pass.image(image);
+        let (width, height) = (img.width(), img.height());
+        let set = pass.bound_set(pipeline, 0, &set)?;
+        let size = interface::post::Size {
+            size: [width, height],
+        };
+        let rec = pass.recorder();
+        rec.bind_pipeline(pipeline);
+        rec.bind_descriptor_set(pipeline, 0, &set);
+        rec.push_constants(pipeline, bytemuck::bytes_of(&size));
+        rec.dispatch(width.div_ceil(8), height.div_ceil(8), 1);
+        Ok(())
+    });
 }

@@ -3,10 +3,10 @@
 use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
-    Access, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc,
-    Image, Sampler, ShaderStage,
+    Access, ClearValue, ColourOutput, Format, GpuContext, GraphicsPipeline, GraphicsPipelineDesc, Image,
+    Sampler, ShaderStage,
 };
-use lightshow::graph::{FrameGraph, GraphCache, QueueType};
+use lightshow::graph::{Bind, FrameGraph, GraphCache, QueueType};
 use lightshow::render::OffscreenTarget;
 
 /// Which texture shape a lookup reads, and how its coordinates come from the pixel position
@@ -89,30 +89,28 @@ impl LookupRenderer {
         let texture_node =
             graph.import_image("lookup texture", texture, sampled.state(), Some(sampled.state()));
         let push = bytemuck::bytes_of(&push);
-        graph
+        let (pass, set) = graph
             .pass(&format!("lookup {shape:?}"), QueueType::Graphics)
             .clear(
                 &mut colour,
                 Access::ColourAttachment,
                 ClearValue::Colour([0.0, 0.0, 0.0, 1.0]),
             )
-            .read(texture_node, sampled)
-            .record(move |pass| {
-                let set = pass.descriptor_set(
-                    pipeline,
-                    0,
-                    &lightshow::render::interface::lookup::Set0 {
-                        lookup_texture: Descriptor::Texture(pass.image(texture_node), sampler),
-                    }
-                    .into_array(),
-                )?;
-                let rec = pass.recorder();
-                rec.bind_pipeline(pipeline);
-                rec.bind_descriptor_set(pipeline, 0, &set);
-                rec.push_constants(pipeline, push);
-                rec.draw_range(3, 0);
-                Ok(())
-            });
+            .bind(
+                lightshow::render::interface::lookup::Set0 {
+                    lookup_texture: Bind::sampled(texture_node, ShaderStage::Fragment, sampler),
+                }
+                .into_array(),
+            );
+        pass.record(move |pass| {
+            let set = pass.bound_set(pipeline, 0, &set)?;
+            let rec = pass.recorder();
+            rec.bind_pipeline(pipeline);
+            rec.bind_descriptor_set(pipeline, 0, &set);
+            rec.push_constants(pipeline, push);
+            rec.draw_range(3, 0);
+            Ok(())
+        });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
         Ok(target.rgba8())

@@ -4,10 +4,10 @@
 use crate::Result;
 use lightshow::gpu::shaders;
 use lightshow::gpu::{
-    Access, Buffer, BufferUsage, ClearValue, ColourOutput, Descriptor, Format, GpuContext, GraphicsPipeline,
+    Access, Buffer, BufferUsage, ClearValue, ColourOutput, Format, GpuContext, GraphicsPipeline,
     GraphicsPipelineDesc, Image, Sampler, ShaderStage, SyncState, VertexAttribute, VertexFormat,
 };
-use lightshow::graph::{FrameGraph, GraphCache, QueueType};
+use lightshow::graph::{Bind, FrameGraph, GraphCache, QueueType};
 use lightshow::reference::raster::TexturedQuad;
 use lightshow::render::{OffscreenTarget, f32_bytes};
 
@@ -126,28 +126,25 @@ impl TexturedQuadRenderer {
         let mut colour = target.import_colour(&mut graph);
         let texture_node = graph.import_image("texture", texture, sampled.state(), Some(sampled.state()));
         let vertex_input = graph.import_buffer("quad vertices", &vertices, SyncState::UNDEFINED, None);
-        graph
+        let (pass, set) = graph
             .pass("textured quad", QueueType::Graphics)
             .clear(&mut colour, Access::ColourAttachment, ClearValue::Colour(clear))
-            .read(texture_node, sampled)
-            .read(vertex_input, Access::VertexBuffer)
-            .record(move |pass| {
-                let set = pass.descriptor_set(
-                    pipeline,
-                    0,
-                    &lightshow::render::interface::textured::Set0 {
-                        base_texture: Descriptor::Texture(pass.image(texture_node), sampler),
-                    }
-                    .into_array(),
-                )?;
-                let vertices = pass.buffer(vertex_input);
-                let rec = pass.recorder();
-                rec.bind_pipeline(pipeline);
-                rec.bind_descriptor_set(pipeline, 0, &set);
-                rec.bind_vertex_buffer(vertices);
-                rec.draw_range(6, 0);
-                Ok(())
-            });
+            .bind(
+                lightshow::render::interface::textured::Set0 {
+                    base_texture: Bind::sampled(texture_node, ShaderStage::Fragment, sampler),
+                }
+                .into_array(),
+            );
+        pass.read(vertex_input, Access::VertexBuffer).record(move |pass| {
+            let set = pass.bound_set(pipeline, 0, &set)?;
+            let vertices = pass.buffer(vertex_input);
+            let rec = pass.recorder();
+            rec.bind_pipeline(pipeline);
+            rec.bind_descriptor_set(pipeline, 0, &set);
+            rec.bind_vertex_buffer(vertices);
+            rec.draw_range(6, 0);
+            Ok(())
+        });
         target.add_readback_pass(&mut graph, colour);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
         Ok(target.rgba8())
