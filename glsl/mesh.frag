@@ -127,7 +127,9 @@ void main() {
     if (ALPHA_TEST && material.alpha_mode == ALPHA_MASK && albedo.a < material.alpha_cutoff) {
         discard;
     }
-    float alpha = material.alpha_mode == ALPHA_OPAQUE ? 1.0 : albedo.a;
+    // Only BLEND keeps the alpha: glTF's MASK output is "either fully opaque or fully
+    // transparent" (the test above decided which), and OPAQUE ignores it.
+    float alpha = material.alpha_mode == ALPHA_BLEND ? albedo.a : 1.0;
 
     // A double-sided surface seen from behind is lit from its back.
     float facing = (material.double_sided != 0u && !gl_FrontFacing) ? -1.0 : 1.0;

@@ -74,7 +74,7 @@ pub struct ConformArgs {
     /// The seed of `--random`: case i of a seed is the same on every machine.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// The areas `--random` draws from, taking turns (sampler, raster, fog, blend, lights).
+    /// The areas `--random` draws from, taking turns (sampler, raster, fog, blend, lights, combiners).
     #[arg(
         long,
         value_delimiter = ',',

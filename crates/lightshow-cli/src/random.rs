@@ -54,7 +54,10 @@ pub fn random(options: &ContextOptions, no_validate: bool, args: &RandomArgs<'_>
     }
     let count = args.count.expect("--random or --case-from is given");
     if args.areas.is_empty() {
-        bail!("--random-areas names no area; the areas are sampler, raster, fog, blend, lights");
+        bail!(
+            "--random-areas names no area; the areas are {}",
+            Area::ALL.map(Area::name).join(", ")
+        );
     }
     let run = RandomRun {
         seed: args.seed,

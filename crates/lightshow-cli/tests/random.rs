@@ -80,8 +80,11 @@ fn case_from_reruns_a_reproducer_and_refuses_what_is_not_one() {
     assert_fails_with(&output, "random-case reproducer");
     assert_fails_with(&output, "bad.toml");
 
-    let output = lightshow(&["conform", "--random", "3", "--random-areas", "combiners"], &[]);
-    assert_fails_with(&output, "the areas are sampler, raster, fog, blend, lights");
+    let output = lightshow(&["conform", "--random", "3", "--random-areas", "shadows"], &[]);
+    assert_fails_with(
+        &output,
+        "the areas are sampler, raster, fog, blend, lights, combiners",
+    );
 
     // Registry selections mean nothing to a random run: refused, not ignored.
     let output = lightshow(&["conform", "--random", "3", "--filter", "fog"], &[]);

@@ -175,7 +175,18 @@ fn transparent_keeps_alpha_as_the_twin_says() {
     let dir = scratch("show-transparent");
     let model = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
         .join("tests/data/gltf/AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb");
-    let m = model.to_str().unwrap();
+    // The model's bed turned invisible (blended, alpha 0), so that its blended quad is seen
+    // against the background: a masked quad's pixels are fully opaque or gone, and the bed
+    // behind them would make every blended pixel opaque too.
+    std::fs::copy(&model, dir.join("AlphaBlendModeTest.glb")).unwrap();
+    let show = dir.join("bedless.toml");
+    std::fs::write(
+        &show,
+        "[scene]\nmodel = \"AlphaBlendModeTest.glb\"\n\
+         [[material]]\nname = \"MatBed\"\nalpha = \"blend\"\nbase_colour = \"#ffffff00\"\n",
+    )
+    .unwrap();
+    let m = show.to_str().unwrap();
     let size = ["--width", "96", "--height", "64"];
     let opaque = render(&[&[m][..], &size[..]].concat(), &dir.join("opaque.png"));
     let clear = render(

@@ -18,7 +18,7 @@ fn a_batch_of_every_area_agrees_with_the_oracle() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let run = RandomRun {
         seed: 20261222,
-        count: 150,
+        count: 180,
         areas: Area::ALL.to_vec(),
         max_reported: 3,
         max_shrink_steps: 100,
@@ -46,7 +46,7 @@ fn disagreements_found_by_random_runs_stay_resolved() {
         .map(|e| e.expect("an entry").path())
         .collect();
     files.sort();
-    assert_eq!(files.len(), 14);
+    assert_eq!(files.len(), 16);
     let mut problems = Vec::new();
     for file in &files {
         let reproducer = Reproducer::read(file).expect("a reproducer");

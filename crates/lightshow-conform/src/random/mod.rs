@@ -8,6 +8,7 @@
 //! written as a [`Reproducer`], which `--case-from FILE` reruns.
 
 pub mod blend;
+pub mod combiners;
 pub mod fog;
 pub mod lights;
 pub mod raster;
@@ -40,11 +41,21 @@ pub enum Area {
     /// The four light types, attenuation, spot fall-off and range, Phong and Blinn-Phong,
     /// on random parameters.
     Lights,
+    /// Texture combiners: a base colour and texture and up to three stages of random ops,
+    /// UV sets and texels, opaque or alpha-tested.
+    Combiners,
 }
 
 impl Area {
     /// Every area, in the order cases cycle through them.
-    pub const ALL: [Area; 5] = [Area::Sampler, Area::Raster, Area::Fog, Area::Blend, Area::Lights];
+    pub const ALL: [Area; 6] = [
+        Area::Sampler,
+        Area::Raster,
+        Area::Fog,
+        Area::Blend,
+        Area::Lights,
+        Area::Combiners,
+    ];
 
     /// Its name on the command line and in reproducers.
     pub fn name(self) -> &'static str {
@@ -54,6 +65,7 @@ impl Area {
             Self::Fog => "fog",
             Self::Blend => "blend",
             Self::Lights => "lights",
+            Self::Combiners => "combiners",
         }
     }
 
@@ -64,6 +76,7 @@ impl Area {
             Self::Fog => fog::strategy().prop_map(RandomCase::Fog).boxed(),
             Self::Blend => blend::strategy().prop_map(RandomCase::Blend).boxed(),
             Self::Lights => lights::strategy().prop_map(RandomCase::Lights).boxed(),
+            Self::Combiners => combiners::strategy().prop_map(RandomCase::Combiners).boxed(),
         }
     }
 }
@@ -95,6 +108,8 @@ pub enum RandomCase {
     Blend(blend::BlendCase),
     /// Lights.
     Lights(lights::LightsCase),
+    /// Combiners.
+    Combiners(combiners::CombinersCase),
 }
 
 impl RandomCase {
@@ -106,6 +121,7 @@ impl RandomCase {
             Self::Fog(_) => Area::Fog,
             Self::Blend(_) => Area::Blend,
             Self::Lights(_) => Area::Lights,
+            Self::Combiners(_) => Area::Combiners,
         }
     }
 }
@@ -155,6 +171,7 @@ pub struct RandomRig<'a> {
     fog: Option<fog::FogRig>,
     blend: Option<blend::BlendRig>,
     lights: Option<lights::LightsRig>,
+    combiners: Option<combiners::CombinersRig>,
 }
 
 /// What one case came to.
@@ -175,6 +192,7 @@ impl<'a> RandomRig<'a> {
             fog: None,
             blend: None,
             lights: None,
+            combiners: None,
         }
     }
 
@@ -210,6 +228,12 @@ impl<'a> RandomRig<'a> {
                     self.lights = Some(lights::LightsRig::new(ctx)?);
                 }
                 self.lights.as_mut().expect("made above").run(ctx, c)
+            }
+            RandomCase::Combiners(c) => {
+                if self.combiners.is_none() {
+                    self.combiners = Some(combiners::CombinersRig::new(ctx)?);
+                }
+                self.combiners.as_ref().expect("made above").run(ctx, c)
             }
         }
     }
@@ -503,13 +527,13 @@ mod tests {
     #[test]
     fn areas_take_turns_and_parse_by_name() {
         let areas = Area::ALL.to_vec();
-        assert_eq!(area_of(&areas, 6), Area::Raster);
+        assert_eq!(area_of(&areas, 7), Area::Raster);
         assert_eq!("fog".parse::<Area>(), Ok(Area::Fog));
         assert!(
             "combiners"
                 .parse::<Area>()
                 .unwrap_err()
-                .contains("sampler, raster, fog, blend, lights")
+                .contains("sampler, raster, fog, blend, lights, combiners")
         );
     }
 }
