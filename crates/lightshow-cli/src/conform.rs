@@ -78,7 +78,7 @@ pub struct ConformArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "sampler,raster,fog,blend,lights"
+        default_value = "sampler,raster,fog,blend,lights,combiners"
     )]
     random_areas: Vec<lightshow_conform::random::Area>,
     /// Rerun one random case from the reproducer file `--random` wrote.
