@@ -530,7 +530,7 @@ mod tests {
         assert_eq!(area_of(&areas, 7), Area::Raster);
         assert_eq!("fog".parse::<Area>(), Ok(Area::Fog));
         assert!(
-            "combiners"
+            "shadows"
                 .parse::<Area>()
                 .unwrap_err()
                 .contains("sampler, raster, fog, blend, lights, combiners")
