@@ -84,6 +84,7 @@ fn main() {
     let target = OffscreenTarget::new(&ctx, width, height).expect("target");
     // Lights are frame data: one upload draws every count.
     let mut renderer = SceneRenderer::new(&ctx, &spheres_lit_by(1)).expect("upload");
+    let mut slot = renderer.new_slot(&ctx, target).expect("slot");
     println!(
         "144 Phong spheres at {width}x{height} on {}, steady frame (median of {runs})",
         ctx.device_info().name
@@ -91,18 +92,15 @@ fn main() {
     let mut baseline = None;
     for count in [1, 8, 64, 256] {
         let scene = spheres_lit_by(count);
-        let mut cache = GraphCache::default();
+        // A fresh cache per case, as a new caller's first frames would have.
+        slot = slot.with_cache(GraphCache::default());
         let plan = FramePlan::camera();
         // Warm up: pipelines, transients, the compiled graph.
-        renderer
-            .render_plan(&ctx, &scene, &target, &plan, &mut cache)
-            .expect("frame");
+        renderer.render(&ctx, &scene, &plan, &mut slot).expect("frame");
         let times: Vec<Duration> = (0..runs)
             .map(|_| {
                 let t = Instant::now();
-                renderer
-                    .render_plan(&ctx, &scene, &target, &plan, &mut cache)
-                    .expect("frame");
+                renderer.render(&ctx, &scene, &plan, &mut slot).expect("frame");
                 t.elapsed()
             })
             .collect();

@@ -43,24 +43,22 @@ fn main() {
     ];
     let target = OffscreenTarget::new(&ctx, width, height).expect("target");
     let mut renderer = SceneRenderer::new(&ctx, &showcase).expect("upload");
+    let mut slot = renderer.new_slot(&ctx, target).expect("slot");
     println!(
         "showcase at {width}x{height} on {}, steady frame (median of {runs})",
         ctx.device_info().name
     );
     let mut baseline = None;
     for (name, scene) in &cases {
-        let mut cache = GraphCache::default();
+        // A fresh cache per case, as a new caller's first frames would have.
+        slot = slot.with_cache(GraphCache::default());
         let plan = FramePlan::camera();
         // Warm up: pipelines, transients, the compiled graph.
-        let (_, report) = renderer
-            .render_plan(&ctx, scene, &target, &plan, &mut cache)
-            .expect("frame");
+        let (_, report) = renderer.render(&ctx, scene, &plan, &mut slot).expect("frame");
         let times: Vec<Duration> = (0..runs)
             .map(|_| {
                 let t = Instant::now();
-                renderer
-                    .render_plan(&ctx, scene, &target, &plan, &mut cache)
-                    .expect("frame");
+                renderer.render(&ctx, scene, &plan, &mut slot).expect("frame");
                 t.elapsed()
             })
             .collect();

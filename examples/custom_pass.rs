@@ -33,24 +33,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let scene = default_scene();
     let (width, height) = (640, 360);
-    let target = OffscreenTarget::new(&ctx, width, height)?;
     let mut renderer = SceneRenderer::new(&ctx, &scene)?;
+    // The frame slot: our target, and the per-frame buffers the renderer writes.
+    let mut slot = renderer.new_slot(&ctx, OffscreenTarget::new(&ctx, width, height)?)?;
     // Our buffer: the HDR image's texels, for the host to read after the frame.
     let ours = Readback::of_format(&ctx, width, height, HDR_FORMAT)?;
 
     // One ordinary frame first: it captures the showcase's environment cube, which the
     // hand-built frames below sample but do not capture again.
-    renderer.render(&ctx, &scene, &target)?;
+    renderer.render(&ctx, &scene, &FramePlan::camera(), &mut slot)?;
     let mut cache = GraphCache::default().with_timing(true);
     for frame in 0..2 {
         // The renderer writes this frame's views, transforms and lights.
         let view = View::of_camera(&scene.camera, width, height);
-        renderer.prepare(&ctx, &scene, &target, &FramePlan::views(vec![view]))?;
+        renderer.prepare(&ctx, &scene, &FramePlan::views(vec![view]), &mut slot)?;
+        let target = slot.target();
 
         let mut graph = FrameGraph::new(width, height);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
-        let frame_nodes = renderer.frame_data().import(&mut graph);
-        let inputs = SceneInputs::of(&renderer, &scene_nodes, &frame_nodes);
+        let frame_nodes = slot.frame_data().import(&mut graph);
+        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         add_opaque_pass(
             &mut graph,
@@ -120,7 +122,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let canary = ctx.canary();
-    drop((renderer, ours, target, ctx));
+    drop((renderer, ours, slot, ctx));
     println!("wrote {path}; validation messages: {}", canary.count());
     Ok(())
 }

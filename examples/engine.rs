@@ -3,7 +3,7 @@
 //! (`GpuContext::from_raw`, borrowed), imports its image into lightshow's frame graph
 //! (`Image::from_raw`, `OffscreenTarget::adopt`), has lightshow record the showcase frame
 //! into the engine's own command buffer (`GpuContext::recorder_for`,
-//! `SceneRenderer::record_plan`) followed by the engine's own copy, submits it with its own
+//! `SceneRenderer::record` into a frame slot holding that image) followed by the engine's own copy, submits it with its own
 //! fence, and writes the result.
 //!
 //! ```text
@@ -18,7 +18,6 @@ use lightshow::gpu::{
     EnabledFeatures, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage, Ownership, RawDevice,
     SyncState,
 };
-use lightshow::graph::GraphCache;
 use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 
 const WIDTH: u32 = 640;
@@ -171,19 +170,13 @@ fn main() -> Result<(), Box<dyn Error>> {
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             );
             let target = OffscreenTarget::adopt(colour, SyncState::UNDEFINED, copy_source)?;
-            let mut cache = GraphCache::default();
+            // The frame slot: the adopted target, a graph cache and the per-frame buffers.
+            let mut slot = renderer.new_slot(&ctx, target)?;
 
             device.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default())?;
             let mut rec = ctx.recorder_for(cmd);
-            let report = renderer.record_plan(
-                &ctx,
-                &scene,
-                &target,
-                &FramePlan::camera(),
-                &mut cache,
-                0,
-                &mut rec,
-            )?;
+            // This unsafe block's promise for `record`: the slot has no earlier frame.
+            let report = renderer.record(&ctx, &scene, &FramePlan::camera(), &mut slot, &mut rec)?;
             let region = vk::BufferImageCopy::default()
                 .image_subresource(vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -223,7 +216,7 @@ fn main() -> Result<(), Box<dyn Error>> {
                 report.passes.len()
             );
             // lightshow's objects go before the engine destroys its own.
-            drop((target, renderer, cache, ctx));
+            drop((slot, renderer, ctx));
         }
 
         let mapped = device.map_memory(buffer_memory, 0, size, vk::MemoryMapFlags::empty())?;

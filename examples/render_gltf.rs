@@ -13,7 +13,7 @@
 use std::path::Path;
 
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 use lightshow::scene::gltf::GltfModel;
 
 const WIDTH: u32 = 640;
@@ -35,9 +35,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scene = model.pose(animation, 0.0);
 
     let ctx = GpuContext::new(&ContextOptions::default())?;
-    let target = OffscreenTarget::new(&ctx, WIDTH, HEIGHT)?;
     let mut renderer = SceneRenderer::new(&ctx, &scene)?;
-    let (image, _timings) = renderer.render(&ctx, &scene, &target)?;
+    // The frame's own resources: its target, graph cache and per-frame buffers.
+    let mut slot = renderer.new_slot(&ctx, OffscreenTarget::new(&ctx, WIDTH, HEIGHT)?)?;
+    let (image, _timings) = renderer.render(&ctx, &scene, &FramePlan::camera(), &mut slot)?;
     lightshow::output::write_png_atomic(Path::new(&output), &image)?;
     println!(
         "{input}: {} object(s), {} texture(s) on {} -> {output} ({WIDTH}x{HEIGHT})",

@@ -9,7 +9,7 @@ use glam::Vec3;
 use lightshow::gpu::{ContextOptions, GpuContext, Validation};
 use lightshow::graph::GraphCache;
 use lightshow::output::write_png_atomic;
-use lightshow::render::{OffscreenTarget, SceneRenderer, View, Viewport};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer, View, Viewport};
 use lightshow::scene::Camera;
 use lightshow::showcase::default_scene;
 
@@ -45,8 +45,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
         .collect();
 
-    let mut cache = GraphCache::default().with_timing(true);
-    let (image, report) = renderer.render_views(&ctx, &scene, &target, &views, &mut cache)?;
+    // A slot whose cache keeps GPU timestamps, for the per-pass times below.
+    let mut slot = renderer
+        .new_slot(&ctx, target)?
+        .with_cache(GraphCache::default().with_timing(true));
+    let (image, report) = renderer.render(&ctx, &scene, &FramePlan::views(views), &mut slot)?;
     for pass in &report.passes {
         println!("pass {:<16} {:?}", pass.name, pass.gpu);
     }

@@ -154,6 +154,13 @@ pub enum Error {
     #[error("PendingFrame::wait: finish a frame with the GraphCache it was submitted through")]
     WrongGraphCache,
 
+    /// A frame slot was handed to a renderer that did not make it.
+    #[error(
+        "frame slot: it was made by another SceneRenderer, whose buffers it binds; draw with the renderer \
+         that made it, or make a slot of this one with SceneRenderer::new_slot"
+    )]
+    ForeignFrameSlot,
+
     /// An engine's image handed to `OffscreenTarget::adopt` cannot be drawn into.
     #[error(
         "an adopted target is {format} with usage {usage}; lightshow's output pass writes an RGBA8 UNORM \

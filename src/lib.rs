@@ -29,13 +29,14 @@
 //! # fn main() -> lightshow::Result<()> {
 //! let ctx = GpuContext::new(&ContextOptions::default())?;
 //! let scene = lightshow::showcase::default_scene();
-//! let target = OffscreenTarget::new(&ctx, 160, 120)?;
 //! let mut renderer = SceneRenderer::new(&ctx, &scene)?;
-//! let (image, _) = renderer.render(&ctx, &scene, &target)?;
+//! // A frame slot: the target, a graph cache and the per-frame buffers of one frame in flight.
+//! let mut slot = renderer.new_slot(&ctx, OffscreenTarget::new(&ctx, 160, 120)?)?;
+//! let (image, _) = renderer.render(&ctx, &scene, &FramePlan::camera(), &mut slot)?;
 //! assert_eq!(image.dimensions(), (160, 120));
 //! // Per-pass GPU times, from a cache that keeps timestamps (off by default: they cost).
-//! let mut timed = GraphCache::default().with_timing(true);
-//! let (_, report) = renderer.render_plan(&ctx, &scene, &target, &FramePlan::camera(), &mut timed)?;
+//! let mut slot = slot.with_cache(GraphCache::default().with_timing(true));
+//! let (_, report) = renderer.render(&ctx, &scene, &FramePlan::camera(), &mut slot)?;
 //! for pass in &report.passes {
 //!     println!("{}: {:?} on the GPU", pass.name, pass.gpu);
 //! }

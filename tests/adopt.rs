@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use ash::vk;
 use lightshow::gpu::{ContextOptions, EnabledFeatures, GpuContext, Ownership, RawDevice};
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 
 static ENGINE_MESSAGES: AtomicUsize = AtomicUsize::new(0);
 
@@ -175,7 +175,11 @@ fn showcase(ctx: &GpuContext) -> image::RgbaImage {
     let scene = lightshow::showcase::default_scene();
     let target = OffscreenTarget::new(ctx, 160, 90).unwrap();
     let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
-    renderer.render(ctx, &scene, &target).unwrap().0
+    let mut slot = renderer.new_slot(ctx, target).unwrap();
+    renderer
+        .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+        .unwrap()
+        .0
 }
 
 #[test]
@@ -242,7 +246,11 @@ fn adopt_without_uint8_indices_widens_them_and_draws_the_same() {
     let draw = |ctx: &GpuContext| {
         let target = OffscreenTarget::new(ctx, 160, 120).unwrap();
         let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
-        let image = renderer.render(ctx, &scene, &target).unwrap().0;
+        let mut slot = renderer.new_slot(ctx, target).unwrap();
+        let image = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+            .unwrap()
+            .0;
         (image, renderer.scene_gpu().index_widths())
     };
     let (own, own_widths) = {
@@ -391,8 +399,7 @@ impl Engine {
 fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
     let _one_device = one_device::one_at_a_time();
     use lightshow::gpu::{Image, ImageDesc, ImageDimension, ImageUsage, SyncState};
-    use lightshow::graph::GraphCache;
-    use lightshow::render::FramePlan;
+    use lightshow::render::{FramePlan, FrameSlot};
     let (width, height) = (160u32, 90u32);
     let times = [0.0f32, 1.5];
     let scene = lightshow::showcase::default_scene();
@@ -400,15 +407,12 @@ fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
         let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
         let target = OffscreenTarget::new(&ctx, width, height).unwrap();
         let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-        let mut cache = GraphCache::default();
+        let mut slot = renderer.new_slot(&ctx, target).unwrap();
         times
             .iter()
             .map(|&t| {
                 let plan = FramePlan::camera().at_time(t);
-                renderer
-                    .render_plan(&ctx, &scene, &target, &plan, &mut cache)
-                    .unwrap()
-                    .0
+                renderer.render(&ctx, &scene, &plan, &mut slot).unwrap().0
             })
             .collect()
     };
@@ -447,13 +451,12 @@ fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
         let ctx = unsafe { GpuContext::from_raw(engine.raw()) }.unwrap();
         let canary = ctx.canary();
         let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-        let mut caches = [GraphCache::default(), GraphCache::default()];
         let copy_source = SyncState::from_raw(
             vk::PipelineStageFlags2::COPY,
             vk::AccessFlags2::TRANSFER_READ,
             vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         );
-        let adopted: Vec<OffscreenTarget> = targets
+        let mut slots: Vec<FrameSlot> = targets
             .iter()
             .map(|t| {
                 let desc = ImageDesc {
@@ -469,26 +472,21 @@ fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
                 };
                 // SAFETY: the engine's live image, made with exactly this description.
                 let image = unsafe { Image::from_raw(&ctx, t.image, &desc) }.unwrap();
-                OffscreenTarget::adopt(image, SyncState::UNDEFINED, copy_source).unwrap()
+                let target = OffscreenTarget::adopt(image, SyncState::UNDEFINED, copy_source).unwrap();
+                renderer.new_slot(&ctx, target).unwrap()
             })
             .collect();
         for (k, &t) in times.iter().enumerate() {
             let cmd = cmds[k];
             // SAFETY: the engine records its buffer: begin, lightshow's frame, its own copy.
+            // Slot k has no earlier frame, and is not used again before the fences' wait.
             unsafe {
                 d.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default())
                     .unwrap();
                 let mut rec = ctx.recorder_for(cmd);
+                let plan = FramePlan::camera().at_time(t);
                 let report = renderer
-                    .record_plan(
-                        &ctx,
-                        &scene,
-                        &adopted[k],
-                        &FramePlan::camera().at_time(t),
-                        &mut caches[k],
-                        k,
-                        &mut rec,
-                    )
+                    .record(&ctx, &scene, &plan, &mut slots[k], &mut rec)
                     .unwrap();
                 assert!(
                     report.passes.iter().all(|p| p.gpu.is_none()),
@@ -546,9 +544,8 @@ fn adopt_import_and_record_two_frames_into_engine_command_buffers() {
                 "frame {k} recorded into the engine's buffer differs on {differing} pixels"
             );
         }
-        drop(adopted);
+        drop(slots);
         drop(renderer);
-        drop(caches);
         drop(ctx);
         assert_eq!(canary.count(), 0, "{:#?}", canary.messages());
     }

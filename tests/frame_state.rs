@@ -11,11 +11,28 @@ use glam::{Mat4, Vec3, Vec4};
 use lightshow::gpu::{ContextOptions, GpuContext};
 use lightshow::reference::lighting::light_surface;
 use lightshow::reference::tonemap::display_from_hdr;
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, FrameSlot, OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Camera, Light, LightKind, Material, Mesh, Object, Scene, ShadingModel, Tonemap};
 use lightshow::{Error, StaleUpload};
 
 const SIZE: u32 = 48;
+
+/// A frame slot of `renderer` drawing into a SIZE² target.
+fn slot(ctx: &GpuContext, renderer: &SceneRenderer) -> FrameSlot {
+    renderer
+        .new_slot(ctx, OffscreenTarget::new(ctx, SIZE, SIZE).unwrap())
+        .unwrap()
+}
+
+/// `scene` drawn by a renderer made for it, through its camera.
+fn fresh(ctx: &GpuContext, scene: &Scene) -> image::RgbaImage {
+    let mut renderer = SceneRenderer::new(ctx, scene).unwrap();
+    let mut slot = slot(ctx, &renderer);
+    renderer
+        .render(ctx, scene, &FramePlan::camera(), &mut slot)
+        .unwrap()
+        .0
+}
 
 /// A Phong floor filling the view, lit straight down, seen from straight above.
 fn floor(material: Material) -> Scene {
@@ -71,15 +88,13 @@ fn assert_near(got: [u8; 4], want: [u8; 4], what: &str) {
     assert!(off <= 2, "{what}: rendered {got:?}, the twin says {want:?}");
 }
 
-/// Runs `test` on a validated device with a SIZE² target, one test at a time, and fails on
-/// any validation message once everything it made is dropped.
-fn on_validated_device(test: impl FnOnce(&GpuContext, &OffscreenTarget)) {
+/// Runs `test` on a validated device, one test at a time, and fails on any validation
+/// message once everything it made is dropped.
+fn on_validated_device(test: impl FnOnce(&GpuContext)) {
     let _one_device = one_device::one_at_a_time();
     let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
     let canary = ctx.canary();
-    let target = OffscreenTarget::new(&ctx, SIZE, SIZE).unwrap();
-    test(&ctx, &target);
-    drop(target);
+    test(&ctx);
     drop(ctx);
     assert_eq!(
         canary.count(),
@@ -91,10 +106,14 @@ fn on_validated_device(test: impl FnOnce(&GpuContext, &OffscreenTarget)) {
 
 #[test]
 fn materials_edited_between_frames() {
-    on_validated_device(|ctx, target| {
+    on_validated_device(|ctx| {
         let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
         let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
-        let first = renderer.render(ctx, &scene, target).unwrap().0;
+        let mut slot = slot(ctx, &renderer);
+        let first = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+            .unwrap()
+            .0;
         let centre = |image: &image::RgbaImage| image.get_pixel(SIZE / 2, SIZE / 2).0;
         assert_near(centre(&first), twin_centre(&scene), "before the edit");
 
@@ -103,7 +122,9 @@ fn materials_edited_between_frames() {
         scene.materials[0].base_colour = Vec4::new(0.1, 0.3, 0.7, 1.0);
         scene.materials[0].specular = Vec3::splat(0.25);
         scene.materials[0].shininess = 8.0;
-        let refused = renderer.render(ctx, &scene, target).unwrap_err();
+        let refused = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+            .unwrap_err();
         assert!(
             matches!(&refused, Error::StaleUpload(StaleUpload::MaterialEdited { index: 0, name }) if name == "floor"),
             "{refused:?}"
@@ -114,7 +135,10 @@ fn materials_edited_between_frames() {
             "{refused}"
         );
         assert_eq!(renderer.update_materials(ctx, &scene).unwrap(), 1);
-        let second = renderer.render(ctx, &scene, target).unwrap().0;
+        let second = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+            .unwrap()
+            .0;
         assert_near(centre(&second), twin_centre(&scene), "after the edit");
         let changed = first
             .pixels()
@@ -148,15 +172,25 @@ fn materials_edited_between_frames() {
             [255; 4],
             [0, 0, 0, 255],
         )];
-        let e = renderer.render(ctx, &textured, target).unwrap_err().to_string();
+        let e = renderer
+            .render(ctx, &textured, &FramePlan::camera(), &mut slot)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("textures") && e.contains("make a new renderer"), "{e}");
         let mut moved = scene.clone();
         moved.objects[0].material = 1;
-        let e = renderer.render(ctx, &moved, target).unwrap_err().to_string();
+        let e = renderer
+            .render(ctx, &moved, &FramePlan::camera(), &mut slot)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("object 0") && e.contains("update_instances"), "{e}");
         // The renderer still draws the applied state.
         assert!(
-            renderer.render(ctx, &scene, target).unwrap().0 == second,
+            renderer
+                .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+                .unwrap()
+                .0
+                == second,
             "the applied state"
         );
     });
@@ -167,7 +201,7 @@ fn materials_edited_between_frames() {
 /// scene, and each change is refused until applied.
 #[test]
 fn instances_added_and_removed_between_frames() {
-    on_validated_device(|ctx, target| {
+    on_validated_device(|ctx| {
         let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
         // A second material, and a small cube mesh the first frame does not draw.
         scene.materials[1] = Material::coloured(Vec4::new(0.1, 0.6, 0.9, 1.0));
@@ -178,14 +212,12 @@ fn instances_added_and_removed_between_frames() {
         });
         scene.meshes.push(Mesh::cube(1.0));
         let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
-        let fresh = |scene: &Scene| {
-            SceneRenderer::new(ctx, scene)
-                .unwrap()
-                .render(ctx, scene, target)
-                .unwrap()
-                .0
-        };
-        let floor_only = renderer.render(ctx, &scene, target).unwrap().0;
+        let mut slot = slot(ctx, &renderer);
+        let fresh = |scene: &Scene| fresh(ctx, scene);
+        let floor_only = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+            .unwrap()
+            .0;
 
         // Two cubes added: refused, then applied.
         let mut grown = scene.clone();
@@ -197,7 +229,9 @@ fn instances_added_and_removed_between_frames() {
                     * Mat4::from_scale(Vec3::splat(0.5)),
             });
         }
-        let refused = renderer.render(ctx, &grown, target).unwrap_err();
+        let refused = renderer
+            .render(ctx, &grown, &FramePlan::camera(), &mut slot)
+            .unwrap_err();
         // Typed, so that an engine can match on what to do.
         assert!(
             matches!(
@@ -215,7 +249,10 @@ fn instances_added_and_removed_between_frames() {
             "{refused}"
         );
         renderer.update_instances(ctx, &grown).unwrap();
-        let with_cubes = renderer.render(ctx, &grown, target).unwrap().0;
+        let with_cubes = renderer
+            .render(ctx, &grown, &FramePlan::camera(), &mut slot)
+            .unwrap()
+            .0;
         assert!(
             with_cubes == fresh(&grown),
             "two cubes added: not as a fresh renderer draws them"
@@ -231,21 +268,33 @@ fn instances_added_and_removed_between_frames() {
         grown.objects[1].material = 0;
         renderer.update_instances(ctx, &grown).unwrap();
         assert!(
-            renderer.render(ctx, &grown, target).unwrap().0 == fresh(&grown),
+            renderer
+                .render(ctx, &grown, &FramePlan::camera(), &mut slot)
+                .unwrap()
+                .0
+                == fresh(&grown),
             "a cube given another material"
         );
         // The other cube flat-shaded: a faceted copy of a mesh no flat material drew before.
         grown.objects[2].material = 2;
         renderer.update_instances(ctx, &grown).unwrap();
         assert!(
-            renderer.render(ctx, &grown, target).unwrap().0 == fresh(&grown),
+            renderer
+                .render(ctx, &grown, &FramePlan::camera(), &mut slot)
+                .unwrap()
+                .0
+                == fresh(&grown),
             "a cube newly flat-shaded"
         );
 
         // Both removed: the first frame again.
         renderer.update_instances(ctx, &scene).unwrap();
         assert!(
-            renderer.render(ctx, &scene, target).unwrap().0 == floor_only,
+            renderer
+                .render(ctx, &scene, &FramePlan::camera(), &mut slot)
+                .unwrap()
+                .0
+                == floor_only,
             "cubes removed: not the floor alone"
         );
         // Assets are not instances: a mesh more is refused.
@@ -262,7 +311,7 @@ fn instances_added_and_removed_between_frames() {
 /// interleaves them again, and the frame still equals a fresh renderer's.
 #[test]
 fn interleaved_meshes_draw_as_one_instanced_draw_each() {
-    on_validated_device(|ctx, target| {
+    on_validated_device(|ctx| {
         let mut scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
         scene.meshes.push(Mesh::cube(1.0));
         let at = |mesh: usize, x: f32| Object {
@@ -272,6 +321,7 @@ fn interleaved_meshes_draw_as_one_instanced_draw_each() {
         };
         scene.objects = vec![at(0, -0.9), at(1, -0.3), at(0, 0.3), at(1, 0.9)];
         let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let mut slot = slot(ctx, &renderer);
         assert_eq!(
             renderer.scene_gpu().draw_calls(),
             2,
@@ -285,11 +335,10 @@ fn interleaved_meshes_draw_as_one_instanced_draw_each() {
             2,
             "6 objects of 2 meshes and 1 material, after update_instances"
         );
-        let (image, _) = renderer.render(ctx, &scene, target).unwrap();
-        let (fresh, _) = SceneRenderer::new(ctx, &scene)
-            .unwrap()
-            .render(ctx, &scene, target)
+        let (image, _) = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut slot)
             .unwrap();
+        let fresh = fresh(ctx, &scene);
         assert!(
             image == fresh,
             "the batched frame differs from a fresh renderer's"
@@ -301,9 +350,10 @@ fn interleaved_meshes_draw_as_one_instanced_draw_each() {
 /// a typed error that says which view, its viewport and the target's size.
 #[test]
 fn a_viewport_outside_the_target_is_refused_with_its_rectangle() {
-    on_validated_device(|ctx, target| {
+    on_validated_device(|ctx| {
         let scene = floor(Material::coloured(Vec4::ONE));
         let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let mut slot = slot(ctx, &renderer);
         let inside = lightshow::render::View::in_viewport(
             &scene.camera,
             lightshow::render::Viewport {
@@ -323,15 +373,7 @@ fn a_viewport_outside_the_target_is_refused_with_its_rectangle() {
             },
         );
         let plan = lightshow::render::FramePlan::views(vec![inside, outside]);
-        let e = renderer
-            .render_plan(
-                ctx,
-                &scene,
-                target,
-                &plan,
-                &mut lightshow::graph::GraphCache::default(),
-            )
-            .unwrap_err();
+        let e = renderer.render(ctx, &scene, &plan, &mut slot).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -348,5 +390,41 @@ fn a_viewport_outside_the_target_is_refused_with_its_rectangle() {
             "{e:?}"
         );
         assert!(e.to_string().contains("view 1's viewport 28x8 at (30, 4)"), "{e}");
+    });
+}
+
+/// A frame slot binds its renderer's buffers: another renderer refuses it, in every entry
+/// point, saying how to make one of its own; its own renderer draws into it.
+#[test]
+fn a_frame_slot_of_another_renderer_is_refused() {
+    on_validated_device(|ctx| {
+        let scene = floor(Material::coloured(Vec4::new(0.8, 0.2, 0.1, 1.0)));
+        let mut renderer = SceneRenderer::new(ctx, &scene).unwrap();
+        let other = SceneRenderer::new(ctx, &scene).unwrap();
+        let mut foreign = slot(ctx, &other);
+        assert!(!renderer.owns(&foreign) && other.owns(&foreign));
+        let e = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut foreign)
+            .unwrap_err();
+        assert!(matches!(e, Error::ForeignFrameSlot), "{e:?}");
+        assert!(e.to_string().contains("SceneRenderer::new_slot"), "{e}");
+        let e = renderer
+            .prepare(ctx, &scene, &FramePlan::camera(), &mut foreign)
+            .unwrap_err();
+        assert!(matches!(e, Error::ForeignFrameSlot), "{e:?}");
+        assert!(matches!(
+            renderer.build_frame(ctx, &scene, &FramePlan::camera(), &foreign),
+            Err(Error::ForeignFrameSlot)
+        ));
+        let mut own = slot(ctx, &renderer);
+        let (image, _) = renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut own)
+            .unwrap();
+        assert_near(
+            image.get_pixel(SIZE / 2, SIZE / 2).0,
+            twin_centre(&scene),
+            "its own slot",
+        );
+        drop((foreign, own, renderer, other));
     });
 }

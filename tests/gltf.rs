@@ -12,7 +12,6 @@ use std::path::{Path, PathBuf};
 use common::{SAMPLE_FILES, data};
 use image::RgbaImage;
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::graph::GraphCache;
 use lightshow::reference::deform::deform;
 use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 use lightshow::scene::Scene;
@@ -81,11 +80,12 @@ fn render_scene_sized(
     let mut renderer =
         SceneRenderer::with_anisotropy(&ctx, scene, max_anisotropy).unwrap_or_else(|e| panic!("{file}: {e}"));
     let plan = FramePlan::camera().at_time(time);
+    let mut slot = renderer.new_slot(&ctx, target).unwrap();
     let (image, _) = renderer
-        .render_plan(&ctx, scene, &target, &plan, &mut GraphCache::default())
+        .render(&ctx, scene, &plan, &mut slot)
         .unwrap_or_else(|e| panic!("{file}: {e}"));
     drop(renderer);
-    drop(target);
+    drop(slot);
     drop(ctx);
     let path = artifacts().join(format!("{label}.png"));
     image.save(&path).unwrap();

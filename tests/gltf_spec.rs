@@ -588,7 +588,7 @@ fn the_cpu_texture_transform_is_the_extensions_formula() {
 // What only the rendered pixels show: the texture transform's order and the alpha cutoff
 
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Camera, Tonemap};
 
 const SIDE: u32 = 64;
@@ -616,9 +616,12 @@ fn render_flat(json: &Value, label: &str) -> image::RgbaImage {
     let canary = ctx.canary();
     let target = OffscreenTarget::new(&ctx, SIDE, SIDE).unwrap();
     let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-    let (image, _) = renderer.render(&ctx, &scene, &target).unwrap();
+    let mut slot = renderer.new_slot(&ctx, target).unwrap();
+    let (image, _) = renderer
+        .render(&ctx, &scene, &FramePlan::camera(), &mut slot)
+        .unwrap();
     drop(renderer);
-    drop(target);
+    drop(slot);
     drop(ctx);
     assert_eq!(canary.count(), 0, "validation: {:#?}", canary.messages());
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/gltf-artifacts");
@@ -845,11 +848,12 @@ fn render_lit(json: &Value, sun: bool) -> image::RgbaImage {
     let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
     let canary = ctx.canary();
     let target = OffscreenTarget::new(&ctx, SIDE, SIDE).unwrap();
-    let (image, _) = SceneRenderer::new(&ctx, &scene)
-        .unwrap()
-        .render(&ctx, &scene, &target)
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let mut slot = renderer.new_slot(&ctx, target).unwrap();
+    let (image, _) = renderer
+        .render(&ctx, &scene, &FramePlan::camera(), &mut slot)
         .unwrap();
-    drop(target);
+    drop((renderer, slot));
     drop(ctx);
     assert_eq!(canary.count(), 0, "validation: {:#?}", canary.messages());
     image

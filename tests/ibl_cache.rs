@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use image::RgbaImage;
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 use lightshow::scene::gltf::GltfModel;
 use lightshow::scene::{Environment, EnvironmentSource, preetham_sky};
 
@@ -48,8 +48,11 @@ fn render_under(dir: &Path, other_sky: bool) -> (RgbaImage, bool) {
     let target = OffscreenTarget::new(&ctx, SIZE, SIZE).unwrap();
     let mut renderer = SceneRenderer::new(&ctx, &scene).expect("a bad cache file is never fatal");
     let cached = renderer.scene_gpu().environment().image_based_lighting_cached();
-    let (image, _) = renderer.render(&ctx, &scene, &target).unwrap();
-    drop((renderer, target));
+    let mut slot = renderer.new_slot(&ctx, target).unwrap();
+    let (image, _) = renderer
+        .render(&ctx, &scene, &FramePlan::camera(), &mut slot)
+        .unwrap();
+    drop((renderer, slot));
     drop(ctx);
     assert_eq!(canary.count(), 0, "{:#?}", canary.messages());
     (image, cached)

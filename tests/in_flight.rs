@@ -6,7 +6,6 @@
 mod one_device;
 
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::graph::GraphCache;
 use lightshow::render::{FramePlan, FramesInFlight, OffscreenTarget, SceneRenderer};
 use lightshow::scene::Scene;
 
@@ -25,18 +24,14 @@ fn both_ways(
 
     let mut one = SceneRenderer::new(&ctx, &scene_at(0.0)).unwrap();
     let target = OffscreenTarget::new(&ctx, WIDTH, HEIGHT).unwrap();
-    let mut cache = GraphCache::default();
+    let mut slot = one.new_slot(&ctx, target).unwrap();
     let sequential: Vec<_> = times
         .iter()
-        .map(|&t| {
-            one.render_plan(&ctx, &scene_at(t), &target, &plan(t), &mut cache)
-                .unwrap()
-                .0
-        })
+        .map(|&t| one.render(&ctx, &scene_at(t), &plan(t), &mut slot).unwrap().0)
         .collect();
 
     let mut renderer = SceneRenderer::new(&ctx, &scene_at(0.0)).unwrap();
-    let mut ring = FramesInFlight::new(&ctx, in_flight, WIDTH, HEIGHT, false).unwrap();
+    let mut ring = FramesInFlight::new(&ctx, &renderer, in_flight, WIDTH, HEIGHT, false).unwrap();
     assert_eq!(ring.count(), in_flight);
     let mut done = Vec::new();
     for (k, &t) in times.iter().enumerate() {
@@ -60,7 +55,7 @@ fn both_ways(
     );
     let canary = ctx.canary();
     let in_flight_images = done.into_iter().map(|f| f.image).collect();
-    drop((ring, renderer, one, target, cache));
+    drop((ring, renderer, one, slot));
     drop(ctx);
     assert_eq!(
         canary.count(),
@@ -100,4 +95,42 @@ fn in_flight_animated_skin_frames_match_one_at_a_time() {
     let scene_at = |t: f32| model.pose(Some(0), t);
     let (a, b) = both_ways(&scene_at, 5, 3);
     assert_same("RiggedSimple", &a, &b);
+}
+
+/// Two frames submitted into two slots of one renderer, both on the GPU before either is
+/// waited for, are the frames `render` draws one at a time, with validation silent.
+#[test]
+fn frames_submitted_into_two_slots_match_renders() {
+    let _one_device = one_device::one_at_a_time();
+    let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
+    let canary = ctx.canary();
+    let scene = lightshow::showcase::default_scene();
+    let plan = |t: f32| FramePlan::camera().at_time(t);
+    let target = || OffscreenTarget::new(&ctx, WIDTH, HEIGHT).unwrap();
+
+    let mut one = SceneRenderer::new(&ctx, &scene).unwrap();
+    let mut slot = one.new_slot(&ctx, target()).unwrap();
+    let rendered: Vec<_> = [0.0, 1.5]
+        .iter()
+        .map(|&t| one.render(&ctx, &scene, &plan(t), &mut slot).unwrap().0)
+        .collect();
+    assert!(
+        rendered[0] != rendered[1],
+        "the fog does not drift between the frames"
+    );
+
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let (mut a, mut b) = (
+        renderer.new_slot(&ctx, target()).unwrap(),
+        renderer.new_slot(&ctx, target()).unwrap(),
+    );
+    let first = renderer.submit(&ctx, &scene, &plan(0.0), &mut a).unwrap();
+    let second = renderer.submit(&ctx, &scene, &plan(1.5), &mut b).unwrap();
+    let submitted = [first.wait_rgba8().unwrap().0, second.wait_rgba8().unwrap().0];
+    assert_same("two slots", &rendered, &submitted);
+    // Each slot's target keeps its frame after the wait.
+    assert!(a.target().rgba8() == rendered[0] && b.target().rgba8() == rendered[1]);
+    drop((a, b, renderer, slot, one));
+    drop(ctx);
+    assert_eq!(canary.count(), 0, "{:#?}", canary.messages());
 }

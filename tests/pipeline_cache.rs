@@ -4,7 +4,7 @@
 
 use lightshow::gpu::pipeline_cache::{check_file, wrap};
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 
 fn render_once(dir: &std::path::Path) -> (std::path::PathBuf, lightshow::gpu::pipeline_cache::CacheIdentity) {
     let ctx = GpuContext::new(&ContextOptions {
@@ -15,11 +15,14 @@ fn render_once(dir: &std::path::Path) -> (std::path::PathBuf, lightshow::gpu::pi
     let scene = lightshow::showcase::default_scene();
     let target = OffscreenTarget::new(&ctx, 32, 24).unwrap();
     let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-    renderer.render(&ctx, &scene, &target).unwrap();
+    let mut slot = renderer.new_slot(&ctx, target).unwrap();
+    renderer
+        .render(&ctx, &scene, &FramePlan::camera(), &mut slot)
+        .unwrap();
     let path = ctx.pipeline_cache_path().expect("a cache file").to_path_buf();
     let identity = ctx.pipeline_cache_identity();
     let canary = ctx.canary();
-    drop((renderer, target));
+    drop((renderer, slot));
     drop(ctx);
     assert_eq!(canary.count(), 0, "{:#?}", canary.messages());
     (path, identity)

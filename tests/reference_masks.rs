@@ -19,7 +19,6 @@ use std::path::Path;
 
 use glam::Vec3;
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::graph::GraphCache;
 use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 use lightshow::scene::Camera;
 use lightshow::scene::gltf::GltfModel;
@@ -121,7 +120,6 @@ fn silhouettes_match_f3d_through_the_same_cameras() {
     std::fs::create_dir_all(&artifacts).unwrap();
     let ctx = GpuContext::new(&ContextOptions::validated()).expect("a Vulkan device");
     let canary = ctx.canary();
-    let target = OffscreenTarget::new(&ctx, width, height).unwrap();
     let mut failures = Vec::new();
     let mut report = Vec::new();
     for e in &entries {
@@ -132,10 +130,10 @@ fn silhouettes_match_f3d_through_the_same_cameras() {
         scene.background = [0.0; 4];
         let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
         let plan = FramePlan::camera().at_time(e.time).with_transparency(true);
-        let (image, _) = renderer
-            .render_plan(&ctx, &scene, &target, &plan, &mut GraphCache::default())
-            .unwrap();
-        drop(renderer);
+        let target = OffscreenTarget::new(&ctx, width, height).unwrap();
+        let mut slot = renderer.new_slot(&ctx, target).unwrap();
+        let (image, _) = renderer.render(&ctx, &scene, &plan, &mut slot).unwrap();
+        drop((renderer, slot));
         let actual: Vec<bool> = image.pixels().map(|p| p.0[3] > 0).collect();
         let reference = image::open(dir.join("tests/data/reference-masks").join(&e.mask))
             .unwrap()
@@ -165,7 +163,6 @@ fn silhouettes_match_f3d_through_the_same_cameras() {
             ));
         }
     }
-    drop(target);
     drop(ctx);
     assert_eq!(canary.count(), 0, "validation: {:#?}", canary.messages());
     println!("against {renderer_name}:\n{}", report.join("\n"));

@@ -12,8 +12,7 @@ use lightshow::gpu::{
     EnabledFeatures, Format, GpuContext, Image, ImageDesc, ImageDimension, ImageUsage, Ownership, RawDevice,
     SyncState,
 };
-use lightshow::graph::GraphCache;
-use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, FrameSlot, OffscreenTarget, SceneRenderer};
 use lightshow::scene::Scene;
 
 /// The loop's Vulkan objects.
@@ -242,18 +241,18 @@ impl RawLoop {
     }
 
     /// Records one frame of `scene` into the loop's command buffer: lightshow's passes, then
-    /// the loop's copy into its readback buffer. The recording uses `cache`'s descriptor sets
-    /// and transients and the renderer's frame slot 0: resubmitting it stays valid while
-    /// `cache` runs no other frame and slot 0 is not prepared again.
+    /// the loop's copy into its readback buffer. The recording uses `slot`'s descriptor sets,
+    /// transients and per-frame buffers: resubmitting it stays valid while `slot` runs no
+    /// other frame.
     pub fn record(
         &self,
         ctx: &GpuContext,
         renderer: &mut SceneRenderer,
         scene: &Scene,
-        target: &OffscreenTarget,
-        cache: &mut GraphCache,
+        slot: &mut FrameSlot,
     ) {
-        // SAFETY: the command buffer is not in flight (every submit is waited for).
+        // SAFETY: the command buffer is not in flight (every submit is waited for), and no
+        // frame recorded into `slot` before is either.
         unsafe {
             self.device
                 .reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty())
@@ -263,7 +262,7 @@ impl RawLoop {
                 .expect("begin");
             let mut rec = ctx.recorder_for(self.cmd);
             renderer
-                .record_plan(ctx, scene, target, &FramePlan::camera(), cache, 0, &mut rec)
+                .record(ctx, scene, &FramePlan::camera(), slot, &mut rec)
                 .expect("lightshow records the frame");
             let region = vk::BufferImageCopy::default()
                 .image_subresource(vk::ImageSubresourceLayers {

@@ -1,7 +1,7 @@
 //! A frame plan: which views are drawn, which post effects follow, and the output transform,
 //! turned into a frame graph from the pass functions of [`super::passes`].
 
-use super::frame_data::MAX_VIEWS;
+use super::frame_data::{FrameData, MAX_VIEWS};
 use super::mirrors::{MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, plan_mirrors};
 use super::passes::mirror::{
     MirrorInputs, add_mirror_enter_passes, add_mirror_leave_pass, add_mirror_opaque_pass,
@@ -182,13 +182,14 @@ impl FramePlan {
 
     /// The frame's graph: an opaque pass per camera view into an HDR transient (with a
     /// transient depth-stencil image), each followed by its mirror passes, the post passes,
-    /// the output transform into `target`, and the readback. The renderer's frame data must
-    /// hold `views` already.
+    /// the output transform into `target`, and the readback. `frame` (a slot's frame data)
+    /// must hold `views` already.
     pub fn build<'a>(
         &self,
         renderer: &'a SceneRenderer,
         ctx: &GpuContext,
         scene: &'a Scene,
+        frame: &'a FrameData,
         target: &'a OffscreenTarget,
         views: &FrameViews,
     ) -> Result<FrameGraph<'a>> {
@@ -206,7 +207,7 @@ impl FramePlan {
         let mut graph = FrameGraph::new(target.width(), target.height());
         let mut output = target.import_colour(&mut graph);
         let mut scene_nodes = renderer.scene_gpu().import(&mut graph);
-        let frame_nodes = renderer.frame_data().import(&mut graph);
+        let frame_nodes = frame.import(&mut graph);
         if !views.captures.is_empty() {
             // The environment first: six views into its faces, then its mips and sphere map.
             let environment = &renderer.scene_gpu().environment;
@@ -219,7 +220,7 @@ impl FramePlan {
                     TransientImageDesc::new(ImageSize::Absolute(side, side), Format::DepthStencil),
                 ),
             };
-            let inputs = SceneInputs::of(renderer, &scene_nodes, &frame_nodes);
+            let inputs = SceneInputs::of(renderer, frame, &scene_nodes, &frame_nodes);
             // Mirrors facing the capture point show as their opaque tint (a capture has no
             // stencil levels to spare).
             let centre = views.all[views.captures[0] as usize].eye;
@@ -264,7 +265,7 @@ impl FramePlan {
             scene_nodes.sphere_map = sphere;
         }
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
-        let inputs = SceneInputs::of(renderer, &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(renderer, frame, &scene_nodes, &frame_nodes);
         for (i, view) in views.all[..views.cameras].iter().enumerate() {
             let load = if i == 0 {
                 TargetLoad::Clear(scene.background)

@@ -1,15 +1,16 @@
-//! Frames in flight: a ring of frame slots, each with its own graph cache (transients,
-//! descriptor sets, timestamps), offscreen target and per-frame buffers in the renderer, so
+//! Frames in flight: a ring of [`FrameSlot`]s, each with its own graph cache (transients,
+//! descriptor sets, timestamps), offscreen target and per-frame buffers, so
 //! that the CPU builds and records frame i+1 — and reads back and hands on frame i+1−N —
 //! while the GPU still runs frame i. Nothing waits for the device as a whole; a slot waits
 //! only for its own previous frame.
 
 use super::frame::FramePlan;
 use super::renderer::SceneRenderer;
+use super::slot::FrameSlot;
 use super::target::OffscreenTarget;
 use crate::error::Result;
 use crate::gpu::GpuContext;
-use crate::graph::{FrameReport, GraphCache, PendingFrame};
+use crate::graph::{FrameReport, PendingFrame};
 use crate::scene::Scene;
 
 /// A finished frame, read back.
@@ -24,34 +25,40 @@ pub struct FinishedFrame {
     pub report: FrameReport,
 }
 
-// Field order matters: a pending frame waits for the GPU when dropped, before the cache and
-// target it uses are destroyed.
+// Field order matters: a pending frame waits for the GPU when dropped, before the slot it
+// uses is destroyed.
 struct Slot<'c> {
     pending: Option<(u64, PendingFrame<'c>)>,
-    cache: GraphCache,
-    target: OffscreenTarget,
+    frame: FrameSlot,
 }
 
-/// Up to `count` frames of one renderer in flight at once.
+/// Up to `count` frames of one renderer in flight at once, through slots of that renderer.
 pub struct FramesInFlight<'c> {
     slots: Vec<Slot<'c>>,
     next: usize,
 }
 
 impl<'c> FramesInFlight<'c> {
-    /// `count` slots (at least 1) of `width`×`height` targets, reading back the HDR image too
-    /// when `hdr`.
-    pub fn new(ctx: &'c GpuContext, count: usize, width: u32, height: u32, hdr: bool) -> Result<Self> {
+    /// `count` slots (at least 1) of `renderer`, drawing into `width`×`height` targets and
+    /// reading back the HDR image too when `hdr`.
+    pub fn new(
+        ctx: &'c GpuContext,
+        renderer: &SceneRenderer,
+        count: usize,
+        width: u32,
+        height: u32,
+        hdr: bool,
+    ) -> Result<Self> {
         let slots = (0..count.max(1))
             .map(|_| {
+                let target = if hdr {
+                    OffscreenTarget::with_hdr_readback(ctx, width, height)?
+                } else {
+                    OffscreenTarget::new(ctx, width, height)?
+                };
                 Ok(Slot {
                     pending: None,
-                    cache: GraphCache::default(),
-                    target: if hdr {
-                        OffscreenTarget::with_hdr_readback(ctx, width, height)?
-                    } else {
-                        OffscreenTarget::new(ctx, width, height)?
-                    },
+                    frame: renderer.new_slot(ctx, target)?,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -78,7 +85,7 @@ impl<'c> FramesInFlight<'c> {
         let earlier = Self::collect(&mut self.slots[index])?;
         let slot = &mut self.slots[index];
         // On an error the frame collected above is lost with it: the caller stops anyway.
-        let pending = renderer.submit_plan(ctx, scene, &slot.target, plan, &mut slot.cache, index)?;
+        let pending = renderer.submit_pending(ctx, scene, plan, &mut slot.frame)?;
         slot.pending = Some((tag, pending));
         Ok(earlier)
     }
@@ -100,11 +107,12 @@ impl<'c> FramesInFlight<'c> {
         let Some((tag, pending)) = slot.pending.take() else {
             return Ok(None);
         };
-        let report = pending.wait(&slot.cache)?;
+        let report = pending.wait(slot.frame.cache())?;
+        let target = slot.frame.target();
         Ok(Some(FinishedFrame {
             tag,
-            image: slot.target.rgba8(),
-            hdr: slot.target.hdr_pixels(),
+            image: target.rgba8(),
+            hdr: target.hdr_pixels(),
             report,
         }))
     }

@@ -1,7 +1,8 @@
 //! Turns scenes into frame-graph passes. [`SceneGpu`] holds a scene's data on the GPU
 //! (meshes, textures with their samplers, the material buffer, pipelines), [`FrameData`] the
 //! per-frame views, transforms and lights, and [`passes`] one file per kind of pass; a
-//! [`FramePlan`] composes them into a frame, and [`SceneRenderer`] runs it.
+//! [`FramePlan`] composes them into a frame, and [`SceneRenderer`] runs it into a
+//! [`FrameSlot`].
 //!
 //! Colour: shading runs in linear light into an RGBA16F target
 //! ([`HDR_FORMAT`]); post effects work there too; one output pass
@@ -25,6 +26,7 @@ mod mirrors;
 pub mod passes;
 mod renderer;
 mod scene_gpu;
+mod slot;
 mod target;
 mod textures;
 mod view;
@@ -54,6 +56,7 @@ pub use passes::normal_map::NormalMapBuilder;
 pub use passes::post::{HDR_FORMAT, PostEffect, PostPipelines};
 pub use renderer::SceneRenderer;
 pub use scene_gpu::{SceneGpu, SceneNodes, UploadOptions};
+pub use slot::{FrameSlot, SubmittedFrame};
 pub use target::OffscreenTarget;
 pub use textures::{
     TextureUploader, check_cube_faces, full_mip_levels, single_texel, texture_format, upload_cube,

@@ -1,35 +1,40 @@
-//! [`SceneRenderer`]: a scene uploaded once ([`SceneGpu`]), its per-frame data, the output
-//! pipeline, and the graph cache its frames run through.
+//! [`SceneRenderer`]: a scene uploaded once ([`SceneGpu`]), the output, post and mirror
+//! pipelines, and the three ways to run a frame into one of its [`FrameSlot`]s.
 
 use std::cell::OnceCell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::frame::{FramePlan, FrameViews};
 use super::frame_data::FrameData;
 use super::passes::mips::MipSource;
 use super::passes::mirror::MirrorPipelines;
 use super::passes::output::OutputPipeline;
-use super::passes::post::{PostEffect, PostPipelines};
+use super::passes::post::PostPipelines;
 use super::scene_gpu::{SceneGpu, UploadOptions};
+use super::slot::{FrameSlot, SubmittedFrame};
 use super::target::OffscreenTarget;
-use super::view::View;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::{GpuContext, Recorder};
 use crate::graph::{FrameGraph, FrameReport, GraphCache, PendingFrame};
 use crate::scene::Scene;
 
-/// Renders one scene, frame after frame.
+/// Renders one scene, frame after frame, into [`FrameSlot`]s it makes.
+///
+/// Three ways to run a frame, each into a slot: [`render`](Self::render) waits and reads
+/// the image back; [`submit`](Self::submit) returns the frame on the GPU, holding its slot
+/// until waited for; [`record`](Self::record) records it into an engine's command buffer.
 pub struct SceneRenderer {
     scene: SceneGpu,
-    /// One set of per-frame buffers for each frame in flight (see
-    /// [`super::FramesInFlight`]); `slot` is the one the frame being built uses.
-    frames: Vec<FrameData>,
-    slot: usize,
+    /// Which renderer this is: its slots carry it, and others' slots are refused.
+    id: u64,
+    /// Counts [`update_instances`](Self::update_instances): a slot made before the last one
+    /// gets new per-object buffers on its next frame.
+    instances: u64,
     output: OutputPipeline,
     /// Created on first use of a post effect.
     post: OnceCell<PostPipelines>,
     /// Created the first time a frame has mirrors.
     mirror: OnceCell<MirrorPipelines>,
-    cache: GraphCache,
 }
 
 impl SceneRenderer {
@@ -55,27 +60,27 @@ impl SceneRenderer {
 
     /// [`new`](Self::new) with the scene uploaded as `options` say.
     pub fn with_options(ctx: &GpuContext, scene: &Scene, options: &UploadOptions) -> Result<Self> {
-        let gpu = SceneGpu::new(ctx, scene, options)?;
-        let frame = FrameData::new(ctx, &gpu, scene.objects.len())?;
+        static NEXT_ID: AtomicU64 = AtomicU64::new(0);
         Ok(Self {
-            scene: gpu,
-            frames: vec![frame],
-            slot: 0,
+            scene: SceneGpu::new(ctx, scene, options)?,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            instances: 0,
             output: OutputPipeline::new(ctx)?,
             post: OnceCell::new(),
             mirror: OnceCell::new(),
-            cache: GraphCache::default(),
         })
+    }
+
+    /// A frame slot drawing into `target`, with its own graph cache and per-frame buffers.
+    /// Keep one per frame in flight; make another for another target size.
+    pub fn new_slot(&self, ctx: &GpuContext, target: OffscreenTarget) -> Result<FrameSlot> {
+        let data = FrameData::new(ctx, &self.scene, self.scene.object_count())?;
+        Ok(FrameSlot::new(data, target, self.id, self.instances))
     }
 
     /// The scene's GPU data.
     pub fn scene_gpu(&self) -> &SceneGpu {
         &self.scene
-    }
-
-    /// This frame's views, objects and lights.
-    pub fn frame_data(&self) -> &FrameData {
-        &self.frames[self.slot]
     }
 
     /// How each texture's mip chain was made.
@@ -128,128 +133,100 @@ impl SceneRenderer {
     /// Applies `scene`'s objects (instances added, removed, or drawing another uploaded mesh
     /// or material) to this renderer, which keeps its meshes, textures, materials,
     /// environment and pipelines: the draw list and every frame slot's per-object buffers
-    /// are made again. The assets must be as uploaded (materials as last updated); anything
+    /// are made again (a slot's on its next frame). The assets must be as uploaded (materials as last updated); anything
     /// else is refused. Waits for the frames in flight first. A frame whose objects differ in
     /// number, mesh or material from the applied ones is refused, never drawn stale.
     pub fn update_instances(&mut self, ctx: &GpuContext, scene: &Scene) -> Result<()> {
         self.scene.update_instances(ctx, scene)?;
-        let objects = self.scene.object_count();
-        self.frames = (0..self.frames.len())
-            .map(|_| FrameData::new(ctx, &self.scene, objects))
-            .collect::<Result<_>>()?;
+        self.instances += 1;
         Ok(())
     }
 
-    /// Draws `scene` (the one this renderer was built from, possibly with a moved camera,
-    /// lights or transforms) through its camera into `target` and reads the colour back.
+    /// Whether `slot` is one of this renderer's (made by its [`new_slot`](Self::new_slot)).
+    pub fn owns(&self, slot: &FrameSlot) -> bool {
+        slot.renderer == self.id
+    }
+
+    /// Draws one frame of `scene` (the one this renderer was built from, possibly with a
+    /// moved camera, lights or transforms, or edited materials once
+    /// [applied](Self::update_materials)) as `plan` says into `slot`, waits for it and reads
+    /// its image back.
     pub fn render(
         &mut self,
         ctx: &GpuContext,
         scene: &Scene,
-        target: &OffscreenTarget,
-    ) -> Result<(image::RgbaImage, FrameReport)> {
-        let mut cache = std::mem::take(&mut self.cache);
-        let result = self.render_plan(ctx, scene, target, &FramePlan::camera(), &mut cache);
-        self.cache = cache;
-        result
-    }
-
-    /// Like [`render`](Self::render), then applies `post` effects in order, each a pass
-    /// rewriting the HDR image in place, through `cache`.
-    pub fn render_with(
-        &mut self,
-        ctx: &GpuContext,
-        scene: &Scene,
-        target: &OffscreenTarget,
-        post: &[PostEffect],
-        cache: &mut GraphCache,
-    ) -> Result<(image::RgbaImage, FrameReport)> {
-        self.render_plan(ctx, scene, target, &FramePlan::camera().with_post(post), cache)
-    }
-
-    /// Draws `views` of `scene` in one frame (see [`FramePlan`]).
-    pub fn render_views(
-        &mut self,
-        ctx: &GpuContext,
-        scene: &Scene,
-        target: &OffscreenTarget,
-        views: &[View],
-        cache: &mut GraphCache,
-    ) -> Result<(image::RgbaImage, FrameReport)> {
-        self.render_plan(ctx, scene, target, &FramePlan::views(views.to_vec()), cache)
-    }
-
-    /// Renders one frame as `plan` says, through `cache`.
-    pub fn render_plan(
-        &mut self,
-        ctx: &GpuContext,
-        scene: &Scene,
-        target: &OffscreenTarget,
         plan: &FramePlan,
-        cache: &mut GraphCache,
+        slot: &mut FrameSlot,
     ) -> Result<(image::RgbaImage, FrameReport)> {
-        let report = self
-            .submit_plan(ctx, scene, target, plan, cache, 0)?
-            .wait(cache)?;
-        Ok((target.rgba8(), report))
+        self.submit(ctx, scene, plan, slot)?.wait_rgba8()
     }
 
-    /// Builds and submits one frame of `plan` without waiting, through `cache` and the
-    /// per-frame buffers of frame slot `slot` (made on first use). The caller keeps each
-    /// slot, `cache` and `target` to one frame in flight at a time: wait for a slot's last
-    /// frame before submitting another into it. [`super::FramesInFlight`] does this.
-    pub fn submit_plan<'c>(
+    /// Builds and submits one frame of `plan` into `slot` without waiting. The frame holds
+    /// the slot until [`SubmittedFrame::wait`]: for frames in flight at once, use a slot
+    /// each ([`super::FramesInFlight`] keeps a ring of them).
+    pub fn submit<'c, 's>(
         &mut self,
         ctx: &'c GpuContext,
         scene: &Scene,
-        target: &OffscreenTarget,
         plan: &FramePlan,
-        cache: &mut GraphCache,
-        slot: usize,
+        slot: &'s mut FrameSlot,
+    ) -> Result<SubmittedFrame<'c, 's>> {
+        let pending = self.submit_pending(ctx, scene, plan, slot)?;
+        Ok(SubmittedFrame::new(pending, slot))
+    }
+
+    /// [`submit`](Self::submit) for a caller that keeps the pending frame beside the slot
+    /// (the ring of [`super::FramesInFlight`]) and waits for it before the slot's next frame.
+    pub(super) fn submit_pending<'c>(
+        &mut self,
+        ctx: &'c GpuContext,
+        scene: &Scene,
+        plan: &FramePlan,
+        slot: &mut FrameSlot,
     ) -> Result<PendingFrame<'c>> {
-        self.run_frame(ctx, scene, target, plan, slot, |graph| graph.submit(ctx, cache))
+        self.run_frame(ctx, scene, plan, slot, |graph, cache| graph.submit(ctx, cache))
     }
 
     /// Builds one frame of `plan` and records it into `rec`, a command buffer the caller owns
-    /// and submits (an engine's: see [`GpuContext::recorder_for`]), through `cache` and frame
-    /// slot `slot`'s per-frame buffers. Nothing waits: the caller must not reuse `slot` or
-    /// `cache` until the GPU has finished this frame (its fence). The target may be an
-    /// engine's image ([`OffscreenTarget::adopt`]), left in the state the engine asked for.
-    #[allow(clippy::too_many_arguments)] // each is a distinct thing the engine owns or picks
-    pub fn record_plan(
+    /// and submits (an engine's: see [`GpuContext::recorder_for`]), through `slot`. Nothing
+    /// waits. The slot's target may be an engine's image ([`OffscreenTarget::adopt`]), left
+    /// in the state the engine asked for.
+    ///
+    /// # Safety
+    ///
+    /// The GPU must have finished every earlier frame recorded into `slot` (the engine's
+    /// fence for that command buffer has signalled), and must not start this one before the
+    /// caller stops using `slot` for anything else: this call rewrites the slot's per-frame
+    /// buffers, descriptor sets and transients, which such a frame would still read.
+    pub unsafe fn record(
         &mut self,
         ctx: &GpuContext,
         scene: &Scene,
-        target: &OffscreenTarget,
         plan: &FramePlan,
-        cache: &mut GraphCache,
-        slot: usize,
+        slot: &mut FrameSlot,
         rec: &mut Recorder<'_>,
     ) -> Result<FrameReport> {
-        self.run_frame(ctx, scene, target, plan, slot, |graph| {
+        self.run_frame(ctx, scene, plan, slot, |graph, cache| {
             graph.record(ctx, cache, rec)
         })
     }
 
-    /// Prepares slot `slot` for a frame of `plan`, builds its graph and hands it to `run`
-    /// (which submits or records it).
+    /// Prepares `slot` for a frame of `plan`, builds its graph and hands it to `run` (which
+    /// submits or records it through the slot's cache).
     fn run_frame<T>(
         &mut self,
         ctx: &GpuContext,
         scene: &Scene,
-        target: &OffscreenTarget,
         plan: &FramePlan,
-        slot: usize,
-        run: impl FnOnce(FrameGraph<'_>) -> Result<T>,
+        slot: &mut FrameSlot,
+        run: impl FnOnce(FrameGraph<'_>, &mut GraphCache) -> Result<T>,
     ) -> Result<T> {
-        while self.frames.len() <= slot {
-            let frame = FrameData::new(ctx, &self.scene, self.scene.object_count())?;
-            self.frames.push(frame);
-        }
-        self.slot = slot;
-        let views = self.prepare(ctx, scene, target, plan)?;
-        let graph = plan.build(self, ctx, scene, target, &views)?;
-        let out = run(graph)?;
+        let views = self.prepare(ctx, scene, plan, slot)?;
+        let FrameSlot {
+            data, cache, target, ..
+        } = slot;
+        let graph = plan.build(self, ctx, scene, data, target, &views)?;
+        let out = run(graph, cache)?;
         if !views.captures.is_empty() {
             // Later frames see the capture: they run after this one on the queue, and their
             // barriers order them after it.
@@ -258,20 +235,24 @@ impl SceneRenderer {
         Ok(out)
     }
 
-    /// Checks `scene` and `plan`, writes the frame data for them and makes any pipeline the
-    /// frame needs that does not exist yet (the fogged ones, the first time a frame has
-    /// fog; those for other kinds of light, the first time its lights have them); returns
-    /// the views.
+    /// Checks `scene`, `plan` and `slot` (a slot of another renderer is refused), writes
+    /// the slot's frame data for them and makes any pipeline the frame needs that does not
+    /// exist yet (the fogged ones, the first time a frame has fog; those for other kinds of
+    /// light, the first time its lights have them); returns the views. [`render`](Self::render),
+    /// [`submit`](Self::submit) and [`record`](Self::record) call it; a frame built by hand
+    /// (see `examples/custom_pass.rs`) calls it first, then imports
+    /// [`FrameSlot::frame_data`] into its graph.
     pub fn prepare(
         &mut self,
         ctx: &GpuContext,
         scene: &Scene,
-        target: &OffscreenTarget,
         plan: &FramePlan,
+        slot: &mut FrameSlot,
     ) -> Result<FrameViews> {
+        self.claim(ctx, slot)?;
         self.scene.check_scene(scene)?;
         let capture = self.scene.environment.capture_point();
-        let views = plan.frame_views(scene, target, self.scene.clip_planes(), capture);
+        let views = plan.frame_views(scene, slot.target(), self.scene.clip_planes(), capture);
         if views.mirrors.iter().any(|m| m.depth_clamped) {
             log::warn!(
                 "reflection depth {} is over the maximum {}: clamped",
@@ -279,10 +260,9 @@ impl SceneRenderer {
                 crate::scene::MAX_MIRROR_DEPTH
             );
         }
-        plan.check(&views, self, target)?;
-        let frame = &mut self.frames[self.slot];
-        frame.write(scene, &self.scene, &views.all, plan.time)?;
-        let (fogged, lights) = (frame.fogged(), frame.light_kinds());
+        plan.check(&views, self, slot.target())?;
+        slot.data.write(scene, &self.scene, &views.all, plan.time)?;
+        let (fogged, lights) = (slot.data.fogged(), slot.data.light_kinds());
         let cheap = views.all.iter().any(|v| v.cheap_shading);
         self.scene.prepare_pipelines(ctx, fogged, lights, cheap)?;
         if !scene.mirrors.is_empty() {
@@ -291,18 +271,36 @@ impl SceneRenderer {
         Ok(views)
     }
 
-    /// The graph of one frame of `plan`, without running it (for `lightshow graph --dot`).
-    /// Call [`prepare`](Self::prepare) first when the frame is to run.
+    /// Refuses another renderer's slot, and gives a slot made before the last
+    /// [`update_instances`](Self::update_instances) buffers for today's objects.
+    fn claim(&self, ctx: &GpuContext, slot: &mut FrameSlot) -> Result<()> {
+        if !self.owns(slot) {
+            return Err(Error::ForeignFrameSlot);
+        }
+        if slot.instances != self.instances {
+            // The slot is not in flight: `submit` borrows it until waited for, and `record`'s
+            // caller promised its last frame has finished.
+            slot.data = FrameData::new(ctx, &self.scene, self.scene.object_count())?;
+            slot.instances = self.instances;
+        }
+        Ok(())
+    }
+
+    /// The graph of one frame of `plan` into `slot`, without running it (for `lightshow
+    /// graph --dot`). Call [`prepare`](Self::prepare) first when the frame is to run.
     pub fn build_frame<'a>(
         &'a self,
         ctx: &GpuContext,
         scene: &'a Scene,
-        target: &'a OffscreenTarget,
         plan: &FramePlan,
+        slot: &'a FrameSlot,
     ) -> Result<FrameGraph<'a>> {
+        if !self.owns(slot) {
+            return Err(Error::ForeignFrameSlot);
+        }
         let capture = self.scene.environment.capture_point();
-        let views = plan.frame_views(scene, target, self.scene.clip_planes(), capture);
-        plan.check(&views, self, target)?;
-        plan.build(self, ctx, scene, target, &views)
+        let views = plan.frame_views(scene, slot.target(), self.scene.clip_planes(), capture);
+        plan.check(&views, self, slot.target())?;
+        plan.build(self, ctx, scene, &slot.data, slot.target(), &views)
     }
 }

@@ -1,5 +1,5 @@
 //! Drawing a scene into a window (the `window` feature): each frame in flight has its own
-//! RGBA8 target and graph caches; lightshow's frame graph renders into the target, and a
+//! frame slot (RGBA8 target, graph cache, per-frame buffers) and present cache; lightshow's frame graph renders into the target, and a
 //! second small graph imports this frame's swapchain image and blits the target into it,
 //! leaving it ready to present. Both are recorded into the swapchain's command buffer for
 //! the slot, which waits only for that slot's previous frame.
@@ -7,6 +7,7 @@
 use super::frame::FramePlan;
 use super::passes::present::add_present_pass;
 use super::renderer::SceneRenderer;
+use super::slot::FrameSlot;
 use super::target::OffscreenTarget;
 use crate::error::Result;
 use crate::gpu::swapchain::{Presented, Swapchain};
@@ -15,8 +16,7 @@ use crate::graph::{FrameGraph, GraphCache};
 use crate::scene::Scene;
 
 struct WindowSlot {
-    target: Option<OffscreenTarget>,
-    frame: GraphCache,
+    frame: Option<FrameSlot>,
     present: GraphCache,
 }
 
@@ -43,8 +43,7 @@ impl WindowRenderer {
         let swapchain = unsafe { Swapchain::new(ctx, window, width, height, frames_in_flight) }?;
         let slots = (0..swapchain.frames_in_flight())
             .map(|_| WindowSlot {
-                target: None,
-                frame: GraphCache::default(),
+                frame: None,
                 present: GraphCache::default(),
             })
             .collect();
@@ -73,22 +72,21 @@ impl WindowRenderer {
         self.swapchain.draw(|rec, slot, image| {
             let s = &mut slots[slot];
             let (width, height) = (image.width(), image.height());
-            if s.target
-                .as_ref()
-                .is_none_or(|t| (t.width(), t.height()) != (width, height))
-            {
+            if s.frame.as_ref().is_none_or(|f| {
+                let t = f.target();
+                !renderer.owns(f) || (t.width(), t.height()) != (width, height)
+            }) {
                 // This slot's previous frame has finished (the swapchain waited for it).
-                s.target = Some(OffscreenTarget::without_readback(
-                    ctx,
-                    width,
-                    height,
-                    Access::TransferSrc.state(),
-                )?);
-                s.frame = GraphCache::default();
+                let target =
+                    OffscreenTarget::without_readback(ctx, width, height, Access::TransferSrc.state())?;
+                s.frame = Some(renderer.new_slot(ctx, target)?);
                 s.present = GraphCache::default();
             }
-            let target = s.target.as_ref().expect("made above");
-            renderer.record_plan(ctx, scene, target, plan, &mut s.frame, slot, rec)?;
+            let frame = s.frame.as_mut().expect("made above");
+            // SAFETY: the swapchain waited for this command buffer's previous frame, the last
+            // one recorded into this slot, and submits this one after the closure returns.
+            unsafe { renderer.record(ctx, scene, plan, frame, rec) }?;
+            let target = frame.target();
             let mut graph = FrameGraph::new(width, height);
             let frame = graph.import_image(
                 "lightshow frame",

@@ -100,16 +100,16 @@ fn compare(report: &mut Report, materials: u32, (warmup, runs): (usize, usize), 
     let scene = grid_scene(count, materials);
     let target = OffscreenTarget::new(&ctx, SIDE, SIDE).expect("target");
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, 1.0).expect("upload");
-    let mut cache = GraphCache::default();
+    let mut slot = renderer.new_slot(&ctx, target).expect("slot");
     let plan = FramePlan::camera();
     let mut lightshow_pixels = Vec::new();
     let lightshow = Stats::time(warmup, runs, || {
         let (image, _) = renderer
-            .render_plan(&ctx, &scene, &target, &plan, &mut cache)
+            .render(&ctx, &scene, &plan, &mut slot)
             .expect("lightshow frame");
         lightshow_pixels = image.into_raw();
     });
-    drop((cache, renderer, target, ctx));
+    drop((slot, renderer, ctx));
 
     // wgpu: the same grid through one render pass.
     let mut peer = wgpu_side::Peer::new(count, materials);

@@ -146,21 +146,21 @@ fn p2(report: &mut Report, runs: usize, (width, height): (u32, u32)) {
     // Anisotropy 1, lightshow's default on lavapipe; both sides use the same pipelines anyway.
     let mut renderer = SceneRenderer::with_anisotropy(&ctx, &scene, 1.0).expect("upload");
     let own_target = OffscreenTarget::new(&ctx, width, height).expect("target");
-    let mut cache = GraphCache::default();
+    let mut own_slot = renderer.new_slot(&ctx, own_target).expect("slot");
     // lightshow's frame as `lightshow render` makes it: frame data, graph, recording,
     // submission, readback into an image.
     let mut ours = Vec::new();
     let graph = Stats::time(2, runs, || {
         let (image, _) = renderer
-            .render_plan(&ctx, &scene, &own_target, &FramePlan::camera(), &mut cache)
+            .render(&ctx, &scene, &FramePlan::camera(), &mut own_slot)
             .expect("frame");
         ours = image.into_raw();
     });
     // The same frame recorded once into the loop's command buffer, then only submitted.
     // SAFETY: as for the context.
     let loop_target = unsafe { raw.target(&ctx) };
-    let mut loop_cache = GraphCache::default();
-    raw.record(&ctx, &mut renderer, &scene, &loop_target, &mut loop_cache);
+    let mut loop_slot = renderer.new_slot(&ctx, loop_target).expect("slot");
+    raw.record(&ctx, &mut renderer, &scene, &mut loop_slot);
     let mut theirs = Vec::new();
     let replay = Stats::time(2, runs, || theirs = raw.submit());
     // The comparison holds only if both drew the same thing.
@@ -184,7 +184,7 @@ fn p2(report: &mut Report, runs: usize, (width, height): (u32, u32)) {
         .target(Target::RatioAtMost(1.05))
         .note("the loop submits lightshow's recorded commands: its frame is identical, pixel for pixel"),
     );
-    drop((loop_cache, loop_target, cache, own_target, renderer, ctx));
+    drop((loop_slot, own_slot, renderer, ctx));
 }
 
 fn p3(report: &mut Report, runs: usize) {
@@ -217,19 +217,19 @@ fn p3(report: &mut Report, runs: usize) {
 
 fn p5(report: &mut Report, ctx: &GpuContext) {
     let scene = lightshow::showcase::default_scene();
-    let target = OffscreenTarget::new(ctx, 1920, 1080).unwrap();
     let mut renderer = SceneRenderer::with_anisotropy(ctx, &scene, 1.0).unwrap();
     let plan = FramePlan::camera().with_post(&[PostEffect::Grayscale]);
+    let slot = |renderer: &SceneRenderer, cache| {
+        let target = OffscreenTarget::new(ctx, 1920, 1080).unwrap();
+        renderer.new_slot(ctx, target).unwrap().with_cache(cache)
+    };
     // A first frame captures the environment (with transients of its own): both figures
     // below are of the steady frame after it.
-    renderer
-        .render_plan(ctx, &scene, &target, &plan, &mut GraphCache::default())
-        .unwrap();
+    let mut first = slot(&renderer, GraphCache::default());
+    renderer.render(ctx, &scene, &plan, &mut first).unwrap();
     let mut bytes = |aliasing: bool| {
-        let mut cache = GraphCache::new(aliasing);
-        let (_, frame) = renderer
-            .render_plan(ctx, &scene, &target, &plan, &mut cache)
-            .unwrap();
+        let mut slot = slot(&renderer, GraphCache::new(aliasing));
+        let (_, frame) = renderer.render(ctx, &scene, &plan, &mut slot).unwrap();
         frame.transient_bytes_allocated as f64 / (1024.0 * 1024.0)
     };
     let aliased = bytes(true);

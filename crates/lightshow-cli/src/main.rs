@@ -794,15 +794,15 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
         .with_transparency(settings.transparent);
     // Untimed: GPU timestamps cost (on lavapipe each drains the rasterizer), so the frames
     // whose wall time is printed have none; one more frame, timed, gives the per-pass lines.
-    let mut cache = GraphCache::default();
-    let (image, first) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
+    let mut slot = renderer.new_slot(&ctx, target)?;
+    let (image, first) = renderer.render(&ctx, &scene, &plan, &mut slot)?;
     phases.push(("first frame (CPU wall)", first.cpu));
     let mut gpu_lines = Vec::new();
     if args.timings {
-        let (_, steady) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut cache)?;
+        let (_, steady) = renderer.render(&ctx, &scene, &plan, &mut slot)?;
         phases.push(("steady frame (CPU wall)", steady.cpu));
-        let mut timed = GraphCache::default().with_timing(true);
-        let (_, report) = renderer.render_plan(&ctx, &scene, &target, &plan, &mut timed)?;
+        slot = slot.with_cache(GraphCache::default().with_timing(true));
+        let (_, report) = renderer.render(&ctx, &scene, &plan, &mut slot)?;
         for pass in &report.passes {
             if let Some(gpu) = pass.gpu {
                 gpu_lines.push(format!(
@@ -838,7 +838,7 @@ fn render(options: &ContextOptions, args: &RenderArgs) -> Result<()> {
     let validated = ctx.validation_enabled();
     let device = ctx.device_info().name.clone();
     drop(renderer);
-    drop(target);
+    drop(slot);
     drop(ctx);
     if canary.count() > 0 {
         bail!(
@@ -925,7 +925,8 @@ fn graph(options: &ContextOptions, dot: bool, post: &[PostArg]) -> Result<()> {
         })
         .collect();
     let plan = FramePlan::camera().with_post(&effects);
-    let frame = renderer.build_frame(&ctx, &scene, &target, &plan)?;
+    let slot = renderer.new_slot(&ctx, target)?;
+    let frame = renderer.build_frame(&ctx, &scene, &plan, &slot)?;
     let compiled = frame.compile(&DeviceFormats::query(&ctx))?;
     print!("{}", frame.to_dot(&compiled));
     Ok(())

@@ -11,7 +11,6 @@ use std::sync::mpsc;
 
 use anyhow::{Context, Result, bail};
 use lightshow::gpu::{ContextOptions, GpuContext};
-use lightshow::graph::GraphCache;
 use lightshow::output::{write_exr_atomic_with, write_jpeg_atomic, write_png_atomic};
 use lightshow::render::{
     FinishedFrame, FramePlan, FramesInFlight, OffscreenTarget, PostEffect, SceneRenderer,
@@ -296,12 +295,20 @@ pub fn run(
     if renderer.scene_gpu().environment().capture_point().is_some() {
         let target = OffscreenTarget::new(&ctx, plan.width, plan.height)?;
         let capture = FramePlan::camera().with_post(plan.post).at_time(all[0].time);
+        let mut slot = renderer.new_slot(&ctx, target)?;
         renderer
-            .render_plan(&ctx, &first, &target, &capture, &mut GraphCache::default())
+            .render(&ctx, &first, &capture, &mut slot)
             .context("capturing the environment at the sequence's first image")?;
     }
     let exr = plan.format == ImageFormat::Exr;
-    let mut ring = FramesInFlight::new(&ctx, plan.frames_in_flight, plan.width, plan.height, exr)?;
+    let mut ring = FramesInFlight::new(
+        &ctx,
+        &renderer,
+        plan.frames_in_flight,
+        plan.width,
+        plan.height,
+        exr,
+    )?;
 
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(todo.len() as u64)

@@ -167,12 +167,19 @@ fn render_matches_the_library_and_the_showcase_golden() {
     std::fs::remove_dir_all(dir).unwrap();
 
     use lightshow::gpu::{ContextOptions, GpuContext};
-    use lightshow::render::{OffscreenTarget, SceneRenderer};
+    use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
     let ctx = GpuContext::new(&ContextOptions::validated()).unwrap();
     let scene = lightshow::showcase::default_scene();
     let target = OffscreenTarget::new(&ctx, 320, 240).unwrap();
     let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
-    let (library, _) = renderer.render(&ctx, &scene, &target).unwrap();
+    let (library, _) = renderer
+        .render(
+            &ctx,
+            &scene,
+            &FramePlan::camera(),
+            &mut renderer.new_slot(&ctx, target).unwrap(),
+        )
+        .unwrap();
     let differing = cli.pixels().zip(library.pixels()).filter(|(a, b)| a != b).count();
     assert_eq!(
         differing, 0,

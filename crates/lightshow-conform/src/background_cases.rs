@@ -11,6 +11,7 @@ use super::compare::Tolerance;
 use super::environment_cases::{direction_colour, env_scene, float_texture, to_display};
 use super::{CaseOutput, Check};
 use crate::Result;
+use crate::camera_frame::camera_frame;
 use lightshow::gpu::GpuContext;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Camera, Environment, EnvironmentSource, Material, Object, UpAxis};
@@ -70,7 +71,7 @@ pub(super) fn environment_background(ctx: &GpuContext) -> Result<CaseOutput> {
     };
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    let (actual, _) = renderer.render(ctx, &scene, &target)?;
+    let (actual, _) = camera_frame(ctx, &mut renderer, &scene, target)?;
     let expected = RgbaImage::from_fn(SIZE.0, SIZE.1, |x, y| {
         image::Rgba(to_display(direction_colour(ray(&scene.camera, x, y))))
     });

@@ -6,6 +6,7 @@ use super::compare::Tolerance;
 use super::renderers::FlatRenderer;
 use super::{Case, CaseOutput, Measured};
 use crate::Result;
+use crate::camera_frame::camera_frame;
 use lightshow::gpu::{Access, ClearValue, GpuContext};
 use lightshow::graph::{FrameGraph, GraphCache, QueueType};
 use lightshow::reference::colour::rgba8;
@@ -892,7 +893,7 @@ fn default_scene_golden(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = default_scene();
     let target = OffscreenTarget::new(ctx, GOLDEN_SIZE.0, GOLDEN_SIZE.1)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    let (actual, _) = renderer.render(ctx, &scene, &target)?;
+    let (actual, _) = camera_frame(ctx, &mut renderer, &scene, target)?;
     let expected = image::load_from_memory(GOLDEN_PNG)
         .expect("the embedded golden is a valid PNG")
         .to_rgba8();

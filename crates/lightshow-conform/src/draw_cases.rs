@@ -8,6 +8,7 @@ use image::RgbaImage;
 use super::CaseOutput;
 use super::compare::Tolerance;
 use crate::Result;
+use crate::camera_frame::camera_frame;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::tonemap::display;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
@@ -131,7 +132,7 @@ pub(super) fn instanced_runs(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = grid_scene();
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::new(ctx, SIDE, SIDE)?;
-    let (actual, _) = renderer.render(ctx, &scene, &target)?;
+    let (actual, _) = camera_frame(ctx, &mut renderer, &scene, target)?;
     Ok(CaseOutput::images(expected_grid(), actual, Tolerance::within(1)))
 }
 

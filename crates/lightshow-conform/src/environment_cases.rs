@@ -182,9 +182,9 @@ fn reflection_at(scene: &Scene, x: f32, y: f32) -> Option<Vec3> {
 /// Renders `scene` at SIZE² and returns the displayed image and the HDR one.
 pub(super) fn render(ctx: &GpuContext, scene: &Scene) -> Result<(RgbaImage, Vec<[f32; 4]>, SceneRenderer)> {
     let mut renderer = SceneRenderer::with_anisotropy(ctx, scene, 1.0)?;
-    let target = OffscreenTarget::with_hdr_readback(ctx, SIZE, SIZE)?;
-    let (image, _) = renderer.render(ctx, scene, &target)?;
-    Ok((image, target.hdr_pixels().expect("HDR readback"), renderer))
+    let mut slot = renderer.new_slot(ctx, OffscreenTarget::with_hdr_readback(ctx, SIZE, SIZE)?)?;
+    let (image, _) = renderer.render(ctx, scene, &FramePlan::camera(), &mut slot)?;
+    Ok((image, slot.target().hdr_pixels().expect("HDR readback"), renderer))
 }
 
 pub(super) fn to_display(c: Vec4) -> [u8; 4] {
@@ -567,8 +567,8 @@ pub(super) fn dynamic_capture(ctx: &GpuContext) -> Result<CaseOutput> {
     let centre = Vec3::new(0.3, 0.8, 0.2);
     let scene = capture_scene(centre);
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    let camera_target = OffscreenTarget::new(ctx, 64, 48)?;
-    let (_, report) = renderer.render(ctx, &scene, &camera_target)?;
+    let mut camera_slot = renderer.new_slot(ctx, OffscreenTarget::new(ctx, 64, 48)?)?;
+    let (_, report) = renderer.render(ctx, &scene, &FramePlan::camera(), &mut camera_slot)?;
     let captures = report
         .passes
         .iter()
@@ -576,20 +576,14 @@ pub(super) fn dynamic_capture(ctx: &GpuContext) -> Result<CaseOutput> {
         .count();
     let side = renderer.scene_gpu().environment().side();
     let captured = read_layers(ctx, renderer.scene_gpu().environment().cube())?;
-    let target = OffscreenTarget::with_hdr_readback(ctx, side, side)?;
+    let mut face_slot = renderer.new_slot(ctx, OffscreenTarget::with_hdr_readback(ctx, side, side)?)?;
     let mut direct = Vec::new();
     for face in CubeFace::ALL {
         let view = View::cube_face(centre, face, 0.05, scene.camera.far).capturing_environment();
-        renderer.render_plan(
-            ctx,
-            &scene,
-            &target,
-            &FramePlan::views(vec![view]),
-            &mut GraphCache::default(),
-        )?;
-        direct.extend(target.hdr_pixels().expect("HDR readback"));
+        renderer.render(ctx, &scene, &FramePlan::views(vec![view]), &mut face_slot)?;
+        direct.extend(face_slot.target().hdr_pixels().expect("HDR readback"));
     }
-    let (_, second) = renderer.render(ctx, &scene, &camera_target)?;
+    let (_, second) = renderer.render(ctx, &scene, &FramePlan::camera(), &mut camera_slot)?;
     let differing = captured.iter().zip(&direct).filter(|(a, b)| a != b).count();
     // The environment drawn as the camera's background is drawn in no capture view (it
     // would be the black stand-in there): the cube captured with `background` on is the
@@ -599,7 +593,8 @@ pub(super) fn dynamic_capture(ctx: &GpuContext) -> Result<CaseOutput> {
         environment.background = true;
     }
     let mut background_renderer = SceneRenderer::new(ctx, &with_background)?;
-    background_renderer.render(ctx, &with_background, &camera_target)?;
+    let mut background_slot = background_renderer.new_slot(ctx, OffscreenTarget::new(ctx, 64, 48)?)?;
+    background_renderer.render(ctx, &with_background, &FramePlan::camera(), &mut background_slot)?;
     let captured_with_background = read_layers(ctx, background_renderer.scene_gpu().environment().cube())?;
     let differing_with_background = captured
         .iter()

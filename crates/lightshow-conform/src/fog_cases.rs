@@ -196,13 +196,7 @@ fn render(
 ) -> Result<(RgbaImage, FrameReport)> {
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
     let plan = FramePlan::camera().at_time(time);
-    Ok(renderer.render_plan(
-        ctx,
-        scene,
-        &target,
-        &plan,
-        &mut lightshow::graph::GraphCache::default(),
-    )?)
+    Ok(renderer.render(ctx, scene, &plan, &mut renderer.new_slot(ctx, target)?)?)
 }
 
 /// The case's output for `fog` seen from `eye` at each of `times` (side by side), with the

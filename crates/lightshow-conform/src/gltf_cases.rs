@@ -11,6 +11,7 @@ use image::RgbaImage;
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
 use crate::Result;
+use crate::camera_frame::camera_frame;
 use lightshow::gpu::GpuContext;
 use lightshow::render::{OffscreenTarget, SceneRenderer};
 use lightshow::scene::gltf::GltfModel;
@@ -27,7 +28,7 @@ fn render(ctx: &GpuContext, glb: &[u8], name: &str) -> Result<RgbaImage> {
     let scene = model.pose(None, 0.0);
     let target = OffscreenTarget::new(ctx, WIDTH, HEIGHT)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    Ok(renderer.render(ctx, &scene, &target)?.0)
+    Ok(camera_frame(ctx, &mut renderer, &scene, target)?.0)
 }
 
 fn pixels(image: &RgbaImage, class: impl Fn([u8; 4]) -> bool) -> Vec<(u32, u32)> {

@@ -16,7 +16,7 @@ use lightshow::reference::mip::{
 };
 use lightshow::reference::tonemap::display;
 use lightshow::render::{
-    MipMethod, MipPreference, OffscreenTarget, PostEffect, SceneRenderer, TextureUploader,
+    FramePlan, MipMethod, MipPreference, OffscreenTarget, PostEffect, SceneRenderer, TextureUploader,
     blit_mips_unsupported, compute_mips_unsupported, texture_format,
 };
 use lightshow::scene::{Texture, TextureEncoding};
@@ -31,15 +31,11 @@ pub(super) fn post_grayscale(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = default_scene();
     let target = OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    renderer.render(ctx, &scene, &target)?;
-    let hdr = target.hdr_pixels().expect("made with an HDR readback");
-    let (actual, report) = renderer.render_with(
-        ctx,
-        &scene,
-        &target,
-        &[PostEffect::Grayscale],
-        &mut GraphCache::default(),
-    )?;
+    let mut slot = renderer.new_slot(ctx, target)?;
+    renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot)?;
+    let hdr = slot.target().hdr_pixels().expect("made with an HDR readback");
+    let plan = FramePlan::camera().with_post(&[PostEffect::Grayscale]);
+    let (actual, report) = renderer.render(ctx, &scene, &plan, &mut slot)?;
     // The scene's passes (the camera's opaque pass, then its mirrors'), then the post pass
     // rewriting their image, then the output transform.
     let passes: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
@@ -483,16 +479,17 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
     let target = OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     // An ordinary frame first captures the environment, which the graph below samples.
-    renderer.render(ctx, &scene, &target)?;
+    let mut slot = renderer.new_slot(ctx, target)?;
+    renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot)?;
     let view = View::of_camera(&scene.camera, SIZE.0, SIZE.1);
-    renderer.prepare(ctx, &scene, &target, &FramePlan::views(vec![view]))?;
+    renderer.prepare(ctx, &scene, &FramePlan::views(vec![view]), &mut slot)?;
     // The scene into t1, copied to t2, t2 copied to t3, t3 through the output transform: t1
     // and t3 never live at once, so with aliasing they share memory.
     let frame = |cache: &mut GraphCache| -> Result<(RgbaImage, lightshow::graph::FrameReport)> {
         let mut graph = FrameGraph::new(SIZE.0, SIZE.1);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
-        let frame_nodes = renderer.frame_data().import(&mut graph);
-        let inputs = SceneInputs::of(&renderer, &scene_nodes, &frame_nodes);
+        let frame_nodes = slot.frame_data().import(&mut graph);
+        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         add_opaque_pass(
             &mut graph,
@@ -516,7 +513,7 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
                 });
             colour = copy;
         }
-        let mut output = target.import_colour(&mut graph);
+        let mut output = slot.target().import_colour(&mut graph);
         add_output_pass(
             &mut graph,
             renderer.output_pipeline(),
@@ -524,9 +521,9 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
             colour,
             &mut output,
         );
-        target.add_readback_pass(&mut graph, output);
+        slot.target().add_readback_pass(&mut graph, output);
         let report = graph.execute(ctx, cache)?;
-        Ok((target.rgba8(), report))
+        Ok((slot.target().rgba8(), report))
     };
     let mut plain_cache = GraphCache::new(false);
     let (expected, plain) = frame(&mut plain_cache)?;

@@ -6,6 +6,7 @@
 mod anisotropy_quality;
 mod background_cases;
 mod bounds_cases;
+mod camera_frame;
 mod cases;
 mod clearcoat_cases;
 pub mod compare;

@@ -7,6 +7,7 @@ use image::RgbaImage;
 
 use super::CaseOutput;
 use super::compare::Tolerance;
+use crate::camera_frame::camera_frame;
 use crate::{CaseError, Result};
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::linear_of_display;
@@ -192,7 +193,7 @@ pub(super) fn floor_reference(scene: &Scene) -> (RgbaImage, Vec<bool>) {
 pub(super) fn render_tile(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
     let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
     let mut renderer = SceneRenderer::new(ctx, scene)?;
-    Ok(renderer.render(ctx, scene, &target)?.0)
+    Ok(camera_frame(ctx, &mut renderer, scene, target)?.0)
 }
 
 /// Tiles side by side, with their masks.

@@ -11,6 +11,7 @@ use super::lighting_cases::{
     side_by_side_bounded,
 };
 use crate::Result;
+use crate::camera_frame::camera_frame;
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::{unorm8, unorm8_to_f32};
 use lightshow::reference::lighting::{SurfaceLight, light_surface};
@@ -28,7 +29,7 @@ fn render_tile_isotropic(ctx: &GpuContext, scene: &Scene) -> Result<RgbaImage> {
     let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
     // Isotropic, so the reference's bilinear lookups at magnification are what the GPU does.
     let mut renderer = SceneRenderer::with_anisotropy(ctx, scene, 1.0)?;
-    Ok(renderer.render(ctx, scene, &target)?.0)
+    Ok(camera_frame(ctx, &mut renderer, scene, target)?.0)
 }
 
 pub(super) fn combiners(ctx: &GpuContext) -> Result<CaseOutput> {

@@ -10,7 +10,6 @@ use super::compare::Tolerance;
 use super::{CaseOutput, Check};
 use crate::Result;
 use lightshow::gpu::GpuContext;
-use lightshow::graph::GraphCache;
 use lightshow::reference::raster::{FlatTriangle, rasterize};
 use lightshow::reference::tonemap::display;
 use lightshow::render::{
@@ -163,9 +162,9 @@ fn render(
     scene: &Scene,
     plan: &FramePlan,
 ) -> Result<(Hdr, RgbaImage)> {
-    let target = OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?;
-    let (image, _) = renderer.render_plan(ctx, scene, &target, plan, &mut GraphCache::default())?;
-    Ok((target.hdr_pixels().expect("made with HDR readback"), image))
+    let mut slot = renderer.new_slot(ctx, OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?)?;
+    let (image, _) = renderer.render(ctx, scene, plan, &mut slot)?;
+    Ok((slot.target().hdr_pixels().expect("made with HDR readback"), image))
 }
 
 /// Which pixels `mirror` covers in the camera's view, and which of them are certain (not
@@ -468,8 +467,9 @@ fn recursion(ctx: &GpuContext, depth: u32) -> Result<CaseOutput> {
     let scene = corridor(depth);
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::with_hdr_readback(ctx, CORRIDOR.0, CORRIDOR.1)?;
-    let (image, report) = renderer.render(ctx, &scene, &target)?;
-    let hdr = target.hdr_pixels().expect("made with HDR readback");
+    let mut slot = renderer.new_slot(ctx, target)?;
+    let (image, report) = renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot)?;
+    let hdr = slot.target().hdr_pixels().expect("made with HDR readback");
     // From the left edge along the middle row to the last level's tint: a frame per level
     // (red, blue, red, ...), then the tint.
     let (w, h) = CORRIDOR;

@@ -13,7 +13,7 @@ use super::{CaseOutput, Check};
 use crate::Result;
 use lightshow::gpu::GpuContext;
 use lightshow::render::{
-    LightKinds, MaterialFeatures, MaterialPipelines, MeshFeatures, OffscreenTarget, SceneRenderer,
+    FramePlan, LightKinds, MaterialFeatures, MaterialPipelines, MeshFeatures, OffscreenTarget, SceneRenderer,
     UploadOptions,
 };
 use lightshow::scene::{
@@ -323,7 +323,6 @@ pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
         },
         range: None,
     });
-    let target = OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?;
     // The image, its HDR pixels, the mesh pipelines, and those specialised by kinds of light.
     let render = |material_pipelines| -> Result<(image::RgbaImage, Vec<[f32; 4]>, usize, usize)> {
         let options = UploadOptions {
@@ -331,8 +330,12 @@ pub(super) fn specialised_pipelines(ctx: &GpuContext) -> Result<CaseOutput> {
             material_pipelines,
         };
         let mut renderer = SceneRenderer::with_options(ctx, &uploaded, &options)?;
-        let (image, _) = renderer.render(ctx, &scene, &target)?;
-        let hdr = target.hdr_pixels().expect("the target reads its HDR image back");
+        let mut slot = renderer.new_slot(ctx, OffscreenTarget::with_hdr_readback(ctx, SIZE.0, SIZE.1)?)?;
+        let (image, _) = renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot)?;
+        let hdr = slot
+            .target()
+            .hdr_pixels()
+            .expect("the target reads its HDR image back");
         let pipelines = renderer.scene_gpu().pipeline_keys();
         let count = pipelines.len();
         let by_light_kinds = pipelines.filter(|k| k.lights != LightKinds::ALL).count();

@@ -9,6 +9,7 @@ use super::CaseOutput;
 use super::compare::Tolerance;
 use super::renderers::{TexturedDraw, TexturedQuadRenderer, UvMapping};
 use super::texture_verify::{LookupBounds, LookupOutput, LookupPrecision, QuadScene, textured_quad_bounds};
+use crate::camera_frame::camera_frame;
 use crate::{CaseError, Result};
 use lightshow::gpu::{Format, GpuContext, SamplerCache};
 use lightshow::reference::colour::unorm8_to_f32;
@@ -707,7 +708,6 @@ pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
         sub_texel_bits: caps.sub_texel_precision_bits,
         mipmap_bits: caps.mipmap_precision_bits,
     };
-    let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
     let quad = tilted_plane();
     let mut actual = RgbaImage::new(TILE.0 * 2, TILE.1);
     let (mut lo, mut hi, mut nominal) = (actual.clone(), actual.clone(), actual.clone());
@@ -718,7 +718,8 @@ pub(super) fn material_mapping(ctx: &GpuContext) -> Result<CaseOutput> {
     {
         let scene = plane_scene(mapping);
         let mut renderer = lightshow::render::SceneRenderer::with_anisotropy(ctx, &scene, 1.0)?;
-        let (image, _) = renderer.render(ctx, &scene, &target)?;
+        let target = OffscreenTarget::new(ctx, TILE.0, TILE.1)?;
+        let (image, _) = camera_frame(ctx, &mut renderer, &scene, target)?;
         let perspective = mapping == TextureMapping::Perspective;
         let b = textured_quad_bounds(
             &QuadScene {

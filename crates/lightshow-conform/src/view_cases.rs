@@ -12,6 +12,7 @@ use image::RgbaImage;
 use super::compare::Tolerance;
 use super::{CaseOutput, Check};
 use crate::Result;
+use crate::camera_frame::camera_frame;
 use lightshow::gpu::{Format, GpuContext, ImageDesc, ImageDimension, ImageUsage, Readback, StencilState};
 use lightshow::graph::{FrameGraph, GraphCache, ImageNode, ImageSize, TransientImageDesc};
 use lightshow::reference::tonemap::display;
@@ -19,7 +20,7 @@ use lightshow::render::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, 
 use lightshow::render::passes::output::{OutputPipeline, add_output_pass};
 use lightshow::render::passes::readback::add_readback_pass;
 use lightshow::render::{
-    CubeFace, FramePlan, HDR_FORMAT, OffscreenTarget, SceneRenderer, View, Viewport, upload_image,
+    CubeFace, FramePlan, FrameSlot, HDR_FORMAT, OffscreenTarget, SceneRenderer, View, Viewport, upload_image,
 };
 use lightshow::sampling::SamplerDesc;
 use lightshow::scene::{
@@ -49,11 +50,11 @@ fn render_hdr(
     ctx: &GpuContext,
     renderer: &mut SceneRenderer,
     scene: &Scene,
-    target: &OffscreenTarget,
+    slot: &mut FrameSlot,
     views: &[View],
 ) -> Result<Hdr> {
-    renderer.render_views(ctx, scene, target, views, &mut GraphCache::default())?;
-    Ok(target.hdr_pixels().expect("targets here read HDR back"))
+    renderer.render(ctx, scene, &FramePlan::views(views.to_vec()), slot)?;
+    Ok(slot.target().hdr_pixels().expect("targets here read HDR back"))
 }
 
 const VIEW_SIZE: (u32, u32) = (96, 72);
@@ -75,11 +76,11 @@ pub(super) fn two_views(ctx: &GpuContext) -> Result<CaseOutput> {
     let cameras = [scene.camera, other];
     let (w, h) = VIEW_SIZE;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    let single = OffscreenTarget::new(ctx, w, h)?;
+    let mut single = renderer.new_slot(ctx, OffscreenTarget::new(ctx, w, h)?)?;
     let mut expected = RgbaImage::new(w * 2, h);
     for (i, camera) in cameras.iter().enumerate() {
         let view = View::of_camera(camera, w, h);
-        let (image, _) = renderer.render_views(ctx, &scene, &single, &[view], &mut GraphCache::default())?;
+        let (image, _) = renderer.render(ctx, &scene, &FramePlan::views(vec![view]), &mut single)?;
         image::imageops::replace(&mut expected, &image, i64::from(i as u32 * w), 0);
     }
     let both = OffscreenTarget::new(ctx, w * 2, h)?;
@@ -98,7 +99,12 @@ pub(super) fn two_views(ctx: &GpuContext) -> Result<CaseOutput> {
             )
         })
         .collect();
-    let (actual, report) = renderer.render_views(ctx, &scene, &both, &views, &mut GraphCache::default())?;
+    let (actual, report) = renderer.render(
+        ctx,
+        &scene,
+        &FramePlan::views(views),
+        &mut renderer.new_slot(ctx, both)?,
+    )?;
     // The halves must differ: two copies of one view would not show that each view drew.
     let halves_differ = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
@@ -199,29 +205,29 @@ pub(super) fn cube_face_views(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = cube_room();
     let side = CUBE_SIDE;
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
-    let target = OffscreenTarget::with_hdr_readback(ctx, side, side)?;
+    let mut slot = renderer.new_slot(ctx, OffscreenTarget::with_hdr_readback(ctx, side, side)?)?;
     let views: Vec<View> = CubeFace::ALL
         .iter()
         .map(|&face| View::cube_face(Vec3::ZERO, face, 0.1, 20.0))
         .collect();
     let mut alone = Vec::new();
     for view in &views {
-        alone.push(render_hdr(ctx, &mut renderer, &scene, &target, &[*view])?);
+        alone.push(render_hdr(ctx, &mut renderer, &scene, &mut slot, &[*view])?);
     }
 
     let readback = Readback::of_format(ctx, side, side * 6, HDR_FORMAT)?;
-    renderer.prepare(ctx, &scene, &target, &FramePlan::views(views.clone()))?;
+    renderer.prepare(ctx, &scene, &FramePlan::views(views.clone()), &mut slot)?;
     {
         let mut graph = FrameGraph::new(side, side);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
-        let frame_nodes = renderer.frame_data().import(&mut graph);
+        let frame_nodes = slot.frame_data().import(&mut graph);
         let size = ImageSize::Absolute(side, side);
         let mut targets = OpaqueTargets {
             colour: graph.create_image("cube", TransientImageDesc::new(size, HDR_FORMAT).cube()),
             layer: 0,
             depth: graph.create_image("depth", TransientImageDesc::new(size, Format::DepthStencil)),
         };
-        let inputs = SceneInputs::of(&renderer, &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
         for (face, view) in CubeFace::ALL.iter().zip(&views) {
             targets.layer = face.layer();
             let load = TargetLoad::Clear(scene.background);
@@ -324,7 +330,7 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
     let scene = facing_square();
     let (w, h) = STENCIL_SIZE;
     let mut renderer = SceneRenderer::with_anisotropy(ctx, &scene, 1.0)?;
-    let target = OffscreenTarget::with_hdr_readback(ctx, w, h)?;
+    let mut slot = renderer.new_slot(ctx, OffscreenTarget::with_hdr_readback(ctx, w, h)?)?;
     let front = View::of_camera(&scene.camera, w, h);
     let behind_camera = Camera {
         eye: Vec3::new(0.9, 0.5, -3.0),
@@ -334,23 +340,23 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
     let behind = View::of_camera(&behind_camera, w, h).with_front_face_flipped();
     let unflipped = View::of_camera(&behind_camera, w, h);
 
-    let a = render_hdr(ctx, &mut renderer, &scene, &target, &[front])?;
-    let b = render_hdr(ctx, &mut renderer, &scene, &target, &[behind])?;
-    let b_unflipped = render_hdr(ctx, &mut renderer, &scene, &target, &[unflipped])?;
+    let a = render_hdr(ctx, &mut renderer, &scene, &mut slot, &[front])?;
+    let b = render_hdr(ctx, &mut renderer, &scene, &mut slot, &[behind])?;
+    let b_unflipped = render_hdr(ctx, &mut renderer, &scene, &mut slot, &[unflipped])?;
     let pipelines_before = renderer.pipeline_count();
 
     let views = [
         front.with_stencil(StencilState::write(1)),
         behind.with_stencil(StencilState::equal(1)),
     ];
-    renderer.prepare(ctx, &scene, &target, &FramePlan::views(views.to_vec()))?;
+    renderer.prepare(ctx, &scene, &FramePlan::views(views.to_vec()), &mut slot)?;
     {
         let mut graph = FrameGraph::new(w, h);
-        let mut output = target.import_colour(&mut graph);
+        let mut output = slot.target().import_colour(&mut graph);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
-        let frame_nodes = renderer.frame_data().import(&mut graph);
+        let frame_nodes = slot.frame_data().import(&mut graph);
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
-        let inputs = SceneInputs::of(&renderer, &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
         add_opaque_pass(
             &mut graph,
             inputs,
@@ -370,7 +376,7 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
         add_readback_pass(
             &mut graph,
             targets.colour,
-            target.hdr.as_ref().expect("made with HDR readback"),
+            slot.target().hdr.as_ref().expect("made with HDR readback"),
         );
         add_output_pass(
             &mut graph,
@@ -379,10 +385,10 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
             targets.colour,
             &mut output,
         );
-        target.add_readback_pass(&mut graph, output);
+        slot.target().add_readback_pass(&mut graph, output);
         graph.execute(ctx, &mut GraphCache::default())?;
     }
-    let actual_hdr = target.hdr_pixels().expect("made with HDR readback");
+    let actual_hdr = slot.target().hdr_pixels().expect("made with HDR readback");
     let background = scene.background;
     let (mut both, mut front_only, mut refused) = (0, 0, 0);
     let expected_hdr: Hdr = a
@@ -410,7 +416,7 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
     let drawn_unflipped = b_unflipped.iter().filter(|&&p| p != background).count();
     let mut out = CaseOutput::images(
         displayed(&expected_hdr, w, h),
-        target.rgba8(),
+        slot.target().rgba8(),
         Tolerance::within(1),
     );
     let min_region = f64::from(w * h) / 20.0;
@@ -592,7 +598,7 @@ pub(super) fn unlit_texel_round_trip(ctx: &GpuContext) -> Result<CaseOutput> {
     };
     let mut renderer = SceneRenderer::new(ctx, &scene)?;
     let target = OffscreenTarget::new(ctx, side, side)?;
-    let (actual, _) = renderer.render(ctx, &scene, &target)?;
+    let (actual, _) = camera_frame(ctx, &mut renderer, &scene, target)?;
     // The square maps x to u and y (up) to v: the plane's v runs with world y after the
     // rotation, and image rows run down.
     let magnification = side / n;

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use libtest_mimic::{Arguments, Failed, Trial};
 use lightshow::gpu::{ColourLoad, ContextOptions, GpuContext, ImageState};
-use lightshow::render::OffscreenTarget;
+use lightshow::render::{FramePlan, OffscreenTarget};
 use lightshow_conform::{CaseReport, RunOptions, Verdict, registry, run_case, run_case_with};
 
 fn artifacts_dir() -> PathBuf {
@@ -210,12 +210,14 @@ fn teardown_is_clean() -> Result<(), Failed> {
     let scene = lightshow::showcase::default_scene();
     let target = OffscreenTarget::new(&ctx, 32, 32)?;
     let mut renderer = lightshow::render::SceneRenderer::new(&ctx, &scene)?;
-    let (image, _) = renderer.render(&ctx, &scene, &target)?;
+    let mut slot = renderer.new_slot(&ctx, target)?;
+    let (image, _) = renderer.render(&ctx, &scene, &FramePlan::camera(), &mut slot)?;
     if image.pixels().all(|p| p == image.get_pixel(0, 0)) {
         return Err("the scene rendered as a single colour".into());
     }
+    // The slot outlives its renderer: nothing of either may leak or be destroyed twice.
     drop(renderer);
-    drop(target);
+    drop(slot);
     drop(ctx);
     match canary.count() {
         0 => Ok(()),

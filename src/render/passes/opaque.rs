@@ -71,12 +71,17 @@ pub struct SceneInputs<'a, 'n> {
 }
 
 impl<'a, 'n> SceneInputs<'a, 'n> {
-    /// What an opaque pass reads of `renderer`'s scene and frame data, whose nodes in the
-    /// graph are `scene_nodes` and `frame_nodes`.
-    pub fn of(renderer: &'a SceneRenderer, scene_nodes: &'n SceneNodes, frame_nodes: &'n FrameNodes) -> Self {
+    /// What an opaque pass reads of `renderer`'s scene and of `frame` (a slot's frame data),
+    /// whose nodes in the graph are `scene_nodes` and `frame_nodes`.
+    pub fn of(
+        renderer: &'a SceneRenderer,
+        frame: &'a FrameData,
+        scene_nodes: &'n SceneNodes,
+        frame_nodes: &'n FrameNodes,
+    ) -> Self {
         Self {
             scene: renderer.scene_gpu(),
-            frame: renderer.frame_data(),
+            frame,
             scene_nodes,
             frame_nodes,
         }

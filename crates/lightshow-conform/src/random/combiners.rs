@@ -16,7 +16,7 @@ use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::unorm8_to_f32;
 use lightshow::reference::combine::combine;
 use lightshow::reference::tonemap::display;
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 use lightshow::scene::{
     AlphaMode, CombineOp, Material, ShadingModel, Texture, TextureEncoding, TextureStage, Tonemap,
 };
@@ -160,27 +160,36 @@ impl CombinersCase {
     }
 }
 
-/// The target every combiner case renders into.
+/// The target every combiner case renders into, through a slot of that case's renderer.
 pub struct CombinersRig {
-    target: OffscreenTarget,
+    /// `None` only while a case draws into it.
+    target: Option<OffscreenTarget>,
 }
 
 impl CombinersRig {
     /// The target; each case uploads its own floor (its textures are its parameters).
     pub fn new(ctx: &GpuContext) -> Result<Self> {
         Ok(Self {
-            target: OffscreenTarget::new(ctx, TILE.0, TILE.1)?,
+            target: Some(OffscreenTarget::new(ctx, TILE.0, TILE.1)?),
         })
     }
 
     /// Renders `case` and its twin.
-    pub fn run(&self, ctx: &GpuContext, case: &CombinersCase) -> Result<CaseOutput> {
+    pub fn run(&mut self, ctx: &GpuContext, case: &CombinersCase) -> Result<CaseOutput> {
         let (material, textures) = case.material();
         let mut scene = floor_scene(vec![], material);
         scene.textures = textures;
         // Isotropic, as the fixed case: the textures are single colours either way.
         let mut renderer = SceneRenderer::with_anisotropy(ctx, &scene, 1.0)?;
-        let (actual, _) = renderer.render(ctx, &scene, &self.target)?;
+        let target = match self.target.take() {
+            Some(target) => target,
+            // A case that failed kept it.
+            None => OffscreenTarget::new(ctx, TILE.0, TILE.1)?,
+        };
+        let mut slot = renderer.new_slot(ctx, target)?;
+        let frame = renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot);
+        self.target = Some(slot.into_parts().0);
+        let (actual, _) = frame?;
         let (combined, decided) = case.combined();
         let expected_colour = match case.cutoff {
             Some(cutoff) if combined.w < cutoff => BACKGROUND,

@@ -12,8 +12,7 @@ use crate::Result;
 use crate::compare::Tolerance;
 use crate::fog_cases::{SIZE, fog_scene, reference_image};
 use lightshow::gpu::GpuContext;
-use lightshow::graph::GraphCache;
-use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, FrameSlot, OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Fog, FogDistance, FogMode, HeightFog};
 
 /// The classic mode and its parameters.
@@ -145,8 +144,7 @@ impl FogCase {
 /// One renderer of the fog scene, shared by every fog case.
 pub struct FogRig {
     renderer: SceneRenderer,
-    target: OffscreenTarget,
-    cache: GraphCache,
+    slot: FrameSlot,
 }
 
 impl FogRig {
@@ -159,11 +157,9 @@ impl FogRig {
                 ..Fog::none()
             },
         );
-        Ok(Self {
-            renderer: SceneRenderer::new(ctx, &scene)?,
-            target: OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?,
-            cache: GraphCache::default(),
-        })
+        let renderer = SceneRenderer::new(ctx, &scene)?;
+        let slot = renderer.new_slot(ctx, OffscreenTarget::new(ctx, SIZE.0, SIZE.1)?)?;
+        Ok(Self { renderer, slot })
     }
 
     /// Renders `case` and its twin.
@@ -171,9 +167,9 @@ impl FogRig {
         let fog = case.fog();
         fog.validate().map_err(lightshow::Error::from)?;
         let scene = fog_scene(Vec3::from(case.eye), fog);
-        let (actual, _) =
-            self.renderer
-                .render_plan(ctx, &scene, &self.target, &FramePlan::camera(), &mut self.cache)?;
+        let (actual, _) = self
+            .renderer
+            .render(ctx, &scene, &FramePlan::camera(), &mut self.slot)?;
         let (expected, certain) = reference_image(&scene, 0.0);
         let mut out = CaseOutput::images(expected, actual, Tolerance::within(1));
         out.certain = Some(certain);

@@ -19,7 +19,7 @@ use crate::compare::Tolerance;
 use crate::lighting_cases::{BACKGROUND, TILE, floor_mask, floor_point_at, floor_scene, shade};
 use lightshow::gpu::GpuContext;
 use lightshow::reference::lighting::light_surface;
-use lightshow::render::{OffscreenTarget, SceneRenderer};
+use lightshow::render::{FramePlan, FrameSlot, OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Attenuation, Light, LightKind, Material, Scene, ShadingModel, SpotFalloff};
 
 /// How a spot falls off.
@@ -275,18 +275,17 @@ impl LightsCase {
     }
 }
 
-/// One floor renderer per shading model, its material updated between cases.
+/// One floor renderer per shading model (with its frame slot and the scene as last
+/// applied), its material updated between cases.
 pub struct LightsRig {
-    renderers: Vec<(bool, SceneRenderer, Scene)>,
-    target: OffscreenTarget,
+    renderers: Vec<(bool, SceneRenderer, Scene, FrameSlot)>,
 }
 
 impl LightsRig {
-    /// The target; renderers are made on first use.
-    pub fn new(ctx: &GpuContext) -> Result<Self> {
+    /// No renderers yet: they are made on first use.
+    pub fn new(_ctx: &GpuContext) -> Result<Self> {
         Ok(Self {
             renderers: Vec::new(),
-            target: OffscreenTarget::new(ctx, TILE.0, TILE.1)?,
         })
     }
 
@@ -297,20 +296,21 @@ impl LightsRig {
             light.validate().map_err(lightshow::Error::from)?;
         }
         let scene = floor_scene(lights, case.material());
-        let slot = match self.renderers.iter().position(|(b, _, _)| *b == case.blinn) {
+        let index = match self.renderers.iter().position(|r| r.0 == case.blinn) {
             Some(i) => i,
             None => {
-                self.renderers
-                    .push((case.blinn, SceneRenderer::new(ctx, &scene)?, scene.clone()));
+                let renderer = SceneRenderer::new(ctx, &scene)?;
+                let slot = renderer.new_slot(ctx, OffscreenTarget::new(ctx, TILE.0, TILE.1)?)?;
+                self.renderers.push((case.blinn, renderer, scene.clone(), slot));
                 self.renderers.len() - 1
             }
         };
-        let (_, renderer, applied) = &mut self.renderers[slot];
+        let (_, renderer, applied, slot) = &mut self.renderers[index];
         if applied.materials != scene.materials {
             renderer.update_materials(ctx, &scene)?;
             applied.materials.clone_from(&scene.materials);
         }
-        let (actual, _) = renderer.render(ctx, &scene, &self.target)?;
+        let (actual, _) = renderer.render(ctx, &scene, &FramePlan::camera(), slot)?;
         let (nominal, lo, hi, certain) = case.bounds(&scene);
         let mut out = CaseOutput::images(nominal, actual, Tolerance::within(2));
         out.bounds = Some((lo, hi));

@@ -233,7 +233,7 @@ impl<'a> RandomRig<'a> {
                 if self.combiners.is_none() {
                     self.combiners = Some(combiners::CombinersRig::new(ctx)?);
                 }
-                self.combiners.as_ref().expect("made above").run(ctx, c)
+                self.combiners.as_mut().expect("made above").run(ctx, c)
             }
         }
     }
