@@ -52,7 +52,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut graph = FrameGraph::new(width, height);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = slot.frame_data().import(&mut graph);
-        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(
+            renderer.scene_gpu(),
+            slot.frame_data(),
+            &scene_nodes,
+            &frame_nodes,
+        );
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         add_opaque_pass(
             &mut graph,

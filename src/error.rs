@@ -154,6 +154,27 @@ pub enum Error {
     #[error("PendingFrame::wait: finish a frame with the GraphCache it was submitted through")]
     WrongGraphCache,
 
+    /// A shader's words handed to lightshow are not SPIR-V.
+    #[error("shader `{name}`: {problem}; pass the words a GLSL compiler (shaderc, glslc) wrote")]
+    InvalidShader {
+        /// The pipeline's name.
+        name: String,
+        /// What is wrong.
+        problem: &'static str,
+    },
+
+    /// A frame feature was placed where what it works on does not exist yet.
+    #[error(
+        "frame feature `{feature}` needs {needs}: add it with FramePlan::with_feature, which runs \
+         after the scene's views and post effects"
+    )]
+    FeatureOrder {
+        /// The feature's name.
+        feature: String,
+        /// What it needs.
+        needs: &'static str,
+    },
+
     /// A frame slot was handed to a renderer that did not make it.
     #[error(
         "frame slot: it was made by another SceneRenderer, whose buffers it binds; draw with the renderer \

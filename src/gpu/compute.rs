@@ -52,14 +52,72 @@ impl ComputePipeline {
             "{} is not a compute shader",
             shader.source
         );
+        let module = shader_module(&ctx.shared, shader)?;
+        Self::with_module(ctx, name, module, sets, push_constant_size, constants)
+    }
+
+    /// A pipeline running a compute shader of the caller's own, `spirv` (SPIR-V words, as a
+    /// compiler such as shaderc or glslc makes them at run time), with descriptor sets `sets`
+    /// and `push_constant_size` bytes of push constants. This is how a
+    /// [`FrameFeature`](crate::render::FrameFeature) of an application's brings its own shader
+    /// (`examples/custom_feature.rs`). Words that do not start with SPIR-V's magic number are
+    /// refused with [`Error::InvalidShader`].
+    ///
+    /// # Safety
+    ///
+    /// `spirv` must be valid SPIR-V for Vulkan 1.3 (`spirv-val` passes it) with a compute
+    /// entry point named `main`, whose descriptor bindings and push constants are those
+    /// `sets` and `push_constant_size` declare: Vulkan does not check, and a mismatch is
+    /// undefined behaviour on the device.
+    pub unsafe fn from_spirv(
+        ctx: &GpuContext,
+        name: &str,
+        spirv: &[u32],
+        sets: &[&[BindingKind]],
+        push_constant_size: u32,
+    ) -> Result<Self> {
+        const MAGIC: u32 = 0x0723_0203;
+        if spirv.len() < 5 || spirv[0] != MAGIC {
+            return Err(Error::InvalidShader {
+                name: name.to_string(),
+                problem: "its words do not start with the SPIR-V magic number 0x07230203",
+            });
+        }
+        let info = vk::ShaderModuleCreateInfo::default().code(spirv);
+        // SAFETY: valid SPIR-V, as the caller promises.
+        let module = unsafe { ctx.shared.device.create_shader_module(&info, None) }.map_err(|result| {
+            Error::Vulkan {
+                call: "vkCreateShaderModule",
+                result: result.into(),
+            }
+        })?;
+        Self::with_module(ctx, name, module, sets, push_constant_size, &[])
+    }
+
+    /// Makes the pipeline from `module`, which it destroys whether or not that succeeds.
+    fn with_module(
+        ctx: &GpuContext,
+        name: &str,
+        module: vk::ShaderModule,
+        sets: &[&[BindingKind]],
+        push_constant_size: u32,
+        constants: &[(u32, u32)],
+    ) -> Result<Self> {
         let layout = PipelineLayout::new(
             ctx,
             sets,
             push_constant_size,
             vk::ShaderStageFlags::COMPUTE,
             vk::PipelineBindPoint::COMPUTE,
-        )?;
-        let module = shader_module(&ctx.shared, shader)?;
+        );
+        let layout = match layout {
+            Ok(layout) => layout,
+            Err(e) => {
+                // SAFETY: the module is used by nothing yet.
+                unsafe { ctx.shared.device.destroy_shader_module(module, None) };
+                return Err(e);
+            }
+        };
         let constants = Specialization::new(constants);
         let specialization = constants.info();
         let stage = vk::PipelineShaderStageCreateInfo::default()

@@ -1,25 +1,23 @@
-//! A frame plan: which views are drawn, which post effects follow, and the output transform,
-//! turned into a frame graph from the pass functions of [`super::passes`].
+//! A frame plan: which views are drawn, which post effects and features of the caller's follow,
+//! and the output transform, turned into a frame graph by the frame's features
+//! ([`super::features`]).
 
+use std::sync::Arc;
+
+use super::features::{FrameBuilder, FrameFeature};
 use super::frame_data::{FrameData, MAX_VIEWS};
-use super::mirrors::{MirrorClipping, MirrorContext, MirrorPlan, MirrorStep, plan_mirrors};
-use super::passes::mirror::{
-    MirrorInputs, add_mirror_enter_passes, add_mirror_leave_pass, add_mirror_opaque_pass,
-};
-use super::passes::opaque::{OpaqueTargets, SceneInputs, TargetLoad, add_named_opaque_pass, add_opaque_pass};
-use super::passes::output::{OutputTransform, add_output_pass};
-use super::passes::post::{PostEffect, add_post_pass};
-use super::passes::readback::add_readback_pass;
+use super::mirrors::{MirrorClipping, MirrorContext, MirrorPlan, plan_mirrors};
+use super::passes::post::PostEffect;
 use super::renderer::SceneRenderer;
 use super::target::OffscreenTarget;
 use super::view::{CubeFace, View};
 use crate::error::{Error, Result};
-use crate::gpu::{Format, GpuContext};
-use crate::graph::{FrameGraph, ImageSize, TransientImageDesc};
+use crate::gpu::GpuContext;
+use crate::graph::FrameGraph;
 use crate::scene::Scene;
 
 /// What one frame draws.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct FramePlan {
     /// The views, drawn in order into the one HDR target (the first clears it); empty: the
     /// scene's camera over the whole target.
@@ -34,6 +32,23 @@ pub struct FramePlan {
     /// before the display transform, so the 8-bit image holds straight alpha (what PNG
     /// means). Set it with a background of alpha 0 for a transparent image.
     pub transparent: bool,
+    /// The caller's own features, in order, after the post effects and before the output
+    /// transform (see [`FrameFeature`]).
+    pub features: Vec<Arc<dyn FrameFeature>>,
+}
+
+impl std::fmt::Debug for FramePlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let features: Vec<&str> = self.features.iter().map(|x| x.name()).collect();
+        f.debug_struct("FramePlan")
+            .field("views", &self.views)
+            .field("post", &self.post)
+            .field("time", &self.time)
+            .field("mirror_clipping", &self.mirror_clipping)
+            .field("transparent", &self.transparent)
+            .field("features", &features)
+            .finish()
+    }
 }
 
 /// Every view of one frame: the camera views, then the reflected views their mirrors make,
@@ -81,6 +96,13 @@ impl FramePlan {
             post: post.to_vec(),
             ..self
         }
+    }
+
+    /// The same plan with `feature` added after the post effects (and after the features
+    /// added before it), before the output transform.
+    pub fn with_feature(mut self, feature: Arc<dyn FrameFeature>) -> Self {
+        self.features.push(feature);
+        self
     }
 
     /// The camera views drawn for `scene` into `target`: the plan's, or the scene's camera.
@@ -180,12 +202,13 @@ impl FramePlan {
         Ok(())
     }
 
-    /// The frame's graph: an opaque pass per camera view into an HDR transient (with a
-    /// transient depth-stencil image), each followed by its mirror passes, the post passes,
-    /// the output transform into `target`, and the readback. `frame` (a slot's frame data)
-    /// must hold `views` already.
+    /// The frame's graph, built by its features in order: the environment capture (on the
+    /// frame it is due), the scene's views with their mirrors into an HDR transient, the
+    /// plan's post effects, the plan's own features ([`with_feature`](Self::with_feature)),
+    /// the HDR readback (when the target has one), the output transform into `target` and
+    /// the readback. `frame` (a slot's frame data) must hold `views` already.
     pub fn build<'a>(
-        &self,
+        &'a self,
         renderer: &'a SceneRenderer,
         ctx: &GpuContext,
         scene: &'a Scene,
@@ -193,149 +216,34 @@ impl FramePlan {
         target: &'a OffscreenTarget,
         views: &FrameViews,
     ) -> Result<FrameGraph<'a>> {
-        let mirror_pipelines =
-            if views.all.len() > views.cameras || views.mirrors.iter().any(|m| !m.steps.is_empty()) {
-                Some(renderer.mirror_pipelines(ctx)?)
-            } else {
-                None
-            };
-        let post_pipelines = if self.post.is_empty() {
-            None
+        let mirrors = if views.all.len() > views.cameras || views.mirrors.iter().any(|m| !m.steps.is_empty())
+        {
+            Some(renderer.mirror_pipelines(ctx)?)
         } else {
-            Some(renderer.post_pipelines(ctx)?)
+            None
         };
         let mut graph = FrameGraph::new(target.width(), target.height());
-        let mut output = target.import_colour(&mut graph);
-        let mut scene_nodes = renderer.scene_gpu().import(&mut graph);
+        let output = target.import_colour(&mut graph);
+        let scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = frame.import(&mut graph);
-        if !views.captures.is_empty() {
-            // The environment first: six views into its faces, then its mips and sphere map.
-            let environment = &renderer.scene_gpu().environment;
-            let side = environment.side();
-            let mut capture = OpaqueTargets {
-                colour: scene_nodes.environment,
-                layer: 0,
-                depth: graph.create_image(
-                    "capture depth",
-                    TransientImageDesc::new(ImageSize::Absolute(side, side), Format::DepthStencil),
-                ),
-            };
-            let inputs = SceneInputs::of(renderer, frame, &scene_nodes, &frame_nodes);
-            // Mirrors facing the capture point show as their opaque tint (a capture has no
-            // stencil levels to spare).
-            let centre = views.all[views.captures[0] as usize].eye;
-            let facing: Vec<usize> = (0..scene.mirrors.len())
-                .filter(|&m| scene.mirrors[m].plane().dot(centre.extend(1.0)) > 0.0)
-                .collect();
-            for (face, &index) in views.captures.iter().enumerate() {
-                capture.layer = face as u32;
-                let view = &views.all[index as usize];
-                let load = TargetLoad::Clear(scene.background);
-                let name = format!("environment capture {}", CubeFace::ALL[face].label());
-                add_named_opaque_pass(&mut graph, &name, inputs, index, view, &mut capture, load);
-                if let (Some(pipelines), false) = (mirror_pipelines, facing.is_empty()) {
-                    let mirror_inputs = MirrorInputs {
-                        scene: inputs,
-                        mirrors: &scene.mirrors,
-                        pipelines,
-                        background: glam::Vec4::from(scene.background),
-                    };
-                    let whole = super::view::Viewport {
-                        x: 0,
-                        y: 0,
-                        width: side,
-                        height: side,
-                    };
-                    add_mirror_opaque_pass(
-                        &mut graph,
-                        mirror_inputs,
-                        index,
-                        view,
-                        0,
-                        &facing,
-                        whole,
-                        &mut capture,
-                    );
-                }
-            }
-            let mut sphere = scene_nodes.sphere_map;
-            scene_nodes.ibl =
-                environment.add_maintenance_passes(&mut graph, &mut capture.colour, &mut sphere, true);
-            scene_nodes.environment = capture.colour;
-            scene_nodes.sphere_map = sphere;
+        let mut builder = FrameBuilder {
+            ctx,
+            graph: &mut graph,
+            scene,
+            plan: self,
+            views,
+            target,
+            gpu: renderer.scene_gpu(),
+            frame,
+            scene_nodes,
+            frame_nodes,
+            mirrors,
+            colour: None,
+            output,
+        };
+        for feature in renderer.features(self) {
+            feature.add_passes(&mut builder)?;
         }
-        let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
-        let inputs = SceneInputs::of(renderer, frame, &scene_nodes, &frame_nodes);
-        for (i, view) in views.all[..views.cameras].iter().enumerate() {
-            let load = if i == 0 {
-                TargetLoad::Clear(scene.background)
-            } else {
-                TargetLoad::Keep
-            };
-            add_opaque_pass(&mut graph, inputs, i as u32, view, &mut targets, load);
-            let Some(pipelines) = mirror_pipelines else {
-                continue;
-            };
-            let mirror_inputs = MirrorInputs {
-                scene: inputs,
-                mirrors: &scene.mirrors,
-                pipelines,
-                background: glam::Vec4::from(scene.background),
-            };
-            for step in &views.mirrors[i].steps {
-                match step {
-                    MirrorStep::Enter(node) => add_mirror_enter_passes(
-                        &mut graph,
-                        mirror_inputs,
-                        *node,
-                        &views.all[node.parent as usize],
-                        &views.all[node.view as usize],
-                        &mut targets,
-                    ),
-                    MirrorStep::Leave(node) => add_mirror_leave_pass(
-                        &mut graph,
-                        mirror_inputs,
-                        *node,
-                        &views.all[node.parent as usize],
-                        &mut targets,
-                    ),
-                    MirrorStep::Opaque {
-                        view,
-                        level,
-                        mirrors,
-                        scissor,
-                    } => add_mirror_opaque_pass(
-                        &mut graph,
-                        mirror_inputs,
-                        *view,
-                        &views.all[*view as usize],
-                        *level,
-                        mirrors,
-                        *scissor,
-                        &mut targets,
-                    ),
-                }
-            }
-        }
-        let mut colour = targets.colour;
-        for &effect in &self.post {
-            let pipelines = post_pipelines.expect("made above when there are post effects");
-            add_post_pass(&mut graph, pipelines, effect, &mut colour);
-        }
-        if let Some(hdr) = &target.hdr {
-            add_readback_pass(&mut graph, colour, hdr);
-        }
-        add_output_pass(
-            &mut graph,
-            renderer.output_pipeline(),
-            OutputTransform {
-                tonemap: scene.tonemap,
-                straight_alpha: self.transparent,
-            },
-            colour,
-            &mut output,
-        );
-        target.add_readback_pass(&mut graph, output);
         Ok(graph)
     }
 }

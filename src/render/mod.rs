@@ -12,6 +12,7 @@
 mod deform;
 mod driver_quirks;
 mod environment;
+pub mod features;
 mod fog;
 mod frame;
 mod frame_data;
@@ -36,6 +37,7 @@ mod window;
 pub use deform::{FrameDeform, MAX_FRAME_JOINTS, MAX_FRAME_WEIGHTS, SceneDeform};
 pub use driver_quirks::{ANISOTROPY_WORSE_THAN_TRILINEAR, DriverQuirk, default_anisotropy};
 pub use environment::EnvironmentGpu;
+pub use features::{FrameBuilder, FrameFeature};
 pub use fog::GpuFog;
 pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};

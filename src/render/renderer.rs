@@ -1,9 +1,11 @@
 //! [`SceneRenderer`]: a scene uploaded once ([`SceneGpu`]), the output, post and mirror
 //! pipelines, and the three ways to run a frame into one of its [`FrameSlot`]s.
 
-use std::cell::OnceCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::features::{
+    EnvironmentCapture, FrameFeature, HdrReadback, Mirrors, Output, PostFeature, Readback, SceneViews,
+};
 use super::frame::{FramePlan, FrameViews};
 use super::frame_data::FrameData;
 use super::passes::mips::MipSource;
@@ -30,11 +32,11 @@ pub struct SceneRenderer {
     /// Counts [`update_instances`](Self::update_instances): a slot made before the last one
     /// gets new per-object buffers on its next frame.
     instances: u64,
-    output: OutputPipeline,
-    /// Created on first use of a post effect.
-    post: OnceCell<PostPipelines>,
-    /// Created the first time a frame has mirrors.
-    mirror: OnceCell<MirrorPipelines>,
+    /// The built-in features that own pipelines: the output transform, the post effects
+    /// (made on first use) and the mirrors (made the first time a frame has mirrors).
+    output: Output,
+    post: PostFeature,
+    mirrors: Mirrors,
 }
 
 impl SceneRenderer {
@@ -61,13 +63,16 @@ impl SceneRenderer {
     /// [`new`](Self::new) with the scene uploaded as `options` say.
     pub fn with_options(ctx: &GpuContext, scene: &Scene, options: &UploadOptions) -> Result<Self> {
         static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+        let scene = SceneGpu::new(ctx, scene, options)?;
         Ok(Self {
-            scene: SceneGpu::new(ctx, scene, options)?,
+            mirrors: Mirrors::new(scene.clip_planes()),
+            scene,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             instances: 0,
-            output: OutputPipeline::new(ctx)?,
-            post: OnceCell::new(),
-            mirror: OnceCell::new(),
+            output: Output {
+                pipeline: OutputPipeline::new(ctx)?,
+            },
+            post: PostFeature::default(),
         })
     }
 
@@ -92,30 +97,33 @@ impl SceneRenderer {
     /// mirrors' once a frame had mirrors. (Post effects are compute pipelines, made on first
     /// use.)
     pub fn pipeline_count(&self) -> usize {
-        self.scene.pipeline_count() + 1 + self.mirror.get().map_or(0, |_| 3)
+        self.scene.pipeline_count() + 1 + if self.mirrors.made() { 3 } else { 0 }
     }
 
     /// The mirror pipelines, made on first use.
     pub fn mirror_pipelines(&self, ctx: &GpuContext) -> Result<&MirrorPipelines> {
-        if self.mirror.get().is_none() {
-            let _ = self
-                .mirror
-                .set(MirrorPipelines::new(ctx, self.scene.clip_planes())?);
-        }
-        Ok(self.mirror.get().expect("set above"))
+        self.mirrors.pipelines(ctx)
     }
 
     /// The output transform's pipeline (for frames built from the pass functions).
     pub fn output_pipeline(&self) -> &OutputPipeline {
-        &self.output
+        &self.output.pipeline
     }
 
     /// The post effects' pipelines, made on first use.
     pub fn post_pipelines(&self, ctx: &GpuContext) -> Result<&PostPipelines> {
-        if self.post.get().is_none() {
-            let _ = self.post.set(PostPipelines::new(ctx)?);
-        }
-        Ok(self.post.get().expect("set above"))
+        self.post.pipelines(ctx)
+    }
+
+    /// The features a frame of `plan` runs, in order: the built-in ones, with the plan's own
+    /// after the post effects.
+    pub(super) fn features<'a>(&'a self, plan: &'a FramePlan) -> impl Iterator<Item = &'a dyn FrameFeature> {
+        let before: [&'a dyn FrameFeature; 3] = [&EnvironmentCapture, &SceneViews, &self.post];
+        let after: [&'a dyn FrameFeature; 3] = [&HdrReadback, &self.output, &Readback];
+        before
+            .into_iter()
+            .chain(plan.features.iter().map(|f| &**f as &dyn FrameFeature))
+            .chain(after)
     }
 
     /// Applies the changes made to `scene`'s materials since upload (or the last update)
@@ -292,7 +300,7 @@ impl SceneRenderer {
         &'a self,
         ctx: &GpuContext,
         scene: &'a Scene,
-        plan: &FramePlan,
+        plan: &'a FramePlan,
         slot: &'a FrameSlot,
     ) -> Result<FrameGraph<'a>> {
         if !self.owns(slot) {

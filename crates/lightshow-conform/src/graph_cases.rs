@@ -489,7 +489,12 @@ pub(super) fn aliased_transients(ctx: &GpuContext) -> Result<CaseOutput> {
         let mut graph = FrameGraph::new(SIZE.0, SIZE.1);
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = slot.frame_data().import(&mut graph);
-        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(
+            renderer.scene_gpu(),
+            slot.frame_data(),
+            &scene_nodes,
+            &frame_nodes,
+        );
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
         add_opaque_pass(
             &mut graph,

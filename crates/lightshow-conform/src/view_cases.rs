@@ -227,7 +227,12 @@ pub(super) fn cube_face_views(ctx: &GpuContext) -> Result<CaseOutput> {
             layer: 0,
             depth: graph.create_image("depth", TransientImageDesc::new(size, Format::DepthStencil)),
         };
-        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(
+            renderer.scene_gpu(),
+            slot.frame_data(),
+            &scene_nodes,
+            &frame_nodes,
+        );
         for (face, view) in CubeFace::ALL.iter().zip(&views) {
             targets.layer = face.layer();
             let load = TargetLoad::Clear(scene.background);
@@ -356,7 +361,12 @@ pub(super) fn stencil_flipped_view(ctx: &GpuContext) -> Result<CaseOutput> {
         let scene_nodes = renderer.scene_gpu().import(&mut graph);
         let frame_nodes = slot.frame_data().import(&mut graph);
         let mut targets = OpaqueTargets::transient(&mut graph, ImageSize::Output);
-        let inputs = SceneInputs::of(&renderer, slot.frame_data(), &scene_nodes, &frame_nodes);
+        let inputs = SceneInputs::of(
+            renderer.scene_gpu(),
+            slot.frame_data(),
+            &scene_nodes,
+            &frame_nodes,
+        );
         add_opaque_pass(
             &mut graph,
             inputs,

@@ -5,7 +5,6 @@
 use super::super::frame_data::{FrameData, FrameNodes};
 use super::super::layouts::DrawIndices;
 use super::super::mesh_pipelines::MeshShaders;
-use super::super::renderer::SceneRenderer;
 use super::super::scene_gpu::{DrawItem, SceneGpu, SceneNodes};
 use super::super::view::View;
 use super::post::HDR_FORMAT;
@@ -71,16 +70,17 @@ pub struct SceneInputs<'a, 'n> {
 }
 
 impl<'a, 'n> SceneInputs<'a, 'n> {
-    /// What an opaque pass reads of `renderer`'s scene and of `frame` (a slot's frame data),
-    /// whose nodes in the graph are `scene_nodes` and `frame_nodes`.
+    /// What an opaque pass reads of `scene` (a renderer's [`crate::render::SceneRenderer::scene_gpu`]) and of
+    /// `frame` (a slot's frame data), whose nodes in the graph are `scene_nodes` and
+    /// `frame_nodes`.
     pub fn of(
-        renderer: &'a SceneRenderer,
+        scene: &'a SceneGpu,
         frame: &'a FrameData,
         scene_nodes: &'n SceneNodes,
         frame_nodes: &'n FrameNodes,
     ) -> Self {
         Self {
-            scene: renderer.scene_gpu(),
+            scene,
             frame,
             scene_nodes,
             frame_nodes,
