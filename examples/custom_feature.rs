@@ -92,12 +92,7 @@ pub struct Vignette {
 
 impl Vignette {
     /// Compiles the shader and makes its pipeline on `ctx`.
-    pub fn new(
-        ctx: &GpuContext,
-        strength: f32,
-        inner: f32,
-        outer: f32,
-    ) -> Result<Self, Failure> {
+    pub fn new(ctx: &GpuContext, strength: f32, inner: f32, outer: f32) -> Result<Self, Failure> {
         let compiler = shaderc::Compiler::new()?;
         let mut options = shaderc::CompileOptions::new()?;
         options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);

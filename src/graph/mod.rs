@@ -57,6 +57,7 @@ mod compile;
 mod dot;
 mod error;
 mod execute;
+mod set_read;
 mod validate;
 
 use std::fmt;
@@ -66,6 +67,7 @@ pub use bind::{Bind, BoundSet};
 pub use compile::{CompiledGraph, DeviceFormats, PassPlan, PlannedBarrier};
 pub use error::GraphError;
 pub use execute::{FrameReport, GraphCache, PassContext, PassTiming, PendingFrame};
+pub use set_read::SetRead;
 
 use crate::error::Result;
 use crate::gpu::{Access, Buffer, ClearValue, Format, Image, Subresources, SyncState};

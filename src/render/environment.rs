@@ -7,7 +7,7 @@
 
 use std::cell::Cell;
 
-use super::ibl::IblImages;
+use super::ibl::{IblImages, IblNodes};
 use super::ibl_cache::IblCacheFile;
 use super::passes::environment::{
     CubeMips, EnvironmentPipelines, add_cube_mip_passes, add_equirect_pass, add_sphere_map_pass,
@@ -266,7 +266,8 @@ impl EnvironmentGpu {
             // With a disk cache, the image-based lighting waits for the cube: its key hashes
             // the cube's texels.
             let cached = gpu.ibl.is_made_on_gpu() && ctx.pipeline_cache_path().is_some();
-            gpu.add_maintenance_passes(&mut graph, &mut cube, &mut sphere, !cached);
+            let mut ibl = (!cached).then(|| gpu.import_ibl(&mut graph));
+            gpu.add_maintenance_passes(&mut graph, &mut cube, &mut sphere, ibl.as_mut());
             graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
             if cached {
                 gpu.cached_ibl.set(gpu.cached_image_based_lighting(ctx)?);
@@ -391,17 +392,16 @@ impl EnvironmentGpu {
         graph.import_image("sphere map", &self.sphere, initial, Some(sampled))
     }
 
-    /// After level 0 of `cube` changed: its mips, the sphere map (`sphere`) and, with `ibl`,
-    /// the IBL images from it (without, a static environment's are made or read from the
-    /// disk cache once the cube exists). Returns the IBL images' nodes for the passes that
-    /// shade with them.
+    /// After level 0 of `cube` changed: its mips, the sphere map (`sphere`) and, given their
+    /// nodes, the IBL images from it (without, a static environment's are made or read from
+    /// the disk cache once the cube exists); the nodes become the versions written.
     pub(crate) fn add_maintenance_passes<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
         cube: &mut ImageNode,
         sphere: &mut ImageNode,
-        ibl: bool,
-    ) -> Vec<ImageNode> {
+        ibl: Option<&mut IblNodes>,
+    ) {
         let method = match (&self.pipelines, self.compute_mips) {
             (Some(pipelines), true) => CubeMips::Compute(pipelines, &self.sampler),
             _ => CubeMips::Blits,
@@ -410,11 +410,15 @@ impl EnvironmentGpu {
         if let (Some(map), Some(pipelines)) = (self.sphere_map(), &self.pipelines) {
             add_sphere_map_pass(graph, pipelines, *cube, &self.sampler, map, sphere);
         }
-        if !ibl {
-            return Vec::new();
+        if let Some(nodes) = ibl {
+            self.ibl
+                .add_passes(graph, *cube, &self.sampler, !self.ready.get(), nodes);
         }
-        self.ibl
-            .add_passes(graph, *cube, &self.sampler, !self.ready.get())
+    }
+
+    /// Imports the IBL images as they stand at the start of a frame (see [`Self::cube_state`]).
+    pub(crate) fn import_ibl<'a>(&'a self, graph: &mut FrameGraph<'a>) -> IblNodes {
+        self.ibl.import(graph, self.cube_state())
     }
 
     /// The image-based lighting of a static environment, from the disk cache when it holds
@@ -433,7 +437,9 @@ impl EnvironmentGpu {
         }
         let mut graph = FrameGraph::new(self.cube.width(), self.cube.width());
         let cube = self.import_cube(&mut graph, Access::SampledRead(ShaderStage::Fragment).state());
-        self.ibl.add_passes(&mut graph, cube, &self.sampler, true);
+        let mut nodes = self.ibl.import(&mut graph, SyncState::UNDEFINED);
+        self.ibl
+            .add_passes(&mut graph, cube, &self.sampler, true, &mut nodes);
         graph.execute(ctx, &mut GraphCache::new(false).with_timing(false))?;
         if let Some(file) = &file
             && let Err(e) = file.store(ctx, &self.ibl)

@@ -53,6 +53,10 @@ pub struct FrameNodes {
     pub fog: BufferNode,
     /// The mirrors' outlines, as triangles.
     pub mirror_vertices: BufferNode,
+    /// This frame's joint matrices.
+    pub joints: BufferNode,
+    /// This frame's morph weights.
+    pub weights: BufferNode,
 }
 
 impl FrameData {
@@ -228,6 +232,8 @@ impl FrameData {
                 SyncState::UNDEFINED,
                 None,
             ),
+            joints: graph.import_buffer("joint matrices", &self.deform.joints, SyncState::UNDEFINED, None),
+            weights: graph.import_buffer("morph weights", &self.deform.weights, SyncState::UNDEFINED, None),
         }
     }
 }

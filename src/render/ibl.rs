@@ -17,6 +17,17 @@ use crate::gpu::{
 use crate::graph::{FrameGraph, ImageNode};
 use crate::sampling::{AddressMode, SamplerDesc};
 
+/// The image-based lighting images as nodes of one frame graph.
+#[derive(Debug, Clone, Copy)]
+pub struct IblNodes {
+    /// The irradiance cube.
+    pub irradiance: ImageNode,
+    /// The prefiltered radiance cube.
+    pub prefiltered: ImageNode,
+    /// The split-sum BRDF table.
+    pub brdf_table: ImageNode,
+}
+
 /// The IBL images and, when they are made on the GPU, the pipelines making them.
 pub struct IblImages {
     pub(crate) irradiance: Image,
@@ -110,53 +121,43 @@ impl IblImages {
         Sampler::new(ctx, &SamplerDesc::BILINEAR.with_address(AddressMode::ClampToEdge))
     }
 
-    /// Adds the passes remaking the images from `environment` (sampled through `sampler`;
-    /// `first` when the images hold nothing yet, so the BRDF table is made too). Returns the
-    /// nodes of what was made, which the passes shading with them read.
+    /// Imports the three images into `graph` in state `initial` (what they hold: nothing yet,
+    /// or what the last frame or upload made), to be left sampled. Stand-ins are always
+    /// sampled: they were uploaded once.
+    pub(crate) fn import<'a>(&'a self, graph: &mut FrameGraph<'a>, initial: SyncState) -> IblNodes {
+        let sampled = Access::SampledRead(ShaderStage::Fragment).state();
+        let initial = if self.is_made_on_gpu() { initial } else { sampled };
+        IblNodes {
+            irradiance: graph.import_image("irradiance", &self.irradiance, initial, Some(sampled)),
+            prefiltered: graph.import_image("prefiltered", &self.prefiltered, initial, Some(sampled)),
+            brdf_table: graph.import_image("brdf table", &self.brdf_table, initial, Some(sampled)),
+        }
+    }
+
+    /// Adds the passes remaking the images (`nodes`, which become the versions they write)
+    /// from `environment` (sampled through `sampler`; `first` when the images hold nothing
+    /// yet, so the BRDF table is made too).
     pub(crate) fn add_passes<'a>(
         &'a self,
         graph: &mut FrameGraph<'a>,
         environment: ImageNode,
         sampler: &'a Sampler,
         first: bool,
-    ) -> Vec<ImageNode> {
+        nodes: &mut IblNodes,
+    ) {
         let Some(pipelines) = self.pipelines.as_ref() else {
-            return Vec::new();
+            return;
         };
-        let sampled = Access::SampledRead(ShaderStage::Fragment).state();
-        let mut made = Vec::new();
         if first {
-            let mut table = graph.import_image(
-                "brdf table",
-                &self.brdf_table,
-                SyncState::UNDEFINED,
-                Some(sampled),
-            );
-            add_brdf_table_pass(graph, pipelines, &mut table);
-            made.push(table);
+            add_brdf_table_pass(graph, pipelines, &mut nodes.brdf_table);
         }
-        // Every texel of both cubes is rewritten, so their old contents are discarded.
-        let mut irradiance = graph.import_image(
-            "irradiance",
-            &self.irradiance,
-            SyncState::UNDEFINED,
-            Some(sampled),
-        );
-        let mut prefiltered = graph.import_image(
-            "prefiltered",
-            &self.prefiltered,
-            SyncState::UNDEFINED,
-            Some(sampled),
-        );
         add_ibl_cube_passes(
             graph,
             pipelines,
             environment,
             sampler,
-            &mut irradiance,
-            &mut prefiltered,
+            &mut nodes.irradiance,
+            &mut nodes.prefiltered,
         );
-        made.extend([irradiance, prefiltered]);
-        made
     }
 }

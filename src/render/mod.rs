@@ -41,6 +41,7 @@ pub use features::{FrameBuilder, FrameFeature};
 pub use fog::GpuFog;
 pub use frame::{FramePlan, FrameViews};
 pub use frame_data::{FrameData, FrameNodes, MAX_VIEWS};
+pub use ibl::IblNodes;
 pub use in_flight::{FinishedFrame, FramesInFlight};
 pub use layouts::{DrawIndices, GpuLight, GpuLights, GpuMaterial, GpuObject, GpuView, ObjectDeform};
 pub use layouts::{f32_bytes, vec3_bytes};

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use super::deform::SceneDeform;
 use super::environment::EnvironmentGpu;
+use super::ibl::IblNodes;
 use super::layouts::{GpuMaterial, f32_bytes};
 use super::light_kinds::LightKinds;
 use super::mesh_pipelines::{MaterialPipelines, MeshShaders, make_pipelines};
@@ -609,7 +610,9 @@ impl SceneGpu {
         SceneNodes {
             environment: self.environment.import_cube(graph, self.environment.cube_state()),
             sphere_map: self.environment.import_sphere(graph),
-            ibl: Vec::new(),
+            ibl: self.environment.import_ibl(graph),
+            skins: graph.import_buffer("skins", &self.deform.skins, SyncState::UNDEFINED, None),
+            morphs: graph.import_buffer("morphs", &self.deform.morphs, SyncState::UNDEFINED, None),
             meshes: buffers,
             textures: self
                 .textures
@@ -667,8 +670,12 @@ pub struct SceneNodes {
     pub environment: ImageNode,
     /// The sphere map.
     pub sphere_map: ImageNode,
-    /// The image-based lighting images remade this frame (with a captured environment).
-    pub ibl: Vec<ImageNode>,
+    /// The image-based lighting images (a capture remakes them).
+    pub ibl: IblNodes,
+    /// Every skinned mesh's joint indices and weights.
+    pub skins: BufferNode,
+    /// Every morphed mesh's targets.
+    pub morphs: BufferNode,
     /// Vertex and index buffers of every mesh (then the faceted copies).
     pub meshes: Vec<(BufferNode, BufferNode)>,
     /// Every texture.

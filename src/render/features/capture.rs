@@ -64,8 +64,9 @@ impl FrameFeature for EnvironmentCapture {
             }
         }
         let mut sphere = frame.scene_nodes.sphere_map;
-        frame.scene_nodes.ibl =
-            environment.add_maintenance_passes(frame.graph, &mut capture.colour, &mut sphere, true);
+        let mut ibl = frame.scene_nodes.ibl;
+        environment.add_maintenance_passes(frame.graph, &mut capture.colour, &mut sphere, Some(&mut ibl));
+        frame.scene_nodes.ibl = ibl;
         frame.scene_nodes.environment = capture.colour;
         frame.scene_nodes.sphere_map = sphere;
         Ok(())

@@ -9,7 +9,8 @@ use super::super::scene_gpu::{DrawItem, SceneGpu, SceneNodes};
 use super::super::view::View;
 use super::post::HDR_FORMAT;
 use crate::gpu::{Access, ClearValue, CullMode, DepthState, Format, RasterState, ShaderStage, Subresources};
-use crate::graph::{FrameGraph, ImageNode, ImageSize, QueueType, TransientImageDesc};
+use crate::graph::{FrameGraph, ImageNode, ImageSize, QueueType, SetRead, TransientImageDesc};
+use crate::render::interface;
 
 /// What an opaque pass draws into; each node moves to the version the pass writes.
 #[derive(Debug, Clone, Copy)]
@@ -88,6 +89,43 @@ impl<'a, 'n> SceneInputs<'a, 'n> {
     }
 }
 
+/// What the mesh shaders' frame set (set 0, made once with the frame data, not per pass)
+/// makes an opaque pass read, one value per binding of the generated set: a binding added to
+/// the shaders does not compile until it is declared here. A pass that writes the environment
+/// (a capture's) binds the capture set, whose environment bindings are black stand-ins.
+pub fn frame_set_reads(scene: &SceneNodes, frame: &FrameNodes, capturing: bool) -> [SetRead; 15] {
+    use ShaderStage::{Fragment, Vertex};
+    const VERTEX: &[ShaderStage] = &[Vertex];
+    const FRAGMENT: &[ShaderStage] = &[Fragment];
+    const BOTH: &[ShaderStage] = &[Vertex, Fragment];
+    let environment = |node: ImageNode| {
+        if capturing {
+            SetRead::Untracked("the capture set binds a black stand-in")
+        } else {
+            SetRead::Sampled(node, FRAGMENT)
+        }
+    };
+    interface::mesh::Set0 {
+        views: SetRead::Buffer(frame.views, BOTH),
+        objects: SetRead::Buffer(frame.objects, VERTEX),
+        materials: SetRead::Buffer(scene.materials, BOTH),
+        // Vertex too: Gouraud shading lights vertices.
+        lights: SetRead::Buffer(frame.lights, BOTH),
+        fog: SetRead::Buffer(frame.fog, FRAGMENT),
+        environment: environment(scene.environment),
+        sphere_map: environment(scene.sphere_map),
+        skins: SetRead::Buffer(scene.skins, VERTEX),
+        morphs: SetRead::Buffer(scene.morphs, VERTEX),
+        joints: SetRead::Buffer(frame.joints, VERTEX),
+        weights: SetRead::Buffer(frame.weights, VERTEX),
+        irradiance_map: environment(scene.ibl.irradiance),
+        prefiltered_map: environment(scene.ibl.prefiltered),
+        brdf_table: environment(scene.ibl.brdf_table),
+        draw_objects: SetRead::Buffer(scene.draw_objects, VERTEX),
+    }
+    .into_array()
+}
+
 /// Adds a pass drawing every object through view `view_index` of the frame data (`view` is
 /// the same view, for its state) into `targets`.
 pub fn add_opaque_pass<'a>(
@@ -144,33 +182,15 @@ pub fn add_named_opaque_pass<'a>(
                 ClearValue::Depth(1.0),
             ),
     };
-    let vertex_reads = Access::StorageRead(ShaderStage::Vertex);
-    let fragment_reads = Access::StorageRead(ShaderStage::Fragment);
+    let capturing = view.skip_environment_users;
     pass = pass
-        .read_all([frame_nodes.views, frame_nodes.objects], vertex_reads)
-        .read_all(
-            [frame_nodes.views, frame_nodes.lights, frame_nodes.fog],
-            fragment_reads,
-        )
-        .read(frame_nodes.lights, vertex_reads)
-        .read(scene_nodes.materials, vertex_reads)
-        .read(scene_nodes.draw_objects, vertex_reads)
-        .read(scene_nodes.materials, fragment_reads)
+        .read_set(frame_set_reads(scene_nodes, frame_nodes, capturing))
         .read_all(
             scene_nodes.textures.iter().copied(),
             Access::SampledRead(ShaderStage::Fragment),
         )
         .read_all(scene_nodes.meshes.iter().map(|m| m.0), Access::VertexBuffer)
         .read_all(scene_nodes.meshes.iter().map(|m| m.1), Access::IndexBuffer);
-    let capturing = view.skip_environment_users;
-    if !capturing {
-        pass = pass.read_all(
-            [scene_nodes.environment, scene_nodes.sphere_map]
-                .into_iter()
-                .chain(scene_nodes.ibl.iter().copied()),
-            Access::SampledRead(ShaderStage::Fragment),
-        );
-    }
     let raster = view.raster_state();
     let viewport = view.viewport;
     let scissor = view.scissor;
