@@ -74,11 +74,12 @@ pub struct ConformArgs {
     /// The seed of `--random`: case i of a seed is the same on every machine.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// The areas `--random` draws from, taking turns (sampler, raster, fog, blend, lights, combiners).
+    /// The areas `--random` draws from, taking turns (sampler, raster, fog, blend, lights, combiners,
+    /// maps).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "sampler,raster,fog,blend,lights,combiners"
+        default_value = "sampler,raster,fog,blend,lights,combiners,maps"
     )]
     random_areas: Vec<lightshow_conform::random::Area>,
     /// Rerun one random case from the reproducer file `--random` wrote.

@@ -16,7 +16,7 @@ fn a_random_run_agrees_and_writes_its_summary() {
         &[
             "conform",
             "--random",
-            "24",
+            "28",
             "--seed",
             "9",
             "--report",
@@ -26,18 +26,18 @@ fn a_random_run_agrees_and_writes_its_summary() {
     );
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(
-        stdout(&output).contains("24 random cases (seed 9)"),
+        stdout(&output).contains("28 random cases (seed 9)"),
         "{}",
         stdout(&output)
     );
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(report.join("random-summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["cases"], 24);
+    assert_eq!(summary["cases"], 28);
     assert_eq!(summary["seed"], 9);
     assert_eq!(summary["validation"], true);
     let areas = summary["per_area"].as_array().unwrap();
-    // Six areas, four cases each.
-    assert_eq!(areas.len(), 6);
+    // Seven areas, four cases each.
+    assert_eq!(areas.len(), 7);
     for area in areas {
         assert_eq!(area["ran"], 4, "{area}");
         assert_eq!(area["disagreed"], 0, "{area}");

@@ -18,7 +18,7 @@ fn a_batch_of_every_area_agrees_with_the_oracle() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let run = RandomRun {
         seed: 20261222,
-        count: 180,
+        count: 210,
         areas: Area::ALL.to_vec(),
         max_reported: 3,
         max_shrink_steps: 100,

@@ -18,7 +18,7 @@ use crate::Result;
 use crate::compare::Tolerance;
 use crate::lighting_cases::{BACKGROUND, TILE, floor_mask, floor_point_at, floor_scene, shade};
 use lightshow::gpu::GpuContext;
-use lightshow::reference::lighting::light_surface;
+use lightshow::reference::lighting::{SurfaceLight, light_surface};
 use lightshow::render::{FramePlan, FrameSlot, OffscreenTarget, SceneRenderer};
 use lightshow::scene::{Attenuation, Light, LightKind, Material, Scene, ShadingModel, SpotFalloff};
 
@@ -234,45 +234,53 @@ impl LightsCase {
         }
     }
 
-    /// The twin's bounds: per pixel, the lowest and highest value at the floor points of the
-    /// pixel's centre and of points a tenth of a pixel from it; and the nominal image.
+    /// The twin's bounds (see [`lit_floor_bounds`]) of the floor shaded as its material says.
     pub fn bounds(&self, scene: &Scene) -> (RgbaImage, RgbaImage, RgbaImage, Vec<bool>) {
         let material = &scene.materials[0];
-        let blinn = self.blinn;
-        let shade_at = |p: Vec3| {
-            shade(
-                material,
-                light_surface(
-                    &scene.lights,
-                    p,
-                    Vec3::Y,
-                    scene.camera.eye,
-                    material.shininess,
-                    blinn,
-                ),
-            )
-        };
-        let background = image::Rgba(BACKGROUND);
-        let mut nominal = RgbaImage::from_pixel(TILE.0, TILE.1, background);
-        let (mut lo, mut hi) = (nominal.clone(), nominal.clone());
-        let certain = floor_mask(|x, y| {
-            let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
-            let centre = shade_at(floor_point_at(cx, cy));
-            let (mut min, mut max) = (centre, centre);
-            for (dx, dy) in [(-0.1, 0.0), (0.1, 0.0), (0.0, -0.1), (0.0, 0.1)] {
-                let c = shade_at(floor_point_at(cx + dx, cy + dy));
-                for k in 0..4 {
-                    min[k] = min[k].min(c[k]);
-                    max[k] = max[k].max(c[k]);
-                }
-            }
-            nominal.put_pixel(x, y, image::Rgba(centre));
-            lo.put_pixel(x, y, image::Rgba(min));
-            hi.put_pixel(x, y, image::Rgba(max));
-            true
-        });
-        (nominal, lo, hi, certain)
+        lit_floor_bounds(scene, self.blinn, |lit| shade(material, lit))
     }
+}
+
+/// The twin's bounds of `scene`'s floor, lit by its lights (Blinn's half vector when `blinn`)
+/// and shaded by `shade_lit`: per pixel, the lowest and highest value at the floor points of
+/// the pixel's centre and of points a tenth of a pixel from it; the nominal image (the
+/// centres); and the mask of the pixels checked.
+pub fn lit_floor_bounds(
+    scene: &Scene,
+    blinn: bool,
+    shade_lit: impl Fn(SurfaceLight) -> [u8; 4],
+) -> (RgbaImage, RgbaImage, RgbaImage, Vec<bool>) {
+    let material = &scene.materials[0];
+    let shade_at = |p: Vec3| {
+        shade_lit(light_surface(
+            &scene.lights,
+            p,
+            Vec3::Y,
+            scene.camera.eye,
+            material.shininess,
+            blinn,
+        ))
+    };
+    let background = image::Rgba(BACKGROUND);
+    let mut nominal = RgbaImage::from_pixel(TILE.0, TILE.1, background);
+    let (mut lo, mut hi) = (nominal.clone(), nominal.clone());
+    let certain = floor_mask(|x, y| {
+        let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
+        let centre = shade_at(floor_point_at(cx, cy));
+        let (mut min, mut max) = (centre, centre);
+        for (dx, dy) in [(-0.1, 0.0), (0.1, 0.0), (0.0, -0.1), (0.0, 0.1)] {
+            let c = shade_at(floor_point_at(cx + dx, cy + dy));
+            for k in 0..4 {
+                min[k] = min[k].min(c[k]);
+                max[k] = max[k].max(c[k]);
+            }
+        }
+        nominal.put_pixel(x, y, image::Rgba(centre));
+        lo.put_pixel(x, y, image::Rgba(min));
+        hi.put_pixel(x, y, image::Rgba(max));
+        true
+    });
+    (nominal, lo, hi, certain)
 }
 
 /// One floor renderer per shading model (with its frame slot and the scene as last

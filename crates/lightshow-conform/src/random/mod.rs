@@ -11,6 +11,7 @@ pub mod blend;
 pub mod combiners;
 pub mod fog;
 pub mod lights;
+pub mod maps;
 pub mod raster;
 pub mod sampler;
 
@@ -44,17 +45,20 @@ pub enum Area {
     /// Texture combiners: a base colour and texture and up to three stages of random ops,
     /// UV sets and texels, opaque or alpha-tested.
     Combiners,
+    /// Light, gloss and emission maps on a lit floor under random lights.
+    Maps,
 }
 
 impl Area {
     /// Every area, in the order cases cycle through them.
-    pub const ALL: [Area; 6] = [
+    pub const ALL: [Area; 7] = [
         Area::Sampler,
         Area::Raster,
         Area::Fog,
         Area::Blend,
         Area::Lights,
         Area::Combiners,
+        Area::Maps,
     ];
 
     /// Its name on the command line and in reproducers.
@@ -66,6 +70,7 @@ impl Area {
             Self::Blend => "blend",
             Self::Lights => "lights",
             Self::Combiners => "combiners",
+            Self::Maps => "maps",
         }
     }
 
@@ -77,6 +82,7 @@ impl Area {
             Self::Blend => blend::strategy().prop_map(RandomCase::Blend).boxed(),
             Self::Lights => lights::strategy().prop_map(RandomCase::Lights).boxed(),
             Self::Combiners => combiners::strategy().prop_map(RandomCase::Combiners).boxed(),
+            Self::Maps => maps::strategy().prop_map(RandomCase::Maps).boxed(),
         }
     }
 }
@@ -110,6 +116,8 @@ pub enum RandomCase {
     Lights(lights::LightsCase),
     /// Combiners.
     Combiners(combiners::CombinersCase),
+    /// Light, gloss and emission maps.
+    Maps(maps::MapsCase),
 }
 
 impl RandomCase {
@@ -122,6 +130,7 @@ impl RandomCase {
             Self::Blend(_) => Area::Blend,
             Self::Lights(_) => Area::Lights,
             Self::Combiners(_) => Area::Combiners,
+            Self::Maps(_) => Area::Maps,
         }
     }
 }
@@ -172,6 +181,7 @@ pub struct RandomRig<'a> {
     blend: Option<blend::BlendRig>,
     lights: Option<lights::LightsRig>,
     combiners: Option<combiners::CombinersRig>,
+    maps: Option<maps::MapsRig>,
 }
 
 /// What one case came to.
@@ -193,6 +203,7 @@ impl<'a> RandomRig<'a> {
             blend: None,
             lights: None,
             combiners: None,
+            maps: None,
         }
     }
 
@@ -234,6 +245,12 @@ impl<'a> RandomRig<'a> {
                     self.combiners = Some(combiners::CombinersRig::new(ctx)?);
                 }
                 self.combiners.as_mut().expect("made above").run(ctx, c)
+            }
+            RandomCase::Maps(c) => {
+                if self.maps.is_none() {
+                    self.maps = Some(maps::MapsRig::new(ctx)?);
+                }
+                self.maps.as_mut().expect("made above").run(ctx, c)
             }
         }
     }
@@ -527,13 +544,13 @@ mod tests {
     #[test]
     fn areas_take_turns_and_parse_by_name() {
         let areas = Area::ALL.to_vec();
-        assert_eq!(area_of(&areas, 7), Area::Raster);
+        assert_eq!(area_of(&areas, 8), Area::Raster);
         assert_eq!("fog".parse::<Area>(), Ok(Area::Fog));
         assert!(
             "shadows"
                 .parse::<Area>()
                 .unwrap_err()
-                .contains("sampler, raster, fog, blend, lights, combiners")
+                .contains("sampler, raster, fog, blend, lights, combiners, maps")
         );
     }
 }
