@@ -365,12 +365,12 @@ fn an_unsupported_required_extension_is_refused_by_name() {
         &[
             "KHR_draco_mesh_compression",
             "does not support",
-            "without mesh compression",
+            "without Draco compression",
         ],
     );
     // The compression extensions say what to do; others only what is missing.
     for (extension, hint) in [
-        ("EXT_meshopt_compression", "without mesh compression"),
+        ("KHR_draco_mesh_compression", "gltf-transform meshopt"),
         ("KHR_texture_basisu", "PNG or JPEG"),
         ("KHR_materials_sheen", "does not support"),
     ] {

@@ -26,6 +26,7 @@ mod clearcoat;
 mod extension_textures;
 mod material;
 mod mesh;
+mod meshopt;
 mod model;
 mod precount;
 mod resources;
@@ -43,8 +44,9 @@ use super::MAX_JOINTS;
 use crate::files::{FileError, LoadOptions, MemoryBudget, ReadScope, read_regular};
 
 /// The extensions lightshow implements (a file may require these).
-pub const SUPPORTED_EXTENSIONS: [&str; 10] = [
+pub const SUPPORTED_EXTENSIONS: [&str; 11] = [
     "EXT_mesh_gpu_instancing",
+    "EXT_meshopt_compression",
     "KHR_lights_punctual",
     "KHR_materials_clearcoat",
     "KHR_materials_emissive_strength",
@@ -60,10 +62,11 @@ pub const SUPPORTED_EXTENSIONS: [&str; 10] = [
 /// compression extensions that gltfpack, gltf-transform and Blender's exporter write.
 fn unsupported_extension_hint(extension: &str) -> &'static str {
     match extension {
-        "KHR_draco_mesh_compression" | "EXT_meshopt_compression" => {
-            "; lightshow decodes neither Draco nor meshoptimizer meshes: export the file without mesh \
-             compression (Blender's glTF exporter with compression off), or write it again with a tool that \
-             decodes it, such as gltf-transform"
+        "KHR_draco_mesh_compression" => {
+            "; lightshow does not decode Draco meshes: export the file without Draco compression (Blender's \
+             glTF exporter with compression off), or write it again with a tool that decodes it, such as \
+             gltf-transform (`gltf-transform meshopt in.glb out.glb` makes meshoptimizer compression, which \
+             lightshow reads)"
         }
         "KHR_texture_basisu" => {
             "; lightshow does not transcode KTX2 (Basis Universal) textures: export the file with PNG or JPEG \
@@ -282,7 +285,8 @@ impl GltfModel {
         }
         check_counts(&document, file)?;
         values::check_values(&document, file)?;
-        let buffers = resources::buffers(&document, blob, &ctx)?;
+        let mut buffers = resources::buffers(&document, blob, &ctx)?;
+        meshopt::decode_views(&document, &mut buffers, file)?;
         check_images(&document, &buffers, file)?;
         let images = resources::images(&document, &buffers, &ctx)?;
         model::build(&document, &buffers, &images, &ctx)
@@ -355,8 +359,15 @@ fn validate_json(document: &gltf::Document) -> Result<(), gltf::Error> {
         }
     }
     let mut errors = Vec::new();
+    // The crate calls a required extension it does not know unsupported; lightshow has
+    // checked those against its own list (SUPPORTED_EXTENSIONS) before this, and implements
+    // some the crate does not know (KHR_mesh_quantization, EXT_meshopt_compression).
     root.validate(root, gltf::json::Path::new, &mut |path, error| {
-        errors.push((path(), error))
+        let path = path();
+        let required = path.to_string().starts_with("extensionsRequired[");
+        if !(matches!(error, Error::Unsupported) && required) {
+            errors.push((path, error))
+        }
     });
     if errors.is_empty() {
         Ok(())

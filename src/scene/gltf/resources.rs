@@ -129,6 +129,11 @@ pub(super) fn buffers(
             message,
         };
         let mut data = match buffer.source() {
+            // No URI, and marked as room for decoded meshopt views (the GLB's chunk, if
+            // any, is another buffer's).
+            gltf::buffer::Source::Bin if super::meshopt::is_fallback(&buffer) => {
+                super::meshopt::fallback_bytes(declared, &what, ctx)?
+            }
             gltf::buffer::Source::Bin => blob
                 .take()
                 .ok_or_else(|| fail("it names the GLB binary chunk, which the file does not have".into()))?,
