@@ -16,7 +16,7 @@ use custom_feature::{Vignette, model_scene, render};
 use glam::Vec4;
 use lightshow::gpu::{ContextOptions, GpuContext};
 use lightshow::reference::tonemap::{display, stored_in_hdr};
-use lightshow::render::FramePlan;
+use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -72,7 +72,18 @@ fn the_custom_feature_example_darkens_the_frame_as_its_twin_says() {
     let centre = ((SIZE.1 / 2) * SIZE.0 + SIZE.0 / 2) as usize;
     assert_eq!(hdr[centre], plain[centre], "the centre changed");
 
-    drop((vignette, plan));
+    // The slot keeps a plan's features alive while its frame runs: a plan holding the only
+    // reference to its vignette may go before the frame finishes.
+    let mut renderer = SceneRenderer::new(&ctx, &scene).unwrap();
+    let target = OffscreenTarget::with_hdr_readback(&ctx, SIZE.0, SIZE.1).unwrap();
+    let mut slot = renderer.new_slot(&ctx, target).unwrap();
+    let own = FramePlan::camera().with_feature(Arc::new(Vignette::new(&ctx, 0.8, 0.3, 1.0).unwrap()));
+    let frame = renderer.submit(&ctx, &scene, &own, &mut slot).unwrap();
+    drop(own);
+    let (again, _) = frame.wait_rgba8().unwrap();
+    assert!(again == image, "the frame whose plan went first differs");
+
+    drop((vignette, plan, slot, renderer));
     drop(ctx);
     assert_eq!(canary.count(), 0, "validation: {:#?}", canary.messages());
 }

@@ -644,9 +644,19 @@ impl<'a> Recorder<'a> {
     }
 
     /// Sets push constants for every stage of `pipeline`.
+    ///
+    /// # Panics
+    /// If `bytes` is longer than the pipeline's layout declares, or not whole 4-byte words.
     pub fn push_constants(&mut self, pipeline: &impl Pipeline, bytes: &[u8]) {
         let layout = pipeline.layout();
-        // SAFETY: the layout declares a range of at least this size for these stages.
+        assert!(
+            bytes.len() as u64 <= u64::from(layout.push_constant_size) && bytes.len() % 4 == 0,
+            "push constants: {} bytes for a layout of {}",
+            bytes.len(),
+            layout.push_constant_size
+        );
+        // SAFETY: the layout declares a range of at least this size for these stages
+        // (checked above).
         unsafe {
             self.device()
                 .cmd_push_constants(self.cmd, layout.layout, layout.stages, 0, bytes)

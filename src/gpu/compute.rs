@@ -63,12 +63,17 @@ impl ComputePipeline {
     /// (`examples/custom_feature.rs`). Words that do not start with SPIR-V's magic number are
     /// refused with [`Error::InvalidShader`].
     ///
+    /// A push-constant size that is not whole words or exceeds the device's
+    /// `maxPushConstantsSize` is refused with [`Error::InvalidShader`] too.
+    ///
     /// # Safety
     ///
     /// `spirv` must be valid SPIR-V for Vulkan 1.3 (`spirv-val` passes it) with a compute
     /// entry point named `main`, whose descriptor bindings and push constants are those
-    /// `sets` and `push_constant_size` declare: Vulkan does not check, and a mismatch is
-    /// undefined behaviour on the device.
+    /// `sets` and `push_constant_size` declare; it may use only capabilities and extensions
+    /// the device has enabled, and a workgroup size within the device's
+    /// `maxComputeWorkGroupSize` and `maxComputeWorkGroupInvocations`. Vulkan does not check
+    /// these, and breaking one is undefined behaviour on the device.
     pub unsafe fn from_spirv(
         ctx: &GpuContext,
         name: &str,
@@ -77,11 +82,17 @@ impl ComputePipeline {
         push_constant_size: u32,
     ) -> Result<Self> {
         const MAGIC: u32 = 0x0723_0203;
-        if spirv.len() < 5 || spirv[0] != MAGIC {
-            return Err(Error::InvalidShader {
+        let refuse = |problem| {
+            Err(Error::InvalidShader {
                 name: name.to_string(),
-                problem: "its words do not start with the SPIR-V magic number 0x07230203",
-            });
+                problem,
+            })
+        };
+        if spirv.len() < 5 || spirv[0] != MAGIC {
+            return refuse("its words do not start with the SPIR-V magic number 0x07230203");
+        }
+        if push_constant_size % 4 != 0 || push_constant_size > ctx.capabilities().max_push_constants_size {
+            return refuse("its push constants are not whole words within the device's maxPushConstantsSize");
         }
         let info = vk::ShaderModuleCreateInfo::default().code(spirv);
         // SAFETY: valid SPIR-V, as the caller promises.

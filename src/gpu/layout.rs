@@ -46,6 +46,8 @@ pub struct PipelineLayout {
     pub(crate) sets: Vec<SetLayout>,
     pub(crate) stages: vk::ShaderStageFlags,
     pub(crate) bind_point: vk::PipelineBindPoint,
+    /// Bytes of push constants the layout declares.
+    pub(crate) push_constant_size: u32,
 }
 
 impl PipelineLayout {
@@ -64,6 +66,7 @@ impl PipelineLayout {
             sets: Vec::new(),
             stages,
             bind_point,
+            push_constant_size,
         };
         for bindings in sets {
             let layout_bindings: Vec<_> = bindings

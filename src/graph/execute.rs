@@ -234,6 +234,15 @@ impl GraphCache {
         self
     }
 
+    /// Waits for the frame last submitted through this cache, if it is still running (a
+    /// caller about to rewrite what that frame reads; recording through the cache waits too).
+    pub fn wait_in_flight(&mut self) -> Result<()> {
+        if let Some(fence) = self.in_flight.take() {
+            fence.wait()?;
+        }
+        Ok(())
+    }
+
     /// How many times a graph was compiled through this cache.
     pub fn compiles(&self) -> usize {
         self.compiles

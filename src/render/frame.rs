@@ -34,7 +34,7 @@ pub struct FramePlan {
     pub transparent: bool,
     /// The caller's own features, in order, after the post effects and before the output
     /// transform (see [`FrameFeature`]).
-    pub features: Vec<Arc<dyn FrameFeature>>,
+    pub features: Vec<Arc<dyn FrameFeature + Send + Sync>>,
 }
 
 impl std::fmt::Debug for FramePlan {
@@ -100,7 +100,7 @@ impl FramePlan {
 
     /// The same plan with `feature` added after the post effects (and after the features
     /// added before it), before the output transform.
-    pub fn with_feature(mut self, feature: Arc<dyn FrameFeature>) -> Self {
+    pub fn with_feature(mut self, feature: Arc<dyn FrameFeature + Send + Sync>) -> Self {
         self.features.push(feature);
         self
     }

@@ -202,10 +202,14 @@ impl SceneRenderer {
     ///
     /// # Safety
     ///
-    /// The GPU must have finished every earlier frame recorded into `slot` (the engine's
-    /// fence for that command buffer has signalled), and must not start this one before the
-    /// caller stops using `slot` for anything else: this call rewrites the slot's per-frame
-    /// buffers, descriptor sets and transients, which such a frame would still read.
+    /// - The GPU must have finished every earlier frame recorded into `slot` (the engine's
+    ///   fence for that command buffer has signalled): this call rewrites the slot's
+    ///   per-frame buffers, descriptor sets and transients, which such a frame would read.
+    /// - `slot` and this renderer must outlive the GPU's execution of the recorded frame
+    ///   (the plan's features are kept alive by the slot).
+    /// - Recorded frames must reach the queue in the order they were recorded, before any
+    ///   later frame of this renderer is submitted: a frame that captures the environment
+    ///   leaves the next frames to import the environment's images as written by it.
     pub unsafe fn record(
         &mut self,
         ctx: &GpuContext,
@@ -257,7 +261,7 @@ impl SceneRenderer {
         plan: &FramePlan,
         slot: &mut FrameSlot,
     ) -> Result<FrameViews> {
-        self.claim(ctx, slot)?;
+        self.claim(ctx, slot, plan)?;
         self.scene.check_scene(scene)?;
         let capture = self.scene.environment.capture_point();
         let views = plan.frame_views(scene, slot.target(), self.scene.clip_planes(), capture);
@@ -281,16 +285,20 @@ impl SceneRenderer {
 
     /// Refuses another renderer's slot, and gives a slot made before the last
     /// [`update_instances`](Self::update_instances) buffers for today's objects.
-    fn claim(&self, ctx: &GpuContext, slot: &mut FrameSlot) -> Result<()> {
+    fn claim(&self, ctx: &GpuContext, slot: &mut FrameSlot, plan: &FramePlan) -> Result<()> {
         if !self.owns(slot) {
             return Err(Error::ForeignFrameSlot);
         }
+        // The slot's last submitted frame reads its buffers: it has finished when its
+        // SubmittedFrame was waited for or dropped, but not if that was leaked. (A recorded
+        // frame is the caller's to have waited for, as `record` says.)
+        slot.cache.wait_in_flight()?;
         if slot.instances != self.instances {
-            // The slot is not in flight: `submit` borrows it until waited for, and `record`'s
-            // caller promised its last frame has finished.
             slot.data = FrameData::new(ctx, &self.scene, self.scene.object_count())?;
             slot.instances = self.instances;
         }
+        // The plan's features (their pipelines) live as long as the frame may run.
+        slot.features.clone_from(&plan.features);
         Ok(())
     }
 

@@ -3,6 +3,9 @@
 //! renderer that draws into it, and [`SubmittedFrame`], a frame on the GPU that holds its
 //! slot until it has finished.
 
+use std::sync::Arc;
+
+use super::features::FrameFeature;
 use super::frame_data::FrameData;
 use super::target::OffscreenTarget;
 use crate::error::Result;
@@ -15,10 +18,13 @@ use crate::graph::{FrameReport, GraphCache, PendingFrame};
 /// a slot of their own: [`SceneRenderer::submit`](super::SceneRenderer::submit) borrows the
 /// slot until its frame is waited for, so the compiler refuses a second frame into it.
 pub struct FrameSlot {
-    /// Field order matters: the buffers and cache go before the target they draw into, and
-    /// all of them only once no frame uses them (a submitted frame holds `&mut self`).
-    pub(super) data: FrameData,
+    /// Field order matters: the cache goes first, since dropping it waits for the frame
+    /// submitted through it; then what that frame used.
     pub(super) cache: GraphCache,
+    pub(super) data: FrameData,
+    /// The features of the plan of the slot's last frame: their pipelines live until the
+    /// slot's next frame (or its drop), whoever holds the plan.
+    pub(super) features: Vec<Arc<dyn FrameFeature + Send + Sync>>,
     pub(super) target: OffscreenTarget,
     /// The renderer that made it ([`super::SceneRenderer`]'s id).
     pub(super) renderer: u64,
@@ -30,8 +36,9 @@ pub struct FrameSlot {
 impl FrameSlot {
     pub(super) fn new(data: FrameData, target: OffscreenTarget, renderer: u64, instances: u64) -> Self {
         Self {
-            data,
             cache: GraphCache::default(),
+            data,
+            features: Vec::new(),
             target,
             renderer,
             instances,
@@ -39,7 +46,8 @@ impl FrameSlot {
     }
 
     /// The same slot drawing through `cache` (one with GPU timestamps, say:
-    /// `GraphCache::default().with_timing(true)`) instead of its own.
+    /// `GraphCache::default().with_timing(true)`) instead of its own (which, dropped, waits
+    /// for its last frame).
     pub fn with_cache(mut self, cache: GraphCache) -> Self {
         self.cache = cache;
         self
@@ -68,7 +76,8 @@ impl FrameSlot {
 }
 
 /// A frame submitted through a slot, still on the GPU. It holds the slot: nothing else can
-/// draw into it, or drop it, until [`wait`](Self::wait) (dropping it waits too).
+/// draw into it, or drop it, until [`wait`](Self::wait) (dropping it waits too). Should it
+/// be leaked instead (`mem::forget`), the slot's next frame, and its drop, still wait for it.
 ///
 /// Two frames in flight need two slots; a second frame into a slot whose frame has not been
 /// waited for does not compile:

@@ -139,11 +139,14 @@ impl Compressed {
     /// Decodes `source` (the stream) into `target` (count × stride bytes).
     fn decode(&self, source: &[u8], target: &mut [u8]) -> Result<(), String> {
         debug_assert_eq!(target.len(), self.count * self.stride);
-        let destination = target.as_mut_ptr().cast();
-        // SAFETY: `target` holds exactly count × stride bytes, which is all each decoder
-        // writes; each reads at most `source.len()` bytes of `source`, and returns non-zero
-        // for a stream that does not decode to that count and size (meshoptimizer's decoders
-        // check their input, which may be any bytes).
+        // The decoders and filters store 16- and 32-bit values: they write into words of
+        // their own, aligned whatever the view's byte offset, copied into the view after.
+        let mut words = vec![0u32; target.len().div_ceil(4)];
+        let destination = words.as_mut_ptr().cast();
+        // SAFETY: `words` holds at least count × stride bytes, 4-byte aligned, which is all
+        // each decoder writes; each reads at most `source.len()` bytes of `source`, and
+        // returns non-zero for a stream that does not decode to that count and size
+        // (meshoptimizer's decoders check their input, which may be any bytes).
         let status = unsafe {
             match self.mode {
                 Mode::Attributes => meshopt::ffi::meshopt_decodeVertexBuffer(
@@ -175,9 +178,9 @@ impl Compressed {
                 self.count, self.stride
             ));
         }
-        // SAFETY: the filters rewrite count elements of `stride` bytes in place, in the
-        // layouts `check` allowed (octahedral 4 or 8 bytes, quaternion 8, exponential any
-        // multiple of 4).
+        // SAFETY: the filters rewrite count elements of `stride` bytes of `words` in place, in
+        // the layouts `check` allowed (octahedral 4 or 8 bytes, quaternion 8, exponential any
+        // multiple of 4), all aligned to 4.
         unsafe {
             match self.filter {
                 Filter::None => {}
@@ -192,6 +195,8 @@ impl Compressed {
                 }
             }
         }
+        let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_ne_bytes()).collect();
+        target.copy_from_slice(&bytes[..target.len()]);
         Ok(())
     }
 }
