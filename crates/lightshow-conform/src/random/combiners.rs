@@ -10,13 +10,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::CaseOutput;
 use crate::Result;
+use crate::camera_frame::KeptTarget;
 use crate::compare::Tolerance;
 use crate::lighting_cases::{BACKGROUND, TILE, floor_image, floor_scene};
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::unorm8_to_f32;
 use lightshow::reference::combine::combine;
 use lightshow::reference::tonemap::display;
-use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
+use lightshow::render::SceneRenderer;
 use lightshow::scene::{
     AlphaMode, CombineOp, Material, ShadingModel, Texture, TextureEncoding, TextureStage, Tonemap,
 };
@@ -162,15 +163,14 @@ impl CombinersCase {
 
 /// The target every combiner case renders into, through a slot of that case's renderer.
 pub struct CombinersRig {
-    /// `None` only while a case draws into it.
-    target: Option<OffscreenTarget>,
+    target: KeptTarget,
 }
 
 impl CombinersRig {
     /// The target; each case uploads its own floor (its textures are its parameters).
     pub fn new(ctx: &GpuContext) -> Result<Self> {
         Ok(Self {
-            target: Some(OffscreenTarget::new(ctx, TILE.0, TILE.1)?),
+            target: KeptTarget::new(ctx, TILE)?,
         })
     }
 
@@ -181,15 +181,7 @@ impl CombinersRig {
         scene.textures = textures;
         // Isotropic, as the fixed case: the textures are single colours either way.
         let mut renderer = SceneRenderer::with_anisotropy(ctx, &scene, 1.0)?;
-        let target = match self.target.take() {
-            Some(target) => target,
-            // A case that failed kept it.
-            None => OffscreenTarget::new(ctx, TILE.0, TILE.1)?,
-        };
-        let mut slot = renderer.new_slot(ctx, target)?;
-        let frame = renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot);
-        self.target = Some(slot.into_parts().0);
-        let (actual, _) = frame?;
+        let (actual, _) = self.target.draw(ctx, &mut renderer, &scene)?;
         let (combined, decided) = case.combined();
         let expected_colour = match case.cutoff {
             Some(cutoff) if combined.w < cutoff => BACKGROUND,

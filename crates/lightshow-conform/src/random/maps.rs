@@ -13,12 +13,13 @@ use serde::{Deserialize, Serialize};
 use super::lights::{self, LightsCase, lit_floor_bounds};
 use crate::CaseOutput;
 use crate::Result;
+use crate::camera_frame::KeptTarget;
 use crate::compare::Tolerance;
 use crate::lighting_cases::{TILE, floor_scene};
 use lightshow::gpu::GpuContext;
 use lightshow::reference::colour::unorm8_to_f32;
 use lightshow::reference::tonemap::display_from_hdr;
-use lightshow::render::{FramePlan, OffscreenTarget, SceneRenderer};
+use lightshow::render::SceneRenderer;
 use lightshow::scene::{CombineOp, Texture, TextureEncoding, TextureStage, Tonemap};
 
 /// The light map: a stage modulating the base colour.
@@ -135,15 +136,14 @@ impl MapsCase {
 /// The target every maps case renders into, through a slot of that case's renderer (each
 /// case uploads its own floor: its textures are its parameters).
 pub struct MapsRig {
-    /// `None` only while a case draws into it.
-    target: Option<OffscreenTarget>,
+    target: KeptTarget,
 }
 
 impl MapsRig {
     /// The target.
     pub fn new(ctx: &GpuContext) -> Result<Self> {
         Ok(Self {
-            target: Some(OffscreenTarget::new(ctx, TILE.0, TILE.1)?),
+            target: KeptTarget::new(ctx, TILE)?,
         })
     }
 
@@ -155,15 +155,7 @@ impl MapsRig {
         }
         // Isotropic, as the fixed `maps` case: the textures are single colours either way.
         let mut renderer = SceneRenderer::with_anisotropy(ctx, &scene, 1.0)?;
-        let target = match self.target.take() {
-            Some(target) => target,
-            // A case that failed kept it.
-            None => OffscreenTarget::new(ctx, TILE.0, TILE.1)?,
-        };
-        let mut slot = renderer.new_slot(ctx, target)?;
-        let frame = renderer.render(ctx, &scene, &FramePlan::camera(), &mut slot);
-        self.target = Some(slot.into_parts().0);
-        let (actual, _) = frame?;
+        let (actual, _) = self.target.draw(ctx, &mut renderer, &scene)?;
         let (nominal, lo, hi, certain) = lit_floor_bounds(&scene, case.lit.blinn, |lit| {
             display_from_hdr(Tonemap::None, case.shade_linear(lit))
         });
